@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.20)
+project(shade VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(SHADE_BUILD_TESTS "Build the test suite" ON)
+option(SHADE_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO target lists /usr/include/opencv4 among its include
+# folders although shade never needs OpenCV; drop folders that do not exist
+# rather than pulling in libopencv-dev.
+foreach(target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+  get_target_property(dirs ${target} INTERFACE_INCLUDE_DIRECTORIES)
+  if(dirs)
+    set(existing)
+    foreach(dir IN LISTS dirs)
+      if(EXISTS "${dir}")
+        list(APPEND existing "${dir}")
+      endif()
+    endforeach()
+    set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${existing}")
+  endif()
+endforeach()
+# Debian's OpenColorIO 2.1 installs its CMake config outside CMake's search path;
+# its pkg-config file is where one expects it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO)
+find_package(Threads REQUIRED)
+
+# Project warnings only; dependencies are included as system headers.
+add_library(shade_warnings INTERFACE)
+target_compile_options(shade_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+
+add_subdirectory(core)
+add_subdirectory(cli)
+
+if(SHADE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHADE_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

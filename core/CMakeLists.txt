@@ -1,0 +1,19 @@
+add_library(shade_core STATIC
+  camera.cpp
+  colour.cpp
+  config.cpp
+  image_io.cpp
+  job.cpp
+  materials.cpp
+  plan.cpp
+  raster.cpp
+  render.cpp
+  scene.cpp
+  scene_gltf.cpp  # the only file that includes tiny_gltf.h
+  texture.cpp
+)
+target_include_directories(shade_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(shade_core
+  PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE shade_warnings TinyGLTF::TinyGLTF yaml-cpp OpenImageIO::OpenImageIO PkgConfig::OpenColorIO)

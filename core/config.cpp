@@ -1,0 +1,545 @@
+#include "core/config.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+
+namespace shade {
+namespace {
+
+constexpr const char* stage = "config";
+
+// ---- one tree for both formats ------------------------------------------------
+// YAML and JSON are read into the same tree, each node carrying its place in the
+// file (YAML line:column, or a JSON pointer), so the schema is checked once.
+
+enum class ScalarType { plain, string, number, boolean };
+
+struct ConfigNode {
+    enum class Kind { null, scalar, sequence, map } kind = Kind::null;
+    std::string text;  ///< scalars
+    ScalarType scalar_type = ScalarType::plain;
+    std::vector<ConfigNode> items;
+    std::vector<std::pair<std::string, ConfigNode>> members;
+    std::string where;  ///< "file:line:col" or "file: at /json/pointer"
+    std::string path;   ///< "lights[1].attenuation"
+};
+
+[[noreturn]] void fail_at(const ConfigNode& n, const std::string& what) {
+    std::string message = n.where + ": ";
+    if (!n.path.empty()) message += n.path + ": ";
+    throw InputError(stage, message + what);
+}
+
+std::string describe(const ConfigNode& n) {
+    switch (n.kind) {
+        case ConfigNode::Kind::null: return "nothing";
+        case ConfigNode::Kind::sequence: return "a list of " + std::to_string(n.items.size());
+        case ConfigNode::Kind::map: return "a mapping";
+        case ConfigNode::Kind::scalar: return n.scalar_type == ScalarType::string ? "\"" + n.text + "\"" : n.text;
+    }
+    return "?";
+}
+
+std::string child_path(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+}
+
+ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::string& path) {
+    ConfigNode n;
+    n.path = path;
+    const YAML::Mark mark = y.Mark();
+    n.where = file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    switch (y.Type()) {
+        case YAML::NodeType::Null:
+        case YAML::NodeType::Undefined: n.kind = ConfigNode::Kind::null; break;
+        case YAML::NodeType::Scalar:
+            n.kind = ConfigNode::Kind::scalar;
+            n.text = y.Scalar();
+            n.scalar_type = y.Tag() == "!" ? ScalarType::string : ScalarType::plain;  // "!" marks a quoted scalar
+            break;
+        case YAML::NodeType::Sequence: {
+            n.kind = ConfigNode::Kind::sequence;
+            std::size_t i = 0;
+            for (const YAML::Node& item : y) {
+                n.items.push_back(from_yaml(item, file, path + "[" + std::to_string(i++) + "]"));
+            }
+            break;
+        }
+        case YAML::NodeType::Map:
+            n.kind = ConfigNode::Kind::map;
+            for (const auto& kv : y) {
+                ConfigNode key = from_yaml(kv.first, file, path);
+                if (key.kind != ConfigNode::Kind::scalar) fail_at(key, "a mapping key must be a plain name");
+                for (const auto& existing : n.members) {
+                    if (existing.first == key.text) fail_at(key, "key '" + key.text + "' appears twice");
+                }
+                n.members.emplace_back(key.text, from_yaml(kv.second, file, child_path(path, key.text)));
+            }
+            break;
+    }
+    return n;
+}
+
+ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std::string& pointer, const std::string& path) {
+    ConfigNode n;
+    n.path = path;
+    n.where = file + ": at " + (pointer.empty() ? "/" : pointer);
+    if (j.is_null()) {
+        n.kind = ConfigNode::Kind::null;
+    } else if (j.is_object()) {
+        n.kind = ConfigNode::Kind::map;
+        for (const auto& [key, value] : j.items()) {
+            n.members.emplace_back(key, from_json(value, file, pointer + "/" + key, child_path(path, key)));
+        }
+    } else if (j.is_array()) {
+        n.kind = ConfigNode::Kind::sequence;
+        for (std::size_t i = 0; i < j.size(); ++i) {
+            n.items.push_back(from_json(j[i], file, pointer + "/" + std::to_string(i), path + "[" + std::to_string(i) + "]"));
+        }
+    } else {
+        n.kind = ConfigNode::Kind::scalar;
+        if (j.is_string()) {
+            n.text = j.get<std::string>();
+            n.scalar_type = ScalarType::string;
+        } else if (j.is_boolean()) {
+            n.text = j.get<bool>() ? "true" : "false";
+            n.scalar_type = ScalarType::boolean;
+        } else {
+            n.text = j.dump();
+            n.scalar_type = ScalarType::number;
+        }
+    }
+    return n;
+}
+
+// ---- typed reads ----------------------------------------------------------------
+
+double read_number(const ConfigNode& n) {
+    if (n.kind == ConfigNode::Kind::scalar && (n.scalar_type == ScalarType::plain || n.scalar_type == ScalarType::number)) {
+        double v = 0.0;
+        const char* first = n.text.data();
+        const char* last = first + n.text.size();
+        auto [ptr, ec] = std::from_chars(first, last, v);
+        if (ec == std::errc() && ptr == last && std::isfinite(v)) return v;
+    }
+    fail_at(n, "expected a finite number, got " + describe(n));
+}
+
+double read_number_in(const ConfigNode& n, double lo, double hi, const std::string& range) {
+    const double v = read_number(n);
+    if (v < lo || v > hi) fail_at(n, "expected a number " + range + ", got " + n.text);
+    return v;
+}
+
+int read_int_in(const ConfigNode& n, int lo, int hi) {
+    const double v = read_number(n);
+    if (v != std::floor(v) || v < lo || v > hi) {
+        fail_at(n, "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + n.text);
+    }
+    return int(v);
+}
+
+bool read_bool(const ConfigNode& n) {
+    if (n.kind == ConfigNode::Kind::scalar && n.scalar_type != ScalarType::string && n.scalar_type != ScalarType::number) {
+        if (n.text == "true") return true;
+        if (n.text == "false") return false;
+    }
+    fail_at(n, "expected true or false, got " + describe(n));
+}
+
+std::string read_string(const ConfigNode& n) {
+    if (n.kind == ConfigNode::Kind::scalar && (n.scalar_type == ScalarType::plain || n.scalar_type == ScalarType::string)) {
+        return n.text;
+    }
+    fail_at(n, "expected a string, got " + describe(n));
+}
+
+template <int N>
+glm::vec<N, float> read_vec(const ConfigNode& n, double lo, double hi, const std::string& range) {
+    if (n.kind != ConfigNode::Kind::sequence) fail_at(n, "expected a list of " + std::to_string(N) + " numbers, got " + describe(n));
+    if (n.items.size() != std::size_t(N)) {
+        fail_at(n, "expected a list of " + std::to_string(N) + " numbers, got " + std::to_string(n.items.size()));
+    }
+    glm::vec<N, float> v;
+    for (int i = 0; i < N; ++i) v[i] = float(read_number_in(n.items[std::size_t(i)], lo, hi, range));
+    return v;
+}
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr double float_max = double(std::numeric_limits<float>::max());
+
+glm::vec3 read_colour(const ConfigNode& n) { return read_vec<3>(n, 0.0, float_max, "≥ 0"); }
+glm::vec3 read_point(const ConfigNode& n) { return read_vec<3>(n, -float_max, float_max, "in float range"); }
+glm::vec3 read_direction(const ConfigNode& n) {
+    const glm::vec3 d = read_point(n);
+    if (!(glm::length(d) > 0.0f)) fail_at(n, "expected a non-zero direction, got [0, 0, 0]");
+    return glm::normalize(d);
+}
+
+template <typename Enum>
+Enum read_enum(const ConfigNode& n, std::initializer_list<std::pair<const char*, Enum>> options) {
+    const std::string s = read_string(n);
+    std::string names;
+    for (const auto& [name, value] : options) {
+        if (s == name) return value;
+        names += names.empty() ? name : std::string(", ") + name;
+    }
+    fail_at(n, "expected one of " + names + ", got '" + s + "'");
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+/// A mapping whose keys must all be known: an unknown key is an error that lists
+/// the known ones (and the nearest, for a typo).
+class Fields {
+public:
+    Fields(const ConfigNode& n, std::initializer_list<const char*> known) : node_(n) {
+        if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping, got " + describe(n));
+        for (const auto& [key, value] : n.members) {
+            bool found = false;
+            for (const char* k : known) found = found || key == k;
+            if (found) continue;
+            std::string list, nearest;
+            std::size_t best = 3;
+            for (const char* k : known) {
+                list += list.empty() ? k : std::string(", ") + k;
+                const std::size_t d = edit_distance(key, k);
+                if (d < best) best = d, nearest = k;
+            }
+            ConfigNode at = value;
+            at.path = child_path(n.path, key);
+            fail_at(at, "unknown key '" + key + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+                            "; expected one of " + list);
+        }
+    }
+    const ConfigNode* operator[](const char* key) const {
+        for (const auto& [k, v] : node_.members) {
+            if (k == key && v.kind != ConfigNode::Kind::null) return &v;
+        }
+        return nullptr;
+    }
+    const ConfigNode& node() const { return node_; }
+
+private:
+    const ConfigNode& node_;
+};
+
+// ---- sections -------------------------------------------------------------------
+
+void read_image(const ConfigNode& n, Config& c) {
+    Fields f(n, {"width", "height", "background"});
+    if (auto* v = f["width"]) c.width = read_int_in(*v, 1, 65536);
+    if (auto* v = f["height"]) c.height = read_int_in(*v, 1, 65536);
+    if (auto* v = f["background"]) c.background = read_vec<4>(*v, 0.0, float_max, "≥ 0");
+}
+
+void read_camera(const ConfigNode& n, Config& c) {
+    Fields f(n, {"eye", "target", "up", "fov_y", "near", "far", "projection", "ortho_height", "gltf_camera"});
+    CameraSettings& cam = c.camera;
+    if (auto* v = f["eye"]) cam.eye = read_point(*v);
+    if (auto* v = f["target"]) cam.target = read_point(*v);
+    if (auto* v = f["up"]) cam.up = read_direction(*v);
+    if (auto* v = f["fov_y"]) cam.fov_y_deg = float(read_number_in(*v, 1e-3, 179.0, "in (0, 180) degrees"));
+    if (auto* v = f["near"]) cam.znear = float(read_number_in(*v, 1e-30, float_max, "> 0"));
+    if (auto* v = f["far"]) cam.zfar = float(read_number_in(*v, 1e-30, float_max, "> 0"));
+    if (auto* v = f["projection"]) {
+        cam.projection = read_enum<Projection>(*v, {{"perspective", Projection::perspective}, {"orthographic", Projection::orthographic}});
+    }
+    if (auto* v = f["ortho_height"]) cam.ortho_height = float(read_number_in(*v, 1e-30, float_max, "> 0"));
+    if (auto* v = f["gltf_camera"]) cam.gltf_camera = read_string(*v);
+    if (cam.znear && cam.zfar && !(*cam.zfar > *cam.znear)) fail_at(*f["far"], "far must be greater than near");
+    if (cam.eye.has_value() != cam.target.has_value()) {
+        fail_at(n, "eye and target must be given together");
+    }
+    if (cam.eye && cam.target && glm::length(*cam.target - *cam.eye) == 0.0f) {
+        fail_at(*f["target"], "target must differ from eye");
+    }
+    if (cam.gltf_camera && cam.eye) fail_at(n, "give either gltf_camera or eye/target, not both");
+}
+
+void read_shading(const ConfigNode& n, Config& c) {
+    Fields f(n, {"mode", "specular", "local_viewer", "two_sided"});
+    if (auto* v = f["mode"]) {
+        c.shading = read_enum<ShadingMode>(*v, {{"flat", ShadingMode::flat}, {"gouraud", ShadingMode::gouraud}, {"phong", ShadingMode::phong}});
+    }
+    if (auto* v = f["specular"]) {
+        c.specular = read_enum<SpecularModel>(*v, {{"phong", SpecularModel::phong},
+                                                   {"blinn", SpecularModel::blinn},
+                                                   {"blinn-matched", SpecularModel::blinn_matched},
+                                                   {"blinn-normalized", SpecularModel::blinn_normalized},
+                                                   {"none", SpecularModel::none}});
+    }
+    if (auto* v = f["local_viewer"]) c.local_viewer = read_bool(*v);
+    if (auto* v = f["two_sided"]) c.two_sided = read_bool(*v);
+}
+
+Light read_light(const ConfigNode& n) {
+    Fields f(n, {"type", "name", "position", "direction", "ambient", "diffuse", "specular", "color", "intensity",
+                 "attenuation", "falloff", "range", "spot"});
+    Light l;
+    const ConfigNode* type = f["type"];
+    if (!type) fail_at(n, "missing key 'type' (directional, point or spot)");
+    l.type = read_enum<LightType>(*type, {{"directional", LightType::directional}, {"point", LightType::point}, {"spot", LightType::spot}});
+    l.name = f["name"] ? read_string(*f["name"]) : std::string(to_string(l.type)) + " light";
+    if (l.positional()) {
+        if (!f["position"]) fail_at(n, std::string("a ") + to_string(l.type) + " light needs 'position'");
+        l.position = read_point(*f["position"]);
+    } else if (f["position"]) {
+        fail_at(*f["position"], "a directional light has no position (give 'direction')");
+    }
+    if (l.type != LightType::point) {
+        if (!f["direction"]) fail_at(n, std::string("a ") + to_string(l.type) + " light needs 'direction'");
+        l.direction = read_direction(*f["direction"]);
+    } else if (f["direction"]) {
+        fail_at(*f["direction"], "a point light has no direction");
+    }
+
+    if (f["color"] && (f["diffuse"] || f["specular"])) {
+        fail_at(*f["color"], "give either 'color' or 'diffuse'/'specular', not both");
+    }
+    l.ambient = f["ambient"] ? read_colour(*f["ambient"]) : glm::vec3(0.0f);
+    const glm::vec3 colour = f["color"] ? read_colour(*f["color"]) : glm::vec3(1.0f);
+    l.diffuse = f["diffuse"] ? read_colour(*f["diffuse"]) : colour;
+    l.specular = f["specular"] ? read_colour(*f["specular"]) : colour;
+    if (auto* v = f["intensity"]) {
+        const float k = float(read_number_in(*v, 0.0, float_max, "≥ 0"));
+        l.ambient *= k;
+        l.diffuse *= k;
+        l.specular *= k;
+    }
+
+    if (auto* v = f["falloff"]) {
+        l.falloff = read_enum<Falloff>(*v, {{"polynomial", Falloff::polynomial}, {"inverse_square", Falloff::inverse_square}});
+    }
+    if (auto* v = f["attenuation"]) {
+        if (!l.positional()) fail_at(*v, "a directional light is not attenuated");
+        if (l.falloff != Falloff::polynomial) fail_at(*v, "attenuation coefficients need falloff: polynomial");
+        Fields a(*v, {"constant", "linear", "quadratic"});
+        if (auto* x = a["constant"]) l.constant = float(read_number_in(*x, 0.0, float_max, "≥ 0"));
+        if (auto* x = a["linear"]) l.linear = float(read_number_in(*x, 0.0, float_max, "≥ 0"));
+        if (auto* x = a["quadratic"]) l.quadratic = float(read_number_in(*x, 0.0, float_max, "≥ 0"));
+        if (l.constant + l.linear + l.quadratic == 0.0f) {
+            fail_at(*v, "the attenuation coefficients sum to zero: 1/(c + l·d + q·d²) would be infinite");
+        }
+    }
+    if (auto* v = f["range"]) {
+        if (l.falloff != Falloff::inverse_square) fail_at(*v, "range needs falloff: inverse_square");
+        l.range = float(read_number_in(*v, 0.0, float_max, "≥ 0 (0: unbounded)"));
+    }
+    if (auto* v = f["spot"]) {
+        if (l.type != LightType::spot) fail_at(*v, "only a spot light has a spot cone");
+        Fields s(*v, {"exponent", "cutoff", "inner_cone", "outer_cone"});
+        const bool gl = s["exponent"] || s["cutoff"];
+        const bool smooth = s["inner_cone"] || s["outer_cone"];
+        if (gl && smooth) fail_at(*v, "give either exponent/cutoff (GL) or inner_cone/outer_cone (glTF), not both");
+        if (smooth) {
+            l.spot_shape = SpotShape::smooth_cone;
+            const float inner = s["inner_cone"] ? float(read_number_in(*s["inner_cone"], 0.0, 90.0, "in [0, 90] degrees")) : 0.0f;
+            const float outer = s["outer_cone"] ? float(read_number_in(*s["outer_cone"], 0.0, 90.0, "in [0, 90] degrees")) : 45.0f;
+            if (!(inner < outer)) fail_at(*v, "inner_cone must be smaller than outer_cone");
+            l.inner_cone = glm::radians(inner);
+            l.outer_cone = glm::radians(outer);
+        } else {
+            l.spot_shape = SpotShape::gl_exponent;
+            if (auto* x = s["exponent"]) l.spot_exponent = float(read_number_in(*x, 0.0, float_max, "≥ 0"));
+            if (auto* x = s["cutoff"]) {
+                const double cutoff = read_number(*x);
+                if (!((cutoff >= 0.0 && cutoff <= 90.0) || cutoff == 180.0)) {
+                    fail_at(*x, "expected a cut-off in [0, 90] degrees or exactly 180, got " + x->text);
+                }
+                l.spot_cutoff_deg = float(cutoff);
+            }
+        }
+    } else if (l.type == LightType::spot) {
+        l.spot_cutoff_deg = 45.0f;  // a spot light with no cone given still has one
+    }
+    return l;
+}
+
+MaterialOverride read_material(const ConfigNode& n) {
+    Fields f(n, {"ambient", "diffuse", "specular", "emission", "shininess", "alpha", "double_sided"});
+    MaterialOverride m;
+    if (auto* v = f["ambient"]) m.ambient = read_colour(*v);
+    if (auto* v = f["diffuse"]) m.diffuse = read_colour(*v);
+    if (auto* v = f["specular"]) m.specular = read_colour(*v);
+    if (auto* v = f["emission"]) m.emission = read_colour(*v);
+    if (auto* v = f["shininess"]) m.shininess = float(read_number_in(*v, 0.0, float_max, "≥ 0"));
+    if (auto* v = f["alpha"]) m.alpha = float(read_number_in(*v, 0.0, 1.0, "in [0, 1]"));
+    if (auto* v = f["double_sided"]) m.double_sided = read_bool(*v);
+    return m;
+}
+
+void read_output(const ConfigNode& n, Config& c) {
+    Fields f(n, {"hdr", "display", "transform"});
+    if (auto* v = f["hdr"]) c.output.hdr = read_string(*v);
+    if (auto* v = f["display"]) c.output.display = read_string(*v);
+    if (auto* v = f["transform"]) {
+        const std::string s = read_string(*v);
+        if (!c.output.transform.parse(s)) fail_at(*v, "expected a display transform (none, srgb, gamma:G with G > 0), got '" + s + "'");
+    }
+}
+
+Config decode(const ConfigNode& root, const std::filesystem::path& name) {
+    Config c;
+    c.source = name;
+    if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
+    Fields f(root, {"image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "output", "threads"});
+    if (auto* v = f["image"]) read_image(*v, c);
+    if (auto* v = f["camera"]) read_camera(*v, c);
+    if (auto* v = f["shading"]) read_shading(*v, c);
+    if (auto* v = f["ambient"]) c.global_ambient = read_colour(*v);
+    if (auto* v = f["lights"]) {
+        if (v->kind != ConfigNode::Kind::sequence) fail_at(*v, "expected a list of lights, got " + describe(*v));
+        for (const ConfigNode& item : v->items) c.lights.push_back(read_light(item));
+    }
+    if (auto* v = f["scene_lights"]) {
+        c.scene_lights = read_enum<SceneLights>(*v, {{"auto", SceneLights::automatic}, {"keep", SceneLights::keep},
+                                                     {"replace", SceneLights::replace}, {"add", SceneLights::add}});
+        if (c.scene_lights == SceneLights::keep && !c.lights.empty()) {
+            fail_at(*v, "scene_lights: keep uses only the file's lights, but the config lists lights too");
+        }
+    }
+    if (auto* v = f["materials"]) {
+        if (v->kind != ConfigNode::Kind::map) fail_at(*v, "expected a mapping from material name to overrides, got " + describe(*v));
+        for (const auto& [key, value] : v->members) c.materials[key] = read_material(value);
+    }
+    if (auto* v = f["output"]) read_output(*v, c);
+    if (auto* v = f["threads"]) c.threads = read_int_in(*v, 0, 1024);
+    return c;
+}
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::filesystem::path& name) {
+    const std::string file = name.string();
+    const std::string ext = name.extension().string();
+    ConfigNode root;
+    if (ext == ".json") {
+        nlohmann::json j;
+        try {
+            j = nlohmann::json::parse(text);
+        } catch (const nlohmann::json::parse_error& e) {
+            // nlohmann's message already says "at line L, column C".
+            std::string what = e.what();
+            if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+            throw InputError(stage, file + ": invalid JSON: " + what);
+        }
+        root = from_json(j, file, "", "");
+    } else if (ext == ".yaml" || ext == ".yml") {
+        YAML::Node y;
+        try {
+            y = YAML::Load(text);
+        } catch (const YAML::Exception& e) {
+            throw InputError(stage, file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                                        ": invalid YAML: " + e.msg);
+        }
+        root = from_yaml(y, file, "");
+        root.where = file;
+    } else {
+        throw InputError(stage, file + ": expected a .yaml, .yml or .json config file");
+    }
+    return decode(root, name);
+}
+
+Config load_config(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(stage, path.string() + ": cannot open the config file (no such file, or not readable)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_config(text.str(), path);
+}
+
+ShadingMode parse_shading_mode(const std::string& text) {
+    if (text == "flat") return ShadingMode::flat;
+    if (text == "gouraud") return ShadingMode::gouraud;
+    if (text == "phong") return ShadingMode::phong;
+    throw InputError("arguments", "--shading: expected flat, gouraud or phong, got '" + text + "'");
+}
+
+SpecularModel parse_specular_model(const std::string& text) {
+    if (text == "phong") return SpecularModel::phong;
+    if (text == "blinn") return SpecularModel::blinn;
+    if (text == "blinn-matched") return SpecularModel::blinn_matched;
+    if (text == "blinn-normalized") return SpecularModel::blinn_normalized;
+    if (text == "none") return SpecularModel::none;
+    throw InputError("arguments", "--specular: expected phong, blinn, blinn-matched, blinn-normalized or none, got '" + text + "'");
+}
+
+const char* to_string(ShadingMode mode) {
+    switch (mode) {
+        case ShadingMode::flat: return "flat";
+        case ShadingMode::gouraud: return "gouraud";
+        case ShadingMode::phong: return "phong";
+    }
+    return "?";
+}
+
+const char* to_string(SpecularModel model) {
+    switch (model) {
+        case SpecularModel::phong: return "phong";
+        case SpecularModel::blinn: return "blinn";
+        case SpecularModel::blinn_matched: return "blinn-matched";
+        case SpecularModel::blinn_normalized: return "blinn-normalized";
+        case SpecularModel::none: return "none";
+    }
+    return "?";
+}
+
+const char* to_string(SceneLights mode) {
+    switch (mode) {
+        case SceneLights::automatic: return "auto";
+        case SceneLights::keep: return "keep";
+        case SceneLights::replace: return "replace";
+        case SceneLights::add: return "add";
+    }
+    return "?";
+}
+
+std::vector<std::string> apply_material_overrides(const Config& config, Scene& scene) {
+    std::vector<std::string> warnings;
+    for (const auto& [name, o] : config.materials) {
+        bool found = false;
+        for (Material& m : scene.materials) {
+            if (m.name != name) continue;
+            found = true;
+            if (o.ambient) m.ambient = *o.ambient;
+            if (o.diffuse) m.diffuse = *o.diffuse;
+            if (o.specular) m.specular = *o.specular;
+            if (o.emission) m.emission = *o.emission;
+            if (o.shininess) m.shininess = *o.shininess;
+            if (o.alpha) m.alpha = *o.alpha;
+            if (o.double_sided) m.double_sided = *o.double_sided;
+        }
+        if (!found) {
+            std::string names;
+            for (const Material& m : scene.materials) names += (names.empty() ? "'" : ", '") + m.name + "'";
+            warnings.push_back(config.source.string() + ": materials: no material named '" + name + "' in " +
+                               scene.path.string() + (names.empty() ? " (it has none)" : " (it has " + names + ")"));
+        }
+    }
+    return warnings;
+}
+
+}  // namespace shade

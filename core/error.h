@@ -1,0 +1,33 @@
+// Errors raised by core/. The library never exits: it throws, and cli/ maps the
+// kind of error to an exit code (input errors 2, everything else 1).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace shade {
+
+/// A problem with what the user gave us (scene, config, arguments): the message
+/// names the file, the place in it and what was expected.
+class InputError : public std::runtime_error {
+public:
+    InputError(std::string stage, const std::string& message)
+        : std::runtime_error(message), stage_(std::move(stage)) {}
+    const std::string& stage() const { return stage_; }
+
+private:
+    std::string stage_;
+};
+
+/// A failure that is not the input's fault (I/O, out of memory, a bug).
+class RuntimeFailure : public std::runtime_error {
+public:
+    RuntimeFailure(std::string stage, const std::string& message)
+        : std::runtime_error(message), stage_(std::move(stage)) {}
+    const std::string& stage() const { return stage_; }
+
+private:
+    std::string stage_;
+};
+
+}  // namespace shade

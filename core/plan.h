@@ -1,0 +1,51 @@
+// The render plan: everything decided once per frame from scene + config —
+// the camera, the lights in use, the lighting parameters, and the set of
+// features the scene actually needs (what the renderer models, and reports).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/camera.h"
+#include "core/config.h"
+#include "core/scene.h"
+#include "core/shading.h"
+
+namespace shade {
+
+/// The terms and inputs a scene actually uses.
+struct Features {
+    bool directional_lights = false;
+    bool point_lights = false;
+    bool spot_lights = false;
+    bool specular = false;       ///< some light and some material have a specular colour
+    bool textures = false;       ///< some drawn primitive samples a base-colour texture
+    bool vertex_colors = false;  ///< some drawn primitive has COLOR_0
+    bool emission = false;
+    bool two_sided = false;      ///< two-sided lighting (config, or a double-sided material)
+    bool local_viewer = false;
+};
+
+struct RenderPlan {
+    int width = 0, height = 0;
+    glm::vec4 background{0.0f};
+    ViewSetup view;
+    ShadingMode shading = ShadingMode::phong;
+    bool two_sided = false;  ///< the config's switch; double-sided materials add to it
+    std::vector<Light> lights;
+    std::string light_source;  ///< where the lights came from
+    std::vector<PreparedLight<float>> prepared_lights;
+    LightingParams<float> params;
+    Features features;
+    int threads = 1;
+    std::vector<std::string> warnings;
+};
+
+/// Decides the plan. Throws InputError for choices the scene cannot satisfy.
+RenderPlan make_plan(const Scene& scene, const Config& config);
+
+nlohmann::json features_json(const Features& f);
+
+}  // namespace shade

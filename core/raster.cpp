@@ -1,0 +1,111 @@
+#include "core/raster.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shade {
+namespace {
+
+// Snapped coordinates stay within ±2^17 pixels, so edge products stay below 2^51:
+// exact in int64 and in the doubles the weights are computed in.
+constexpr double max_pixel_coordinate = 131072.0;
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    const std::int64_t q = a / b;
+    return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
+}
+
+}  // namespace
+
+ClipPlanes make_clip_planes(int width, int height) {
+    ClipPlanes p;
+    const float gx = float(max_pixel_coordinate / (0.5 * width) - 1.0);
+    const float gy = float(max_pixel_coordinate / (0.5 * height) - 1.0);
+    p.planes = {glm::vec4(0, 0, 1, 1),    // near:  z ≥ −w
+                glm::vec4(0, 0, -1, 1),   // far:   z ≤ w
+                glm::vec4(-1, 0, 0, gx),  // guard band: x ≤ gx·w
+                glm::vec4(1, 0, 0, gx),   //             x ≥ −gx·w
+                glm::vec4(0, -1, 0, gy),  //             y ≤ gy·w
+                glm::vec4(0, 1, 0, gy)};  //             y ≥ −gy·w
+    p.count = 6;
+    return p;
+}
+
+bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
+                    CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out) {
+    const ClipVertex* v[3] = {&a, &b, &c};
+    double sx[3], sy[3];
+    for (int i = 0; i < 3; ++i) {
+        const glm::vec4& p = v[i]->clip;
+        const float inv_w = 1.0f / p.w;
+        sx[i] = (double(p.x) * inv_w * 0.5 + 0.5) * width;
+        sy[i] = (0.5 - double(p.y) * inv_w * 0.5) * height;  // y down
+        out.x[std::size_t(i)] = std::llround(std::clamp(sx[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
+        out.y[std::size_t(i)] = std::llround(std::clamp(sy[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
+        out.z[std::size_t(i)] = std::clamp(p.z * inv_w * 0.5f + 0.5f, 0.0f, 1.0f);
+        out.inv_w[std::size_t(i)] = inv_w;
+        out.attributes[std::size_t(i)] = v[i]->attributes;
+    }
+    std::int64_t area2 = (out.x[1] - out.x[0]) * (out.y[2] - out.y[0]) - (out.y[1] - out.y[0]) * (out.x[2] - out.x[0]);
+    if (area2 == 0) return false;
+    // y points down on screen, so a triangle counter-clockwise in NDC (a front face)
+    // has negative area here.
+    out.front_facing = area2 < 0;
+    if (cull == CullMode::back && !out.front_facing) return false;
+    if (area2 < 0) {
+        std::swap(out.x[1], out.x[2]);
+        std::swap(out.y[1], out.y[2]);
+        std::swap(out.z[1], out.z[2]);
+        std::swap(out.inv_w[1], out.inv_w[2]);
+        std::swap(out.attributes[1], out.attributes[2]);
+        area2 = -area2;
+    }
+    out.area2 = area2;
+    out.draw = draw;
+    out.face = face;
+    const std::int64_t min_x = std::min({out.x[0], out.x[1], out.x[2]});
+    const std::int64_t max_x = std::max({out.x[0], out.x[1], out.x[2]});
+    const std::int64_t min_y = std::min({out.y[0], out.y[1], out.y[2]});
+    const std::int64_t max_y = std::max({out.y[0], out.y[1], out.y[2]});
+    out.min_x = int(std::max<std::int64_t>(0, floor_div(min_x, subpixel_one)));
+    out.min_y = int(std::max<std::int64_t>(0, floor_div(min_y, subpixel_one)));
+    out.max_x = int(std::min<std::int64_t>(width - 1, floor_div(max_x, subpixel_one)));
+    out.max_y = int(std::min<std::int64_t>(height - 1, floor_div(max_y, subpixel_one)));
+    return out.min_x <= out.max_x && out.min_y <= out.max_y;
+}
+
+TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height) {
+    TileBins bins;
+    bins.tiles_x = (width + tile_size - 1) / tile_size;
+    bins.tiles_y = (height + tile_size - 1) / tile_size;
+    bins.triangles.resize(std::size_t(bins.tiles_x) * std::size_t(bins.tiles_y));
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+        const ScreenTriangle& t = triangles[i];
+        for (int ty = t.min_y / tile_size; ty <= t.max_y / tile_size; ++ty) {
+            for (int tx = t.min_x / tile_size; tx <= t.max_x / tile_size; ++tx) {
+                bins.triangles[std::size_t(ty) * std::size_t(bins.tiles_x) + std::size_t(tx)].push_back(std::uint32_t(i));
+            }
+        }
+    }
+    return bins;
+}
+
+glm::dvec3 screen_weights(const ScreenTriangle& t, double px, double py) {
+    const double x = px * double(subpixel_one), y = py * double(subpixel_one);
+    double e[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        e[i] = double(t.x[std::size_t(b)] - t.x[std::size_t(a)]) * (y - double(t.y[std::size_t(a)])) -
+               double(t.y[std::size_t(b)] - t.y[std::size_t(a)]) * (x - double(t.x[std::size_t(a)]));
+    }
+    const double inv = 1.0 / double(t.area2);
+    return {e[0] * inv, e[1] * inv, e[2] * inv};
+}
+
+glm::vec3 perspective_weights(const ScreenTriangle& t, const glm::dvec3& s) {
+    const double w0 = s.x * t.inv_w[0], w1 = s.y * t.inv_w[1], w2 = s.z * t.inv_w[2];
+    const double inv = 1.0 / (w0 + w1 + w2);
+    return glm::vec3(float(w0 * inv), float(w1 * inv), float(w2 * inv));
+}
+
+}  // namespace shade

@@ -1,0 +1,145 @@
+// The rasteriser, in three phases with a stated boundary (as llvmpipe splits it):
+//   setup    — clip in homogeneous space, snap to 1/256-pixel fixed point, cull;
+//   binning  — drop each triangle into the 64×64 tiles its bounds touch;
+//   coverage — per tile, exact integer edge functions with the top-left fill rule.
+// It knows nothing of lighting: callers interpolate their own varyings with the
+// perspective-correct weights it returns.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace shade {
+
+inline constexpr int subpixel_bits = 8;
+inline constexpr std::int64_t subpixel_one = std::int64_t(1) << subpixel_bits;
+inline constexpr int tile_size = 64;
+
+/// A clip-space vertex with the index of its attributes in the caller's array.
+struct ClipVertex {
+    glm::vec4 clip;
+    std::uint32_t attributes;  ///< caller's varyings index
+};
+
+/// Planes the clipper tests, each as a·clip ≥ 0.
+struct ClipPlanes {
+    std::array<glm::vec4, 6> planes;
+    int count = 0;
+};
+
+/// Near and far planes, and a guard band on x and y wide enough that snapped
+/// coordinates fit comfortably in the 64-bit edge functions.
+ClipPlanes make_clip_planes(int width, int height);
+
+/// Sutherland–Hodgman clipping of one triangle. New vertices are made by
+/// `make_vertex(a, b, t)` = a + t·(b − a) in clip space, which returns the new
+/// ClipVertex (the caller creates the interpolated attributes). Returns the
+/// polygon (0, or 3 to 9 vertices).
+template <typename MakeVertex>
+std::vector<ClipVertex> clip_triangle(const std::array<ClipVertex, 3>& tri, const ClipPlanes& planes,
+                                      MakeVertex&& make_vertex) {
+    std::vector<ClipVertex> poly(tri.begin(), tri.end());
+    std::vector<ClipVertex> next;
+    for (int p = 0; p < planes.count && !poly.empty(); ++p) {
+        const glm::vec4& plane = planes.planes[std::size_t(p)];
+        next.clear();
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+            const ClipVertex& a = poly[i];
+            const ClipVertex& b = poly[(i + 1) % poly.size()];
+            const float da = glm::dot(plane, a.clip);
+            const float db = glm::dot(plane, b.clip);
+            if (da >= 0.0f) next.push_back(a);
+            if ((da >= 0.0f) != (db >= 0.0f)) {
+                const float t = da / (da - db);
+                next.push_back(make_vertex(a, b, t));
+            }
+        }
+        poly.swap(next);
+    }
+    if (poly.size() < 3) poly.clear();
+    return poly;
+}
+
+/// A triangle ready for coverage: snapped screen coordinates with y down and
+/// pixel centres at half-integers, ordered so that its edge functions are
+/// positive inside (area2 > 0) whichever way it faced.
+struct ScreenTriangle {
+    std::array<std::int64_t, 3> x, y;  ///< fixed point, subpixel_bits fraction
+    std::array<float, 3> z;            ///< window depth in [0, 1]
+    std::array<float, 3> inv_w;        ///< 1/w_clip, for perspective correction
+    std::array<std::uint32_t, 3> attributes;
+    std::int64_t area2 = 0;  ///< twice the signed area, > 0
+    std::uint32_t draw = 0;  ///< the caller's draw (material, primitive) index
+    std::uint32_t face = 0;  ///< the caller's index of the source triangle
+    bool front_facing = true;
+    int min_x = 0, min_y = 0, max_x = 0, max_y = 0;  ///< inclusive pixel bounds, clamped to the image
+};
+
+enum class CullMode { none, back };
+
+/// Projects, snaps and culls one clipped triangle. Returns false when it covers
+/// no pixel (zero area, culled, or off the image). Front faces are counter-clockwise
+/// in normalized device coordinates, as in glTF and GL.
+bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
+                    CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out);
+
+/// Triangle lists per 64×64 tile, in submission order (blending needs it kept).
+struct TileBins {
+    int tiles_x = 0, tiles_y = 0;
+    std::vector<std::vector<std::uint32_t>> triangles;  ///< per tile, row-major
+};
+
+TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height);
+
+/// Visits every pixel centre of the tile that the triangle covers, following the
+/// top-left rule so a shared edge's pixels belong to exactly one triangle.
+/// visit(px, py) for each covered pixel.
+template <typename Visit>
+void cover_tile(const ScreenTriangle& t, int tile_x0, int tile_y0, int tile_x1, int tile_y1, Visit&& visit) {
+    const int x0 = std::max(t.min_x, tile_x0), x1 = std::min(t.max_x, tile_x1);
+    const int y0 = std::max(t.min_y, tile_y0), y1 = std::min(t.max_y, tile_y1);
+    if (x0 > x1 || y0 > y1) return;
+    // Edge i is opposite vertex i: E_i(p) = (b−a)×(p−a) for the edge a→b.
+    std::int64_t step_x[3], step_y[3], row[3];
+    const std::int64_t px = std::int64_t(x0) * subpixel_one + subpixel_one / 2;
+    const std::int64_t py = std::int64_t(y0) * subpixel_one + subpixel_one / 2;
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const std::int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        // Top-left rule (y down, counter-clockwise on screen): an edge going up
+        // (dy < 0) is a left edge, a horizontal edge going right a top edge. Pixels
+        // exactly on other edges are left to the neighbour: bias −1.
+        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+        row[i] = dx * (py - t.y[a]) - dy * (px - t.x[a]) - (top_left ? 0 : 1);
+        step_x[i] = -dy * subpixel_one;
+        step_y[i] = dx * subpixel_one;
+    }
+    for (int y = y0; y <= y1; ++y) {
+        std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+        for (int x = x0; x <= x1; ++x) {
+            if ((e0 | e1 | e2) >= 0) visit(x, y);  // all three signs non-negative
+            e0 += step_x[0];
+            e1 += step_x[1];
+            e2 += step_x[2];
+        }
+        row[0] += step_y[0];
+        row[1] += step_y[1];
+        row[2] += step_y[2];
+    }
+}
+
+/// Screen-space (affine) barycentric weights of the pixel centre (px, py).
+glm::dvec3 screen_weights(const ScreenTriangle& t, double px, double py);
+
+/// Perspective-correct weights from screen-space ones.
+glm::vec3 perspective_weights(const ScreenTriangle& t, const glm::dvec3& screen);
+
+/// Window depth at the screen-space weights.
+inline float window_depth(const ScreenTriangle& t, const glm::dvec3& w) {
+    return float(w.x * t.z[0] + w.y * t.z[1] + w.z * t.z[2]);
+}
+
+}  // namespace shade

@@ -1,0 +1,141 @@
+#include "core/scene.h"
+
+#include <nlohmann/json.hpp>
+
+namespace shade {
+
+const char* to_string(LightType type) {
+    switch (type) {
+        case LightType::directional: return "directional";
+        case LightType::point: return "point";
+        case LightType::spot: return "spot";
+    }
+    return "?";
+}
+
+std::size_t Scene::instanced_triangle_count() const {
+    std::size_t n = 0;
+    for (const Instance& inst : instances) {
+        for (int p : meshes[std::size_t(inst.mesh)].primitives) n += primitives[std::size_t(p)].triangle_count();
+    }
+    return n;
+}
+
+std::size_t Scene::instanced_vertex_count() const {
+    std::size_t n = 0;
+    for (const Instance& inst : instances) {
+        for (int p : meshes[std::size_t(inst.mesh)].primitives) n += primitives[std::size_t(p)].positions.size();
+    }
+    return n;
+}
+
+Bounds compute_world_bounds(const Scene& scene) {
+    Bounds b;
+    for (const Instance& inst : scene.instances) {
+        for (int p : scene.meshes[std::size_t(inst.mesh)].primitives) {
+            for (const glm::vec3& v : scene.primitives[std::size_t(p)].positions) {
+                b.extend(glm::vec3(inst.world_from_object * glm::vec4(v, 1.0f)));
+            }
+        }
+    }
+    return b;
+}
+
+namespace {
+
+nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+
+const char* alpha_mode_name(AlphaMode m) {
+    switch (m) {
+        case AlphaMode::opaque: return "OPAQUE";
+        case AlphaMode::mask: return "MASK";
+        case AlphaMode::blend: return "BLEND";
+    }
+    return "?";
+}
+
+}  // namespace
+
+nlohmann::json describe_scene(const Scene& scene) {
+    using nlohmann::json;
+    json meshes = json::array();
+    for (const Mesh& m : scene.meshes) {
+        std::size_t triangles = 0, vertices = 0;
+        json prims = json::array();
+        for (int p : m.primitives) {
+            const Primitive& prim = scene.primitives[std::size_t(p)];
+            triangles += prim.triangle_count();
+            vertices += prim.positions.size();
+            prims.push_back({{"triangles", prim.triangle_count()},
+                             {"vertices", prim.positions.size()},
+                             {"material", prim.material >= 0 ? json(scene.materials[std::size_t(prim.material)].name) : json(nullptr)},
+                             {"normals", prim.normals_generated ? "generated (flat)" : "from file"},
+                             {"texcoords", !prim.texcoords.empty()},
+                             {"colors", !prim.colors.empty()}});
+        }
+        json entry = {{"name", m.name}, {"primitives", prims}, {"triangles", triangles}, {"vertices", vertices}};
+        meshes.push_back(entry);
+    }
+    json materials = json::array();
+    for (const Material& m : scene.materials) {
+        materials.push_back({{"name", m.name}, {"ambient", vec_json(m.ambient)}, {"diffuse", vec_json(m.diffuse)},
+                             {"specular", vec_json(m.specular)}, {"emission", vec_json(m.emission)},
+                             {"shininess", m.shininess}, {"alpha", m.alpha}, {"alpha_mode", alpha_mode_name(m.alpha_mode)},
+                             {"alpha_cutoff", m.alpha_cutoff}, {"double_sided", m.double_sided},
+                             {"base_color_texture", m.base_color_texture >= 0 ? json(m.base_color_texture) : json(nullptr)}});
+    }
+    json textures = json::array();
+    for (const Texture& t : scene.textures) {
+        textures.push_back({{"name", t.name}, {"width", t.levels[0].width}, {"height", t.levels[0].height}, {"mip_levels", t.levels.size()}});
+    }
+    json cameras = json::array();
+    for (const Camera& c : scene.cameras) {
+        json cam = {{"name", c.name}, {"position", vec_json(glm::vec3(c.world_from_camera[3]))}, {"znear", c.znear}, {"zfar", c.zfar}};
+        if (c.projection == Projection::perspective) {
+            cam["type"] = "perspective";
+            cam["yfov_deg"] = glm::degrees(c.yfov);
+        } else {
+            cam["type"] = "orthographic";
+            cam["xmag"] = c.xmag;
+            cam["ymag"] = c.ymag;
+        }
+        cameras.push_back(cam);
+    }
+    json lights = json::array();
+    for (const Light& l : scene.lights) {
+        json light = {{"name", l.name}, {"type", to_string(l.type)}, {"color_intensity", vec_json(l.diffuse)}, {"range", l.range}};
+        if (l.positional()) light["position"] = vec_json(l.position);
+        if (l.type != LightType::point) light["direction"] = vec_json(l.direction);
+        if (l.type == LightType::spot) {
+            light["inner_cone_deg"] = glm::degrees(l.inner_cone);
+            light["outer_cone_deg"] = glm::degrees(l.outer_cone);
+        }
+        lights.push_back(light);
+    }
+    json nodes = json::array();
+    for (const Node& n : scene.nodes) {
+        json node = {{"name", n.name}};
+        if (n.mesh >= 0) node["mesh"] = n.mesh;
+        if (n.camera >= 0) node["camera"] = n.camera;
+        if (n.light >= 0) node["light"] = n.light;
+        if (!n.children.empty()) node["children"] = n.children;
+        nodes.push_back(node);
+    }
+    json bounds = scene.world_bounds.empty() ? json(nullptr)
+                                             : json{{"min", vec_json(scene.world_bounds.min)}, {"max", vec_json(scene.world_bounds.max)}};
+    return {{"file", scene.path.string()},
+            {"scene", scene.scene_index},
+            {"scenes", scene.scene_count},
+            {"nodes", nodes},
+            {"meshes", meshes},
+            {"instances", scene.instances.size()},
+            {"triangles", scene.instanced_triangle_count()},
+            {"vertices", scene.instanced_vertex_count()},
+            {"materials", materials},
+            {"textures", textures},
+            {"cameras", cameras},
+            {"lights", lights},
+            {"world_bounds", bounds}};
+}
+
+}  // namespace shade

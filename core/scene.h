@@ -1,0 +1,112 @@
+// The scene as the renderer sees it: flattened glTF (meshes, instances with
+// world transforms, materials in the classic model, textures decoded to linear
+// light, cameras and lights). Knows nothing of configs or the command line.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/lights.h"
+#include "core/materials.h"
+#include "core/texture.h"
+
+namespace shade {
+
+struct Bounds {
+    glm::vec3 min{std::numeric_limits<float>::infinity()};
+    glm::vec3 max{-std::numeric_limits<float>::infinity()};
+
+    bool empty() const { return !(min.x <= max.x); }
+    void extend(const glm::vec3& p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+    glm::vec3 center() const { return (min + max) * 0.5f; }
+    glm::vec3 extent() const { return max - min; }
+};
+
+/// One glTF primitive as a triangle list. Every attribute array is either empty
+/// or has one entry per position.
+struct Primitive {
+    std::string name;  ///< "<mesh name>/<primitive index>"
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;
+    std::vector<glm::vec2> texcoords;  ///< TEXCOORD_n selected by the material
+    std::vector<glm::vec4> colors;     ///< COLOR_0, vec3 widened with alpha 1
+    std::vector<std::uint32_t> indices;  ///< three per triangle
+    int material = -1;                 ///< -1: the default material
+    bool normals_generated = false;    ///< no NORMAL in the file: flat normals made
+
+    std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+struct Mesh {
+    std::string name;
+    std::vector<int> primitives;  ///< indices into Scene::primitives
+};
+
+/// A mesh placed in the world by a node of the default scene.
+struct Instance {
+    int mesh = -1;
+    int node = -1;
+    glm::mat4 world_from_object{1.0f};
+};
+
+enum class Projection { perspective, orthographic };
+
+struct Camera {
+    std::string name;
+    Projection projection = Projection::perspective;
+    float yfov = glm::radians(45.0f);  ///< perspective, radians
+    float aspect = 0.0f;               ///< 0: from the image
+    float ymag = 1.0f;                 ///< orthographic half height
+    float xmag = 1.0f;                 ///< orthographic half width
+    float znear = 0.1f;
+    float zfar = 100.0f;  ///< 0: infinite (perspective only)
+    glm::mat4 world_from_camera{1.0f};
+};
+
+struct Node {
+    std::string name;
+    int mesh = -1;
+    int camera = -1;
+    int light = -1;
+    std::vector<int> children;
+};
+
+struct Scene {
+    std::filesystem::path path;
+    std::vector<Node> nodes;
+    std::vector<Mesh> meshes;
+    std::vector<Primitive> primitives;
+    std::vector<Instance> instances;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Camera> cameras;  ///< placed cameras of the default scene, in node order
+    std::vector<Light> lights;    ///< KHR_lights_punctual lights placed in the world
+    int scene_index = 0;
+    int scene_count = 0;
+    Bounds world_bounds;
+
+    std::size_t instanced_triangle_count() const;
+    std::size_t instanced_vertex_count() const;
+};
+
+/// Loads a .gltf or .glb file through tinygltf. Throws InputError naming the file
+/// and the offending element on anything malformed or unsupported.
+Scene load_gltf(const std::filesystem::path& path);
+
+/// World-space bounds of every instanced primitive.
+Bounds compute_world_bounds(const Scene& scene);
+
+/// What `shade info` reports: nodes, meshes, counts, materials, textures,
+/// cameras, lights and world bounds.
+nlohmann::json describe_scene(const Scene& scene);
+
+}  // namespace shade

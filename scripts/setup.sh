@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian packages shade needs, only those that are missing, so a
+# second run on a ready machine costs a few dpkg queries and no network.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config ccache
+  libopenimageio-dev openimageio-tools
+  libopenexr-dev openexr
+  libopencolorio-dev opencolorio-tools
+  libglm-dev libtinygltf-dev libstb-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3-numpy python3-matplotlib
+)
+
+missing=()
+for pkg in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$pkg")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
