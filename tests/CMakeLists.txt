@@ -1,1 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# One executable for the suite keeps link time down; files mirror core/.
+add_executable(shade_tests
+  camera_test.cpp
+  cli_test.cpp
+  colour_test.cpp
+  config_test.cpp
+  materials_test.cpp
+  raster_test.cpp
+  render_test.cpp
+  scene_test.cpp
+  shading_test.cpp
+  texture_test.cpp
+)
+target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main)
+target_compile_definitions(shade_tests PRIVATE
+  SHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SHADE_BINARY="$<TARGET_FILE:shade>")
+add_dependencies(shade_tests shade)
+gtest_discover_tests(shade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

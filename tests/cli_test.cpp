@@ -1,0 +1,112 @@
+// The command line end to end: exit codes, messages, and that a failed run
+// leaves no output file behind.
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace shade::test {
+namespace {
+
+const std::filesystem::path box = models_dir() / "Box" / "glTF" / "Box.gltf";
+
+struct BadConfig {
+    const char* name;
+    const char* file;
+    const char* text;
+    const char* message;  ///< the whole stderr line, after the file's folder
+};
+
+void PrintTo(const BadConfig& c, std::ostream* os) { *os << c.name; }
+
+class BadConfigTest : public ::testing::TestWithParam<BadConfig> {};
+
+// One case per kind of mistake: the message names the file, the place and what
+// was expected; the exit code is 2; no output file appears.
+TEST_P(BadConfigTest, ExitsTwoWithMessageAndWritesNothing) {
+    const BadConfig& c = GetParam();
+    TempDir dir;
+    const std::filesystem::path config = std::string(c.text) == "<missing>" ? dir / c.file : dir.write(c.file, c.text);
+    const auto r = run(shade_command("render " + quote(box) + " --config " + quote(config) + " -o " +
+                                     quote(dir / "out.exr") + " --display " + quote(dir / "out.png")));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.output, "shade: error: config: " + config.string() + c.message + "\n");
+    EXPECT_TRUE(dir.empty_except(c.file)) << "an output file was created";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, BadConfigTest,
+    ::testing::Values(
+        BadConfig{"UnknownKey", "c.yaml", "shading:\n  mode: phong\n  shininess: 3\n",
+                  ":3:14: shading.shininess: unknown key 'shininess'; expected one of mode, specular, local_viewer, two_sided"},
+        BadConfig{"WrongType", "c.yaml", "image: {width: 640, height: tall}\n",
+                  ":1:29: image.height: expected a finite number, got tall"},
+        BadConfig{"WrongArrayLength", "c.yaml", "lights:\n  - {type: directional, direction: [0, -1]}\n",
+                  ":2:36: lights[0].direction: expected a list of 3 numbers, got 2"},
+        BadConfig{"NegativeAttenuation", "c.yaml",
+                  "lights:\n  - type: point\n    position: [0, 2, 0]\n    attenuation: {constant: 1, quadratic: -0.1}\n",
+                  ":4:43: lights[0].attenuation.quadratic: expected a number ≥ 0, got -0.1"},
+        BadConfig{"AttenuationSumZero", "c.yaml",
+                  "lights:\n  - type: point\n    position: [0, 2, 0]\n    attenuation: {constant: 0, linear: 0, quadratic: 0}\n",
+                  ":4:18: lights[0].attenuation: the attenuation coefficients sum to zero: 1/(c + l·d + q·d²) would be infinite"},
+        BadConfig{"MissingFile", "absent.yaml", "<missing>",
+                  ": cannot open the config file (no such file, or not readable)"},
+        BadConfig{"UnreadableYaml", "c.yaml", "lights:\n  - {type: point, position: [0, 1, 0]\n",
+                  ":3:1: invalid YAML: end of map flow not found"},
+        BadConfig{"JsonWrongType", "c.json", R"({"shading": {"local_viewer": "yes"}})",
+                  ": at /shading/local_viewer: shading.local_viewer: expected true or false, got \"yes\""},
+        BadConfig{"UnreadableJson", "c.json", "{\"image\": {\"width\": 3,}}",
+                  ": invalid JSON: parse error at line 1, column 23: syntax error while parsing object key - unexpected '}'; expected string literal"}),
+    [](const ::testing::TestParamInfo<BadConfig>& param_info) { return std::string(param_info.param.name); });
+
+TEST(Cli, BadArgumentExitsTwo) {
+    TempDir dir;
+    const auto r = run(shade_command("render " + quote(box) + " --shading smooth -o " + quote(dir / "a.exr")));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "shade: error: arguments: --shading: expected flat, gouraud or phong, got 'smooth'\n");
+    EXPECT_TRUE(dir.empty_except(""));
+}
+
+TEST(Cli, UnknownFlagExitsTwo) {
+    const auto r = run(shade_command("render " + quote(box) + " --bogus"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("--bogus"), std::string::npos);
+}
+
+TEST(Cli, MissingSceneExitsTwo) {
+    TempDir dir;
+    const auto r = run(shade_command("render " + quote(dir / "nope.gltf") + " -o " + quote(dir / "a.exr")));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "shade: error: scene: " + (dir / "nope.gltf").string() + ": no such file\n");
+    EXPECT_TRUE(dir.empty_except(""));
+}
+
+TEST(Cli, HelpExitsZero) {
+    const auto r = run(shade_command("render --help"));
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.output.find("--config"), std::string::npos);
+    EXPECT_NE(r.output.find("--stats"), std::string::npos);
+}
+
+TEST(Cli, RenderWritesBothOutputsAndStatsJson) {
+    TempDir dir;
+    const auto r = run(shade_command("render " + quote(box) + " --width 64 --height 48 --stats json -o " +
+                                     quote(dir / "a.exr") + " --display " + quote(dir / "a.png")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "a.exr"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "a.png"));
+    EXPECT_NE(r.output.find("\"kernel\""), std::string::npos);
+    EXPECT_NE(r.output.find("\"features\""), std::string::npos);
+    // Only the two outputs: no temporary file left behind.
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+    EXPECT_EQ(files, 2);
+}
+
+TEST(Cli, InfoJsonReportsCounts) {
+    const auto r = run(shade_command("info --json " + quote(box)));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("\"triangles\": 12"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace shade::test

@@ -1,0 +1,72 @@
+// Helpers shared by the tests: running the shade binary, temporary folders,
+// the bundled models.
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <sys/wait.h>
+
+namespace shade::test {
+
+inline std::filesystem::path source_dir() { return SHADE_SOURCE_DIR; }
+inline std::filesystem::path models_dir() { return source_dir() / "examples" / "models"; }
+
+struct CommandResult {
+    int exit_code = -1;
+    std::string output;  ///< stdout and stderr together
+};
+
+/// Runs a shell command and returns its exit code and combined output.
+inline CommandResult run(const std::string& command) {
+    CommandResult r;
+    FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buffer;
+    std::size_t n;
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+    const int status = pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+inline std::string quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+inline std::string shade_command(const std::string& args) { return quote(SHADE_BINARY) + " " + args; }
+
+/// A fresh folder under the system temp dir, removed when the object dies.
+class TempDir {
+public:
+    TempDir() {
+        std::random_device rd;
+        path_ = std::filesystem::temp_directory_path() / ("shade-test-" + std::to_string(rd()) + std::to_string(rd()));
+        std::filesystem::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    const std::filesystem::path& path() const { return path_; }
+    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+    std::filesystem::path write(const std::string& name, const std::string& text) const {
+        std::ofstream(path_ / name, std::ios::binary) << text;
+        return path_ / name;
+    }
+    bool empty_except(const std::string& keep) const {
+        for (const auto& entry : std::filesystem::directory_iterator(path_)) {
+            if (entry.path().filename() != keep) return false;
+        }
+        return true;
+    }
+
+private:
+    std::filesystem::path path_;
+};
+
+}  // namespace shade::test
