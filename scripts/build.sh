@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Configures (once) and builds shade in build/ as a Release build with -j2.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [[ ! -f build/CMakeCache.txt ]]; then
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+fi
+cmake --build build -j2
