@@ -62,7 +62,7 @@ ViewSetup resolve_camera(const Scene& scene, const CameraSettings& settings, flo
             throw InputError("config", "camera.gltf_camera: no camera named '" + *settings.gltf_camera + "' in " +
                                            scene.path.string() + (names.empty() ? " (it has none)" : " (it has " + names + ")"));
         }
-    } else if (!settings.eye && !scene.cameras.empty()) {
+    } else if (!settings.eye && !settings.frame_scene && !scene.cameras.empty()) {
         gltf = &scene.cameras.front();
     }
 

@@ -29,6 +29,7 @@ struct ConfigNode {
     ScalarType scalar_type = ScalarType::plain;
     std::vector<ConfigNode> items;
     std::vector<std::pair<std::string, ConfigNode>> members;
+    std::vector<std::string> key_where;  ///< where each member's key stands
     std::string where;  ///< "file:line:col" or "file: at /json/pointer"
     std::string path;   ///< "lights[1].attenuation"
 };
@@ -83,6 +84,7 @@ ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::st
                     if (existing.first == key.text) fail_at(key, "key '" + key.text + "' appears twice");
                 }
                 n.members.emplace_back(key.text, from_yaml(kv.second, file, child_path(path, key.text)));
+                n.key_where.push_back(key.where);
             }
             break;
     }
@@ -99,6 +101,7 @@ ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std
         n.kind = ConfigNode::Kind::map;
         for (const auto& [key, value] : j.items()) {
             n.members.emplace_back(key, from_json(value, file, pointer + "/" + key, child_path(path, key)));
+            n.key_where.push_back(n.members.back().second.where);
         }
     } else if (j.is_array()) {
         n.kind = ConfigNode::Kind::sequence;
@@ -180,9 +183,11 @@ constexpr double float_max = double(std::numeric_limits<float>::max());
 glm::vec3 read_colour(const ConfigNode& n) { return read_vec<3>(n, 0.0, float_max, "≥ 0"); }
 glm::vec3 read_point(const ConfigNode& n) { return read_vec<3>(n, -float_max, float_max, "in float range"); }
 glm::vec3 read_direction(const ConfigNode& n) {
-    const glm::vec3 d = read_point(n);
-    if (!(glm::length(d) > 0.0f)) fail_at(n, "expected a non-zero direction, got [0, 0, 0]");
-    return glm::normalize(d);
+    const glm::dvec3 d(read_point(n));
+    const double len = glm::length(d);  // in double: float would overflow or underflow for extreme vectors
+    const glm::vec3 unit(d / len);
+    if (!(len > 0.0) || !(glm::length(unit) > 0.5f)) fail_at(n, "expected a non-zero direction vector");
+    return unit;
 }
 
 template <typename Enum>
@@ -217,7 +222,8 @@ class Fields {
 public:
     Fields(const ConfigNode& n, std::initializer_list<const char*> known) : node_(n) {
         if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping, got " + describe(n));
-        for (const auto& [key, value] : n.members) {
+        for (std::size_t i = 0; i < n.members.size(); ++i) {
+            const std::string& key = n.members[i].first;
             bool found = false;
             for (const char* k : known) found = found || key == k;
             if (found) continue;
@@ -228,7 +234,8 @@ public:
                 const std::size_t d = edit_distance(key, k);
                 if (d < best) best = d, nearest = k;
             }
-            ConfigNode at = value;
+            ConfigNode at;
+            at.where = n.key_where[i];
             at.path = child_path(n.path, key);
             fail_at(at, "unknown key '" + key + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
                             "; expected one of " + list);
@@ -256,19 +263,21 @@ void read_image(const ConfigNode& n, Config& c) {
 }
 
 void read_camera(const ConfigNode& n, Config& c) {
-    Fields f(n, {"eye", "target", "up", "fov_y", "near", "far", "projection", "ortho_height", "gltf_camera"});
+    Fields f(n, {"eye", "target", "up", "fov_y", "near", "far", "projection", "ortho_height", "gltf_camera", "frame_scene"});
     CameraSettings& cam = c.camera;
     if (auto* v = f["eye"]) cam.eye = read_point(*v);
     if (auto* v = f["target"]) cam.target = read_point(*v);
     if (auto* v = f["up"]) cam.up = read_direction(*v);
-    if (auto* v = f["fov_y"]) cam.fov_y_deg = float(read_number_in(*v, 1e-3, 179.0, "in (0, 180) degrees"));
-    if (auto* v = f["near"]) cam.znear = float(read_number_in(*v, 1e-30, float_max, "> 0"));
-    if (auto* v = f["far"]) cam.zfar = float(read_number_in(*v, 1e-30, float_max, "> 0"));
+    if (auto* v = f["fov_y"]) cam.fov_y_deg = float(read_number_in(*v, 1e-3, 179.0, "from 0.001 to 179 degrees"));
+    if (auto* v = f["near"]) cam.znear = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
+    if (auto* v = f["far"]) cam.zfar = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
     if (auto* v = f["projection"]) {
         cam.projection = read_enum<Projection>(*v, {{"perspective", Projection::perspective}, {"orthographic", Projection::orthographic}});
     }
-    if (auto* v = f["ortho_height"]) cam.ortho_height = float(read_number_in(*v, 1e-30, float_max, "> 0"));
+    if (auto* v = f["ortho_height"]) cam.ortho_height = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
     if (auto* v = f["gltf_camera"]) cam.gltf_camera = read_string(*v);
+    if (auto* v = f["frame_scene"]) cam.frame_scene = read_bool(*v);
+    if (cam.frame_scene && (cam.eye || cam.gltf_camera)) fail_at(n, "frame_scene: true ignores glTF cameras and needs no eye/target");
     if (cam.znear && cam.zfar && !(*cam.zfar > *cam.znear)) fail_at(*f["far"], "far must be greater than near");
     if (cam.eye.has_value() != cam.target.has_value()) {
         fail_at(n, "eye and target must be given together");
@@ -331,6 +340,7 @@ Light read_light(const ConfigNode& n) {
     }
 
     if (auto* v = f["falloff"]) {
+        if (!l.positional()) fail_at(*v, "a directional light has no falloff");
         l.falloff = read_enum<Falloff>(*v, {{"polynomial", Falloff::polynomial}, {"inverse_square", Falloff::inverse_square}});
     }
     if (auto* v = f["attenuation"]) {
@@ -338,16 +348,20 @@ Light read_light(const ConfigNode& n) {
         if (l.falloff != Falloff::polynomial) fail_at(*v, "attenuation coefficients need falloff: polynomial");
         Fields a(*v, {"constant", "linear", "quadratic"});
         if (auto* x = a["constant"]) l.constant = float(read_number_in(*x, 0.0, float_max, "≥ 0"));
+        // Values below float's range would silently become 0.
         if (auto* x = a["linear"]) l.linear = float(read_number_in(*x, 0.0, float_max, "≥ 0"));
         if (auto* x = a["quadratic"]) l.quadratic = float(read_number_in(*x, 0.0, float_max, "≥ 0"));
-        if (l.constant + l.linear + l.quadratic == 0.0f) {
+        if (l.constant + l.linear + l.quadratic == 0.0f) {  // in float: what the shader will divide by
             fail_at(*v, "the attenuation coefficients sum to zero: 1/(c + l·d + q·d²) would be infinite");
         }
     }
     if (auto* v = f["range"]) {
+        if (!l.positional()) fail_at(*v, "a directional light has no range");
         if (l.falloff != Falloff::inverse_square) fail_at(*v, "range needs falloff: inverse_square");
         l.range = float(read_number_in(*v, 0.0, float_max, "≥ 0 (0: unbounded)"));
     }
+    // A spot light's cut-off is 45° unless given; 180 (no cone, GL's default) must be asked for.
+    if (l.type == LightType::spot) l.spot_cutoff_deg = 45.0f;
     if (auto* v = f["spot"]) {
         if (l.type != LightType::spot) fail_at(*v, "only a spot light has a spot cone");
         Fields s(*v, {"exponent", "cutoff", "inner_cone", "outer_cone"});
@@ -372,8 +386,6 @@ Light read_light(const ConfigNode& n) {
                 l.spot_cutoff_deg = float(cutoff);
             }
         }
-    } else if (l.type == LightType::spot) {
-        l.spot_cutoff_deg = 45.0f;  // a spot light with no cone given still has one
     }
     return l;
 }
@@ -438,14 +450,30 @@ Config parse_config(const std::string& text, const std::filesystem::path& name) 
     ConfigNode root;
     if (ext == ".json") {
         nlohmann::json j;
+        // nlohmann keeps the last of two equal keys; a config must not say a thing twice.
+        std::vector<std::vector<std::string>> keys_seen;
+        std::string duplicate;
+        auto reject_duplicates = [&](int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+            using E = nlohmann::json::parse_event_t;
+            if (event == E::object_start) keys_seen.emplace_back();
+            if (event == E::object_end && !keys_seen.empty()) keys_seen.pop_back();
+            if (event == E::key && !keys_seen.empty() && duplicate.empty()) {
+                const std::string key = parsed.get<std::string>();
+                auto& seen = keys_seen.back();
+                if (std::find(seen.begin(), seen.end(), key) != seen.end()) duplicate = key;
+                seen.push_back(key);
+            }
+            return true;
+        };
         try {
-            j = nlohmann::json::parse(text);
+            j = nlohmann::json::parse(text, reject_duplicates);
         } catch (const nlohmann::json::parse_error& e) {
             // nlohmann's message already says "at line L, column C".
             std::string what = e.what();
             if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
             throw InputError(stage, file + ": invalid JSON: " + what);
         }
+        if (!duplicate.empty()) throw InputError(stage, file + ": key '" + duplicate + "' appears twice in one object");
         root = from_json(j, file, "", "");
     } else if (ext == ".yaml" || ext == ".yml") {
         YAML::Node y;

@@ -35,6 +35,7 @@ struct CameraSettings {
     std::optional<Projection> projection;
     std::optional<float> ortho_height;  ///< half height of the view volume
     std::optional<std::string> gltf_camera;  ///< use the glTF camera with this name
+    bool frame_scene = false;                ///< ignore glTF cameras: frame the scene's bounds
 };
 
 struct MaterialOverride {

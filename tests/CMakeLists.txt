@@ -20,3 +20,6 @@ target_compile_definitions(shade_tests PRIVATE
   SHADE_BINARY="$<TARGET_FILE:shade>")
 add_dependencies(shade_tests shade)
 gtest_discover_tests(shade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The JSON Schema of the config, checked against the bundled example configs.
+add_test(NAME config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py)

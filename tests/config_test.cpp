@@ -80,7 +80,7 @@ TEST(Config, EmptyFileIsTheDefaults) {
 
 TEST(Config, UnknownKeyNamesPlaceAndSuggests) {
     EXPECT_EQ(error_of("shading:\n  mode: flat\n  specularr: phong\n"),
-              "c.yaml:3:14: shading.specularr: unknown key 'specularr' (did you mean 'specular'?); "
+              "c.yaml:3:3: shading.specularr: unknown key 'specularr' (did you mean 'specular'?); "
               "expected one of mode, specular, local_viewer, two_sided");
 }
 
@@ -161,6 +161,46 @@ TEST(Config, MaterialOverridesApplyByNameAndWarnOtherwise) {
     EXPECT_EQ(scene.materials[0].shininess, 12.0f);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_EQ(warnings[0], "c.yaml: materials: no material named 'Blue' in s.gltf (it has 'Red')");
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(Config, DirectionalLightHasNoFalloffOrRange) {
+    EXPECT_NE(error_of("lights: [{type: directional, direction: [0,-1,0], falloff: inverse_square}]")
+                  .find("a directional light has no falloff"),
+              std::string::npos);
+    EXPECT_NE(error_of("lights: [{type: directional, direction: [0,-1,0], range: 3}]").find("a directional light has no range"),
+              std::string::npos);
+}
+
+TEST(Config, SpotCutoffDefaultsTo45WithOrWithoutSpotKey) {
+    const Config c = parse_config(
+        "lights:\n  - {type: spot, position: [0,1,0], direction: [0,-1,0]}\n"
+        "  - {type: spot, position: [0,1,0], direction: [0,-1,0], spot: {exponent: 20}}\n",
+        "c.yaml");
+    EXPECT_EQ(c.lights[0].spot_cutoff_deg, 45.0f);
+    EXPECT_EQ(c.lights[1].spot_cutoff_deg, 45.0f);
+    EXPECT_EQ(c.lights[1].spot_exponent, 20.0f);
+}
+
+TEST(Config, HugeDirectionIsNormalisedInDouble) {
+    const Config c = parse_config("lights: [{type: directional, direction: [3e38, 0, -3e38]}]", "c.yaml");
+    EXPECT_NEAR(c.lights[0].direction.x, 0.70710677f, 1e-6f);
+    EXPECT_NE(error_of("lights: [{type: directional, direction: [0, 0, 0]}]").find("expected a non-zero direction vector"),
+              std::string::npos);
+}
+
+TEST(Config, JsonDuplicateKeyIsAnError) {
+    EXPECT_EQ(error_of(R"({"threads": 2000, "threads": 1})", "c.json"), "c.json: key 'threads' appears twice in one object");
+}
+
+TEST(Config, FrameSceneExcludesEye) {
+    EXPECT_TRUE(parse_config("camera: {frame_scene: true, fov_y: 30}", "c.yaml").camera.frame_scene);
+    EXPECT_NE(error_of("camera: {frame_scene: true, eye: [0,0,1], target: [0,0,0]}").find("frame_scene"), std::string::npos);
 }
 
 }  // namespace
