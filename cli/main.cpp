@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
     // shade render
     shade::RenderJob job;
     std::string config_path, shading, specular, stats_format;
-    int width = 0, height = 0, threads = 0;
+    int width = 0, height = 0, threads = 0, samples = 1;
+    std::string precision, kernel;
     std::string hdr, display, transform;
     bool quiet = false;
     CLI::App* render = app.add_subcommand("render", "Render a scene to an EXR and a display image");
@@ -71,6 +72,10 @@ int main(int argc, char** argv) {
     render->add_option("--height", height, "Image height in pixels (overrides image.height)");
     render->add_option("--shading", shading, "flat, gouraud or phong (overrides shading.mode)");
     render->add_option("--specular", specular, "phong, blinn, blinn-matched, blinn-normalized or none (overrides shading.specular)");
+    render->add_option("--samples", samples, "Samples per pixel: 1, 4, 9, 16, ... 256 (overrides image.samples)");
+    render->add_option("--precision", precision, "float or double: the scalar the lighting is evaluated in")
+        ->check(CLI::IsMember({"float", "double"}));
+    render->add_option("--kernel", kernel, "auto (specialised to the scene) or generic")->check(CLI::IsMember({"auto", "generic"}));
     render->add_option("--threads", threads, "Worker threads; 0 = one per hardware thread");
     render->add_option("--stats", stats_format, "Print render statistics to stdout: json")->check(CLI::IsMember({"json"}));
     render->add_flag("-q,--quiet", quiet, "Print no warnings");
@@ -101,6 +106,9 @@ int main(int argc, char** argv) {
         if (render->count("--width")) o.width = width;
         if (render->count("--height")) o.height = height;
         if (render->count("--threads")) o.threads = threads;
+        if (render->count("--samples")) o.samples = samples;
+        if (!precision.empty()) o.precision = precision == "double" ? shade::Precision::double_ : shade::Precision::single;
+        if (!kernel.empty()) o.kernel = kernel == "generic" ? shade::KernelChoice::generic : shade::KernelChoice::automatic;
         if (!shading.empty()) o.shading = shade::parse_shading_mode(shading);
         if (!specular.empty()) o.specular = shade::parse_specular_model(specular);
         if (!hdr.empty()) o.hdr = hdr;

@@ -8,6 +8,7 @@ add_library(shade_core STATIC
   plan.cpp
   raster.cpp
   render.cpp
+  render_kernels.cpp  # the pixel kernels, one instantiation per feature set
   scene.cpp
   scene_gltf.cpp  # the only file that includes tiny_gltf.h
   texture.cpp

@@ -256,10 +256,14 @@ private:
 // ---- sections -------------------------------------------------------------------
 
 void read_image(const ConfigNode& n, Config& c) {
-    Fields f(n, {"width", "height", "background"});
+    Fields f(n, {"width", "height", "background", "samples"});
     if (auto* v = f["width"]) c.width = read_int_in(*v, 1, 65536);
     if (auto* v = f["height"]) c.height = read_int_in(*v, 1, 65536);
     if (auto* v = f["background"]) c.background = read_vec<4>(*v, 0.0, float_max, "≥ 0");
+    if (auto* v = f["samples"]) {
+        c.samples = read_int_in(*v, 1, 256);
+        if (!valid_sample_count(c.samples)) fail_at(*v, "expected a square number of samples (1, 4, 9, 16, ..., 256), got " + v->text);
+    }
 }
 
 void read_camera(const ConfigNode& n, Config& c) {
@@ -288,11 +292,16 @@ void read_camera(const ConfigNode& n, Config& c) {
     if (cam.gltf_camera && cam.eye) fail_at(n, "give either gltf_camera or eye/target, not both");
 }
 
+ShadingMode read_shading_mode(const ConfigNode& n) {
+    return read_enum<ShadingMode>(n, {{"flat", ShadingMode::flat}, {"gouraud", ShadingMode::gouraud}, {"phong", ShadingMode::phong}});
+}
+
 void read_shading(const ConfigNode& n, Config& c) {
-    Fields f(n, {"mode", "specular", "local_viewer", "two_sided"});
-    if (auto* v = f["mode"]) {
-        c.shading = read_enum<ShadingMode>(*v, {{"flat", ShadingMode::flat}, {"gouraud", ShadingMode::gouraud}, {"phong", ShadingMode::phong}});
-    }
+    Fields f(n, {"mode", "specular", "local_viewer", "two_sided", "flat", "precision", "kernel"});
+    if (auto* v = f["mode"]) c.shading = read_shading_mode(*v);
+    if (auto* v = f["flat"]) c.flat_source = read_enum<FlatSource>(*v, {{"face", FlatSource::face}, {"provoking", FlatSource::provoking}});
+    if (auto* v = f["precision"]) c.precision = read_enum<Precision>(*v, {{"float", Precision::single}, {"double", Precision::double_}});
+    if (auto* v = f["kernel"]) c.kernel = read_enum<KernelChoice>(*v, {{"auto", KernelChoice::automatic}, {"generic", KernelChoice::generic}});
     if (auto* v = f["specular"]) {
         c.specular = read_enum<SpecularModel>(*v, {{"phong", SpecularModel::phong},
                                                    {"blinn", SpecularModel::blinn},
@@ -391,7 +400,7 @@ Light read_light(const ConfigNode& n) {
 }
 
 MaterialOverride read_material(const ConfigNode& n) {
-    Fields f(n, {"ambient", "diffuse", "specular", "emission", "shininess", "alpha", "double_sided"});
+    Fields f(n, {"ambient", "diffuse", "specular", "emission", "shininess", "alpha", "double_sided", "shading"});
     MaterialOverride m;
     if (auto* v = f["ambient"]) m.ambient = read_colour(*v);
     if (auto* v = f["diffuse"]) m.diffuse = read_colour(*v);
@@ -400,6 +409,7 @@ MaterialOverride read_material(const ConfigNode& n) {
     if (auto* v = f["shininess"]) m.shininess = float(read_number_in(*v, 0.0, float_max, "≥ 0"));
     if (auto* v = f["alpha"]) m.alpha = float(read_number_in(*v, 0.0, 1.0, "in [0, 1]"));
     if (auto* v = f["double_sided"]) m.double_sided = read_bool(*v);
+    if (auto* v = f["shading"]) m.shading = read_shading_mode(*v);
     return m;
 }
 
@@ -535,6 +545,17 @@ const char* to_string(SpecularModel model) {
     return "?";
 }
 
+const char* to_string(FlatSource source) { return source == FlatSource::face ? "face" : "provoking"; }
+
+const char* to_string(Precision precision) { return precision == Precision::single ? "float" : "double"; }
+
+bool valid_sample_count(int n) {
+    for (int k = 1; k <= 16; ++k) {
+        if (k * k == n) return true;
+    }
+    return false;
+}
+
 const char* to_string(SceneLights mode) {
     switch (mode) {
         case SceneLights::automatic: return "auto";
@@ -559,6 +580,7 @@ std::vector<std::string> apply_material_overrides(const Config& config, Scene& s
             if (o.shininess) m.shininess = *o.shininess;
             if (o.alpha) m.alpha = *o.alpha;
             if (o.double_sided) m.double_sided = *o.double_sided;
+            if (o.shading) m.shading = *o.shading;
         }
         if (!found) {
             std::string names;

@@ -15,11 +15,10 @@
 #include "core/colour.h"
 #include "core/lights.h"
 #include "core/scene.h"
+#include "core/shading_model.h"
 
 namespace shade {
 
-enum class ShadingMode { flat, gouraud, phong };
-enum class SpecularModel { phong, blinn, blinn_matched, blinn_normalized, none };
 
 /// What happens to the glTF file's own KHR_lights_punctual lights.
 enum class SceneLights {
@@ -42,6 +41,7 @@ struct MaterialOverride {
     std::optional<glm::vec3> ambient, diffuse, specular, emission;
     std::optional<float> shininess, alpha;
     std::optional<bool> double_sided;
+    std::optional<ShadingMode> shading;
 };
 
 struct OutputSettings {
@@ -56,6 +56,7 @@ struct Config {
     int width = 960;
     int height = 540;
     glm::vec4 background{0.02f, 0.02f, 0.02f, 1.0f};
+    int samples = 1;  ///< per pixel, a square number; resolved in linear light
 
     CameraSettings camera;
 
@@ -63,6 +64,9 @@ struct Config {
     SpecularModel specular = SpecularModel::blinn;
     bool local_viewer = true;
     bool two_sided = false;
+    FlatSource flat_source = FlatSource::face;
+    Precision precision = Precision::single;
+    KernelChoice kernel = KernelChoice::automatic;
 
     glm::vec3 global_ambient{0.2f};  ///< GL's default light-model ambient
 
@@ -83,9 +87,10 @@ Config parse_config(const std::string& text, const std::filesystem::path& name);
 
 ShadingMode parse_shading_mode(const std::string& text);      ///< throws InputError
 SpecularModel parse_specular_model(const std::string& text);  ///< throws InputError
-const char* to_string(ShadingMode mode);
-const char* to_string(SpecularModel model);
 const char* to_string(SceneLights mode);
+
+/// Whether n is an accepted samples-per-pixel count (1, 4, 9, ..., 256).
+bool valid_sample_count(int n);
 
 /// Applies the config's material overrides (by glTF material name) to the scene.
 /// Returns a warning for every override that names no material of the scene.

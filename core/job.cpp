@@ -23,6 +23,14 @@ Config resolve_config(const RenderJob& job) {
         if (*o.threads < 0 || *o.threads > 1024) throw InputError("arguments", "--threads: expected 0 to 1024, got " + std::to_string(*o.threads));
         config.threads = *o.threads;
     }
+    if (o.samples) {
+        if (!valid_sample_count(*o.samples)) {
+            throw InputError("arguments", "--samples: expected a square number (1, 4, 9, 16, ..., 256), got " + std::to_string(*o.samples));
+        }
+        config.samples = *o.samples;
+    }
+    if (o.precision) config.precision = *o.precision;
+    if (o.kernel) config.kernel = *o.kernel;
     if (o.shading) config.shading = *o.shading;
     if (o.specular) config.specular = *o.specular;
     if (o.hdr) config.output.hdr = *o.hdr;

@@ -17,7 +17,9 @@ namespace shade {
 
 /// Values given on the command line; each overrides the config's.
 struct Overrides {
-    std::optional<int> width, height, threads;
+    std::optional<int> width, height, threads, samples;
+    std::optional<Precision> precision;
+    std::optional<KernelChoice> kernel;
     std::optional<ShadingMode> shading;
     std::optional<SpecularModel> specular;
     std::optional<std::filesystem::path> hdr, display;

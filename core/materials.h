@@ -4,7 +4,11 @@
 
 #include <string>
 
+#include <optional>
+
 #include <glm/glm.hpp>
+
+#include "core/shading_model.h"
 
 namespace shade {
 
@@ -23,6 +27,8 @@ struct Material {
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;
+
+    std::optional<ShadingMode> shading;  ///< overrides the frame's mode for this material
 
     int base_color_texture = -1;  ///< index into Scene::textures
     int base_color_texcoord = 0;  ///< which TEXCOORD_n the texture reads

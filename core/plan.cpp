@@ -29,6 +29,10 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.view = resolve_camera(scene, config.camera, float(config.width) / float(config.height));
     plan.shading = config.shading;
     plan.two_sided = config.two_sided;
+    plan.flat_source = config.flat_source;
+    plan.precision = config.precision;
+    plan.kernel = config.kernel;
+    plan.samples = config.samples;
     plan.threads = config.threads > 0 ? config.threads : int(std::max(1u, std::thread::hardware_concurrency()));
 
     switch (config.scene_lights) {
@@ -68,7 +72,13 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.params.local_viewer = local_viewer;
     plan.params.eye = plan.view.eye;
     plan.params.view_direction = -plan.view.forward;
-    for (const Light& l : plan.lights) plan.prepared_lights.push_back(prepare_light<float>(l, plan.params.view_direction));
+    plan.lights_f = make_light_set<float>(plan.lights, plan.params.view_direction);
+    plan.params_d.global_ambient = glm::dvec3(plan.params.global_ambient);
+    plan.params_d.specular = plan.params.specular;
+    plan.params_d.local_viewer = plan.params.local_viewer;
+    plan.params_d.eye = glm::dvec3(plan.params.eye);
+    plan.params_d.view_direction = glm::dvec3(plan.params.view_direction);
+    plan.lights_d = make_light_set<double>(plan.lights, plan.params_d.view_direction);
 
     Features& f = plan.features;
     bool light_specular = false;

@@ -34,10 +34,16 @@ struct RenderPlan {
     ViewSetup view;
     ShadingMode shading = ShadingMode::phong;
     bool two_sided = false;  ///< the config's switch; double-sided materials add to it
+    FlatSource flat_source = FlatSource::face;
+    Precision precision = Precision::single;
+    KernelChoice kernel = KernelChoice::automatic;
+    int samples = 1;
     std::vector<Light> lights;
     std::string light_source;  ///< where the lights came from
-    std::vector<PreparedLight<float>> prepared_lights;
+    LightSet<float> lights_f;   ///< the lights grouped by type, for float shading
+    LightSet<double> lights_d;  ///< and for the float64 reference
     LightingParams<float> params;
+    LightingParams<double> params_d;
     Features features;
     int threads = 1;
     std::vector<std::string> warnings;

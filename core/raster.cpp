@@ -38,8 +38,11 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     for (int i = 0; i < 3; ++i) {
         const glm::vec4& p = v[i]->clip;
         const float inv_w = 1.0f / p.w;
-        sx[i] = (double(p.x) * inv_w * 0.5 + 0.5) * width;
-        sy[i] = (0.5 - double(p.y) * inv_w * 0.5) * height;  // y down
+        const double inv_w_d = 1.0 / double(p.w);
+        sx[i] = (double(p.x) * inv_w_d * 0.5 + 0.5) * width;
+        sy[i] = (0.5 - double(p.y) * inv_w_d * 0.5) * height;  // y down
+        out.fx[std::size_t(i)] = sx[i];
+        out.fy[std::size_t(i)] = sy[i];
         out.x[std::size_t(i)] = std::llround(std::clamp(sx[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
         out.y[std::size_t(i)] = std::llround(std::clamp(sy[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
         out.z[std::size_t(i)] = std::clamp(p.z * inv_w * 0.5f + 0.5f, 0.0f, 1.0f);
@@ -55,12 +58,24 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     if (area2 < 0) {
         std::swap(out.x[1], out.x[2]);
         std::swap(out.y[1], out.y[2]);
+        std::swap(out.fx[1], out.fx[2]);
+        std::swap(out.fy[1], out.fy[2]);
         std::swap(out.z[1], out.z[2]);
         std::swap(out.inv_w[1], out.inv_w[2]);
         std::swap(out.attributes[1], out.attributes[2]);
         area2 = -area2;
     }
     out.area2 = area2;
+    out.farea2 = (out.fx[1] - out.fx[0]) * (out.fy[2] - out.fy[0]) - (out.fy[1] - out.fy[0]) * (out.fx[2] - out.fx[0]);
+    if (!(out.farea2 > 0.0)) {
+        // Snapping made a sliver of the opposite orientation (or none) non-degenerate:
+        // interpolate on the snapped triangle instead.
+        for (int i = 0; i < 3; ++i) {
+            out.fx[std::size_t(i)] = double(out.x[std::size_t(i)]) / double(subpixel_one);
+            out.fy[std::size_t(i)] = double(out.y[std::size_t(i)]) / double(subpixel_one);
+        }
+        out.farea2 = double(area2) / double(subpixel_one * subpixel_one);
+    }
     out.draw = draw;
     out.face = face;
     const std::int64_t min_x = std::min({out.x[0], out.x[1], out.x[2]});
@@ -91,21 +106,31 @@ TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, 
 }
 
 glm::dvec3 screen_weights(const ScreenTriangle& t, double px, double py) {
-    const double x = px * double(subpixel_one), y = py * double(subpixel_one);
     double e[3];
     for (int i = 0; i < 3; ++i) {
-        const int a = (i + 1) % 3, b = (i + 2) % 3;
-        e[i] = double(t.x[std::size_t(b)] - t.x[std::size_t(a)]) * (y - double(t.y[std::size_t(a)])) -
-               double(t.y[std::size_t(b)] - t.y[std::size_t(a)]) * (x - double(t.x[std::size_t(a)]));
+        const std::size_t a = std::size_t((i + 1) % 3), b = std::size_t((i + 2) % 3);
+        e[i] = (t.fx[b] - t.fx[a]) * (py - t.fy[a]) - (t.fy[b] - t.fy[a]) * (px - t.fx[a]);
     }
-    const double inv = 1.0 / double(t.area2);
+    const double inv = 1.0 / t.farea2;
     return {e[0] * inv, e[1] * inv, e[2] * inv};
 }
 
-glm::vec3 perspective_weights(const ScreenTriangle& t, const glm::dvec3& s) {
-    const double w0 = s.x * t.inv_w[0], w1 = s.y * t.inv_w[1], w2 = s.z * t.inv_w[2];
-    const double inv = 1.0 / (w0 + w1 + w2);
-    return glm::vec3(float(w0 * inv), float(w1 * inv), float(w2 * inv));
+std::vector<glm::i64vec2> sample_pattern(int samples) {
+    std::vector<glm::i64vec2> out;
+    if (samples == 4) {
+        for (const auto& [x, y] : {std::pair{3, 1}, std::pair{7, 3}, std::pair{1, 5}, std::pair{5, 7}}) {
+            out.emplace_back(std::int64_t(x) * subpixel_one / 8, std::int64_t(y) * subpixel_one / 8);
+        }
+        return out;
+    }
+    int k = 1;
+    while (k * k < samples) ++k;
+    for (int j = 0; j < k; ++j) {
+        for (int i = 0; i < k; ++i) {
+            out.emplace_back(std::llround((i + 0.5) / k * double(subpixel_one)), std::llround((j + 0.5) / k * double(subpixel_one)));
+        }
+    }
+    return out;
 }
 
 }  // namespace shade

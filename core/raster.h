@@ -67,7 +67,11 @@ std::vector<ClipVertex> clip_triangle(const std::array<ClipVertex, 3>& tri, cons
 /// pixel centres at half-integers, ordered so that its edge functions are
 /// positive inside (area2 > 0) whichever way it faced.
 struct ScreenTriangle {
-    std::array<std::int64_t, 3> x, y;  ///< fixed point, subpixel_bits fraction
+    std::array<std::int64_t, 3> x, y;  ///< fixed point, subpixel_bits fraction: coverage
+    /// The unsnapped positions in pixels: interpolation weights come from these, so
+    /// snapping (needed for an exact fill rule) never moves a shaded point.
+    std::array<double, 3> fx, fy;
+    double farea2 = 0.0;  ///< twice the unsnapped area, same sign as area2
     std::array<float, 3> z;            ///< window depth in [0, 1]
     std::array<float, 3> inv_w;        ///< 1/w_clip, for perspective correction
     std::array<std::uint32_t, 3> attributes;
@@ -94,18 +98,20 @@ struct TileBins {
 
 TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height);
 
-/// Visits every pixel centre of the tile that the triangle covers, following the
-/// top-left rule so a shared edge's pixels belong to exactly one triangle.
+/// Visits every pixel of the tile whose sample point — (x, y) plus (sample_x,
+/// sample_y)/256, the centre by default — the triangle covers, following the
+/// top-left rule so a shared edge's samples belong to exactly one triangle.
 /// visit(px, py) for each covered pixel.
 template <typename Visit>
-void cover_tile(const ScreenTriangle& t, int tile_x0, int tile_y0, int tile_x1, int tile_y1, Visit&& visit) {
+void cover_tile(const ScreenTriangle& t, int tile_x0, int tile_y0, int tile_x1, int tile_y1, Visit&& visit,
+                std::int64_t sample_x = subpixel_one / 2, std::int64_t sample_y = subpixel_one / 2) {
     const int x0 = std::max(t.min_x, tile_x0), x1 = std::min(t.max_x, tile_x1);
     const int y0 = std::max(t.min_y, tile_y0), y1 = std::min(t.max_y, tile_y1);
     if (x0 > x1 || y0 > y1) return;
     // Edge i is opposite vertex i: E_i(p) = (b−a)×(p−a) for the edge a→b.
     std::int64_t step_x[3], step_y[3], row[3];
-    const std::int64_t px = std::int64_t(x0) * subpixel_one + subpixel_one / 2;
-    const std::int64_t py = std::int64_t(y0) * subpixel_one + subpixel_one / 2;
+    const std::int64_t px = std::int64_t(x0) * subpixel_one + sample_x;
+    const std::int64_t py = std::int64_t(y0) * subpixel_one + sample_y;
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
         const std::int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
@@ -131,11 +137,22 @@ void cover_tile(const ScreenTriangle& t, int tile_x0, int tile_y0, int tile_x1, 
     }
 }
 
-/// Screen-space (affine) barycentric weights of the pixel centre (px, py).
+/// Screen-space (affine) barycentric weights of the point (px, py) in pixels, on
+/// the unsnapped triangle.
 glm::dvec3 screen_weights(const ScreenTriangle& t, double px, double py);
 
 /// Perspective-correct weights from screen-space ones.
-glm::vec3 perspective_weights(const ScreenTriangle& t, const glm::dvec3& screen);
+template <typename T = float>
+glm::vec<3, T> perspective_weights(const ScreenTriangle& t, const glm::dvec3& s) {
+    const double w0 = s.x * t.inv_w[0], w1 = s.y * t.inv_w[1], w2 = s.z * t.inv_w[2];
+    const double inv = 1.0 / (w0 + w1 + w2);
+    return glm::vec<3, T>(T(w0 * inv), T(w1 * inv), T(w2 * inv));
+}
+
+/// Sample positions within a pixel, in 1/256 pixel: the centre for 1; the rotated
+/// grid for 4 (better than a square grid on near-horizontal and near-vertical
+/// edges); a regular k×k grid for other squares.
+std::vector<glm::i64vec2> sample_pattern(int samples);
 
 /// Window depth at the screen-space weights.
 inline float window_depth(const ScreenTriangle& t, const glm::dvec3& w) {

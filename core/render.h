@@ -18,8 +18,8 @@ struct RenderStats {
     std::uint64_t triangles_culled = 0;     ///< back-facing, zero-area, clipped away or off screen
     std::uint64_t triangles_clipped = 0;    ///< crossed a clip plane and were cut
     std::uint64_t triangles_rasterised = 0; ///< screen triangles after clipping
-    std::uint64_t fragments = 0;            ///< pixel centres covered (before the depth test)
-    std::uint64_t pixels_shaded = 0;
+    std::uint64_t fragments = 0;            ///< samples covered (before the depth test)
+    std::uint64_t samples_shaded = 0;       ///< visible samples, each shaded once
     double vertex_ms = 0, setup_ms = 0, raster_ms = 0, shade_ms = 0, total_ms = 0;
     std::string kernel;
 };

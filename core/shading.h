@@ -15,11 +15,12 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include <glm/glm.hpp>
 
-#include "core/config.h"
 #include "core/lights.h"
+#include "core/shading_model.h"
 
 namespace shade {
 
@@ -167,6 +168,24 @@ T specular_term(SpecularModel model, const Vec3<T>& n, const Vec3<T>& l, const V
     return T(0);
 }
 
+/// The lights of a frame grouped by type, so the equation loops over each group
+/// with code for that type only: no per-light branch on the type.
+template <typename T>
+struct LightSet {
+    std::vector<PreparedLight<T>> directional, point, spot;
+    std::size_t size() const { return directional.size() + point.size() + spot.size(); }
+};
+
+template <typename T>
+LightSet<T> make_light_set(const std::vector<Light>& lights, const Vec3<T>& infinite_view_direction) {
+    LightSet<T> set;
+    for (const Light& l : lights) {
+        auto& group = l.type == LightType::directional ? set.directional : l.type == LightType::point ? set.point : set.spot;
+        group.push_back(prepare_light<T>(l, infinite_view_direction));
+    }
+    return set;
+}
+
 /// What the equation needs besides the surface and its lights.
 template <typename T>
 struct LightingParams {
@@ -177,42 +196,74 @@ struct LightingParams {
     Vec3<T> view_direction{0, 0, 1};  ///< infinite viewer: v, toward the eye
 };
 
+/// The equation's choices read at run time (the generic kernel).
+struct DynamicLighting {
+    SpecularModel model = SpecularModel::blinn;
+    bool local = true;
+    SpecularModel specular() const { return model; }
+    bool local_viewer() const { return local; }
+};
+
+/// The same choices fixed at compile time: a kernel specialised for a scene uses
+/// this, and every branch on them folds away.
+template <SpecularModel Model, bool Local>
+struct StaticLighting {
+    static constexpr SpecularModel specular() { return Model; }
+    static constexpr bool local_viewer() { return Local; }
+};
+
+/// One light's share of the equation: atten · spot · (ambient + diffuse + f · specular).
+template <LightType Type, typename T, typename Options>
+void add_light(LightingTerms<T>& out, const PreparedLight<T>& light, const Vec3<T>& p, const Vec3<T>& n,
+               const Vec3<T>& v, const SurfaceMaterial<T>& m, const Options& options) {
+    Vec3<T> l = light.to_light;
+    T scale = T(1);
+    if constexpr (Type != LightType::directional) {
+        const Vec3<T> to_light = light.position - p;
+        const T d = glm::length(to_light);
+        // A light at the shaded point lights it head-on: the limit from the front.
+        l = d > T(0) ? to_light / d : n;
+        scale = attenuation(light, d);
+        if constexpr (Type == LightType::spot) scale *= spot_factor(light, l);
+        if (scale == T(0)) return;
+    }
+    const T n_dot_l = glm::dot(n, l);
+    out.ambient += scale * light.ambient * m.ambient;
+    if (n_dot_l > T(0)) {  // GL's f_k: no diffuse and no highlight facing away
+        out.diffuse += scale * n_dot_l * light.diffuse * m.diffuse;
+        if (options.specular() != SpecularModel::none) {
+            const bool fixed_half = Type == LightType::directional && !options.local_viewer();
+            const T spec = specular_term(options.specular(), n, l, v, n_dot_l, m.shininess,
+                                         fixed_half ? &light.fixed_half : nullptr);
+            out.specular += scale * spec * light.specular * m.specular;
+        }
+    }
+}
+
 /// The lighting equation at one surface point.
-template <typename T>
+template <typename T, typename Options>
 LightingTerms<T> evaluate_lighting(const Vec3<T>& p, const Vec3<T>& n, const SurfaceMaterial<T>& m,
-                                   const PreparedLight<T>* lights, std::size_t light_count,
-                                   const LightingParams<T>& params) {
+                                   const LightSet<T>& lights, const LightingParams<T>& params, const Options& options) {
     LightingTerms<T> out;
     out.emission = m.emission;
     out.ambient = params.global_ambient * m.ambient;
     Vec3<T> v = params.view_direction;
-    if (params.local_viewer) {
+    if (options.specular() != SpecularModel::none && options.local_viewer()) {
         const Vec3<T> to_eye = params.eye - p;
         const T len = glm::length(to_eye);
         v = len > T(0) ? to_eye / len : n;
     }
-    for (std::size_t k = 0; k < light_count; ++k) {
-        const PreparedLight<T>& light = lights[k];
-        Vec3<T> l = light.to_light;
-        T d = T(0);
-        if (light.type != LightType::directional) {
-            const Vec3<T> to_light = light.position - p;
-            d = glm::length(to_light);
-            // A light at the shaded point lights it head-on: the limit from the front.
-            l = d > T(0) ? to_light / d : n;
-        }
-        const T scale = attenuation(light, d) * spot_factor(light, l);
-        if (scale == T(0)) continue;
-        const T n_dot_l = glm::dot(n, l);
-        out.ambient += scale * light.ambient * m.ambient;
-        if (n_dot_l > T(0)) {  // GL's f_k: no diffuse and no highlight facing away
-            out.diffuse += scale * n_dot_l * light.diffuse * m.diffuse;
-            const bool use_fixed = !params.local_viewer && light.type == LightType::directional;
-            const T spec = specular_term(params.specular, n, l, v, n_dot_l, m.shininess, use_fixed ? &light.fixed_half : nullptr);
-            out.specular += scale * spec * light.specular * m.specular;
-        }
-    }
+    for (const auto& light : lights.directional) add_light<LightType::directional>(out, light, p, n, v, m, options);
+    for (const auto& light : lights.point) add_light<LightType::point>(out, light, p, n, v, m, options);
+    for (const auto& light : lights.spot) add_light<LightType::spot>(out, light, p, n, v, m, options);
     return out;
+}
+
+/// The equation with every choice taken from `params` at run time.
+template <typename T>
+LightingTerms<T> evaluate_lighting(const Vec3<T>& p, const Vec3<T>& n, const SurfaceMaterial<T>& m,
+                                   const LightSet<T>& lights, const LightingParams<T>& params) {
+    return evaluate_lighting(p, n, m, lights, params, DynamicLighting{params.specular, params.local_viewer});
 }
 
 }  // namespace shade

@@ -48,8 +48,7 @@ LightingTerms<double> shade_one(const Light& light, const D3& p, const D3& n, co
     params.local_viewer = local;
     params.eye = eye;
     params.view_direction = D3(0, 0, 1);
-    const PreparedLight<double> prepared = prepare_light<double>(light, params.view_direction);
-    return evaluate_lighting(p, n, m, &prepared, 1, params);
+    return evaluate_lighting(p, n, m, make_light_set<double>({light}, params.view_direction), params);
 }
 
 TEST(Shading, LambertDiffuseIsCosine) {
@@ -236,8 +235,8 @@ TEST(Shading, FloatAgreesWithDouble) {
     LightingParams<double> pd;
     pf.eye = glm::vec3(0, 0, 5);
     pd.eye = D3(0, 0, 5);
-    const auto lf = prepare_light<float>(l, pf.view_direction);
-    const auto ld = prepare_light<double>(l, pd.view_direction);
+    const auto lf = make_light_set<float>({l}, pf.view_direction);
+    const auto ld = make_light_set<double>({l}, pd.view_direction);
     SurfaceMaterial<float> mf;
     mf.ambient = glm::vec3(0.2f);
     mf.diffuse = glm::vec3(0.8f);
@@ -245,9 +244,26 @@ TEST(Shading, FloatAgreesWithDouble) {
     mf.shininess = 50.0f;
     const SurfaceMaterial<double> md = material(0.8, 1.0, 50.0);
     const glm::vec3 n = glm::normalize(glm::vec3(0.1f, 0.2f, 1.0f));
-    const auto tf = evaluate_lighting(glm::vec3(0.1f, 0.2f, 0.0f), n, mf, &lf, 1, pf);
-    const auto td = evaluate_lighting(D3(0.1, 0.2, 0.0), D3(n), md, &ld, 1, pd);
+    const auto tf = evaluate_lighting(glm::vec3(0.1f, 0.2f, 0.0f), n, mf, lf, pf);
+    const auto td = evaluate_lighting(D3(0.1, 0.2, 0.0), D3(n), md, ld, pd);
     EXPECT_NEAR(tf.sum().x, td.sum().x, 1e-5);
+}
+
+TEST(Shading, StaticOptionsGiveTheSameAnswerAsDynamic) {
+    Light l = point(glm::vec3(1, 2, 3), 1.0f, 0.1f, 0.01f);
+    LightingParams<double> params;
+    params.eye = D3(0, 1, 5);
+    const auto lights = make_light_set<double>({l, directional(glm::vec3(0, -1, -1))}, params.view_direction);
+    const SurfaceMaterial<double> m = material(0.8, 1.0, 30.0);
+    const D3 p(0.1, 0.2, 0.0), n = glm::normalize(D3(0.1, 0.2, 1.0));
+    params.specular = SpecularModel::phong;
+    params.local_viewer = true;
+    EXPECT_EQ(evaluate_lighting(p, n, m, lights, params).sum(),
+              evaluate_lighting(p, n, m, lights, params, StaticLighting<SpecularModel::phong, true>{}).sum());
+    params.specular = SpecularModel::blinn;
+    params.local_viewer = false;
+    EXPECT_EQ(evaluate_lighting(p, n, m, lights, params).sum(),
+              evaluate_lighting(p, n, m, lights, params, StaticLighting<SpecularModel::blinn, false>{}).sum());
 }
 
 }  // namespace

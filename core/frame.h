@@ -1,0 +1,80 @@
+// What one frame holds between the stages of core/render.cpp and the pixel
+// kernels of core/render_kernels.cpp. Internal to the renderer.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/image.h"
+#include "core/plan.h"
+#include "core/raster.h"
+#include "core/scene.h"
+
+namespace shade {
+
+/// What one vertex carries to the pixels. Gouraud's lit colour is split into the
+/// part a texture modulates (ambient + diffuse) and the part it does not
+/// (emission + specular), as GL's separate specular colour does.
+struct Varyings {
+    glm::vec3 world{0.0f};
+    glm::vec3 normal{0.0f};
+    glm::vec2 uv{0.0f};
+    glm::vec4 color{1.0f};
+    glm::vec3 lit_modulated{0.0f}, lit_added{0.0f};    ///< Gouraud, front side
+    glm::vec3 back_modulated{0.0f}, back_added{0.0f};  ///< Gouraud, back side (two-sided)
+};
+
+Varyings lerp(const Varyings& a, const Varyings& b, float t);
+
+/// One primitive of one instance: what its pixels need to know.
+struct Draw {
+    const Primitive* primitive = nullptr;
+    Material material;
+    ShadingMode mode = ShadingMode::phong;  ///< the frame's, or the material's override
+    const Texture* texture = nullptr;
+    bool two_sided = false;  ///< back faces lit with the negated normal
+    bool mirrored = false;   ///< negative determinant: the winding flips
+    glm::mat4 world_from_object{1.0f};
+    glm::mat3 normal_matrix{1.0f};
+    std::uint32_t first_vertex = 0;
+};
+
+/// Flat shading's per-triangle colour (split as in Varyings).
+struct Face {
+    glm::vec3 lit_modulated{0.0f}, lit_added{0.0f};
+    glm::vec3 back_modulated{0.0f}, back_added{0.0f};
+};
+
+struct Frame {
+    const RenderPlan* plan = nullptr;
+    std::vector<Draw> draws;
+    std::vector<Varyings> varyings;
+    std::vector<glm::vec4> clip;
+    std::vector<Face> faces;
+    std::vector<ScreenTriangle> triangles;
+};
+
+/// One tile's visibility: per pixel and sample, the triangle that owns it (−1: none).
+struct TileVisibility {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< inclusive pixel bounds
+    int samples = 1;
+    const std::int32_t* owner = nullptr;  ///< [(y − y0)·tile_size + (x − x0)]·samples + s
+    const glm::i64vec2* sample_offsets = nullptr;
+};
+
+/// Shades the visible samples of one tile and writes the resolved pixels.
+using TileShader = void (*)(const Frame& frame, const TileVisibility& tile, Image& image);
+
+struct PixelKernel {
+    TileShader shade = nullptr;
+    std::string name;  ///< the variant, e.g. "phong_blinn_local_tex" or "generic_double"
+};
+
+/// The kernel specialised for exactly the frame's features (or the generic one
+/// when the plan asks for it, the modes are mixed, or precision is double).
+PixelKernel select_kernel(const Frame& frame);
+
+}  // namespace shade

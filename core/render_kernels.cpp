@@ -1,0 +1,226 @@
+// The pixel kernels: one template, instantiated once per combination of the
+// features a frame can have, so a scene pays only for what it uses. Each
+// parameter is a value fixed at compile time, or `dynamic` to read it at run
+// time (the generic kernel, which the benchmark compares against).
+#include <cmath>
+#include <type_traits>
+
+#include "core/frame.h"
+#include "core/shading.h"
+
+namespace shade {
+
+Varyings lerp(const Varyings& a, const Varyings& b, float t) {
+    Varyings r;
+    r.world = glm::mix(a.world, b.world, t);
+    r.normal = glm::mix(a.normal, b.normal, t);
+    r.uv = glm::mix(a.uv, b.uv, t);
+    r.color = glm::mix(a.color, b.color, t);
+    r.lit_modulated = glm::mix(a.lit_modulated, b.lit_modulated, t);
+    r.lit_added = glm::mix(a.lit_added, b.lit_added, t);
+    r.back_modulated = glm::mix(a.back_modulated, b.back_modulated, t);
+    r.back_added = glm::mix(a.back_added, b.back_added, t);
+    return r;
+}
+
+namespace {
+
+constexpr int dynamic = -1;
+
+/// Inputs that modulate the material: bit 0 a base-colour texture, bit 1 vertex colours.
+constexpr int input_texture = 1, input_vertex_color = 2;
+
+template <typename T>
+Vec3<T> safe_normalize(const Vec3<T>& v) {
+    const T len = glm::length(v);
+    return len > T(0) && std::isfinite(len) ? v / len : Vec3<T>(0);
+}
+
+template <typename T, typename W, typename A>
+A interpolate(const W& w, const A& a, const A& b, const A& c) {
+    return A(T(w.x) * a + T(w.y) * b + T(w.z) * c);
+}
+
+template <typename T>
+const LightSet<T>& lights_of(const RenderPlan& plan) {
+    if constexpr (std::is_same_v<T, float>) return plan.lights_f;
+    else return plan.lights_d;
+}
+template <typename T>
+const LightingParams<T>& params_of(const RenderPlan& plan) {
+    if constexpr (std::is_same_v<T, float>) return plan.params;
+    else return plan.params_d;
+}
+
+template <typename T, int Mode, int Model, int Local, int Inputs>
+struct Kernel {
+    static constexpr bool static_lighting = Model != dynamic && Local != dynamic;
+    using Options = std::conditional_t<static_lighting, StaticLighting<SpecularModel(Model < 0 ? 0 : Model), Local == 1>,
+                                       DynamicLighting>;
+
+    static ShadingMode mode(const Draw& d) { return Mode == dynamic ? d.mode : ShadingMode(Mode); }
+    static bool textured(const Draw& d) {
+        if constexpr (Inputs == dynamic) return d.texture != nullptr;
+        else return (Inputs & input_texture) && d.texture != nullptr;
+    }
+    static bool vertex_colored(const Draw& d) {
+        if constexpr (Inputs == dynamic) return !d.primitive->colors.empty();
+        else return (Inputs & input_vertex_color) && !d.primitive->colors.empty();
+    }
+
+    static glm::vec4 shade_sample(const Frame& frame, const Options& options, const ScreenTriangle& t, double px, double py) {
+        const RenderPlan& plan = *frame.plan;
+        const Draw& d = frame.draws[t.draw];
+        const Varyings& a = frame.varyings[t.attributes[0]];
+        const Varyings& b = frame.varyings[t.attributes[1]];
+        const Varyings& c = frame.varyings[t.attributes[2]];
+        const auto w = perspective_weights<T>(t, screen_weights(t, px, py));
+        const bool back = !t.front_facing && d.two_sided;
+
+        glm::vec4 texel(1.0f);
+        if (textured(d)) {
+            const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
+            // The uv one pixel right and one down, on the triangle's plane, give the
+            // screen-space derivatives that choose the mip level.
+            const glm::vec2 uv_x = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
+            const glm::vec2 uv_y = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
+            texel = d.texture->sample(uv, uv_x - uv, uv_y - uv);
+        }
+
+        // Vertex colours are already inside the per-vertex and per-face lighting;
+        // there only the texture is left to modulate ambient + diffuse.
+        switch (mode(d)) {
+            case ShadingMode::gouraud: {
+                const glm::vec3 mod = back ? interpolate<float>(w, a.back_modulated, b.back_modulated, c.back_modulated)
+                                           : interpolate<float>(w, a.lit_modulated, b.lit_modulated, c.lit_modulated);
+                const glm::vec3 add = back ? interpolate<float>(w, a.back_added, b.back_added, c.back_added)
+                                           : interpolate<float>(w, a.lit_added, b.lit_added, c.lit_added);
+                return glm::vec4(mod * glm::vec3(texel) + add, 1.0f);
+            }
+            case ShadingMode::flat: {
+                const Face& f = frame.faces[t.face];
+                return glm::vec4((back ? f.back_modulated : f.lit_modulated) * glm::vec3(texel) +
+                                     (back ? f.back_added : f.lit_added),
+                                 1.0f);
+            }
+            case ShadingMode::phong:
+            default: {
+                const Vec3<T> p = interpolate<T>(w, Vec3<T>(a.world), Vec3<T>(b.world), Vec3<T>(c.world));
+                Vec3<T> n = safe_normalize(interpolate<T>(w, Vec3<T>(a.normal), Vec3<T>(b.normal), Vec3<T>(c.normal)));
+                if (back) n = -n;
+                glm::vec3 modulate = glm::vec3(texel);
+                if (vertex_colored(d)) modulate *= glm::vec3(interpolate<float>(w, a.color, b.color, c.color));
+                SurfaceMaterial<T> m;
+                m.ambient = Vec3<T>(d.material.ambient * modulate);
+                m.diffuse = Vec3<T>(d.material.diffuse * modulate);
+                m.specular = Vec3<T>(d.material.specular);
+                m.emission = Vec3<T>(d.material.emission);
+                m.shininess = T(d.material.shininess);
+                const auto terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
+                return glm::vec4(glm::vec3(terms.sum()), 1.0f);
+            }
+        }
+    }
+
+    static void shade_tile(const Frame& frame, const TileVisibility& tile, Image& image) {
+        const RenderPlan& plan = *frame.plan;
+        Options options;
+        if constexpr (!static_lighting) options = DynamicLighting{plan.params.specular, plan.params.local_viewer};
+        const float inv_samples = 1.0f / float(tile.samples);
+        for (int y = tile.y0; y <= tile.y1; ++y) {
+            for (int x = tile.x0; x <= tile.x1; ++x) {
+                const std::int32_t* owner = tile.owner + std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
+                if (tile.samples == 1) {
+                    if (owner[0] >= 0) image.at(x, y) = shade_sample(frame, options, frame.triangles[std::size_t(owner[0])], x + 0.5, y + 0.5);
+                    continue;
+                }
+                glm::vec4 sum(0.0f);
+                for (int s = 0; s < tile.samples; ++s) {
+                    if (owner[s] < 0) {
+                        sum += plan.background;
+                        continue;
+                    }
+                    const double sx = x + double(tile.sample_offsets[s].x) / double(subpixel_one);
+                    const double sy = y + double(tile.sample_offsets[s].y) / double(subpixel_one);
+                    sum += shade_sample(frame, options, frame.triangles[std::size_t(owner[s])], sx, sy);
+                }
+                image.at(x, y) = sum * inv_samples;  // resolved in linear light
+            }
+        }
+    }
+};
+
+// ---- the table of variants ---------------------------------------------------
+
+constexpr const char* model_names[] = {"phong", "blinn", "blinn_matched", "blinn_normalized", "nospec"};
+
+template <int Mode, int Model, int Local, int Inputs>
+PixelKernel variant() {
+    std::string name = to_string(ShadingMode(Mode));
+    if (Mode == int(ShadingMode::phong)) {
+        name += std::string("_") + model_names[Model];
+        if (Model != int(SpecularModel::none)) name += Local ? "_local" : "_infinite";
+    }
+    if (Inputs & input_texture) name += "_tex";
+    if (Inputs & input_vertex_color) name += "_vcol";
+    return {&Kernel<float, Mode, Model, Local, Inputs>::shade_tile, name};
+}
+
+/// Per-pixel lighting: every specular model × viewer × inputs. Without specular the
+/// viewer does not matter, so only one of the two is made.
+template <int Inputs>
+PixelKernel phong_variant(SpecularModel model, bool local) {
+    constexpr int P = int(ShadingMode::phong);
+    switch (model) {
+        case SpecularModel::phong: return local ? variant<P, 0, 1, Inputs>() : variant<P, 0, 0, Inputs>();
+        case SpecularModel::blinn: return local ? variant<P, 1, 1, Inputs>() : variant<P, 1, 0, Inputs>();
+        case SpecularModel::blinn_matched: return local ? variant<P, 2, 1, Inputs>() : variant<P, 2, 0, Inputs>();
+        case SpecularModel::blinn_normalized: return local ? variant<P, 3, 1, Inputs>() : variant<P, 3, 0, Inputs>();
+        case SpecularModel::none:
+        default: return variant<P, 4, 0, Inputs>();
+    }
+}
+
+template <int Mode>
+PixelKernel vertex_lit_variant(bool textured) {
+    // Flat and Gouraud pixels only interpolate or look up colours; the specular
+    // model and viewer live in the vertex and face lighting.
+    return textured ? variant<Mode, 4, 0, input_texture>() : variant<Mode, 4, 0, 0>();
+}
+
+}  // namespace
+
+PixelKernel select_kernel(const Frame& frame) {
+    const RenderPlan& plan = *frame.plan;
+    if (plan.precision == Precision::double_) {
+        return {&Kernel<double, dynamic, dynamic, dynamic, dynamic>::shade_tile, "generic_double"};
+    }
+    bool uniform = true, textured = false, vertex_colored = false;
+    for (const Draw& d : frame.draws) {
+        uniform &= d.mode == frame.draws.front().mode;
+        textured |= d.texture != nullptr;
+        vertex_colored |= !d.primitive->colors.empty();
+    }
+    if (plan.kernel == KernelChoice::generic || !uniform) {
+        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic>::shade_tile, uniform ? "generic" : "generic_mixed_modes"};
+    }
+    const ShadingMode mode = frame.draws.empty() ? plan.shading : frame.draws.front().mode;
+    switch (mode) {
+        case ShadingMode::flat: return vertex_lit_variant<int(ShadingMode::flat)>(textured);
+        case ShadingMode::gouraud: return vertex_lit_variant<int(ShadingMode::gouraud)>(textured);
+        case ShadingMode::phong:
+        default: {
+            const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
+            const bool local = plan.params.local_viewer;
+            const int inputs = (textured ? input_texture : 0) | (vertex_colored ? input_vertex_color : 0);
+            switch (inputs) {
+                case 0: return phong_variant<0>(model, local);
+                case input_texture: return phong_variant<input_texture>(model, local);
+                case input_vertex_color: return phong_variant<input_vertex_color>(model, local);
+                default: return phong_variant<input_texture | input_vertex_color>(model, local);
+            }
+        }
+    }
+}
+
+}  // namespace shade

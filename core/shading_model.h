@@ -1,0 +1,23 @@
+// The choices that say how the lighting model is evaluated (the names users
+// give in configs and on the command line).
+#pragma once
+
+namespace shade {
+
+/// Where the equation is evaluated: per face, per vertex, per pixel.
+enum class ShadingMode { flat, gouraud, phong };
+/// The specular term spec_k.
+enum class SpecularModel { phong, blinn, blinn_matched, blinn_normalized, none };
+/// Flat shading's colour: the face normal at the centroid, or GL's provoking (last) vertex.
+enum class FlatSource { face, provoking };
+/// The scalar the equation is evaluated in.
+enum class Precision { single, double_ };
+/// Which pixel kernel runs: the one specialised to the scene's features, or the generic one.
+enum class KernelChoice { automatic, generic };
+
+const char* to_string(ShadingMode mode);
+const char* to_string(SpecularModel model);
+const char* to_string(FlatSource source);
+const char* to_string(Precision precision);
+
+}  // namespace shade
