@@ -37,15 +37,34 @@ TEST(Raster, SharedEdgeCoversEveryPixelExactlyOnce) {
         ASSERT_TRUE(setup_triangle(a, d, c, w, h, CullMode::none, 0, 0, tris[0]));
         ASSERT_TRUE(setup_triangle(a, c, b, w, h, CullMode::none, 0, 1, tris[1]));
         const std::vector<int> both = coverage_count(tris, w, h);
-        for (int v : both) ASSERT_LE(v, 1) << "a pixel was drawn twice, trial " << trial;
-        // And no pixel inside the quad is missed: count the union against a reference
-        // point-in-quad test, using the same snapped vertices.
-        int covered = 0;
-        for (int v : both) covered += v;
-        ASSERT_GT(covered, 0);
-        // Each triangle alone covers what it covers in the pair.
-        std::vector<int> first = coverage_count({tris[0]}, w, h), second = coverage_count({tris[1]}, w, h);
-        for (std::size_t i = 0; i < both.size(); ++i) ASSERT_EQ(both[i], first[i] + second[i]);
+        // The snapped quad a-b-c-d (positive orientation on screen, y down): a pixel
+        // centre strictly inside it must be drawn exactly once, one strictly outside never.
+        std::int64_t qx[4], qy[4];
+        for (const ScreenTriangle& t : tris) {
+            for (int k = 0; k < 3; ++k) {
+                qx[t.attributes[std::size_t(k)]] = t.x[std::size_t(k)];
+                qy[t.attributes[std::size_t(k)]] = t.y[std::size_t(k)];
+            }
+        }
+        int interior = 0;
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                const std::int64_t px = x * subpixel_one + subpixel_one / 2, py = y * subpixel_one + subpixel_one / 2;
+                bool inside = true, outside = false;
+                for (int e = 0; e < 4; ++e) {
+                    const int a0 = e, b0 = (e + 1) % 4;
+                    const std::int64_t v = (qx[b0] - qx[a0]) * (py - qy[a0]) - (qy[b0] - qy[a0]) * (px - qx[a0]);
+                    inside &= v > 0;
+                    outside |= v < 0;
+                }
+                const int n = both[std::size_t(y * w + x)];
+                interior += inside;
+                if (inside) ASSERT_EQ(n, 1) << "pixel " << x << "," << y << " trial " << trial;
+                if (outside) ASSERT_EQ(n, 0) << "pixel " << x << "," << y << " trial " << trial;
+                ASSERT_LE(n, 1);
+            }
+        }
+        ASSERT_GT(interior, 500);
     }
 }
 

@@ -1,0 +1,150 @@
+// Frame time at 1920×1080 on a ~100k-triangle mesh: 1 and 2 threads and the
+// speed-up; and the kernel specialised for a diffuse-only scene against the
+// generic kernel. Run: build/bin/shade_bench (add --benchmark_repetitions=N).
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+
+#include <benchmark/benchmark.h>
+
+#include "core/plan.h"
+#include "core/render.h"
+
+namespace {
+
+using namespace shade;
+
+Scene sphere_scene(int segments, int rings, const Material& material) {
+    Primitive p;
+    for (int r = 0; r <= rings; ++r) {
+        const double theta = std::numbers::pi * r / rings;
+        for (int s = 0; s <= segments; ++s) {
+            const double phi = 2 * std::numbers::pi * s / segments;
+            const glm::vec3 n(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(-std::sin(theta) * std::sin(phi)));
+            p.positions.push_back(n);
+            p.normals.push_back(n);
+        }
+    }
+    const int row = segments + 1;
+    for (int r = 0; r < rings; ++r) {
+        for (int s = 0; s < segments; ++s) {
+            const std::uint32_t a = std::uint32_t(r * row + s), b = a + 1, c = a + std::uint32_t(row), d = c + 1;
+            if (r != 0) p.indices.insert(p.indices.end(), {a, c, b});
+            if (r != rings - 1) p.indices.insert(p.indices.end(), {b, c, d});
+        }
+    }
+    p.material = 0;
+    Scene scene;
+    scene.path = "sphere";
+    scene.primitives.push_back(std::move(p));
+    scene.materials.push_back(material);
+    scene.meshes.push_back({"sphere", {0}});
+    scene.instances.push_back({0, 0, glm::mat4(1.0f)});
+    scene.world_bounds = compute_world_bounds(scene);
+    return scene;
+}
+
+Material shiny() {
+    Material m;
+    m.diffuse = glm::vec3(0.7f, 0.5f, 0.3f);
+    m.specular = glm::vec3(0.5f);
+    m.shininess = 40.0f;
+    return m;
+}
+
+Config full_hd(bool specular) {
+    Config c;
+    c.width = 1920;
+    c.height = 1080;
+    c.camera.eye = glm::vec3(0.0f, 0.3f, 2.6f);
+    c.camera.target = glm::vec3(0.0f);
+    Light sun;
+    sun.type = LightType::directional;
+    sun.direction = glm::normalize(glm::vec3(-1.0f, -0.5f, -1.0f));
+    sun.specular = glm::vec3(specular ? 1.0f : 0.0f);
+    Light bulb;
+    bulb.type = LightType::point;
+    bulb.position = glm::vec3(2.0f, 1.0f, 2.0f);
+    bulb.diffuse = glm::vec3(0.3f, 0.4f, 0.9f);
+    bulb.specular = glm::vec3(specular ? 0.6f : 0.0f);
+    bulb.linear = 0.1f;
+    c.lights = {sun, bulb};
+    return c;
+}
+
+const Scene& mesh_100k() {
+    static const Scene scene = sphere_scene(224, 224, shiny());  // 99,904 triangles
+    return scene;
+}
+
+void BM_FrameBlinnPhong(benchmark::State& state) {
+    Config config = full_hd(true);
+    config.threads = int(state.range(0));
+    const RenderPlan plan = make_plan(mesh_100k(), config);
+    std::string kernel;
+    for (auto _ : state) {
+        RenderResult r = render(mesh_100k(), plan);
+        kernel = r.stats.kernel;
+        benchmark::DoNotOptimize(r.beauty.pixels.data());
+    }
+    state.SetLabel(kernel + ", " + std::to_string(mesh_100k().instanced_triangle_count()) + " triangles");
+}
+BENCHMARK(BM_FrameBlinnPhong)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->MinWarmUpTime(0.5)->MinTime(2.0);
+
+void BM_DiffuseOnly(benchmark::State& state) {
+    static const Scene scene = [] {
+        Material m = shiny();
+        m.specular = glm::vec3(0.0f);
+        return sphere_scene(224, 224, m);
+    }();
+    Config config = full_hd(false);
+    config.threads = 1;
+    config.kernel = state.range(0) ? KernelChoice::generic : KernelChoice::automatic;
+    const RenderPlan plan = make_plan(scene, config);
+    std::string kernel;
+    for (auto _ : state) {
+        RenderResult r = render(scene, plan);
+        kernel = r.stats.kernel;
+        benchmark::DoNotOptimize(r.beauty.pixels.data());
+    }
+    state.SetLabel(kernel);
+}
+BENCHMARK(BM_DiffuseOnly)->Arg(0)->Arg(1)->ArgName("generic")->Unit(benchmark::kMillisecond)->UseRealTime()->MinWarmUpTime(0.5)->MinTime(2.0);
+
+/// Prints the usual table, keeping each run's time for the ratios at the end.
+class RatioReporter : public benchmark::ConsoleReporter {
+public:
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& run : runs) {
+            if (run.run_type == Run::RT_Iteration || run.aggregate_name == "median") {
+                times_[run.run_name.function_name + "/" + run.run_name.args] = run.GetAdjustedRealTime();
+            }
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+    double time(const std::string& name) const {
+        auto it = times_.find(name);
+        return it == times_.end() ? 0.0 : it->second;
+    }
+
+private:
+    std::map<std::string, double> times_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    RatioReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    const double t1 = reporter.time("BM_FrameBlinnPhong/threads:1"), t2 = reporter.time("BM_FrameBlinnPhong/threads:2");
+    const double fast = reporter.time("BM_DiffuseOnly/generic:0"), generic = reporter.time("BM_DiffuseOnly/generic:1");
+    std::printf("\n1920x1080, %zu triangles, per-pixel Blinn-Phong, 2 lights:\n", mesh_100k().instanced_triangle_count());
+    std::printf("  frame time 1 thread   %8.1f ms\n  frame time 2 threads  %8.1f ms\n  thread speed-up       %8.2fx\n", t1, t2,
+                t2 > 0 ? t1 / t2 : 0.0);
+    std::printf("diffuse-only scene, 1 thread:\n  specialised / generic frame time  %.3f (generic is %.2fx slower)\n",
+                generic > 0 ? fast / generic : 0.0, fast > 0 ? generic / fast : 0.0);
+    benchmark::Shutdown();
+    return 0;
+}
