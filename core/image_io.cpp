@@ -16,8 +16,11 @@ std::filesystem::path temp_name_for(const std::filesystem::path& target) {
     // Hidden, in the same folder (so the rename is atomic), unique per process and
     // attempt, and ending in the real extension so tools that look at names still work.
     static std::mt19937_64 rng{std::random_device{}()};
-    const std::string name = "." + target.filename().string() + ".tmp" + std::to_string(rng() % 1000000000ULL) +
-                             target.extension().string();
+    // Built by appending: GCC 12 misreports `"." + std::string&&` (-Wrestrict, bug 105651).
+    std::string name = ".";
+    name += target.filename().string();
+    name += ".tmp" + std::to_string(rng() % 1000000000ULL);
+    name += target.extension().string();
     return target.parent_path() / name;
 }
 

@@ -59,8 +59,12 @@ TEST(Raster, SharedEdgeCoversEveryPixelExactlyOnce) {
                 }
                 const int n = both[std::size_t(y * w + x)];
                 interior += inside;
-                if (inside) ASSERT_EQ(n, 1) << "pixel " << x << "," << y << " trial " << trial;
-                if (outside) ASSERT_EQ(n, 0) << "pixel " << x << "," << y << " trial " << trial;
+                if (inside) {
+                    ASSERT_EQ(n, 1) << "pixel " << x << "," << y << " trial " << trial;
+                }
+                if (outside) {
+                    ASSERT_EQ(n, 0) << "pixel " << x << "," << y << " trial " << trial;
+                }
                 ASSERT_LE(n, 1);
             }
         }

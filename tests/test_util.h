@@ -35,7 +35,12 @@ inline CommandResult run(const std::string& command) {
     return r;
 }
 
-inline std::string quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+inline std::string quote(const std::filesystem::path& p) {
+    std::string q = "'";  // appended, not `"'" + string`: GCC 12 misreports that (-Wrestrict)
+    q += p.string();
+    q += "'";
+    return q;
+}
 
 inline std::string shade_command(const std::string& args) { return quote(SHADE_BINARY) + " " + args; }
 
