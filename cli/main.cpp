@@ -46,6 +46,53 @@ void print_info_text(const nlohmann::json& info) {
     }
 }
 
+/// The display and EXR options shared by render, convert and chart, as given.
+struct OutputFlags {
+    std::string hdr, display, transform, tonemap, compression, ocio_config, ocio_source;
+    std::vector<std::string> aovs;
+    float exposure = 0.0f;
+    int bits = 8;
+    bool half = false, dither = false, no_dither = false;
+};
+
+void add_display_flags(CLI::App* cmd, OutputFlags& f) {
+    cmd->add_option("--transform", f.transform,
+                    "Display transform: srgb (default), none, gamma:G, gamma:A,E,G (the display model I = A(V+E)^G), "
+                    "ocio:DISPLAY/VIEW or ocio:COLORSPACE");
+    cmd->add_option("--exposure", f.exposure, "Exposure in stops, applied to linear light before the transform");
+    cmd->add_option("--tonemap", f.tonemap, "none (default), reinhard or filmic")->check(CLI::IsMember({"none", "reinhard", "filmic"}));
+    cmd->add_option("--bits", f.bits, "Display image bits per channel: 8 (default) or 16")->check(CLI::IsMember({8, 16}));
+    cmd->add_flag("--dither", f.dither, "Dither before quantising (default for 8 bits)");
+    cmd->add_flag("--no-dither", f.no_dither, "Do not dither (default for 16 bits)");
+    cmd->add_option("--ocio-config", f.ocio_config, "OpenColorIO config for ocio: transforms (default $OCIO, else configs/ocio/config.ocio)");
+    cmd->add_option("--ocio-source", f.ocio_source, "Colour space of the linear pixels in the OCIO config (default scene_linear)");
+}
+
+void add_exr_flags(CLI::App* cmd, OutputFlags& f) {
+    cmd->add_flag("--half", f.half, "Write the EXR as half floats (values beyond 65504 are clamped, with a warning)");
+    cmd->add_option("--compression", f.compression, "EXR compression: zip (default), zips, piz, rle, pxr24, b44, dwaa, dwab, none");
+}
+
+/// The given flags as overrides of a config's output section.
+shade::Overrides overrides_from(const CLI::App* cmd, const OutputFlags& f) {
+    shade::Overrides o;
+    if (!f.hdr.empty()) o.hdr = f.hdr;
+    if (!f.display.empty()) o.display = f.display;
+    if (!f.transform.empty()) o.transform = f.transform;
+    if (!f.tonemap.empty()) o.tonemap = f.tonemap;
+    if (!f.compression.empty()) o.compression = f.compression;
+    if (!f.ocio_config.empty()) o.ocio_config = f.ocio_config;
+    if (!f.ocio_source.empty()) o.ocio_source = f.ocio_source;
+    if (cmd->count("--exposure")) o.exposure = f.exposure;
+    if (cmd->count("--bits")) o.bits = f.bits;
+    if (f.half) o.half = true;
+    if (f.dither && f.no_dither) throw shade::InputError("arguments", "--dither and --no-dither contradict each other");
+    if (f.dither) o.dither = true;
+    if (f.no_dither) o.dither = false;
+    if (!f.aovs.empty()) o.aovs = f.aovs;
+    return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,22 +104,24 @@ int main(int argc, char** argv) {
 
     // shade render
     shade::RenderJob job;
-    std::string config_path, shading, specular, stats_format;
+    std::string config_path, shading, specular, stats_format, precision, kernel;
     int width = 0, height = 0, threads = 0, samples = 1;
-    std::string precision, kernel;
-    std::string hdr, display, transform;
     bool quiet = false;
+    OutputFlags render_out;
     CLI::App* render = app.add_subcommand("render", "Render a scene to an EXR and a display image");
     render->add_option("scene", job.scene, "glTF 2.0 scene (.gltf or .glb)")->required();
     render->add_option("-c,--config", config_path, "Lighting config (.yaml, .yml or .json); built-in defaults when absent");
-    render->add_option("-o,--output", hdr, "HDR output (.exr); default out/<scene>.exr when no output is named");
-    render->add_option("--display", display, "Display output (.png, .jpg, .tif); default out/<scene>.png when no output is named");
-    render->add_option("--transform", transform, "Display transform: srgb (default), none, gamma:G");
+    render->add_option("-o,--output", render_out.hdr, "HDR output (.exr); default out/<scene>.exr when no output is named");
+    render->add_option("--display", render_out.display, "Display output (.png, .jpg, .tif); default out/<scene>.png when no output is named");
+    add_display_flags(render, render_out);
+    add_exr_flags(render, render_out);
+    render->add_option("--aov", render_out.aovs, "EXR layers besides beauty: ambient, diffuse, specular, emission, alpha, depth, normal")
+        ->delimiter(',');
     render->add_option("--width", width, "Image width in pixels (overrides image.width)");
     render->add_option("--height", height, "Image height in pixels (overrides image.height)");
+    render->add_option("--samples", samples, "Samples per pixel: 1, 4, 9, 16, ... 256 (overrides image.samples)");
     render->add_option("--shading", shading, "flat, gouraud or phong (overrides shading.mode)");
     render->add_option("--specular", specular, "phong, blinn, blinn-matched, blinn-normalized or none (overrides shading.specular)");
-    render->add_option("--samples", samples, "Samples per pixel: 1, 4, 9, 16, ... 256 (overrides image.samples)");
     render->add_option("--precision", precision, "float or double: the scalar the lighting is evaluated in")
         ->check(CLI::IsMember({"float", "double"}));
     render->add_option("--kernel", kernel, "auto (specialised to the scene) or generic")->check(CLI::IsMember({"auto", "generic"}));
@@ -86,6 +135,25 @@ int main(int argc, char** argv) {
     CLI::App* info = app.add_subcommand("info", "Describe a scene: nodes, meshes, counts, materials, cameras, lights, bounds");
     info->add_option("scene", info_scene, "glTF 2.0 scene (.gltf or .glb)")->required();
     info->add_flag("--json", info_json, "Print JSON instead of text");
+
+    // shade convert
+    std::string convert_in, convert_out;
+    OutputFlags convert_flags;
+    CLI::App* convert = app.add_subcommand("convert", "Apply a display transform to an existing EXR (no re-render)");
+    convert->add_option("input", convert_in, "Linear image to read (.exr)")->required();
+    convert->add_option("output", convert_out, "Display image to write (.png, .jpg, .tif)")->required();
+    add_display_flags(convert, convert_flags);
+
+    // shade chart
+    OutputFlags chart_flags;
+    int chart_width = 1024, chart_height = 256, chart_steps = 11;
+    CLI::App* chart = app.add_subcommand("chart", "Write the lecture's gamma test chart (linear vs perceptually even ramps)");
+    chart->add_option("-o,--output", chart_flags.hdr, "Linear chart (.exr)");
+    chart->add_option("--display", chart_flags.display, "Display chart (.png, ...); default out/gamma-chart.png when no output is named");
+    chart->add_option("--width", chart_width, "Width in pixels (default 1024)");
+    chart->add_option("--height", chart_height, "Height in pixels (default 256)");
+    chart->add_option("--steps", chart_steps, "Steps of the stepped ramps (default 11: 0, 0.1, ..., 1)");
+    add_display_flags(chart, chart_flags);
 
     try {
         app.parse(argc, argv);
@@ -101,8 +169,24 @@ int main(int argc, char** argv) {
             else print_info_text(description);
             return exit_ok;
         }
+        if (*convert) {
+            shade::OutputSettings settings;
+            shade::apply_output_overrides(overrides_from(convert, convert_flags), settings);
+            shade::convert_image(convert_in, convert_out, settings);
+            return exit_ok;
+        }
+        if (*chart) {
+            shade::OutputSettings settings;
+            shade::apply_output_overrides(overrides_from(chart, chart_flags), settings);
+            if (!settings.hdr && !settings.display) settings.display = "out/gamma-chart.png";
+            for (const auto& p : shade::write_gamma_chart(chart_width, chart_height, chart_steps, settings)) {
+                std::cerr << "shade: wrote " << p.string() << "\n";
+            }
+            return exit_ok;
+        }
         if (!config_path.empty()) job.config = config_path;
         shade::Overrides& o = job.overrides;
+        o = overrides_from(render, render_out);
         if (render->count("--width")) o.width = width;
         if (render->count("--height")) o.height = height;
         if (render->count("--threads")) o.threads = threads;
@@ -111,9 +195,6 @@ int main(int argc, char** argv) {
         if (!kernel.empty()) o.kernel = kernel == "generic" ? shade::KernelChoice::generic : shade::KernelChoice::automatic;
         if (!shading.empty()) o.shading = shade::parse_shading_mode(shading);
         if (!specular.empty()) o.specular = shade::parse_specular_model(specular);
-        if (!hdr.empty()) o.hdr = hdr;
-        if (!display.empty()) o.display = display;
-        if (!transform.empty()) o.transform = transform;
         const shade::JobResult result = shade::run_render_job(job);
         if (!quiet) {
             for (const std::string& w : result.warnings) std::cerr << "shade: warning: " << w << "\n";

@@ -1,5 +1,6 @@
 add_library(shade_core STATIC
   camera.cpp
+  chart.cpp
   colour.cpp
   config.cpp
   image_io.cpp
@@ -14,7 +15,9 @@ add_library(shade_core STATIC
   texture.cpp
 )
 target_include_directories(shade_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
+  # The OpenColorIO config `ocio:` transforms use when neither the config nor $OCIO names one.
+  SHADE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/configs/ocio/config.ocio")
 target_link_libraries(shade_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE shade_warnings TinyGLTF::TinyGLTF yaml-cpp OpenImageIO::OpenImageIO PkgConfig::OpenColorIO)

@@ -414,13 +414,43 @@ MaterialOverride read_material(const ConfigNode& n) {
 }
 
 void read_output(const ConfigNode& n, Config& c) {
-    Fields f(n, {"hdr", "display", "transform"});
-    if (auto* v = f["hdr"]) c.output.hdr = read_string(*v);
-    if (auto* v = f["display"]) c.output.display = read_string(*v);
+    Fields f(n, {"hdr", "display", "transform", "exposure", "tonemap", "half", "compression", "aovs", "bits", "dither",
+                 "ocio_config", "ocio_source"});
+    OutputSettings& o = c.output;
+    if (auto* v = f["hdr"]) o.hdr = read_string(*v);
+    if (auto* v = f["display"]) o.display = read_string(*v);
     if (auto* v = f["transform"]) {
         const std::string s = read_string(*v);
-        if (!c.output.transform.parse(s)) fail_at(*v, "expected a display transform (none, srgb, gamma:G with G > 0), got '" + s + "'");
+        if (!o.colour.transform.parse(s)) {
+            fail_at(*v, "expected a display transform (none, srgb, gamma:G, gamma:A,E,G, ocio:DISPLAY/VIEW or ocio:COLORSPACE), got '" + s + "'");
+        }
     }
+    if (auto* v = f["exposure"]) o.colour.exposure = float(read_number_in(*v, -100.0, 100.0, "from -100 to 100 stops"));
+    if (auto* v = f["tonemap"]) o.colour.tone_map = read_enum<ToneMap>(*v, {{"none", ToneMap::none}, {"reinhard", ToneMap::reinhard}, {"filmic", ToneMap::filmic}});
+    if (auto* v = f["half"]) o.half = read_bool(*v);
+    if (auto* v = f["compression"]) {
+        o.compression = read_string(*v);
+        if (!valid_exr_compression(o.compression)) {
+            fail_at(*v, "expected an EXR compression (none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab), got '" + o.compression + "'");
+        }
+    }
+    if (auto* v = f["aovs"]) {
+        if (v->kind != ConfigNode::Kind::sequence) fail_at(*v, "expected a list of AOV names, got " + describe(*v));
+        for (const ConfigNode& item : v->items) {
+            const std::string name = read_string(item);
+            bool known = false;
+            for (const char* a : aov_names) known |= name == a;
+            if (!known) fail_at(item, "expected an AOV name (ambient, diffuse, specular, emission, alpha, depth, normal), got '" + name + "'");
+            if (std::find(o.aovs.begin(), o.aovs.end(), name) == o.aovs.end()) o.aovs.push_back(name);
+        }
+    }
+    if (auto* v = f["bits"]) {
+        o.bits = read_int_in(*v, 8, 16);
+        if (o.bits != 8 && o.bits != 16) fail_at(*v, "expected 8 or 16, got " + v->text);
+    }
+    if (auto* v = f["dither"]) o.dither = read_bool(*v);
+    if (auto* v = f["ocio_config"]) o.colour.ocio_config = read_string(*v);
+    if (auto* v = f["ocio_source"]) o.colour.ocio_source = read_string(*v);
 }
 
 Config decode(const ConfigNode& root, const std::filesystem::path& name) {
@@ -452,7 +482,87 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     return c;
 }
 
+nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+nlohmann::json vec_json(const glm::vec4& v) { return {v.x, v.y, v.z, v.w}; }
+
+nlohmann::json light_json(const Light& l) {
+    nlohmann::json j = {{"type", to_string(l.type)}, {"name", l.name}, {"ambient", vec_json(l.ambient)},
+                        {"diffuse", vec_json(l.diffuse)}, {"specular", vec_json(l.specular)}};
+    if (l.positional()) {
+        j["position"] = vec_json(l.position);
+        j["falloff"] = l.falloff == Falloff::polynomial ? "polynomial" : "inverse_square";
+        if (l.falloff == Falloff::polynomial) {
+            j["attenuation"] = {{"constant", l.constant}, {"linear", l.linear}, {"quadratic", l.quadratic}};
+        } else {
+            j["range"] = l.range;
+        }
+    }
+    if (l.type != LightType::point) j["direction"] = vec_json(l.direction);
+    if (l.type == LightType::spot) {
+        if (l.spot_shape == SpotShape::gl_exponent) {
+            j["spot"] = {{"exponent", l.spot_exponent}, {"cutoff", l.spot_cutoff_deg}};
+        } else {
+            j["spot"] = {{"inner_cone", glm::degrees(l.inner_cone)}, {"outer_cone", glm::degrees(l.outer_cone)}};
+        }
+    }
+    return j;
+}
+
 }  // namespace
+
+nlohmann::json config_to_json(const Config& c) {
+    using nlohmann::json;
+    json camera = json::object();
+    if (c.camera.eye) camera["eye"] = vec_json(*c.camera.eye);
+    if (c.camera.target) camera["target"] = vec_json(*c.camera.target);
+    if (c.camera.up) camera["up"] = vec_json(*c.camera.up);
+    if (c.camera.fov_y_deg) camera["fov_y"] = *c.camera.fov_y_deg;
+    if (c.camera.znear) camera["near"] = *c.camera.znear;
+    if (c.camera.zfar) camera["far"] = *c.camera.zfar;
+    if (c.camera.projection) camera["projection"] = *c.camera.projection == Projection::perspective ? "perspective" : "orthographic";
+    if (c.camera.ortho_height) camera["ortho_height"] = *c.camera.ortho_height;
+    if (c.camera.gltf_camera) camera["gltf_camera"] = *c.camera.gltf_camera;
+    if (c.camera.frame_scene) camera["frame_scene"] = true;
+    json lights = json::array();
+    for (const Light& l : c.lights) lights.push_back(light_json(l));
+    json materials = json::object();
+    for (const auto& [name, m] : c.materials) {
+        json o = json::object();
+        if (m.ambient) o["ambient"] = vec_json(*m.ambient);
+        if (m.diffuse) o["diffuse"] = vec_json(*m.diffuse);
+        if (m.specular) o["specular"] = vec_json(*m.specular);
+        if (m.emission) o["emission"] = vec_json(*m.emission);
+        if (m.shininess) o["shininess"] = *m.shininess;
+        if (m.alpha) o["alpha"] = *m.alpha;
+        if (m.double_sided) o["double_sided"] = *m.double_sided;
+        if (m.shading) o["shading"] = to_string(*m.shading);
+        materials[name] = o;
+    }
+    const OutputSettings& o = c.output;
+    json output = {{"transform", o.colour.transform.name()},
+                   {"exposure", o.colour.exposure},
+                   {"tonemap", to_string(o.colour.tone_map)},
+                   {"half", o.half},
+                   {"compression", o.compression},
+                   {"aovs", o.aovs},
+                   {"bits", o.bits},
+                   {"dither", o.dithered()},
+                   {"ocio_source", o.colour.ocio_source}};
+    if (o.hdr) output["hdr"] = o.hdr->string();
+    if (o.display) output["display"] = o.display->string();
+    if (!o.colour.ocio_config.empty()) output["ocio_config"] = o.colour.ocio_config.string();
+    return {{"image", {{"width", c.width}, {"height", c.height}, {"background", vec_json(c.background)}, {"samples", c.samples}}},
+            {"camera", camera},
+            {"shading", {{"mode", to_string(c.shading)}, {"specular", to_string(c.specular)}, {"local_viewer", c.local_viewer},
+                         {"two_sided", c.two_sided}, {"flat", to_string(c.flat_source)}, {"precision", to_string(c.precision)},
+                         {"kernel", c.kernel == KernelChoice::generic ? "generic" : "auto"}}},
+            {"ambient", vec_json(c.global_ambient)},
+            {"lights", lights},
+            {"scene_lights", to_string(c.scene_lights)},
+            {"materials", materials},
+            {"output", output},
+            {"threads", c.threads}};
+}
 
 Config parse_config(const std::string& text, const std::filesystem::path& name) {
     const std::string file = name.string();
@@ -548,6 +658,13 @@ const char* to_string(SpecularModel model) {
 const char* to_string(FlatSource source) { return source == FlatSource::face ? "face" : "provoking"; }
 
 const char* to_string(Precision precision) { return precision == Precision::single ? "float" : "double"; }
+
+bool valid_exr_compression(const std::string& name) {
+    for (const char* c : {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "b44a", "dwaa", "dwab"}) {
+        if (name == c) return true;
+    }
+    return false;
+}
 
 bool valid_sample_count(int n) {
     for (int k = 1; k <= 16; ++k) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "core/colour.h"
 #include "core/lights.h"
@@ -44,11 +45,23 @@ struct MaterialOverride {
     std::optional<ShadingMode> shading;
 };
 
+/// The AOV layers an EXR can carry besides the beauty image.
+inline constexpr const char* aov_names[] = {"ambient", "diffuse", "specular", "emission", "alpha", "depth", "normal"};
+
 struct OutputSettings {
     std::optional<std::filesystem::path> hdr;      ///< EXR
-    std::optional<std::filesystem::path> display;  ///< PNG (or any 8-bit format OIIO writes)
-    DisplayTransform transform;
+    std::optional<std::filesystem::path> display;  ///< PNG, JPEG, TIFF (by extension)
+    DisplaySettings colour;                        ///< exposure, tone map, display transform
+    bool half = false;                  ///< EXR pixels as half floats (values over 65504 clamped)
+    std::string compression = "zip";    ///< EXR: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab
+    std::vector<std::string> aovs;      ///< extra EXR layers, from aov_names
+    int bits = 8;                       ///< display image: 8 or 16 bits per channel
+    std::optional<bool> dither;         ///< default: on for 8 bits, off for 16
+    bool dithered() const { return dither.value_or(bits == 8); }
 };
+
+/// The compressions an EXR can be written with.
+bool valid_exr_compression(const std::string& name);
 
 struct Config {
     std::filesystem::path source;  ///< the file read, empty for the built-in default
@@ -78,6 +91,10 @@ struct Config {
     OutputSettings output;
     int threads = 0;  ///< 0: one per hardware thread
 };
+
+/// The effective config as JSON in the config's own schema (every value, defaults
+/// included): what a render was made with, for EXR metadata and hashing.
+nlohmann::json config_to_json(const Config& config);
 
 /// Reads a config file (.yaml, .yml or .json). Throws InputError.
 Config load_config(const std::filesystem::path& path);

@@ -11,20 +11,22 @@
 #include "core/image.h"
 #include "core/plan.h"
 #include "core/raster.h"
+#include "core/render.h"
 #include "core/scene.h"
+#include "core/shading.h"
 
 namespace shade {
 
-/// What one vertex carries to the pixels. Gouraud's lit colour is split into the
-/// part a texture modulates (ambient + diffuse) and the part it does not
-/// (emission + specular), as GL's separate specular colour does.
+/// What one vertex carries to the pixels. Gouraud's lighting keeps its four
+/// terms apart: the texture modulates ambient and diffuse only (GL's separate
+/// specular colour), and each term is an AOV of its own.
 struct Varyings {
     glm::vec3 world{0.0f};
     glm::vec3 normal{0.0f};
     glm::vec2 uv{0.0f};
     glm::vec4 color{1.0f};
-    glm::vec3 lit_modulated{0.0f}, lit_added{0.0f};    ///< Gouraud, front side
-    glm::vec3 back_modulated{0.0f}, back_added{0.0f};  ///< Gouraud, back side (two-sided)
+    LightingTerms<float> lit;       ///< Gouraud, front side
+    LightingTerms<float> lit_back;  ///< Gouraud, back side (two-sided)
 };
 
 Varyings lerp(const Varyings& a, const Varyings& b, float t);
@@ -42,10 +44,9 @@ struct Draw {
     std::uint32_t first_vertex = 0;
 };
 
-/// Flat shading's per-triangle colour (split as in Varyings).
+/// Flat shading's per-triangle lighting (split as in Varyings).
 struct Face {
-    glm::vec3 lit_modulated{0.0f}, lit_added{0.0f};
-    glm::vec3 back_modulated{0.0f}, back_added{0.0f};
+    LightingTerms<float> lit, lit_back;
 };
 
 struct Frame {
@@ -65,8 +66,9 @@ struct TileVisibility {
     const glm::i64vec2* sample_offsets = nullptr;
 };
 
-/// Shades the visible samples of one tile and writes the resolved pixels.
-using TileShader = void (*)(const Frame& frame, const TileVisibility& tile, Image& image);
+/// Shades the visible samples of one tile and writes the resolved pixels (and the
+/// AOVs, when `aovs` is not null).
+using TileShader = void (*)(const Frame& frame, const TileVisibility& tile, Image& image, AovImages* aovs);
 
 struct PixelKernel {
     TileShader shade = nullptr;
@@ -74,7 +76,8 @@ struct PixelKernel {
 };
 
 /// The kernel specialised for exactly the frame's features (or the generic one
-/// when the plan asks for it, the modes are mixed, or precision is double).
-PixelKernel select_kernel(const Frame& frame);
+/// when the plan asks for it, the modes are mixed, precision is double, or AOVs
+/// are written).
+PixelKernel select_kernel(const Frame& frame, bool aovs);
 
 }  // namespace shade

@@ -1,5 +1,6 @@
 #include "core/image_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -32,12 +33,13 @@ void ensure_parent(const std::filesystem::path& path) {
     if (ec) throw RuntimeFailure(stage, path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
 }
 
+/// Writes `pixels` (in `data_format`; OpenImageIO converts to the spec's format).
 void write_with_oiio(const std::filesystem::path& target, const std::filesystem::path& temp, const OIIO::ImageSpec& spec,
-                     const void* pixels) {
+                     OIIO::TypeDesc data_format, const void* pixels) {
     auto out = OIIO::ImageOutput::create(target.string());
     if (!out) throw RuntimeFailure(stage, target.string() + ": no image format writes this extension: " + OIIO::geterror());
     if (!out->open(temp.string(), spec)) throw RuntimeFailure(stage, target.string() + ": " + out->geterror());
-    const bool ok = out->write_image(spec.format, pixels);
+    const bool ok = out->write_image(data_format, pixels);
     const bool closed = out->close();
     if (!ok || !closed) {
         std::error_code ec;
@@ -68,41 +70,93 @@ void PendingFile::commit() {
     committed_ = true;
 }
 
-PendingFile write_exr(const std::filesystem::path& path, const Image& image, const std::map<std::string, std::string>& metadata) {
+PendingFile write_exr(const std::filesystem::path& path, const Image& image, const std::vector<ExrLayer>& layers,
+                      const std::map<std::string, std::string>& metadata, const ExrOptions& options, ExrReport* report) {
     ensure_parent(path);
     PendingFile file(path);
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT);
+    std::size_t channels = 4;
+    for (const ExrLayer& l : layers) channels += l.channels.size();
+    OIIO::ImageSpec spec(image.width, image.height, int(channels), options.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B", "A"};
+    for (const ExrLayer& l : layers) {
+        for (const std::string& c : l.channels) spec.channelnames.push_back(l.name + "." + c);
+    }
     spec.alpha_channel = 3;
-    spec.attribute("compression", "zip");
+    spec.attribute("compression", options.compression);
     spec.attribute("oiio:ColorSpace", "lin_rec709");
     for (const auto& [key, value] : metadata) spec.attribute(key, value);
-    std::vector<float> pixels(std::size_t(image.width) * std::size_t(image.height) * 4);
-    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-        const glm::vec4& p = image.pixels[i];
-        pixels[4 * i + 0] = p.r * p.a;
-        pixels[4 * i + 1] = p.g * p.a;
-        pixels[4 * i + 2] = p.b * p.a;
-        pixels[4 * i + 3] = p.a;
+    const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
+    std::vector<float> data(pixels * channels);
+    for (std::size_t i = 0; i < pixels; ++i) {
+        float* out = &data[i * channels];
+        for (int c = 0; c < 4; ++c) out[c] = image.pixels[i][c];
+        std::size_t k = 4;
+        for (const ExrLayer& l : layers) {
+            for (std::size_t c = 0; c < l.channels.size(); ++c) out[k++] = l.values[i * l.channels.size() + c];
+        }
     }
-    write_with_oiio(path, file.temp_path(), spec, pixels.data());
+    if (options.half) {
+        // Half holds at most 65504: clamp finite values beyond it rather than let the
+        // conversion turn them into inf, and say how many there were.
+        constexpr float half_max = 65504.0f;
+        std::size_t clamped = 0;
+        for (float& v : data) {
+            if (std::isfinite(v) && std::abs(v) > half_max) {
+                v = std::copysign(half_max, v);
+                ++clamped;
+            }
+        }
+        if (report) report->clamped_to_half = clamped;
+    }
+    write_with_oiio(path, file.temp_path(), spec, OIIO::TypeDesc::FLOAT, data.data());
     return file;
 }
 
-PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayTransform& transform) {
+PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
+                          const DisplayOptions& options) {
     ensure_parent(path);
     PendingFile file(path);
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    spec.alpha_channel = 3;
-    spec.attribute("oiio:ColorSpace", transform.kind == TransformKind::srgb ? "sRGB" : transform.name());
-    std::vector<std::uint8_t> pixels(std::size_t(image.width) * std::size_t(image.height) * 4);
-    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
+    std::vector<float> rgb(pixels * 3);
+    std::vector<float> alpha(pixels);
+    for (std::size_t i = 0; i < pixels; ++i) {
         const glm::vec4& p = image.pixels[i];
-        for (int c = 0; c < 3; ++c) pixels[4 * i + std::size_t(c)] = std::uint8_t(std::lround(transform.apply(p[c]) * 255.0f));
         const float a = std::isnan(p.a) ? 0.0f : std::clamp(p.a, 0.0f, 1.0f);
-        pixels[4 * i + 3] = std::uint8_t(std::lround(a * 255.0f));
+        // Display files hold straight (unassociated) colour.
+        const float inv = a > 0.0f ? 1.0f / a : 0.0f;
+        for (int c = 0; c < 3; ++c) rgb[3 * i + std::size_t(c)] = a > 0.0f ? p[c] * inv : 0.0f;
+        alpha[i] = a;
     }
-    write_with_oiio(path, file.temp_path(), spec, pixels.data());
+    pipeline.apply(rgb.data(), pixels);
+    std::vector<float> codes(pixels * 4);
+    for (std::size_t i = 0; i < pixels; ++i) {
+        for (int c = 0; c < 3; ++c) codes[4 * i + std::size_t(c)] = rgb[3 * i + std::size_t(c)];
+        codes[4 * i + 3] = alpha[i];
+    }
+    const std::string ext = path.extension().string();
+    const bool jpeg = ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG";
+    const int bits = jpeg ? 8 : options.bits;
+    const int channels = jpeg ? 3 : 4;  // JPEG has no alpha
+    std::vector<float> packed = codes;
+    if (jpeg) {
+        packed.resize(pixels * 3);
+        for (std::size_t i = 0; i < pixels; ++i) {
+            for (int c = 0; c < 3; ++c) packed[3 * i + std::size_t(c)] = codes[4 * i + std::size_t(c)];
+        }
+    }
+    const std::vector<std::uint16_t> q = quantise(packed, image.width, channels, bits, options.dither);
+    OIIO::ImageSpec spec(image.width, image.height, channels, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+    if (channels == 4) spec.alpha_channel = 3;
+    spec.attribute("oiio:ColorSpace", pipeline.output_colorspace());
+    if (pipeline.settings().transform.kind == TransformKind::gamma) {
+        spec.attribute("oiio:Gamma", float(pipeline.settings().transform.model.gamma));
+    }
+    if (bits == 16) {
+        write_with_oiio(path, file.temp_path(), spec, OIIO::TypeDesc::UINT16, q.data());
+    } else {
+        std::vector<std::uint8_t> bytes(q.begin(), q.end());
+        write_with_oiio(path, file.temp_path(), spec, OIIO::TypeDesc::UINT8, bytes.data());
+    }
     return file;
 }
 
@@ -122,6 +176,26 @@ Image read_image(const std::filesystem::path& path) {
         if (n == 1) p = glm::vec4(p.r, p.r, p.r, 1.0f);
     }
     return image;
+}
+
+DisplayFile read_display(const std::filesystem::path& path) {
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) throw InputError("input", path.string() + ": " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    DisplayFile f;
+    f.width = spec.width;
+    f.height = spec.height;
+    f.channels = spec.nchannels;
+    f.bits = spec.format == OIIO::TypeDesc::UINT16 ? 16 : 8;
+    f.colorspace = spec.get_string_attribute("oiio:ColorSpace");
+    f.codes.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT16, f.codes.data())) {
+        throw InputError("input", path.string() + ": " + in->geterror());
+    }
+    if (f.bits == 8) {
+        for (auto& c : f.codes) c = std::uint16_t(c / 257);  // OIIO widened 8 to 16 bits as c·257
+    }
+    return f;
 }
 
 bool can_write_image(const std::filesystem::path& path) {

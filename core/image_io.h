@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/colour.h"
 #include "core/image.h"
@@ -32,17 +33,53 @@ private:
     bool committed_ = false;
 };
 
-/// Float32 RGBA linear EXR with string metadata. The pixels are premultiplied
-/// by alpha as EXR expects. Throws RuntimeFailure naming the file on failure.
-PendingFile write_exr(const std::filesystem::path& path, const Image& image,
-                      const std::map<std::string, std::string>& metadata);
+/// Extra channels of an EXR: `channels` values per pixel named `<layer>.<name>`.
+struct ExrLayer {
+    std::string name;                    ///< e.g. "diffuse"
+    std::vector<std::string> channels;   ///< e.g. {"R", "G", "B"}
+    std::vector<float> values;           ///< interleaved, channels.size() per pixel
+};
 
-/// 8-bit display image (format from the extension: .png, .jpg, .tif, ...) through
-/// the display transform. Throws RuntimeFailure naming the file on failure.
-PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayTransform& transform);
+struct ExrOptions {
+    bool half = false;
+    std::string compression = "zip";
+};
 
-/// Reads any image OpenImageIO reads as linear float RGBA (tests and `convert`).
+/// What writing an EXR did that the user should know.
+struct ExrReport {
+    std::size_t clamped_to_half = 0;  ///< values over 65504 written as ±65504 (half only)
+};
+
+/// Linear RGBA EXR (premultiplied, as EXR expects, which is how the framebuffer
+/// holds it) plus AOV layers and string metadata. With `half`, finite values
+/// beyond ±65504 are clamped to the largest half (never written as inf) and
+/// counted in the report; inf and NaN stay what they are. Throws RuntimeFailure
+/// naming the file on failure.
+PendingFile write_exr(const std::filesystem::path& path, const Image& image, const std::vector<ExrLayer>& layers,
+                      const std::map<std::string, std::string>& metadata, const ExrOptions& options,
+                      ExrReport* report = nullptr);
+
+struct DisplayOptions {
+    int bits = 8;        ///< 8 or 16 (JPEG: 8 only)
+    bool dither = true;  ///< triangular dither before quantisation
+};
+
+/// Display image (format from the extension: .png, .jpg, .tif, ...) through the
+/// display pipeline; premultiplied pixels are un-premultiplied first, and the file
+/// is tagged with the colour space. Throws RuntimeFailure naming the file on failure.
+PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
+                          const DisplayOptions& options);
+
+/// Reads any image OpenImageIO reads as float RGBA, as stored (tests and `convert`).
 Image read_image(const std::filesystem::path& path);
+
+/// A display image as written: 8- or 16-bit codes, channels per pixel, and its tags.
+struct DisplayFile {
+    int width = 0, height = 0, channels = 0, bits = 0;
+    std::vector<std::uint16_t> codes;
+    std::string colorspace;
+};
+DisplayFile read_display(const std::filesystem::path& path);
 
 /// Whether OpenImageIO can write a file with this name's extension.
 bool can_write_image(const std::filesystem::path& path);

@@ -1,7 +1,11 @@
 #include "core/job.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 
+#include "core/chart.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/plan.h"
@@ -33,12 +37,47 @@ Config resolve_config(const RenderJob& job) {
     if (o.kernel) config.kernel = *o.kernel;
     if (o.shading) config.shading = *o.shading;
     if (o.specular) config.specular = *o.specular;
-    if (o.hdr) config.output.hdr = *o.hdr;
-    if (o.display) config.output.display = *o.display;
-    if (o.transform && !config.output.transform.parse(*o.transform)) {
-        throw InputError("arguments", "--transform: expected none, srgb or gamma:G with G > 0, got '" + *o.transform + "'");
-    }
+    apply_output_overrides(o, config.output);
     return config;
+}
+
+void apply_output_overrides(const Overrides& o, OutputSettings& out) {
+    if (o.hdr) out.hdr = *o.hdr;
+    if (o.display) out.display = *o.display;
+    if (o.transform && !out.colour.transform.parse(*o.transform)) {
+        throw InputError("arguments", "--transform: expected none, srgb, gamma:G, gamma:A,E,G, ocio:DISPLAY/VIEW or ocio:COLORSPACE, got '" +
+                                          *o.transform + "'");
+    }
+    if (o.tonemap && !parse_tone_map(*o.tonemap, out.colour.tone_map)) {
+        throw InputError("arguments", "--tonemap: expected none, reinhard or filmic, got '" + *o.tonemap + "'");
+    }
+    if (o.exposure) {
+        if (!(std::abs(*o.exposure) <= 100.0f)) throw InputError("arguments", "--exposure: expected -100 to 100 stops");
+        out.colour.exposure = *o.exposure;
+    }
+    if (o.compression) {
+        if (!valid_exr_compression(*o.compression)) {
+            throw InputError("arguments", "--compression: expected none, zip, zips, piz, rle, pxr24, b44, dwaa or dwab, got '" + *o.compression + "'");
+        }
+        out.compression = *o.compression;
+    }
+    if (o.half) out.half = *o.half;
+    if (o.dither) out.dither = *o.dither;
+    if (o.bits) {
+        if (*o.bits != 8 && *o.bits != 16) throw InputError("arguments", "--bits: expected 8 or 16, got " + std::to_string(*o.bits));
+        out.bits = *o.bits;
+    }
+    if (o.aovs) {
+        out.aovs.clear();
+        for (const std::string& name : *o.aovs) {
+            bool known = false;
+            for (const char* a : aov_names) known |= name == a;
+            if (!known) throw InputError("arguments", "--aov: expected ambient, diffuse, specular, emission, alpha, depth or normal, got '" + name + "'");
+            if (std::find(out.aovs.begin(), out.aovs.end(), name) == out.aovs.end()) out.aovs.push_back(name);
+        }
+    }
+    if (o.ocio_config) out.colour.ocio_config = *o.ocio_config;
+    if (o.ocio_source) out.colour.ocio_source = *o.ocio_source;
 }
 
 void default_outputs(const std::filesystem::path& scene, OutputSettings& output) {
@@ -47,8 +86,6 @@ void default_outputs(const std::filesystem::path& scene, OutputSettings& output)
     output.hdr = std::filesystem::path("out") / (stem + ".exr");
     output.display = std::filesystem::path("out") / (stem + ".png");
 }
-
-namespace {
 
 void check_outputs(const OutputSettings& output) {
     if (output.hdr && output.hdr->extension() != ".exr") {
@@ -60,9 +97,76 @@ void check_outputs(const OutputSettings& output) {
     if (output.hdr && output.display && *output.hdr == *output.display) {
         throw InputError("arguments", output.hdr->string() + ": the HDR and display outputs are the same file");
     }
+    if (!output.aovs.empty() && !output.hdr) {
+        throw InputError("arguments", "AOVs are EXR layers: name an EXR output (-o or output.hdr) to write them");
+    }
+    if (output.display) {
+        const std::string ext = output.display->extension().string();
+        if (output.bits == 16 && (ext == ".jpg" || ext == ".jpeg")) {
+            throw InputError("arguments", output.display->string() + ": JPEG holds 8 bits only; use .png or .tif for 16");
+        }
+    }
 }
 
-}  // namespace
+std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResult& render) {
+    std::vector<ExrLayer> layers;
+    if (!render.aovs) return layers;
+    const AovImages& a = *render.aovs;
+    const std::size_t n = a.coverage.size();
+    auto rgb = [&](const std::string& name, const Image& image) {
+        ExrLayer l{name, {"R", "G", "B"}, std::vector<float>(n * 3)};
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int c = 0; c < 3; ++c) l.values[3 * i + std::size_t(c)] = image.pixels[i][c];
+        }
+        return l;
+    };
+    for (const std::string& name : output.aovs) {
+        if (name == "ambient") layers.push_back(rgb(name, a.ambient));
+        else if (name == "diffuse") layers.push_back(rgb(name, a.diffuse));
+        else if (name == "specular") layers.push_back(rgb(name, a.specular));
+        else if (name == "emission") layers.push_back(rgb(name, a.emission));
+        else if (name == "normal") {
+            ExrLayer l = rgb(name, a.normal);
+            l.channels = {"X", "Y", "Z"};
+            layers.push_back(std::move(l));
+        } else if (name == "depth") {
+            layers.push_back({name, {"Z"}, a.depth});
+        } else if (name == "alpha") {
+            layers.push_back({name, {"A"}, a.coverage});
+        }
+    }
+    return layers;
+}
+
+void convert_image(const std::filesystem::path& input, const std::filesystem::path& output, const OutputSettings& settings) {
+    OutputSettings check = settings;
+    check.display = output;
+    check.hdr.reset();
+    check_outputs(check);
+    const DisplayPipeline pipeline(settings.colour);
+    const Image image = read_image(input);
+    PendingFile file = write_display(output, image, pipeline, {settings.bits, settings.dithered()});
+    file.commit();
+}
+
+std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings) {
+    if (width < 2 || width > 65536 || height < 4 || height > 65536) {
+        throw InputError("arguments", "chart: expected a size from 2×4 to 65536×65536");
+    }
+    if (steps < 2 || steps > 4096) throw InputError("arguments", "chart: --steps: expected 2 to 4096");
+    check_outputs(settings);
+    const DisplayPipeline pipeline(settings.colour);
+    const Image chart = make_gamma_chart(width, height, steps);
+    std::vector<PendingFile> pending;
+    if (settings.hdr) pending.push_back(write_exr(*settings.hdr, chart, {}, {{"shade:version", SHADE_VERSION}}, {settings.half, settings.compression}));
+    if (settings.display) pending.push_back(write_display(*settings.display, chart, pipeline, {settings.bits, settings.dithered()}));
+    std::vector<std::filesystem::path> written;
+    for (PendingFile& f : pending) {
+        f.commit();
+        written.push_back(f.target());
+    }
+    return written;
+}
 
 JobResult run_render_job(const RenderJob& job) {
     const auto start = std::chrono::steady_clock::now();
@@ -70,10 +174,14 @@ JobResult run_render_job(const RenderJob& job) {
     default_outputs(job.scene, config.output);
     check_outputs(config.output);
 
+    // Built before rendering so a bad OpenColorIO config, display or view fails first.
+    const DisplayPipeline pipeline(config.output.colour);
+
     Scene scene = load_gltf(job.scene);
     JobResult result;
     result.warnings = apply_material_overrides(config, scene);
-    const RenderPlan plan = make_plan(scene, config);
+    RenderPlan plan = make_plan(scene, config);
+    plan.aovs = !config.output.aovs.empty();
     result.warnings.insert(result.warnings.end(), plan.warnings.begin(), plan.warnings.end());
 
     result.render = render(scene, plan);
@@ -81,19 +189,32 @@ JobResult run_render_job(const RenderJob& job) {
     result.stats["scene"] = job.scene.string();
     result.stats["config"] = job.config ? job.config->string() : "built-in defaults";
 
-    std::map<std::string, std::string> metadata = {
+    char render_ms[32];
+    std::snprintf(render_ms, sizeof render_ms, "%.3f", result.render.stats.total_ms);
+    const std::map<std::string, std::string> metadata = {
         {"shade:version", SHADE_VERSION},
         {"shade:scene", job.scene.string()},
-        {"shade:config", config.source.empty() ? "built-in defaults" : config.source.string()},
-        {"shade:shading", to_string(plan.shading)},
-        {"shade:specular", to_string(plan.params.specular)},
+        {"shade:config_file", config.source.empty() ? "built-in defaults" : config.source.string()},
+        {"shade:config", config_to_json(config).dump()},
+        {"shade:render_time_ms", render_ms},
+        {"shade:kernel", result.render.stats.kernel},
         {"shade:features", features_json(plan.features).dump()},
+        {"shade:colorspace", "lin_rec709 (scene-linear Rec.709 primaries, D65), premultiplied alpha"},
     };
-    // Both files are written under temporary names first; neither appears unless both succeed.
+    // Every file is written under a temporary name first; none appears unless all succeed.
     std::vector<PendingFile> pending;
-    if (config.output.hdr) pending.push_back(write_exr(*config.output.hdr, result.render.beauty, metadata));
+    if (config.output.hdr) {
+        ExrReport report;
+        pending.push_back(write_exr(*config.output.hdr, result.render.beauty, aov_layers(config.output, result.render), metadata,
+                                    {config.output.half, config.output.compression}, &report));
+        if (report.clamped_to_half > 0) {
+            result.warnings.push_back(config.output.hdr->string() + ": " + std::to_string(report.clamped_to_half) +
+                                      " values beyond half's range were clamped to ±65504");
+        }
+    }
     if (config.output.display) {
-        pending.push_back(write_display(*config.output.display, result.render.beauty, config.output.transform));
+        pending.push_back(write_display(*config.output.display, result.render.beauty, pipeline,
+                                        {config.output.bits, config.output.dithered()}));
     }
     for (PendingFile& f : pending) {
         f.commit();

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config.h"
+#include "core/image_io.h"
 #include "core/render.h"
 
 namespace shade {
@@ -23,7 +24,13 @@ struct Overrides {
     std::optional<ShadingMode> shading;
     std::optional<SpecularModel> specular;
     std::optional<std::filesystem::path> hdr, display;
-    std::optional<std::string> transform;
+    std::optional<std::string> transform, tonemap, compression;
+    std::optional<float> exposure;
+    std::optional<bool> half, dither;
+    std::optional<int> bits;
+    std::optional<std::vector<std::string>> aovs;
+    std::optional<std::filesystem::path> ocio_config;
+    std::optional<std::string> ocio_source;
 };
 
 struct RenderJob {
@@ -43,9 +50,26 @@ struct JobResult {
 /// Throws InputError on a bad config or override.
 Config resolve_config(const RenderJob& job);
 
+/// Applies the output and colour overrides (paths, transform, exposure, ...).
+/// Throws InputError for a bad value.
+void apply_output_overrides(const Overrides& overrides, OutputSettings& output);
+
 /// Where outputs go when neither the config nor the overrides name any:
 /// out/<scene stem>.exr and out/<scene stem>.png.
 void default_outputs(const std::filesystem::path& scene, OutputSettings& output);
+
+/// Checks the output names and options before anything is rendered. Throws InputError.
+void check_outputs(const OutputSettings& output);
+
+/// The AOV layers the config asks for, from a render that made them.
+std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResult& render);
+
+/// `shade convert`: an existing image (EXR) through a display pipeline to a display
+/// file, so colour experiments need no re-render. Throws InputError / RuntimeFailure.
+void convert_image(const std::filesystem::path& input, const std::filesystem::path& output, const OutputSettings& settings);
+
+/// `shade chart`: the gamma test chart as a linear EXR and/or a display image.
+std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings);
 
 /// Runs the job. Every input is checked before the render starts, and outputs
 /// appear only when all of them were written. Throws InputError / RuntimeFailure.

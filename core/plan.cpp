@@ -25,7 +25,7 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     RenderPlan plan;
     plan.width = config.width;
     plan.height = config.height;
-    plan.background = config.background;
+    plan.background = glm::vec4(glm::vec3(config.background) * config.background.a, config.background.a);
     plan.view = resolve_camera(scene, config.camera, float(config.width) / float(config.height));
     plan.shading = config.shading;
     plan.two_sided = config.two_sided;

@@ -30,7 +30,7 @@ struct Features {
 
 struct RenderPlan {
     int width = 0, height = 0;
-    glm::vec4 background{0.0f};
+    glm::vec4 background{0.0f};  ///< premultiplied by its alpha
     ViewSetup view;
     ShadingMode shading = ShadingMode::phong;
     bool two_sided = false;  ///< the config's switch; double-sided materials add to it
@@ -38,6 +38,7 @@ struct RenderPlan {
     Precision precision = Precision::single;
     KernelChoice kernel = KernelChoice::automatic;
     int samples = 1;
+    bool aovs = false;  ///< write the per-term and geometry images
     std::vector<Light> lights;
     std::string light_source;  ///< where the lights came from
     LightSet<float> lights_f;   ///< the lights grouped by type, for float shading

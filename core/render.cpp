@@ -35,12 +35,6 @@ glm::vec3 safe_normalize(const glm::vec3& v) {
     return len > 0.0f && std::isfinite(len) ? v / len : glm::vec3(0.0f);
 }
 
-/// The lighting split as the vertex and face colours carry it.
-void store_lighting(const LightingTerms<float>& t, glm::vec3& modulated, glm::vec3& added) {
-    modulated = t.ambient + t.diffuse;
-    added = t.emission + t.specular;
-}
-
 class Renderer {
 public:
     Renderer(const Scene& scene, const RenderPlan& plan) : scene_(scene), plan_(plan) { frame_.plan = &plan; }
@@ -60,7 +54,8 @@ public:
         const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height);
         result.stats.setup_ms = ms_since(t);
 
-        const PixelKernel kernel = select_kernel(frame_);
+        const PixelKernel kernel = select_kernel(frame_, plan_.aovs);
+        if (plan_.aovs) result.aovs = std::make_shared<AovImages>(plan_.width, plan_.height);
         result.stats.kernel = kernel.name;
         rasterise_and_shade(bins, kernel, result);
         result.stats.total_ms = ms_since(start);
@@ -114,8 +109,8 @@ private:
                 frame_.clip[d.first_vertex + i] = plan_.view.clip_from_world * world;
                 if (!lit) continue;
                 const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(v.color));
-                store_lighting(light(v.world, v.normal, m), v.lit_modulated, v.lit_added);
-                if (d.two_sided) store_lighting(light(v.world, -v.normal, m), v.back_modulated, v.back_added);
+                v.lit = light(v.world, v.normal, m);
+                if (d.two_sided) v.lit_back = light(v.world, -v.normal, m);
             }
         });
     }
@@ -125,10 +120,8 @@ private:
     Face make_face(const Draw& d, const Varyings& a, const Varyings& b, const Varyings& provoking) const {
         Face f;
         if (plan_.flat_source == FlatSource::provoking) {
-            f.lit_modulated = provoking.lit_modulated;
-            f.lit_added = provoking.lit_added;
-            f.back_modulated = provoking.back_modulated;
-            f.back_added = provoking.back_added;
+            f.lit = provoking.lit;
+            f.lit_back = provoking.lit_back;
             return f;
         }
         const Varyings& c = provoking;
@@ -137,8 +130,8 @@ private:
         const glm::vec4 colour = (a.color + b.color + c.color) / 3.0f;
         const glm::vec3 centroid = (a.world + b.world + c.world) / 3.0f;
         const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(colour));
-        store_lighting(light(centroid, normal, m), f.lit_modulated, f.lit_added);
-        if (d.two_sided) store_lighting(light(centroid, -normal, m), f.back_modulated, f.back_added);
+        f.lit = light(centroid, normal, m);
+        if (d.two_sided) f.lit_back = light(centroid, -normal, m);
         return f;
     }
 
@@ -238,7 +231,7 @@ private:
             }
             auto t1 = Clock::now();
             vis.owner = owner.data();
-            kernel.shade(frame_, vis, image);
+            kernel.shade(frame_, vis, image, result.aovs.get());
             std::uint64_t visible = 0;
             for (std::int32_t o : owner) visible += o >= 0;
             fragments[tile] = covered;

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <vector>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -24,8 +27,23 @@ struct RenderStats {
     std::string kernel;
 };
 
+/// Per-pixel images of the equation's terms and of the geometry, filled when the
+/// plan asks for AOVs. Terms are averaged over all samples (a sample that sees the
+/// background adds 0), so beauty = Σ terms + (1 − coverage) · background.
+struct AovImages {
+    Image ambient, diffuse, specular, emission;
+    Image normal;                ///< world-space shading normal, averaged over covered samples
+    std::vector<float> depth;    ///< eye-space depth of the nearest covered sample (inf: none)
+    std::vector<float> coverage; ///< fraction of samples covered
+    explicit AovImages(int w = 0, int h = 0)
+        : ambient(w, h), diffuse(w, h), specular(w, h), emission(w, h), normal(w, h),
+          depth(std::size_t(w) * std::size_t(h), std::numeric_limits<float>::infinity()),
+          coverage(std::size_t(w) * std::size_t(h), 0.0f) {}
+};
+
 struct RenderResult {
-    Image beauty;
+    Image beauty;  ///< premultiplied linear RGBA
+    std::shared_ptr<AovImages> aovs;  ///< when the plan asked for them
     RenderStats stats;
 };
 

@@ -10,16 +10,31 @@
 
 namespace shade {
 
+namespace {
+
+LightingTerms<float> mix(const LightingTerms<float>& a, const LightingTerms<float>& b, float t) {
+    return {glm::mix(a.emission, b.emission, t), glm::mix(a.ambient, b.ambient, t), glm::mix(a.diffuse, b.diffuse, t),
+            glm::mix(a.specular, b.specular, t)};
+}
+
+template <typename W>
+LightingTerms<float> interpolate_terms(const W& w, const LightingTerms<float>& a, const LightingTerms<float>& b,
+                                       const LightingTerms<float>& c) {
+    const float x = float(w.x), y = float(w.y), z = float(w.z);
+    return {x * a.emission + y * b.emission + z * c.emission, x * a.ambient + y * b.ambient + z * c.ambient,
+            x * a.diffuse + y * b.diffuse + z * c.diffuse, x * a.specular + y * b.specular + z * c.specular};
+}
+
+}  // namespace
+
 Varyings lerp(const Varyings& a, const Varyings& b, float t) {
     Varyings r;
     r.world = glm::mix(a.world, b.world, t);
     r.normal = glm::mix(a.normal, b.normal, t);
     r.uv = glm::mix(a.uv, b.uv, t);
     r.color = glm::mix(a.color, b.color, t);
-    r.lit_modulated = glm::mix(a.lit_modulated, b.lit_modulated, t);
-    r.lit_added = glm::mix(a.lit_added, b.lit_added, t);
-    r.back_modulated = glm::mix(a.back_modulated, b.back_modulated, t);
-    r.back_added = glm::mix(a.back_added, b.back_added, t);
+    r.lit = mix(a.lit, b.lit, t);
+    r.lit_back = mix(a.lit_back, b.lit_back, t);
     return r;
 }
 
@@ -52,7 +67,14 @@ const LightingParams<T>& params_of(const RenderPlan& plan) {
     else return plan.params_d;
 }
 
-template <typename T, int Mode, int Model, int Local, int Inputs>
+/// What one sample contributes: the four terms, and for the AOVs its normal and depth.
+struct Sample {
+    LightingTerms<float> terms;
+    glm::vec3 normal{0.0f};
+    float depth = 0.0f;
+};
+
+template <typename T, int Mode, int Model, int Local, int Inputs, bool Aovs = false>
 struct Kernel {
     static constexpr bool static_lighting = Model != dynamic && Local != dynamic;
     using Options = std::conditional_t<static_lighting, StaticLighting<SpecularModel(Model < 0 ? 0 : Model), Local == 1>,
@@ -68,7 +90,7 @@ struct Kernel {
         else return (Inputs & input_vertex_color) && !d.primitive->colors.empty();
     }
 
-    static glm::vec4 shade_sample(const Frame& frame, const Options& options, const ScreenTriangle& t, double px, double py) {
+    static Sample shade_sample(const Frame& frame, const Options& options, const ScreenTriangle& t, double px, double py) {
         const RenderPlan& plan = *frame.plan;
         const Draw& d = frame.draws[t.draw];
         const Varyings& a = frame.varyings[t.attributes[0]];
@@ -76,39 +98,45 @@ struct Kernel {
         const Varyings& c = frame.varyings[t.attributes[2]];
         const auto w = perspective_weights<T>(t, screen_weights(t, px, py));
         const bool back = !t.front_facing && d.two_sided;
+        Sample out;
+        if constexpr (Aovs) {
+            const glm::vec3 p = interpolate<float>(w, a.world, b.world, c.world);
+            out.normal = glm::vec3(safe_normalize(interpolate<float>(w, a.normal, b.normal, c.normal)));
+            if (back) out.normal = -out.normal;
+            out.depth = glm::dot(p - plan.view.eye, plan.view.forward);
+        }
 
-        glm::vec4 texel(1.0f);
+        glm::vec3 texel(1.0f);
         if (textured(d)) {
             const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
             // The uv one pixel right and one down, on the triangle's plane, give the
             // screen-space derivatives that choose the mip level.
             const glm::vec2 uv_x = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
             const glm::vec2 uv_y = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
-            texel = d.texture->sample(uv, uv_x - uv, uv_y - uv);
+            texel = glm::vec3(d.texture->sample(uv, uv_x - uv, uv_y - uv));
         }
 
         // Vertex colours are already inside the per-vertex and per-face lighting;
-        // there only the texture is left to modulate ambient + diffuse.
+        // there only the texture is left to modulate ambient and diffuse.
         switch (mode(d)) {
-            case ShadingMode::gouraud: {
-                const glm::vec3 mod = back ? interpolate<float>(w, a.back_modulated, b.back_modulated, c.back_modulated)
-                                           : interpolate<float>(w, a.lit_modulated, b.lit_modulated, c.lit_modulated);
-                const glm::vec3 add = back ? interpolate<float>(w, a.back_added, b.back_added, c.back_added)
-                                           : interpolate<float>(w, a.lit_added, b.lit_added, c.lit_added);
-                return glm::vec4(mod * glm::vec3(texel) + add, 1.0f);
-            }
+            case ShadingMode::gouraud:
+                out.terms = back ? interpolate_terms(w, a.lit_back, b.lit_back, c.lit_back) : interpolate_terms(w, a.lit, b.lit, c.lit);
+                out.terms.ambient *= texel;
+                out.terms.diffuse *= texel;
+                return out;
             case ShadingMode::flat: {
                 const Face& f = frame.faces[t.face];
-                return glm::vec4((back ? f.back_modulated : f.lit_modulated) * glm::vec3(texel) +
-                                     (back ? f.back_added : f.lit_added),
-                                 1.0f);
+                out.terms = back ? f.lit_back : f.lit;
+                out.terms.ambient *= texel;
+                out.terms.diffuse *= texel;
+                return out;
             }
             case ShadingMode::phong:
             default: {
                 const Vec3<T> p = interpolate<T>(w, Vec3<T>(a.world), Vec3<T>(b.world), Vec3<T>(c.world));
                 Vec3<T> n = safe_normalize(interpolate<T>(w, Vec3<T>(a.normal), Vec3<T>(b.normal), Vec3<T>(c.normal)));
                 if (back) n = -n;
-                glm::vec3 modulate = glm::vec3(texel);
+                glm::vec3 modulate = texel;
                 if (vertex_colored(d)) modulate *= glm::vec3(interpolate<float>(w, a.color, b.color, c.color));
                 SurfaceMaterial<T> m;
                 m.ambient = Vec3<T>(d.material.ambient * modulate);
@@ -116,13 +144,14 @@ struct Kernel {
                 m.specular = Vec3<T>(d.material.specular);
                 m.emission = Vec3<T>(d.material.emission);
                 m.shininess = T(d.material.shininess);
-                const auto terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
-                return glm::vec4(glm::vec3(terms.sum()), 1.0f);
+                const LightingTerms<T> terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
+                out.terms = {glm::vec3(terms.emission), glm::vec3(terms.ambient), glm::vec3(terms.diffuse), glm::vec3(terms.specular)};
+                return out;
             }
         }
     }
 
-    static void shade_tile(const Frame& frame, const TileVisibility& tile, Image& image) {
+    static void shade_tile(const Frame& frame, const TileVisibility& tile, Image& image, AovImages* aovs) {
         const RenderPlan& plan = *frame.plan;
         Options options;
         if constexpr (!static_lighting) options = DynamicLighting{plan.params.specular, plan.params.local_viewer};
@@ -130,21 +159,48 @@ struct Kernel {
         for (int y = tile.y0; y <= tile.y1; ++y) {
             for (int x = tile.x0; x <= tile.x1; ++x) {
                 const std::int32_t* owner = tile.owner + std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
-                if (tile.samples == 1) {
-                    if (owner[0] >= 0) image.at(x, y) = shade_sample(frame, options, frame.triangles[std::size_t(owner[0])], x + 0.5, y + 0.5);
-                    continue;
-                }
-                glm::vec4 sum(0.0f);
-                for (int s = 0; s < tile.samples; ++s) {
-                    if (owner[s] < 0) {
-                        sum += plan.background;
+                if constexpr (!Aovs) {
+                    if (tile.samples == 1) {
+                        if (owner[0] >= 0) {
+                            image.at(x, y) = glm::vec4(shade_sample(frame, options, frame.triangles[std::size_t(owner[0])], x + 0.5, y + 0.5).terms.sum(), 1.0f);
+                        }
                         continue;
                     }
+                }
+                LightingTerms<float> sum;
+                glm::vec3 normal(0.0f);
+                float depth = std::numeric_limits<float>::infinity();
+                int covered = 0;
+                for (int s = 0; s < tile.samples; ++s) {
+                    if (owner[s] < 0) continue;
                     const double sx = x + double(tile.sample_offsets[s].x) / double(subpixel_one);
                     const double sy = y + double(tile.sample_offsets[s].y) / double(subpixel_one);
-                    sum += shade_sample(frame, options, frame.triangles[std::size_t(owner[s])], sx, sy);
+                    const Sample sample = shade_sample(frame, options, frame.triangles[std::size_t(owner[s])], sx, sy);
+                    sum.emission += sample.terms.emission;
+                    sum.ambient += sample.terms.ambient;
+                    sum.diffuse += sample.terms.diffuse;
+                    sum.specular += sample.terms.specular;
+                    ++covered;
+                    if constexpr (Aovs) {
+                        normal += sample.normal;
+                        depth = std::min(depth, sample.depth);
+                    }
                 }
-                image.at(x, y) = sum * inv_samples;  // resolved in linear light
+                if (covered == 0) continue;  // the image already holds the background
+                const float coverage = float(covered) * inv_samples;
+                // Resolved in linear light; the background fills the uncovered samples.
+                image.at(x, y) = glm::vec4(sum.sum() * inv_samples, coverage) + (1.0f - coverage) * plan.background;
+                if constexpr (Aovs) {
+                    const std::size_t i = std::size_t(y) * std::size_t(image.width) + std::size_t(x);
+                    aovs->emission.pixels[i] = glm::vec4(sum.emission * inv_samples, coverage);
+                    aovs->ambient.pixels[i] = glm::vec4(sum.ambient * inv_samples, coverage);
+                    aovs->diffuse.pixels[i] = glm::vec4(sum.diffuse * inv_samples, coverage);
+                    aovs->specular.pixels[i] = glm::vec4(sum.specular * inv_samples, coverage);
+                    const float len = glm::length(normal);
+                    aovs->normal.pixels[i] = glm::vec4(len > 0.0f ? normal / len : normal, coverage);
+                    aovs->depth[i] = depth;
+                    aovs->coverage[i] = coverage;
+                }
             }
         }
     }
@@ -190,11 +246,15 @@ PixelKernel vertex_lit_variant(bool textured) {
 
 }  // namespace
 
-PixelKernel select_kernel(const Frame& frame) {
+PixelKernel select_kernel(const Frame& frame, bool aovs) {
     const RenderPlan& plan = *frame.plan;
     if (plan.precision == Precision::double_) {
+        if (aovs) return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, "generic_double_aov"};
         return {&Kernel<double, dynamic, dynamic, dynamic, dynamic>::shade_tile, "generic_double"};
     }
+    // AOVs are a diagnostic output: the generic kernel writes them rather than
+    // doubling the number of specialised variants.
+    if (aovs) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, "generic_aov"};
     bool uniform = true, textured = false, vertex_colored = false;
     for (const Draw& d : frame.draws) {
         uniform &= d.mode == frame.draws.front().mode;

@@ -4,9 +4,11 @@ include(GoogleTest)
 # One executable for the suite keeps link time down; files mirror core/.
 add_executable(shade_tests
   camera_test.cpp
+  chart_test.cpp
   cli_test.cpp
   colour_test.cpp
   config_test.cpp
+  image_io_test.cpp
   materials_test.cpp
   raster_test.cpp
   render_test.cpp
@@ -14,7 +16,7 @@ add_executable(shade_tests
   shading_test.cpp
   texture_test.cpp
 )
-target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main)
+target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 target_compile_definitions(shade_tests PRIVATE
   SHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SHADE_BINARY="$<TARGET_FILE:shade>")

@@ -102,6 +102,33 @@ TEST(Cli, RenderWritesBothOutputsAndStatsJson) {
     EXPECT_EQ(files, 2);
 }
 
+TEST(Cli, ConvertReproducesTheRendersDisplayImage) {
+    TempDir dir;
+    const auto r = run(shade_command("render " + quote(box) + " --width 64 --height 48 -q --transform gamma:2.4 -o " + quote(dir / "a.exr") +
+                                     " --display " + quote(dir / "a.png")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto c = run(shade_command("convert " + quote(dir / "a.exr") + " " + quote(dir / "b.png") + " --transform gamma:2.4"));
+    ASSERT_EQ(c.exit_code, 0) << c.output;
+    const auto same = run("cmp " + quote(dir / "a.png") + " " + quote(dir / "b.png"));
+    EXPECT_EQ(same.exit_code, 0) << "convert gave different bytes from render's own display image";
+}
+
+TEST(Cli, ConvertWithABadTransformExitsTwoAndWritesNothing) {
+    TempDir dir;
+    const auto r = run(shade_command("convert " + quote(dir / "a.exr") + " " + quote(dir / "b.png") + " --transform ocio:sRGB/Nope"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("display 'sRGB' has no view 'Nope'"), std::string::npos) << r.output;
+    EXPECT_TRUE(dir.empty_except(""));
+}
+
+TEST(Cli, ChartWritesLinearAndDisplayCharts) {
+    TempDir dir;
+    const auto r = run(shade_command("chart -o " + quote(dir / "c.exr") + " --display " + quote(dir / "c.png") + " --width 110 --height 40"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "c.exr"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "c.png"));
+}
+
 TEST(Cli, InfoJsonReportsCounts) {
     const auto r = run(shade_command("info --json " + quote(box)));
     ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -58,7 +58,7 @@ output:  {hdr: out/render.exr, display: out/render.png, transform: srgb}
     ASSERT_EQ(c.materials.count("Material.001"), 1u);
     EXPECT_FLOAT_EQ(*c.materials.at("Material.001").shininess, 64.0f);
     EXPECT_EQ(c.output.hdr->string(), "out/render.exr");
-    EXPECT_EQ(c.output.transform.kind, TransformKind::srgb);
+    EXPECT_EQ(c.output.colour.transform.kind, TransformKind::srgb);
 }
 
 TEST(Config, JsonIsTheSameSchema) {

@@ -520,6 +520,54 @@ TEST(Render, TiltedCheckerIsPerspectiveCorrect) {
     EXPECT_GE(checked, 500);
 }
 
+TEST(Render, AovsSumToTheBeauty) {
+    // Every term present: emission, global and per-light ambient, diffuse, specular.
+    Material m = test_material();
+    m.emission = glm::vec3(0.05f, 0.02f, 0.01f);
+    const Scene scene = scene_of(uv_sphere(48, 24, 1.0f), m);
+    for (ShadingMode mode : {ShadingMode::phong, ShadingMode::gouraud, ShadingMode::flat}) {
+        for (int samples : {1, 4}) {
+            Config config = test_config({sun(), bulb(), spotlight()});
+            config.shading = mode;
+            config.samples = samples;
+            config.background = glm::vec4(0.0f);
+            RenderPlan plan = make_plan(scene, config);
+            plan.aovs = true;
+            const RenderResult r = render(scene, plan);
+            ASSERT_TRUE(r.aovs);
+            const AovImages& a = *r.aovs;
+            double worst = 0.0, diffuse_total = 0.0, specular_total = 0.0;
+            for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i) {
+                const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) +
+                                      glm::vec3(a.specular.pixels[i]) + glm::vec3(a.emission.pixels[i]);
+                for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
+                EXPECT_FLOAT_EQ(a.coverage[i], r.beauty.pixels[i].a);
+                diffuse_total += a.diffuse.pixels[i].g;
+                specular_total += a.specular.pixels[i].g;
+            }
+            EXPECT_LT(worst, 1e-6) << to_string(mode) << " " << samples;
+            EXPECT_GT(diffuse_total, 100.0);
+            EXPECT_GT(specular_total, 1.0);
+        }
+    }
+}
+
+TEST(Render, DepthAndNormalAovs) {
+    const Scene scene = scene_of(uv_sphere(64, 32, 1.0f), test_material());
+    Config config = test_config({sun()});
+    RenderPlan plan = make_plan(scene, config);
+    plan.aovs = true;
+    const RenderResult r = render(scene, plan);
+    const AovImages& a = *r.aovs;
+    // The pixel at the centre looks at the sphere's point nearest the eye.
+    const std::size_t centre = std::size_t(config.height / 2) * std::size_t(config.width) + std::size_t(config.width / 2);
+    const double eye_distance = glm::length(glm::dvec3(*config.camera.eye));
+    EXPECT_NEAR(a.depth[centre], eye_distance - 1.0, 2e-3);
+    const glm::vec3 n(a.normal.pixels[centre]);
+    EXPECT_NEAR(glm::dot(n, glm::normalize(*config.camera.eye)), 1.0f, 2e-3f);
+    EXPECT_TRUE(std::isinf(a.depth[0]));  // a corner sees no surface
+}
+
 TEST(Render, BackgroundWhereNothingIsDrawn) {
     Scene scene;
     scene.path = "empty";

@@ -1,0 +1,121 @@
+// Files: EXR layers, metadata and the half-float rule; display images' bit
+// depths, tags and atomic writing.
+#include "core/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "tests/test_util.h"
+
+namespace shade {
+namespace {
+
+const std::filesystem::path box = test::models_dir() / "Box" / "glTF" / "Box.gltf";
+
+TEST(ImageIo, ExrFromARenderCarriesMetadataReadableByOiioAndExrheader) {
+    test::TempDir dir;
+    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 64 --height 48 -q -o " + test::quote(dir / "a.exr")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto in = OIIO::ImageInput::open((dir / "a.exr").string());
+    ASSERT_TRUE(in);
+    const OIIO::ImageSpec& spec = in->spec();
+    EXPECT_EQ(spec.get_string_attribute("shade:version"), SHADE_VERSION);
+    EXPECT_EQ(spec.get_string_attribute("shade:scene"), box.string());
+    EXPECT_NE(spec.get_string_attribute("shade:config").find("\"shading\""), std::string::npos);
+    EXPECT_NE(spec.get_string_attribute("shade:features").find("directional_lights"), std::string::npos);
+    EXPECT_FALSE(spec.get_string_attribute("shade:render_time_ms").empty());
+    EXPECT_NE(spec.get_string_attribute("shade:colorspace").find("lin_rec709"), std::string::npos);
+    EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
+    EXPECT_EQ(spec.format, OIIO::TypeDesc::FLOAT);
+    const auto header = test::run("exrheader " + test::quote(dir / "a.exr"));
+    ASSERT_EQ(header.exit_code, 0) << header.output;
+    EXPECT_NE(header.output.find("shade:version"), std::string::npos) << header.output;
+    EXPECT_NE(header.output.find("shade:config"), std::string::npos);
+}
+
+TEST(ImageIo, HalfOutputClampsBeyond65504AndSaysSo) {
+    test::TempDir dir;
+    Image image(4, 1, glm::vec4(1e6f, 70000.0f, 1.0f, 1.0f));
+    image.pixels[1] = glm::vec4(-1e6f, 0.5f, std::numeric_limits<float>::infinity(), 1.0f);
+    ExrReport report;
+    write_exr(dir / "h.exr", image, {}, {}, {true, "piz"}, &report).commit();
+    EXPECT_EQ(report.clamped_to_half, 3u * 2 + 1);  // 1e6 and 70000 in three pixels, −1e6 in one; inf is not finite
+    const Image back = read_image(dir / "h.exr");
+    EXPECT_EQ(back.pixels[0].r, 65504.0f);
+    EXPECT_EQ(back.pixels[0].g, 65504.0f);
+    EXPECT_EQ(back.pixels[1].r, -65504.0f);
+    EXPECT_TRUE(std::isinf(back.pixels[1].b));  // an inf in the input stays inf
+    auto in = OIIO::ImageInput::open((dir / "h.exr").string());
+    EXPECT_EQ(in->spec().format, OIIO::TypeDesc::HALF);
+    EXPECT_EQ(in->spec().get_string_attribute("compression"), "piz");
+}
+
+TEST(ImageIo, HalfRenderOfAMillionWarnsWithTheCount) {
+    test::TempDir dir;
+    const auto config = dir.write("bright.yaml",
+                                  "image: {width: 16, height: 16, background: [0, 0, 0, 1]}\n"
+                                  "materials: {Red: {emission: [1000000, 0, 0]}}\n");
+    const auto r = test::run(test::shade_command("render " + test::quote(box) + " -c " + test::quote(config) + " --half -o " +
+                                                 test::quote(dir / "b.exr")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("values beyond half's range were clamped to ±65504"), std::string::npos) << r.output;
+    const Image back = read_image(dir / "b.exr");
+    float top = 0.0f;
+    for (const glm::vec4& p : back.pixels) top = std::max(top, p.r);
+    EXPECT_EQ(top, 65504.0f);
+}
+
+TEST(ImageIo, AovLayersAreNamedChannels) {
+    test::TempDir dir;
+    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 32 --height 32 -q --aov diffuse,depth,normal -o " +
+                                                 test::quote(dir / "a.exr")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto in = OIIO::ImageInput::open((dir / "a.exr").string());
+    ASSERT_TRUE(in);
+    std::vector<std::string> names(in->spec().channelnames.begin(), in->spec().channelnames.end());
+    for (const char* want : {"R", "G", "B", "A", "diffuse.R", "diffuse.G", "diffuse.B", "depth.Z", "normal.X", "normal.Y", "normal.Z"}) {
+        EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
+    }
+}
+
+TEST(ImageIo, SixteenBitPngAndTiff) {
+    test::TempDir dir;
+    Image ramp(256, 1);
+    for (int i = 0; i < 256; ++i) ramp.pixels[std::size_t(i)] = glm::vec4(glm::vec3(float(i) / 255.0f), 1.0f);
+    DisplaySettings s;
+    s.transform.parse("none");
+    const DisplayPipeline pipeline(s);
+    for (const char* name : {"r.png", "r.tif"}) {
+        write_display(dir / name, ramp, pipeline, {16, false}).commit();
+        const DisplayFile f = read_display(dir / name);
+        EXPECT_EQ(f.bits, 16) << name;
+        EXPECT_EQ(f.codes[4 * 255], 65535);
+        EXPECT_EQ(f.codes[4 * 128], std::uint16_t(std::lround(128.0 / 255.0 * 65535.0)));
+    }
+    write_display(dir / "r.jpg", ramp, pipeline, {8, false}).commit();
+    EXPECT_EQ(read_display(dir / "r.jpg").channels, 3);
+}
+
+TEST(ImageIo, PremultipliedPixelsAreStraightInDisplayFiles) {
+    test::TempDir dir;
+    Image image(1, 1, glm::vec4(0.25f, 0.25f, 0.25f, 0.5f));  // premultiplied 0.5 grey at half coverage
+    DisplaySettings s;
+    s.transform.parse("none");
+    write_display(dir / "p.png", image, DisplayPipeline(s), {8, false}).commit();
+    const DisplayFile f = read_display(dir / "p.png");
+    EXPECT_EQ(f.codes[0], 128);
+    EXPECT_EQ(f.codes[3], 128);
+}
+
+TEST(ImageIo, NoTemporaryFileIsLeftWhenWritingFails) {
+    test::TempDir dir;
+    Image image(2, 2);
+    DisplaySettings s;
+    const DisplayPipeline pipeline(s);
+    EXPECT_THROW(write_display(dir / "x.unknownformat", image, pipeline, {8, false}), RuntimeFailure);
+    EXPECT_TRUE(dir.empty_except(""));
+}
+
+}  // namespace
+}  // namespace shade
