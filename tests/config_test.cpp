@@ -3,6 +3,7 @@
 #include "core/config.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "tests/test_util.h"
@@ -201,6 +202,43 @@ TEST(Config, JsonDuplicateKeyIsAnError) {
 TEST(Config, FrameSceneExcludesEye) {
     EXPECT_TRUE(parse_config("camera: {frame_scene: true, fov_y: 30}", "c.yaml").camera.frame_scene);
     EXPECT_NE(error_of("camera: {frame_scene: true, eye: [0,0,1], target: [0,0,0]}").find("frame_scene"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(Config, OutputSectionAsTheIssueNamesIt) {
+    const Config c = parse_config(
+        "output: {hdr: a.exr, display: a.png, transform: srgb, exposure: 0, half: false, aovs: [ambient, diffuse, specular, emission]}\n",
+        "c.yaml");
+    EXPECT_EQ(c.output.aovs, (std::vector<std::string>{"ambient", "diffuse", "specular", "emission"}));
+    EXPECT_FALSE(c.output.half);
+    EXPECT_TRUE(c.output.dithered());  // 8 bits: dithered by default
+    const Config d = parse_config("output: {transform: 'ocio:sRGB/ACES 1.0 SDR-video', bits: 16, tonemap: filmic, compression: dwaa}", "c.yaml");
+    EXPECT_EQ(d.output.colour.transform.ocio_view, "ACES 1.0 SDR-video");
+    EXPECT_FALSE(d.output.dithered());
+    EXPECT_EQ(d.output.colour.tone_map, ToneMap::filmic);
+    EXPECT_EQ(parse_config("output: {transform: 'gamma:1,0.05,2.4'}", "c.yaml").output.colour.transform.model.epsilon, 0.05);
+}
+
+TEST(Config, BadOutputValues) {
+    EXPECT_NE(error_of("output: {aovs: [diffuse, fog]}").find("expected an AOV name"), std::string::npos);
+    EXPECT_NE(error_of("output: {bits: 12}").find("expected 8 or 16, got 12"), std::string::npos);
+    EXPECT_NE(error_of("output: {compression: lzw}").find("expected an EXR compression"), std::string::npos);
+    EXPECT_NE(error_of("output: {transform: 'gamma:0'}").find("expected a display transform"), std::string::npos);
+    EXPECT_NE(error_of("output: {tonemap: aces}").find("expected one of none, reinhard, filmic"), std::string::npos);
+}
+
+TEST(Config, EffectiveConfigRoundTripsThroughJson) {
+    const Config c = load_config(test::source_dir() / "configs" / "three-point.yaml");
+    const nlohmann::json j = config_to_json(c);
+    const Config back = parse_config(j.dump(), "effective.json");
+    EXPECT_EQ(config_to_json(back), j);
+    const Config reference = load_config(test::source_dir() / "configs" / "reference.yaml");
+    EXPECT_EQ(config_to_json(parse_config(config_to_json(reference).dump(), "r.json")), config_to_json(reference));
 }
 
 }  // namespace
