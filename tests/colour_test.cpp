@@ -185,39 +185,55 @@ TEST(Colour, DitherIsDeterministicAndUnbiased) {
     EXPECT_EQ(std::accumulate(plain.begin(), plain.end(), 0.0) / double(plain.size()), 100.0);  // undithered: biased
 }
 
-TEST(Colour, EightBitPngOfLinearRampMatchesOiiotoolExceptWhereOiiotoolRoundsWrongly) {
+class OiiotoolRamp : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const int n = 4096;
+        Image ramp(n, 1);
+        for (int i = 0; i < n; ++i) ramp.pixels[std::size_t(i)] = glm::vec4(glm::vec3(float(i) / float(n - 1)), 1.0f);
+        write_exr(dir / "ramp.exr", ramp, {}, {}, {}).commit();
+        const auto ours = test::run(test::shade_command("convert " + test::quote(dir / "ramp.exr") + " " + test::quote(dir / "ours.png") +
+                                                        " --transform srgb --no-dither"));
+        ASSERT_EQ(ours.exit_code, 0) << ours.output;
+    }
+    DisplayFile oiiotool(const std::string& environment) {
+        const auto r = test::run(environment + " oiiotool " + test::quote(dir / "ramp.exr") + " --colorconvert linear sRGB -d uint8 -o " +
+                                 test::quote(dir / "theirs.png"));
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        return read_display(dir / "theirs.png");
+    }
     test::TempDir dir;
-    const int n = 4096;
-    Image ramp(n, 1);
-    for (int i = 0; i < n; ++i) ramp.pixels[std::size_t(i)] = glm::vec4(glm::vec3(float(i) / float(n - 1)), 1.0f);
-    write_exr(dir / "ramp.exr", ramp, {}, {}, {}).commit();
-    const auto ours = test::run(test::shade_command("convert " + test::quote(dir / "ramp.exr") + " " + test::quote(dir / "ours.png") +
-                                                    " --transform srgb --no-dither"));
-    ASSERT_EQ(ours.exit_code, 0) << ours.output;
-    // Without $OCIO, oiiotool uses OpenImageIO's own linear → sRGB conversion.
-    const auto theirs = test::run("env -u OCIO oiiotool " + test::quote(dir / "ramp.exr") + " --colorconvert linear sRGB -d uint8 -o " +
-                                  test::quote(dir / "theirs.png"));
-    ASSERT_EQ(theirs.exit_code, 0) << theirs.output;
-    const DisplayFile a = read_display(dir / "ours.png"), b = read_display(dir / "theirs.png");
-    ASSERT_EQ(a.codes.size(), b.codes.size());
-    EXPECT_EQ(a.bits, 8);
-    EXPECT_EQ(a.colorspace, "sRGB");  // the PNG is tagged
-    // OpenImageIO's SIMD linear → sRGB uses fast_pow_pos, a few 1e-6 off the exact
-    // curve; where the exact code lies that close to a rounding boundary the two
-    // files may differ by one code. Everywhere else they are identical, and where
-    // they differ ours is the correctly rounded one.
+};
+
+TEST_F(OiiotoolRamp, EightBitPngIsPixelIdenticalToOiiotoolWithTheShippedOcioConfig) {
+    // The film-industry set-up: $OCIO names the config, and oiiotool's `linear` and
+    // `sRGB` are its colour spaces (aliases of lin_rec709 and srgb_display).
+    const DisplayFile theirs = oiiotool("OCIO=" + test::quote(shipped_ocio()));
+    const DisplayFile ours = read_display(dir / "ours.png");
+    EXPECT_EQ(ours.bits, 8);
+    EXPECT_EQ(ours.colorspace, "sRGB");  // the PNG is tagged
+    ASSERT_EQ(ours.codes.size(), theirs.codes.size());
+    EXPECT_EQ(ours.codes, theirs.codes);
+}
+
+TEST_F(OiiotoolRamp, WithoutOcioOiiotoolsApproximateSrgbMisroundsOneTie) {
+    // Without $OCIO, OpenImageIO's own SIMD linear → sRGB uses fast_pow_pos, a few
+    // 1e-6 off the exact curve: where the exact code lies that close to a rounding
+    // boundary the files differ by one code, and ours is the correctly rounded one.
+    const DisplayFile theirs = oiiotool("env -u OCIO");
+    const DisplayFile ours = read_display(dir / "ours.png");
+    ASSERT_EQ(ours.codes.size(), theirs.codes.size());
     int differ = 0;
-    for (std::size_t i = 0; i < a.codes.size(); ++i) {
-        if (a.codes[i] == b.codes[i]) continue;
+    for (std::size_t i = 0; i < ours.codes.size(); ++i) {
+        if (ours.codes[i] == theirs.codes[i]) continue;
         ++differ;
-        const double linear = double(float(i / 4) / float(n - 1));
+        const double linear = double(float(i / 4) / 4095.0f);
         const double exact = srgb_encode(linear) * 255.0;
         EXPECT_LT(std::abs(exact - std::floor(exact) - 0.5), 0.002) << "pixel " << i / 4 << ": not a rounding tie";
-        EXPECT_EQ(a.codes[i], std::uint16_t(std::floor(exact + 0.5))) << "pixel " << i / 4;
-        EXPECT_EQ(std::abs(int(a.codes[i]) - int(b.codes[i])), 1);
+        EXPECT_EQ(ours.codes[i], std::uint16_t(std::floor(exact + 0.5))) << "pixel " << i / 4;
+        EXPECT_EQ(std::abs(int(ours.codes[i]) - int(theirs.codes[i])), 1);
     }
     EXPECT_LE(differ, 3);  // measured: one pixel (its R, G and B) of 4096
-    RecordProperty("codes_differing", std::to_string(differ));
 }
 
 }  // namespace
