@@ -413,6 +413,33 @@ MaterialOverride read_material(const ConfigNode& n) {
     return m;
 }
 
+void read_fog(const ConfigNode& n, Config& c) {
+    Fields f(n, {"mode", "color", "density", "start", "end", "coordinate", "falloff", "base", "background"});
+    FogSettings& fog = c.fog;
+    fog.mode = FogMode::exp;  // GL's default mode once fog is on
+    if (auto* v = f["mode"]) {
+        fog.mode = read_enum<FogMode>(*v, {{"none", FogMode::none}, {"linear", FogMode::linear}, {"exp", FogMode::exp},
+                                           {"exp2", FogMode::exp2}, {"height", FogMode::height}});
+    }
+    if (auto* v = f["color"]) fog.color = read_colour(*v);
+    if (auto* v = f["density"]) fog.density = float(read_number_in(*v, 0.0, float_max, "≥ 0"));
+    if (auto* v = f["start"]) fog.start = float(read_number_in(*v, -float_max, float_max, "in float range"));
+    if (auto* v = f["end"]) fog.end = float(read_number_in(*v, -float_max, float_max, "in float range"));
+    if (auto* v = f["coordinate"]) {
+        fog.coordinate = read_enum<FogCoordinate>(*v, {{"eye_z", FogCoordinate::eye_z}, {"radial", FogCoordinate::radial}});
+        if (fog.mode == FogMode::height) fail_at(*v, "height fog integrates along the view ray: it has no coordinate choice");
+    }
+    if (auto* v = f["falloff"]) {
+        if (fog.mode != FogMode::height) fail_at(*v, "falloff belongs to height fog (mode: height)");
+        fog.falloff = float(read_number_in(*v, -float_max, float_max, "in float range"));
+    }
+    if (auto* v = f["base"]) {
+        if (fog.mode != FogMode::height) fail_at(*v, "base belongs to height fog (mode: height)");
+        fog.base = float(read_number_in(*v, -float_max, float_max, "in float range"));
+    }
+    if (auto* v = f["background"]) fog.background = read_bool(*v);
+}
+
 void read_output(const ConfigNode& n, Config& c) {
     Fields f(n, {"hdr", "display", "transform", "exposure", "tonemap", "half", "compression", "aovs", "bits", "dither",
                  "ocio_config", "ocio_source"});
@@ -457,7 +484,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     Config c;
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
-    Fields f(root, {"image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "output", "threads"});
+    Fields f(root, {"image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "output", "threads"});
     if (auto* v = f["image"]) read_image(*v, c);
     if (auto* v = f["camera"]) read_camera(*v, c);
     if (auto* v = f["shading"]) read_shading(*v, c);
@@ -477,6 +504,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
         if (v->kind != ConfigNode::Kind::map) fail_at(*v, "expected a mapping from material name to overrides, got " + describe(*v));
         for (const auto& [key, value] : v->members) c.materials[key] = read_material(value);
     }
+    if (auto* v = f["fog"]) read_fog(*v, c);
     if (auto* v = f["output"]) read_output(*v, c);
     if (auto* v = f["threads"]) c.threads = read_int_in(*v, 0, 1024);
     return c;
@@ -538,6 +566,14 @@ nlohmann::json config_to_json(const Config& c) {
         if (m.shading) o["shading"] = to_string(*m.shading);
         materials[name] = o;
     }
+    json fog = {{"mode", to_string(c.fog.mode)}, {"color", vec_json(c.fog.color)}, {"density", c.fog.density},
+                {"start", c.fog.start}, {"end", c.fog.end}, {"background", c.fog.background}};
+    if (c.fog.mode == FogMode::height) {
+        fog["falloff"] = c.fog.falloff;
+        fog["base"] = c.fog.base;
+    } else {
+        fog["coordinate"] = c.fog.coordinate == FogCoordinate::eye_z ? "eye_z" : "radial";
+    }
     const OutputSettings& o = c.output;
     json output = {{"transform", o.colour.transform.name()},
                    {"exposure", o.colour.exposure},
@@ -560,6 +596,7 @@ nlohmann::json config_to_json(const Config& c) {
             {"lights", lights},
             {"scene_lights", to_string(c.scene_lights)},
             {"materials", materials},
+            {"fog", fog},
             {"output", output},
             {"threads", c.threads}};
 }
@@ -651,6 +688,17 @@ const char* to_string(SpecularModel model) {
         case SpecularModel::blinn_matched: return "blinn-matched";
         case SpecularModel::blinn_normalized: return "blinn-normalized";
         case SpecularModel::none: return "none";
+    }
+    return "?";
+}
+
+const char* to_string(FogMode mode) {
+    switch (mode) {
+        case FogMode::none: return "none";
+        case FogMode::linear: return "linear";
+        case FogMode::exp: return "exp";
+        case FogMode::exp2: return "exp2";
+        case FogMode::height: return "height";
     }
     return "?";
 }

@@ -14,6 +14,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "core/colour.h"
+#include "core/fog.h"
 #include "core/lights.h"
 #include "core/scene.h"
 #include "core/shading_model.h"
@@ -46,7 +47,8 @@ struct MaterialOverride {
 };
 
 /// The AOV layers an EXR can carry besides the beauty image.
-inline constexpr const char* aov_names[] = {"ambient", "diffuse", "specular", "emission", "alpha", "depth", "normal"};
+inline constexpr const char* aov_names[] = {"ambient", "diffuse", "specular", "emission", "fog", "fog_factor",
+                                            "alpha", "depth", "normal"};
 
 struct OutputSettings {
     std::optional<std::filesystem::path> hdr;      ///< EXR
@@ -87,6 +89,8 @@ struct Config {
     SceneLights scene_lights = SceneLights::automatic;
 
     std::map<std::string, MaterialOverride> materials;
+
+    FogSettings fog;
 
     OutputSettings output;
     int threads = 0;  ///< 0: one per hardware thread

@@ -25,6 +25,7 @@ struct Varyings {
     glm::vec3 normal{0.0f};
     glm::vec2 uv{0.0f};
     glm::vec4 color{1.0f};
+    float fog = 1.0f;               ///< fog factor f at the vertex (Gouraud and flat, as GL)
     LightingTerms<float> lit;       ///< Gouraud, front side
     LightingTerms<float> lit_back;  ///< Gouraud, back side (two-sided)
 };
@@ -51,6 +52,7 @@ struct Face {
 
 struct Frame {
     const RenderPlan* plan = nullptr;
+    glm::dmat4 world_from_clip{1.0};  ///< for the background's view rays
     std::vector<Draw> draws;
     std::vector<Varyings> varyings;
     std::vector<glm::vec4> clip;

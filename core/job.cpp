@@ -72,7 +72,10 @@ void apply_output_overrides(const Overrides& o, OutputSettings& out) {
         for (const std::string& name : *o.aovs) {
             bool known = false;
             for (const char* a : aov_names) known |= name == a;
-            if (!known) throw InputError("arguments", "--aov: expected ambient, diffuse, specular, emission, alpha, depth or normal, got '" + name + "'");
+            if (!known) {
+                throw InputError("arguments", "--aov: expected ambient, diffuse, specular, emission, fog, fog_factor, alpha, depth or normal, got '" +
+                                                  name + "'");
+            }
             if (std::find(out.aovs.begin(), out.aovs.end(), name) == out.aovs.end()) out.aovs.push_back(name);
         }
     }
@@ -125,6 +128,8 @@ std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResul
         else if (name == "diffuse") layers.push_back(rgb(name, a.diffuse));
         else if (name == "specular") layers.push_back(rgb(name, a.specular));
         else if (name == "emission") layers.push_back(rgb(name, a.emission));
+        else if (name == "fog") layers.push_back(rgb(name, a.fog));
+        else if (name == "fog_factor") layers.push_back({name, {"Y"}, a.fog_factor});
         else if (name == "normal") {
             ExrLayer l = rgb(name, a.normal);
             l.channels = {"X", "Y", "Z"};

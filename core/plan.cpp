@@ -33,6 +33,7 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.precision = config.precision;
     plan.kernel = config.kernel;
     plan.samples = config.samples;
+    plan.fog = config.fog;
     plan.threads = config.threads > 0 ? config.threads : int(std::max(1u, std::thread::hardware_concurrency()));
 
     switch (config.scene_lights) {
@@ -106,6 +107,7 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     f.specular = light_specular && material_specular && config.specular != SpecularModel::none;
     f.two_sided |= config.two_sided;
     f.local_viewer = local_viewer;
+    f.fog = config.fog.mode != FogMode::none;
     return plan;
 }
 
@@ -114,7 +116,7 @@ nlohmann::json features_json(const Features& f) {
             {"spot_lights", f.spot_lights},               {"specular", f.specular},
             {"textures", f.textures},                     {"vertex_colors", f.vertex_colors},
             {"emission", f.emission},                     {"two_sided", f.two_sided},
-            {"local_viewer", f.local_viewer}};
+            {"local_viewer", f.local_viewer},             {"fog", f.fog}};
 }
 
 }  // namespace shade

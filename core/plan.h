@@ -26,6 +26,7 @@ struct Features {
     bool emission = false;
     bool two_sided = false;      ///< two-sided lighting (config, or a double-sided material)
     bool local_viewer = false;
+    bool fog = false;
 };
 
 struct RenderPlan {
@@ -39,6 +40,7 @@ struct RenderPlan {
     KernelChoice kernel = KernelChoice::automatic;
     int samples = 1;
     bool aovs = false;  ///< write the per-term and geometry images
+    FogSettings fog;
     std::vector<Light> lights;
     std::string light_source;  ///< where the lights came from
     LightSet<float> lights_f;   ///< the lights grouped by type, for float shading

@@ -37,7 +37,10 @@ glm::vec3 safe_normalize(const glm::vec3& v) {
 
 class Renderer {
 public:
-    Renderer(const Scene& scene, const RenderPlan& plan) : scene_(scene), plan_(plan) { frame_.plan = &plan; }
+    Renderer(const Scene& scene, const RenderPlan& plan) : scene_(scene), plan_(plan) {
+        frame_.plan = &plan;
+        frame_.world_from_clip = glm::inverse(glm::dmat4(plan.view.clip_from_world));
+    }
 
     RenderResult run() {
         const auto start = Clock::now();
@@ -95,6 +98,8 @@ private:
     /// Gouraud shaded or GL-flat shaded — the lighting at the vertex.
     void transform_vertices() {
         const bool flat_from_vertex = plan_.flat_source == FlatSource::provoking;
+        const bool fog = plan_.fog.mode != FogMode::none;
+        const glm::dvec3 eye(plan_.view.eye), forward(plan_.view.forward);
         parallel_for(frame_.draws.size(), plan_.threads, [&](std::size_t di) {
             const Draw& d = frame_.draws[di];
             const Primitive& prim = *d.primitive;
@@ -107,6 +112,8 @@ private:
                 if (!prim.texcoords.empty()) v.uv = prim.texcoords[i];
                 if (!prim.colors.empty()) v.color = prim.colors[i];
                 frame_.clip[d.first_vertex + i] = plan_.view.clip_from_world * world;
+                // GL fogs per vertex and interpolates the factor; Phong shading fogs per pixel.
+                if (fog && d.mode != ShadingMode::phong) v.fog = float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
                 if (!lit) continue;
                 const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(v.color));
                 v.lit = light(v.world, v.normal, m);

@@ -29,14 +29,17 @@ struct RenderStats {
 
 /// Per-pixel images of the equation's terms and of the geometry, filled when the
 /// plan asks for AOVs. Terms are averaged over all samples (a sample that sees the
-/// background adds 0), so beauty = Σ terms + (1 − coverage) · background.
+/// background adds 0), so beauty = Σ terms + fog + (1 − coverage)·f_bg·background.
 struct AovImages {
-    Image ambient, diffuse, specular, emission;
+    Image ambient, diffuse, specular, emission;  ///< after fog: f times the unfogged term
+    Image fog;                   ///< what fog adds: (1 − f)·c_fog (the background's too, when it is fogged)
+    std::vector<float> fog_factor;  ///< f of the covered samples, averaged (1: no fog)
     Image normal;                ///< world-space shading normal, averaged over covered samples
     std::vector<float> depth;    ///< eye-space depth of the nearest covered sample (inf: none)
     std::vector<float> coverage; ///< fraction of samples covered
     explicit AovImages(int w = 0, int h = 0)
-        : ambient(w, h), diffuse(w, h), specular(w, h), emission(w, h), normal(w, h),
+        : ambient(w, h), diffuse(w, h), specular(w, h), emission(w, h), fog(w, h),
+          fog_factor(std::size_t(w) * std::size_t(h), 1.0f), normal(w, h),
           depth(std::size_t(w) * std::size_t(h), std::numeric_limits<float>::infinity()),
           coverage(std::size_t(w) * std::size_t(h), 0.0f) {}
 };

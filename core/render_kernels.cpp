@@ -5,6 +5,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "core/fog.h"
 #include "core/frame.h"
 #include "core/shading.h"
 
@@ -33,6 +34,7 @@ Varyings lerp(const Varyings& a, const Varyings& b, float t) {
     r.normal = glm::mix(a.normal, b.normal, t);
     r.uv = glm::mix(a.uv, b.uv, t);
     r.color = glm::mix(a.color, b.color, t);
+    r.fog = a.fog + (b.fog - a.fog) * t;
     r.lit = mix(a.lit, b.lit, t);
     r.lit_back = mix(a.lit_back, b.lit_back, t);
     return r;
@@ -67,14 +69,27 @@ const LightingParams<T>& params_of(const RenderPlan& plan) {
     else return plan.params_d;
 }
 
-/// What one sample contributes: the four terms, and for the AOVs its normal and depth.
+/// What one sample contributes: the four terms (fogged), what fog adds, and for
+/// the AOVs its fog factor, normal and depth.
 struct Sample {
     LightingTerms<float> terms;
+    glm::vec3 fog{0.0f};
+    float fog_factor = 1.0f;
     glm::vec3 normal{0.0f};
     float depth = 0.0f;
 };
 
-template <typename T, int Mode, int Model, int Local, int Inputs, bool Aovs = false>
+/// f·terms + (1 − f)·c_fog, keeping the split.
+void apply_fog(Sample& s, float f, const glm::vec3& fog_colour) {
+    s.terms.emission *= f;
+    s.terms.ambient *= f;
+    s.terms.diffuse *= f;
+    s.terms.specular *= f;
+    s.fog = (1.0f - f) * fog_colour;
+    s.fog_factor = f;
+}
+
+template <typename T, int Mode, int Model, int Local, int Inputs, bool Fog, bool Aovs = false>
 struct Kernel {
     static constexpr bool static_lighting = Model != dynamic && Local != dynamic;
     using Options = std::conditional_t<static_lighting, StaticLighting<SpecularModel(Model < 0 ? 0 : Model), Local == 1>,
@@ -123,12 +138,14 @@ struct Kernel {
                 out.terms = back ? interpolate_terms(w, a.lit_back, b.lit_back, c.lit_back) : interpolate_terms(w, a.lit, b.lit, c.lit);
                 out.terms.ambient *= texel;
                 out.terms.diffuse *= texel;
+                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, interpolate<float>(w, a.fog, b.fog, c.fog), plan.fog.color);
                 return out;
             case ShadingMode::flat: {
                 const Face& f = frame.faces[t.face];
                 out.terms = back ? f.lit_back : f.lit;
                 out.terms.ambient *= texel;
                 out.terms.diffuse *= texel;
+                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, interpolate<float>(w, a.fog, b.fog, c.fog), plan.fog.color);
                 return out;
             }
             case ShadingMode::phong:
@@ -146,6 +163,10 @@ struct Kernel {
                 m.shininess = T(d.material.shininess);
                 const LightingTerms<T> terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
                 out.terms = {glm::vec3(terms.emission), glm::vec3(terms.ambient), glm::vec3(terms.diffuse), glm::vec3(terms.specular)};
+                if (Fog && plan.fog.mode != FogMode::none) {
+                    const double f = surface_fog_factor(plan.fog, glm::dvec3(plan.view.eye), glm::dvec3(plan.view.forward), glm::dvec3(p));
+                    apply_fog(out, float(f), plan.fog.color);
+                }
                 return out;
             }
         }
@@ -159,7 +180,7 @@ struct Kernel {
         for (int y = tile.y0; y <= tile.y1; ++y) {
             for (int x = tile.x0; x <= tile.x1; ++x) {
                 const std::int32_t* owner = tile.owner + std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
-                if constexpr (!Aovs) {
+                if constexpr (!Aovs && !Fog) {
                     if (tile.samples == 1) {
                         if (owner[0] >= 0) {
                             image.at(x, y) = glm::vec4(shade_sample(frame, options, frame.triangles[std::size_t(owner[0])], x + 0.5, y + 0.5).terms.sum(), 1.0f);
@@ -168,7 +189,8 @@ struct Kernel {
                     }
                 }
                 LightingTerms<float> sum;
-                glm::vec3 normal(0.0f);
+                glm::vec3 fog(0.0f), normal(0.0f);
+                float fog_factor = 0.0f;
                 float depth = std::numeric_limits<float>::infinity();
                 int covered = 0;
                 for (int s = 0; s < tile.samples; ++s) {
@@ -180,18 +202,34 @@ struct Kernel {
                     sum.ambient += sample.terms.ambient;
                     sum.diffuse += sample.terms.diffuse;
                     sum.specular += sample.terms.specular;
+                    fog += sample.fog;
+                    fog_factor += sample.fog_factor;
                     ++covered;
                     if constexpr (Aovs) {
                         normal += sample.normal;
                         depth = std::min(depth, sample.depth);
                     }
                 }
-                if (covered == 0) continue;  // the image already holds the background
+                glm::vec4 background = plan.background;
+                if (Fog && plan.fog.background) {
+                    // The background seen through fog at infinite distance along the pixel's ray.
+                    const glm::dvec2 ndc((x + 0.5) / image.width * 2.0 - 1.0, 1.0 - (y + 0.5) / image.height * 2.0);
+                    const glm::dvec4 near = frame.world_from_clip * glm::dvec4(ndc, -1.0, 1.0);
+                    const glm::dvec4 far = frame.world_from_clip * glm::dvec4(ndc, 1.0, 1.0);
+                    const glm::dvec3 dir = glm::normalize(glm::dvec3(far) / far.w - glm::dvec3(near) / near.w);
+                    const float f = float(background_fog_factor(plan.fog, glm::dvec3(plan.view.eye), dir));
+                    fog += float(tile.samples - covered) * (1.0f - f) * plan.fog.color * background.a;
+                    background = glm::vec4(glm::vec3(background) * f, background.a);
+                } else if (covered == 0) {
+                    continue;  // the image already holds the background
+                }
                 const float coverage = float(covered) * inv_samples;
                 // Resolved in linear light; the background fills the uncovered samples.
-                image.at(x, y) = glm::vec4(sum.sum() * inv_samples, coverage) + (1.0f - coverage) * plan.background;
+                image.at(x, y) = glm::vec4((sum.sum() + fog) * inv_samples, coverage) + (1.0f - coverage) * background;
                 if constexpr (Aovs) {
                     const std::size_t i = std::size_t(y) * std::size_t(image.width) + std::size_t(x);
+                    aovs->fog.pixels[i] = glm::vec4(fog * inv_samples, coverage);
+                    aovs->fog_factor[i] = covered > 0 ? fog_factor / float(covered) : 1.0f;
                     aovs->emission.pixels[i] = glm::vec4(sum.emission * inv_samples, coverage);
                     aovs->ambient.pixels[i] = glm::vec4(sum.ambient * inv_samples, coverage);
                     aovs->diffuse.pixels[i] = glm::vec4(sum.diffuse * inv_samples, coverage);
@@ -210,7 +248,7 @@ struct Kernel {
 
 constexpr const char* model_names[] = {"phong", "blinn", "blinn_matched", "blinn_normalized", "nospec"};
 
-template <int Mode, int Model, int Local, int Inputs>
+template <int Mode, int Model, int Local, int Inputs, bool Fog>
 PixelKernel variant() {
     std::string name = to_string(ShadingMode(Mode));
     if (Mode == int(ShadingMode::phong)) {
@@ -219,29 +257,36 @@ PixelKernel variant() {
     }
     if (Inputs & input_texture) name += "_tex";
     if (Inputs & input_vertex_color) name += "_vcol";
-    return {&Kernel<float, Mode, Model, Local, Inputs>::shade_tile, name};
+    if (Fog) name += "_fog";
+    return {&Kernel<float, Mode, Model, Local, Inputs, Fog>::shade_tile, name};
 }
 
 /// Per-pixel lighting: every specular model × viewer × inputs. Without specular the
 /// viewer does not matter, so only one of the two is made.
-template <int Inputs>
+template <int Inputs, bool Fog>
 PixelKernel phong_variant(SpecularModel model, bool local) {
     constexpr int P = int(ShadingMode::phong);
     switch (model) {
-        case SpecularModel::phong: return local ? variant<P, 0, 1, Inputs>() : variant<P, 0, 0, Inputs>();
-        case SpecularModel::blinn: return local ? variant<P, 1, 1, Inputs>() : variant<P, 1, 0, Inputs>();
-        case SpecularModel::blinn_matched: return local ? variant<P, 2, 1, Inputs>() : variant<P, 2, 0, Inputs>();
-        case SpecularModel::blinn_normalized: return local ? variant<P, 3, 1, Inputs>() : variant<P, 3, 0, Inputs>();
+        case SpecularModel::phong: return local ? variant<P, 0, 1, Inputs, Fog>() : variant<P, 0, 0, Inputs, Fog>();
+        case SpecularModel::blinn: return local ? variant<P, 1, 1, Inputs, Fog>() : variant<P, 1, 0, Inputs, Fog>();
+        case SpecularModel::blinn_matched: return local ? variant<P, 2, 1, Inputs, Fog>() : variant<P, 2, 0, Inputs, Fog>();
+        case SpecularModel::blinn_normalized: return local ? variant<P, 3, 1, Inputs, Fog>() : variant<P, 3, 0, Inputs, Fog>();
         case SpecularModel::none:
-        default: return variant<P, 4, 0, Inputs>();
+        default: return variant<P, 4, 0, Inputs, Fog>();
     }
 }
 
+template <int Inputs>
+PixelKernel phong_variant(SpecularModel model, bool local, bool fog) {
+    return fog ? phong_variant<Inputs, true>(model, local) : phong_variant<Inputs, false>(model, local);
+}
+
 template <int Mode>
-PixelKernel vertex_lit_variant(bool textured) {
+PixelKernel vertex_lit_variant(bool textured, bool fog) {
     // Flat and Gouraud pixels only interpolate or look up colours; the specular
     // model and viewer live in the vertex and face lighting.
-    return textured ? variant<Mode, 4, 0, input_texture>() : variant<Mode, 4, 0, 0>();
+    if (fog) return textured ? variant<Mode, 4, 0, input_texture, true>() : variant<Mode, 4, 0, 0, true>();
+    return textured ? variant<Mode, 4, 0, input_texture, false>() : variant<Mode, 4, 0, 0, false>();
 }
 
 }  // namespace
@@ -249,12 +294,12 @@ PixelKernel vertex_lit_variant(bool textured) {
 PixelKernel select_kernel(const Frame& frame, bool aovs) {
     const RenderPlan& plan = *frame.plan;
     if (plan.precision == Precision::double_) {
-        if (aovs) return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, "generic_double_aov"};
-        return {&Kernel<double, dynamic, dynamic, dynamic, dynamic>::shade_tile, "generic_double"};
+        if (aovs) return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true>::shade_tile, "generic_double_aov"};
+        return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, "generic_double"};
     }
     // AOVs are a diagnostic output: the generic kernel writes them rather than
     // doubling the number of specialised variants.
-    if (aovs) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, "generic_aov"};
+    if (aovs) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, true>::shade_tile, "generic_aov"};
     bool uniform = true, textured = false, vertex_colored = false;
     for (const Draw& d : frame.draws) {
         uniform &= d.mode == frame.draws.front().mode;
@@ -262,22 +307,23 @@ PixelKernel select_kernel(const Frame& frame, bool aovs) {
         vertex_colored |= !d.primitive->colors.empty();
     }
     if (plan.kernel == KernelChoice::generic || !uniform) {
-        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic>::shade_tile, uniform ? "generic" : "generic_mixed_modes"};
+        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, uniform ? "generic" : "generic_mixed_modes"};
     }
     const ShadingMode mode = frame.draws.empty() ? plan.shading : frame.draws.front().mode;
+    const bool fog = plan.fog.mode != FogMode::none;
     switch (mode) {
-        case ShadingMode::flat: return vertex_lit_variant<int(ShadingMode::flat)>(textured);
-        case ShadingMode::gouraud: return vertex_lit_variant<int(ShadingMode::gouraud)>(textured);
+        case ShadingMode::flat: return vertex_lit_variant<int(ShadingMode::flat)>(textured, fog);
+        case ShadingMode::gouraud: return vertex_lit_variant<int(ShadingMode::gouraud)>(textured, fog);
         case ShadingMode::phong:
         default: {
             const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
             const bool local = plan.params.local_viewer;
             const int inputs = (textured ? input_texture : 0) | (vertex_colored ? input_vertex_color : 0);
             switch (inputs) {
-                case 0: return phong_variant<0>(model, local);
-                case input_texture: return phong_variant<input_texture>(model, local);
-                case input_vertex_color: return phong_variant<input_vertex_color>(model, local);
-                default: return phong_variant<input_texture | input_vertex_color>(model, local);
+                case 0: return phong_variant<0>(model, local, fog);
+                case input_texture: return phong_variant<input_texture>(model, local, fog);
+                case input_vertex_color: return phong_variant<input_vertex_color>(model, local, fog);
+                default: return phong_variant<input_texture | input_vertex_color>(model, local, fog);
             }
         }
     }

@@ -8,6 +8,7 @@ add_executable(shade_tests
   cli_test.cpp
   colour_test.cpp
   config_test.cpp
+  fog_test.cpp
   image_io_test.cpp
   materials_test.cpp
   raster_test.cpp

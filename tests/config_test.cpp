@@ -225,7 +225,7 @@ TEST(Config, OutputSectionAsTheIssueNamesIt) {
 }
 
 TEST(Config, BadOutputValues) {
-    EXPECT_NE(error_of("output: {aovs: [diffuse, fog]}").find("expected an AOV name"), std::string::npos);
+    EXPECT_NE(error_of("output: {aovs: [diffuse, bogus]}").find("expected an AOV name"), std::string::npos);
     EXPECT_NE(error_of("output: {bits: 12}").find("expected 8 or 16, got 12"), std::string::npos);
     EXPECT_NE(error_of("output: {compression: lzw}").find("expected an EXR compression"), std::string::npos);
     EXPECT_NE(error_of("output: {transform: 'gamma:0'}").find("expected a display transform"), std::string::npos);

@@ -531,6 +531,9 @@ TEST(Render, AovsSumToTheBeauty) {
             config.shading = mode;
             config.samples = samples;
             config.background = glm::vec4(0.0f);
+            config.fog.mode = FogMode::exp;  // fog is an AOV of its own
+            config.fog.density = 0.1f;
+            config.fog.color = glm::vec3(0.3f, 0.4f, 0.5f);
             RenderPlan plan = make_plan(scene, config);
             plan.aovs = true;
             const RenderResult r = render(scene, plan);
@@ -539,7 +542,7 @@ TEST(Render, AovsSumToTheBeauty) {
             double worst = 0.0, diffuse_total = 0.0, specular_total = 0.0;
             for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i) {
                 const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) +
-                                      glm::vec3(a.specular.pixels[i]) + glm::vec3(a.emission.pixels[i]);
+                                      glm::vec3(a.specular.pixels[i]) + glm::vec3(a.emission.pixels[i]) + glm::vec3(a.fog.pixels[i]);
                 for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
                 EXPECT_FLOAT_EQ(a.coverage[i], r.beauty.pixels[i].a);
                 diffuse_total += a.diffuse.pixels[i].g;
@@ -550,6 +553,57 @@ TEST(Render, AovsSumToTheBeauty) {
             EXPECT_GT(specular_total, 1.0);
         }
     }
+}
+
+TEST(Render, FogBlendsTowardTheFogColourPerPixelAndPerVertex) {
+    const Material m = test_material();
+    const Scene scene = scene_of(plane(1.5f, 12), m);
+    for (FogMode mode : {FogMode::linear, FogMode::exp, FogMode::exp2, FogMode::height}) {
+        for (ShadingMode shading : {ShadingMode::phong, ShadingMode::gouraud}) {
+            Config config = test_config({sun(), bulb()});
+            config.shading = shading;
+            config.fog.mode = mode;
+            config.fog.color = glm::vec3(0.6f, 0.65f, 0.7f);
+            config.fog.density = 0.3f;
+            config.fog.start = 2.5f;
+            config.fog.end = 6.0f;
+            config.fog.falloff = 0.8f;
+            config.fog.base = -0.5f;
+            const RenderPlan plan = make_plan(scene, config);
+            const RenderResult r = render(scene, plan);
+            const glm::dvec3 eye(plan.view.eye), forward(plan.view.forward);
+            const Primitive& prim = scene.primitives[0];
+            const Comparison cmp = compare_pixels(scene, config, r, plan, [&](const Hit& h) {
+                if (shading == ShadingMode::phong) {
+                    const double f = surface_fog_factor(config.fog, eye, forward, h.position);
+                    return f * reference_colour(h.position, h.normal, m, config) + (1 - f) * D3(config.fog.color);
+                }
+                // GL: colours and fog factors at the vertices, both interpolated.
+                D3 colour(0.0);
+                double f = 0.0;
+                for (int k = 0; k < 3; ++k) {
+                    const std::uint32_t i = prim.indices[h.triangle + std::size_t(k)];
+                    colour += h.weights[k] * reference_colour(D3(prim.positions[i]), D3(prim.normals[i]), m, config);
+                    f += h.weights[k] * surface_fog_factor(config.fog, eye, forward, D3(prim.positions[i]));
+                }
+                return f * colour + (1 - f) * D3(config.fog.color);
+            }, 1e-4);
+            EXPECT_GE(cmp.checked, 100) << to_string(mode);
+            EXPECT_EQ(r.stats.kernel.find("_fog") != std::string::npos, true) << r.stats.kernel;
+        }
+    }
+}
+
+TEST(Render, FogOnTheBackgroundIsASwitch) {
+    const Scene scene = scene_of(uv_sphere(16, 8, 0.5f), test_material());
+    Config config = test_config({sun()});
+    config.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    config.fog.mode = FogMode::exp;
+    config.fog.color = glm::vec3(0.5f);
+    config.fog.density = 0.2f;
+    EXPECT_EQ(render(scene, make_plan(scene, config)).beauty.at(0, 0), config.background);
+    config.fog.background = true;
+    EXPECT_EQ(render(scene, make_plan(scene, config)).beauty.at(0, 0), glm::vec4(0.5f, 0.5f, 0.5f, 1.0f));
 }
 
 TEST(Render, DepthAndNormalAovs) {
