@@ -484,7 +484,8 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     Config c;
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
-    Fields f(root, {"image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "output", "threads"});
+    Fields f(root, {"image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "transparency", "output",
+                    "threads"});
     if (auto* v = f["image"]) read_image(*v, c);
     if (auto* v = f["camera"]) read_camera(*v, c);
     if (auto* v = f["shading"]) read_shading(*v, c);
@@ -505,6 +506,17 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
         for (const auto& [key, value] : v->members) c.materials[key] = read_material(value);
     }
     if (auto* v = f["fog"]) read_fog(*v, c);
+    if (auto* v = f["transparency"]) {
+        Fields t(*v, {"sort", "blend"});
+        if (auto* x = t["sort"]) {
+            c.transparency_sort = read_enum<TransparencySort>(*x, {{"none", TransparencySort::none}, {"object", TransparencySort::object},
+                                                                   {"triangle", TransparencySort::triangle}, {"exact", TransparencySort::exact}});
+        }
+        if (auto* x = t["blend"]) {
+            c.blend = read_enum<BlendMode>(*x, {{"over", BlendMode::over}, {"premultiplied", BlendMode::premultiplied},
+                                                {"additive", BlendMode::additive}, {"multiply", BlendMode::multiply}});
+        }
+    }
     if (auto* v = f["output"]) read_output(*v, c);
     if (auto* v = f["threads"]) c.threads = read_int_in(*v, 0, 1024);
     return c;
@@ -597,6 +609,7 @@ nlohmann::json config_to_json(const Config& c) {
             {"scene_lights", to_string(c.scene_lights)},
             {"materials", materials},
             {"fog", fog},
+            {"transparency", {{"sort", to_string(c.transparency_sort)}, {"blend", to_string(c.blend)}}},
             {"output", output},
             {"threads", c.threads}};
 }
@@ -688,6 +701,26 @@ const char* to_string(SpecularModel model) {
         case SpecularModel::blinn_matched: return "blinn-matched";
         case SpecularModel::blinn_normalized: return "blinn-normalized";
         case SpecularModel::none: return "none";
+    }
+    return "?";
+}
+
+const char* to_string(TransparencySort sort) {
+    switch (sort) {
+        case TransparencySort::none: return "none";
+        case TransparencySort::object: return "object";
+        case TransparencySort::triangle: return "triangle";
+        case TransparencySort::exact: return "exact";
+    }
+    return "?";
+}
+
+const char* to_string(BlendMode mode) {
+    switch (mode) {
+        case BlendMode::over: return "over";
+        case BlendMode::premultiplied: return "premultiplied";
+        case BlendMode::additive: return "additive";
+        case BlendMode::multiply: return "multiply";
     }
     return "?";
 }

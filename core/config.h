@@ -92,6 +92,9 @@ struct Config {
 
     FogSettings fog;
 
+    TransparencySort transparency_sort = TransparencySort::triangle;
+    BlendMode blend = BlendMode::over;
+
     OutputSettings output;
     int threads = 0;  ///< 0: one per hardware thread
 };

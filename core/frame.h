@@ -60,13 +60,28 @@ struct Frame {
     std::vector<ScreenTriangle> triangles;
 };
 
-/// One tile's visibility: per pixel and sample, the triangle that owns it (−1: none).
+/// A transparent surface seen at one sample, in front of the opaque surface there.
+struct Fragment {
+    std::uint32_t triangle;
+    float depth;
+};
+
+/// One tile's visibility: per pixel and sample, the opaque triangle that owns it
+/// (−1: none), and the transparent fragments to blend over it, in blending order.
 struct TileVisibility {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< inclusive pixel bounds
     int samples = 1;
     const std::int32_t* owner = nullptr;  ///< [(y − y0)·tile_size + (x − x0)]·samples + s
     const glm::i64vec2* sample_offsets = nullptr;
+    /// Sample k's fragments are fragments[fragment_start[k] .. fragment_start[k + 1]);
+    /// null when the frame has no transparent surfaces.
+    const Fragment* fragments = nullptr;
+    const std::uint32_t* fragment_start = nullptr;
 };
+
+/// The alpha of a triangle's surface at a sample: material × base-colour texture ×
+/// vertex colour alpha (for MASK's alpha test and BLEND's weight).
+float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, double py);
 
 /// Shades the visible samples of one tile and writes the resolved pixels (and the
 /// AOVs, when `aovs` is not null).

@@ -34,6 +34,8 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.kernel = config.kernel;
     plan.samples = config.samples;
     plan.fog = config.fog;
+    plan.transparency_sort = config.transparency_sort;
+    plan.blend = config.blend;
     plan.threads = config.threads > 0 ? config.threads : int(std::max(1u, std::thread::hardware_concurrency()));
 
     switch (config.scene_lights) {
@@ -96,6 +98,8 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         f.textures |= m.base_color_texture >= 0;
         f.emission |= glm::any(glm::greaterThan(m.emission, glm::vec3(0.0f)));
         f.two_sided |= m.double_sided;
+        f.alpha_mask |= m.alpha_mode == AlphaMode::mask;
+        f.transparency |= m.alpha_mode == AlphaMode::blend;
     };
     for (const Instance& inst : scene.instances) {
         for (int p : scene.meshes[std::size_t(inst.mesh)].primitives) {
@@ -116,7 +120,8 @@ nlohmann::json features_json(const Features& f) {
             {"spot_lights", f.spot_lights},               {"specular", f.specular},
             {"textures", f.textures},                     {"vertex_colors", f.vertex_colors},
             {"emission", f.emission},                     {"two_sided", f.two_sided},
-            {"local_viewer", f.local_viewer},             {"fog", f.fog}};
+            {"local_viewer", f.local_viewer},             {"fog", f.fog},
+            {"alpha_mask", f.alpha_mask},                 {"transparency", f.transparency}};
 }
 
 }  // namespace shade

@@ -27,6 +27,8 @@ struct Features {
     bool two_sided = false;      ///< two-sided lighting (config, or a double-sided material)
     bool local_viewer = false;
     bool fog = false;
+    bool alpha_mask = false;    ///< some drawn material is alphaMode MASK
+    bool transparency = false;  ///< some drawn material is alphaMode BLEND
 };
 
 struct RenderPlan {
@@ -41,6 +43,8 @@ struct RenderPlan {
     int samples = 1;
     bool aovs = false;  ///< write the per-term and geometry images
     FogSettings fog;
+    TransparencySort transparency_sort = TransparencySort::triangle;
+    BlendMode blend = BlendMode::over;
     std::vector<Light> lights;
     std::string light_source;  ///< where the lights came from
     LightSet<float> lights_f;   ///< the lights grouped by type, for float shading

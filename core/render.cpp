@@ -1,5 +1,6 @@
 #include "core/render.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -53,10 +54,12 @@ public:
         result.stats.vertex_ms = ms_since(t);
 
         t = Clock::now();
+        compute_draw_depths();
         setup_triangles(result.stats);
         const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height);
         result.stats.setup_ms = ms_since(t);
 
+        has_transparency_ = first_transparent_ < frame_.triangles.size();
         const PixelKernel kernel = select_kernel(frame_, plan_.aovs);
         if (plan_.aovs) result.aovs = std::make_shared<AovImages>(plan_.width, plan_.height);
         result.stats.kernel = kernel.name;
@@ -170,11 +173,21 @@ private:
                         return ClipVertex{glm::mix(a.clip, b.clip, s), std::uint32_t(frame_.varyings.size() - 1)};
                     });
                 }
+                // Transparent triangles are blended back to front: by their centroid's view
+                // depth (sort: triangle) or their draw's (sort: object). Clipped pieces keep
+                // their source triangle's key.
+                float key = 0.0f;
+                if (d.material.alpha_mode == AlphaMode::blend) {
+                    const glm::vec3 centroid = (frame_.varyings[i0].world + frame_.varyings[i1].world + frame_.varyings[i2].world) / 3.0f;
+                    key = plan_.transparency_sort == TransparencySort::object ? draw_depth_[di]
+                                                                               : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
+                }
                 bool drawn = false;
                 for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan of the clipped polygon
                     ScreenTriangle st;
                     if (setup_triangle(poly[0], poly[k], poly[k + 1], plan_.width, plan_.height, cull, di, face, st)) {
                         frame_.triangles.push_back(st);
+                        sort_keys_.push_back(key);
                         drawn = true;
                     }
                 }
@@ -182,6 +195,38 @@ private:
             }
         }
         stats.triangles_rasterised = frame_.triangles.size();
+        order_transparent_last();
+    }
+
+    /// The view depth of each draw's world-bounds centre (sort: object, as three.js
+    /// and Blender sort).
+    void compute_draw_depths() {
+        draw_depth_.resize(frame_.draws.size());
+        for (std::size_t di = 0; di < frame_.draws.size(); ++di) {
+            const Draw& d = frame_.draws[di];
+            Bounds b;
+            for (std::size_t i = 0; i < d.primitive->positions.size(); ++i) b.extend(frame_.varyings[d.first_vertex + i].world);
+            draw_depth_[di] = b.empty() ? 0.0f : glm::dot(b.center() - plan_.view.eye, plan_.view.forward);
+        }
+    }
+
+    /// Opaque (and MASK) triangles first, in submission order; then the transparent
+    /// ones in blending order: as submitted (sort: none, and exact, which sorts per
+    /// sample later), or back to front by key (a stable sort, so ties keep submission
+    /// order and the result is the same whatever the thread count).
+    void order_transparent_last() {
+        std::vector<std::uint32_t> order(frame_.triangles.size());
+        for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+        auto transparent = [&](std::uint32_t i) { return frame_.draws[frame_.triangles[i].draw].material.alpha_mode == AlphaMode::blend; };
+        const auto split = std::stable_partition(order.begin(), order.end(), [&](std::uint32_t i) { return !transparent(i); });
+        first_transparent_ = std::uint32_t(split - order.begin());
+        if (plan_.transparency_sort == TransparencySort::object || plan_.transparency_sort == TransparencySort::triangle) {
+            std::stable_sort(split, order.end(), [&](std::uint32_t a, std::uint32_t b) { return sort_keys_[a] > sort_keys_[b]; });
+        }
+        std::vector<ScreenTriangle> sorted;
+        sorted.reserve(order.size());
+        for (std::uint32_t i : order) sorted.push_back(frame_.triangles[i]);
+        frame_.triangles.swap(sorted);
     }
 
     static bool all_inside(const std::array<ClipVertex, 3>& tri, const ClipPlanes& planes) {
@@ -217,7 +262,40 @@ private:
             owner.assign(n, -1);
             auto t0 = Clock::now();
             std::uint64_t covered = 0;
-            for (std::uint32_t ti : bins.triangles[tile]) {
+            // Opaque and MASK surfaces: depth test and depth write.
+            const std::vector<std::uint32_t>& list = bins.triangles[tile];
+            std::size_t next = 0;
+            for (; next < list.size() && list[next] < first_transparent_; ++next) {
+                const std::uint32_t ti = list[next];
+                const ScreenTriangle& t = frame_.triangles[ti];
+                const Material& material = frame_.draws[t.draw].material;
+                const bool masked = material.alpha_mode == AlphaMode::mask;
+                for (int s = 0; s < samples; ++s) {
+                    const glm::i64vec2 o = offsets[std::size_t(s)];
+                    const double ox = double(o.x) / double(subpixel_one), oy = double(o.y) / double(subpixel_one);
+                    cover_tile(
+                        t, vis.x0, vis.y0, vis.x1, vis.y1,
+                        [&](int x, int y) {
+                            ++covered;
+                            const float z = window_depth(t, screen_weights(t, x + ox, y + oy));
+                            const std::size_t k = std::size_t(((y - vis.y0) * tile_size + (x - vis.x0)) * samples + s);
+                            if (!(z < depth[k])) return;  // strict: the first triangle at a depth keeps the sample
+                            // glTF MASK: the alpha test decides coverage, and kept samples write depth.
+                            if (masked && surface_alpha(frame_, t, x + ox, y + oy) < material.alpha_cutoff) return;
+                            depth[k] = z;
+                            owner[k] = std::int32_t(ti);
+                        },
+                        o.x, o.y);
+                }
+            }
+            // Transparent surfaces: depth test against the opaque depth, no depth write;
+            // every surviving fragment is kept for blending, in list (blending) order.
+            thread_local std::vector<std::pair<std::uint32_t, Fragment>> found;
+            thread_local std::vector<Fragment> fragments_sorted;
+            thread_local std::vector<std::uint32_t> starts;
+            found.clear();
+            for (; next < list.size(); ++next) {
+                const std::uint32_t ti = list[next];
                 const ScreenTriangle& t = frame_.triangles[ti];
                 for (int s = 0; s < samples; ++s) {
                     const glm::i64vec2 o = offsets[std::size_t(s)];
@@ -228,13 +306,28 @@ private:
                             ++covered;
                             const float z = window_depth(t, screen_weights(t, x + ox, y + oy));
                             const std::size_t k = std::size_t(((y - vis.y0) * tile_size + (x - vis.x0)) * samples + s);
-                            if (z < depth[k]) {  // strict: the first triangle at a depth keeps the sample
-                                depth[k] = z;
-                                owner[k] = std::int32_t(ti);
-                            }
+                            if (z < depth[k]) found.push_back({std::uint32_t(k), Fragment{ti, z}});
                         },
                         o.x, o.y);
                 }
+            }
+            if (has_transparency_) {
+                // Group by sample, keeping list order within each (a counting sort).
+                starts.assign(n + 1, 0);
+                for (const auto& f : found) ++starts[f.first + 1];
+                for (std::size_t k = 0; k < n; ++k) starts[k + 1] += starts[k];
+                fragments_sorted.resize(found.size());
+                std::vector<std::uint32_t> fill(starts.begin(), starts.end() - 1);
+                for (const auto& f : found) fragments_sorted[fill[f.first]++] = f.second;
+                if (plan_.transparency_sort == TransparencySort::exact) {
+                    // The A-buffer: each sample's fragments far to near (ties: list order).
+                    for (std::size_t k = 0; k < n; ++k) {
+                        std::stable_sort(fragments_sorted.begin() + starts[k], fragments_sorted.begin() + starts[k + 1],
+                                         [](const Fragment& a, const Fragment& b) { return a.depth > b.depth; });
+                    }
+                }
+                vis.fragments = fragments_sorted.data();
+                vis.fragment_start = starts.data();
             }
             auto t1 = Clock::now();
             vis.owner = owner.data();
@@ -257,6 +350,10 @@ private:
     const Scene& scene_;
     const RenderPlan& plan_;
     Frame frame_;
+    std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
+    std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
+    std::uint32_t first_transparent_ = 0;
+    bool has_transparency_ = false;
 };
 
 }  // namespace
@@ -279,6 +376,7 @@ nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
         {"shading", to_string(plan.shading)},
         {"specular", to_string(plan.params.specular)},
         {"precision", to_string(plan.precision)},
+        {"transparency", {{"sort", to_string(plan.transparency_sort)}, {"blend", to_string(plan.blend)}}},
         {"lights", lights},
         {"light_source", plan.light_source},
         {"features", features_json(plan.features)},

@@ -2,6 +2,7 @@
 // features a frame can have, so a scene pays only for what it uses. Each
 // parameter is a value fixed at compile time, or `dynamic` to read it at run
 // time (the generic kernel, which the benchmark compares against).
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -75,9 +76,71 @@ struct Sample {
     LightingTerms<float> terms;
     glm::vec3 fog{0.0f};
     float fog_factor = 1.0f;
+    float alpha = 1.0f;  ///< the surface's alpha (used only when it is blended)
     glm::vec3 normal{0.0f};
     float depth = 0.0f;
 };
+
+/// What a sample of the image holds while transparent surfaces are blended onto
+/// it: premultiplied colour kept in its parts (terms, fog, background) so that
+/// the AOVs are blended exactly as the beauty is.
+struct SampleColour {
+    LightingTerms<float> terms;
+    glm::vec3 fog{0.0f};
+    glm::vec3 background{0.0f};
+    float alpha = 0.0f;
+
+    glm::vec3 rgb() const { return terms.sum() + fog + background; }
+};
+
+void scale(SampleColour& c, float k) {
+    c.terms.emission *= k;
+    c.terms.ambient *= k;
+    c.terms.diffuse *= k;
+    c.terms.specular *= k;
+    c.fog *= k;
+    c.background *= k;
+}
+
+void add_scaled(SampleColour& c, const Sample& s, float k) {
+    c.terms.emission += k * s.terms.emission;
+    c.terms.ambient += k * s.terms.ambient;
+    c.terms.diffuse += k * s.terms.diffuse;
+    c.terms.specular += k * s.terms.specular;
+    c.fog += k * s.fog;
+}
+
+/// One transparent sample onto what is behind it (dst, premultiplied).
+///   over           c = α·c_s + (1 − α)·c_d           (straight-alpha source, the lecture's)
+///   premultiplied  c = c_s + (1 − α)·c_d             (the source's colour already carries α)
+///   additive       c = c_d + α·c_s
+///   multiply       c = c_d ⊗ ((1 − α) + α·c_s)       (tinted glass; not linear in the terms)
+/// Coverage: α_out = α + (1 − α)·α_d for every mode.
+void blend(SampleColour& dst, const Sample& src, BlendMode mode) {
+    const float a = std::clamp(src.alpha, 0.0f, 1.0f);
+    switch (mode) {
+        case BlendMode::over:
+            scale(dst, 1.0f - a);
+            add_scaled(dst, src, a);
+            break;
+        case BlendMode::premultiplied:
+            scale(dst, 1.0f - a);
+            add_scaled(dst, src, 1.0f);
+            break;
+        case BlendMode::additive: add_scaled(dst, src, a); break;
+        case BlendMode::multiply: {
+            const glm::vec3 filter = (1.0f - a) + a * (src.terms.sum() + src.fog);
+            dst.terms.emission *= filter;
+            dst.terms.ambient *= filter;
+            dst.terms.diffuse *= filter;
+            dst.terms.specular *= filter;
+            dst.fog *= filter;
+            dst.background *= filter;
+            break;
+        }
+    }
+    dst.alpha = a + (1.0f - a) * dst.alpha;
+}
 
 /// f·terms + (1 − f)·c_fog, keeping the split.
 void apply_fog(Sample& s, float f, const glm::vec3& fog_colour) {
@@ -89,7 +152,7 @@ void apply_fog(Sample& s, float f, const glm::vec3& fog_colour) {
     s.fog_factor = f;
 }
 
-template <typename T, int Mode, int Model, int Local, int Inputs, bool Fog, bool Aovs = false>
+template <typename T, int Mode, int Model, int Local, int Inputs, bool Fog, bool Aovs = false, bool Blend = false>
 struct Kernel {
     static constexpr bool static_lighting = Model != dynamic && Local != dynamic;
     using Options = std::conditional_t<static_lighting, StaticLighting<SpecularModel(Model < 0 ? 0 : Model), Local == 1>,
@@ -121,14 +184,21 @@ struct Kernel {
             out.depth = glm::dot(p - plan.view.eye, plan.view.forward);
         }
 
-        glm::vec3 texel(1.0f);
+        glm::vec4 texel4(1.0f);
         if (textured(d)) {
             const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
             // The uv one pixel right and one down, on the triangle's plane, give the
             // screen-space derivatives that choose the mip level.
             const glm::vec2 uv_x = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
             const glm::vec2 uv_y = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
-            texel = glm::vec3(d.texture->sample(uv, uv_x - uv, uv_y - uv));
+            texel4 = d.texture->sample(uv, uv_x - uv, uv_y - uv);
+        }
+        const glm::vec3 texel(texel4);
+        if constexpr (Blend) {
+            if (d.material.alpha_mode == AlphaMode::blend) {
+                out.alpha = d.material.alpha * texel4.a;
+                if (vertex_colored(d)) out.alpha *= interpolate<float>(w, a.color.a, b.color.a, c.color.a);
+            }
         }
 
         // Vertex colours are already inside the per-vertex and per-face lighting;
@@ -177,10 +247,12 @@ struct Kernel {
         Options options;
         if constexpr (!static_lighting) options = DynamicLighting{plan.params.specular, plan.params.local_viewer};
         const float inv_samples = 1.0f / float(tile.samples);
+        const bool blending = Blend && tile.fragments != nullptr;
         for (int y = tile.y0; y <= tile.y1; ++y) {
             for (int x = tile.x0; x <= tile.x1; ++x) {
-                const std::int32_t* owner = tile.owner + std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
-                if constexpr (!Aovs && !Fog) {
+                const std::size_t first = std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
+                const std::int32_t* owner = tile.owner + first;
+                if constexpr (!Aovs && !Fog && !Blend) {
                     if (tile.samples == 1) {
                         if (owner[0] >= 0) {
                             image.at(x, y) = glm::vec4(shade_sample(frame, options, frame.triangles[std::size_t(owner[0])], x + 0.5, y + 0.5).terms.sum(), 1.0f);
@@ -188,52 +260,76 @@ struct Kernel {
                         continue;
                     }
                 }
-                LightingTerms<float> sum;
-                glm::vec3 fog(0.0f), normal(0.0f);
-                float fog_factor = 0.0f;
-                float depth = std::numeric_limits<float>::infinity();
-                int covered = 0;
-                for (int s = 0; s < tile.samples; ++s) {
-                    if (owner[s] < 0) continue;
-                    const double sx = x + double(tile.sample_offsets[s].x) / double(subpixel_one);
-                    const double sy = y + double(tile.sample_offsets[s].y) / double(subpixel_one);
-                    const Sample sample = shade_sample(frame, options, frame.triangles[std::size_t(owner[s])], sx, sy);
-                    sum.emission += sample.terms.emission;
-                    sum.ambient += sample.terms.ambient;
-                    sum.diffuse += sample.terms.diffuse;
-                    sum.specular += sample.terms.specular;
-                    fog += sample.fog;
-                    fog_factor += sample.fog_factor;
-                    ++covered;
-                    if constexpr (Aovs) {
-                        normal += sample.normal;
-                        depth = std::min(depth, sample.depth);
-                    }
+                bool anything = false;
+                for (int s = 0; s < tile.samples && !anything; ++s) {
+                    anything = owner[s] >= 0 || (blending && tile.fragment_start[first + std::size_t(s) + 1] > tile.fragment_start[first + std::size_t(s)]);
                 }
-                glm::vec4 background = plan.background;
+                if (!anything && !(Fog && plan.fog.background)) continue;  // the image already holds the background
+
+                // The background, through fog at infinite distance along the pixel's ray when asked.
+                glm::vec3 background_rgb(plan.background);
+                glm::vec3 background_fog(0.0f);
                 if (Fog && plan.fog.background) {
-                    // The background seen through fog at infinite distance along the pixel's ray.
                     const glm::dvec2 ndc((x + 0.5) / image.width * 2.0 - 1.0, 1.0 - (y + 0.5) / image.height * 2.0);
                     const glm::dvec4 near = frame.world_from_clip * glm::dvec4(ndc, -1.0, 1.0);
                     const glm::dvec4 far = frame.world_from_clip * glm::dvec4(ndc, 1.0, 1.0);
                     const glm::dvec3 dir = glm::normalize(glm::dvec3(far) / far.w - glm::dvec3(near) / near.w);
                     const float f = float(background_fog_factor(plan.fog, glm::dvec3(plan.view.eye), dir));
-                    fog += float(tile.samples - covered) * (1.0f - f) * plan.fog.color * background.a;
-                    background = glm::vec4(glm::vec3(background) * f, background.a);
-                } else if (covered == 0) {
-                    continue;  // the image already holds the background
+                    background_fog = (1.0f - f) * plan.fog.color * plan.background.a;
+                    background_rgb *= f;
                 }
-                const float coverage = float(covered) * inv_samples;
-                // Resolved in linear light; the background fills the uncovered samples.
-                image.at(x, y) = glm::vec4((sum.sum() + fog) * inv_samples, coverage) + (1.0f - coverage) * background;
+
+                SampleColour sum;
+                glm::vec3 normal(0.0f);
+                float fog_factor = 0.0f, depth = std::numeric_limits<float>::infinity();
+                int covered = 0;
+                for (int s = 0; s < tile.samples; ++s) {
+                    const double sx = x + double(tile.sample_offsets[s].x) / double(subpixel_one);
+                    const double sy = y + double(tile.sample_offsets[s].y) / double(subpixel_one);
+                    SampleColour c;
+                    if (owner[s] >= 0) {
+                        const Sample sample = shade_sample(frame, options, frame.triangles[std::size_t(owner[s])], sx, sy);
+                        c.terms = sample.terms;
+                        c.fog = sample.fog;
+                        c.alpha = 1.0f;
+                        ++covered;
+                        fog_factor += sample.fog_factor;
+                        if constexpr (Aovs) {
+                            normal += sample.normal;
+                            depth = std::min(depth, sample.depth);
+                        }
+                    } else {
+                        c.background = background_rgb;
+                        c.fog = background_fog;
+                        c.alpha = plan.background.a;
+                    }
+                    if (blending) {
+                        const std::size_t k = first + std::size_t(s);
+                        for (std::uint32_t i = tile.fragment_start[k]; i < tile.fragment_start[k + 1]; ++i) {
+                            const Sample glass = shade_sample(frame, options, frame.triangles[tile.fragments[i].triangle], sx, sy);
+                            blend(c, glass, plan.blend);
+                            if constexpr (Aovs) depth = std::min(depth, glass.depth);
+                        }
+                    }
+                    sum.terms.emission += c.terms.emission;
+                    sum.terms.ambient += c.terms.ambient;
+                    sum.terms.diffuse += c.terms.diffuse;
+                    sum.terms.specular += c.terms.specular;
+                    sum.fog += c.fog;
+                    sum.background += c.background;
+                    sum.alpha += c.alpha;
+                }
+                // Resolved in linear light.
+                image.at(x, y) = glm::vec4(sum.rgb() * inv_samples, sum.alpha * inv_samples);
                 if constexpr (Aovs) {
                     const std::size_t i = std::size_t(y) * std::size_t(image.width) + std::size_t(x);
-                    aovs->fog.pixels[i] = glm::vec4(fog * inv_samples, coverage);
+                    const float coverage = sum.alpha * inv_samples;
+                    aovs->emission.pixels[i] = glm::vec4(sum.terms.emission * inv_samples, coverage);
+                    aovs->ambient.pixels[i] = glm::vec4(sum.terms.ambient * inv_samples, coverage);
+                    aovs->diffuse.pixels[i] = glm::vec4(sum.terms.diffuse * inv_samples, coverage);
+                    aovs->specular.pixels[i] = glm::vec4(sum.terms.specular * inv_samples, coverage);
+                    aovs->fog.pixels[i] = glm::vec4(sum.fog * inv_samples, coverage);
                     aovs->fog_factor[i] = covered > 0 ? fog_factor / float(covered) : 1.0f;
-                    aovs->emission.pixels[i] = glm::vec4(sum.emission * inv_samples, coverage);
-                    aovs->ambient.pixels[i] = glm::vec4(sum.ambient * inv_samples, coverage);
-                    aovs->diffuse.pixels[i] = glm::vec4(sum.diffuse * inv_samples, coverage);
-                    aovs->specular.pixels[i] = glm::vec4(sum.specular * inv_samples, coverage);
                     const float len = glm::length(normal);
                     aovs->normal.pixels[i] = glm::vec4(len > 0.0f ? normal / len : normal, coverage);
                     aovs->depth[i] = depth;
@@ -291,15 +387,33 @@ PixelKernel vertex_lit_variant(bool textured, bool fog) {
 
 }  // namespace
 
+float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, double py) {
+    const Draw& d = frame.draws[t.draw];
+    const Varyings& a = frame.varyings[t.attributes[0]];
+    const Varyings& b = frame.varyings[t.attributes[1]];
+    const Varyings& c = frame.varyings[t.attributes[2]];
+    const glm::vec3 w = perspective_weights(t, screen_weights(t, px, py));
+    float alpha = d.material.alpha;
+    if (d.texture) {
+        const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
+        const glm::vec2 uv_x = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
+        const glm::vec2 uv_y = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
+        alpha *= d.texture->sample(uv, uv_x - uv, uv_y - uv).a;
+    }
+    if (!d.primitive->colors.empty()) alpha *= interpolate<float>(w, a.color.a, b.color.a, c.color.a);
+    return alpha;
+}
+
 PixelKernel select_kernel(const Frame& frame, bool aovs) {
     const RenderPlan& plan = *frame.plan;
     if (plan.precision == Precision::double_) {
-        if (aovs) return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true>::shade_tile, "generic_double_aov"};
-        return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, "generic_double"};
+        if (aovs) return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile, "generic_double_aov"};
+        return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, "generic_double"};
     }
-    // AOVs are a diagnostic output: the generic kernel writes them rather than
-    // doubling the number of specialised variants.
-    if (aovs) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, true>::shade_tile, "generic_aov"};
+    // AOVs (a diagnostic output) and transparency (blending per sample) run the
+    // generic kernel rather than doubling the number of specialised variants.
+    if (aovs) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile, "generic_aov"};
+    if (plan.features.transparency) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, "generic_blend"};
     bool uniform = true, textured = false, vertex_colored = false;
     for (const Draw& d : frame.draws) {
         uniform &= d.mode == frame.draws.front().mode;
@@ -307,7 +421,7 @@ PixelKernel select_kernel(const Frame& frame, bool aovs) {
         vertex_colored |= !d.primitive->colors.empty();
     }
     if (plan.kernel == KernelChoice::generic || !uniform) {
-        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true>::shade_tile, uniform ? "generic" : "generic_mixed_modes"};
+        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, uniform ? "generic" : "generic_mixed_modes"};
     }
     const ShadingMode mode = frame.draws.empty() ? plan.shading : frame.draws.front().mode;
     const bool fog = plan.fog.mode != FogMode::none;

@@ -15,6 +15,14 @@ enum class Precision { single, double_ };
 /// Which pixel kernel runs: the one specialised to the scene's features, or the generic one.
 enum class KernelChoice { automatic, generic };
 
+/// The order transparent surfaces are blended in: as submitted, back to front by
+/// object (bounds centre) or by triangle (centroid), or exactly per sample (an A-buffer).
+enum class TransparencySort { none, object, triangle, exact };
+/// How a transparent sample combines with what is behind it.
+enum class BlendMode { over, premultiplied, additive, multiply };
+
+const char* to_string(TransparencySort sort);
+const char* to_string(BlendMode mode);
 const char* to_string(ShadingMode mode);
 const char* to_string(SpecularModel model);
 const char* to_string(FlatSource source);
