@@ -16,6 +16,7 @@ add_executable(shade_tests
   scene_test.cpp
   shading_test.cpp
   texture_test.cpp
+  transparency_test.cpp
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 target_compile_definitions(shade_tests PRIVATE
