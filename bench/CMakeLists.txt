@@ -6,3 +6,8 @@ target_link_libraries(shade_bench PRIVATE shade_core shade_warnings benchmark::b
 # Not a Google Benchmark: prints the 8-bit banding table of the README.
 add_executable(shade_banding banding.cpp)
 target_link_libraries(shade_banding PRIVATE shade_core shade_warnings)
+
+# Prints the README's table of transparency sort modes: time and error against `exact`.
+add_executable(shade_transparency transparency.cpp)
+target_link_libraries(shade_transparency PRIVATE shade_core shade_warnings)
+target_compile_definitions(shade_transparency PRIVATE SHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

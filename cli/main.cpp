@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
 
     // shade render
     shade::RenderJob job;
-    std::string config_path, shading, specular, stats_format, precision, kernel;
+    std::string config_path, shading, specular, stats_format, precision, kernel, sort, blend;
     int width = 0, height = 0, threads = 0, samples = 1;
     bool quiet = false;
     OutputFlags render_out;
@@ -125,6 +125,8 @@ int main(int argc, char** argv) {
     render->add_option("--precision", precision, "float or double: the scalar the lighting is evaluated in")
         ->check(CLI::IsMember({"float", "double"}));
     render->add_option("--kernel", kernel, "auto (specialised to the scene) or generic")->check(CLI::IsMember({"auto", "generic"}));
+    render->add_option("--sort", sort, "Transparency order: none, object, triangle (default) or exact (overrides transparency.sort)");
+    render->add_option("--blend", blend, "Transparency blend: over (default), premultiplied, additive or multiply");
     render->add_option("--threads", threads, "Worker threads; 0 = one per hardware thread");
     render->add_option("--stats", stats_format, "Print render statistics to stdout: json")->check(CLI::IsMember({"json"}));
     render->add_flag("-q,--quiet", quiet, "Print no warnings");
@@ -194,6 +196,8 @@ int main(int argc, char** argv) {
         if (!precision.empty()) o.precision = precision == "double" ? shade::Precision::double_ : shade::Precision::single;
         if (!kernel.empty()) o.kernel = kernel == "generic" ? shade::KernelChoice::generic : shade::KernelChoice::automatic;
         if (!shading.empty()) o.shading = shade::parse_shading_mode(shading);
+        if (!sort.empty()) o.sort = sort;
+        if (!blend.empty()) o.blend = blend;
         if (!specular.empty()) o.specular = shade::parse_specular_model(specular);
         const shade::JobResult result = shade::run_render_job(job);
         if (!quiet) {

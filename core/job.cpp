@@ -36,6 +36,22 @@ Config resolve_config(const RenderJob& job) {
     if (o.precision) config.precision = *o.precision;
     if (o.kernel) config.kernel = *o.kernel;
     if (o.shading) config.shading = *o.shading;
+    if (o.sort) {
+        const std::string& v = *o.sort;
+        if (v == "none") config.transparency_sort = TransparencySort::none;
+        else if (v == "object") config.transparency_sort = TransparencySort::object;
+        else if (v == "triangle") config.transparency_sort = TransparencySort::triangle;
+        else if (v == "exact") config.transparency_sort = TransparencySort::exact;
+        else throw InputError("arguments", "--sort: expected none, object, triangle or exact, got '" + v + "'");
+    }
+    if (o.blend) {
+        const std::string& v = *o.blend;
+        if (v == "over") config.blend = BlendMode::over;
+        else if (v == "premultiplied") config.blend = BlendMode::premultiplied;
+        else if (v == "additive") config.blend = BlendMode::additive;
+        else if (v == "multiply") config.blend = BlendMode::multiply;
+        else throw InputError("arguments", "--blend: expected over, premultiplied, additive or multiply, got '" + v + "'");
+    }
     if (o.specular) config.specular = *o.specular;
     apply_output_overrides(o, config.output);
     return config;

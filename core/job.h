@@ -21,6 +21,7 @@ struct Overrides {
     std::optional<int> width, height, threads, samples;
     std::optional<Precision> precision;
     std::optional<KernelChoice> kernel;
+    std::optional<std::string> sort, blend;  ///< transparency
     std::optional<ShadingMode> shading;
     std::optional<SpecularModel> specular;
     std::optional<std::filesystem::path> hdr, display;
