@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/meshes.h"
 #include "core/plan.h"
 #include "core/render.h"
 
@@ -15,35 +16,7 @@ namespace {
 
 using namespace shade;
 
-Scene sphere_scene(int segments, int rings, const Material& material) {
-    Primitive p;
-    for (int r = 0; r <= rings; ++r) {
-        const double theta = std::numbers::pi * r / rings;
-        for (int s = 0; s <= segments; ++s) {
-            const double phi = 2 * std::numbers::pi * s / segments;
-            const glm::vec3 n(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(-std::sin(theta) * std::sin(phi)));
-            p.positions.push_back(n);
-            p.normals.push_back(n);
-        }
-    }
-    const int row = segments + 1;
-    for (int r = 0; r < rings; ++r) {
-        for (int s = 0; s < segments; ++s) {
-            const std::uint32_t a = std::uint32_t(r * row + s), b = a + 1, c = a + std::uint32_t(row), d = c + 1;
-            if (r != 0) p.indices.insert(p.indices.end(), {a, c, b});
-            if (r != rings - 1) p.indices.insert(p.indices.end(), {b, c, d});
-        }
-    }
-    p.material = 0;
-    Scene scene;
-    scene.path = "sphere";
-    scene.primitives.push_back(std::move(p));
-    scene.materials.push_back(material);
-    scene.meshes.push_back({"sphere", {0}});
-    scene.instances.push_back({0, 0, glm::mat4(1.0f)});
-    scene.world_bounds = compute_world_bounds(scene);
-    return scene;
-}
+Scene sphere_scene(int segments, int rings, const Material& material) { return scene_of(make_uv_sphere(segments, rings, 1.0f), material); }
 
 Material shiny() {
     Material m;

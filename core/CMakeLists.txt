@@ -6,6 +6,7 @@ add_library(shade_core STATIC
   image_io.cpp
   job.cpp
   materials.cpp
+  meshes.cpp
   plan.cpp
   raster.cpp
   render.cpp

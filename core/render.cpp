@@ -262,6 +262,23 @@ private:
             owner.assign(n, -1);
             auto t0 = Clock::now();
             std::uint64_t covered = 0;
+            // Calls visit(sample x, sample y, buffer index, window depth) for every sample
+            // of the tile the triangle covers.
+            auto cover_samples = [&](const ScreenTriangle& t, auto&& visit) {
+                for (int s = 0; s < samples; ++s) {
+                    const glm::i64vec2 o = offsets[std::size_t(s)];
+                    const double ox = double(o.x) / double(subpixel_one), oy = double(o.y) / double(subpixel_one);
+                    cover_tile(
+                        t, vis.x0, vis.y0, vis.x1, vis.y1,
+                        [&](int x, int y) {
+                            ++covered;
+                            const double sx = x + ox, sy = y + oy;
+                            const std::size_t k = std::size_t(((y - vis.y0) * tile_size + (x - vis.x0)) * samples + s);
+                            visit(sx, sy, k, window_depth(t, screen_weights(t, sx, sy)));
+                        },
+                        o.x, o.y);
+                }
+            };
             // Opaque and MASK surfaces: depth test and depth write.
             const std::vector<std::uint32_t>& list = bins.triangles[tile];
             std::size_t next = 0;
@@ -270,23 +287,13 @@ private:
                 const ScreenTriangle& t = frame_.triangles[ti];
                 const Material& material = frame_.draws[t.draw].material;
                 const bool masked = material.alpha_mode == AlphaMode::mask;
-                for (int s = 0; s < samples; ++s) {
-                    const glm::i64vec2 o = offsets[std::size_t(s)];
-                    const double ox = double(o.x) / double(subpixel_one), oy = double(o.y) / double(subpixel_one);
-                    cover_tile(
-                        t, vis.x0, vis.y0, vis.x1, vis.y1,
-                        [&](int x, int y) {
-                            ++covered;
-                            const float z = window_depth(t, screen_weights(t, x + ox, y + oy));
-                            const std::size_t k = std::size_t(((y - vis.y0) * tile_size + (x - vis.x0)) * samples + s);
-                            if (!(z < depth[k])) return;  // strict: the first triangle at a depth keeps the sample
-                            // glTF MASK: the alpha test decides coverage, and kept samples write depth.
-                            if (masked && surface_alpha(frame_, t, x + ox, y + oy) < material.alpha_cutoff) return;
-                            depth[k] = z;
-                            owner[k] = std::int32_t(ti);
-                        },
-                        o.x, o.y);
-                }
+                cover_samples(t, [&](double sx, double sy, std::size_t k, float z) {
+                    if (!(z < depth[k])) return;  // strict: the first triangle at a depth keeps the sample
+                    // glTF MASK: the alpha test decides coverage, and kept samples write depth.
+                    if (masked && surface_alpha(frame_, t, sx, sy) < material.alpha_cutoff) return;
+                    depth[k] = z;
+                    owner[k] = std::int32_t(ti);
+                });
             }
             // Transparent surfaces: depth test against the opaque depth, no depth write;
             // every surviving fragment is kept for blending, in list (blending) order.
@@ -297,19 +304,9 @@ private:
             for (; next < list.size(); ++next) {
                 const std::uint32_t ti = list[next];
                 const ScreenTriangle& t = frame_.triangles[ti];
-                for (int s = 0; s < samples; ++s) {
-                    const glm::i64vec2 o = offsets[std::size_t(s)];
-                    const double ox = double(o.x) / double(subpixel_one), oy = double(o.y) / double(subpixel_one);
-                    cover_tile(
-                        t, vis.x0, vis.y0, vis.x1, vis.y1,
-                        [&](int x, int y) {
-                            ++covered;
-                            const float z = window_depth(t, screen_weights(t, x + ox, y + oy));
-                            const std::size_t k = std::size_t(((y - vis.y0) * tile_size + (x - vis.x0)) * samples + s);
-                            if (z < depth[k]) found.push_back({std::uint32_t(k), Fragment{ti, z}});
-                        },
-                        o.x, o.y);
-                }
+                cover_samples(t, [&](double, double, std::size_t k, float z) {
+                    if (z < depth[k]) found.push_back({std::uint32_t(k), Fragment{ti, z}});
+                });
             }
             if (has_transparency_) {
                 // Group by sample, keeping list order within each (a counting sort).

@@ -13,37 +13,13 @@
 
 #include <gtest/gtest.h>
 
+#include "core/meshes.h"
 #include "core/plan.h"
 
 namespace shade {
 namespace {
 
 using D3 = glm::dvec3;
-
-Primitive uv_sphere(int segments, int rings, float radius) {
-    Primitive p;
-    p.name = "sphere/0";
-    for (int r = 0; r <= rings; ++r) {
-        const double theta = std::numbers::pi * r / rings;
-        for (int s = 0; s <= segments; ++s) {
-            const double phi = 2 * std::numbers::pi * s / segments;
-            const glm::vec3 n(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
-                              float(-std::sin(theta) * std::sin(phi)));
-            p.positions.push_back(n * radius);
-            p.normals.push_back(n);
-        }
-    }
-    const int row = segments + 1;
-    for (int r = 0; r < rings; ++r) {
-        for (int s = 0; s < segments; ++s) {
-            const std::uint32_t a = std::uint32_t(r * row + s), b = a + 1, c = a + std::uint32_t(row), d = c + 1;
-            // Counter-clockwise seen from outside.
-            if (r != 0) p.indices.insert(p.indices.end(), {a, c, b});
-            if (r != rings - 1) p.indices.insert(p.indices.end(), {b, c, d});
-        }
-    }
-    return p;
-}
 
 /// A square in the y = 0 plane, normal +y, split into n×n quads, uv over [0, uv_scale].
 Primitive plane(float half, int n, float uv_scale = 1.0f) {
@@ -64,18 +40,6 @@ Primitive plane(float half, int n, float uv_scale = 1.0f) {
         }
     }
     return p;
-}
-
-Scene scene_of(Primitive primitive, const Material& material) {
-    Scene scene;
-    scene.path = "generated";
-    primitive.material = 0;
-    scene.primitives.push_back(std::move(primitive));
-    scene.materials.push_back(material);
-    scene.meshes.push_back({"mesh", {0}});
-    scene.instances.push_back({0, 0, glm::mat4(1.0f)});
-    scene.world_bounds = compute_world_bounds(scene);
-    return scene;
 }
 
 struct Hit {
@@ -265,7 +229,7 @@ class RenderMode : public ::testing::TestWithParam<ModeCase> {};
 TEST_P(RenderMode, MatchesClosedForm) {
     const ModeCase& c = GetParam();
     const Material m = test_material();
-    const Scene scene = scene_of(c.on_plane ? plane(1.5f, 12) : uv_sphere(64, 32, 1.0f), m);
+    const Scene scene = scene_of(c.on_plane ? plane(1.5f, 12) : make_uv_sphere(64, 32, 1.0f), m);
     Config config = test_config({sun(), bulb(), spotlight()});
     config.shading = c.mode;
     config.specular = c.specular;
@@ -321,7 +285,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Render, FlatFromProvokingVertexIsTheLastVertexLit) {
     const Material m = test_material();
-    const Scene scene = scene_of(uv_sphere(32, 16, 1.0f), m);
+    const Scene scene = scene_of(make_uv_sphere(32, 16, 1.0f), m);
     Config config = test_config({sun(), bulb()});
     config.shading = ShadingMode::flat;
     config.flat_source = FlatSource::provoking;
@@ -337,7 +301,7 @@ TEST(Render, FlatFromProvokingVertexIsTheLastVertexLit) {
 
 TEST(Render, DoublePrecisionAgreesWithFloat) {
     const Material m = test_material();
-    const Scene scene = scene_of(uv_sphere(64, 32, 1.0f), m);
+    const Scene scene = scene_of(make_uv_sphere(64, 32, 1.0f), m);
     Config config = test_config({sun(), bulb(), spotlight()});
     const RenderPlan plan = make_plan(scene, config);
     const RenderResult single = render(scene, plan);
@@ -369,7 +333,7 @@ TEST(Render, SpecialisedKernelsEqualTheGenericOne) {
                           {ShadingMode::phong, SpecularModel::none, true, "phong_nospec"},
                           {ShadingMode::gouraud, SpecularModel::blinn, true, "gouraud"},
                           {ShadingMode::flat, SpecularModel::blinn, true, "flat"}};
-    const Scene scene = scene_of(uv_sphere(48, 24, 1.0f), test_material());
+    const Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), test_material());
     for (const Case& c : cases) {
         Config config = test_config({sun(), bulb(), spotlight()});
         config.shading = c.mode;
@@ -387,7 +351,7 @@ TEST(Render, SpecialisedKernelsEqualTheGenericOne) {
 TEST(Render, DiffuseOnlySceneRunsTheKernelWithoutSpecular) {
     Material m = test_material();
     m.specular = glm::vec3(0.0f);
-    const Scene scene = scene_of(uv_sphere(16, 8, 1.0f), m);
+    const Scene scene = scene_of(make_uv_sphere(16, 8, 1.0f), m);
     const RenderPlan plan = make_plan(scene, test_config({sun()}));
     EXPECT_FALSE(plan.features.specular);
     EXPECT_EQ(render(scene, plan).stats.kernel, "phong_nospec");
@@ -396,7 +360,7 @@ TEST(Render, DiffuseOnlySceneRunsTheKernelWithoutSpecular) {
 TEST(Render, PerMaterialShadingModeMixesKernels) {
     Material m = test_material();
     m.shading = ShadingMode::flat;
-    const Scene scene = scene_of(uv_sphere(32, 16, 1.0f), m);
+    const Scene scene = scene_of(make_uv_sphere(32, 16, 1.0f), m);
     Config config = test_config({sun()});
     config.shading = ShadingMode::phong;
     const RenderPlan plan = make_plan(scene, config);
@@ -411,7 +375,7 @@ TEST(Render, PerMaterialShadingModeMixesKernels) {
 }
 
 TEST(Render, ImageIsIdenticalForOneTwoAndEightThreads) {
-    const Scene scene = scene_of(uv_sphere(64, 32, 1.0f), test_material());
+    const Scene scene = scene_of(make_uv_sphere(64, 32, 1.0f), test_material());
     for (int samples : {1, 4}) {
         Config config = test_config({sun(), bulb()});
         config.width = 200;
@@ -524,7 +488,7 @@ TEST(Render, AovsSumToTheBeauty) {
     // Every term present: emission, global and per-light ambient, diffuse, specular.
     Material m = test_material();
     m.emission = glm::vec3(0.05f, 0.02f, 0.01f);
-    const Scene scene = scene_of(uv_sphere(48, 24, 1.0f), m);
+    const Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
     for (ShadingMode mode : {ShadingMode::phong, ShadingMode::gouraud, ShadingMode::flat}) {
         for (int samples : {1, 4}) {
             Config config = test_config({sun(), bulb(), spotlight()});
@@ -595,7 +559,7 @@ TEST(Render, FogBlendsTowardTheFogColourPerPixelAndPerVertex) {
 }
 
 TEST(Render, FogOnTheBackgroundIsASwitch) {
-    const Scene scene = scene_of(uv_sphere(16, 8, 0.5f), test_material());
+    const Scene scene = scene_of(make_uv_sphere(16, 8, 0.5f), test_material());
     Config config = test_config({sun()});
     config.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
     config.fog.mode = FogMode::exp;
@@ -607,7 +571,7 @@ TEST(Render, FogOnTheBackgroundIsASwitch) {
 }
 
 TEST(Render, DepthAndNormalAovs) {
-    const Scene scene = scene_of(uv_sphere(64, 32, 1.0f), test_material());
+    const Scene scene = scene_of(make_uv_sphere(64, 32, 1.0f), test_material());
     Config config = test_config({sun()});
     RenderPlan plan = make_plan(scene, config);
     plan.aovs = true;
