@@ -7,6 +7,7 @@ add_library(shade_core STATIC
   job.cpp
   materials.cpp
   meshes.cpp
+  metrics.cpp
   plan.cpp
   raster.cpp
   render.cpp

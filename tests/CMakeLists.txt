@@ -11,6 +11,7 @@ add_executable(shade_tests
   fog_test.cpp
   image_io_test.cpp
   materials_test.cpp
+  metrics_test.cpp
   raster_test.cpp
   render_test.cpp
   scene_test.cpp
