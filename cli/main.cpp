@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/compare.h"
 #include "core/error.h"
 #include "core/job.h"
 #include "core/scene.h"
@@ -157,6 +158,25 @@ int main(int argc, char** argv) {
     chart->add_option("--steps", chart_steps, "Steps of the stepped ramps (default 11: 0, 0.1, ..., 1)");
     add_display_flags(chart, chart_flags);
 
+    // shade compare
+    shade::CompareJob compare_job;
+    std::string compare_config, compare_variants, compare_out = "out/compare";
+    std::vector<std::string> vary;
+    OutputFlags compare_flags;
+    int compare_width = 0, compare_height = 0, compare_samples = 1;
+    CLI::App* compare = app.add_subcommand("compare", "Render variants of a scene side by side, measured against a baseline");
+    compare->add_option("scene", compare_job.scene, "glTF 2.0 scene (.gltf or .glb)")->required();
+    compare->add_option("-c,--config", compare_config, "Lighting config shared by all variants");
+    compare->add_option("--vary", vary, "KEY=V1,V2,...: vary a setting (repeatable; the variants are the cartesian product). Keys: "
+                                        "shading, specular, samples, precision, kernel, flat, sort, blend, transform, exposure, tonemap");
+    compare->add_option("--variants", compare_variants, "YAML/JSON file listing named variants instead of --vary");
+    compare->add_option("--baseline", compare_job.baseline, "The variant the others are measured against (default: the first)");
+    compare->add_option("-o,--output", compare_out, "Folder for the EXRs, sheet.png, diff-*.png, table.md and table.json (default out/compare)");
+    compare->add_option("--width", compare_width, "Image width in pixels");
+    compare->add_option("--height", compare_height, "Image height in pixels");
+    compare->add_option("--samples", compare_samples, "Samples per pixel for every variant (a variant may vary it)");
+    add_display_flags(compare, compare_flags);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -175,6 +195,29 @@ int main(int argc, char** argv) {
             shade::OutputSettings settings;
             shade::apply_output_overrides(overrides_from(convert, convert_flags), settings);
             shade::convert_image(convert_in, convert_out, settings);
+            return exit_ok;
+        }
+        if (*compare) {
+            if (!compare_config.empty()) compare_job.config = compare_config;
+            compare_job.out_dir = compare_out;
+            compare_job.base = overrides_from(compare, compare_flags);
+            if (compare->count("--width")) compare_job.base.width = compare_width;
+            if (compare->count("--height")) compare_job.base.height = compare_height;
+            if (compare->count("--samples")) compare_job.base.samples = compare_samples;
+            if (!compare_variants.empty() && !vary.empty()) throw shade::InputError("arguments", "give --vary or --variants, not both");
+            if (!compare_variants.empty()) compare_job.variants = shade::load_variants(compare_variants);
+            for (const std::string& v : vary) {
+                const auto eq = v.find('=');
+                if (eq == std::string::npos || eq == 0) throw shade::InputError("arguments", "--vary " + v + ": expected KEY=V1,V2,...");
+                std::vector<std::string> values;
+                std::size_t start = eq + 1;
+                for (std::size_t comma; (comma = v.find(',', start)) != std::string::npos; start = comma + 1) values.push_back(v.substr(start, comma - start));
+                values.push_back(v.substr(start));
+                compare_job.vary.emplace_back(v.substr(0, eq), values);
+            }
+            const shade::CompareResult r = shade::run_compare(compare_job);
+            std::cout << r.markdown;
+            std::cerr << "shade: wrote " << r.written.size() << " files to " << compare_job.out_dir.string() << "\n";
             return exit_ok;
         }
         if (*chart) {

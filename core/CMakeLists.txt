@@ -2,6 +2,7 @@ add_library(shade_core STATIC
   camera.cpp
   chart.cpp
   colour.cpp
+  compare.cpp
   config.cpp
   image_io.cpp
   job.cpp

@@ -614,7 +614,9 @@ nlohmann::json config_to_json(const Config& c) {
             {"threads", c.threads}};
 }
 
-Config parse_config(const std::string& text, const std::filesystem::path& name) {
+namespace {
+
+ConfigNode parse_tree(const std::string& text, const std::filesystem::path& name) {
     const std::string file = name.string();
     const std::string ext = name.extension().string();
     ConfigNode root;
@@ -658,16 +660,72 @@ Config parse_config(const std::string& text, const std::filesystem::path& name) 
     } else {
         throw InputError(stage, file + ": expected a .yaml, .yml or .json config file");
     }
-    return decode(root, name);
+    return root;
 }
 
-Config load_config(const std::filesystem::path& path) {
+std::string read_file(const std::filesystem::path& path, const char* what) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(stage, path.string() + ": cannot open the config file (no such file, or not readable)");
+    if (!in) throw InputError(stage, path.string() + ": cannot open the " + what + " (no such file, or not readable)");
     std::ostringstream text;
     text << in.rdbuf();
-    return parse_config(text.str(), path);
+    return text.str();
 }
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::filesystem::path& name) { return decode(parse_tree(text, name), name); }
+
+Config load_config(const std::filesystem::path& path) { return parse_config(read_file(path, "config file"), path); }
+
+VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name) {
+    const ConfigNode root = parse_tree(text, name);
+    Fields f(root, {"variants", "baseline"});
+    VariantsFile out;
+    const ConfigNode* list = f["variants"];
+    if (!list || list->kind != ConfigNode::Kind::sequence || list->items.empty()) {
+        fail_at(list ? *list : root, "expected 'variants': a list of {name, setting: value, ...}");
+    }
+    for (const ConfigNode& item : list->items) {
+        if (item.kind != ConfigNode::Kind::map) fail_at(item, "expected a mapping {name: ..., shading: ..., ...}, got " + describe(item));
+        VariantSpec v;
+        for (std::size_t i = 0; i < item.members.size(); ++i) {
+            const auto& [key, value] = item.members[i];
+            if (key == "name") {
+                v.name = read_string(value);
+                continue;
+            }
+            bool known = false;
+            for (const char* k : variant_keys) known |= key == k;
+            if (!known) {
+                std::string list_of;
+                for (const char* k : variant_keys) list_of += list_of.empty() ? k : std::string(", ") + k;
+                ConfigNode at;
+                at.where = item.key_where[i];
+                at.path = child_path(item.path, key);
+                fail_at(at, "unknown key '" + key + "'; expected name or a setting: " + list_of);
+            }
+            if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
+            v.settings.emplace_back(key, value.text);
+        }
+        if (v.name.empty()) {
+            for (const auto& [k, val] : v.settings) v.name += (v.name.empty() ? "" : ",") + k + "=" + val;
+        }
+        if (v.name.empty()) fail_at(item, "a variant needs a name or at least one setting");
+        for (const VariantSpec& other : out.variants) {
+            if (other.name == v.name) fail_at(item, "two variants are named '" + v.name + "'");
+        }
+        out.variants.push_back(std::move(v));
+    }
+    if (auto* b = f["baseline"]) {
+        out.baseline = read_string(*b);
+        bool found = false;
+        for (const VariantSpec& v : out.variants) found |= v.name == out.baseline;
+        if (!found) fail_at(*b, "no variant is named '" + out.baseline + "'");
+    }
+    return out;
+}
+
+VariantsFile load_variants(const std::filesystem::path& path) { return parse_variants(read_file(path, "variants file"), path); }
 
 ShadingMode parse_shading_mode(const std::string& text) {
     if (text == "flat") return ShadingMode::flat;

@@ -109,6 +109,25 @@ Config load_config(const std::filesystem::path& path);
 /// Parses config text; `name` (whose extension picks YAML or JSON) is used in messages.
 Config parse_config(const std::string& text, const std::filesystem::path& name);
 
+/// The settings a `shade compare` variant may change (each also a render flag).
+inline constexpr const char* variant_keys[] = {"shading", "specular", "samples", "precision", "kernel", "flat",
+                                               "sort",    "blend",    "transform", "exposure", "tonemap"};
+
+/// One variant of a comparison: a name and settings as key = value text.
+struct VariantSpec {
+    std::string name;
+    std::vector<std::pair<std::string, std::string>> settings;
+};
+
+/// A variants file: `variants: [{name: ..., shading: flat, ...}, ...]` and an
+/// optional `baseline: NAME`. Throws InputError naming the file and the place.
+struct VariantsFile {
+    std::vector<VariantSpec> variants;
+    std::string baseline;
+};
+VariantsFile load_variants(const std::filesystem::path& path);
+VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name);
+
 ShadingMode parse_shading_mode(const std::string& text);      ///< throws InputError
 SpecularModel parse_specular_model(const std::string& text);  ///< throws InputError
 const char* to_string(SceneLights mode);

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
+#include <type_traits>
 
 #include "core/chart.h"
 #include "core/error.h"
@@ -36,6 +38,7 @@ Config resolve_config(const RenderJob& job) {
     if (o.precision) config.precision = *o.precision;
     if (o.kernel) config.kernel = *o.kernel;
     if (o.shading) config.shading = *o.shading;
+    if (o.flat) config.flat_source = *o.flat;
     if (o.sort) {
         const std::string& v = *o.sort;
         if (v == "none") config.transparency_sort = TransparencySort::none;
@@ -55,6 +58,37 @@ Config resolve_config(const RenderJob& job) {
     if (o.specular) config.specular = *o.specular;
     apply_output_overrides(o, config.output);
     return config;
+}
+
+void apply_variant_setting(Overrides& o, const std::string& key, const std::string& value) {
+    auto number = [&](auto& target) {
+        std::istringstream in(value);
+        typename std::remove_reference_t<decltype(target)>::value_type v{};
+        if (!(in >> v) || !in.eof()) throw InputError("arguments", key + "=" + value + ": expected a number");
+        target = v;
+    };
+    if (key == "shading") o.shading = parse_shading_mode(value);
+    else if (key == "specular") o.specular = parse_specular_model(value);
+    else if (key == "samples") number(o.samples);
+    else if (key == "exposure") number(o.exposure);
+    else if (key == "precision") {
+        if (value != "float" && value != "double") throw InputError("arguments", key + "=" + value + ": expected float or double");
+        o.precision = value == "double" ? Precision::double_ : Precision::single;
+    } else if (key == "kernel") {
+        if (value != "auto" && value != "generic") throw InputError("arguments", key + "=" + value + ": expected auto or generic");
+        o.kernel = value == "generic" ? KernelChoice::generic : KernelChoice::automatic;
+    } else if (key == "flat") {
+        if (value != "face" && value != "provoking") throw InputError("arguments", key + "=" + value + ": expected face or provoking");
+        o.flat = value == "face" ? FlatSource::face : FlatSource::provoking;
+    } else if (key == "sort") o.sort = value;
+    else if (key == "blend") o.blend = value;
+    else if (key == "transform") o.transform = value;
+    else if (key == "tonemap") o.tonemap = value;
+    else {
+        std::string known;
+        for (const char* k : variant_keys) known += known.empty() ? k : std::string(", ") + k;
+        throw InputError("arguments", "'" + key + "' cannot be varied; expected one of " + known);
+    }
 }
 
 void apply_output_overrides(const Overrides& o, OutputSettings& out) {

@@ -22,6 +22,7 @@ struct Overrides {
     std::optional<Precision> precision;
     std::optional<KernelChoice> kernel;
     std::optional<std::string> sort, blend;  ///< transparency
+    std::optional<FlatSource> flat;
     std::optional<ShadingMode> shading;
     std::optional<SpecularModel> specular;
     std::optional<std::filesystem::path> hdr, display;
@@ -50,6 +51,10 @@ struct JobResult {
 /// The config a job renders with: the file (or defaults), then the overrides.
 /// Throws InputError on a bad config or override.
 Config resolve_config(const RenderJob& job);
+
+/// Sets one `variant_keys` setting from its text, as the render flag of that name
+/// would. Throws InputError naming the setting for a bad key or value.
+void apply_variant_setting(Overrides& overrides, const std::string& key, const std::string& value);
 
 /// Applies the output and colour overrides (paths, transform, exposure, ...).
 /// Throws InputError for a bad value.

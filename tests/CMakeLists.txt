@@ -7,6 +7,7 @@ add_executable(shade_tests
   chart_test.cpp
   cli_test.cpp
   colour_test.cpp
+  compare_test.cpp
   config_test.cpp
   fog_test.cpp
   image_io_test.cpp

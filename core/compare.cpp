@@ -1,0 +1,222 @@
+#include "core/compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include "core/error.h"
+#include "core/image_io.h"
+
+namespace shade {
+namespace {
+
+constexpr const char* stage = "compare";
+constexpr int label_height = 28;
+constexpr const char* label_font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+std::string file_stem(const std::string& name) {
+    std::string s;
+    for (char c : name) {
+        const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.';
+        s += ok ? c : (c == '=' ? '-' : '_');
+    }
+    return s;
+}
+
+/// Blue below zero, white at zero, red above, saturating at ±scale.
+glm::vec3 diverging(float d, float scale) {
+    const float t = scale > 0.0f ? std::clamp(d / scale, -1.0f, 1.0f) : 0.0f;
+    return t >= 0.0f ? glm::vec3(1.0f, 1.0f - t, 1.0f - t) : glm::vec3(1.0f + t, 1.0f + t, 1.0f);
+}
+
+/// Draws `text` into the top label bar of a display-code image cell through
+/// OpenImageIO's text renderer. Returns false when no font could be used.
+bool draw_label(Image& cell, const std::string& text) {
+    OIIO::ImageBuf bar(OIIO::ImageSpec(cell.width, label_height, 3, OIIO::TypeDesc::FLOAT));
+    const float dark[3] = {0.08f, 0.08f, 0.08f};
+    OIIO::ImageBufAlgo::fill(bar, dark);
+    const float white[3] = {1.0f, 1.0f, 1.0f};
+    const std::string font = std::filesystem::exists(label_font) ? label_font : "";
+    const bool ok = OIIO::ImageBufAlgo::render_text(bar, 6, label_height - 9, text, 14, font, white);
+    std::vector<float> pixels(std::size_t(cell.width) * label_height * 3);
+    bar.get_pixels(OIIO::ROI(0, cell.width, 0, label_height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, pixels.data());
+    for (int y = 0; y < label_height; ++y) {
+        for (int x = 0; x < cell.width; ++x) {
+            const float* p = &pixels[(std::size_t(y) * std::size_t(cell.width) + std::size_t(x)) * 3];
+            cell.at(x, y) = glm::vec4(p[0], p[1], p[2], 1.0f);
+        }
+    }
+    return ok;
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+    PendingFile file(path);
+    {
+        std::ofstream out(file.temp_path(), std::ios::binary);
+        out << text;
+        if (!out) throw RuntimeFailure(stage, path.string() + ": cannot write");
+    }
+    file.commit();
+}
+
+std::string format(double v, const char* spec = "%.6g") {
+    if (std::isinf(v)) return "inf";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, spec, v);
+    return buf;
+}
+
+nlohmann::json error_json(const ImageError& e) {
+    return {{"rmse", e.rmse}, {"psnr_db", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)}, {"max_abs", e.max_abs},
+            {"mean_abs", e.mean_abs}, {"over_1_255", e.over_threshold}, {"ssim", e.ssim}};
+}
+
+}  // namespace
+
+std::vector<VariantSpec> expand_variants(const CompareJob& job) {
+    if (job.variants) return job.variants->variants;
+    std::vector<VariantSpec> out(1);
+    for (const auto& [key, values] : job.vary) {
+        if (values.empty()) throw InputError("arguments", "--vary " + key + "=: no values");
+        std::vector<VariantSpec> next;
+        for (const VariantSpec& v : out) {
+            for (const std::string& value : values) {
+                VariantSpec w = v;
+                w.settings.emplace_back(key, value);
+                w.name += (w.name.empty() ? "" : ",") + key + "=" + value;
+                next.push_back(std::move(w));
+            }
+        }
+        out = std::move(next);
+    }
+    if (out.size() == 1 && out[0].settings.empty()) out[0].name = "default";
+    return out;
+}
+
+CompareResult run_compare(const CompareJob& job) {
+    CompareResult result;
+    const std::vector<VariantSpec> specs = expand_variants(job);
+    // Everything is checked before the first render: settings, the baseline, the config.
+    std::vector<RenderJob> jobs;
+    for (const VariantSpec& spec : specs) {
+        RenderJob r;
+        r.scene = job.scene;
+        r.config = job.config;
+        r.overrides = job.base;
+        for (const auto& [key, value] : spec.settings) apply_variant_setting(r.overrides, key, value);
+        r.overrides.display.reset();
+        r.overrides.hdr = job.out_dir / (file_stem(spec.name) + ".exr");
+        resolve_config(r);
+        jobs.push_back(std::move(r));
+    }
+    const std::string baseline = !job.baseline.empty() ? job.baseline : job.variants ? job.variants->baseline : "";
+    if (!baseline.empty()) {
+        auto it = std::find_if(specs.begin(), specs.end(), [&](const VariantSpec& v) { return v.name == baseline; });
+        if (it == specs.end()) throw InputError("arguments", "--baseline: no variant is named '" + baseline + "'");
+        result.baseline = std::size_t(it - specs.begin());
+    }
+    RenderJob base_job;
+    base_job.config = job.config;
+    base_job.overrides = job.base;
+    const Config base_config = resolve_config(base_job);
+    const DisplayPipeline pipeline(base_config.output.colour);
+
+    std::vector<Image> images;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+        JobResult r = run_render_job(jobs[i]);
+        VariantOutcome v;
+        v.spec = specs[i];
+        v.stem = file_stem(specs[i].name);
+        v.kernel = r.render.stats.kernel;
+        v.ms = r.render.stats.total_ms;
+        result.written.insert(result.written.end(), r.written.begin(), r.written.end());
+        images.push_back(std::move(r.render.beauty));
+        result.variants.push_back(std::move(v));
+        if (images.back().width != images.front().width || images.back().height != images.front().height) {
+            throw InputError("arguments", "variant '" + specs[i].name + "' renders at a different size; variants must share one");
+        }
+    }
+
+    // Errors against the baseline, in linear light and as displayed.
+    const Image& reference = images[result.baseline];
+    const Image reference_display = to_display(reference, pipeline);
+    std::vector<Image> displayed;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        displayed.push_back(to_display(images[i], pipeline));
+        result.variants[i].linear = compare_images(images[i], reference);
+        result.variants[i].display = compare_images(displayed[i], reference_display);
+    }
+
+    // Difference heat-maps on one common scale, so they can be compared with each other.
+    std::vector<std::vector<float>> differences;
+    float scale = 0.0f;
+    for (const Image& image : images) {
+        differences.push_back(signed_luma_difference(image, reference));
+        for (float d : differences.back()) scale = std::max(scale, std::abs(d));
+    }
+    DisplaySettings raw;
+    raw.transform.parse("none");
+    const DisplayPipeline identity(raw);
+    std::vector<PendingFile> pending;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        Image heat(reference.width, reference.height);
+        for (std::size_t p = 0; p < heat.pixels.size(); ++p) heat.pixels[p] = glm::vec4(diverging(differences[i][p], scale), 1.0f);
+        pending.push_back(write_display(job.out_dir / ("diff-" + result.variants[i].stem + ".png"), heat, identity, {8, false}));
+    }
+
+    // The contact sheet: a grid of the displayed variants, each under its label.
+    result.columns = job.variants || job.vary.empty() ? int(std::ceil(std::sqrt(double(images.size())))) : int(job.vary.back().second.size());
+    const int rows = int((images.size() + std::size_t(result.columns) - 1) / std::size_t(result.columns));
+    const int cell_w = reference.width, cell_h = reference.height + label_height;
+    Image sheet(result.columns * cell_w, rows * cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        Image cell(cell_w, cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        draw_label(cell, result.variants[i].spec.name + (i == result.baseline ? " (baseline)" : ""));
+        for (int y = 0; y < reference.height; ++y) {
+            for (int x = 0; x < reference.width; ++x) {
+                glm::vec4 p = displayed[i].at(x, y);
+                p.a = 1.0f;
+                cell.at(x, y + label_height) = p;
+            }
+        }
+        const int ox = int(i % std::size_t(result.columns)) * cell_w, oy = int(i / std::size_t(result.columns)) * cell_h;
+        for (int y = 0; y < cell_h; ++y) {
+            for (int x = 0; x < cell_w; ++x) sheet.at(ox + x, oy + y) = cell.at(x, y);
+        }
+    }
+    pending.push_back(write_display(job.out_dir / "sheet.png", sheet, identity, {8, false}));
+
+    // The table.
+    nlohmann::json table = nlohmann::json::array();
+    std::string md = "| variant | kernel | time (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) |\n"
+                     "|---|---|---:|---:|---:|---:|---:|---:|\n";
+    const double base_ms = result.variants[result.baseline].ms;
+    for (std::size_t i = 0; i < result.variants.size(); ++i) {
+        const VariantOutcome& v = result.variants[i];
+        nlohmann::json settings = nlohmann::json::object();
+        for (const auto& [k, value] : v.spec.settings) settings[k] = value;
+        table.push_back({{"variant", v.spec.name}, {"settings", settings}, {"baseline", i == result.baseline}, {"kernel", v.kernel},
+                         {"exr", (job.out_dir / (v.stem + ".exr")).string()}, {"time_ms", v.ms},
+                         {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0}, {"linear", error_json(v.linear)},
+                         {"display", error_json(v.display)}});
+        md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " + format(v.ms, "%.1f") + " | " +
+              format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " + format(v.linear.rmse, "%.3g") + " | " +
+              format(v.linear.psnr, "%.1f") + " | " + format(v.linear.max_abs, "%.3g") + " | " + format(v.display.ssim, "%.4f") + " |\n";
+    }
+    result.table = table;
+    result.markdown = md;
+    for (PendingFile& f : pending) {
+        f.commit();
+        result.written.push_back(f.target());
+    }
+    write_text(job.out_dir / "table.md", md);
+    write_text(job.out_dir / "table.json", table.dump(2) + "\n");
+    result.written.push_back(job.out_dir / "table.md");
+    result.written.push_back(job.out_dir / "table.json");
+    return result;
+}
+
+}  // namespace shade

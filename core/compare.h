@@ -1,0 +1,58 @@
+// `shade compare`: one scene rendered in several variants (a cartesian product
+// of settings, or a list from a file), each measured against a baseline: every
+// variant's EXR, a labelled contact sheet, signed difference heat-maps, and a
+// table (Markdown and JSON) of time, RMSE, PSNR, max abs error and SSIM.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/config.h"
+#include "core/job.h"
+#include "core/metrics.h"
+
+namespace shade {
+
+struct CompareJob {
+    std::filesystem::path scene;
+    std::optional<std::filesystem::path> config;
+    Overrides base;  ///< applied to every variant before its own settings
+    /// Settings to vary, in order: the variants are their cartesian product, the first
+    /// key outermost. Ignored when `variants` is given.
+    std::vector<std::pair<std::string, std::vector<std::string>>> vary;
+    std::optional<VariantsFile> variants;
+    std::string baseline;  ///< a variant's name; empty: the first variant
+    std::filesystem::path out_dir = "out/compare";
+};
+
+struct VariantOutcome {
+    VariantSpec spec;
+    std::string stem;  ///< file name stem of its outputs
+    std::string kernel;
+    double ms = 0.0;   ///< render time
+    ImageError linear, display;
+};
+
+struct CompareResult {
+    std::vector<VariantOutcome> variants;
+    std::size_t baseline = 0;
+    int columns = 1;
+    std::vector<std::filesystem::path> written;
+    nlohmann::json table;
+    std::string markdown;
+};
+
+/// The variants a job describes (names "key=value,key=value"). Throws InputError.
+std::vector<VariantSpec> expand_variants(const CompareJob& job);
+
+/// Renders and measures every variant and writes the outputs into job.out_dir:
+/// <stem>.exr per variant, sheet.png, diff-<stem>.png per variant, table.md and
+/// table.json. Every setting is checked before the first render. Throws InputError
+/// or RuntimeFailure.
+CompareResult run_compare(const CompareJob& job);
+
+}  // namespace shade
