@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/job.h"
 #include "core/scene.h"
+#include "core/trade.h"
 
 namespace {
 
@@ -177,6 +178,18 @@ int main(int argc, char** argv) {
     compare->add_option("--samples", compare_samples, "Samples per pixel for every variant (a variant may vary it)");
     add_display_flags(compare, compare_flags);
 
+    // shade trade
+    shade::TradeStudy study;
+    std::string trade_out = "out/trade";
+    CLI::App* trade = app.add_subcommand("trade", "Measure the speed/accuracy trade of every knob against a float64 reference");
+    trade->add_option("-o,--output", trade_out, "Folder for trade.csv and trade.json (default out/trade)");
+    trade->add_option("--width", study.width, "Image width (default 320)");
+    trade->add_option("--height", study.height, "Image height (default 240)");
+    trade->add_option("--samples", study.samples, "Samples per pixel of every point outside the samples study (default 16)");
+    trade->add_option("--reference-samples", study.reference_samples, "Samples per pixel of the reference (default 64)");
+    trade->add_option("--repeats", study.repeats, "Renders per point; the median time is kept (default 3)");
+    trade->add_option("--threads", study.threads, "Worker threads; 0 = one per hardware thread");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -218,6 +231,14 @@ int main(int argc, char** argv) {
             const shade::CompareResult r = shade::run_compare(compare_job);
             std::cout << r.markdown;
             std::cerr << "shade: wrote " << r.written.size() << " files to " << compare_job.out_dir.string() << "\n";
+            return exit_ok;
+        }
+        if (*trade) {
+            const shade::TradeResult r = shade::run_trade_study(study);
+            shade::write_text_file(std::filesystem::path(trade_out) / "trade.csv", r.csv());
+            shade::write_text_file(std::filesystem::path(trade_out) / "trade.json", r.json().dump(2) + "\n");
+            std::printf("reference: %.1f ms; %zu points written to %s/trade.{csv,json}\n", r.reference_ms, r.points.size(), trade_out.c_str());
+            std::printf("\n%s", r.summary().c_str());
             return exit_ok;
         }
         if (*chart) {

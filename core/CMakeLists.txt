@@ -16,6 +16,7 @@ add_library(shade_core STATIC
   scene.cpp
   scene_gltf.cpp  # the only file that includes tiny_gltf.h
   texture.cpp
+  trade.cpp
 )
 target_include_directories(shade_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -50,16 +49,6 @@ bool draw_label(Image& cell, const std::string& text) {
         }
     }
     return ok;
-}
-
-void write_text(const std::filesystem::path& path, const std::string& text) {
-    PendingFile file(path);
-    {
-        std::ofstream out(file.temp_path(), std::ios::binary);
-        out << text;
-        if (!out) throw RuntimeFailure(stage, path.string() + ": cannot write");
-    }
-    file.commit();
 }
 
 std::string format(double v, const char* spec = "%.6g") {
@@ -212,8 +201,8 @@ CompareResult run_compare(const CompareJob& job) {
         f.commit();
         result.written.push_back(f.target());
     }
-    write_text(job.out_dir / "table.md", md);
-    write_text(job.out_dir / "table.json", table.dump(2) + "\n");
+    write_text_file(job.out_dir / "table.md", md);
+    write_text_file(job.out_dir / "table.json", table.dump(2) + "\n");
     result.written.push_back(job.out_dir / "table.md");
     result.written.push_back(job.out_dir / "table.json");
     return result;

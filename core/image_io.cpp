@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include <OpenImageIO/imageio.h>
@@ -196,6 +197,17 @@ DisplayFile read_display(const std::filesystem::path& path) {
         for (auto& c : f.codes) c = std::uint16_t(c / 257);  // OIIO widened 8 to 16 bits as c·257
     }
     return f;
+}
+
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+    ensure_parent(path);
+    PendingFile file(path);
+    {
+        std::ofstream out(file.temp_path(), std::ios::binary);
+        out << text;
+        if (!out) throw RuntimeFailure(stage, path.string() + ": cannot write");
+    }
+    file.commit();
 }
 
 bool can_write_image(const std::filesystem::path& path) {

@@ -81,6 +81,10 @@ struct DisplayFile {
 };
 DisplayFile read_display(const std::filesystem::path& path);
 
+/// Writes a text file atomically (temporary file, then rename), creating its folder.
+/// Throws RuntimeFailure naming the file.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
 /// Whether OpenImageIO can write a file with this name's extension.
 bool can_write_image(const std::filesystem::path& path);
 

@@ -46,7 +46,7 @@ Primitive make_torus(int segments, int sides, float ring_radius, float tube_radi
     for (int i = 0; i < segments; ++i) {
         for (int j = 0; j < sides; ++j) {
             const std::uint32_t a = std::uint32_t(i * row + j), b = a + 1, c = a + std::uint32_t(row), d = c + 1;
-            p.indices.insert(p.indices.end(), {a, b, c, b, d, c});
+            p.indices.insert(p.indices.end(), {a, c, b, b, c, d});  // counter-clockwise seen from outside
         }
     }
     return p;

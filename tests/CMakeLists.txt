@@ -12,12 +12,14 @@ add_executable(shade_tests
   fog_test.cpp
   image_io_test.cpp
   materials_test.cpp
+  meshes_test.cpp
   metrics_test.cpp
   raster_test.cpp
   render_test.cpp
   scene_test.cpp
   shading_test.cpp
   texture_test.cpp
+  trade_test.cpp
   transparency_test.cpp
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
