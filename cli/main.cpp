@@ -182,6 +182,7 @@ int main(int argc, char** argv) {
     shade::TradeStudy study;
     std::string trade_out = "out/trade";
     CLI::App* trade = app.add_subcommand("trade", "Measure the speed/accuracy trade of every knob against a float64 reference");
+    trade->add_option("model", study.model, "A glTF model for a shading-mode study at its own density (optional)");
     trade->add_option("-o,--output", trade_out, "Folder for trade.csv and trade.json (default out/trade)");
     trade->add_option("--width", study.width, "Image width (default 320)");
     trade->add_option("--height", study.height, "Image height (default 240)");

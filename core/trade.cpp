@@ -143,6 +143,25 @@ TradeResult run_trade_study(const TradeStudy& s) {
         }
     }
 
+    // A real model: shading modes at the file's one density, against its own reference.
+    if (!s.model.empty()) {
+        const Scene model = load_gltf(s.model);
+        Config c = base;
+        c.camera = CameraSettings{};
+        c.camera.frame_scene = true;
+        Config ref = c;
+        ref.precision = Precision::double_;
+        ref.samples = s.reference_samples;
+        const Rendered model_reference = render_timed(model, ref, 1);
+        const std::string name = s.model.stem().string();
+        for (ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong}) {
+            Config v = c;
+            v.samples = s.samples;
+            v.shading = mode;
+            add("model", std::string(to_string(mode)) + " " + name, name, 0, render_timed(model, v, s.repeats), model_reference.image);
+        }
+    }
+
     // Samples per pixel, on the finest mesh.
     for (int samples : {1, 4, 9, 16, 36}) {
         Config c = base;

@@ -36,6 +36,9 @@ struct TradeStudy {
     std::vector<int> sphere_segments = {8, 16, 32, 64, 128};
     int reference_segments = 512;
     float shininess = 32.0f;
+    /// A real model for a shading-mode study at its own (fixed) density, framed
+    /// from the front and lit as the spheres are; empty: none.
+    std::filesystem::path model;
 };
 
 struct TradeResult {

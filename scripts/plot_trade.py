@@ -14,19 +14,23 @@ import matplotlib.pyplot as plt  # noqa: E402
 source, target = sys.argv[1], sys.argv[2]
 data = json.load(open(source))
 points = [p for p in data["points"] if p["rmse"] > 0]
-studies = ["mesh_sphere", "mesh_torus", "samples", "specular"]
+studies = ["mesh_sphere", "mesh_torus", "model", "samples", "specular"]
 titles = {"mesh_sphere": "sphere: shading mode × mesh density (16 spp)", "mesh_torus": "torus: shading mode × mesh density (16 spp)",
-          "samples": "samples per pixel (finest sphere)", "specular": "specular model (64 spp)"}
+          "samples": "samples per pixel (finest sphere)", "specular": "specular model (64 spp)",
+          "model": "a real model: shading mode (16 spp)"}
 colours = {"flat": "tab:red", "gouraud": "tab:orange", "phong": "tab:blue"}
 
-fig, axes = plt.subplots(2, 2, figsize=(12, 9))
+studies = [s for s in studies if any(p["study"] == s for p in points)]
+fig, axes = plt.subplots(2, 3, figsize=(16, 9))
+for ax in axes.flat[len(studies):]:
+    ax.axis("off")
 for ax, study in zip(axes.flat, studies):
     group = [p for p in points if p["study"] == study]
     for p in group:
         mode = p["label"].split()[0]
         ax.scatter(p["time_ms"], p["rmse"], s=36, color=colours.get(mode, "tab:green"),
                    edgecolor="black" if p["pareto"] else "none", linewidth=1.2, zorder=3)
-        ax.annotate(p["label"].replace("sphere ", "").replace("torus ", ""), (p["time_ms"], p["rmse"]), fontsize=7,
+        ax.annotate(p["label"].replace("sphere ", "").replace("torus ", "").replace(" Duck", ""), (p["time_ms"], p["rmse"]), fontsize=7,
                     xytext=(4, 3), textcoords="offset points")
     front = sorted((p for p in group if p["pareto"]), key=lambda p: p["time_ms"])
     if len(front) > 1:

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-build/bin/shade trade -o "$work"
+build/bin/shade trade examples/models/Duck/glTF-Binary/Duck.glb -o "$work"
 mkdir -p docs/images
 cp "$work/trade.csv" docs/images/trade.csv
 /usr/bin/python3 scripts/plot_trade.py "$work/trade.json" docs/images/trade.png
