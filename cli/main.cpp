@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
     shade::RenderJob job;
     std::string config_path, shading, specular, stats_format, precision, kernel, sort, blend;
     int width = 0, height = 0, threads = 0, samples = 1;
+    double memory_limit = 0.0;
     bool quiet = false;
     OutputFlags render_out;
     CLI::App* render = app.add_subcommand("render", "Render a scene to an EXR and a display image");
@@ -130,6 +131,7 @@ int main(int argc, char** argv) {
     render->add_option("--sort", sort, "Transparency order: none, object, triangle (default) or exact (overrides transparency.sort)");
     render->add_option("--blend", blend, "Transparency blend: over (default), premultiplied, additive or multiply");
     render->add_option("--threads", threads, "Worker threads; 0 = one per hardware thread");
+    render->add_option("--memory-limit", memory_limit, "Refuse a render needing more than this many GiB (default: 3/4 of the memory)");
     render->add_option("--stats", stats_format, "Print render statistics to stdout: json")->check(CLI::IsMember({"json"}));
     render->add_flag("-q,--quiet", quiet, "Print no warnings");
 
@@ -258,6 +260,7 @@ int main(int argc, char** argv) {
         if (render->count("--height")) o.height = height;
         if (render->count("--threads")) o.threads = threads;
         if (render->count("--samples")) o.samples = samples;
+        if (render->count("--memory-limit")) o.memory_limit_gib = memory_limit;
         if (!precision.empty()) o.precision = precision == "double" ? shade::Precision::double_ : shade::Precision::single;
         if (!kernel.empty()) o.kernel = kernel == "generic" ? shade::KernelChoice::generic : shade::KernelChoice::automatic;
         if (!shading.empty()) o.shading = shade::parse_shading_mode(shading);

@@ -485,7 +485,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
     Fields f(root, {"image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "transparency", "output",
-                    "threads"});
+                    "threads", "memory_limit_gib"});
     if (auto* v = f["image"]) read_image(*v, c);
     if (auto* v = f["camera"]) read_camera(*v, c);
     if (auto* v = f["shading"]) read_shading(*v, c);
@@ -519,6 +519,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     }
     if (auto* v = f["output"]) read_output(*v, c);
     if (auto* v = f["threads"]) c.threads = read_int_in(*v, 0, 1024);
+    if (auto* v = f["memory_limit_gib"]) c.memory_limit_gib = read_number_in(*v, 0.0, 1e6, "≥ 0 (0: 3/4 of the physical memory)");
     return c;
 }
 
@@ -611,7 +612,8 @@ nlohmann::json config_to_json(const Config& c) {
             {"fog", fog},
             {"transparency", {{"sort", to_string(c.transparency_sort)}, {"blend", to_string(c.blend)}}},
             {"output", output},
-            {"threads", c.threads}};
+            {"threads", c.threads},
+            {"memory_limit_gib", c.memory_limit_gib}};
 }
 
 namespace {

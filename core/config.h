@@ -97,6 +97,7 @@ struct Config {
 
     OutputSettings output;
     int threads = 0;  ///< 0: one per hardware thread
+    double memory_limit_gib = 0.0;  ///< a render needing more is refused; 0: 3/4 of the physical memory
 };
 
 /// The effective config as JSON in the config's own schema (every value, defaults

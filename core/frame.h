@@ -55,7 +55,7 @@ struct Frame {
     glm::dmat4 world_from_clip{1.0};  ///< for the background's view rays
     std::vector<Draw> draws;
     std::vector<Varyings> varyings;
-    std::vector<glm::vec4> clip;
+    std::vector<glm::dvec4> clip;
     std::vector<Face> faces;
     std::vector<ScreenTriangle> triangles;
 };
@@ -63,7 +63,7 @@ struct Frame {
 /// A transparent surface seen at one sample, in front of the opaque surface there.
 struct Fragment {
     std::uint32_t triangle;
-    float depth;
+    double depth;
 };
 
 /// One tile's visibility: per pixel and sample, the opaque triangle that owns it

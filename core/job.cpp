@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <unistd.h>
 #include <sstream>
 #include <type_traits>
 
@@ -39,6 +40,10 @@ Config resolve_config(const RenderJob& job) {
     if (o.kernel) config.kernel = *o.kernel;
     if (o.shading) config.shading = *o.shading;
     if (o.flat) config.flat_source = *o.flat;
+    if (o.memory_limit_gib) {
+        if (!(*o.memory_limit_gib >= 0.0)) throw InputError("arguments", "--memory-limit: expected GiB ≥ 0");
+        config.memory_limit_gib = *o.memory_limit_gib;
+    }
     if (o.sort) {
         const std::string& v = *o.sort;
         if (v == "none") config.transparency_sort = TransparencySort::none;
@@ -140,6 +145,12 @@ void default_outputs(const std::filesystem::path& scene, OutputSettings& output)
     output.display = std::filesystem::path("out") / (stem + ".png");
 }
 
+double default_memory_limit_gib() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page <= 0) return 16.0;
+    return 0.75 * double(pages) * double(page) / double(1ull << 30);
+}
+
 void check_outputs(const OutputSettings& output) {
     if (output.hdr && output.hdr->extension() != ".exr") {
         throw InputError("arguments", output.hdr->string() + ": the HDR output must be an .exr file");
@@ -234,11 +245,22 @@ JobResult run_render_job(const RenderJob& job) {
 
     Scene scene = load_gltf(job.scene);
     JobResult result;
-    result.warnings = apply_material_overrides(config, scene);
+    result.warnings = scene.warnings;
+    const std::vector<std::string> overrides_warnings = apply_material_overrides(config, scene);
+    result.warnings.insert(result.warnings.end(), overrides_warnings.begin(), overrides_warnings.end());
     RenderPlan plan = make_plan(scene, config);
     plan.aovs = !config.output.aovs.empty();
     result.warnings.insert(result.warnings.end(), plan.warnings.begin(), plan.warnings.end());
 
+    // Refused before anything big is allocated, with what it would need.
+    const double limit_gib = config.memory_limit_gib > 0.0 ? config.memory_limit_gib : default_memory_limit_gib();
+    const double need_gib = double(estimate_memory(scene, plan)) / double(1ull << 30);
+    if (need_gib > limit_gib) {
+        char message[256];
+        std::snprintf(message, sizeof message, "%d×%d at %d samples per pixel would need about %.2f GiB; the limit is %.2f GiB "
+                      "(memory_limit_gib, --memory-limit)", plan.width, plan.height, plan.samples, need_gib, limit_gib);
+        throw InputError("memory", message);
+    }
     result.render = render(scene, plan);
     result.stats = stats_json(plan, result.render.stats);
     result.stats["scene"] = job.scene.string();

@@ -23,6 +23,7 @@ struct Overrides {
     std::optional<KernelChoice> kernel;
     std::optional<std::string> sort, blend;  ///< transparency
     std::optional<FlatSource> flat;
+    std::optional<double> memory_limit_gib;
     std::optional<ShadingMode> shading;
     std::optional<SpecularModel> specular;
     std::optional<std::filesystem::path> hdr, display;
@@ -63,6 +64,9 @@ void apply_output_overrides(const Overrides& overrides, OutputSettings& output);
 /// Where outputs go when neither the config nor the overrides name any:
 /// out/<scene stem>.exr and out/<scene stem>.png.
 void default_outputs(const std::filesystem::path& scene, OutputSettings& output);
+
+/// Three quarters of the machine's physical memory, in GiB: the default limit.
+double default_memory_limit_gib();
 
 /// Checks the output names and options before anything is rendered. Throws InputError.
 void check_outputs(const OutputSettings& output);

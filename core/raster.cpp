@@ -19,14 +19,14 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 
 ClipPlanes make_clip_planes(int width, int height) {
     ClipPlanes p;
-    const float gx = float(max_pixel_coordinate / (0.5 * width) - 1.0);
-    const float gy = float(max_pixel_coordinate / (0.5 * height) - 1.0);
-    p.planes = {glm::vec4(0, 0, 1, 1),    // near:  z ≥ −w
-                glm::vec4(0, 0, -1, 1),   // far:   z ≤ w
-                glm::vec4(-1, 0, 0, gx),  // guard band: x ≤ gx·w
-                glm::vec4(1, 0, 0, gx),   //             x ≥ −gx·w
-                glm::vec4(0, -1, 0, gy),  //             y ≤ gy·w
-                glm::vec4(0, 1, 0, gy)};  //             y ≥ −gy·w
+    const double gx = max_pixel_coordinate / (0.5 * width) - 1.0;
+    const double gy = max_pixel_coordinate / (0.5 * height) - 1.0;
+    p.planes = {glm::dvec4(0, 0, 1, 1),    // near:  z ≥ −w
+                glm::dvec4(0, 0, -1, 1),   // far:   z ≤ w
+                glm::dvec4(-1, 0, 0, gx),  // guard band: x ≤ gx·w
+                glm::dvec4(1, 0, 0, gx),   //             x ≥ −gx·w
+                glm::dvec4(0, -1, 0, gy),  //             y ≤ gy·w
+                glm::dvec4(0, 1, 0, gy)};  //             y ≥ −gy·w
     p.count = 6;
     return p;
 }
@@ -36,16 +36,16 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     const ClipVertex* v[3] = {&a, &b, &c};
     double sx[3], sy[3];
     for (int i = 0; i < 3; ++i) {
-        const glm::vec4& p = v[i]->clip;
-        const float inv_w = 1.0f / p.w;
-        const double inv_w_d = 1.0 / double(p.w);
-        sx[i] = (double(p.x) * inv_w_d * 0.5 + 0.5) * width;
-        sy[i] = (0.5 - double(p.y) * inv_w_d * 0.5) * height;  // y down
+        const glm::dvec4& p = v[i]->clip;
+        if (!std::isfinite(p.x + p.y + p.z + p.w) || !(p.w > 0.0)) return false;  // NaN/Inf input, or not clipped
+        const double inv_w = 1.0 / p.w;
+        sx[i] = (p.x * inv_w * 0.5 + 0.5) * width;
+        sy[i] = (0.5 - p.y * inv_w * 0.5) * height;  // y down
         out.fx[std::size_t(i)] = sx[i];
         out.fy[std::size_t(i)] = sy[i];
         out.x[std::size_t(i)] = std::llround(std::clamp(sx[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
         out.y[std::size_t(i)] = std::llround(std::clamp(sy[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
-        out.z[std::size_t(i)] = std::clamp(p.z * inv_w * 0.5f + 0.5f, 0.0f, 1.0f);
+        out.z[std::size_t(i)] = std::clamp(p.z * inv_w * 0.5 + 0.5, 0.0, 1.0);
         out.inv_w[std::size_t(i)] = inv_w;
         out.attributes[std::size_t(i)] = v[i]->attributes;
     }

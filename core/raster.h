@@ -20,13 +20,13 @@ inline constexpr int tile_size = 64;
 
 /// A clip-space vertex with the index of its attributes in the caller's array.
 struct ClipVertex {
-    glm::vec4 clip;
+    glm::dvec4 clip;  ///< in double: depth and the near plane keep their precision at near/far ratios of 1e-7
     std::uint32_t attributes;  ///< caller's varyings index
 };
 
 /// Planes the clipper tests, each as a·clip ≥ 0.
 struct ClipPlanes {
-    std::array<glm::vec4, 6> planes;
+    std::array<glm::dvec4, 6> planes;
     int count = 0;
 };
 
@@ -44,16 +44,16 @@ std::vector<ClipVertex> clip_triangle(const std::array<ClipVertex, 3>& tri, cons
     std::vector<ClipVertex> poly(tri.begin(), tri.end());
     std::vector<ClipVertex> next;
     for (int p = 0; p < planes.count && !poly.empty(); ++p) {
-        const glm::vec4& plane = planes.planes[std::size_t(p)];
+        const glm::dvec4& plane = planes.planes[std::size_t(p)];
         next.clear();
         for (std::size_t i = 0; i < poly.size(); ++i) {
             const ClipVertex& a = poly[i];
             const ClipVertex& b = poly[(i + 1) % poly.size()];
-            const float da = glm::dot(plane, a.clip);
-            const float db = glm::dot(plane, b.clip);
-            if (da >= 0.0f) next.push_back(a);
-            if ((da >= 0.0f) != (db >= 0.0f)) {
-                const float t = da / (da - db);
+            const double da = glm::dot(plane, a.clip);
+            const double db = glm::dot(plane, b.clip);
+            if (da >= 0.0) next.push_back(a);
+            if ((da >= 0.0) != (db >= 0.0)) {
+                const double t = da / (da - db);
                 next.push_back(make_vertex(a, b, t));
             }
         }
@@ -72,8 +72,8 @@ struct ScreenTriangle {
     /// snapping (needed for an exact fill rule) never moves a shaded point.
     std::array<double, 3> fx, fy;
     double farea2 = 0.0;  ///< twice the unsnapped area, same sign as area2
-    std::array<float, 3> z;            ///< window depth in [0, 1]
-    std::array<float, 3> inv_w;        ///< 1/w_clip, for perspective correction
+    std::array<double, 3> z;           ///< window depth in [0, 1], in double (see ClipVertex)
+    std::array<double, 3> inv_w;       ///< 1/w_clip, for perspective correction
     std::array<std::uint32_t, 3> attributes;
     std::int64_t area2 = 0;  ///< twice the signed area, > 0
     std::uint32_t draw = 0;  ///< the caller's draw (material, primitive) index
@@ -85,8 +85,8 @@ struct ScreenTriangle {
 enum class CullMode { none, back };
 
 /// Projects, snaps and culls one clipped triangle. Returns false when it covers
-/// no pixel (zero area, culled, or off the image). Front faces are counter-clockwise
-/// in normalized device coordinates, as in glTF and GL.
+/// no pixel (zero area, culled, off the image, or a NaN/Inf coordinate). Front faces
+/// are counter-clockwise in normalized device coordinates, as in glTF and GL.
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
                     CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out);
 
@@ -155,8 +155,8 @@ glm::vec<3, T> perspective_weights(const ScreenTriangle& t, const glm::dvec3& s)
 std::vector<glm::i64vec2> sample_pattern(int samples);
 
 /// Window depth at the screen-space weights.
-inline float window_depth(const ScreenTriangle& t, const glm::dvec3& w) {
-    return float(w.x * t.z[0] + w.y * t.z[1] + w.z * t.z[2]);
+inline double window_depth(const ScreenTriangle& t, const glm::dvec3& w) {
+    return w.x * t.z[0] + w.y * t.z[1] + w.z * t.z[2];
 }
 
 }  // namespace shade

@@ -40,7 +40,8 @@ class Renderer {
 public:
     Renderer(const Scene& scene, const RenderPlan& plan) : scene_(scene), plan_(plan) {
         frame_.plan = &plan;
-        frame_.world_from_clip = glm::inverse(glm::dmat4(plan.view.clip_from_world));
+        clip_from_world_ = glm::dmat4(plan.view.clip_from_world);
+        frame_.world_from_clip = glm::inverse(clip_from_world_);
     }
 
     RenderResult run() {
@@ -114,7 +115,7 @@ private:
                 v.normal = safe_normalize(d.normal_matrix * prim.normals[i]);
                 if (!prim.texcoords.empty()) v.uv = prim.texcoords[i];
                 if (!prim.colors.empty()) v.color = prim.colors[i];
-                frame_.clip[d.first_vertex + i] = plan_.view.clip_from_world * world;
+                frame_.clip[d.first_vertex + i] = clip_from_world_ * glm::dvec4(world);
                 // GL fogs per vertex and interpolates the factor; Phong shading fogs per pixel.
                 if (fog && d.mode != ShadingMode::phong) v.fog = float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
                 if (!lit) continue;
@@ -168,8 +169,8 @@ private:
                     poly.assign(tri.begin(), tri.end());
                 } else {
                     ++stats.triangles_clipped;
-                    poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, float s) {
-                        frame_.varyings.push_back(lerp(frame_.varyings[a.attributes], frame_.varyings[b.attributes], s));
+                    poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double s) {
+                        frame_.varyings.push_back(lerp(frame_.varyings[a.attributes], frame_.varyings[b.attributes], float(s)));
                         return ClipVertex{glm::mix(a.clip, b.clip, s), std::uint32_t(frame_.varyings.size() - 1)};
                     });
                 }
@@ -232,7 +233,7 @@ private:
     static bool all_inside(const std::array<ClipVertex, 3>& tri, const ClipPlanes& planes) {
         for (int p = 0; p < planes.count; ++p) {
             for (const ClipVertex& v : tri) {
-                if (glm::dot(planes.planes[std::size_t(p)], v.clip) < 0.0f) return false;
+                if (!(glm::dot(planes.planes[std::size_t(p)], v.clip) >= 0.0)) return false;  // NaN counts as outside
             }
         }
         return true;
@@ -255,16 +256,16 @@ private:
             vis.samples = samples;
             vis.sample_offsets = offsets.data();
             // The tile's visibility buffer: nearest depth and owning triangle per sample.
-            thread_local std::vector<float> depth;
+            thread_local std::vector<double> depth;
             thread_local std::vector<std::int32_t> owner;
             const std::size_t n = std::size_t(tile_size * tile_size * samples);
-            depth.assign(n, std::numeric_limits<float>::infinity());
+            depth.assign(n, std::numeric_limits<double>::infinity());
             owner.assign(n, -1);
             auto t0 = Clock::now();
             std::uint64_t covered = 0;
             // Calls visit(sample x, sample y, buffer index, window depth) for every sample
             // of the tile the triangle covers.
-            auto cover_samples = [&](const ScreenTriangle& t, auto&& visit) {
+            auto cover_samples = [&](const ScreenTriangle& t, auto&& visit) {  // visit(x, y, k, depth)
                 for (int s = 0; s < samples; ++s) {
                     const glm::i64vec2 o = offsets[std::size_t(s)];
                     const double ox = double(o.x) / double(subpixel_one), oy = double(o.y) / double(subpixel_one);
@@ -287,7 +288,7 @@ private:
                 const ScreenTriangle& t = frame_.triangles[ti];
                 const Material& material = frame_.draws[t.draw].material;
                 const bool masked = material.alpha_mode == AlphaMode::mask;
-                cover_samples(t, [&](double sx, double sy, std::size_t k, float z) {
+                cover_samples(t, [&](double sx, double sy, std::size_t k, double z) {
                     if (!(z < depth[k])) return;  // strict: the first triangle at a depth keeps the sample
                     // glTF MASK: the alpha test decides coverage, and kept samples write depth.
                     if (masked && surface_alpha(frame_, t, sx, sy) < material.alpha_cutoff) return;
@@ -304,7 +305,7 @@ private:
             for (; next < list.size(); ++next) {
                 const std::uint32_t ti = list[next];
                 const ScreenTriangle& t = frame_.triangles[ti];
-                cover_samples(t, [&](double, double, std::size_t k, float z) {
+                cover_samples(t, [&](double, double, std::size_t k, double z) {
                     if (z < depth[k]) found.push_back({std::uint32_t(k), Fragment{ti, z}});
                 });
             }
@@ -319,7 +320,7 @@ private:
                 if (plan_.transparency_sort == TransparencySort::exact) {
                     // The A-buffer: each sample's fragments far to near (ties: list order).
                     for (std::size_t k = 0; k < n; ++k) {
-                        std::stable_sort(fragments_sorted.begin() + starts[k], fragments_sorted.begin() + starts[k + 1],
+                        std::stable_sort(fragments_sorted.begin() + std::ptrdiff_t(starts[k]), fragments_sorted.begin() + std::ptrdiff_t(starts[k + 1]),
                                          [](const Fragment& a, const Fragment& b) { return a.depth > b.depth; });
                     }
                 }
@@ -347,6 +348,7 @@ private:
     const Scene& scene_;
     const RenderPlan& plan_;
     Frame frame_;
+    glm::dmat4 clip_from_world_{1.0};
     std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
     std::uint32_t first_transparent_ = 0;
@@ -354,6 +356,24 @@ private:
 };
 
 }  // namespace
+
+std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
+    const std::uint64_t pixels = std::uint64_t(plan.width) * std::uint64_t(plan.height);
+    std::uint64_t vertices = 0, triangles = 0;
+    for (const Instance& inst : scene.instances) {
+        for (int p : scene.meshes[std::size_t(inst.mesh)].primitives) {
+            vertices += scene.primitives[std::size_t(p)].positions.size();
+            triangles += scene.primitives[std::size_t(p)].triangle_count();
+        }
+    }
+    std::uint64_t bytes = pixels * sizeof(glm::vec4);                         // the framebuffer
+    if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
+    bytes += vertices * (sizeof(Varyings) + sizeof(glm::dvec4)) * 3 / 2;      // vertices, and clipping's new ones
+    bytes += triangles * (sizeof(ScreenTriangle) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
+    bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) * (sizeof(double) + sizeof(std::int32_t));
+    bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions
+    return bytes;
+}
 
 RenderResult render(const Scene& scene, const RenderPlan& plan) {
     try {

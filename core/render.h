@@ -50,6 +50,11 @@ struct RenderResult {
     RenderStats stats;
 };
 
+/// What rendering the plan would allocate at its peak, in bytes (framebuffer, AOVs,
+/// vertex and triangle arrays, per-thread tile buffers, and the output conversions),
+/// estimated before anything is allocated.
+std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan);
+
 /// Renders the scene as the plan says. Throws RuntimeFailure on allocation failure.
 RenderResult render(const Scene& scene, const RenderPlan& plan);
 

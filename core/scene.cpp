@@ -1,5 +1,8 @@
 #include "core/scene.h"
 
+#include <cmath>
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 namespace shade {
@@ -27,6 +30,31 @@ std::size_t Scene::instanced_vertex_count() const {
         for (int p : meshes[std::size_t(inst.mesh)].primitives) n += primitives[std::size_t(p)].positions.size();
     }
     return n;
+}
+
+std::size_t repair_normals(Primitive& p) {
+    auto bad = [](const glm::vec3& n) {
+        const float len = glm::length(n);
+        return !std::isfinite(len) || !(len >= std::numeric_limits<float>::min() * 1e8f);  // zero or denormal-small
+    };
+    std::size_t count = 0;
+    for (const glm::vec3& n : p.normals) count += bad(n);
+    if (count == 0) return 0;
+    // Area-weighted face normals: the cross product's length is twice the area.
+    std::vector<glm::dvec3> sum(p.positions.size(), glm::dvec3(0.0));
+    for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+        const glm::dvec3 a(p.positions[p.indices[t]]), b(p.positions[p.indices[t + 1]]), c(p.positions[p.indices[t + 2]]);
+        const glm::dvec3 face = glm::cross(b - a, c - a);
+        if (!std::isfinite(face.x + face.y + face.z)) continue;
+        for (int k = 0; k < 3; ++k) sum[p.indices[t + std::size_t(k)]] += face;
+    }
+    for (std::size_t i = 0; i < p.normals.size(); ++i) {
+        if (!bad(p.normals[i])) continue;
+        const double len = glm::length(sum[i]);
+        p.normals[i] = len > 0.0 ? glm::vec3(sum[i] / len) : glm::vec3(0.0f);
+    }
+    p.normals_repaired = count;
+    return count;
 }
 
 Bounds compute_world_bounds(const Scene& scene) {

@@ -42,6 +42,7 @@ struct Primitive {
     std::vector<std::uint32_t> indices;  ///< three per triangle
     int material = -1;                 ///< -1: the default material
     bool normals_generated = false;    ///< no NORMAL in the file: flat normals made
+    std::size_t normals_repaired = 0;  ///< zero, denormal, NaN or Inf normals replaced from the faces
 
     std::size_t triangle_count() const { return indices.size() / 3; }
 };
@@ -93,10 +94,17 @@ struct Scene {
     int scene_index = 0;
     int scene_count = 0;
     Bounds world_bounds;
+    std::vector<std::string> warnings;  ///< what loading repaired or left out
 
     std::size_t instanced_triangle_count() const;
     std::size_t instanced_vertex_count() const;
 };
+
+/// Replaces every normal that is zero-length, denormal, NaN or Inf by the
+/// area-weighted normal of the faces around its vertex (zero if they are all
+/// degenerate: the vertex is then lit by emission and ambient only). Returns the
+/// number replaced.
+std::size_t repair_normals(Primitive& primitive);
 
 /// Loads a .gltf or .glb file through tinygltf. Throws InputError naming the file
 /// and the offending element on anything malformed or unsupported.

@@ -2,6 +2,7 @@
 // includes tiny_gltf.h (a heavy header); Debian ships tinygltf's implementation
 // compiled in libtinygltf.so, so no TINYGLTF_IMPLEMENTATION here.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <sstream>
@@ -444,6 +445,16 @@ private:
                 }
                 p.indices = to_triangle_list(gp.mode, std::move(idx));
                 if (p.normals.empty()) make_flat_normals(p);
+                if (const std::size_t repaired = repair_normals(p)) {
+                    scene_.warnings.push_back(path_.string() + ": " + where + ": " + std::to_string(repaired) +
+                                              " zero, denormal, NaN or Inf normals replaced by the faces' normal");
+                }
+                std::size_t non_finite = 0;
+                for (const glm::vec3& v : p.positions) non_finite += !std::isfinite(v.x + v.y + v.z);
+                if (non_finite) {
+                    scene_.warnings.push_back(path_.string() + ": " + where + ": " + std::to_string(non_finite) +
+                                              " NaN or Inf positions; their triangles are not drawn");
+                }
                 mesh.primitives.push_back(int(scene_.primitives.size()));
                 scene_.primitives.push_back(std::move(p));
             }
