@@ -33,12 +33,14 @@ void fit_depth_range(const Sphere& s, const glm::vec3& eye, const glm::vec3& for
     znear = std::max(depth - s.radius, zfar * 1e-4f) * 0.99f;
 }
 
-glm::mat4 look_at(const glm::vec3& eye, const glm::vec3& target, glm::vec3 up) {
-    const glm::vec3 f = glm::normalize(target - eye);
-    if (std::abs(glm::dot(f, glm::normalize(up))) > 0.9999f) {
-        up = std::abs(f.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);  // up parallel to the view
+glm::dmat4 look_at(const glm::vec3& eye, const glm::vec3& target, glm::vec3 up) {
+    const glm::dvec3 e(eye), t(target);
+    const glm::dvec3 f = glm::normalize(t - e);
+    glm::dvec3 u(up);
+    if (std::abs(glm::dot(f, glm::normalize(u))) > 0.9999) {
+        u = std::abs(f.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);  // up parallel to the view
     }
-    return glm::lookAt(eye, target, up);
+    return glm::lookAt(e, t, u);
 }
 
 }  // namespace
@@ -94,20 +96,20 @@ ViewSetup resolve_camera(const Scene& scene, const CameraSettings& settings, flo
         v.eye = sphere.center + from * distance;
         v.view_from_world = look_at(v.eye, sphere.center, glm::vec3(0, 1, 0));
     }
-    const glm::mat4 world_from_view = glm::inverse(v.view_from_world);
-    v.forward = -glm::normalize(glm::vec3(world_from_view[2]));
+    const glm::dmat4 world_from_view = glm::inverse(v.view_from_world);
+    v.forward = glm::vec3(-glm::normalize(glm::dvec3(world_from_view[2])));
 
     float fit_near = 0.1f, fit_far = 100.0f;
     fit_depth_range(sphere, v.eye, v.forward, fit_near, fit_far);
     v.znear = znear.value_or(fit_near);
     v.zfar = zfar.value_or(std::max(fit_far, v.znear * 2.0f));
     v.yfov = yfov;
+    const double a = aspect, n = v.znear;
     if (v.projection == Projection::perspective) {
-        v.clip_from_view = v.zfar == 0.0f ? glm::infinitePerspective(yfov, aspect, v.znear)
-                                          : glm::perspective(yfov, aspect, v.znear, v.zfar);
+        v.clip_from_view = v.zfar == 0.0f ? glm::infinitePerspective(double(yfov), a, n) : glm::perspective(double(yfov), a, n, double(v.zfar));
     } else {
-        const float far = v.zfar > 0.0f ? v.zfar : fit_far;
-        v.clip_from_view = glm::ortho(-ortho_height * aspect, ortho_height * aspect, -ortho_height, ortho_height, v.znear, far);
+        const double far = v.zfar > 0.0f ? v.zfar : fit_far, h = ortho_height;
+        v.clip_from_view = glm::ortho(-h * a, h * a, -h, h, n, far);
     }
     v.clip_from_world = v.clip_from_view * v.view_from_world;
     return v;

@@ -14,9 +14,11 @@ namespace shade {
 struct ViewSetup {
     std::string source;  ///< "config", "gltf camera 'name'" or "default framing"
     Projection projection = Projection::perspective;
-    glm::mat4 view_from_world{1.0f};
-    glm::mat4 clip_from_view{1.0f};
-    glm::mat4 clip_from_world{1.0f};  ///< clip_from_view · view_from_world
+    // In double: with near/far ratios of 1e-7 a float projection matrix alone would
+    // push surfaces near the far plane through it.
+    glm::dmat4 view_from_world{1.0};
+    glm::dmat4 clip_from_view{1.0};
+    glm::dmat4 clip_from_world{1.0};  ///< clip_from_view · view_from_world
     glm::vec3 eye{0.0f};              ///< camera position in the world
     glm::vec3 forward{0.0f, 0.0f, -1.0f};  ///< unit viewing direction in the world
     float znear = 0.1f, zfar = 100.0f;     ///< zfar 0: infinite

@@ -40,7 +40,7 @@ class Renderer {
 public:
     Renderer(const Scene& scene, const RenderPlan& plan) : scene_(scene), plan_(plan) {
         frame_.plan = &plan;
-        clip_from_world_ = glm::dmat4(plan.view.clip_from_world);
+        clip_from_world_ = plan.view.clip_from_world;
         frame_.world_from_clip = glm::inverse(clip_from_world_);
     }
 

@@ -9,6 +9,7 @@ add_executable(shade_tests
   colour_test.cpp
   compare_test.cpp
   config_test.cpp
+  extremes_test.cpp
   fog_test.cpp
   image_io_test.cpp
   materials_test.cpp

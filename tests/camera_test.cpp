@@ -23,7 +23,7 @@ TEST(Camera, LookAtFromConfig) {
     EXPECT_EQ(v.source, "config");
     EXPECT_NEAR(glm::distance(v.forward, glm::vec3(0, 0, -1)), 0.0f, 1e-6f);
     // The target projects to the centre of the image.
-    const glm::vec4 clip = v.clip_from_world * glm::vec4(0, 0, 0, 1);
+    const glm::dvec4 clip = v.clip_from_world * glm::dvec4(0, 0, 0, 1);
     EXPECT_NEAR(clip.x / clip.w, 0.0f, 1e-6f);
     EXPECT_NEAR(clip.y / clip.w, 0.0f, 1e-6f);
     // The near and far planes fitted to the bounds hold the whole cube.
@@ -36,7 +36,7 @@ TEST(Camera, DefaultFramingSeesTheWholeScene) {
     EXPECT_EQ(v.source, "default framing");
     for (int i = 0; i < 8; ++i) {
         const glm::vec3 corner((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1);
-        const glm::vec4 clip = v.clip_from_world * glm::vec4(corner, 1);
+        const glm::dvec4 clip = v.clip_from_world * glm::dvec4(corner, 1);
         EXPECT_LE(std::abs(clip.x / clip.w), 1.0f);
         EXPECT_LE(std::abs(clip.y / clip.w), 1.0f);
         EXPECT_LE(std::abs(clip.z / clip.w), 1.0f);
