@@ -40,12 +40,27 @@ struct ConfigNode {
     throw InputError(stage, message + what);
 }
 
+/// A scalar as a message may quote it: control characters shown as '?', long text cut,
+/// so a binary file cannot garble the one-line error.
+std::string printable(const std::string& text) {
+    std::string out;
+    for (unsigned char c : text) {
+        if (out.size() >= 40 && (c & 0xC0) != 0x80) {  // cut only between UTF-8 characters
+            out += "...";
+            break;
+        }
+        out += (c < 0x20 || c == 0x7f) ? '?' : char(c);
+    }
+    return out;
+}
+
 std::string describe(const ConfigNode& n) {
     switch (n.kind) {
         case ConfigNode::Kind::null: return "nothing";
         case ConfigNode::Kind::sequence: return "a list of " + std::to_string(n.items.size());
         case ConfigNode::Kind::map: return "a mapping";
-        case ConfigNode::Kind::scalar: return n.scalar_type == ScalarType::string ? "\"" + n.text + "\"" : n.text;
+        case ConfigNode::Kind::scalar:
+            return n.scalar_type == ScalarType::string ? "\"" + printable(n.text) + "\"" : printable(n.text);
     }
     return "?";
 }

@@ -19,6 +19,9 @@ namespace shade {
 namespace {
 
 constexpr const char* stage = "scene";
+/// An accessor with no bufferView is all zeros (plus sparse values); more than this
+/// many such elements is taken for a hostile count, not allocated.
+constexpr std::size_t max_elements_without_data = std::size_t(1) << 26;
 
 class Loader {
 public:
@@ -135,6 +138,13 @@ private:
         return {buffer.data.data() + bv.byteOffset + byte_offset, stride};
     }
 
+    std::size_t stride_of(const std::string& where, int buffer_view) const {
+        if (buffer_view < 0 || std::size_t(buffer_view) >= model_.bufferViews.size()) {
+            fail(where, "bufferView " + std::to_string(buffer_view) + " does not exist");
+        }
+        return model_.bufferViews[std::size_t(buffer_view)].byteStride;
+    }
+
     const tinygltf::Accessor& accessor(const std::string& where, int index) const {
         if (index < 0 || std::size_t(index) >= model_.accessors.size()) {
             fail(where, "accessor " + std::to_string(index) + " does not exist");
@@ -154,10 +164,15 @@ private:
         }
         if (component_size <= 0) fail(where, "accessor " + std::to_string(index) + " has an invalid componentType");
         const std::size_t element_size = std::size_t(components * component_size);
+        // Nothing is allocated before the counts are checked against the data.
+        View view;
+        if (acc.bufferView >= 0) {
+            view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, element_size, stride_of(where, acc.bufferView));
+        } else if (acc.count > max_elements_without_data) {
+            fail(where, "accessor " + std::to_string(index) + " has " + std::to_string(acc.count) + " elements and no data");
+        }
         std::vector<float> out(acc.count * std::size_t(want), 0.0f);
         if (acc.bufferView >= 0) {
-            const auto& bv = model_.bufferViews.at(std::size_t(acc.bufferView));
-            const View view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, element_size, bv.byteStride);
             for (std::size_t i = 0; i < acc.count; ++i) {
                 const unsigned char* p = view.base + i * view.stride;
                 for (int c = 0; c < want; ++c) {
@@ -203,10 +218,12 @@ private:
             return std::vector<std::uint32_t>(f.begin(), f.end());
         }
         const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(acc.componentType));
+        if (acc.bufferView < 0) {
+            if (acc.count > max_elements_without_data) fail(where, "indices accessor " + std::to_string(index) + " has no data");
+            return std::vector<std::uint32_t>(acc.count);
+        }
+        const View view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, std::size_t(size), stride_of(where, acc.bufferView));
         std::vector<std::uint32_t> out(acc.count);
-        if (acc.bufferView < 0) return out;
-        const auto& bv = model_.bufferViews.at(std::size_t(acc.bufferView));
-        const View view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, std::size_t(size), bv.byteStride);
         for (std::size_t i = 0; i < acc.count; ++i) out[i] = component_to_index(view.base + i * view.stride, acc.componentType);
         return out;
     }
@@ -592,6 +609,26 @@ private:
     std::vector<Light> gltf_lights_;
 };
 
+/// External files (buffers, images) may only come from the scene's own folder or
+/// below it: a URI like ../../etc/passwd is refused, not read.
+struct Sandbox {
+    std::filesystem::path root;
+    std::string refused;  ///< the first URI refused, for the message
+};
+
+bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    auto* sandbox = static_cast<Sandbox*>(user);
+    std::error_code ec;
+    const std::filesystem::path file = std::filesystem::weakly_canonical(path, ec);
+    const std::filesystem::path rel = file.lexically_relative(sandbox->root);
+    if (ec || rel.empty() || *rel.begin() == "..") {
+        if (sandbox->refused.empty()) sandbox->refused = path;
+        if (err) *err += "refused to read '" + path + "': it is outside the scene's folder\n";
+        return false;
+    }
+    return tinygltf::ReadWholeFile(out, err, path, nullptr);
+}
+
 }  // namespace
 
 Scene load_gltf(const std::filesystem::path& path) {
@@ -600,6 +637,9 @@ Scene load_gltf(const std::filesystem::path& path) {
         throw InputError(stage, path.string() + ": no such file");
     }
     tinygltf::TinyGLTF gltf;
+    Sandbox sandbox;
+    sandbox.root = std::filesystem::weakly_canonical(std::filesystem::absolute(path)).parent_path();
+    gltf.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &sandboxed_read, &tinygltf::WriteWholeFile, &sandbox});
     tinygltf::Model model;
     std::string err, warn;
     const std::string ext = path.extension().string();
@@ -611,15 +651,26 @@ Scene load_gltf(const std::filesystem::path& path) {
     } else {
         throw InputError(stage, path.string() + ": expected a .gltf or .glb file");
     }
+    if (!sandbox.refused.empty()) {
+        throw InputError(stage, path.string() + ": refused to read '" + sandbox.refused + "': URIs must stay inside the scene's folder");
+    }
     if (!ok) {
         std::string message = err.empty() ? "tinygltf could not parse the file" : err;
+        if (message.rfind("[json.exception", 0) == 0 && message.find("] ") != std::string::npos) {
+            message = "invalid JSON: " + message.substr(message.find("] ") + 2);
+        }
         while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
         std::replace(message.begin(), message.end(), '\n', ' ');
         throw InputError(stage, path.string() + ": " + message);
     }
     Scene scene;
     scene.path = path;
-    Loader(path, model, scene).load();
+    try {
+        Loader(path, model, scene).load();
+    } catch (const std::out_of_range& e) {
+        // Every index is checked where it is read; this is the backstop for one that was not.
+        throw InputError(stage, path.string() + ": an index in the file points past the end of its array (" + e.what() + ")");
+    }
     return scene;
 }
 

@@ -11,6 +11,7 @@ add_executable(shade_tests
   config_test.cpp
   extremes_test.cpp
   fog_test.cpp
+  hostile_test.cpp
   image_io_test.cpp
   materials_test.cpp
   meshes_test.cpp

@@ -1,0 +1,70 @@
+#!/usr/bin/python3
+"""Writes the hostile-input corpus in tests/hostile/: malformed glTF files and
+configs, each of which shade must answer with one clear error line, exit code 2,
+no crash and no output file (tests/hostile_test.cpp runs them).
+Run: /usr/bin/python3 scripts/make_hostile.py
+"""
+import base64
+import copy
+import json
+import os
+import struct
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+OUT = os.path.join(ROOT, "tests", "hostile")
+
+
+def data_uri(blob):
+    return "data:application/octet-stream;base64," + base64.b64encode(blob).decode()
+
+
+def quad():
+    pos = struct.pack("<12f", 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0)
+    idx = struct.pack("<6H", 0, 1, 2, 0, 2, 3)
+    blob = pos + idx
+    return {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+            "meshes": [{"name": "quad", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+            "buffers": [{"byteLength": len(blob), "uri": data_uri(blob)}],
+            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                          {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]}
+
+
+def write_json(name, g):
+    with open(os.path.join(OUT, name), "w") as f:
+        json.dump(g, f, indent=1)
+
+
+def variant(name, change):
+    g = copy.deepcopy(quad())
+    change(g)
+    write_json(name, g)
+
+
+def main():
+    os.makedirs(OUT, exist_ok=True)
+    box = open(os.path.join(ROOT, "examples", "models", "Box", "glTF-Binary", "Box.glb"), "rb").read()
+    open(os.path.join(OUT, "truncated.glb"), "wb").write(box[:100])
+    open(os.path.join(OUT, "wrong-magic.glb"), "wb").write(b"glTX" + box[4:])
+    open(os.path.join(OUT, "bad-json.gltf"), "w").write('{"asset": {"version": "2.0"}, "nodes": [ {"mesh": 0 ]}')
+    variant("accessor-offset-out-of-range.gltf", lambda g: g["accessors"][0].update(byteOffset=4000))
+    variant("index-out-of-range.gltf", lambda g: g["buffers"][0].update(
+        uri=data_uri(struct.pack("<12f", 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0) + struct.pack("<6H", 0, 1, 2, 0, 2, 999))))
+    variant("buffer-length-lies.gltf", lambda g: g["bufferViews"][0].update(byteLength=4800))
+    variant("huge-count.gltf", lambda g: g["accessors"][0].update(count=4000000000))
+    variant("huge-count-without-data.gltf", lambda g: g["accessors"][0].update(count=4000000000, bufferView=None) or g["accessors"][0].pop("bufferView"))
+    variant("missing-external-file.gltf", lambda g: g["buffers"][0].update(uri="missing.bin"))
+    variant("uri-escapes-folder.gltf", lambda g: g["buffers"][0].update(uri="../../../../../../etc/passwd", byteLength=60))
+    variant("malformed-data-uri.gltf", lambda g: g["buffers"][0].update(uri="data:application/octet-stream;base64,@@@@not-base64"))
+    variant("cyclic-nodes.gltf", lambda g: g.update(nodes=[{"children": [1]}, {"children": [0], "mesh": 0}]))
+    variant("bad-buffer-view.gltf", lambda g: g["accessors"][0].update(bufferView=7))
+    variant("no-position.gltf", lambda g: g["meshes"][0]["primitives"][0].update(attributes={}))
+    variant("points-mode.gltf", lambda g: g["meshes"][0]["primitives"][0].update(mode=0))
+    variant("bad-material.gltf", lambda g: g["meshes"][0]["primitives"][0].update(material=5))
+    open(os.path.join(OUT, "wrong-yaml-types.yaml"), "w").write("image: {width: [960]}\nlights: many\n")
+    open(os.path.join(OUT, "not-a-mapping.yaml"), "w").write("- just\n- a list\n")
+    open(os.path.join(OUT, "binary-garbage.yaml"), "wb").write(bytes(range(256)))
+    print("wrote", len(os.listdir(OUT)), "files to", os.path.relpath(OUT))
+
+
+main()

@@ -1,0 +1,2 @@
+image: {width: [960]}
+lights: many

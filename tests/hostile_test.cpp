@@ -1,0 +1,81 @@
+// The hostile-input corpus (tests/hostile/, made by scripts/make_hostile.py):
+// every file gets one error line naming it, exit code 2, no crash, no output.
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace shade::test {
+namespace {
+
+struct Hostile {
+    const char* file;
+    const char* says;  ///< a part of the message
+};
+
+void PrintTo(const Hostile& h, std::ostream* os) { *os << h.file; }
+
+class HostileInput : public ::testing::TestWithParam<Hostile> {};
+
+TEST_P(HostileInput, OneLineErrorExitTwoNoOutput) {
+    const Hostile& h = GetParam();
+    const std::filesystem::path input = source_dir() / "tests" / "hostile" / h.file;
+    TempDir dir;
+    const bool is_config = input.extension() == ".yaml";
+    const std::string scene = is_config ? quote(models_dir() / "Box/glTF/Box.gltf") : quote(input);
+    const std::string config = is_config ? " -c " + quote(input) : "";
+    const auto r = run(shade_command("render " + scene + config + " -o " + quote(dir / "x.exr") + " --display " + quote(dir / "x.png")));
+    EXPECT_EQ(r.exit_code, 2) << r.output;  // not 1 (internal), not a signal (crash)
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_EQ(r.output.rfind("shade: error: ", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find(input.string()), std::string::npos) << "the message names the file: " << r.output;
+    EXPECT_NE(r.output.find(h.says), std::string::npos) << r.output;
+    EXPECT_TRUE(dir.empty_except(""));
+    const auto info = run(shade_command("info " + (is_config ? quote(input.string() + ".gltf") : quote(input))));
+    EXPECT_EQ(info.exit_code, 2) << info.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Hostile, HostileInput,
+    ::testing::Values(Hostile{"truncated.glb", "Invalid glTF binary"}, Hostile{"wrong-magic.glb", "Invalid magic"},
+                      Hostile{"bad-json.gltf", "invalid JSON: parse error at line 1, column 53"},
+                      Hostile{"accessor-offset-out-of-range.gltf", "do not fit in bufferView 0"},
+                      Hostile{"index-out-of-range.gltf", "index 999 is out of range (4 vertices)"},
+                      Hostile{"buffer-length-lies.gltf", "runs past the end of its buffer"},
+                      Hostile{"huge-count.gltf", "4000000000 elements of 12 bytes"},
+                      Hostile{"huge-count-without-data.gltf", "has 4000000000 elements and no data"},
+                      Hostile{"missing-external-file.gltf", "File not found : missing.bin"},
+                      Hostile{"uri-escapes-folder.gltf", "URIs must stay inside the scene's folder"},
+                      Hostile{"malformed-data-uri.gltf", "Failed to decode 'uri'"},
+                      Hostile{"cyclic-nodes.gltf", "the node graph has a cycle"},
+                      Hostile{"bad-buffer-view.gltf", "bufferView 7 does not exist"},
+                      Hostile{"no-position.gltf", "has no POSITION attribute"},
+                      Hostile{"points-mode.gltf", "mode POINTS is not supported"},
+                      Hostile{"bad-material.gltf", "material 5 does not exist"},
+                      Hostile{"wrong-yaml-types.yaml", ":1:16: image.width: expected a finite number"},
+                      Hostile{"not-a-mapping.yaml", "expected a mapping, got a list of 2"},
+                      Hostile{"binary-garbage.yaml", "expected a mapping"}),
+    [](const ::testing::TestParamInfo<Hostile>& param_info) {
+        std::string name = param_info.param.file;
+        for (char& c : name) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+        return name;
+    });
+
+TEST(Hostile, AKilledRenderLeavesThePreviousOutputUntouched) {
+    TempDir dir;
+    const std::filesystem::path box = models_dir() / "Box/glTF/Box.gltf";
+    ASSERT_EQ(run(shade_command("render " + quote(box) + " --width 32 --height 32 -q -o " + quote(dir / "a.exr"))).exit_code, 0);
+    const auto before = std::filesystem::last_write_time(dir / "a.exr");
+    const auto size = std::filesystem::file_size(dir / "a.exr");
+    // A render slow enough to be killed in the middle: the output is only written at the end.
+    const auto r = run("timeout -s KILL 1 " + shade_command("render " + quote(box) + " --width 4096 --height 4096 --samples 64 -q -o " +
+                                                            quote(dir / "a.exr")));
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(std::filesystem::last_write_time(dir / "a.exr"), before);
+    EXPECT_EQ(std::filesystem::file_size(dir / "a.exr"), size);
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+    EXPECT_EQ(files, 1) << "a temporary file was left behind";
+}
+
+}  // namespace
+}  // namespace shade::test
