@@ -12,7 +12,6 @@
 namespace shade {
 namespace {
 
-constexpr const char* stage = "compare";
 constexpr int label_height = 28;
 constexpr const char* label_font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 

@@ -28,7 +28,10 @@ struct ConfigNode {
     std::string text;  ///< scalars
     ScalarType scalar_type = ScalarType::plain;
     std::vector<ConfigNode> items;
-    std::vector<std::pair<std::string, ConfigNode>> members;
+    // Keys and values of a mapping side by side (a vector of pairs with the node
+    // type still incomplete is not portable).
+    std::vector<std::string> keys;
+    std::vector<ConfigNode> values;
     std::vector<std::string> key_where;  ///< where each member's key stands
     std::string where;  ///< "file:line:col" or "file: at /json/pointer"
     std::string path;   ///< "lights[1].attenuation"
@@ -95,10 +98,11 @@ ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::st
             for (const auto& kv : y) {
                 ConfigNode key = from_yaml(kv.first, file, path);
                 if (key.kind != ConfigNode::Kind::scalar) fail_at(key, "a mapping key must be a plain name");
-                for (const auto& existing : n.members) {
-                    if (existing.first == key.text) fail_at(key, "key '" + key.text + "' appears twice");
+                for (const std::string& existing : n.keys) {
+                    if (existing == key.text) fail_at(key, "key '" + key.text + "' appears twice");
                 }
-                n.members.emplace_back(key.text, from_yaml(kv.second, file, child_path(path, key.text)));
+                n.keys.push_back(key.text);
+                n.values.push_back(from_yaml(kv.second, file, child_path(path, key.text)));
                 n.key_where.push_back(key.where);
             }
             break;
@@ -115,8 +119,9 @@ ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std
     } else if (j.is_object()) {
         n.kind = ConfigNode::Kind::map;
         for (const auto& [key, value] : j.items()) {
-            n.members.emplace_back(key, from_json(value, file, pointer + "/" + key, child_path(path, key)));
-            n.key_where.push_back(n.members.back().second.where);
+            n.keys.push_back(key);
+            n.values.push_back(from_json(value, file, pointer + "/" + key, child_path(path, key)));
+            n.key_where.push_back(n.values.back().where);
         }
     } else if (j.is_array()) {
         n.kind = ConfigNode::Kind::sequence;
@@ -192,7 +197,6 @@ glm::vec<N, float> read_vec(const ConfigNode& n, double lo, double hi, const std
     return v;
 }
 
-constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr double float_max = double(std::numeric_limits<float>::max());
 
 glm::vec3 read_colour(const ConfigNode& n) { return read_vec<3>(n, 0.0, float_max, "≥ 0"); }
@@ -237,8 +241,8 @@ class Fields {
 public:
     Fields(const ConfigNode& n, std::initializer_list<const char*> known) : node_(n) {
         if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping, got " + describe(n));
-        for (std::size_t i = 0; i < n.members.size(); ++i) {
-            const std::string& key = n.members[i].first;
+        for (std::size_t i = 0; i < n.keys.size(); ++i) {
+            const std::string& key = n.keys[i];
             bool found = false;
             for (const char* k : known) found = found || key == k;
             if (found) continue;
@@ -257,8 +261,8 @@ public:
         }
     }
     const ConfigNode* operator[](const char* key) const {
-        for (const auto& [k, v] : node_.members) {
-            if (k == key && v.kind != ConfigNode::Kind::null) return &v;
+        for (std::size_t i = 0; i < node_.keys.size(); ++i) {
+            if (node_.keys[i] == key && node_.values[i].kind != ConfigNode::Kind::null) return &node_.values[i];
         }
         return nullptr;
     }
@@ -518,7 +522,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     }
     if (auto* v = f["materials"]) {
         if (v->kind != ConfigNode::Kind::map) fail_at(*v, "expected a mapping from material name to overrides, got " + describe(*v));
-        for (const auto& [key, value] : v->members) c.materials[key] = read_material(value);
+        for (std::size_t i = 0; i < v->keys.size(); ++i) c.materials[v->keys[i]] = read_material(v->values[i]);
     }
     if (auto* v = f["fog"]) read_fog(*v, c);
     if (auto* v = f["transparency"]) {
@@ -705,8 +709,9 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
     for (const ConfigNode& item : list->items) {
         if (item.kind != ConfigNode::Kind::map) fail_at(item, "expected a mapping {name: ..., shading: ..., ...}, got " + describe(item));
         VariantSpec v;
-        for (std::size_t i = 0; i < item.members.size(); ++i) {
-            const auto& [key, value] = item.members[i];
+        for (std::size_t i = 0; i < item.keys.size(); ++i) {
+            const std::string& key = item.keys[i];
+            const ConfigNode& value = item.values[i];
             if (key == "name") {
                 v.name = read_string(value);
                 continue;

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (ASan + UBSan) in build-fuzz/ and runs
+# each from a copy of its seed corpus, either for SECONDS seconds with a random
+# seed, or (--runs N) for N inputs with seed 1: a fixed run that gives the same
+# verdict every time, which is what the test command uses.
+# Usage: bash scripts/fuzz.sh [SECONDS]      e.g. 600 for ten minutes each (default 60)
+#        bash scripts/fuzz.sh --runs N
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [[ ${1:-} == --runs ]]; then
+  limit=(-runs="${2:?--runs needs a count}" -seed=1)
+  what="${2} inputs, seed 1"
+else
+  limit=(-max_total_time="${1:-60}")
+  what="${1:-60}s"
+fi
+if [[ ! -f build-fuzz/CMakeCache.txt ]]; then
+  CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADE_FUZZ=ON \
+    -DSHADE_BUILD_TESTS=OFF -DSHADE_BUILD_BENCH=OFF > /dev/null
+fi
+cmake --build build-fuzz -j2 --target fuzz_gltf fuzz_config
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# Seeds: the bundled small models and the hostile corpus; the example configs.
+# The first byte of an input chooses .gltf/.glb (odd: .glb) or YAML/JSON (odd: JSON).
+mkdir -p "$work/gltf" "$work/config"
+i=0
+for f in examples/models/{Box,Triangle,TriangleWithoutIndices,SimpleSparseAccessor,SimpleMeshes,Cameras}/glTF/*.gltf \
+         examples/models/Box/glTF-Binary/Box.glb tests/hostile/*.gl*; do
+  if [[ $f == *.glb ]]; then printf '\x01' > "$work/gltf/seed$i"; else printf '\x00' > "$work/gltf/seed$i"; fi
+  cat "$f" >> "$work/gltf/seed$i"; i=$((i + 1))
+done
+for f in configs/*.yaml configs/*.json tests/hostile/*.yaml; do
+  if [[ $f == *.json ]]; then printf '\x01' > "$work/config/seed$i"; else printf '\x00' > "$work/config/seed$i"; fi
+  cat "$f" >> "$work/config/seed$i"; i=$((i + 1))
+done
+for target in gltf config; do
+  echo "fuzz_$target: $what"
+  rc=0
+  ASAN_OPTIONS=detect_leaks=0 build-fuzz/bin/fuzz_$target "$work/$target" "${limit[@]}" -max_len=65536 \
+    -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 > "$work/$target.log" 2>&1 || rc=$?
+  grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added|==.*ERROR|SUMMARY)" "$work/$target.log" || true
+  echo "corpus: $(ls "$work/$target" | wc -l) inputs"
+  if [[ $rc -ne 0 ]]; then
+    tail -40 "$work/$target.log"
+    echo "fuzz_$target failed (exit $rc)"
+    exit 1
+  fi
+done
+echo "fuzzing: no crash"
