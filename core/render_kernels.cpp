@@ -93,7 +93,9 @@ struct SampleColour {
     glm::vec3 rgb() const { return terms.sum() + fog + background; }
 };
 
-void scale(SampleColour& c, float k) {
+/// Every part times k (a number, or a colour for the multiply blend).
+template <typename K>
+void scale(SampleColour& c, const K& k) {
     c.terms.emission *= k;
     c.terms.ambient *= k;
     c.terms.diffuse *= k;
@@ -129,13 +131,7 @@ void blend(SampleColour& dst, const Sample& src, BlendMode mode) {
             break;
         case BlendMode::additive: add_scaled(dst, src, a); break;
         case BlendMode::multiply: {
-            const glm::vec3 filter = (1.0f - a) + a * (src.terms.sum() + src.fog);
-            dst.terms.emission *= filter;
-            dst.terms.ambient *= filter;
-            dst.terms.diffuse *= filter;
-            dst.terms.specular *= filter;
-            dst.fog *= filter;
-            dst.background *= filter;
+            scale(dst, (1.0f - a) + a * (src.terms.sum() + src.fog));
             break;
         }
     }
