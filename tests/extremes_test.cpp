@@ -236,6 +236,35 @@ TEST(Extremes, ScenesScaledByAMillionthOrAMillionRenderTheSame) {
     }
 }
 
+TEST(Extremes, ALightInsideAClosedMeshLightsOnlyItsInside) {
+    // A point light at the centre of a sphere seen from outside: every visible face
+    // turns away from it, so only ambient (and no NaN) reaches the image.
+    Material m = shiny(20.0f);
+    m.ambient = glm::vec3(0.3f);
+    const Scene scene = scene_of(make_uv_sphere(32, 16, 1.0f), m);
+    Light inside;
+    inside.type = LightType::point;
+    inside.position = glm::vec3(0.0f);
+    inside.ambient = glm::vec3(0.0f);
+    Config c = small_config({inside});
+    c.global_ambient = glm::vec3(0.1f);
+    const RenderResult r = render(scene, make_plan(scene, c));
+    EXPECT_TRUE(all_finite(r.beauty));
+    const glm::vec4 centre = r.beauty.at(24, 18);
+    EXPECT_NEAR(centre.r, 0.1f * 0.3f, 1e-6f);  // a_global · m_ambient only
+}
+
+TEST(Extremes, ExposurePlusAndMinusFortyStops) {
+    DisplaySettings s;
+    s.transform.parse("none");
+    for (float stops : {-40.0f, 40.0f}) {
+        s.exposure = stops;
+        std::vector<float> v = {1e-12f, 1.0f, 1e12f};
+        DisplayPipeline(s).apply(v.data(), 1);
+        for (float x : v) EXPECT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f) << stops;
+    }
+}
+
 // ---- image sizes and memory ---------------------------------------------------------
 
 TEST(Extremes, OneByOneImage) {
@@ -246,6 +275,18 @@ TEST(Extremes, OneByOneImage) {
     ASSERT_EQ(r.beauty.pixels.size(), 1u);
     EXPECT_TRUE(all_finite(r.beauty));
     EXPECT_GT(r.beauty.pixels[0].r, 0.0f);  // the centre of the image sees the sphere
+}
+
+TEST(Extremes, SixteenThousandSquaredImageRenders) {
+    // 16384×16384: 268 million pixels, 4 GiB of framebuffer; a small sphere in the middle.
+    const Scene scene = scene_of(make_uv_sphere(16, 8, 0.2f), shiny(10.0f));
+    Config c = small_config({sun()});
+    c.width = c.height = 16384;
+    c.threads = 2;
+    const RenderResult r = render(scene, make_plan(scene, c));
+    ASSERT_EQ(r.beauty.pixels.size(), 16384u * 16384u);
+    EXPECT_GT(r.beauty.at(8192, 8192).r, 0.0f);
+    EXPECT_EQ(r.beauty.at(0, 0), c.background);
 }
 
 TEST(Extremes, HugeImageOverTheMemoryLimitIsRefusedSayingWhatItNeeds) {
