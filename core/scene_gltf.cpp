@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <sstream>
 
@@ -22,6 +23,8 @@ constexpr const char* stage = "scene";
 /// An accessor with no bufferView is all zeros (plus sparse values); more than this
 /// many such elements is taken for a hostile count, not allocated.
 constexpr std::size_t max_elements_without_data = std::size_t(1) << 26;
+/// External buffers and images larger than this are refused rather than read.
+constexpr std::uintmax_t max_external_file_bytes = std::uintmax_t(4) << 30;
 
 class Loader {
 public:
@@ -626,7 +629,24 @@ bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std
         if (err) *err += "refused to read '" + path + "': it is outside the scene's folder\n";
         return false;
     }
-    return tinygltf::ReadWholeFile(out, err, path, nullptr);
+    // Read here rather than by tinygltf's reader, which takes a folder for a file of
+    // size 2^63 − 1 and asks for that much memory.
+    if (!std::filesystem::is_regular_file(file, ec)) {
+        if (err) *err += "'" + path + "' is not a file\n";
+        return false;
+    }
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    if (ec || size > max_external_file_bytes) {
+        if (err) *err += "'" + path + "' is larger than shade reads (" + std::to_string(max_external_file_bytes >> 30) + " GiB)\n";
+        return false;
+    }
+    std::ifstream in(file, std::ios::binary);
+    out->resize(std::size_t(size));
+    if (!in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) {
+        if (err) *err += "cannot read '" + path + "'\n";
+        return false;
+    }
+    return true;
 }
 
 }  // namespace
@@ -643,13 +663,14 @@ Scene load_gltf(const std::filesystem::path& path) {
     tinygltf::Model model;
     std::string err, warn;
     const std::string ext = path.extension().string();
+    const bool binary = ext == ".glb" || ext == ".GLB";
+    if (!binary && ext != ".gltf" && ext != ".GLTF") throw InputError(stage, path.string() + ": expected a .gltf or .glb file");
     bool ok = false;
-    if (ext == ".glb" || ext == ".GLB") {
-        ok = gltf.LoadBinaryFromFile(&model, &err, &warn, path.string());
-    } else if (ext == ".gltf" || ext == ".GLTF") {
-        ok = gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
-    } else {
-        throw InputError(stage, path.string() + ": expected a .gltf or .glb file");
+    try {
+        ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path.string())
+                    : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
+    } catch (const std::bad_alloc&) {
+        throw InputError(stage, path.string() + ": the file asks for more memory than there is");
     }
     if (!sandbox.refused.empty()) {
         throw InputError(stage, path.string() + ": refused to read '" + sandbox.refused + "': URIs must stay inside the scene's folder");
@@ -670,6 +691,8 @@ Scene load_gltf(const std::filesystem::path& path) {
     } catch (const std::out_of_range& e) {
         // Every index is checked where it is read; this is the backstop for one that was not.
         throw InputError(stage, path.string() + ": an index in the file points past the end of its array (" + e.what() + ")");
+    } catch (const std::bad_alloc&) {
+        throw InputError(stage, path.string() + ": the file asks for more memory than there is");
     }
     return scene;
 }

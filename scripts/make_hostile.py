@@ -55,6 +55,7 @@ def main():
     variant("huge-count-without-data.gltf", lambda g: g["accessors"][0].update(count=4000000000, bufferView=None) or g["accessors"][0].pop("bufferView"))
     variant("missing-external-file.gltf", lambda g: g["buffers"][0].update(uri="missing.bin"))
     variant("uri-escapes-folder.gltf", lambda g: g["buffers"][0].update(uri="../../../../../../etc/passwd", byteLength=60))
+    variant("uri-is-a-folder.gltf", lambda g: g["buffers"][0].update(uri="."))
     variant("malformed-data-uri.gltf", lambda g: g["buffers"][0].update(uri="data:application/octet-stream;base64,@@@@not-base64"))
     variant("cyclic-nodes.gltf", lambda g: g.update(nodes=[{"children": [1]}, {"children": [0], "mesh": 0}]))
     variant("bad-buffer-view.gltf", lambda g: g["accessors"][0].update(bufferView=7))

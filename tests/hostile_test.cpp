@@ -45,6 +45,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Hostile{"huge-count-without-data.gltf", "has 4000000000 elements and no data"},
                       Hostile{"missing-external-file.gltf", "File not found : missing.bin"},
                       Hostile{"uri-escapes-folder.gltf", "URIs must stay inside the scene's folder"},
+                      Hostile{"uri-is-a-folder.gltf", "is not a file"},  // found by fuzz_gltf
                       Hostile{"malformed-data-uri.gltf", "Failed to decode 'uri'"},
                       Hostile{"cyclic-nodes.gltf", "the node graph has a cycle"},
                       Hostile{"bad-buffer-view.gltf", "bufferView 7 does not exist"},
