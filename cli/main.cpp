@@ -19,7 +19,7 @@ constexpr int exit_failure = 1;
 constexpr int exit_bad_input = 2;
 
 void print_error(const std::string& stage, const std::string& message) {
-    std::cerr << "shade: error: " << stage << ": " << message << "\n";
+    std::cerr << "shade: error: " << stage << ": " << shade::one_line(message) << "\n";
 }
 
 void print_info_text(const nlohmann::json& info) {

@@ -7,12 +7,21 @@
 
 namespace shade {
 
+/// A message as one printable line: control characters (a hostile file's NULs,
+/// newlines, escapes) become '?'. what() is a C string, so a NUL would cut it.
+inline std::string one_line(std::string text) {
+    for (char& c : text) {
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    }
+    return text;
+}
+
 /// A problem with what the user gave us (scene, config, arguments): the message
 /// names the file, the place in it and what was expected.
 class InputError : public std::runtime_error {
 public:
     InputError(std::string stage, const std::string& message)
-        : std::runtime_error(message), stage_(std::move(stage)) {}
+        : std::runtime_error(one_line(message)), stage_(std::move(stage)) {}
     const std::string& stage() const { return stage_; }
 
 private:
@@ -23,7 +32,7 @@ private:
 class RuntimeFailure : public std::runtime_error {
 public:
     RuntimeFailure(std::string stage, const std::string& message)
-        : std::runtime_error(message), stage_(std::move(stage)) {}
+        : std::runtime_error(one_line(message)), stage_(std::move(stage)) {}
     const std::string& stage() const { return stage_; }
 
 private:

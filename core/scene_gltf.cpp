@@ -671,6 +671,9 @@ Scene load_gltf(const std::filesystem::path& path) {
                     : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
     } catch (const std::bad_alloc&) {
         throw InputError(stage, path.string() + ": the file asks for more memory than there is");
+    } catch (const std::exception& e) {
+        // tinygltf itself can throw on some malformed files (found by fuzz_gltf).
+        throw InputError(stage, path.string() + ": malformed glTF (" + e.what() + ")");
     }
     if (!sandbox.refused.empty()) {
         throw InputError(stage, path.string() + ": refused to read '" + sandbox.refused + "': URIs must stay inside the scene's folder");
@@ -681,7 +684,7 @@ Scene load_gltf(const std::filesystem::path& path) {
             message = "invalid JSON: " + message.substr(message.find("] ") + 2);
         }
         while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
-        std::replace(message.begin(), message.end(), '\n', ' ');
+        std::replace(message.begin(), message.end(), '\n', ' ');  // InputError makes the rest printable
         throw InputError(stage, path.string() + ": " + message);
     }
     Scene scene;

@@ -40,7 +40,7 @@ for target in gltf config; do
   # A hostile count may ask for terabytes: the allocation must fail (bad_alloc, which the
   # loader answers with an input error), not abort the sanitizer.
   ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 build-fuzz/bin/fuzz_$target "$work/$target" "${limit[@]}" -max_len=65536 \
-    -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 > "$work/$target.log" 2>&1 || rc=$?
+    -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix=build-fuzz/ > "$work/$target.log" 2>&1 || rc=$?
   grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added|==.*ERROR|SUMMARY)" "$work/$target.log" || true
   echo "corpus: $(ls "$work/$target" | wc -l) inputs"
   if [[ $rc -ne 0 ]]; then

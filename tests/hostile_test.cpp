@@ -46,6 +46,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Hostile{"missing-external-file.gltf", "File not found : missing.bin"},
                       Hostile{"uri-escapes-folder.gltf", "URIs must stay inside the scene's folder"},
                       Hostile{"uri-is-a-folder.gltf", "is not a file"},  // found by fuzz_gltf
+                      Hostile{"fuzz-a028e52a.gltf", "is not a file"},    // fuzz_gltf: a URI with a NUL, naming the folder
+                      Hostile{"fuzz-ac9231da.glb", "malformed glTF"},     // fuzz_gltf: tinygltf threw out_of_range
                       Hostile{"malformed-data-uri.gltf", "Failed to decode 'uri'"},
                       Hostile{"cyclic-nodes.gltf", "the node graph has a cycle"},
                       Hostile{"bad-buffer-view.gltf", "bufferView 7 does not exist"},
