@@ -72,11 +72,16 @@ std::string child_path(const std::string& parent, const std::string& key) {
     return parent.empty() ? key : parent + "." + key;
 }
 
-ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::string& path) {
+/// No config is nested this deep; a deeper file is hostile, and refused before the
+/// recursion below could exhaust the stack.
+constexpr int max_depth = 64;
+
+ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::string& path, int depth = 0) {
     ConfigNode n;
     n.path = path;
     const YAML::Mark mark = y.Mark();
     n.where = file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    if (depth > max_depth) fail_at(n, "nested deeper than " + std::to_string(max_depth) + " levels");
     switch (y.Type()) {
         case YAML::NodeType::Null:
         case YAML::NodeType::Undefined: n.kind = ConfigNode::Kind::null; break;
@@ -89,20 +94,20 @@ ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::st
             n.kind = ConfigNode::Kind::sequence;
             std::size_t i = 0;
             for (const YAML::Node& item : y) {
-                n.items.push_back(from_yaml(item, file, path + "[" + std::to_string(i++) + "]"));
+                n.items.push_back(from_yaml(item, file, path + "[" + std::to_string(i++) + "]", depth + 1));
             }
             break;
         }
         case YAML::NodeType::Map:
             n.kind = ConfigNode::Kind::map;
             for (const auto& kv : y) {
-                ConfigNode key = from_yaml(kv.first, file, path);
+                ConfigNode key = from_yaml(kv.first, file, path, depth + 1);
                 if (key.kind != ConfigNode::Kind::scalar) fail_at(key, "a mapping key must be a plain name");
                 for (const std::string& existing : n.keys) {
                     if (existing == key.text) fail_at(key, "key '" + key.text + "' appears twice");
                 }
                 n.keys.push_back(key.text);
-                n.values.push_back(from_yaml(kv.second, file, child_path(path, key.text)));
+                n.values.push_back(from_yaml(kv.second, file, child_path(path, key.text), depth + 1));
                 n.key_where.push_back(key.where);
             }
             break;
@@ -110,23 +115,25 @@ ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::st
     return n;
 }
 
-ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std::string& pointer, const std::string& path) {
+ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std::string& pointer, const std::string& path,
+                     int depth = 0) {
     ConfigNode n;
     n.path = path;
     n.where = file + ": at " + (pointer.empty() ? "/" : pointer);
+    if (depth > max_depth) fail_at(n, "nested deeper than " + std::to_string(max_depth) + " levels");
     if (j.is_null()) {
         n.kind = ConfigNode::Kind::null;
     } else if (j.is_object()) {
         n.kind = ConfigNode::Kind::map;
         for (const auto& [key, value] : j.items()) {
             n.keys.push_back(key);
-            n.values.push_back(from_json(value, file, pointer + "/" + key, child_path(path, key)));
+            n.values.push_back(from_json(value, file, pointer + "/" + key, child_path(path, key), depth + 1));
             n.key_where.push_back(n.values.back().where);
         }
     } else if (j.is_array()) {
         n.kind = ConfigNode::Kind::sequence;
         for (std::size_t i = 0; i < j.size(); ++i) {
-            n.items.push_back(from_json(j[i], file, pointer + "/" + std::to_string(i), path + "[" + std::to_string(i) + "]"));
+            n.items.push_back(from_json(j[i], file, pointer + "/" + std::to_string(i), path + "[" + std::to_string(i) + "]", depth + 1));
         }
     } else {
         n.kind = ConfigNode::Kind::scalar;
@@ -660,8 +667,9 @@ ConfigNode parse_tree(const std::string& text, const std::filesystem::path& name
         };
         try {
             j = nlohmann::json::parse(text, reject_duplicates);
-        } catch (const nlohmann::json::parse_error& e) {
-            // nlohmann's message already says "at line L, column C".
+        } catch (const nlohmann::json::exception& e) {
+            // parse_error, and out_of_range for numbers too large to hold (found by
+            // fuzz_config); nlohmann's message already says "at line L, column C".
             std::string what = e.what();
             if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
             throw InputError(stage, file + ": invalid JSON: " + what);

@@ -65,6 +65,8 @@ def main():
     open(os.path.join(OUT, "wrong-yaml-types.yaml"), "w").write("image: {width: [960]}\nlights: many\n")
     open(os.path.join(OUT, "not-a-mapping.yaml"), "w").write("- just\n- a list\n")
     open(os.path.join(OUT, "binary-garbage.yaml"), "wb").write(bytes(range(256)))
+    open(os.path.join(OUT, "deep-nesting.yaml"), "w").write("image: " + "[" * 5000 + "]" * 5000 + "\n")
+    open(os.path.join(OUT, "deep-nesting.json"), "w").write('{"image": ' + "[" * 5000 + "]" * 5000 + "}")
     print("wrote", len(os.listdir(OUT)), "files to", os.path.relpath(OUT))
 
 

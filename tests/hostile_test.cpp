@@ -20,7 +20,7 @@ TEST_P(HostileInput, OneLineErrorExitTwoNoOutput) {
     const Hostile& h = GetParam();
     const std::filesystem::path input = source_dir() / "tests" / "hostile" / h.file;
     TempDir dir;
-    const bool is_config = input.extension() == ".yaml";
+    const bool is_config = input.extension() == ".yaml" || input.extension() == ".json";
     const std::string scene = is_config ? quote(models_dir() / "Box/glTF/Box.gltf") : quote(input);
     const std::string config = is_config ? " -c " + quote(input) : "";
     const auto r = run(shade_command("render " + scene + config + " -o " + quote(dir / "x.exr") + " --display " + quote(dir / "x.png")));
@@ -56,7 +56,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Hostile{"bad-material.gltf", "material 5 does not exist"},
                       Hostile{"wrong-yaml-types.yaml", ":1:16: image.width: expected a finite number"},
                       Hostile{"not-a-mapping.yaml", "expected a mapping, got a list of 2"},
-                      Hostile{"binary-garbage.yaml", "expected a mapping"}),
+                      Hostile{"binary-garbage.yaml", "expected a mapping"},
+                      Hostile{"deep-nesting.yaml", "invalid YAML"},  // yaml-cpp refuses deep nesting itself
+                      Hostile{"deep-nesting.json", "nested deeper than 64 levels"},
+                      Hostile{"fuzz-e138debc.json", "invalid JSON: number overflow"}),  // fuzz_config: nlohmann's out_of_range
     [](const ::testing::TestParamInfo<Hostile>& param_info) {
         std::string name = param_info.param.file;
         for (char& c : name) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
