@@ -261,12 +261,11 @@ int main(int argc, char** argv) {
         if (render->count("--threads")) o.threads = threads;
         if (render->count("--samples")) o.samples = samples;
         if (render->count("--memory-limit")) o.memory_limit_gib = memory_limit;
-        if (!precision.empty()) o.precision = precision == "double" ? shade::Precision::double_ : shade::Precision::single;
-        if (!kernel.empty()) o.kernel = kernel == "generic" ? shade::KernelChoice::generic : shade::KernelChoice::automatic;
-        if (!shading.empty()) o.shading = shade::parse_shading_mode(shading);
-        if (!sort.empty()) o.sort = sort;
-        if (!blend.empty()) o.blend = blend;
-        if (!specular.empty()) o.specular = shade::parse_specular_model(specular);
+        // Read as a compare variant's settings are: one parser for each name.
+        for (const auto& [key, value] : {std::pair<const char*, const std::string&>{"precision", precision}, {"kernel", kernel},
+                                         {"shading", shading}, {"sort", sort}, {"blend", blend}, {"specular", specular}}) {
+            if (!value.empty()) shade::apply_variant_setting(o, key, value);
+        }
         const shade::JobResult result = shade::run_render_job(job);
         if (!quiet) {
             for (const std::string& w : result.warnings) std::cerr << "shade: warning: " << w << "\n";

@@ -491,9 +491,7 @@ void read_output(const ConfigNode& n, Config& c) {
         if (v->kind != ConfigNode::Kind::sequence) fail_at(*v, "expected a list of AOV names, got " + describe(*v));
         for (const ConfigNode& item : v->items) {
             const std::string name = read_string(item);
-            bool known = false;
-            for (const char* a : aov_names) known |= name == a;
-            if (!known) fail_at(item, "expected an AOV name (ambient, diffuse, specular, emission, alpha, depth, normal), got '" + name + "'");
+            if (!valid_aov_name(name)) fail_at(item, "expected an AOV name (" + aov_name_list() + "), got '" + name + "'");
             if (std::find(o.aovs.begin(), o.aovs.end(), name) == o.aovs.end()) o.aovs.push_back(name);
         }
     }
@@ -827,6 +825,16 @@ const char* to_string(FogMode mode) {
 const char* to_string(FlatSource source) { return source == FlatSource::face ? "face" : "provoking"; }
 
 const char* to_string(Precision precision) { return precision == Precision::single ? "float" : "double"; }
+
+bool valid_aov_name(const std::string& name) {
+    return std::find(std::begin(aov_names), std::end(aov_names), name) != std::end(aov_names);
+}
+
+std::string aov_name_list() {
+    std::string list;
+    for (const char* a : aov_names) list += list.empty() ? a : std::string(", ") + a;
+    return list;
+}
 
 bool valid_exr_compression(const std::string& name) {
     for (const char* c : {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "b44a", "dwaa", "dwab"}) {

@@ -62,6 +62,10 @@ struct OutputSettings {
     bool dithered() const { return dither.value_or(bits == 8); }
 };
 
+/// Whether `name` is one of aov_names, and those names as "a, b, c" for messages.
+bool valid_aov_name(const std::string& name);
+std::string aov_name_list();
+
 /// The compressions an EXR can be written with.
 bool valid_exr_compression(const std::string& name);
 

@@ -44,22 +44,8 @@ Config resolve_config(const RenderJob& job) {
         if (!(*o.memory_limit_gib >= 0.0)) throw InputError("arguments", "--memory-limit: expected GiB ≥ 0");
         config.memory_limit_gib = *o.memory_limit_gib;
     }
-    if (o.sort) {
-        const std::string& v = *o.sort;
-        if (v == "none") config.transparency_sort = TransparencySort::none;
-        else if (v == "object") config.transparency_sort = TransparencySort::object;
-        else if (v == "triangle") config.transparency_sort = TransparencySort::triangle;
-        else if (v == "exact") config.transparency_sort = TransparencySort::exact;
-        else throw InputError("arguments", "--sort: expected none, object, triangle or exact, got '" + v + "'");
-    }
-    if (o.blend) {
-        const std::string& v = *o.blend;
-        if (v == "over") config.blend = BlendMode::over;
-        else if (v == "premultiplied") config.blend = BlendMode::premultiplied;
-        else if (v == "additive") config.blend = BlendMode::additive;
-        else if (v == "multiply") config.blend = BlendMode::multiply;
-        else throw InputError("arguments", "--blend: expected over, premultiplied, additive or multiply, got '" + v + "'");
-    }
+    if (o.sort) config.transparency_sort = *o.sort;
+    if (o.blend) config.blend = *o.blend;
     if (o.specular) config.specular = *o.specular;
     apply_output_overrides(o, config.output);
     return config;
@@ -85,9 +71,19 @@ void apply_variant_setting(Overrides& o, const std::string& key, const std::stri
     } else if (key == "flat") {
         if (value != "face" && value != "provoking") throw InputError("arguments", key + "=" + value + ": expected face or provoking");
         o.flat = value == "face" ? FlatSource::face : FlatSource::provoking;
-    } else if (key == "sort") o.sort = value;
-    else if (key == "blend") o.blend = value;
-    else if (key == "transform") o.transform = value;
+    } else if (key == "sort") {
+        if (value == "none") o.sort = TransparencySort::none;
+        else if (value == "object") o.sort = TransparencySort::object;
+        else if (value == "triangle") o.sort = TransparencySort::triangle;
+        else if (value == "exact") o.sort = TransparencySort::exact;
+        else throw InputError("arguments", "--sort: expected none, object, triangle or exact, got '" + value + "'");
+    } else if (key == "blend") {
+        if (value == "over") o.blend = BlendMode::over;
+        else if (value == "premultiplied") o.blend = BlendMode::premultiplied;
+        else if (value == "additive") o.blend = BlendMode::additive;
+        else if (value == "multiply") o.blend = BlendMode::multiply;
+        else throw InputError("arguments", "--blend: expected over, premultiplied, additive or multiply, got '" + value + "'");
+    } else if (key == "transform") o.transform = value;
     else if (key == "tonemap") o.tonemap = value;
     else {
         std::string known;
@@ -125,12 +121,7 @@ void apply_output_overrides(const Overrides& o, OutputSettings& out) {
     if (o.aovs) {
         out.aovs.clear();
         for (const std::string& name : *o.aovs) {
-            bool known = false;
-            for (const char* a : aov_names) known |= name == a;
-            if (!known) {
-                throw InputError("arguments", "--aov: expected ambient, diffuse, specular, emission, fog, fog_factor, alpha, depth or normal, got '" +
-                                                  name + "'");
-            }
+            if (!valid_aov_name(name)) throw InputError("arguments", "--aov: expected one of " + aov_name_list() + ", got '" + name + "'");
             if (std::find(out.aovs.begin(), out.aovs.end(), name) == out.aovs.end()) out.aovs.push_back(name);
         }
     }

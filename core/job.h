@@ -21,7 +21,8 @@ struct Overrides {
     std::optional<int> width, height, threads, samples;
     std::optional<Precision> precision;
     std::optional<KernelChoice> kernel;
-    std::optional<std::string> sort, blend;  ///< transparency
+    std::optional<TransparencySort> sort;
+    std::optional<BlendMode> blend;
     std::optional<FlatSource> flat;
     std::optional<double> memory_limit_gib;
     std::optional<ShadingMode> shading;
@@ -53,8 +54,9 @@ struct JobResult {
 /// Throws InputError on a bad config or override.
 Config resolve_config(const RenderJob& job);
 
-/// Sets one `variant_keys` setting from its text, as the render flag of that name
-/// would. Throws InputError naming the setting for a bad key or value.
+/// Sets one `variant_keys` setting from its text: how the render flag of that name
+/// and a compare variant are read. Throws InputError naming the setting for a bad
+/// key or value.
 void apply_variant_setting(Overrides& overrides, const std::string& key, const std::string& value);
 
 /// Applies the output and colour overrides (paths, transform, exposure, ...).
