@@ -129,23 +129,17 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
         alpha[i] = a;
     }
     pipeline.apply(rgb.data(), pixels);
-    std::vector<float> codes(pixels * 4);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        for (int c = 0; c < 3; ++c) codes[4 * i + std::size_t(c)] = rgb[3 * i + std::size_t(c)];
-        codes[4 * i + 3] = alpha[i];
-    }
     const std::string ext = path.extension().string();
     const bool jpeg = ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG";
     const int bits = jpeg ? 8 : options.bits;
     const int channels = jpeg ? 3 : 4;  // JPEG has no alpha
-    std::vector<float> packed = codes;
-    if (jpeg) {
-        packed.resize(pixels * 3);
-        for (std::size_t i = 0; i < pixels; ++i) {
-            for (int c = 0; c < 3; ++c) packed[3 * i + std::size_t(c)] = codes[4 * i + std::size_t(c)];
-        }
+    std::vector<float> codes(pixels * std::size_t(channels));
+    for (std::size_t i = 0; i < pixels; ++i) {
+        float* out = &codes[i * std::size_t(channels)];
+        for (int c = 0; c < 3; ++c) out[c] = rgb[3 * i + std::size_t(c)];
+        if (channels == 4) out[3] = alpha[i];
     }
-    const std::vector<std::uint16_t> q = quantise(packed, image.width, channels, bits, options.dither);
+    const std::vector<std::uint16_t> q = quantise(codes, image.width, channels, bits, options.dither);
     OIIO::ImageSpec spec(image.width, image.height, channels, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
     if (channels == 4) spec.alpha_channel = 3;
     spec.attribute("oiio:ColorSpace", pipeline.output_colorspace());
