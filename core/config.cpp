@@ -508,8 +508,15 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     Config c;
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
-    Fields f(root, {"image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "transparency", "output",
-                    "threads", "memory_limit_gib"});
+    Fields f(root, {"gl_compat", "image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "transparency",
+                    "output", "threads", "memory_limit_gib"});
+    // Read first: it changes the defaults of the settings below (GL's infinite viewer
+    // and provoking-vertex flat shading), which the config may still set explicitly.
+    if (auto* v = f["gl_compat"]) c.gl_compat = read_bool(*v);
+    if (c.gl_compat) {
+        c.local_viewer = false;
+        c.flat_source = FlatSource::provoking;
+    }
     if (auto* v = f["image"]) read_image(*v, c);
     if (auto* v = f["camera"]) read_camera(*v, c);
     if (auto* v = f["shading"]) read_shading(*v, c);
@@ -624,7 +631,8 @@ nlohmann::json config_to_json(const Config& c) {
     if (o.hdr) output["hdr"] = o.hdr->string();
     if (o.display) output["display"] = o.display->string();
     if (!o.colour.ocio_config.empty()) output["ocio_config"] = o.colour.ocio_config.string();
-    return {{"image", {{"width", c.width}, {"height", c.height}, {"background", vec_json(c.background)}, {"samples", c.samples}}},
+    return {{"gl_compat", c.gl_compat},
+            {"image", {{"width", c.width}, {"height", c.height}, {"background", vec_json(c.background)}, {"samples", c.samples}}},
             {"camera", camera},
             {"shading", {{"mode", to_string(c.shading)}, {"specular", to_string(c.specular)}, {"local_viewer", c.local_viewer},
                          {"two_sided", c.two_sided}, {"flat", to_string(c.flat_source)}, {"precision", to_string(c.precision)},

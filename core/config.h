@@ -79,6 +79,10 @@ struct Config {
 
     CameraSettings camera;
 
+    /// Follow OpenGL 2.1's fixed-function pipeline exactly (../docs/lighting.md, "gl_compat"):
+    /// its defaults, vertex and fragment colour clamping, Mesa's fog, GL's value ranges.
+    bool gl_compat = false;
+
     ShadingMode shading = ShadingMode::phong;
     SpecularModel specular = SpecularModel::blinn;
     bool local_viewer = true;

@@ -73,12 +73,17 @@ inline double height_fog_optical_depth_to_infinity(const FogSettings& fog, const
     return double(fog.density) * std::exp(-k * (eye.y - double(fog.base))) / (k * dir.y);
 }
 
-/// f at a surface point seen from the eye (forward: the unit viewing direction).
+/// The fog distance c of a point: |z_e| (Mesa's default, GL_EYE_PLANE_ABSOLUTE_NV) or
+/// the radial distance (forward: the unit viewing direction).
+inline double fog_coordinate(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& forward, const glm::dvec3& point) {
+    return fog.coordinate == FogCoordinate::eye_z ? std::abs(glm::dot(point - eye, forward)) : glm::length(point - eye);
+}
+
+/// f at a surface point seen from the eye.
 inline double surface_fog_factor(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& forward, const glm::dvec3& point) {
     if (fog.mode == FogMode::none) return 1.0;
     if (fog.mode == FogMode::height) return std::exp(-height_fog_optical_depth(fog, eye, point));
-    const double c = fog.coordinate == FogCoordinate::eye_z ? std::abs(glm::dot(point - eye, forward)) : glm::length(point - eye);
-    return fog_factor(fog, c);
+    return fog_factor(fog, fog_coordinate(fog, eye, forward, point));
 }
 
 /// f for the background seen along `dir`: the fog at infinite distance.

@@ -54,6 +54,9 @@ struct MetallicRoughness {
 ///   alpha     = base.a
 Material material_from_metallic_roughness(const MetallicRoughness& mr);
 
+/// OpenGL's range for shininess and the spot exponent: [0, 128] (gl_compat clamps to it).
+inline constexpr float gl_max_exponent = 128.0f;
+
 /// Upper end of the shininess range the mapping produces (roughness → 0).
 inline constexpr float max_mapped_shininess = 10000.0f;
 

@@ -1,8 +1,11 @@
 #include "core/plan.h"
 
+#include <algorithm>
 #include <thread>
 
 #include <nlohmann/json.hpp>
+
+#include "core/error.h"
 
 namespace shade {
 namespace {
@@ -19,6 +22,49 @@ Light headlight(const ViewSetup& view) {
     return l;
 }
 
+/// What gl_compat changes in a light: glTF's falloff and cone have no GL state, so
+/// they become the nearest GL ones (1/d², the outer cone as the cut-off), and the
+/// spot exponent is held to GL's range. Each change is a warning.
+Light to_gl_light(Light l, std::vector<std::string>& warnings) {
+    const std::string name = "light '" + l.name + "'";
+    if (l.falloff == Falloff::inverse_square) {
+        if (l.range > 0.0f) warnings.push_back("gl_compat: " + name + ": range " + std::to_string(l.range) + " dropped (GL has no range window)");
+        l.falloff = Falloff::polynomial;
+        l.constant = l.linear = 0.0f;
+        l.quadratic = 1.0f;
+    }
+    if (l.type == LightType::spot && l.spot_shape == SpotShape::smooth_cone) {
+        warnings.push_back("gl_compat: " + name + ": the smooth cone becomes GL's cut-off at the outer cone, exponent 0");
+        l.spot_shape = SpotShape::gl_exponent;
+        l.spot_cutoff_deg = glm::degrees(l.outer_cone);
+        l.spot_exponent = 0.0f;
+    }
+    if (l.spot_exponent > gl_max_exponent) {
+        warnings.push_back("gl_compat: " + name + ": spot exponent clamped to GL's 128");
+        l.spot_exponent = gl_max_exponent;
+    }
+    return l;
+}
+
+/// The choices fixed-function GL cannot make, refused rather than approximated.
+void check_gl_compat(const Scene& scene, const Config& config) {
+    const std::string where = (config.source.empty() ? std::string("config") : config.source.string()) + ": gl_compat: ";
+    if (config.fog.mode == FogMode::height) {
+        throw InputError("config", where + "height fog is no OpenGL fog mode (use linear, exp or exp2)");
+    }
+    if (config.specular == SpecularModel::blinn_normalized) {
+        throw InputError("config", where + "specular blinn-normalized is not OpenGL's (use blinn, blinn-matched, phong or none)");
+    }
+    if (config.specular == SpecularModel::phong) {
+        bool vertex_lit = config.shading != ShadingMode::phong;
+        for (const Material& m : scene.materials) vertex_lit |= m.shading.value_or(ShadingMode::phong) != ShadingMode::phong;
+        if (vertex_lit) {
+            throw InputError("config", where + "fixed-function GL lights flat and Gouraud shading with Blinn-Phong; "
+                             "specular phong needs shading mode phong (per pixel)");
+        }
+    }
+}
+
 }  // namespace
 
 RenderPlan make_plan(const Scene& scene, const Config& config) {
@@ -28,6 +74,8 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.background = glm::vec4(glm::vec3(config.background) * config.background.a, config.background.a);
     plan.view = resolve_camera(scene, config.camera, float(config.width) / float(config.height));
     plan.shading = config.shading;
+    plan.gl_compat = config.gl_compat;
+    if (config.gl_compat) check_gl_compat(scene, config);
     plan.two_sided = config.two_sided;
     plan.flat_source = config.flat_source;
     plan.precision = config.precision;
@@ -66,6 +114,9 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         plan.lights.push_back(headlight(plan.view));
         plan.light_source = "default headlight";
     }
+    if (config.gl_compat) {
+        for (Light& l : plan.lights) l = to_gl_light(l, plan.warnings);
+    }
     if (plan.lights.empty()) plan.warnings.push_back("no lights: only emission and global ambient light the scene");
 
     // An orthographic camera has its eye at infinity, so its viewer is infinite.
@@ -94,6 +145,10 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     bool material_specular = false;
     auto visit_material = [&](int index) {
         const Material m = index >= 0 ? scene.materials[std::size_t(index)] : Material{};
+        if (config.gl_compat && m.shininess > gl_max_exponent) {
+            const std::string warning = "gl_compat: material '" + m.name + "': shininess clamped to GL's 128";
+            if (std::find(plan.warnings.begin(), plan.warnings.end(), warning) == plan.warnings.end()) plan.warnings.push_back(warning);
+        }
         material_specular |= glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f)));
         f.textures |= m.base_color_texture >= 0;
         f.emission |= glm::any(glm::greaterThan(m.emission, glm::vec3(0.0f)));

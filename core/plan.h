@@ -36,6 +36,7 @@ struct RenderPlan {
     glm::vec4 background{0.0f};  ///< premultiplied by its alpha
     ViewSetup view;
     ShadingMode shading = ShadingMode::phong;
+    bool gl_compat = false;  ///< GL 2.1's clamping and Mesa's fog (see Config::gl_compat)
     bool two_sided = false;  ///< the config's switch; double-sided materials add to it
     FlatSource flat_source = FlatSource::face;
     Precision precision = Precision::single;

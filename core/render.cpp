@@ -31,6 +31,15 @@ SurfaceMaterial<float> surface_material(const Material& m, const glm::vec3& modu
     return s;
 }
 
+/// Fixed-function GL's lit vertex colour: the terms summed and clamped to [0, 1]
+/// (GL_CLAMP_VERTEX_COLOR) as one colour (GL_SINGLE_COLOR, the default), kept in the
+/// diffuse slot so that the texture modulates all of it, as GL_MODULATE does.
+LightingTerms<float> gl_vertex_colour(const LightingTerms<float>& lit) {
+    LightingTerms<float> out;
+    out.diffuse = glm::clamp(lit.sum(), 0.0f, 1.0f);
+    return out;
+}
+
 glm::vec3 safe_normalize(const glm::vec3& v) {
     const float len = glm::length(v);
     return len > 0.0f && std::isfinite(len) ? v / len : glm::vec3(0.0f);
@@ -77,6 +86,7 @@ private:
                 d.primitive = &scene_.primitives[std::size_t(p)];
                 d.material = d.primitive->material >= 0 ? scene_.materials[std::size_t(d.primitive->material)] : Material{};
                 d.mode = d.material.shading.value_or(plan_.shading);
+                if (plan_.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
                 if (d.material.base_color_texture >= 0 && !d.primitive->texcoords.empty()) {
                     d.texture = &scene_.textures[std::size_t(d.material.base_color_texture)];
                 }
@@ -97,6 +107,11 @@ private:
     LightingTerms<float> light(const glm::vec3& p, const glm::vec3& n, const SurfaceMaterial<float>& m) const {
         return evaluate_lighting(p, n, m, plan_.lights_f, plan_.params);
     }
+    /// The lighting of a vertex or face, as it is interpolated or held.
+    LightingTerms<float> vertex_light(const glm::vec3& p, const glm::vec3& n, const SurfaceMaterial<float>& m) const {
+        const LightingTerms<float> lit = light(p, n, m);
+        return plan_.gl_compat ? gl_vertex_colour(lit) : lit;
+    }
 
     /// The vertex stage: world and clip positions, normals, and — where a draw is
     /// Gouraud shaded or GL-flat shaded — the lighting at the vertex.
@@ -116,12 +131,17 @@ private:
                 if (!prim.texcoords.empty()) v.uv = prim.texcoords[i];
                 if (!prim.colors.empty()) v.color = prim.colors[i];
                 frame_.clip[d.first_vertex + i] = clip_from_world_ * glm::dvec4(world);
-                // GL fogs per vertex and interpolates the factor; Phong shading fogs per pixel.
-                if (fog && d.mode != ShadingMode::phong) v.fog = float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
+                // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
+                // fogs per pixel. gl_compat does as Mesa: it interpolates the fog
+                // coordinate instead, and the pixel kernel computes the factor from it.
+                if (fog && d.mode != ShadingMode::phong) {
+                    v.fog = plan_.gl_compat ? float(fog_coordinate(plan_.fog, eye, forward, glm::dvec3(v.world)))
+                                            : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
+                }
                 if (!lit) continue;
                 const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(v.color));
-                v.lit = light(v.world, v.normal, m);
-                if (d.two_sided) v.lit_back = light(v.world, -v.normal, m);
+                v.lit = vertex_light(v.world, v.normal, m);
+                if (d.two_sided) v.lit_back = vertex_light(v.world, -v.normal, m);
             }
         });
     }
@@ -141,8 +161,8 @@ private:
         const glm::vec4 colour = (a.color + b.color + c.color) / 3.0f;
         const glm::vec3 centroid = (a.world + b.world + c.world) / 3.0f;
         const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(colour));
-        f.lit = light(centroid, normal, m);
-        if (d.two_sided) f.lit_back = light(centroid, -normal, m);
+        f.lit = vertex_light(centroid, normal, m);
+        if (d.two_sided) f.lit_back = vertex_light(centroid, -normal, m);
         return f;
     }
 

@@ -148,6 +148,32 @@ void apply_fog(Sample& s, float f, const glm::vec3& fog_colour) {
     s.fog_factor = f;
 }
 
+/// Flat and Gouraud fog: the interpolated factor, or (gl_compat, as Mesa) the factor
+/// of the interpolated fog coordinate.
+template <typename W>
+float vertex_fog_factor(const RenderPlan& plan, const W& w, const Varyings& a, const Varyings& b, const Varyings& c) {
+    const float v = float(w.x) * a.fog + float(w.y) * b.fog + float(w.z) * c.fog;
+    return plan.gl_compat ? float(fog_factor(plan.fog, double(v))) : v;
+}
+
+/// gl_compat clamps the fragment colour to [0, 1], as GL does before blending into a
+/// fixed-point framebuffer. Each channel's parts are scaled together so that the
+/// AOVs still sum to the beauty.
+Sample& finish(const RenderPlan& plan, Sample& s) {
+    if (!plan.gl_compat) return s;
+    const glm::vec3 total = s.terms.sum() + s.fog;
+    for (int i = 0; i < 3; ++i) {
+        if (!(total[i] > 1.0f)) continue;
+        const float k = 1.0f / total[i];
+        s.terms.emission[i] *= k;
+        s.terms.ambient[i] *= k;
+        s.terms.diffuse[i] *= k;
+        s.terms.specular[i] *= k;
+        s.fog[i] *= k;
+    }
+    return s;
+}
+
 template <typename T, int Mode, int Model, int Local, int Inputs, bool Fog, bool Aovs = false, bool Blend = false>
 struct Kernel {
     static constexpr bool static_lighting = Model != dynamic && Local != dynamic;
@@ -204,15 +230,15 @@ struct Kernel {
                 out.terms = back ? interpolate_terms(w, a.lit_back, b.lit_back, c.lit_back) : interpolate_terms(w, a.lit, b.lit, c.lit);
                 out.terms.ambient *= texel;
                 out.terms.diffuse *= texel;
-                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, interpolate<float>(w, a.fog, b.fog, c.fog), plan.fog.color);
-                return out;
+                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
+                return finish(plan, out);
             case ShadingMode::flat: {
                 const Face& f = frame.faces[t.face];
                 out.terms = back ? f.lit_back : f.lit;
                 out.terms.ambient *= texel;
                 out.terms.diffuse *= texel;
-                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, interpolate<float>(w, a.fog, b.fog, c.fog), plan.fog.color);
-                return out;
+                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
+                return finish(plan, out);
             }
             case ShadingMode::phong:
             default: {
@@ -233,7 +259,7 @@ struct Kernel {
                     const double f = surface_fog_factor(plan.fog, glm::dvec3(plan.view.eye), glm::dvec3(plan.view.forward), glm::dvec3(p));
                     apply_fog(out, float(f), plan.fog.color);
                 }
-                return out;
+                return finish(plan, out);
             }
         }
     }

@@ -11,6 +11,7 @@ packages=(
   libglm-dev libtinygltf-dev libstb-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libosmesa6-dev
   fonts-dejavu-core python3-numpy python3-matplotlib python3-jsonschema python3-yaml
 )
 

@@ -16,6 +16,7 @@ add_executable(shade_tests
   materials_test.cpp
   meshes_test.cpp
   metrics_test.cpp
+  plan_test.cpp
   raster_test.cpp
   render_test.cpp
   scene_test.cpp
@@ -33,3 +34,17 @@ gtest_discover_tests(shade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The JSON Schema of the config, checked against the bundled example configs.
 add_test(NAME config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py)
+
+# The Mesa peer (OSMesa, llvmpipe) and the conformance tests against it, when
+# libosmesa6-dev is installed (scripts/setup.sh installs it). Not in sanitizer
+# builds: Mesa is not instrumented, and its JIT is not ours to check.
+pkg_check_modules(OSMesa IMPORTED_TARGET osmesa)
+if(OSMesa_FOUND AND NOT SHADE_SANITIZE)
+  add_library(shade_mesa_peer STATIC peer/mesa_peer.cpp)
+  target_include_directories(shade_mesa_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(shade_mesa_peer PUBLIC shade_core PkgConfig::OSMesa PRIVATE shade_warnings)
+  target_sources(shade_tests PRIVATE conformance_test.cpp)
+  target_link_libraries(shade_tests PRIVATE shade_mesa_peer)
+elseif(NOT OSMesa_FOUND)
+  message(WARNING "libosmesa6-dev not found: the Mesa conformance tests are not built (run scripts/setup.sh)")
+endif()
