@@ -11,3 +11,9 @@ target_link_libraries(shade_banding PRIVATE shade_core shade_warnings)
 add_executable(shade_transparency transparency.cpp)
 target_link_libraries(shade_transparency PRIVATE shade_core shade_warnings)
 target_compile_definitions(shade_transparency PRIVATE SHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Frame time against Mesa llvmpipe through the test-only OSMesa peer (when built).
+if(TARGET shade_mesa_peer)
+  add_executable(shade_vs_mesa vs_mesa.cpp)
+  target_link_libraries(shade_vs_mesa PRIVATE shade_core shade_mesa_peer shade_warnings)
+endif()

@@ -17,6 +17,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Work items of the vertex stage and of triangle set-up: big enough to amortise
+// claiming one, small enough that one large mesh keeps every thread busy.
+constexpr std::uint32_t vertex_chunk = 16384;
+constexpr std::size_t triangle_chunk = 16384;
+
 double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -119,11 +124,20 @@ private:
         const bool flat_from_vertex = plan_.flat_source == FlatSource::provoking;
         const bool fog = plan_.fog.mode != FogMode::none;
         const glm::dvec3 eye(plan_.view.eye), forward(plan_.view.forward);
-        parallel_for(frame_.draws.size(), plan_.threads, [&](std::size_t di) {
-            const Draw& d = frame_.draws[di];
+        // Spans of at most vertex_chunk vertices, so one big mesh uses every thread.
+        struct Span {
+            std::uint32_t draw, begin, end;
+        };
+        std::vector<Span> spans;
+        for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
+            const auto n = std::uint32_t(frame_.draws[di].primitive->positions.size());
+            for (std::uint32_t b = 0; b < n; b += vertex_chunk) spans.push_back({di, b, std::min(n, b + vertex_chunk)});
+        }
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
+            const Draw& d = frame_.draws[spans[si].draw];
             const Primitive& prim = *d.primitive;
             const bool lit = d.mode == ShadingMode::gouraud || (d.mode == ShadingMode::flat && flat_from_vertex);
-            for (std::size_t i = 0; i < prim.positions.size(); ++i) {
+            for (std::size_t i = spans[si].begin; i < spans[si].end; ++i) {
                 Varyings& v = frame_.varyings[d.first_vertex + i];
                 const glm::vec4 world = d.world_from_object * glm::vec4(prim.positions[i], 1.0f);
                 v.world = glm::vec3(world);
@@ -166,54 +180,110 @@ private:
         return f;
     }
 
+    /// What one span of a draw's source triangles sets up: its screen triangles and
+    /// their sort keys, the vertices clipping made (numbered from `base`) and the
+    /// flat faces (numbered from 0). Spans are set up in parallel and merged in
+    /// order, so the frame is the same whatever the thread count.
+    struct SetupSpan {
+        std::uint32_t draw = 0;
+        std::size_t begin = 0, end = 0;  ///< source triangles [begin, end)
+        std::vector<ScreenTriangle> triangles;
+        std::vector<float> keys;
+        std::vector<Varyings> clipped;
+        std::vector<Face> faces;
+        std::uint64_t in = 0, culled = 0, clip_count = 0;
+    };
+
+    void setup_span(SetupSpan& s, const ClipPlanes& planes, std::uint32_t base) const {
+        const Draw& d = frame_.draws[s.draw];
+        const Primitive& prim = *d.primitive;
+        const CullMode cull = d.material.double_sided ? CullMode::none : CullMode::back;
+        const auto vertex = [&](std::uint32_t i) -> const Varyings& { return i < base ? frame_.varyings[i] : s.clipped[i - base]; };
+        std::vector<ClipVertex> poly;
+        for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
+            ++s.in;
+            std::uint32_t i0 = d.first_vertex + prim.indices[t];
+            std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
+            std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
+            const auto face = std::uint32_t(s.faces.size());
+            if (d.mode == ShadingMode::flat) s.faces.push_back(make_face(d, vertex(i0), vertex(i1), vertex(i2)));
+            if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
+            const std::array<ClipVertex, 3> tri{ClipVertex{frame_.clip[i0], i0}, ClipVertex{frame_.clip[i1], i1},
+                                                ClipVertex{frame_.clip[i2], i2}};
+            if (all_inside(tri, planes)) {
+                poly.assign(tri.begin(), tri.end());
+            } else {
+                ++s.clip_count;
+                poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double k) {
+                    s.clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
+                    return ClipVertex{glm::mix(a.clip, b.clip, k), base + std::uint32_t(s.clipped.size() - 1)};
+                });
+            }
+            // Transparent triangles are blended back to front: by their centroid's view
+            // depth (sort: triangle) or their draw's (sort: object). Clipped pieces keep
+            // their source triangle's key.
+            float key = 0.0f;
+            if (d.material.alpha_mode == AlphaMode::blend) {
+                const glm::vec3 centroid = (vertex(i0).world + vertex(i1).world + vertex(i2).world) / 3.0f;
+                key = plan_.transparency_sort == TransparencySort::object ? draw_depth_[s.draw]
+                                                                           : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
+            }
+            bool drawn = false;
+            for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan of the clipped polygon
+                ScreenTriangle st;
+                if (setup_triangle(poly[0], poly[k], poly[k + 1], plan_.width, plan_.height, cull, s.draw, face, st)) {
+                    s.triangles.push_back(st);
+                    s.keys.push_back(key);
+                    drawn = true;
+                }
+            }
+            if (!drawn) ++s.culled;
+        }
+    }
+
     void setup_triangles(RenderStats& stats) {
         const ClipPlanes planes = make_clip_planes(plan_.width, plan_.height);
+        std::vector<SetupSpan> spans;
         for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
-            const Draw& d = frame_.draws[di];
-            const Primitive& prim = *d.primitive;
-            const CullMode cull = d.material.double_sided ? CullMode::none : CullMode::back;
-            for (std::size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
-                ++stats.triangles_in;
-                std::uint32_t i0 = d.first_vertex + prim.indices[t];
-                std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
-                std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
-                const std::uint32_t face = std::uint32_t(frame_.faces.size());
-                if (d.mode == ShadingMode::flat) {
-                    frame_.faces.push_back(make_face(d, frame_.varyings[i0], frame_.varyings[i1], frame_.varyings[i2]));
-                }
-                if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
-                const std::array<ClipVertex, 3> tri{ClipVertex{frame_.clip[i0], i0}, ClipVertex{frame_.clip[i1], i1},
-                                                    ClipVertex{frame_.clip[i2], i2}};
-                std::vector<ClipVertex> poly;
-                if (all_inside(tri, planes)) {
-                    poly.assign(tri.begin(), tri.end());
-                } else {
-                    ++stats.triangles_clipped;
-                    poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double s) {
-                        frame_.varyings.push_back(lerp(frame_.varyings[a.attributes], frame_.varyings[b.attributes], float(s)));
-                        return ClipVertex{glm::mix(a.clip, b.clip, s), std::uint32_t(frame_.varyings.size() - 1)};
-                    });
-                }
-                // Transparent triangles are blended back to front: by their centroid's view
-                // depth (sort: triangle) or their draw's (sort: object). Clipped pieces keep
-                // their source triangle's key.
-                float key = 0.0f;
-                if (d.material.alpha_mode == AlphaMode::blend) {
-                    const glm::vec3 centroid = (frame_.varyings[i0].world + frame_.varyings[i1].world + frame_.varyings[i2].world) / 3.0f;
-                    key = plan_.transparency_sort == TransparencySort::object ? draw_depth_[di]
-                                                                               : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
-                }
-                bool drawn = false;
-                for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan of the clipped polygon
-                    ScreenTriangle st;
-                    if (setup_triangle(poly[0], poly[k], poly[k + 1], plan_.width, plan_.height, cull, di, face, st)) {
-                        frame_.triangles.push_back(st);
-                        sort_keys_.push_back(key);
-                        drawn = true;
-                    }
-                }
-                if (!drawn) ++stats.triangles_culled;
+            const std::size_t n = frame_.draws[di].primitive->indices.size() / 3;
+            for (std::size_t b = 0; b < n; b += triangle_chunk) {
+                SetupSpan span;
+                span.draw = di;
+                span.begin = b;
+                span.end = std::min(n, b + triangle_chunk);
+                spans.push_back(std::move(span));
             }
+        }
+        const auto base = std::uint32_t(frame_.varyings.size());
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t i) { setup_span(spans[i], planes, base); });
+
+        std::size_t triangles = 0, clipped = 0, faces = 0;
+        for (const SetupSpan& span : spans) {
+            triangles += span.triangles.size();
+            clipped += span.clipped.size();
+            faces += span.faces.size();
+        }
+        frame_.triangles.reserve(triangles);
+        sort_keys_.reserve(triangles);
+        frame_.varyings.reserve(base + clipped);
+        frame_.faces.reserve(faces);
+        for (SetupSpan& span : spans) {
+            const auto vertex_offset = std::uint32_t(frame_.varyings.size() - base);
+            const auto face_offset = std::uint32_t(frame_.faces.size());
+            for (ScreenTriangle& t : span.triangles) {
+                for (std::uint32_t& a : t.attributes) {
+                    if (a >= base) a += vertex_offset;
+                }
+                t.face += face_offset;
+            }
+            frame_.triangles.insert(frame_.triangles.end(), span.triangles.begin(), span.triangles.end());
+            sort_keys_.insert(sort_keys_.end(), span.keys.begin(), span.keys.end());
+            frame_.varyings.insert(frame_.varyings.end(), span.clipped.begin(), span.clipped.end());
+            frame_.faces.insert(frame_.faces.end(), span.faces.begin(), span.faces.end());
+            stats.triangles_in += span.in;
+            stats.triangles_culled += span.culled;
+            stats.triangles_clipped += span.clip_count;
+            span = SetupSpan{};  // free as we go: the merged copy is the one kept
         }
         stats.triangles_rasterised = frame_.triangles.size();
         order_transparent_last();
@@ -236,6 +306,10 @@ private:
     /// sample later), or back to front by key (a stable sort, so ties keep submission
     /// order and the result is the same whatever the thread count).
     void order_transparent_last() {
+        if (std::none_of(frame_.draws.begin(), frame_.draws.end(), [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; })) {
+            first_transparent_ = std::uint32_t(frame_.triangles.size());
+            return;  // all opaque: submission order stands
+        }
         std::vector<std::uint32_t> order(frame_.triangles.size());
         for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
         auto transparent = [&](std::uint32_t i) { return frame_.draws[frame_.triangles[i].draw].material.alpha_mode == AlphaMode::blend; };
