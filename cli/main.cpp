@@ -1,11 +1,15 @@
 // The shade command line: parses arguments, calls core/, prints, and owns the
 // exit codes (0 success, 2 bad input or usage, 1 any other failure).
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli/progress.h"
+#include "core/batch.h"
 #include "core/compare.h"
 #include "core/error.h"
 #include "core/job.h"
@@ -95,6 +99,57 @@ shade::Overrides overrides_from(const CLI::App* cmd, const OutputFlags& f) {
     return o;
 }
 
+/// `shade batch`: the log on stdout (or --log), progress on stderr; exit 0 when no job
+/// failed, 1 when any did, 2 when the batch file or the arguments are bad.
+int run_batch_command(const std::string& file, const std::string& shard_text, const std::string& log_path, int threads, int jobs,
+                      bool resume, bool quiet, bool list) {
+    const shade::BatchFile batch = shade::load_batch(file);
+    shade::BatchOptions options;
+    options.shard = shade::parse_shard(shard_text);
+    options.resume = resume;
+    options.threads = threads;
+    options.parallel_jobs = jobs;
+    if (threads < 0 || jobs < 0) throw shade::InputError("arguments", "--threads and --jobs must be 0 or more");
+    const std::vector<std::size_t> mine = shade::shard_jobs(batch.jobs.size(), options.shard);
+    if (list) {
+        for (std::size_t i : mine) {
+            const shade::BatchJobSpec& j = batch.jobs[i];
+            std::cout << i << "\t" << j.name << "\t" << j.scene.string() << "\t" << (j.config ? j.config->string() : "-") << "\n";
+        }
+        return exit_ok;
+    }
+    std::FILE* log = stdout;
+    std::string log_temp;
+    if (!log_path.empty()) {
+        // Written under a temporary name and renamed at the end, as every output is.
+        log_temp = log_path + ".tmp-" + std::to_string(::getpid());
+        log = std::fopen(log_temp.c_str(), "w");
+        if (!log) throw shade::RuntimeFailure("batch", log_path + ": cannot write the log");
+    }
+    shade_cli::Progress progress(shade_cli::Progress::choose(quiet), mine.size());
+    shade::BatchObserver observer;
+    observer.started = [&](const shade::BatchJobSpec& j, shade::RenderProgress* tiles) { progress.started(j.name, tiles); };
+    observer.finished = [&](const shade::JobRecord& r) {
+        std::fprintf(log, "%s\n", r.to_json().dump().c_str());
+        std::fflush(log);
+        char line[512];
+        std::snprintf(line, sizeof line, "%s %s (%.2f s)%s%s", r.name.c_str(), r.status.c_str(), r.time_ms / 1000.0,
+                      r.error.empty() ? "" : ": ", shade::one_line(r.error).c_str());
+        progress.finished(line);
+    };
+    const shade::BatchSummary summary = shade::run_batch(batch, options, observer);
+    progress.stop();
+    if (log != stdout) {
+        std::fclose(log);
+        std::filesystem::rename(log_temp, log_path);
+    }
+    if (!quiet) {
+        std::fprintf(stderr, "shade: batch: %zu done, %zu up to date, %zu failed (shard %d/%d, %zu of %zu jobs)\n", summary.done,
+                     summary.skipped, summary.failed, options.shard.index, options.shard.count, mine.size(), batch.jobs.size());
+    }
+    return summary.failed > 0 ? exit_failure : exit_ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,7 +188,22 @@ int main(int argc, char** argv) {
     render->add_option("--threads", threads, "Worker threads; 0 = one per hardware thread");
     render->add_option("--memory-limit", memory_limit, "Refuse a render needing more than this many GiB (default: 3/4 of the memory)");
     render->add_option("--stats", stats_format, "Print render statistics to stdout: json")->check(CLI::IsMember({"json"}));
-    render->add_flag("-q,--quiet", quiet, "Print no warnings");
+    render->add_flag("-q,--quiet", quiet, "Print no warnings and no progress bar");
+
+    // shade batch
+    std::string batch_file, batch_shard = "0/1", batch_log;
+    int batch_threads = 0, batch_jobs = 0;
+    bool batch_resume = false, batch_quiet = false, batch_list = false;
+    CLI::App* batch = app.add_subcommand("batch", "Render the jobs of a batch file (a list, or scenes x configs), all cores busy");
+    batch->add_option("jobs", batch_file, "Batch file (.yaml, .yml or .json): jobs: [...] and/or product: {scenes, configs}")->required();
+    batch->add_option("--shard", batch_shard, "Run shard I of N (0 <= I < N): the jobs at positions I, I+N, I+2N, ... "
+                                              "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+    batch->add_flag("--resume", batch_resume, "Skip jobs whose outputs record the hash of their inputs as they are now");
+    batch->add_option("--log", batch_log, "Write the JSON-lines log (one line per job) to this file instead of stdout");
+    batch->add_option("--threads", batch_threads, "Worker threads in all; 0 = one per hardware thread");
+    batch->add_option("--jobs", batch_jobs, "Jobs at once; 0 (default) = by size: small jobs side by side, big ones on every thread");
+    batch->add_flag("--list", batch_list, "Print the shard's jobs (index, name, scene, config) and render nothing");
+    batch->add_flag("-q,--quiet", batch_quiet, "No progress on stderr");
 
     // shade info
     std::string info_scene;
@@ -244,6 +314,8 @@ int main(int argc, char** argv) {
             std::printf("\n%s", r.summary().c_str());
             return exit_ok;
         }
+        if (*batch) return run_batch_command(batch_file, batch_shard, batch_log, batch_threads, batch_jobs, batch_resume, batch_quiet,
+                                             batch_list);
         if (*chart) {
             shade::OutputSettings settings;
             shade::apply_output_overrides(overrides_from(chart, chart_flags), settings);
@@ -266,7 +338,15 @@ int main(int argc, char** argv) {
                                          {"shading", shading}, {"sort", sort}, {"blend", blend}, {"specular", specular}}) {
             if (!value.empty()) shade::apply_variant_setting(o, key, value);
         }
+        // A bar on stderr for renders that last (a terminal only; --quiet: none).
+        shade::RenderProgress tiles;
+        job.progress = &tiles;
+        const bool bar = shade_cli::Progress::choose(quiet) == shade_cli::Progress::Mode::bar;
+        shade_cli::Progress progress(bar ? shade_cli::Progress::Mode::bar : shade_cli::Progress::Mode::quiet, 1,
+                                     std::chrono::milliseconds(1000));
+        progress.started(job.scene.filename().string(), &tiles);
         const shade::JobResult result = shade::run_render_job(job);
+        progress.stop();
         if (!quiet) {
             for (const std::string& w : result.warnings) std::cerr << "shade: warning: " << w << "\n";
         }

@@ -1,4 +1,5 @@
 add_library(shade_core STATIC
+  batch.cpp
   camera.cpp
   chart.cpp
   colour.cpp

@@ -137,6 +137,27 @@ struct VariantsFile {
 VariantsFile load_variants(const std::filesystem::path& path);
 VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name);
 
+/// One job of a batch file: a scene, a config (or the defaults), settings as a
+/// compare variant's (key = value), and outputs (default: <output_dir>/<name>.exr
+/// and .png). Paths are resolved against the batch file's folder.
+struct BatchJobSpec {
+    std::string name;
+    std::filesystem::path scene;
+    std::optional<std::filesystem::path> config;
+    std::vector<std::pair<std::string, std::string>> settings;
+    std::filesystem::path hdr, display;  ///< empty: not written
+    std::string where;                    ///< "jobs.yaml:12:5", for messages
+};
+
+/// A batch file: `jobs:` (a list) and/or `product:` ({scenes: [globs], configs:
+/// [globs]}: every scene with every config), with `set:` and `output_dir:` for all.
+/// Throws InputError naming the file and the place.
+struct BatchFile {
+    std::vector<BatchJobSpec> jobs;
+};
+BatchFile load_batch(const std::filesystem::path& path);
+BatchFile parse_batch(const std::string& text, const std::filesystem::path& name);
+
 ShadingMode parse_shading_mode(const std::string& text);      ///< throws InputError
 SpecularModel parse_specular_model(const std::string& text);  ///< throws InputError
 const char* to_string(SceneLights mode);

@@ -114,7 +114,7 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
 }
 
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
-                          const DisplayOptions& options) {
+                          const DisplayOptions& options, const std::map<std::string, std::string>& metadata) {
     ensure_parent(path);
     PendingFile file(path);
     const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
@@ -143,6 +143,7 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
     OIIO::ImageSpec spec(image.width, image.height, channels, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
     if (channels == 4) spec.alpha_channel = 3;
     spec.attribute("oiio:ColorSpace", pipeline.output_colorspace());
+    for (const auto& [key, value] : metadata) spec.attribute(key, value);
     if (pipeline.settings().transform.kind == TransformKind::gamma) {
         spec.attribute("oiio:Gamma", float(pipeline.settings().transform.model.gamma));
     }

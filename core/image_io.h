@@ -67,8 +67,9 @@ struct DisplayOptions {
 /// Display image (format from the extension: .png, .jpg, .tif, ...) through the
 /// display pipeline; premultiplied pixels are un-premultiplied first, and the file
 /// is tagged with the colour space. Throws RuntimeFailure naming the file on failure.
+/// `metadata`: text attributes (PNG keeps them; TIFF and JPEG do not).
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
-                          const DisplayOptions& options);
+                          const DisplayOptions& options, const std::map<std::string, std::string>& metadata = {});
 
 /// Reads any image OpenImageIO reads as float RGBA, as stored (tests and `convert`).
 Image read_image(const std::filesystem::path& path);

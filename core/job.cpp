@@ -5,8 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <unistd.h>
+#include <fstream>
 #include <sstream>
 #include <type_traits>
+
+#include <OpenImageIO/hash.h>
+#include <OpenImageIO/imageio.h>
 
 #include "core/chart.h"
 #include "core/error.h"
@@ -225,6 +229,81 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
     return written;
 }
 
+namespace {
+
+/// The effective config less what cannot change an output's bytes.
+nlohmann::json pixel_config_json(const Config& config) {
+    nlohmann::json j = config_to_json(config);
+    j.erase("threads");
+    j.erase("memory_limit_gib");
+    j["output"].erase("hdr");
+    j["output"].erase("display");
+    return j;
+}
+
+std::uint64_t file_fingerprint(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RuntimeFailure("resume", path.string() + ": cannot read it to hash the job's inputs");
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string s = bytes.str();
+    return OIIO::farmhash::Fingerprint64(s.data(), s.size());
+}
+
+std::string hex(std::uint64_t v) {
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+    return text;
+}
+
+/// The inputs hash and input list an output records (empty when it records none).
+std::pair<std::string, std::vector<std::string>> recorded_inputs(const std::filesystem::path& path) {
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) {
+        OIIO::geterror();  // clear OIIO's message: a missing or unreadable output is just not up to date
+        return {};
+    }
+    const std::string hash = in->spec().get_string_attribute("shade:inputs_hash");
+    std::vector<std::string> files;
+    try {
+        files = nlohmann::json::parse(in->spec().get_string_attribute("shade:inputs", "[]")).get<std::vector<std::string>>();
+    } catch (const std::exception&) {
+        return {};
+    }
+    return {hash, files};
+}
+
+}  // namespace
+
+std::string job_inputs_hash(const Config& config, const std::filesystem::path& scene, const std::vector<std::string>& files) {
+    std::string record = std::string("shade ") + SHADE_VERSION + "\nconfig " + pixel_config_json(config).dump() + "\nscene " +
+                         hex(file_fingerprint(scene)) + "\n";
+    for (const std::string& f : files) record += "file " + f + " " + hex(file_fingerprint(scene.parent_path() / f)) + "\n";
+    return hex(OIIO::farmhash::Fingerprint64(record.data(), record.size()));
+}
+
+bool outputs_up_to_date(const RenderJob& job, const Config& config) {
+    std::vector<std::filesystem::path> outputs;
+    if (config.output.hdr) outputs.push_back(*config.output.hdr);
+    if (config.output.display) outputs.push_back(*config.output.display);
+    std::error_code ec;
+    for (const auto& p : outputs) {
+        if (!std::filesystem::is_regular_file(p, ec)) return false;
+    }
+    for (const auto& p : outputs) {
+        const std::string ext = p.extension().string();
+        if (ext != ".exr" && ext != ".png" && ext != ".EXR" && ext != ".PNG") continue;
+        const auto [hash, files] = recorded_inputs(p);
+        if (hash.empty()) return false;
+        try {
+            return hash == job_inputs_hash(config, job.scene, files);
+        } catch (const RuntimeFailure&) {
+            return false;  // a recorded input is gone: the scene changed
+        }
+    }
+    return false;
+}
+
 JobResult run_render_job(const RenderJob& job) {
     const auto start = std::chrono::steady_clock::now();
     Config config = resolve_config(job);
@@ -241,6 +320,9 @@ JobResult run_render_job(const RenderJob& job) {
     result.warnings.insert(result.warnings.end(), overrides_warnings.begin(), overrides_warnings.end());
     RenderPlan plan = make_plan(scene, config);
     plan.aovs = !config.output.aovs.empty();
+    plan.progress = job.progress;
+    result.inputs_hash = job_inputs_hash(config, job.scene, scene.files_read);
+    nlohmann::json inputs = scene.files_read;
     result.warnings.insert(result.warnings.end(), plan.warnings.begin(), plan.warnings.end());
 
     // Refused before anything big is allocated, with what it would need.
@@ -257,14 +339,15 @@ JobResult run_render_job(const RenderJob& job) {
     result.stats["scene"] = job.scene.string();
     result.stats["config"] = job.config ? job.config->string() : "built-in defaults";
 
-    char render_ms[32];
-    std::snprintf(render_ms, sizeof render_ms, "%.3f", result.render.stats.total_ms);
+    // Only what the inputs decide, so the same inputs give the same bytes (no times,
+    // no thread count); the render time is in the stats and the batch log.
     const std::map<std::string, std::string> metadata = {
         {"shade:version", SHADE_VERSION},
-        {"shade:scene", job.scene.string()},
-        {"shade:config_file", config.source.empty() ? "built-in defaults" : config.source.string()},
-        {"shade:config", config_to_json(config).dump()},
-        {"shade:render_time_ms", render_ms},
+        {"shade:scene", job.scene.lexically_normal().string()},
+        {"shade:config_file", config.source.empty() ? "built-in defaults" : config.source.lexically_normal().string()},
+        {"shade:config", pixel_config_json(config).dump()},
+        {"shade:inputs_hash", result.inputs_hash},
+        {"shade:inputs", inputs.dump()},
         {"shade:kernel", result.render.stats.kernel},
         {"shade:features", features_json(plan.features).dump()},
         {"shade:colorspace", "lin_rec709 (scene-linear Rec.709 primaries, D65), premultiplied alpha"},
@@ -282,7 +365,8 @@ JobResult run_render_job(const RenderJob& job) {
     }
     if (config.output.display) {
         pending.push_back(write_display(*config.output.display, result.render.beauty, pipeline,
-                                        {config.output.bits, config.output.dithered()}));
+                                        {config.output.bits, config.output.dithered()},
+                                        {{"shade:inputs_hash", result.inputs_hash}, {"shade:inputs", inputs.dump()}}));
     }
     for (PendingFile& f : pending) {
         f.commit();

@@ -41,9 +41,11 @@ struct RenderJob {
     std::filesystem::path scene;
     std::optional<std::filesystem::path> config;  ///< none: the built-in defaults
     Overrides overrides;
+    RenderProgress* progress = nullptr;  ///< when set, counts the tiles shaded
 };
 
 struct JobResult {
+    std::string inputs_hash;  ///< see job_inputs_hash; recorded in the outputs
     std::vector<std::filesystem::path> written;
     std::vector<std::string> warnings;
     nlohmann::json stats;
@@ -82,6 +84,18 @@ void convert_image(const std::filesystem::path& input, const std::filesystem::pa
 
 /// `shade chart`: the gamma test chart as a linear EXR and/or a display image.
 std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings);
+
+/// A fingerprint of everything that decides a job's output bytes: the tool version,
+/// the effective config (less what cannot change a pixel: threads, the memory limit,
+/// the output paths), the scene file's bytes and the bytes of every file it read
+/// (`files`, relative to the scene's folder). 16 hex digits (farmhash Fingerprint64).
+/// Throws RuntimeFailure when a file cannot be read.
+std::string job_inputs_hash(const Config& config, const std::filesystem::path& scene, const std::vector<std::string>& files);
+
+/// Whether every output of the job exists and the first that can carry metadata
+/// (EXR, PNG) records the hash of the job's inputs as they are now. A job writing
+/// only TIFF or JPEG is never up to date.
+bool outputs_up_to_date(const RenderJob& job, const Config& config);
 
 /// Runs the job. Every input is checked before the render starts, and outputs
 /// appear only when all of them were written. Throws InputError / RuntimeFailure.

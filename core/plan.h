@@ -3,6 +3,7 @@
 // features the scene actually needs (what the renderer models, and reports).
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,11 @@ struct Features {
     bool transparency = false;  ///< some drawn material is alphaMode BLEND
 };
 
+/// Tiles shaded so far, for a progress display polling from another thread.
+struct RenderProgress {
+    std::atomic<std::size_t> tiles_done{0}, tiles_total{0};
+};
+
 struct RenderPlan {
     int width = 0, height = 0;
     glm::vec4 background{0.0f};  ///< premultiplied by its alpha
@@ -54,6 +60,7 @@ struct RenderPlan {
     LightingParams<double> params_d;
     Features features;
     int threads = 1;
+    RenderProgress* progress = nullptr;  ///< when set, counts the tiles shaded
     std::vector<std::string> warnings;
 };
 

@@ -340,6 +340,10 @@ private:
         std::vector<std::uint64_t> fragments(tile_count, 0), shaded(tile_count, 0);
         std::vector<double> raster_ms(tile_count, 0.0), shade_ms(tile_count, 0.0);
         Image& image = result.beauty;
+        if (plan_.progress) {
+            plan_.progress->tiles_done = 0;
+            plan_.progress->tiles_total = tile_count;
+        }
         parallel_for(tile_count, plan_.threads, [&](std::size_t tile) {
             const int tx = int(tile % std::size_t(bins.tiles_x)), ty = int(tile / std::size_t(bins.tiles_x));
             TileVisibility vis;
@@ -430,6 +434,7 @@ private:
             shaded[tile] = visible;
             raster_ms[tile] = std::chrono::duration<double, std::milli>(t1 - t0).count();
             shade_ms[tile] = ms_since(t1);
+            if (plan_.progress) ++plan_.progress->tiles_done;
         });
         for (std::size_t i = 0; i < tile_count; ++i) {
             result.stats.fragments += fragments[i];

@@ -95,6 +95,8 @@ struct Scene {
     int scene_count = 0;
     Bounds world_bounds;
     std::vector<std::string> warnings;  ///< what loading repaired or left out
+    /// The external files (buffers, images) loading read, relative to the scene's folder.
+    std::vector<std::string> files_read;
 
     std::size_t instanced_triangle_count() const;
     std::size_t instanced_vertex_count() const;

@@ -617,6 +617,7 @@ private:
 struct Sandbox {
     std::filesystem::path root;
     std::string refused;  ///< the first URI refused, for the message
+    std::vector<std::string> read;  ///< what was read, relative to root
 };
 
 bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
@@ -646,6 +647,7 @@ bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std
         if (err) *err += "cannot read '" + path + "'\n";
         return false;
     }
+    sandbox->read.push_back(rel.generic_string());
     return true;
 }
 
@@ -689,6 +691,7 @@ Scene load_gltf(const std::filesystem::path& path) {
     }
     Scene scene;
     scene.path = path;
+    scene.files_read = sandbox.read;
     try {
         Loader(path, model, scene).load();
     } catch (const std::out_of_range& e) {

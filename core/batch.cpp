@@ -1,0 +1,146 @@
+#include "core/batch.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "core/error.h"
+#include "core/parallel.h"
+
+namespace shade {
+
+Shard parse_shard(const std::string& text) {
+    const auto slash = text.find('/');
+    Shard s;
+    auto number = [&](std::string_view part, int& out) {
+        const auto r = std::from_chars(part.data(), part.data() + part.size(), out);
+        return r.ec == std::errc() && r.ptr == part.data() + part.size();
+    };
+    const std::string_view all(text);
+    if (slash == std::string::npos || !number(all.substr(0, slash), s.index) || !number(all.substr(slash + 1), s.count) ||
+        s.count < 1 || s.index < 0 || s.index >= s.count) {
+        throw InputError("arguments", "--shard: expected I/N with 0 ≤ I < N (e.g. 0/4), got '" + text + "'");
+    }
+    return s;
+}
+
+std::vector<std::size_t> shard_jobs(std::size_t job_count, const Shard& shard) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = std::size_t(shard.index); i < job_count; i += std::size_t(shard.count)) out.push_back(i);
+    return out;
+}
+
+RenderJob make_render_job(const BatchJobSpec& spec) {
+    RenderJob job;
+    job.scene = spec.scene;
+    job.config = spec.config;
+    for (const auto& [key, value] : spec.settings) apply_variant_setting(job.overrides, key, value);
+    if (!spec.hdr.empty()) job.overrides.hdr = spec.hdr;
+    if (!spec.display.empty()) job.overrides.display = spec.display;
+    return job;
+}
+
+nlohmann::json JobRecord::to_json() const {
+    nlohmann::json j = {{"job", index}, {"name", name}, {"status", status}, {"time_ms", time_ms}, {"outputs", outputs}};
+    if (!inputs_hash.empty()) j["inputs_hash"] = inputs_hash;
+    if (!warnings.empty()) j["warnings"] = warnings;
+    if (!error.empty()) j["error"] = error;
+    return j;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// One job, start to end; never throws (a failure is the record's status).
+JobRecord run_one(const BatchJobSpec& spec, std::size_t index, const BatchOptions& options, int threads, const BatchObserver& observer) {
+    JobRecord rec;
+    rec.index = index;
+    rec.name = spec.name;
+    const auto start = Clock::now();
+    RenderProgress progress;
+    try {
+        RenderJob job = make_render_job(spec);
+        job.overrides.threads = threads;
+        job.progress = &progress;
+        if (options.resume) {
+            const Config config = resolve_config(job);
+            if (outputs_up_to_date(job, config)) {
+                rec.status = "skipped";
+                if (config.output.hdr) rec.outputs.push_back(config.output.hdr->string());
+                if (config.output.display) rec.outputs.push_back(config.output.display->string());
+            }
+        }
+        if (rec.status.empty()) {
+            if (observer.started) observer.started(spec, &progress);
+            JobResult result = run_render_job(job);
+            rec.status = "done";
+            rec.inputs_hash = result.inputs_hash;
+            rec.warnings = result.warnings;
+            for (const auto& p : result.written) rec.outputs.push_back(p.string());
+        }
+    } catch (const std::exception& e) {
+        rec.status = "failed";
+        rec.error = spec.where + ": job '" + spec.name + "': " + e.what();
+        rec.outputs.clear();
+    }
+    rec.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    return rec;
+}
+
+/// Shaded samples of the job, or 0 when its config cannot be read (it will fail
+/// when it runs, and is cheap).
+double job_samples(const BatchJobSpec& spec) {
+    try {
+        const Config c = resolve_config(make_render_job(spec));
+        return double(c.width) * double(c.height) * double(c.samples);
+    } catch (const std::exception&) {
+        return 0.0;
+    }
+}
+
+}  // namespace
+
+BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, const BatchObserver& observer) {
+    const std::vector<std::size_t> mine = shard_jobs(batch.jobs.size(), options.shard);
+    const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = options.threads > 0 ? options.threads : hardware;
+
+    // Big jobs one at a time on every thread; small ones side by side on one each.
+    std::vector<std::size_t> big, small;
+    for (std::size_t i : mine) {
+        const bool is_small = options.parallel_jobs == 0 ? job_samples(batch.jobs[i]) < small_job_samples : options.parallel_jobs > 1;
+        (is_small ? small : big).push_back(i);
+    }
+    const int side_by_side = options.parallel_jobs > 0 ? options.parallel_jobs : threads;
+
+    std::vector<JobRecord> records(batch.jobs.size());
+    std::mutex report;
+    auto finish = [&](JobRecord rec) {
+        std::lock_guard lock(report);
+        if (observer.finished) observer.finished(rec);
+        records[rec.index] = std::move(rec);
+    };
+    BatchObserver locked = observer;
+    locked.started = [&](const BatchJobSpec& job, RenderProgress* progress) {
+        std::lock_guard lock(report);
+        if (observer.started) observer.started(job, progress);
+    };
+    for (std::size_t i : big) finish(run_one(batch.jobs[i], i, options, threads, locked));
+    const int per_job = std::max(1, threads / side_by_side);
+    parallel_for(small.size(), side_by_side, [&](std::size_t k) { finish(run_one(batch.jobs[small[k]], small[k], options, per_job, locked)); });
+
+    BatchSummary summary;
+    for (std::size_t i : mine) {
+        JobRecord& r = records[i];
+        summary.done += r.status == "done";
+        summary.skipped += r.status == "skipped";
+        summary.failed += r.status == "failed";
+        summary.records.push_back(std::move(r));
+    }
+    return summary;
+}
+
+}  // namespace shade

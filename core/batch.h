@@ -1,0 +1,73 @@
+// Batch rendering: the jobs of a batch file, a deterministic shard of them for a
+// farm's scheduler to hand out, resume by inputs hash, failure isolation, and a
+// JSON-lines record per job. No scheduler of our own beyond the machine's cores.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/config.h"
+#include "core/job.h"
+
+namespace shade {
+
+/// Shard `index` of `count` (0 ≤ index < count): the jobs whose position in the
+/// file is ≡ index (mod count). So `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`
+/// with `--array=0-(N-1)`, or GNU parallel's `--shard {}/N ::: 0 … N-1`, covers each job once.
+struct Shard {
+    int index = 0, count = 1;
+};
+/// Parses "I/N". Throws InputError.
+Shard parse_shard(const std::string& text);
+std::vector<std::size_t> shard_jobs(std::size_t job_count, const Shard& shard);
+
+/// The render job a batch job runs (its settings applied as overrides).
+RenderJob make_render_job(const BatchJobSpec& spec);
+
+struct BatchOptions {
+    Shard shard;
+    bool resume = false;  ///< skip jobs whose outputs record the hash of their inputs as they are
+    int threads = 0;      ///< all of the machine's when 0
+    /// Jobs at once: 0 picks by size (see run_batch); 1 runs them one after another.
+    int parallel_jobs = 0;
+};
+
+/// What happened to one job: one line of the log.
+struct JobRecord {
+    std::size_t index = 0;  ///< position in the batch file
+    std::string name;
+    std::string status;  ///< "done", "skipped" (up to date) or "failed"
+    double time_ms = 0.0;
+    std::vector<std::string> outputs;
+    std::vector<std::string> warnings;
+    std::string error;
+    std::string inputs_hash;
+    nlohmann::json to_json() const;
+};
+
+/// Called from worker threads, one call at a time.
+struct BatchObserver {
+    std::function<void(const BatchJobSpec& job, RenderProgress* progress)> started;
+    std::function<void(const JobRecord& record)> finished;
+};
+
+struct BatchSummary {
+    std::size_t done = 0, skipped = 0, failed = 0;
+    std::vector<JobRecord> records;  ///< in file order
+};
+
+/// Below this many shaded samples (width × height × samples) a job is small: small
+/// jobs run one per thread, each on one thread, because their fixed costs (loading,
+/// set-up, writing) do not spread over tiles; bigger jobs run one at a time on every
+/// thread. The threshold is measured (README, "Batch rendering").
+inline constexpr double small_job_samples = 1.0e6;
+
+/// Runs the shard's jobs. A job that fails is recorded and the rest go on.
+BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, const BatchObserver& observer);
+
+}  // namespace shade
