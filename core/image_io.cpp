@@ -85,6 +85,9 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
     spec.alpha_channel = 3;
     spec.attribute("compression", options.compression);
     spec.attribute("oiio:ColorSpace", "lin_rec709");
+    // OIIO stamps the write time as capDate when DateTime is unset: an empty one keeps
+    // the bytes a function of the inputs alone (same inputs, same file).
+    spec.attribute("DateTime", "");
     for (const auto& [key, value] : metadata) spec.attribute(key, value);
     const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
     std::vector<float> data(pixels * channels);

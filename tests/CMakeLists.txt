@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # One executable for the suite keeps link time down; files mirror core/.
 add_executable(shade_tests
+  batch_test.cpp
   camera_test.cpp
   chart_test.cpp
   cli_test.cpp

@@ -2,6 +2,7 @@
 // leaves no output file behind.
 #include <gtest/gtest.h>
 
+#include "core/image_io.h"
 #include "tests/test_util.h"
 
 namespace shade::test {
@@ -109,8 +110,10 @@ TEST(Cli, ConvertReproducesTheRendersDisplayImage) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto c = run(shade_command("convert " + quote(dir / "a.exr") + " " + quote(dir / "b.png") + " --transform gamma:2.4"));
     ASSERT_EQ(c.exit_code, 0) << c.output;
-    const auto same = run("cmp " + quote(dir / "a.png") + " " + quote(dir / "b.png"));
-    EXPECT_EQ(same.exit_code, 0) << "convert gave different bytes from render's own display image";
+    // The same codes (render's file also records the inputs hash, which convert's cannot know).
+    const DisplayFile a = read_display(dir / "a.png"), b = read_display(dir / "b.png");
+    EXPECT_EQ(a.codes, b.codes) << "convert gave different codes from render's own display image";
+    EXPECT_EQ(a.colorspace, b.colorspace);
 }
 
 TEST(Cli, ConvertWithABadTransformExitsTwoAndWritesNothing) {

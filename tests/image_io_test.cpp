@@ -24,7 +24,11 @@ TEST(ImageIo, ExrFromARenderCarriesMetadataReadableByOiioAndExrheader) {
     EXPECT_EQ(spec.get_string_attribute("shade:scene"), box.string());
     EXPECT_NE(spec.get_string_attribute("shade:config").find("\"shading\""), std::string::npos);
     EXPECT_NE(spec.get_string_attribute("shade:features").find("directional_lights"), std::string::npos);
-    EXPECT_FALSE(spec.get_string_attribute("shade:render_time_ms").empty());
+    EXPECT_EQ(spec.get_string_attribute("shade:inputs_hash").size(), 16u);
+    EXPECT_EQ(spec.get_string_attribute("shade:inputs"), "[\"Box.gltf\",\"Box0.bin\"]");  // every file the loader read
+    // No times and no thread count: the same inputs give the same bytes.
+    EXPECT_TRUE(spec.get_string_attribute("shade:render_time_ms").empty());
+    EXPECT_EQ(spec.get_string_attribute("shade:config").find("\"threads\""), std::string::npos);
     EXPECT_NE(spec.get_string_attribute("shade:colorspace").find("lin_rec709"), std::string::npos);
     EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
     EXPECT_EQ(spec.format, OIIO::TypeDesc::FLOAT);
