@@ -120,7 +120,12 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
     }
     std::FILE* log = stdout;
     std::string log_temp;
-    if (!log_path.empty()) {
+    std::error_code ec;
+    const bool special = !log_path.empty() && std::filesystem::exists(log_path, ec) && !std::filesystem::is_regular_file(log_path, ec);
+    if (special) {
+        log = std::fopen(log_path.c_str(), "w");  // /dev/stdout, a FIFO: written as it goes
+        if (!log) throw shade::RuntimeFailure("batch", log_path + ": cannot write the log");
+    } else if (!log_path.empty()) {
         // Written under a temporary name and renamed at the end, as every output is.
         log_temp = log_path + ".tmp-" + std::to_string(::getpid());
         log = std::fopen(log_temp.c_str(), "w");
@@ -141,7 +146,7 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
     progress.stop();
     if (log != stdout) {
         std::fclose(log);
-        std::filesystem::rename(log_temp, log_path);
+        if (!special) std::filesystem::rename(log_temp, log_path);
     }
     if (!quiet) {
         std::fprintf(stderr, "shade: batch: %zu done, %zu up to date, %zu failed (shard %d/%d, %zu of %zu jobs)\n", summary.done,

@@ -108,11 +108,11 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
     const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
     const int threads = options.threads > 0 ? options.threads : hardware;
 
-    // Big jobs one at a time on every thread; small ones side by side on one each.
+    // Huge jobs one at a time on every thread; the rest side by side.
     std::vector<std::size_t> big, small;
     for (std::size_t i : mine) {
-        const bool is_small = options.parallel_jobs == 0 ? job_samples(batch.jobs[i]) < small_job_samples : options.parallel_jobs > 1;
-        (is_small ? small : big).push_back(i);
+        const bool side_by_side_ok = options.parallel_jobs == 0 ? job_samples(batch.jobs[i]) <= huge_job_samples : options.parallel_jobs > 1;
+        (side_by_side_ok ? small : big).push_back(i);
     }
     const int side_by_side = options.parallel_jobs > 0 ? options.parallel_jobs : threads;
 

@@ -61,11 +61,12 @@ struct BatchSummary {
     std::vector<JobRecord> records;  ///< in file order
 };
 
-/// Below this many shaded samples (width × height × samples) a job is small: small
-/// jobs run one per thread, each on one thread, because their fixed costs (loading,
-/// set-up, writing) do not spread over tiles; bigger jobs run one at a time on every
-/// thread. The threshold is measured (README, "Batch rendering").
-inline constexpr double small_job_samples = 1.0e6;
+/// Jobs run side by side, one thread each (all cores busy, and each job's serial
+/// parts — loading, set-up, writing — overlap the others'), unless a job shades more
+/// than this many samples (width × height × samples): such a job needs gigabytes, so
+/// it runs alone on every thread. Measured by scripts/batch_bench.sh (README, "Batch
+/// rendering"): side by side is 1.6× faster for 160×120 jobs and for 1920×1080 at 4 spp.
+inline constexpr double huge_job_samples = 3.4e7;
 
 /// Runs the shard's jobs. A job that fails is recorded and the rest go on.
 BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, const BatchObserver& observer);

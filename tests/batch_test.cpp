@@ -85,7 +85,6 @@ struct Workspace {
         std::filesystem::copy_file(models_dir() / "Duck" / "glTF-Binary" / "Duck.glb", dir / "Duck.glb");
         dir.write("a.yaml", "image: {width: 96, height: 64}\nambient: [0.2, 0.2, 0.2]\n");
         dir.write("b.yaml", "image: {width: 80, height: 60}\nshading: {mode: gouraud}\n");
-        // Over small_job_samples: this one runs on every thread, tile-parallel.
         dir.write("big.yaml", "image: {width: 1280, height: 960}\n");
     }
     std::filesystem::path jobs(const std::string& extra = "") const {
@@ -176,10 +175,11 @@ TEST(Batch, OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders) {
     const auto jobs = w.jobs("  - {scene: Duck.glb, config: big.yaml, name: duck-big}\n");
     ASSERT_EQ(run(shade_command("batch -q --threads 1 --log " + quote(w.dir / "1.jsonl") + " " + quote(jobs))).exit_code, 0);
     std::filesystem::rename(w.dir / "out", w.dir / "one-thread");
-    ASSERT_EQ(run(shade_command("batch -q --threads 2 --log " + quote(w.dir / "2.jsonl") + " " + quote(jobs))).exit_code, 0);
+    // One job at a time on two threads (tiles in parallel), as huge jobs run.
+    ASSERT_EQ(run(shade_command("batch -q --threads 2 --jobs 1 --log " + quote(w.dir / "2.jsonl") + " " + quote(jobs))).exit_code, 0);
     std::filesystem::rename(w.dir / "out", w.dir / "two-threads");
-    for (int i = 0; i < 3; ++i) {
-        ASSERT_EQ(run(shade_command("batch -q --shard " + std::to_string(i) + "/3 " + quote(jobs))).exit_code, 0);
+    for (int i = 0; i < 3; ++i) {  // side by side, one thread each (the default for these sizes)
+        ASSERT_EQ(run(shade_command("batch -q --threads 2 --shard " + std::to_string(i) + "/3 " + quote(jobs))).exit_code, 0);
     }
     std::filesystem::rename(w.dir / "out", w.dir / "shards");
     // The same jobs as single renders (paths as the batch file resolves them).
@@ -208,6 +208,14 @@ TEST(Batch, OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders) {
         }
     }
     EXPECT_EQ(compared, 8);
+}
+
+TEST(Batch, TheBundledExampleLists24Jobs) {
+    const BatchFile b = load_batch(source_dir() / "examples" / "batch" / "jobs.yaml");
+    ASSERT_EQ(b.jobs.size(), 24u);
+    EXPECT_EQ(b.jobs[0].name, "duck-gouraud");
+    EXPECT_TRUE(b.jobs[1].display.empty());  // it names only an EXR
+    for (const BatchJobSpec& j : b.jobs) EXPECT_TRUE(std::filesystem::exists(j.scene)) << j.scene;
 }
 
 TEST(Batch, ListShowsTheShardsJobs) {

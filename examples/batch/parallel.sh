@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# GNU parallel over hosts (or local slots): each runs one shard; together every job
+# renders once. From the repository root, on hosts that share it:
+#   bash examples/batch/parallel.sh 4 [--sshlogin host1,host2 ...]
+set -euo pipefail
+shards=${1:-4}
+shift || true
+mkdir -p out/batch
+seq 0 $((shards - 1)) | parallel "$@" --line-buffer \
+  build/bin/shade batch examples/batch/jobs.yaml --resume --quiet --shard {}/"$shards" --log out/batch/log-{}.jsonl
+cat out/batch/log-*.jsonl | grep -c '"status":"failed"' && exit 1 || exit 0
