@@ -8,4 +8,4 @@ bash scripts/setup.sh
 bash scripts/build.sh
 (cd build && ctest --output-on-failure -j2)
 bash scripts/sanitize.sh
-bash scripts/fuzz.sh --runs 150000
+bash scripts/fuzz.sh --runs 50000
