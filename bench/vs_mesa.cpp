@@ -5,6 +5,8 @@
 // machine noise falls on both alike; the table gives medians and their ratio.
 //
 // Run: build/bin/shade_vs_mesa [frames per renderer, default 7]
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +42,9 @@ constexpr const char* four_lights =
 
 int main(int argc, char** argv) {
     const int frames = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
+    // As `shade` itself does (cli/main.cpp): frame arrays stay in the heap between frames.
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     setenv("LP_NUM_THREADS", "2", 0);  // before the first context: llvmpipe reads it once
     std::printf("shade vs Mesa llvmpipe, 1920x1080, per-pixel Blinn-Phong, 2 threads each (LP_NUM_THREADS=%s), median of %d frames\n\n",
                 std::getenv("LP_NUM_THREADS"), frames);

@@ -1,5 +1,7 @@
 // The shade command line: parses arguments, calls core/, prints, and owns the
 // exit codes (0 success, 2 bad input or usage, 1 any other failure).
+#include <malloc.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -158,6 +160,12 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A frame allocates its vertex, triangle and tile arrays afresh (tens of MB for a
+    // million triangles). glibc would map each from the kernel and unmap it on free, so
+    // every frame of a batch paid first-touch page faults again; kept in the heap, the
+    // next frame reuses pages already mapped (as llvmpipe keeps its scene buffers).
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     CLI::App app{"shade: offline shading of glTF 2.0 scenes with the classic lighting model\n"
                  "(ambient, diffuse, specular, emission; Phong and Blinn-Phong; flat, Gouraud and Phong shading),\n"
                  "in linear float, to HDR OpenEXR and a display image."};
@@ -206,7 +214,7 @@ int main(int argc, char** argv) {
     batch->add_flag("--resume", batch_resume, "Skip jobs whose outputs record the hash of their inputs as they are now");
     batch->add_option("--log", batch_log, "Write the JSON-lines log (one line per job) to this file instead of stdout");
     batch->add_option("--threads", batch_threads, "Worker threads in all; 0 = one per hardware thread");
-    batch->add_option("--jobs", batch_jobs, "Jobs at once; 0 (default) = by size: small jobs side by side, big ones on every thread");
+    batch->add_option("--jobs", batch_jobs, "Jobs at once; 0 (default) = one per thread, each on one thread (a job over 3.4e7 samples runs alone on all)");
     batch->add_flag("--list", batch_list, "Print the shard's jobs (index, name, scene, config) and render nothing");
     batch->add_flag("-q,--quiet", batch_quiet, "No progress on stderr");
 

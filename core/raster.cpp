@@ -3,12 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.h"
+
 namespace shade {
 namespace {
 
 // Snapped coordinates stay within ±2^17 pixels, so edge products stay below 2^51:
 // exact in int64 and in the doubles the weights are computed in.
 constexpr double max_pixel_coordinate = 131072.0;
+
+/// std::llround (half away from zero) without the libm call: exact here, since
+/// |x| ≤ 2^25 leaves x ± 0.5 exactly representable, and truncation then rounds.
+std::int64_t round_to_int(double x) { return static_cast<std::int64_t>(x + std::copysign(0.5, x)); }
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
     const std::int64_t q = a / b;
@@ -34,20 +40,19 @@ ClipPlanes make_clip_planes(int width, int height) {
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
                     CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out) {
     const ClipVertex* v[3] = {&a, &b, &c};
-    double sx[3], sy[3];
+    double inv_w[3];
+    // Snapped positions and the culling decision first: most rejected triangles (back
+    // faces, slivers) leave before the rest of the set-up is computed.
     for (int i = 0; i < 3; ++i) {
         const glm::dvec4& p = v[i]->clip;
         if (!std::isfinite(p.x + p.y + p.z + p.w) || !(p.w > 0.0)) return false;  // NaN/Inf input, or not clipped
-        const double inv_w = 1.0 / p.w;
-        sx[i] = (p.x * inv_w * 0.5 + 0.5) * width;
-        sy[i] = (0.5 - p.y * inv_w * 0.5) * height;  // y down
-        out.fx[std::size_t(i)] = sx[i];
-        out.fy[std::size_t(i)] = sy[i];
-        out.x[std::size_t(i)] = std::llround(std::clamp(sx[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
-        out.y[std::size_t(i)] = std::llround(std::clamp(sy[i], -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
-        out.z[std::size_t(i)] = std::clamp(p.z * inv_w * 0.5 + 0.5, 0.0, 1.0);
-        out.inv_w[std::size_t(i)] = inv_w;
-        out.attributes[std::size_t(i)] = v[i]->attributes;
+        inv_w[i] = 1.0 / p.w;
+        const double sx = (p.x * inv_w[i] * 0.5 + 0.5) * width;
+        const double sy = (0.5 - p.y * inv_w[i] * 0.5) * height;  // y down
+        out.fx[std::size_t(i)] = sx;
+        out.fy[std::size_t(i)] = sy;
+        out.x[std::size_t(i)] = round_to_int(std::clamp(sx, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
+        out.y[std::size_t(i)] = round_to_int(std::clamp(sy, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
     }
     std::int64_t area2 = (out.x[1] - out.x[0]) * (out.y[2] - out.y[0]) - (out.y[1] - out.y[0]) * (out.x[2] - out.x[0]);
     if (area2 == 0) return false;
@@ -55,6 +60,11 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     // has negative area here.
     out.front_facing = area2 < 0;
     if (cull == CullMode::back && !out.front_facing) return false;
+    for (int i = 0; i < 3; ++i) {
+        out.z[std::size_t(i)] = std::clamp(v[i]->clip.z * inv_w[i] * 0.5 + 0.5, 0.0, 1.0);
+        out.inv_w[std::size_t(i)] = inv_w[i];
+        out.attributes[std::size_t(i)] = v[i]->attributes;
+    }
     if (area2 < 0) {
         std::swap(out.x[1], out.x[2]);
         std::swap(out.y[1], out.y[2]);
@@ -89,19 +99,37 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     return out.min_x <= out.max_x && out.min_y <= out.max_y;
 }
 
-TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height) {
+TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height, int threads) {
     TileBins bins;
     bins.tiles_x = (width + tile_size - 1) / tile_size;
     bins.tiles_y = (height + tile_size - 1) / tile_size;
-    bins.triangles.resize(std::size_t(bins.tiles_x) * std::size_t(bins.tiles_y));
-    for (std::size_t i = 0; i < triangles.size(); ++i) {
-        const ScreenTriangle& t = triangles[i];
-        for (int ty = t.min_y / tile_size; ty <= t.max_y / tile_size; ++ty) {
-            for (int tx = t.min_x / tile_size; tx <= t.max_x / tile_size; ++tx) {
-                bins.triangles[std::size_t(ty) * std::size_t(bins.tiles_x) + std::size_t(tx)].push_back(std::uint32_t(i));
+    const std::size_t tiles = std::size_t(bins.tiles_x) * std::size_t(bins.tiles_y);
+    // Consecutive runs of triangles are binned apart, then each tile's lists are joined
+    // in run order: submission order within every tile, as blending needs.
+    const std::size_t runs = triangles.size() < 65536 ? 1 : std::size_t(std::max(threads, 1));
+    std::vector<std::vector<std::vector<std::uint32_t>>> partial(runs, std::vector<std::vector<std::uint32_t>>(tiles));
+    parallel_for(runs, threads, [&](std::size_t r) {
+        const std::size_t begin = triangles.size() * r / runs, end = triangles.size() * (r + 1) / runs;
+        for (std::size_t i = begin; i < end; ++i) {
+            const ScreenTriangle& t = triangles[i];
+            for (int ty = t.min_y / tile_size; ty <= t.max_y / tile_size; ++ty) {
+                for (int tx = t.min_x / tile_size; tx <= t.max_x / tile_size; ++tx) {
+                    partial[r][std::size_t(ty) * std::size_t(bins.tiles_x) + std::size_t(tx)].push_back(std::uint32_t(i));
+                }
             }
         }
+    });
+    if (runs == 1) {
+        bins.triangles = std::move(partial[0]);
+        return bins;
     }
+    bins.triangles.resize(tiles);
+    parallel_for(tiles, threads, [&](std::size_t k) {
+        std::size_t n = 0;
+        for (const auto& p : partial) n += p[k].size();
+        bins.triangles[k].reserve(n);
+        for (const auto& p : partial) bins.triangles[k].insert(bins.triangles[k].end(), p[k].begin(), p[k].end());
+    });
     return bins;
 }
 

@@ -96,7 +96,8 @@ struct TileBins {
     std::vector<std::vector<std::uint32_t>> triangles;  ///< per tile, row-major
 };
 
-TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height);
+/// Bins on up to `threads` threads; the lists are the same whatever the count.
+TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height, int threads = 1);
 
 /// Visits every pixel of the tile whose sample point — (x, y) plus (sample_x,
 /// sample_y)/256, the centre by default — the triangle covers, following the

@@ -71,7 +71,7 @@ public:
         t = Clock::now();
         compute_draw_depths();
         setup_triangles(result.stats);
-        const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height);
+        const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height, plan_.threads);
         result.stats.setup_ms = ms_since(t);
 
         has_transparency_ = first_transparent_ < frame_.triangles.size();
@@ -191,6 +191,7 @@ private:
         std::vector<float> keys;
         std::vector<Varyings> clipped;
         std::vector<Face> faces;
+
         std::uint64_t in = 0, culled = 0, clip_count = 0;
     };
 
@@ -198,27 +199,26 @@ private:
         const Draw& d = frame_.draws[s.draw];
         const Primitive& prim = *d.primitive;
         const CullMode cull = d.material.double_sided ? CullMode::none : CullMode::back;
-        const auto vertex = [&](std::uint32_t i) -> const Varyings& { return i < base ? frame_.varyings[i] : s.clipped[i - base]; };
         std::vector<ClipVertex> poly;
+        // Built here and moved into the span at the end: spans sit side by side in memory,
+        // and per-triangle writes to them (counters, vector ends) from two threads would
+        // share cache lines.
+        std::uint64_t culled = 0, clip_count = 0;
+        std::vector<ScreenTriangle> triangles;
+        std::vector<float> keys;
+        std::vector<Varyings> clipped;
+        std::vector<Face> faces;
+        const auto vertex = [&](std::uint32_t i) -> const Varyings& { return i < base ? frame_.varyings[i] : clipped[i - base]; };
+        triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
-            ++s.in;
             std::uint32_t i0 = d.first_vertex + prim.indices[t];
             std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
             std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
-            const auto face = std::uint32_t(s.faces.size());
-            if (d.mode == ShadingMode::flat) s.faces.push_back(make_face(d, vertex(i0), vertex(i1), vertex(i2)));
+            const auto face = std::uint32_t(faces.size());
+            if (d.mode == ShadingMode::flat) faces.push_back(make_face(d, vertex(i0), vertex(i1), vertex(i2)));
             if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
             const std::array<ClipVertex, 3> tri{ClipVertex{frame_.clip[i0], i0}, ClipVertex{frame_.clip[i1], i1},
                                                 ClipVertex{frame_.clip[i2], i2}};
-            if (all_inside(tri, planes)) {
-                poly.assign(tri.begin(), tri.end());
-            } else {
-                ++s.clip_count;
-                poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double k) {
-                    s.clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
-                    return ClipVertex{glm::mix(a.clip, b.clip, k), base + std::uint32_t(s.clipped.size() - 1)};
-                });
-            }
             // Transparent triangles are blended back to front: by their centroid's view
             // depth (sort: triangle) or their draw's (sort: object). Clipped pieces keep
             // their source triangle's key.
@@ -228,17 +228,36 @@ private:
                 key = plan_.transparency_sort == TransparencySort::object ? draw_depth_[s.draw]
                                                                            : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
             }
-            bool drawn = false;
-            for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan of the clipped polygon
-                ScreenTriangle st;
-                if (setup_triangle(poly[0], poly[k], poly[k + 1], plan_.width, plan_.height, cull, s.draw, face, st)) {
-                    s.triangles.push_back(st);
-                    s.keys.push_back(key);
-                    drawn = true;
+            // Set up in place at the end of the span's list; dropped again when it covers nothing.
+            auto emit = [&](const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
+                triangles.emplace_back();
+                if (!setup_triangle(a, b, c, plan_.width, plan_.height, cull, s.draw, face, triangles.back())) {
+                    triangles.pop_back();
+                    return false;
                 }
+                keys.push_back(key);
+                return true;
+            };
+            bool drawn = false;
+            if (all_inside(tri, planes)) {
+                drawn = emit(tri[0], tri[1], tri[2]);
+            } else {
+                ++clip_count;
+                poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double k) {
+                    clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
+                    return ClipVertex{glm::mix(a.clip, b.clip, k), base + std::uint32_t(clipped.size() - 1)};
+                });
+                for (std::size_t k = 1; k + 1 < poly.size(); ++k) drawn |= emit(poly[0], poly[k], poly[k + 1]);  // the polygon's fan
             }
-            if (!drawn) ++s.culled;
+            if (!drawn) ++culled;
         }
+        s.triangles = std::move(triangles);
+        s.keys = std::move(keys);
+        s.clipped = std::move(clipped);
+        s.faces = std::move(faces);
+        s.in = s.end - s.begin;
+        s.culled = culled;
+        s.clip_count = clip_count;
     }
 
     void setup_triangles(RenderStats& stats) {
@@ -257,33 +276,41 @@ private:
         const auto base = std::uint32_t(frame_.varyings.size());
         parallel_for(spans.size(), plan_.threads, [&](std::size_t i) { setup_span(spans[i], planes, base); });
 
-        std::size_t triangles = 0, clipped = 0, faces = 0;
-        for (const SetupSpan& span : spans) {
-            triangles += span.triangles.size();
-            clipped += span.clipped.size();
-            faces += span.faces.size();
+        // Merged in span order: each span's triangles go to their place in one
+        // array (copied in parallel), with clipped-vertex and face numbers made global.
+        std::vector<std::size_t> first_triangle(spans.size() + 1, 0);
+        std::vector<std::uint32_t> vertex_offset(spans.size()), face_offset(spans.size());
+        std::size_t clipped = 0, faces = 0;
+        for (std::size_t i = 0; i < spans.size(); ++i) {
+            first_triangle[i + 1] = first_triangle[i] + spans[i].triangles.size();
+            vertex_offset[i] = std::uint32_t(clipped);
+            face_offset[i] = std::uint32_t(faces);
+            clipped += spans[i].clipped.size();
+            faces += spans[i].faces.size();
         }
-        frame_.triangles.reserve(triangles);
-        sort_keys_.reserve(triangles);
+        frame_.triangles.resize(first_triangle.back());
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t i) {
+            ScreenTriangle* out = frame_.triangles.data() + first_triangle[i];
+            for (const ScreenTriangle& t : spans[i].triangles) {
+                *out = t;
+                for (std::uint32_t& a : out->attributes) {
+                    if (a >= base) a += vertex_offset[i];
+                }
+                out->face += face_offset[i];
+                ++out;
+            }
+            std::vector<ScreenTriangle>().swap(spans[i].triangles);  // free as we go
+        });
+        sort_keys_.reserve(frame_.triangles.size());
         frame_.varyings.reserve(base + clipped);
         frame_.faces.reserve(faces);
         for (SetupSpan& span : spans) {
-            const auto vertex_offset = std::uint32_t(frame_.varyings.size() - base);
-            const auto face_offset = std::uint32_t(frame_.faces.size());
-            for (ScreenTriangle& t : span.triangles) {
-                for (std::uint32_t& a : t.attributes) {
-                    if (a >= base) a += vertex_offset;
-                }
-                t.face += face_offset;
-            }
-            frame_.triangles.insert(frame_.triangles.end(), span.triangles.begin(), span.triangles.end());
             sort_keys_.insert(sort_keys_.end(), span.keys.begin(), span.keys.end());
             frame_.varyings.insert(frame_.varyings.end(), span.clipped.begin(), span.clipped.end());
             frame_.faces.insert(frame_.faces.end(), span.faces.begin(), span.faces.end());
             stats.triangles_in += span.in;
             stats.triangles_culled += span.culled;
             stats.triangles_clipped += span.clip_count;
-            span = SetupSpan{};  // free as we go: the merged copy is the one kept
         }
         stats.triangles_rasterised = frame_.triangles.size();
         order_transparent_last();
@@ -292,7 +319,8 @@ private:
     /// The view depth of each draw's world-bounds centre (sort: object, as three.js
     /// and Blender sort).
     void compute_draw_depths() {
-        draw_depth_.resize(frame_.draws.size());
+        draw_depth_.assign(frame_.draws.size(), 0.0f);
+        if (plan_.transparency_sort != TransparencySort::object) return;  // only the object sort reads them
         for (std::size_t di = 0; di < frame_.draws.size(); ++di) {
             const Draw& d = frame_.draws[di];
             Bounds b;

@@ -156,5 +156,19 @@ TEST(Raster, BinningKeepsSubmissionOrder) {
     EXPECT_EQ(bins.triangles[0], (std::vector<std::uint32_t>{0, 1, 2}));
 }
 
+TEST(Raster, ParallelBinningGivesTheSameListsAsSerial) {
+    // Enough triangles to be binned in runs; spread over the image, some spanning tiles.
+    std::vector<ScreenTriangle> tris(70000);
+    for (std::uint32_t i = 0; i < tris.size(); ++i) {
+        const int x = int(i * 37 % 180), y = int(i * 53 % 80), size = 1 + int(i % 90);
+        ASSERT_TRUE(setup_triangle(at_pixel(x, y, 200, 100, 0), at_pixel(std::min(199, x + size), y, 200, 100, 1),
+                                   at_pixel(x, std::min(99, y + size / 2 + 1), 200, 100, 2), 200, 100, CullMode::none, i, i, tris[i]));
+    }
+    const TileBins one = bin_triangles(tris, 200, 100, 1), two = bin_triangles(tris, 200, 100, 2), seven = bin_triangles(tris, 200, 100, 7);
+    EXPECT_EQ(one.triangles, two.triangles);
+    EXPECT_EQ(one.triangles, seven.triangles);
+    for (const auto& list : one.triangles) EXPECT_TRUE(std::is_sorted(list.begin(), list.end()));
+}
+
 }  // namespace
 }  // namespace shade
