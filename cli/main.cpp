@@ -135,7 +135,7 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
     }
     shade_cli::Progress progress(shade_cli::Progress::choose(quiet), mine.size());
     shade::BatchObserver observer;
-    observer.started = [&](const shade::BatchJobSpec& j, shade::RenderProgress* tiles) { progress.started(j.name, tiles); };
+    observer.started = [&](const shade::BatchJobSpec& j, std::shared_ptr<shade::RenderProgress> tiles) { progress.started(j.name, std::move(tiles)); };
     observer.finished = [&](const shade::JobRecord& r) {
         std::fprintf(log, "%s\n", r.to_json().dump().c_str());
         std::fflush(log);
@@ -352,12 +352,12 @@ int main(int argc, char** argv) {
             if (!value.empty()) shade::apply_variant_setting(o, key, value);
         }
         // A bar on stderr for renders that last (a terminal only; --quiet: none).
-        shade::RenderProgress tiles;
-        job.progress = &tiles;
+        const auto tiles = std::make_shared<shade::RenderProgress>();
+        job.progress = tiles.get();
         const bool bar = shade_cli::Progress::choose(quiet) == shade_cli::Progress::Mode::bar;
         shade_cli::Progress progress(bar ? shade_cli::Progress::Mode::bar : shade_cli::Progress::Mode::quiet, 1,
                                      std::chrono::milliseconds(1000));
-        progress.started(job.scene.filename().string(), &tiles);
+        progress.started(job.scene.filename().string(), tiles);
         const shade::JobResult result = shade::run_render_job(job);
         progress.stop();
         if (!quiet) {

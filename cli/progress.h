@@ -9,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -32,10 +33,10 @@ public:
     ~Progress() { stop(); }
 
     /// The job now rendering and its tile counter (may be called from any thread).
-    void started(const std::string& name, shade::RenderProgress* tiles) {
+    void started(const std::string& name, std::shared_ptr<shade::RenderProgress> tiles) {
         std::lock_guard lock(mutex_);
         current_ = name;
-        tiles_ = tiles;
+        tiles_ = std::move(tiles);
     }
 
     /// A job ended; `line` is what the plain mode prints for it.
@@ -105,7 +106,7 @@ private:
     std::condition_variable wake_;
     std::thread painter_;
     std::string current_;
-    shade::RenderProgress* tiles_ = nullptr;
+    std::shared_ptr<shade::RenderProgress> tiles_;
     bool stopping_ = false, shown_ = false;
 };
 

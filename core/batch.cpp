@@ -60,11 +60,11 @@ JobRecord run_one(const BatchJobSpec& spec, std::size_t index, const BatchOption
     rec.index = index;
     rec.name = spec.name;
     const auto start = Clock::now();
-    RenderProgress progress;
+    const auto progress = std::make_shared<RenderProgress>();
     try {
         RenderJob job = make_render_job(spec);
         job.overrides.threads = threads;
-        job.progress = &progress;
+        job.progress = progress.get();
         if (options.resume) {
             const Config config = resolve_config(job);
             if (outputs_up_to_date(job, config)) {
@@ -74,7 +74,7 @@ JobRecord run_one(const BatchJobSpec& spec, std::size_t index, const BatchOption
             }
         }
         if (rec.status.empty()) {
-            if (observer.started) observer.started(spec, &progress);
+            if (observer.started) observer.started(spec, progress);
             JobResult result = run_render_job(job);
             rec.status = "done";
             rec.inputs_hash = result.inputs_hash;
@@ -124,9 +124,9 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
         records[rec.index] = std::move(rec);
     };
     BatchObserver locked = observer;
-    locked.started = [&](const BatchJobSpec& job, RenderProgress* progress) {
+    locked.started = [&](const BatchJobSpec& job, std::shared_ptr<RenderProgress> progress) {
         std::lock_guard lock(report);
-        if (observer.started) observer.started(job, progress);
+        if (observer.started) observer.started(job, std::move(progress));
     };
     for (std::size_t i : big) finish(run_one(batch.jobs[i], i, options, threads, locked));
     const int per_job = std::max(1, threads / side_by_side);

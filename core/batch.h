@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,8 @@ struct JobRecord {
 
 /// Called from worker threads, one call at a time.
 struct BatchObserver {
-    std::function<void(const BatchJobSpec& job, RenderProgress* progress)> started;
+    /// `progress` counts the job's tiles; shared, so a display may hold it past the job's end.
+    std::function<void(const BatchJobSpec& job, std::shared_ptr<RenderProgress> progress)> started;
     std::function<void(const JobRecord& record)> finished;
 };
 
