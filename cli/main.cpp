@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
     batch->add_flag("--resume", batch_resume, "Skip jobs whose outputs record the hash of their inputs as they are now");
     batch->add_option("--log", batch_log, "Write the JSON-lines log (one line per job) to this file instead of stdout");
     batch->add_option("--threads", batch_threads, "Worker threads in all; 0 = one per hardware thread");
-    batch->add_option("--jobs", batch_jobs, "Jobs at once; 0 (default) = one per thread, each on one thread (a job over 3.4e7 samples runs alone on all)");
+    batch->add_option("--jobs", batch_jobs, "Jobs at once; 0 (default) = one per thread (a job over 3.4e7 samples runs alone on all threads)");
     batch->add_flag("--list", batch_list, "Print the shard's jobs (index, name, scene, config) and render nothing");
     batch->add_flag("-q,--quiet", batch_quiet, "No progress on stderr");
 

@@ -114,7 +114,8 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
         const bool side_by_side_ok = options.parallel_jobs == 0 ? job_samples(batch.jobs[i]) <= huge_job_samples : options.parallel_jobs > 1;
         (side_by_side_ok ? small : big).push_back(i);
     }
-    const int side_by_side = options.parallel_jobs > 0 ? options.parallel_jobs : threads;
+    // Fewer jobs than threads: the spare threads go to the jobs' tiles.
+    const int side_by_side = std::max(1, std::min<int>(options.parallel_jobs > 0 ? options.parallel_jobs : threads, int(small.size())));
 
     std::vector<JobRecord> records(batch.jobs.size());
     std::mutex report;
