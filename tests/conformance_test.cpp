@@ -63,13 +63,23 @@ void add(Scene& scene, Primitive prim, const Material& m, const glm::mat4& world
     scene.instances.push_back({int(scene.meshes.size()) - 1, 0, world});
 }
 
-enum class SceneKind { sphere_on_ground, two_sided_sheet, glass_panes };
+enum class SceneKind { sphere_on_ground, two_sided_sheet, glass_panes, vertex_colours };
 
-/// A lit sphere on a tessellated ground; a double-sided sheet seen and lit from
-/// below; or two transparent panes in front of the sphere.
+/// A lit sphere on a tessellated ground; the same with a coloured sphere (COLOR_0);
+/// a double-sided sheet seen and lit from below; or two transparent panes in front
+/// of the sphere.
 Scene make_scene(SceneKind kind) {
     Scene scene;
-    add(scene, make_uv_sphere(48, 24, 1.0f), material("sphere", {0.8f, 0.35f, 0.2f}, glm::vec3(0.7f), 40.0f), glm::mat4(1.0f));
+    Primitive sphere = make_uv_sphere(48, 24, 1.0f);
+    Material sphere_material = material("sphere", {0.8f, 0.35f, 0.2f}, glm::vec3(0.7f), 40.0f);
+    if (kind == SceneKind::vertex_colours) {
+        // COLOR_0 from the position; ambient = diffuse, where GL's colour material and
+        // our modulation agree.
+        for (const glm::vec3& p : sphere.positions) sphere.colors.push_back(glm::vec4(0.5f + 0.5f * p, 1.0f));
+        sphere_material.diffuse = glm::vec3(0.9f);
+        sphere_material.ambient = sphere_material.diffuse;
+    }
+    add(scene, std::move(sphere), sphere_material, glm::mat4(1.0f));
     Material ground = material("ground", {0.3f, 0.55f, 0.35f}, glm::vec3(0.25f), 8.0f);
     if (kind == SceneKind::two_sided_sheet) ground.double_sided = true;
     add(scene, grid(3.0f, 12), ground, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -1.0f, 0.0f)));
@@ -151,6 +161,9 @@ const Case cases[] = {
     {"fog_exp2_gouraud", SceneKind::sphere_on_ground, "shading: {mode: gouraud}\nfog: {mode: exp2, density: 0.14, color: [0.6, 0.65, 0.7]}\n%s"},
     {"fog_exp2_radial_phong", SceneKind::sphere_on_ground,
      "shading: {mode: phong}\nfog: {mode: exp2, density: 0.14, coordinate: radial, color: [0.6, 0.65, 0.7]}\n%s"},
+    {"vertex_colours_flat", SceneKind::vertex_colours, "shading: {mode: flat}\n%4"},
+    {"vertex_colours_gouraud", SceneKind::vertex_colours, "shading: {mode: gouraud}\n%4"},
+    {"vertex_colours_phong", SceneKind::vertex_colours, "shading: {mode: phong}\n%4"},
     {"transparency_triangle_gouraud", SceneKind::glass_panes, "shading: {mode: gouraud}\ntransparency: {sort: triangle}\n%s"},
     {"transparency_object_gouraud", SceneKind::glass_panes, "shading: {mode: gouraud}\ntransparency: {sort: object}\n%s"},
     {"transparency_triangle_phong", SceneKind::glass_panes, "shading: {mode: phong}\ntransparency: {sort: triangle}\n%s"},

@@ -25,13 +25,16 @@ namespace {
 constexpr const char* vertex_shader = R"(#version 130
 in vec3 vertex;
 in vec3 normal;
+in vec4 color;      // COLOR_0 (1 when the primitive has none)
 uniform mat4 modelViewProjectionMatrix;
 uniform mat4 modelViewMatrix;
 uniform mat3 normalMatrix;
 out vec3 N;         // eye space, renormalised per pixel
 out vec3 position;  // eye space
+out vec4 vertexColor;
 void main() {
     gl_Position = modelViewProjectionMatrix * vec4(vertex, 1.0);
+    vertexColor = color;
     position = vec3(modelViewMatrix * vec4(vertex, 1.0));
     N = normalize(normalMatrix * normal);
 }
@@ -41,6 +44,7 @@ constexpr const char* fragment_shader = R"(#version 130
 const int MAX_LIGHTS = 8;
 in vec3 N;
 in vec3 position;
+in vec4 vertexColor;
 uniform int lightCount;
 uniform vec4 lightPos[MAX_LIGHTS];        // eye space; w = 0: toward a directional light
 uniform vec3 lightAmb[MAX_LIGHTS], lightDiffuse[MAX_LIGHTS], lightSpec[MAX_LIGHTS];
@@ -64,7 +68,9 @@ void main() {
     vec3 n = normalize(N);  // renormalise after the interpolation
     if (twoSided && !gl_FrontFacing) n = -n;
     vec3 viewVec = localViewer ? normalize(-position) : vec3(0.0, 0.0, 1.0);
-    vec3 outColor = mtrlEmission + globalAmbient * mtrlAmb;
+    // The vertex colour modulates ambient and diffuse (colour material).
+    vec3 amb = mtrlAmb * vertexColor.rgb, diffuse = mtrlDiffuse * vertexColor.rgb;
+    vec3 outColor = mtrlEmission + globalAmbient * amb;
     for (int i = 0; i < lightCount; ++i) {
         vec3 lightDirection;
         float scale = 1.0;
@@ -81,11 +87,11 @@ void main() {
             }
         }
         // ambient
-        vec3 term = lightAmb[i] * mtrlAmb;
+        vec3 term = lightAmb[i] * amb;
         // diffuse
         float intensity = dot(n, lightDirection);
         if (intensity > 0.0) {
-            term += lightDiffuse[i] * mtrlDiffuse * intensity;
+            term += lightDiffuse[i] * diffuse * intensity;
             // specular: Phong's reflected vector or Blinn's half vector
             float s = reflectModel ? dot(reflect(-lightDirection, n), viewVec)
                                    : dot(n, normalize(lightDirection + viewVec));
@@ -103,11 +109,11 @@ void main() {
     // What a fixed-point framebuffer receives: the colour clamped before blending
     // (llvmpipe leaves a shader's output unclamped in a float buffer, whatever
     // GL_CLAMP_FRAGMENT_COLOR says, so the shader does it).
-    fragColor = clamp(vec4(outColor, mtrlAlpha), 0.0, 1.0);
+    fragColor = clamp(vec4(outColor, mtrlAlpha * vertexColor.a), 0.0, 1.0);
 }
 )";
 
-constexpr GLuint attribute_vertex = 0, attribute_normal = 1;
+constexpr GLuint attribute_vertex = 0, attribute_normal = 1, attribute_color = 2;
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("Mesa peer: " + what); }
 
@@ -143,6 +149,7 @@ struct PeerDraw {
     Material material;
     ShadingMode mode = ShadingMode::phong;
     bool two_sided = false, mirrored = false;
+    bool colors = false;  ///< COLOR_0 in the buffer, after position and normal
     glm::dmat4 world_from_object{1.0};
     float depth = 0.0f;  ///< view depth of the world-bounds centre (sort: object)
 };
@@ -277,7 +284,6 @@ struct MesaPeer::State {
                 d.primitive = &scene.primitives[std::size_t(index)];
                 const Primitive& prim = *d.primitive;
                 d.material = prim.material >= 0 ? scene.materials[std::size_t(prim.material)] : Material{};
-                if (!prim.colors.empty()) fail(prim.name + ": vertex colours are not drawn");
                 if (d.material.base_color_texture >= 0) fail(prim.name + ": textures are not drawn");
                 if (d.material.alpha_mode == AlphaMode::mask) fail(prim.name + ": alpha mask is not drawn");
                 if (p.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
@@ -291,11 +297,23 @@ struct MesaPeer::State {
                 for (const glm::vec3& v : prim.positions) b.extend(glm::vec3(inst.world_from_object * glm::vec4(v, 1.0f)));
                 d.depth = b.empty() ? 0.0f : glm::dot(b.center() - p.view.eye, p.view.forward);
 
+                d.colors = !prim.colors.empty();
+                // Fixed-function colour material replaces ambient and diffuse by the colour,
+                // where ours multiplies them by it: the same only when they are equal, and
+                // then the colour given is diffuse × COLOR_0 (alpha × COLOR_0's alpha).
+                const bool fixed_function = d.mode != ShadingMode::phong;
+                if (d.colors && fixed_function && d.material.ambient != d.material.diffuse) {
+                    fail(prim.name + ": vertex colours with ambient ≠ diffuse have no fixed-function equivalent");
+                }
                 std::vector<float> interleaved;
-                interleaved.reserve(prim.positions.size() * 6);
+                interleaved.reserve(prim.positions.size() * 10);
                 for (std::size_t i = 0; i < prim.positions.size(); ++i) {
                     interleaved.insert(interleaved.end(), {prim.positions[i].x, prim.positions[i].y, prim.positions[i].z,
                                                            prim.normals[i].x, prim.normals[i].y, prim.normals[i].z});
+                    if (!d.colors) continue;
+                    glm::vec4 c = prim.colors[i];
+                    if (fixed_function) c = glm::vec4(glm::vec3(c) * d.material.diffuse, c.a * d.material.alpha);
+                    interleaved.insert(interleaved.end(), {c.r, c.g, c.b, c.a});
                 }
                 glGenBuffers(1, &d.vertices);
                 glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
@@ -338,6 +356,7 @@ struct MesaPeer::State {
         glMatrixMode(GL_MODELVIEW);
         glLoadMatrixd(glm::value_ptr(model_view));
         const Material& m = d.material;
+        glDisable(GL_COLOR_MATERIAL);  // so that the glMaterial calls below hold
         const bool specular = p.params.specular != SpecularModel::none;
         const glm::vec3 spec = specular ? m.specular : glm::vec3(0.0f);
         const float shininess = m.shininess * exponent_scale;
@@ -354,8 +373,9 @@ struct MesaPeer::State {
 
         glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.elements);
-        const GLsizei stride = 6 * sizeof(float);
+        const GLsizei stride = GLsizei((d.colors ? 10 : 6) * sizeof(float));
         const void* normal_offset = reinterpret_cast<const void*>(3 * sizeof(float));
+        const void* color_offset = reinterpret_cast<const void*>(6 * sizeof(float));
         if (d.mode == ShadingMode::phong) {
             glUseProgram(program);
             const glm::mat4 mv(model_view), mvp(p.view.clip_from_view * model_view);
@@ -376,6 +396,13 @@ struct MesaPeer::State {
             glEnableVertexAttribArray(attribute_normal);
             glVertexAttribPointer(attribute_vertex, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
             glVertexAttribPointer(attribute_normal, 3, GL_FLOAT, GL_FALSE, stride, normal_offset);
+            if (d.colors) {
+                glEnableVertexAttribArray(attribute_color);
+                glVertexAttribPointer(attribute_color, 4, GL_FLOAT, GL_FALSE, stride, color_offset);
+            } else {
+                glDisableVertexAttribArray(attribute_color);
+                glVertexAttrib4f(attribute_color, 1.0f, 1.0f, 1.0f, 1.0f);
+            }
         } else {
             glUseProgram(0);
             glShadeModel(d.mode == ShadingMode::flat ? GL_FLAT : GL_SMOOTH);
@@ -385,6 +412,16 @@ struct MesaPeer::State {
             glEnableClientState(GL_NORMAL_ARRAY);
             glVertexPointer(3, GL_FLOAT, stride, nullptr);
             glNormalPointer(GL_FLOAT, stride, normal_offset);
+            glDisableVertexAttribArray(attribute_color);
+            if (d.colors) {
+                glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+                glEnable(GL_COLOR_MATERIAL);
+                glEnableClientState(GL_COLOR_ARRAY);
+                glColorPointer(4, GL_FLOAT, stride, color_offset);
+            } else {
+                glDisable(GL_COLOR_MATERIAL);
+                glDisableClientState(GL_COLOR_ARRAY);
+            }
         }
     }
 };
@@ -407,6 +444,7 @@ MesaPeer::MesaPeer(const Scene& scene, const RenderPlan& plan) : state_(std::mak
     glAttachShader(s.program, fs);
     glBindAttribLocation(s.program, attribute_vertex, "vertex");
     glBindAttribLocation(s.program, attribute_normal, "normal");
+    glBindAttribLocation(s.program, attribute_color, "color");
     glLinkProgram(s.program);
     glDeleteShader(vs);
     glDeleteShader(fs);
