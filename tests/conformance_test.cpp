@@ -63,9 +63,26 @@ void add(Scene& scene, Primitive prim, const Material& m, const glm::mat4& world
     scene.instances.push_back({int(scene.meshes.size()) - 1, 0, world});
 }
 
-enum class SceneKind { sphere_on_ground, two_sided_sheet, glass_panes, vertex_colours };
+enum class SceneKind { sphere_on_ground, two_sided_sheet, glass_panes, vertex_colours, textured_ground };
 
-/// A lit sphere on a tessellated ground; the same with a coloured sphere (COLOR_0);
+/// A 64×64 sRGB checker of 8-texel squares, sampled trilinearly with repeat.
+Texture checker() {
+    std::vector<std::uint8_t> rgba(64 * 64 * 4);
+    for (int y = 0; y < 64; ++y) {
+        for (int x = 0; x < 64; ++x) {
+            const bool light = ((x / 8) + (y / 8)) % 2 == 0;
+            std::uint8_t* p = &rgba[std::size_t(y * 64 + x) * 4];
+            p[0] = light ? 235 : 40;
+            p[1] = light ? 220 : 90;
+            p[2] = light ? 180 : 140;
+            p[3] = 255;
+        }
+    }
+    return Texture::from_srgb8("checker", 64, 64, rgba.data(), Sampler{});
+}
+
+/// A lit sphere on a tessellated ground; the same with a coloured sphere (COLOR_0)
+/// or a textured ground;
 /// a double-sided sheet seen and lit from below; or two transparent panes in front
 /// of the sphere.
 Scene make_scene(SceneKind kind) {
@@ -82,7 +99,14 @@ Scene make_scene(SceneKind kind) {
     add(scene, std::move(sphere), sphere_material, glm::mat4(1.0f));
     Material ground = material("ground", {0.3f, 0.55f, 0.35f}, glm::vec3(0.25f), 8.0f);
     if (kind == SceneKind::two_sided_sheet) ground.double_sided = true;
-    add(scene, grid(3.0f, 12), ground, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -1.0f, 0.0f)));
+    Primitive floor = grid(3.0f, 12);
+    if (kind == SceneKind::textured_ground) {
+        // Four repeats: magnified near the camera, minified (mip-mapped) far away.
+        for (const glm::vec3& p : floor.positions) floor.texcoords.emplace_back((p.x + 3.0f) / 1.5f, (p.z + 3.0f) / 1.5f);
+        ground.base_color_texture = int(scene.textures.size());
+        scene.textures.push_back(checker());
+    }
+    add(scene, std::move(floor), ground, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -1.0f, 0.0f)));
     if (kind == SceneKind::glass_panes) {
         for (int i = 0; i < 2; ++i) {
             Material glass = material(i == 0 ? "glass near" : "glass far", i == 0 ? glm::vec3(0.2f, 0.4f, 0.9f) : glm::vec3(0.9f, 0.8f, 0.2f),
@@ -164,6 +188,9 @@ const Case cases[] = {
     {"vertex_colours_flat", SceneKind::vertex_colours, "shading: {mode: flat}\n%4"},
     {"vertex_colours_gouraud", SceneKind::vertex_colours, "shading: {mode: gouraud}\n%4"},
     {"vertex_colours_phong", SceneKind::vertex_colours, "shading: {mode: phong}\n%4"},
+    {"texture_flat", SceneKind::textured_ground, "shading: {mode: flat}\n%l"},
+    {"texture_gouraud", SceneKind::textured_ground, "shading: {mode: gouraud}\n%l"},
+    {"texture_phong", SceneKind::textured_ground, "shading: {mode: phong}\n%l"},
     {"transparency_triangle_gouraud", SceneKind::glass_panes, "shading: {mode: gouraud}\ntransparency: {sort: triangle}\n%s"},
     {"transparency_object_gouraud", SceneKind::glass_panes, "shading: {mode: gouraud}\ntransparency: {sort: object}\n%s"},
     {"transparency_triangle_phong", SceneKind::glass_panes, "shading: {mode: phong}\ntransparency: {sort: triangle}\n%s"},

@@ -26,15 +26,18 @@ constexpr const char* vertex_shader = R"(#version 130
 in vec3 vertex;
 in vec3 normal;
 in vec4 color;      // COLOR_0 (1 when the primitive has none)
+in vec2 texcoord;
 uniform mat4 modelViewProjectionMatrix;
 uniform mat4 modelViewMatrix;
 uniform mat3 normalMatrix;
 out vec3 N;         // eye space, renormalised per pixel
 out vec3 position;  // eye space
 out vec4 vertexColor;
+out vec2 uv;
 void main() {
     gl_Position = modelViewProjectionMatrix * vec4(vertex, 1.0);
     vertexColor = color;
+    uv = texcoord;
     position = vec3(modelViewMatrix * vec4(vertex, 1.0));
     N = normalize(normalMatrix * normal);
 }
@@ -45,6 +48,9 @@ const int MAX_LIGHTS = 8;
 in vec3 N;
 in vec3 position;
 in vec4 vertexColor;
+in vec2 uv;
+uniform bool textured;
+uniform sampler2D baseColor;
 uniform int lightCount;
 uniform vec4 lightPos[MAX_LIGHTS];        // eye space; w = 0: toward a directional light
 uniform vec3 lightAmb[MAX_LIGHTS], lightDiffuse[MAX_LIGHTS], lightSpec[MAX_LIGHTS];
@@ -69,7 +75,10 @@ void main() {
     if (twoSided && !gl_FrontFacing) n = -n;
     vec3 viewVec = localViewer ? normalize(-position) : vec3(0.0, 0.0, 1.0);
     // The vertex colour modulates ambient and diffuse (colour material).
-    vec3 amb = mtrlAmb * vertexColor.rgb, diffuse = mtrlDiffuse * vertexColor.rgb;
+    // The vertex colour and the base-colour texture modulate ambient and diffuse
+    // (colour material, and the separate specular colour added after texturing).
+    vec4 texel = textured ? texture(baseColor, uv) : vec4(1.0);
+    vec3 amb = mtrlAmb * vertexColor.rgb * texel.rgb, diffuse = mtrlDiffuse * vertexColor.rgb * texel.rgb;
     vec3 outColor = mtrlEmission + globalAmbient * amb;
     for (int i = 0; i < lightCount; ++i) {
         vec3 lightDirection;
@@ -109,11 +118,45 @@ void main() {
     // What a fixed-point framebuffer receives: the colour clamped before blending
     // (llvmpipe leaves a shader's output unclamped in a float buffer, whatever
     // GL_CLAMP_FRAGMENT_COLOR says, so the shader does it).
-    fragColor = clamp(vec4(outColor, mtrlAlpha * vertexColor.a), 0.0, 1.0);
+    fragColor = clamp(vec4(outColor, mtrlAlpha * vertexColor.a * texel.a), 0.0, 1.0);
 }
 )";
 
-constexpr GLuint attribute_vertex = 0, attribute_normal = 1, attribute_color = 2;
+constexpr GLuint attribute_vertex = 0, attribute_normal = 1, attribute_color = 2, attribute_texcoord = 3;
+
+GLint gl_wrap(Wrap w) {
+    switch (w) {
+        case Wrap::clamp_to_edge: return GL_CLAMP_TO_EDGE;
+        case Wrap::mirrored_repeat: return GL_MIRRORED_REPEAT;
+        case Wrap::repeat:
+        default: return GL_REPEAT;
+    }
+}
+
+/// Our texture, every mip level as we made it, in a float GL texture with the
+/// same sampler: so GL filters exactly our texels.
+GLuint upload_texture(const Texture& t) {
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    for (std::size_t i = 0; i < t.levels.size(); ++i) {
+        const MipLevel& l = t.levels[i];
+        glTexImage2D(GL_TEXTURE_2D, GLint(i), GL_RGBA32F, l.width, l.height, 0, GL_RGBA, GL_FLOAT, l.texels.data());
+    }
+    const Sampler& s = t.sampler;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(t.levels.size()) - 1);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(s.wrap_s));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(s.wrap_t));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, s.mag == Filter::nearest ? GL_NEAREST : GL_LINEAR);
+    GLint min = s.min == Filter::nearest ? GL_NEAREST : GL_LINEAR;
+    if (s.mipmaps) {
+        min = s.min == Filter::nearest ? (s.mip == Filter::nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST_MIPMAP_LINEAR)
+                                       : (s.mip == Filter::nearest ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+    }
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return id;
+}
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("Mesa peer: " + what); }
 
@@ -150,6 +193,7 @@ struct PeerDraw {
     ShadingMode mode = ShadingMode::phong;
     bool two_sided = false, mirrored = false;
     bool colors = false;  ///< COLOR_0 in the buffer, after position and normal
+    GLuint texture = 0;   ///< the base-colour texture; its uv follow in the buffer
     glm::dmat4 world_from_object{1.0};
     float depth = 0.0f;  ///< view depth of the world-bounds centre (sort: object)
 };
@@ -175,6 +219,7 @@ struct MesaPeer::State {
     ~State() {
         if (!context) return;
         for (PeerDraw& d : draws) {
+            if (d.texture) glDeleteTextures(1, &d.texture);
             glDeleteBuffers(1, &d.vertices);
             glDeleteBuffers(1, &d.elements);
         }
@@ -284,7 +329,6 @@ struct MesaPeer::State {
                 d.primitive = &scene.primitives[std::size_t(index)];
                 const Primitive& prim = *d.primitive;
                 d.material = prim.material >= 0 ? scene.materials[std::size_t(prim.material)] : Material{};
-                if (d.material.base_color_texture >= 0) fail(prim.name + ": textures are not drawn");
                 if (d.material.alpha_mode == AlphaMode::mask) fail(prim.name + ": alpha mask is not drawn");
                 if (p.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
                 d.mode = d.material.shading.value_or(p.shading);
@@ -298,6 +342,8 @@ struct MesaPeer::State {
                 d.depth = b.empty() ? 0.0f : glm::dot(b.center() - p.view.eye, p.view.forward);
 
                 d.colors = !prim.colors.empty();
+                const bool textured = d.material.base_color_texture >= 0 && !prim.texcoords.empty();
+                if (textured) d.texture = upload_texture(scene.textures[std::size_t(d.material.base_color_texture)]);
                 // Fixed-function colour material replaces ambient and diffuse by the colour,
                 // where ours multiplies them by it: the same only when they are equal, and
                 // then the colour given is diffuse × COLOR_0 (alpha × COLOR_0's alpha).
@@ -306,14 +352,16 @@ struct MesaPeer::State {
                     fail(prim.name + ": vertex colours with ambient ≠ diffuse have no fixed-function equivalent");
                 }
                 std::vector<float> interleaved;
-                interleaved.reserve(prim.positions.size() * 10);
+                interleaved.reserve(prim.positions.size() * 12);
                 for (std::size_t i = 0; i < prim.positions.size(); ++i) {
                     interleaved.insert(interleaved.end(), {prim.positions[i].x, prim.positions[i].y, prim.positions[i].z,
                                                            prim.normals[i].x, prim.normals[i].y, prim.normals[i].z});
-                    if (!d.colors) continue;
-                    glm::vec4 c = prim.colors[i];
-                    if (fixed_function) c = glm::vec4(glm::vec3(c) * d.material.diffuse, c.a * d.material.alpha);
-                    interleaved.insert(interleaved.end(), {c.r, c.g, c.b, c.a});
+                    if (d.colors) {
+                        glm::vec4 c = prim.colors[i];
+                        if (fixed_function) c = glm::vec4(glm::vec3(c) * d.material.diffuse, c.a * d.material.alpha);
+                        interleaved.insert(interleaved.end(), {c.r, c.g, c.b, c.a});
+                    }
+                    if (d.texture) interleaved.insert(interleaved.end(), {prim.texcoords[i].x, prim.texcoords[i].y});
                 }
                 glGenBuffers(1, &d.vertices);
                 glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
@@ -373,9 +421,12 @@ struct MesaPeer::State {
 
         glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.elements);
-        const GLsizei stride = GLsizei((d.colors ? 10 : 6) * sizeof(float));
+        const std::size_t floats = 6 + (d.colors ? 4 : 0) + (d.texture ? 2 : 0);
+        const GLsizei stride = GLsizei(floats * sizeof(float));
         const void* normal_offset = reinterpret_cast<const void*>(3 * sizeof(float));
         const void* color_offset = reinterpret_cast<const void*>(6 * sizeof(float));
+        const void* uv_offset = reinterpret_cast<const void*>((d.colors ? 10 : 6) * sizeof(float));
+        glBindTexture(GL_TEXTURE_2D, d.texture);
         if (d.mode == ShadingMode::phong) {
             glUseProgram(program);
             const glm::mat4 mv(model_view), mvp(p.view.clip_from_view * model_view);
@@ -403,6 +454,14 @@ struct MesaPeer::State {
                 glDisableVertexAttribArray(attribute_color);
                 glVertexAttrib4f(attribute_color, 1.0f, 1.0f, 1.0f, 1.0f);
             }
+            glUniform1i(uniform("textured"), d.texture != 0);
+            glUniform1i(uniform("baseColor"), 0);
+            if (d.texture) {
+                glEnableVertexAttribArray(attribute_texcoord);
+                glVertexAttribPointer(attribute_texcoord, 2, GL_FLOAT, GL_FALSE, stride, uv_offset);
+            } else {
+                glDisableVertexAttribArray(attribute_texcoord);
+            }
         } else {
             glUseProgram(0);
             glShadeModel(d.mode == ShadingMode::flat ? GL_FLAT : GL_SMOOTH);
@@ -413,6 +472,17 @@ struct MesaPeer::State {
             glVertexPointer(3, GL_FLOAT, stride, nullptr);
             glNormalPointer(GL_FLOAT, stride, normal_offset);
             glDisableVertexAttribArray(attribute_color);
+            glDisableVertexAttribArray(attribute_texcoord);
+            // GL_MODULATE: the texture times the whole lit colour (GL_SINGLE_COLOR).
+            if (d.texture) {
+                glEnable(GL_TEXTURE_2D);
+                glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+                glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+                glTexCoordPointer(2, GL_FLOAT, stride, uv_offset);
+            } else {
+                glDisable(GL_TEXTURE_2D);
+                glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+            }
             if (d.colors) {
                 glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
                 glEnable(GL_COLOR_MATERIAL);
@@ -445,6 +515,7 @@ MesaPeer::MesaPeer(const Scene& scene, const RenderPlan& plan) : state_(std::mak
     glBindAttribLocation(s.program, attribute_vertex, "vertex");
     glBindAttribLocation(s.program, attribute_normal, "normal");
     glBindAttribLocation(s.program, attribute_color, "color");
+    glBindAttribLocation(s.program, attribute_texcoord, "texcoord");
     glLinkProgram(s.program);
     glDeleteShader(vs);
     glDeleteShader(fs);

@@ -18,9 +18,9 @@ namespace shade {
 
 /// One OSMesa context with a float RGBA framebuffer of the plan's size, holding the
 /// scene's geometry in buffer objects. Throws std::runtime_error when OSMesa fails or
-/// the scene needs what the peer does not draw (textures, alpha mask, more than 8
-/// lights, the glTF falloff and cone: use gl_compat; vertex colours in flat or
-/// Gouraud shading with ambient ≠ diffuse).
+/// the scene needs what the peer does not draw (alpha mask, more than 8 lights, the
+/// glTF falloff and cone: use gl_compat; vertex colours in flat or Gouraud shading
+/// with ambient ≠ diffuse). Textures are uploaded with every mip level we made.
 class MesaPeer {
 public:
     MesaPeer(const Scene& scene, const RenderPlan& plan);
