@@ -17,20 +17,26 @@
 
 namespace shade {
 
-/// What one vertex carries to the pixels. Gouraud's lighting keeps its four
-/// terms apart: the texture modulates ambient and diffuse only (GL's separate
-/// specular colour), and each term is an AOV of its own.
+/// What one vertex carries to the pixels.
 struct Varyings {
     glm::vec3 world{0.0f};
     glm::vec3 normal{0.0f};
     glm::vec2 uv{0.0f};
     glm::vec4 color{1.0f};
-    float fog = 1.0f;               ///< fog factor f at the vertex (Gouraud and flat, as GL)
-    LightingTerms<float> lit;       ///< Gouraud, front side
-    LightingTerms<float> lit_back;  ///< Gouraud, back side (two-sided)
+    float fog = 1.0f;  ///< fog factor f at the vertex (Gouraud and flat; gl_compat: the fog coordinate)
+};
+
+/// The lighting at a vertex, for Gouraud and GL-flat shading: kept apart from
+/// Varyings so that a frame lit per pixel does not carry (and first-touch) it. The
+/// four terms stay apart: the texture modulates ambient and diffuse only (GL's
+/// separate specular colour), and each term is an AOV of its own.
+struct VertexLight {
+    LightingTerms<float> front;
+    LightingTerms<float> back;  ///< two-sided lighting
 };
 
 Varyings lerp(const Varyings& a, const Varyings& b, float t);
+VertexLight lerp(const VertexLight& a, const VertexLight& b, float t);
 
 /// One primitive of one instance: what its pixels need to know.
 struct Draw {
@@ -55,6 +61,7 @@ struct Frame {
     glm::dmat4 world_from_clip{1.0};  ///< for the background's view rays
     std::vector<Draw> draws;
     std::vector<Varyings> varyings;
+    std::vector<VertexLight> lights;  ///< one per varyings entry when a draw is lit per vertex, else empty
     std::vector<glm::dvec4> clip;
     std::vector<Face> faces;
     std::vector<ScreenTriangle> triangles;

@@ -104,9 +104,16 @@ private:
                 d.first_vertex = std::uint32_t(frame_.varyings.size());
                 frame_.varyings.resize(frame_.varyings.size() + d.primitive->positions.size());
                 frame_.clip.resize(frame_.varyings.size());
+                vertex_lit_ |= lit_per_vertex(d);
                 frame_.draws.push_back(d);
             }
         }
+        if (vertex_lit_) frame_.lights.resize(frame_.varyings.size());
+    }
+
+    /// Gouraud, and GL's flat shading (the provoking vertex's lighting), light vertices.
+    bool lit_per_vertex(const Draw& d) const {
+        return d.mode == ShadingMode::gouraud || (d.mode == ShadingMode::flat && plan_.flat_source == FlatSource::provoking);
     }
 
     LightingTerms<float> light(const glm::vec3& p, const glm::vec3& n, const SurfaceMaterial<float>& m) const {
@@ -121,7 +128,6 @@ private:
     /// The vertex stage: world and clip positions, normals, and — where a draw is
     /// Gouraud shaded or GL-flat shaded — the lighting at the vertex.
     void transform_vertices() {
-        const bool flat_from_vertex = plan_.flat_source == FlatSource::provoking;
         const bool fog = plan_.fog.mode != FogMode::none;
         const glm::dvec3 eye(plan_.view.eye), forward(plan_.view.forward);
         // Spans of at most vertex_chunk vertices, so one big mesh uses every thread.
@@ -136,7 +142,7 @@ private:
         parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
             const Draw& d = frame_.draws[spans[si].draw];
             const Primitive& prim = *d.primitive;
-            const bool lit = d.mode == ShadingMode::gouraud || (d.mode == ShadingMode::flat && flat_from_vertex);
+            const bool lit = lit_per_vertex(d);
             for (std::size_t i = spans[si].begin; i < spans[si].end; ++i) {
                 Varyings& v = frame_.varyings[d.first_vertex + i];
                 const glm::vec4 world = d.world_from_object * glm::vec4(prim.positions[i], 1.0f);
@@ -154,19 +160,20 @@ private:
                 }
                 if (!lit) continue;
                 const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(v.color));
-                v.lit = vertex_light(v.world, v.normal, m);
-                if (d.two_sided) v.lit_back = vertex_light(v.world, -v.normal, m);
+                VertexLight& l = frame_.lights[d.first_vertex + i];
+                l.front = vertex_light(v.world, v.normal, m);
+                if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
             }
         });
     }
 
     /// Flat shading's colour of one source triangle: lit once at its centroid with
     /// its face normal, or (GL) the lighting of its provoking vertex, the last one.
-    Face make_face(const Draw& d, const Varyings& a, const Varyings& b, const Varyings& provoking) const {
+    Face make_face(const Draw& d, const Varyings& a, const Varyings& b, const Varyings& provoking, const VertexLight* provoking_light) const {
         Face f;
         if (plan_.flat_source == FlatSource::provoking) {
-            f.lit = provoking.lit;
-            f.lit_back = provoking.lit_back;
+            f.lit = provoking_light->front;
+            f.lit_back = provoking_light->back;
             return f;
         }
         const Varyings& c = provoking;
@@ -190,6 +197,7 @@ private:
         std::vector<ScreenTriangle> triangles;
         std::vector<float> keys;
         std::vector<Varyings> clipped;
+        std::vector<VertexLight> clipped_lights;  ///< when the frame lights vertices
         std::vector<Face> faces;
 
         std::uint64_t in = 0, culled = 0, clip_count = 0;
@@ -207,15 +215,21 @@ private:
         std::vector<ScreenTriangle> triangles;
         std::vector<float> keys;
         std::vector<Varyings> clipped;
+        std::vector<VertexLight> clipped_lights;
         std::vector<Face> faces;
         const auto vertex = [&](std::uint32_t i) -> const Varyings& { return i < base ? frame_.varyings[i] : clipped[i - base]; };
+        const auto vertex_light_of = [&](std::uint32_t i) -> const VertexLight& {
+            return i < base ? frame_.lights[i] : clipped_lights[i - base];
+        };
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
             std::uint32_t i0 = d.first_vertex + prim.indices[t];
             std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
             std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
             const auto face = std::uint32_t(faces.size());
-            if (d.mode == ShadingMode::flat) faces.push_back(make_face(d, vertex(i0), vertex(i1), vertex(i2)));
+            if (d.mode == ShadingMode::flat) {
+                faces.push_back(make_face(d, vertex(i0), vertex(i1), vertex(i2), vertex_lit_ ? &vertex_light_of(i2) : nullptr));
+            }
             if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
             const std::array<ClipVertex, 3> tri{ClipVertex{frame_.clip[i0], i0}, ClipVertex{frame_.clip[i1], i1},
                                                 ClipVertex{frame_.clip[i2], i2}};
@@ -245,6 +259,7 @@ private:
                 ++clip_count;
                 poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double k) {
                     clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
+                    if (vertex_lit_) clipped_lights.push_back(lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
                     return ClipVertex{glm::mix(a.clip, b.clip, k), base + std::uint32_t(clipped.size() - 1)};
                 });
                 for (std::size_t k = 1; k + 1 < poly.size(); ++k) drawn |= emit(poly[0], poly[k], poly[k + 1]);  // the polygon's fan
@@ -254,6 +269,7 @@ private:
         s.triangles = std::move(triangles);
         s.keys = std::move(keys);
         s.clipped = std::move(clipped);
+        s.clipped_lights = std::move(clipped_lights);
         s.faces = std::move(faces);
         s.in = s.end - s.begin;
         s.culled = culled;
@@ -303,10 +319,12 @@ private:
         });
         sort_keys_.reserve(frame_.triangles.size());
         frame_.varyings.reserve(base + clipped);
+        if (vertex_lit_) frame_.lights.reserve(base + clipped);
         frame_.faces.reserve(faces);
         for (SetupSpan& span : spans) {
             sort_keys_.insert(sort_keys_.end(), span.keys.begin(), span.keys.end());
             frame_.varyings.insert(frame_.varyings.end(), span.clipped.begin(), span.clipped.end());
+            frame_.lights.insert(frame_.lights.end(), span.clipped_lights.begin(), span.clipped_lights.end());
             frame_.faces.insert(frame_.faces.end(), span.faces.begin(), span.faces.end());
             stats.triangles_in += span.in;
             stats.triangles_culled += span.culled;
@@ -479,6 +497,7 @@ private:
     std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
     std::uint32_t first_transparent_ = 0;
+    bool vertex_lit_ = false;  ///< some draw lights its vertices: frame_.lights is filled
     bool has_transparency_ = false;
 };
 
@@ -495,7 +514,7 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     }
     std::uint64_t bytes = pixels * sizeof(glm::vec4);                         // the framebuffer
     if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
-    bytes += vertices * (sizeof(Varyings) + sizeof(glm::dvec4)) * 3 / 2;      // vertices, and clipping's new ones
+    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(glm::dvec4)) * 3 / 2;  // vertices (lit or not), and clipping's new ones
     bytes += triangles * (sizeof(ScreenTriangle) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
     bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) * (sizeof(double) + sizeof(std::int32_t));
     bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions

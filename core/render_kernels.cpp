@@ -36,10 +36,10 @@ Varyings lerp(const Varyings& a, const Varyings& b, float t) {
     r.uv = glm::mix(a.uv, b.uv, t);
     r.color = glm::mix(a.color, b.color, t);
     r.fog = a.fog + (b.fog - a.fog) * t;
-    r.lit = mix(a.lit, b.lit, t);
-    r.lit_back = mix(a.lit_back, b.lit_back, t);
     return r;
 }
+
+VertexLight lerp(const VertexLight& a, const VertexLight& b, float t) { return {mix(a.front, b.front, t), mix(a.back, b.back, t)}; }
 
 namespace {
 
@@ -227,7 +227,12 @@ struct Kernel {
         // there only the texture is left to modulate ambient and diffuse.
         switch (mode(d)) {
             case ShadingMode::gouraud:
-                out.terms = back ? interpolate_terms(w, a.lit_back, b.lit_back, c.lit_back) : interpolate_terms(w, a.lit, b.lit, c.lit);
+            {
+                const VertexLight& la = frame.lights[t.attributes[0]];
+                const VertexLight& lb = frame.lights[t.attributes[1]];
+                const VertexLight& lc = frame.lights[t.attributes[2]];
+                out.terms = back ? interpolate_terms(w, la.back, lb.back, lc.back) : interpolate_terms(w, la.front, lb.front, lc.front);
+            }
                 out.terms.ambient *= texel;
                 out.terms.diffuse *= texel;
                 if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
