@@ -218,6 +218,22 @@ TEST(Batch, TheBundledExampleLists24Jobs) {
     for (const BatchJobSpec& j : b.jobs) EXPECT_TRUE(std::filesystem::exists(j.scene)) << j.scene;
 }
 
+TEST(Batch, ShardsOfTheCommandCoverTheExampleOnce) {
+    // Through the command, as a farm calls it: shard lists joined = every job once.
+    const std::string file = quote(source_dir() / "examples" / "batch" / "jobs.yaml");
+    for (int n : {1, 2, 3, 7}) {
+        std::multiset<std::string> seen;
+        for (int i = 0; i < n; ++i) {
+            const CommandResult r = run(shade_command("batch --list --shard " + std::to_string(i) + "/" + std::to_string(n) + " " + file));
+            ASSERT_EQ(r.exit_code, 0) << r.output;
+            std::istringstream lines(r.output);
+            for (std::string line; std::getline(lines, line);) seen.insert(line.substr(0, line.find('\t')));
+        }
+        ASSERT_EQ(seen.size(), 24u) << n << " shards";
+        for (int j = 0; j < 24; ++j) EXPECT_EQ(seen.count(std::to_string(j)), 1u) << "job " << j << ", " << n << " shards";
+    }
+}
+
 TEST(Batch, ListShowsTheShardsJobs) {
     Workspace w;
     const auto jobs = w.jobs();
