@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "core/error.h"
@@ -54,28 +55,47 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// A job of the shard with its config read once: for the scheduling, the resume
+/// check and the render alike. `error` holds why it could not be read.
+struct PreparedJob {
+    std::size_t index = 0;
+    RenderJob job;
+    std::optional<Config> config;
+    std::string error;
+};
+
+PreparedJob prepare(const BatchJobSpec& spec, std::size_t index) {
+    PreparedJob p;
+    p.index = index;
+    try {
+        p.job = make_render_job(spec);
+        p.config = resolve_config(p.job);
+    } catch (const std::exception& e) {
+        p.error = e.what();
+    }
+    return p;
+}
+
 /// One job, start to end; never throws (a failure is the record's status).
-JobRecord run_one(const BatchJobSpec& spec, std::size_t index, const BatchOptions& options, int threads, const BatchObserver& observer) {
+JobRecord run_one(const BatchJobSpec& spec, PreparedJob& prepared, const BatchOptions& options, int threads,
+                  const BatchObserver& observer) {
     JobRecord rec;
-    rec.index = index;
+    rec.index = prepared.index;
     rec.name = spec.name;
     const auto start = Clock::now();
     const auto progress = std::make_shared<RenderProgress>();
     try {
-        RenderJob job = make_render_job(spec);
-        job.overrides.threads = threads;
-        job.progress = progress.get();
-        if (options.resume) {
-            const Config config = resolve_config(job);
-            if (outputs_up_to_date(job, config)) {
-                rec.status = "skipped";
-                if (config.output.hdr) rec.outputs.push_back(config.output.hdr->string());
-                if (config.output.display) rec.outputs.push_back(config.output.display->string());
-            }
-        }
-        if (rec.status.empty()) {
+        if (!prepared.config) throw InputError("config", prepared.error);
+        Config& config = *prepared.config;
+        config.threads = threads;
+        prepared.job.progress = progress.get();
+        if (options.resume && outputs_up_to_date(prepared.job, config)) {
+            rec.status = "skipped";
+            if (config.output.hdr) rec.outputs.push_back(config.output.hdr->string());
+            if (config.output.display) rec.outputs.push_back(config.output.display->string());
+        } else {
             if (observer.started) observer.started(spec, progress);
-            JobResult result = run_render_job(job);
+            JobResult result = run_render_job(prepared.job, config);
             rec.status = "done";
             rec.inputs_hash = result.inputs_hash;
             rec.warnings = result.warnings;
@@ -90,15 +110,9 @@ JobRecord run_one(const BatchJobSpec& spec, std::size_t index, const BatchOption
     return rec;
 }
 
-/// Shaded samples of the job, or 0 when its config cannot be read (it will fail
-/// when it runs, and is cheap).
-double job_samples(const BatchJobSpec& spec) {
-    try {
-        const Config c = resolve_config(make_render_job(spec));
-        return double(c.width) * double(c.height) * double(c.samples);
-    } catch (const std::exception&) {
-        return 0.0;
-    }
+/// Shaded samples of the job (0 when its config could not be read: it fails at once).
+double job_samples(const PreparedJob& p) {
+    return p.config ? double(p.config->width) * double(p.config->height) * double(p.config->samples) : 0.0;
 }
 
 }  // namespace
@@ -108,11 +122,15 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
     const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
     const int threads = options.threads > 0 ? options.threads : hardware;
 
+    std::vector<PreparedJob> prepared;
+    prepared.reserve(mine.size());
+    for (std::size_t i : mine) prepared.push_back(prepare(batch.jobs[i], i));
+
     // Huge jobs one at a time on every thread; the rest side by side.
-    std::vector<std::size_t> big, small;
-    for (std::size_t i : mine) {
-        const bool side_by_side_ok = options.parallel_jobs == 0 ? job_samples(batch.jobs[i]) <= huge_job_samples : options.parallel_jobs > 1;
-        (side_by_side_ok ? small : big).push_back(i);
+    std::vector<PreparedJob*> big, small;
+    for (PreparedJob& p : prepared) {
+        const bool side_by_side_ok = options.parallel_jobs == 0 ? job_samples(p) <= huge_job_samples : options.parallel_jobs > 1;
+        (side_by_side_ok ? small : big).push_back(&p);
     }
     // Fewer jobs than threads: the spare threads go to the jobs' tiles.
     const int side_by_side = std::max(1, std::min<int>(options.parallel_jobs > 0 ? options.parallel_jobs : threads, int(small.size())));
@@ -129,9 +147,11 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
         std::lock_guard lock(report);
         if (observer.started) observer.started(job, std::move(progress));
     };
-    for (std::size_t i : big) finish(run_one(batch.jobs[i], i, options, threads, locked));
+    for (PreparedJob* p : big) finish(run_one(batch.jobs[p->index], *p, options, threads, locked));
     const int per_job = std::max(1, threads / side_by_side);
-    parallel_for(small.size(), side_by_side, [&](std::size_t k) { finish(run_one(batch.jobs[small[k]], small[k], options, per_job, locked)); });
+    parallel_for(small.size(), side_by_side, [&](std::size_t k) {
+        finish(run_one(batch.jobs[small[k]->index], *small[k], options, per_job, locked));
+    });
 
     BatchSummary summary;
     for (std::size_t i : mine) {

@@ -241,9 +241,10 @@ nlohmann::json pixel_config_json(const Config& config) {
     return j;
 }
 
-std::uint64_t file_fingerprint(const std::filesystem::path& path) {
+/// The fingerprint of a file's bytes, as the loader takes it; none when it cannot be read.
+std::optional<std::uint64_t> file_fingerprint(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw RuntimeFailure("resume", path.string() + ": cannot read it to hash the job's inputs");
+    if (!in) return std::nullopt;
     std::ostringstream bytes;
     bytes << in.rdbuf();
     const std::string s = bytes.str();
@@ -257,7 +258,7 @@ std::string hex(std::uint64_t v) {
 }
 
 /// The inputs hash and input list an output records (empty when it records none).
-std::pair<std::string, std::vector<std::string>> recorded_inputs(const std::filesystem::path& path) {
+std::pair<std::string, std::vector<std::string>> recorded_inputs_of(const std::filesystem::path& path) {
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) {
         OIIO::geterror();  // clear OIIO's message: a missing or unreadable output is just not up to date
@@ -275,10 +276,9 @@ std::pair<std::string, std::vector<std::string>> recorded_inputs(const std::file
 
 }  // namespace
 
-std::string job_inputs_hash(const Config& config, const std::filesystem::path& scene, const std::vector<std::string>& files) {
-    std::string record = std::string("shade ") + SHADE_VERSION + "\nconfig " + pixel_config_json(config).dump() + "\nscene " +
-                         hex(file_fingerprint(scene)) + "\n";
-    for (const std::string& f : files) record += "file " + f + " " + hex(file_fingerprint(scene.parent_path() / f)) + "\n";
+std::string job_inputs_hash(const Config& config, const std::vector<Scene::SourceFile>& files) {
+    std::string record = std::string("shade ") + SHADE_VERSION + "\nconfig " + pixel_config_json(config).dump() + "\n";
+    for (const Scene::SourceFile& f : files) record += "file " + f.path + " " + hex(f.fingerprint) + "\n";
     return hex(OIIO::farmhash::Fingerprint64(record.data(), record.size()));
 }
 
@@ -293,20 +293,24 @@ bool outputs_up_to_date(const RenderJob& job, const Config& config) {
     for (const auto& p : outputs) {
         const std::string ext = p.extension().string();
         if (ext != ".exr" && ext != ".png" && ext != ".EXR" && ext != ".PNG") continue;
-        const auto [hash, files] = recorded_inputs(p);
-        if (hash.empty()) return false;
-        try {
-            return hash == job_inputs_hash(config, job.scene, files);
-        } catch (const RuntimeFailure&) {
-            return false;  // a recorded input is gone: the scene changed
+        const auto [hash, names] = recorded_inputs_of(p);
+        if (hash.empty() || names.empty()) return false;
+        // The recorded files as they are now on disk (no scene load needed).
+        std::vector<Scene::SourceFile> files;
+        for (const std::string& name : names) {
+            const auto fingerprint = file_fingerprint(job.scene.parent_path() / name);
+            if (!fingerprint) return false;  // a recorded input is gone: the scene changed
+            files.push_back({name, *fingerprint});
         }
+        return hash == job_inputs_hash(config, files);
     }
     return false;
 }
 
-JobResult run_render_job(const RenderJob& job) {
+JobResult run_render_job(const RenderJob& job) { return run_render_job(job, resolve_config(job)); }
+
+JobResult run_render_job(const RenderJob& job, Config config) {
     const auto start = std::chrono::steady_clock::now();
-    Config config = resolve_config(job);
     default_outputs(job.scene, config.output);
     check_outputs(config.output);
 
@@ -321,8 +325,9 @@ JobResult run_render_job(const RenderJob& job) {
     RenderPlan plan = make_plan(scene, config);
     plan.aovs = !config.output.aovs.empty();
     plan.progress = job.progress;
-    result.inputs_hash = job_inputs_hash(config, job.scene, scene.files_read);
-    nlohmann::json inputs = scene.files_read;
+    result.inputs_hash = job_inputs_hash(config, scene.files_read);
+    nlohmann::json inputs = nlohmann::json::array();
+    for (const Scene::SourceFile& f : scene.files_read) inputs.push_back(f.path);
     result.warnings.insert(result.warnings.end(), plan.warnings.begin(), plan.warnings.end());
 
     // Refused before anything big is allocated, with what it would need.

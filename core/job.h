@@ -13,6 +13,7 @@
 #include "core/config.h"
 #include "core/image_io.h"
 #include "core/render.h"
+#include "core/scene.h"
 
 namespace shade {
 
@@ -87,10 +88,9 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
 
 /// A fingerprint of everything that decides a job's output bytes: the tool version,
 /// the effective config (less what cannot change a pixel: threads, the memory limit,
-/// the output paths), the scene file's bytes and the bytes of every file it read
-/// (`files`, relative to the scene's folder). 16 hex digits (farmhash Fingerprint64).
-/// Throws RuntimeFailure when a file cannot be read.
-std::string job_inputs_hash(const Config& config, const std::filesystem::path& scene, const std::vector<std::string>& files);
+/// the output paths) and the fingerprint of every file loading read (the scene file
+/// among them, see Scene::files_read). 16 hex digits (farmhash Fingerprint64).
+std::string job_inputs_hash(const Config& config, const std::vector<Scene::SourceFile>& files);
 
 /// Whether every output of the job exists and the first that can carry metadata
 /// (EXR, PNG) records the hash of the job's inputs as they are now. A job writing
@@ -100,5 +100,7 @@ bool outputs_up_to_date(const RenderJob& job, const Config& config);
 /// Runs the job. Every input is checked before the render starts, and outputs
 /// appear only when all of them were written. Throws InputError / RuntimeFailure.
 JobResult run_render_job(const RenderJob& job);
+/// The same with the config already resolved from the job (a batch resolves each once).
+JobResult run_render_job(const RenderJob& job, Config config);
 
 }  // namespace shade

@@ -95,8 +95,14 @@ struct Scene {
     int scene_count = 0;
     Bounds world_bounds;
     std::vector<std::string> warnings;  ///< what loading repaired or left out
-    /// The external files (buffers, images) loading read, relative to the scene's folder.
-    std::vector<std::string> files_read;
+    /// Every file loading read (the scene file itself, buffers, images), relative to
+    /// the scene's folder, with a fingerprint of the bytes read: what a render's
+    /// inputs hash is made of, without reading the files a second time.
+    struct SourceFile {
+        std::string path;
+        std::uint64_t fingerprint = 0;  ///< farmhash Fingerprint64
+    };
+    std::vector<SourceFile> files_read;
 
     std::size_t instanced_triangle_count() const;
     std::size_t instanced_vertex_count() const;

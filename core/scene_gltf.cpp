@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <OpenImageIO/hash.h>
 #include <tiny_gltf.h>
 
 #include "core/error.h"
@@ -617,7 +618,7 @@ private:
 struct Sandbox {
     std::filesystem::path root;
     std::string refused;  ///< the first URI refused, for the message
-    std::vector<std::string> read;  ///< what was read, relative to root
+    std::vector<Scene::SourceFile> read;  ///< what was read, relative to root
 };
 
 bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
@@ -647,7 +648,7 @@ bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std
         if (err) *err += "cannot read '" + path + "'\n";
         return false;
     }
-    sandbox->read.push_back(rel.generic_string());
+    sandbox->read.push_back({rel.generic_string(), OIIO::farmhash::Fingerprint64(reinterpret_cast<const char*>(out->data()), out->size())});
     return true;
 }
 
