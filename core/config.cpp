@@ -74,6 +74,14 @@ std::string child_path(const std::string& parent, const std::string& key) {
     return parent.empty() ? key : parent + "." + key;
 }
 
+/// Where the i-th key of a mapping stands, for a message about the key itself.
+ConfigNode key_node(const ConfigNode& map, std::size_t i) {
+    ConfigNode at;
+    at.where = map.key_where[i];
+    at.path = child_path(map.path, map.keys[i]);
+    return at;
+}
+
 /// No config is nested this deep; a deeper file is hostile, and refused before the
 /// recursion below could exhaust the stack.
 constexpr int max_depth = 64;
@@ -262,10 +270,7 @@ public:
                 const std::size_t d = edit_distance(key, k);
                 if (d < best) best = d, nearest = k;
             }
-            ConfigNode at;
-            at.where = n.key_where[i];
-            at.path = child_path(n.path, key);
-            fail_at(at, "unknown key '" + key + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+            fail_at(key_node(n, i), "unknown key '" + key + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
                             "; expected one of " + list);
         }
     }
@@ -714,6 +719,20 @@ Config parse_config(const std::string& text, const std::filesystem::path& name) 
 
 Config load_config(const std::filesystem::path& path) { return parse_config(read_file(path, "config file"), path); }
 
+namespace {
+
+bool is_variant_key(const std::string& key) {
+    return std::find_if(std::begin(variant_keys), std::end(variant_keys), [&](const char* k) { return key == k; }) != std::end(variant_keys);
+}
+
+std::string variant_key_list() {
+    std::string list;
+    for (const char* k : variant_keys) list += list.empty() ? k : std::string(", ") + k;
+    return list;
+}
+
+}  // namespace
+
 VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name) {
     const ConfigNode root = parse_tree(text, name);
     Fields f(root, {"variants", "baseline"});
@@ -732,16 +751,7 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
                 v.name = read_string(value);
                 continue;
             }
-            bool known = false;
-            for (const char* k : variant_keys) known |= key == k;
-            if (!known) {
-                std::string list_of;
-                for (const char* k : variant_keys) list_of += list_of.empty() ? k : std::string(", ") + k;
-                ConfigNode at;
-                at.where = item.key_where[i];
-                at.path = child_path(item.path, key);
-                fail_at(at, "unknown key '" + key + "'; expected name or a setting: " + list_of);
-            }
+            if (!is_variant_key(key)) fail_at(key_node(item, i), "unknown key '" + key + "'; expected name or a setting: " + variant_key_list());
             if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
             v.settings.emplace_back(key, value.text);
         }
@@ -767,25 +777,11 @@ VariantsFile load_variants(const std::filesystem::path& path) { return parse_var
 
 namespace {
 
-bool is_variant_key(const std::string& key) {
-    for (const char* k : variant_keys) {
-        if (key == k) return true;
-    }
-    return false;
-}
-
 /// A `set:` mapping of variant settings, appended to `out` (later ones win).
 void read_settings(const ConfigNode& n, std::vector<std::pair<std::string, std::string>>& out) {
     if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping of settings {shading: gouraud, ...}, got " + describe(n));
     for (std::size_t i = 0; i < n.keys.size(); ++i) {
-        if (!is_variant_key(n.keys[i])) {
-            std::string list_of;
-            for (const char* k : variant_keys) list_of += list_of.empty() ? k : std::string(", ") + k;
-            ConfigNode at;
-            at.where = n.key_where[i];
-            at.path = child_path(n.path, n.keys[i]);
-            fail_at(at, "unknown setting '" + n.keys[i] + "'; expected one of " + list_of);
-        }
+        if (!is_variant_key(n.keys[i])) fail_at(key_node(n, i), "unknown setting '" + n.keys[i] + "'; expected one of " + variant_key_list());
         const ConfigNode& value = n.values[i];
         if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
         out.emplace_back(n.keys[i], value.text);
@@ -830,6 +826,15 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
     if (!f["jobs"] && !f["product"]) fail_at(root, "expected 'jobs' (a list) and/or 'product' ({scenes, configs})");
 
     BatchFile out;
+    auto path_at = [&](const ConfigNode& n) { return (base / read_string(n)).lexically_normal(); };  // relative to the file
+    // A job's name unless the file gives one, and its outputs unless it names any.
+    auto default_name = [](const BatchJobSpec& job) {
+        return job.scene.stem().string() + (job.config ? "-" + job.config->stem().string() : std::string());
+    };
+    auto default_outputs = [&](BatchJobSpec& job) {
+        job.hdr = (output_dir / (job.name + ".exr")).lexically_normal();
+        job.display = (output_dir / (job.name + ".png")).lexically_normal();
+    };
     auto add = [&](BatchJobSpec job, const ConfigNode& at) {
         for (const BatchJobSpec& other : out.jobs) {
             if (other.name == job.name) fail_at(at, "two jobs are named '" + job.name + "' (the other at " + other.where + ")");
@@ -845,34 +850,30 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
             BatchJobSpec job;
             const ConfigNode* scene = j["scene"];
             if (!scene) fail_at(item, "a job needs a scene");
-            job.scene = (base / read_string(*scene)).lexically_normal();
-            if (auto* v = j["config"]) job.config = (base / read_string(*v)).lexically_normal();
-            job.name = j["name"] ? read_string(*j["name"])
-                                 : job.scene.stem().string() + (job.config ? "-" + job.config->stem().string() : std::string());
+            job.scene = path_at(*scene);
+            if (auto* v = j["config"]) job.config = path_at(*v);
+            job.name = j["name"] ? read_string(*j["name"]) : default_name(job);
             job.settings = common;
             if (auto* v = j["set"]) read_settings(*v, job.settings);
             const bool named = j["hdr"] || j["display"];
-            if (auto* v = j["hdr"]) job.hdr = (base / read_string(*v)).lexically_normal();
-            if (auto* v = j["display"]) job.display = (base / read_string(*v)).lexically_normal();
-            if (!named) {
-                job.hdr = (output_dir / (job.name + ".exr")).lexically_normal();
-                job.display = (output_dir / (job.name + ".png")).lexically_normal();
-            }
+            if (auto* v = j["hdr"]) job.hdr = path_at(*v);
+            if (auto* v = j["display"]) job.display = path_at(*v);
+            if (!named) default_outputs(job);
             add(std::move(job), item);
         }
     }
     if (auto* product = f["product"]) {
         Fields p(*product, {"scenes", "configs", "set"});
         if (!p["scenes"]) fail_at(*product, "a product needs scenes: [paths or globs]");
-        std::vector<std::filesystem::path> scenes, configs;
-        for (const std::string& pattern : read_string_list(*p["scenes"])) {
-            for (auto& path : expand_glob(*p["scenes"], base, pattern)) scenes.push_back(path);
-        }
-        if (auto* v = p["configs"]) {
-            for (const std::string& pattern : read_string_list(*v)) {
-                for (auto& path : expand_glob(*v, base, pattern)) configs.push_back(path);
+        auto files_of = [&](const ConfigNode& list) {  // every pattern's files, in order
+            std::vector<std::filesystem::path> files;
+            for (const std::string& pattern : read_string_list(list)) {
+                for (auto& path : expand_glob(list, base, pattern)) files.push_back(path);
             }
-        }
+            return files;
+        };
+        const std::vector<std::filesystem::path> scenes = files_of(*p["scenes"]);
+        const std::vector<std::filesystem::path> configs = p["configs"] ? files_of(*p["configs"]) : std::vector<std::filesystem::path>{};
         std::vector<std::pair<std::string, std::string>> settings = common;
         if (auto* v = p["set"]) read_settings(*v, settings);
         for (const auto& scene : scenes) {
@@ -881,10 +882,9 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
                 BatchJobSpec job;
                 job.scene = scene;
                 if (!configs.empty()) job.config = configs[c];
-                job.name = scene.stem().string() + (job.config ? "-" + job.config->stem().string() : std::string());
+                job.name = default_name(job);
                 job.settings = settings;
-                job.hdr = (output_dir / (job.name + ".exr")).lexically_normal();
-                job.display = (output_dir / (job.name + ".png")).lexically_normal();
+                default_outputs(job);
                 add(std::move(job), *product);
             }
         }
