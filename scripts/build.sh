@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Configures (once) and builds shade in build/ as a Release build with -j2.
+# Configures (once) and builds shade in build/ as a Release build with -j2: every
+# target, or only those named (bash scripts/build.sh shade shade_tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ ! -f build/CMakeCache.txt ]]; then
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 fi
-cmake --build build -j2
+cmake --build build -j2 ${1:+--target "$@"}
