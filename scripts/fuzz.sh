@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (ASan + UBSan) in build-fuzz/ and runs
+# Builds the libFuzzer targets with clang (ASan + UBSan) in build-san/ and runs
 # each from a copy of its seed corpus, either for SECONDS seconds with a random
 # seed, or (--runs N) for N inputs with seed 1: a fixed run that gives the same
 # verdict every time, which is what the test command uses.
@@ -14,11 +14,7 @@ else
   limit=(-max_total_time="${1:-60}")
   what="${1:-60}s"
 fi
-if [[ ! -f build-fuzz/CMakeCache.txt ]]; then
-  CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADE_FUZZ=ON \
-    -DSHADE_BUILD_TESTS=OFF -DSHADE_BUILD_BENCH=OFF > /dev/null
-fi
-cmake --build build-fuzz -j2 --target fuzz_gltf fuzz_config
+bash scripts/sanitize.sh --build-only  # the sanitized build, which has the fuzz targets
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 # Seeds: the bundled small models and the hostile corpus; the example configs.
@@ -39,8 +35,8 @@ for target in gltf config; do
   rc=0
   # A hostile count may ask for terabytes: the allocation must fail (bad_alloc, which the
   # loader answers with an input error), not abort the sanitizer.
-  ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 build-fuzz/bin/fuzz_$target "$work/$target" "${limit[@]}" -max_len=65536 \
-    -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix=build-fuzz/ > "$work/$target.log" 2>&1 || rc=$?
+  ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 build-san/bin/fuzz_$target "$work/$target" "${limit[@]}" -max_len=65536 \
+    -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix=build-san/ > "$work/$target.log" 2>&1 || rc=$?
   grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added|==.*ERROR|SUMMARY)" "$work/$target.log" || true
   echo "corpus: $(ls "$work/$target" | wc -l) inputs"
   if [[ $rc -ne 0 ]]; then

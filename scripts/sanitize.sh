@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer in
-# build-asan/ and runs it: any memory error or undefined behaviour fails a test.
-# Usage: bash scripts/sanitize.sh
+# Builds the test suite and the fuzz targets with clang, AddressSanitizer and
+# UndefinedBehaviorSanitizer in build-san/ and runs the suite: any memory error or
+# undefined behaviour fails a test. One sanitized build serves both, so the test
+# command compiles the code twice (release and sanitized), not three times.
+# Usage: bash scripts/sanitize.sh [--build-only]   (fuzz.sh builds through it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [[ ! -f build-asan/CMakeCache.txt ]]; then
-  # -O1 (set by SHADE_SANITIZE): sanitizer builds are for finding errors, and compile twice as fast.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DSHADE_SANITIZE=ON -DSHADE_BUILD_BENCH=OFF > /dev/null
+if [[ ! -f build-san/CMakeCache.txt ]]; then
+  # SHADE_FUZZ: -O1 with ASan + UBSan, and libFuzzer's coverage instrumentation (which
+  # the tests carry without harm); sanitizer builds are for finding errors.
+  CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADE_FUZZ=ON -DSHADE_BUILD_BENCH=OFF > /dev/null
 fi
-cmake --build build-asan -j2
-cd build-asan
+cmake --build build-san -j2
+[[ ${1:-} == --build-only ]] && exit 0
+cd build-san
 # Leaks are not checked: the image and colour libraries keep caches alive until exit.
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j2

@@ -40,7 +40,7 @@ add_test(NAME config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 # libosmesa6-dev is installed (scripts/setup.sh installs it). Not in sanitizer
 # builds: Mesa is not instrumented, and its JIT is not ours to check.
 pkg_check_modules(OSMesa IMPORTED_TARGET osmesa)
-if(OSMesa_FOUND AND NOT SHADE_SANITIZE)
+if(OSMesa_FOUND AND NOT SHADE_SANITIZE AND NOT SHADE_FUZZ)
   add_library(shade_mesa_peer STATIC peer/mesa_peer.cpp)
   target_include_directories(shade_mesa_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(shade_mesa_peer PUBLIC shade_core PkgConfig::OSMesa PRIVATE shade_warnings)
