@@ -8,4 +8,5 @@ shift || true
 mkdir -p out/batch
 seq 0 $((shards - 1)) | parallel "$@" --line-buffer \
   build/bin/shade batch examples/batch/jobs.yaml --resume --quiet --shard {}/"$shards" --log out/batch/log-{}.jsonl
-cat out/batch/log-*.jsonl | grep -c '"status":"failed"' && exit 1 || exit 0
+# Any failed job in any shard's log fails the whole run.
+if grep -q '"status":"failed"' out/batch/log-*.jsonl; then exit 1; fi
