@@ -516,7 +516,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
     Fields f(root, {"gl_compat", "image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "transparency",
-                    "output", "threads", "memory_limit_gib"});
+                    "output", "threads", "memory_limit_gib", "light_scale"});
     // Read first: it changes the defaults of the settings below (GL's infinite viewer
     // and provoking-vertex flat shading), which the config may still set explicitly.
     if (auto* v = f["gl_compat"]) c.gl_compat = read_bool(*v);
@@ -557,6 +557,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     }
     if (auto* v = f["output"]) read_output(*v, c);
     if (auto* v = f["threads"]) c.threads = read_int_in(*v, 0, 1024);
+    if (auto* v = f["light_scale"]) c.light_scale = read_number_in(*v, 0.0, 1e12, "≥ 0");
     if (auto* v = f["memory_limit_gib"]) c.memory_limit_gib = read_number_in(*v, 0.0, 1e6, "≥ 0 (0: 3/4 of the physical memory)");
     return c;
 }
@@ -647,6 +648,7 @@ nlohmann::json config_to_json(const Config& c) {
             {"ambient", vec_json(c.global_ambient)},
             {"lights", lights},
             {"scene_lights", to_string(c.scene_lights)},
+            {"light_scale", c.light_scale},
             {"materials", materials},
             {"fog", fog},
             {"transparency", {{"sort", to_string(c.transparency_sort)}, {"blend", to_string(c.blend)}}},
@@ -1016,12 +1018,13 @@ std::vector<std::string> apply_material_overrides(const Config& config, Scene& s
         for (Material& m : scene.materials) {
             if (m.name != name) continue;
             found = true;
-            if (o.ambient) m.ambient = *o.ambient;
-            if (o.diffuse) m.diffuse = *o.diffuse;
-            if (o.specular) m.specular = *o.specular;
-            if (o.emission) m.emission = *o.emission;
-            if (o.shininess) m.shininess = *o.shininess;
-            if (o.alpha) m.alpha = *o.alpha;
+            // A fixed parameter wins over what the glTF inputs and maps give (Material::at).
+            if (o.ambient) m.ambient = *o.ambient, m.fixed.ambient = true;
+            if (o.diffuse) m.diffuse = *o.diffuse, m.fixed.diffuse = true;
+            if (o.specular) m.specular = *o.specular, m.fixed.specular = true;
+            if (o.emission) m.emission = *o.emission, m.fixed.emission = true;
+            if (o.shininess) m.shininess = *o.shininess, m.fixed.shininess = true;
+            if (o.alpha) m.alpha = *o.alpha, m.fixed.alpha = true;
             if (o.double_sided) m.double_sided = *o.double_sided;
             if (o.shading) m.shading = *o.shading;
         }

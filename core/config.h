@@ -69,6 +69,9 @@ std::string aov_name_list();
 /// The compressions an EXR can be written with.
 bool valid_exr_compression(const std::string& name);
 
+/// The default of Config::light_scale (see docs/lighting.md, "Light units").
+inline constexpr double default_light_scale = 1.0 / 683.0 * 4.0 * 3.14159265358979323846;
+
 struct Config {
     std::filesystem::path source;  ///< the file read, empty for the built-in default
 
@@ -95,6 +98,9 @@ struct Config {
 
     std::vector<Light> lights;
     SceneLights scene_lights = SceneLights::automatic;
+    /// KHR_lights_punctual intensities (candela; lux for directional lights) times
+    /// this are the lights' linear colours (docs/lighting.md, "Light units").
+    double light_scale = default_light_scale;
 
     std::map<std::string, MaterialOverride> materials;
 

@@ -2,6 +2,7 @@
 // kernels of core/render_kernels.cpp. Internal to the renderer.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -35,15 +36,30 @@ struct VertexLight {
     LightingTerms<float> back;  ///< two-sided lighting
 };
 
+/// What a vertex carries for texture maps (normal, metallic-roughness, occlusion,
+/// emissive, ...): both uv sets and the world-space tangent frame. Kept apart from
+/// Varyings so a frame without maps neither carries nor first-touches it.
+struct MapVaryings {
+    glm::vec2 uv[2]{glm::vec2(0.0f), glm::vec2(0.0f)};  ///< TEXCOORD_0, TEXCOORD_1
+    glm::vec4 tangent{0.0f};  ///< world-space tangent; w the bitangent's sign (mirroring included)
+};
+
 Varyings lerp(const Varyings& a, const Varyings& b, float t);
 VertexLight lerp(const VertexLight& a, const VertexLight& b, float t);
+MapVaryings lerp(const MapVaryings& a, const MapVaryings& b, float t);
 
 /// One primitive of one instance: what its pixels need to know.
 struct Draw {
     const Primitive* primitive = nullptr;
     Material material;
     ShadingMode mode = ShadingMode::phong;  ///< the frame's, or the material's override
-    const Texture* texture = nullptr;
+    const Texture* texture = nullptr;  ///< the classic path's base-colour texture
+    /// Evaluated per point through Material::at (maps, transforms, metals): frame.maps
+    /// holds its vertices' uv sets and tangents. Vertex-lit modes light its vertices
+    /// with a unit material and apply the material per pixel.
+    bool mapped = false;
+    std::array<const Texture*, map_slot_count> maps{};  ///< per MapSlot; null: empty (white)
+    bool normal_mapped = false;  ///< the normal map perturbs the per-pixel normal
     bool two_sided = false;  ///< back faces lit with the negated normal
     bool mirrored = false;   ///< negative determinant: the winding flips
     glm::mat4 world_from_object{1.0f};
@@ -62,6 +78,7 @@ struct Frame {
     std::vector<Draw> draws;
     std::vector<Varyings> varyings;
     std::vector<VertexLight> lights;  ///< one per varyings entry when a draw is lit per vertex, else empty
+    std::vector<MapVaryings> maps;    ///< one per varyings entry when a draw is mapped, else empty
     std::vector<glm::dvec4> clip;
     std::vector<Face> faces;
     std::vector<ScreenTriangle> triangles;

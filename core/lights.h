@@ -39,6 +39,10 @@ struct Light {
     float inner_cone = 0.0f;         ///< radians, smooth_cone
     float outer_cone = 0.7853982f;   ///< radians, smooth_cone
 
+    /// A KHR_lights_punctual light: its colours carry the file's intensity in candela
+    /// (lux for directional), which the plan converts by its light scale.
+    bool photometric = false;
+
     bool positional() const { return type != LightType::directional; }
 };
 

@@ -65,6 +65,56 @@ void check_gl_compat(const Scene& scene, const Config& config) {
     }
 }
 
+/// The plan's part of "what the scene uses and the render leaves out".
+void ignore(RenderPlan& plan, const std::string& feature, const std::string& where, const std::string& consequence) {
+    for (const Scene::Ignored& i : plan.ignored) {
+        if (i.feature == feature && i.where == where) return;
+    }
+    plan.ignored.push_back({feature, where});
+    plan.warnings.push_back(where + ": " + feature + " is not used (" + consequence + ")");
+}
+
+/// Which maps a material's points are evaluated with, and which of them this
+/// render cannot use.
+void plan_maps(const Material& m, const Config& config, RenderPlan& plan) {
+    if (!m.gltf) return;
+    const std::string where = "material '" + m.name + "'";
+    if (config.gl_compat) {
+        for (int s = 0; s < map_slot_count; ++s) {
+            if (MapSlot(s) != MapSlot::base_color && m.has_map(MapSlot(s))) {
+                ignore(plan, std::string(to_string(MapSlot(s))) + " map", where, "gl_compat: fixed-function GL 2.1 has the base-colour texture only");
+            }
+        }
+        return;
+    }
+    if (!m.needs_maps()) return;
+    for (int s = 0; s < map_slot_count; ++s) plan.features.maps[std::size_t(s)] |= m.has_map(MapSlot(s));
+    const ShadingMode mode = m.shading.value_or(config.shading);
+    if (mode != ShadingMode::phong) {
+        const std::string why = std::string("shading ") + to_string(mode) + " lights vertices; per-pixel (phong) shading uses it";
+        if (m.has_map(MapSlot::normal)) ignore(plan, "normal map", where, why + " (shaded with the interpolated normal)");
+        if (m.has_map(MapSlot::metallic_roughness) || m.has_map(MapSlot::specular_glossiness)) {
+            ignore(plan, "per-point exponent of the roughness map", where, why + " (the vertices take the factors' exponent; colours still vary per pixel)");
+        }
+    }
+}
+
+/// A slot reading a uv set the primitive lacks is left empty.
+void check_uv_sets(const Primitive& prim, const Scene& scene, RenderPlan& plan) {
+    if (prim.material < 0) return;
+    const Material& m = scene.materials[std::size_t(prim.material)];
+    if (!m.gltf || (!m.needs_maps() && m.base_color_texture < 0)) return;
+    for (int s = 0; s < map_slot_count; ++s) {
+        const TextureSlot& slot = m.gltf->maps[std::size_t(s)];
+        if (!slot.used()) continue;
+        const auto& uv = slot.texcoord == 1 ? prim.texcoords1 : prim.texcoords;
+        if (uv.empty()) {
+            ignore(plan, std::string(to_string(MapSlot(s))) + " map", "primitive '" + prim.name + "' (material '" + m.name + "')",
+                   "it reads TEXCOORD_" + std::to_string(slot.texcoord) + ", which the primitive lacks");
+        }
+    }
+}
+
 }  // namespace
 
 RenderPlan make_plan(const Scene& scene, const Config& config) {
@@ -114,6 +164,13 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         plan.lights.push_back(headlight(plan.view));
         plan.light_source = "default headlight";
     }
+    // The file's lights are photometric: the scale makes them the model's linear colours.
+    plan.light_scale = config.light_scale;
+    for (Light& l : plan.lights) {
+        if (!l.photometric) continue;
+        l.diffuse *= float(config.light_scale);
+        l.specular *= float(config.light_scale);
+    }
     if (config.gl_compat) {
         for (Light& l : plan.lights) l = to_gl_light(l, plan.warnings);
     }
@@ -143,8 +200,14 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         light_specular |= glm::any(glm::greaterThan(l.specular, glm::vec3(0.0f)));
     }
     bool material_specular = false;
+    plan.ignored = scene.ignored;
+    std::vector<bool> maps_checked(scene.materials.size(), false);
     auto visit_material = [&](int index) {
         const Material m = index >= 0 ? scene.materials[std::size_t(index)] : Material{};
+        if (index >= 0 && !maps_checked[std::size_t(index)]) {
+            maps_checked[std::size_t(index)] = true;
+            plan_maps(m, config, plan);
+        }
         if (config.gl_compat && m.shininess > gl_max_exponent) {
             const std::string warning = "gl_compat: material '" + m.name + "': shininess clamped to GL's 128";
             if (std::find(plan.warnings.begin(), plan.warnings.end(), warning) == plan.warnings.end()) plan.warnings.push_back(warning);
@@ -161,6 +224,7 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
             const Primitive& prim = scene.primitives[std::size_t(p)];
             visit_material(prim.material);
             f.vertex_colors |= !prim.colors.empty();
+            check_uv_sets(prim, scene, plan);
         }
     }
     f.specular = light_specular && material_specular && config.specular != SpecularModel::none;
@@ -171,12 +235,17 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
 }
 
 nlohmann::json features_json(const Features& f) {
+    nlohmann::json maps = nlohmann::json::array();
+    for (int s = 0; s < map_slot_count; ++s) {
+        if (f.maps[std::size_t(s)]) maps.push_back(to_string(MapSlot(s)));
+    }
     return {{"directional_lights", f.directional_lights}, {"point_lights", f.point_lights},
             {"spot_lights", f.spot_lights},               {"specular", f.specular},
             {"textures", f.textures},                     {"vertex_colors", f.vertex_colors},
             {"emission", f.emission},                     {"two_sided", f.two_sided},
             {"local_viewer", f.local_viewer},             {"fog", f.fog},
-            {"alpha_mask", f.alpha_mask},                 {"transparency", f.transparency}};
+            {"alpha_mask", f.alpha_mask},                 {"transparency", f.transparency},
+            {"maps", maps}};
 }
 
 }  // namespace shade

@@ -3,6 +3,7 @@
 // features the scene actually needs (what the renderer models, and reports).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@ struct Features {
     bool fog = false;
     bool alpha_mask = false;    ///< some drawn material is alphaMode MASK
     bool transparency = false;  ///< some drawn material is alphaMode BLEND
+    std::array<bool, map_slot_count> maps{};  ///< per MapSlot: some drawn material samples it per point
 };
 
 /// Tiles shaded so far, for a progress display polling from another thread.
@@ -61,7 +63,11 @@ struct RenderPlan {
     Features features;
     int threads = 1;
     RenderProgress* progress = nullptr;  ///< when set, counts the tiles shaded
+    double light_scale = 1.0;   ///< applied to the file's photometric lights
     std::vector<std::string> warnings;
+    /// What the scene uses and this render leaves out (the scene's own list, then
+    /// the plan's: normal maps in per-vertex modes, maps under gl_compat, ...).
+    std::vector<Scene::Ignored> ignored;
 };
 
 /// Decides the plan. Throws InputError for choices the scene cannot satisfy.

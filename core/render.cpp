@@ -36,6 +36,16 @@ SurfaceMaterial<float> surface_material(const Material& m, const glm::vec3& modu
     return s;
 }
 
+/// A mapped draw's vertices are lit with a unit material: each term is then the
+/// lights' sum, which the pixel multiplies by the material the maps give there
+/// (exact for every colour; the exponent is the material's factors').
+SurfaceMaterial<float> unit_material(const Material& m) {
+    SurfaceMaterial<float> s;
+    s.ambient = s.diffuse = s.specular = glm::vec3(1.0f);
+    s.shininess = m.shininess;
+    return s;
+}
+
 /// Fixed-function GL's lit vertex colour: the terms summed and clamped to [0, 1]
 /// (GL_CLAMP_VERTEX_COLOR) as one colour (GL_SINGLE_COLOR, the default), kept in the
 /// diffuse slot so that the texture modulates all of it, as GL_MODULATE does.
@@ -92,9 +102,12 @@ private:
                 d.material = d.primitive->material >= 0 ? scene_.materials[std::size_t(d.primitive->material)] : Material{};
                 d.mode = d.material.shading.value_or(plan_.shading);
                 if (plan_.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
-                if (d.material.base_color_texture >= 0 && !d.primitive->texcoords.empty()) {
+                const auto& base_uv = d.material.base_color_texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
+                if (d.material.base_color_texture >= 0 && !base_uv.empty()) {
                     d.texture = &scene_.textures[std::size_t(d.material.base_color_texture)];
                 }
+                // gl_compat: fixed-function GL has the base texture only (the plan warns).
+                if (!plan_.gl_compat && d.material.needs_maps()) set_maps(d);
                 // glTF: double-sided materials are not culled and are lit on both sides.
                 d.two_sided = plan_.two_sided || d.material.double_sided;
                 d.world_from_object = inst.world_from_object;
@@ -109,6 +122,21 @@ private:
             }
         }
         if (vertex_lit_) frame_.lights.resize(frame_.varyings.size());
+        if (mapped_) frame_.maps.resize(frame_.varyings.size());
+    }
+
+    /// The textures of a mapped draw's slots; a slot whose uv set the primitive lacks
+    /// stays empty (the plan warns).
+    void set_maps(Draw& d) {
+        const GltfMaterialInputs& in = *d.material.gltf;
+        for (int s = 0; s < map_slot_count; ++s) {
+            const TextureSlot& slot = in.maps[std::size_t(s)];
+            const auto& uv = slot.texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
+            if (slot.used() && !uv.empty()) d.maps[std::size_t(s)] = &scene_.textures[std::size_t(slot.texture)];
+        }
+        d.mapped = true;
+        d.normal_mapped = d.maps[std::size_t(MapSlot::normal)] && d.mode == ShadingMode::phong && !d.primitive->tangents.empty();
+        mapped_ = true;
     }
 
     /// Gouraud, and GL's flat shading (the provoking vertex's lighting), light vertices.
@@ -148,9 +176,20 @@ private:
                 const glm::vec4 world = d.world_from_object * glm::vec4(prim.positions[i], 1.0f);
                 v.world = glm::vec3(world);
                 v.normal = safe_normalize(d.normal_matrix * prim.normals[i]);
-                if (!prim.texcoords.empty()) v.uv = prim.texcoords[i];
+                const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
+                if (!base_uv.empty()) v.uv = base_uv[i];
                 if (!prim.colors.empty()) v.color = prim.colors[i];
                 frame_.clip[d.first_vertex + i] = clip_from_world_ * glm::dvec4(world);
+                if (d.mapped) {
+                    MapVaryings& m = frame_.maps[d.first_vertex + i];
+                    if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
+                    if (!prim.texcoords1.empty()) m.uv[1] = prim.texcoords1[i];
+                    if (d.normal_mapped) {
+                        // A mirroring transform flips the bitangent (b = w·n × t).
+                        const glm::vec4 t = prim.tangents[i];
+                        m.tangent = glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)), (d.mirrored ? -t.w : t.w));
+                    }
+                }
                 // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
                 // fogs per pixel. gl_compat does as Mesa: it interpolates the fog
                 // coordinate instead, and the pixel kernel computes the factor from it.
@@ -159,7 +198,7 @@ private:
                                             : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
                 }
                 if (!lit) continue;
-                const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(v.color));
+                const SurfaceMaterial<float> m = d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
                 VertexLight& l = frame_.lights[d.first_vertex + i];
                 l.front = vertex_light(v.world, v.normal, m);
                 if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
@@ -181,7 +220,7 @@ private:
         if (d.mirrored) normal = -normal;
         const glm::vec4 colour = (a.color + b.color + c.color) / 3.0f;
         const glm::vec3 centroid = (a.world + b.world + c.world) / 3.0f;
-        const SurfaceMaterial<float> m = surface_material(d.material, glm::vec3(colour));
+        const SurfaceMaterial<float> m = d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(colour));
         f.lit = vertex_light(centroid, normal, m);
         if (d.two_sided) f.lit_back = vertex_light(centroid, -normal, m);
         return f;
@@ -198,6 +237,7 @@ private:
         std::vector<float> keys;
         std::vector<Varyings> clipped;
         std::vector<VertexLight> clipped_lights;  ///< when the frame lights vertices
+        std::vector<MapVaryings> clipped_maps;    ///< when the frame has mapped draws
         std::vector<Face> faces;
 
         std::uint64_t in = 0, culled = 0, clip_count = 0;
@@ -216,11 +256,13 @@ private:
         std::vector<float> keys;
         std::vector<Varyings> clipped;
         std::vector<VertexLight> clipped_lights;
+        std::vector<MapVaryings> clipped_maps;
         std::vector<Face> faces;
         const auto vertex = [&](std::uint32_t i) -> const Varyings& { return i < base ? frame_.varyings[i] : clipped[i - base]; };
         const auto vertex_light_of = [&](std::uint32_t i) -> const VertexLight& {
             return i < base ? frame_.lights[i] : clipped_lights[i - base];
         };
+        const auto map_varyings_of = [&](std::uint32_t i) -> const MapVaryings& { return i < base ? frame_.maps[i] : clipped_maps[i - base]; };
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
             std::uint32_t i0 = d.first_vertex + prim.indices[t];
@@ -260,6 +302,7 @@ private:
                 poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double k) {
                     clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
                     if (vertex_lit_) clipped_lights.push_back(lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
+                    if (mapped_) clipped_maps.push_back(lerp(map_varyings_of(a.attributes), map_varyings_of(b.attributes), float(k)));
                     return ClipVertex{glm::mix(a.clip, b.clip, k), base + std::uint32_t(clipped.size() - 1)};
                 });
                 for (std::size_t k = 1; k + 1 < poly.size(); ++k) drawn |= emit(poly[0], poly[k], poly[k + 1]);  // the polygon's fan
@@ -270,6 +313,7 @@ private:
         s.keys = std::move(keys);
         s.clipped = std::move(clipped);
         s.clipped_lights = std::move(clipped_lights);
+        s.clipped_maps = std::move(clipped_maps);
         s.faces = std::move(faces);
         s.in = s.end - s.begin;
         s.culled = culled;
@@ -320,11 +364,13 @@ private:
         sort_keys_.reserve(frame_.triangles.size());
         frame_.varyings.reserve(base + clipped);
         if (vertex_lit_) frame_.lights.reserve(base + clipped);
+        if (mapped_) frame_.maps.reserve(base + clipped);
         frame_.faces.reserve(faces);
         for (SetupSpan& span : spans) {
             sort_keys_.insert(sort_keys_.end(), span.keys.begin(), span.keys.end());
             frame_.varyings.insert(frame_.varyings.end(), span.clipped.begin(), span.clipped.end());
             frame_.lights.insert(frame_.lights.end(), span.clipped_lights.begin(), span.clipped_lights.end());
+            frame_.maps.insert(frame_.maps.end(), span.clipped_maps.begin(), span.clipped_maps.end());
             frame_.faces.insert(frame_.faces.end(), span.faces.begin(), span.faces.end());
             stats.triangles_in += span.in;
             stats.triangles_culled += span.culled;
@@ -498,6 +544,7 @@ private:
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
     std::uint32_t first_transparent_ = 0;
     bool vertex_lit_ = false;  ///< some draw lights its vertices: frame_.lights is filled
+    bool mapped_ = false;      ///< some draw is mapped: frame_.maps is filled
     bool has_transparency_ = false;
 };
 
@@ -514,7 +561,7 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     }
     std::uint64_t bytes = pixels * sizeof(glm::vec4);                         // the framebuffer
     if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
-    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(glm::dvec4)) * 3 / 2;  // vertices (lit or not), and clipping's new ones
+    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(glm::dvec4)) * 3 / 2;  // vertices (lit or not), and clipping's new ones
     bytes += triangles * (sizeof(ScreenTriangle) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
     bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) * (sizeof(double) + sizeof(std::int32_t));
     bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions
@@ -532,7 +579,13 @@ RenderResult render(const Scene& scene, const RenderPlan& plan) {
 
 nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
     nlohmann::json lights = nlohmann::json::array();
-    for (const Light& l : plan.lights) lights.push_back({{"name", l.name}, {"type", to_string(l.type)}});
+    for (const Light& l : plan.lights) {
+        nlohmann::json light = {{"name", l.name}, {"type", to_string(l.type)}, {"diffuse", {l.diffuse.r, l.diffuse.g, l.diffuse.b}}};
+        if (l.photometric) light["units"] = l.type == LightType::directional ? "lux × light_scale" : "candela × light_scale";
+        lights.push_back(light);
+    }
+    nlohmann::json ignored = nlohmann::json::array();
+    for (const Scene::Ignored& i : plan.ignored) ignored.push_back({{"feature", i.feature}, {"where", i.where}});
     return {
         {"image", {{"width", plan.width}, {"height", plan.height}, {"samples", plan.samples}}},
         {"camera", plan.view.source},
@@ -542,6 +595,8 @@ nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
         {"transparency", {{"sort", to_string(plan.transparency_sort)}, {"blend", to_string(plan.blend)}}},
         {"lights", lights},
         {"light_source", plan.light_source},
+        {"light_scale", plan.light_scale},
+        {"ignored", ignored},
         {"features", features_json(plan.features)},
         {"kernel", s.kernel},
         {"threads", plan.threads},

@@ -9,6 +9,7 @@
 #include "core/fog.h"
 #include "core/frame.h"
 #include "core/shading.h"
+#include "core/surface_maps.h"
 
 namespace shade {
 
@@ -41,12 +42,22 @@ Varyings lerp(const Varyings& a, const Varyings& b, float t) {
 
 VertexLight lerp(const VertexLight& a, const VertexLight& b, float t) { return {mix(a.front, b.front, t), mix(a.back, b.back, t)}; }
 
+MapVaryings lerp(const MapVaryings& a, const MapVaryings& b, float t) {
+    MapVaryings r;
+    r.uv[0] = glm::mix(a.uv[0], b.uv[0], t);
+    r.uv[1] = glm::mix(a.uv[1], b.uv[1], t);
+    r.tangent = glm::vec4(glm::mix(glm::vec3(a.tangent), glm::vec3(b.tangent), t), a.tangent.w);
+    return r;
+}
+
 namespace {
 
 constexpr int dynamic = -1;
 
-/// Inputs that modulate the material: bit 0 a base-colour texture, bit 1 vertex colours.
-constexpr int input_texture = 1, input_vertex_color = 2;
+/// Inputs that modulate the material: bit 0 a base-colour texture, bit 1 vertex
+/// colours, bit 2 texture maps evaluated per point (normal, metallic-roughness,
+/// occlusion, emissive, transforms, ...: a frame with any mapped draw).
+constexpr int input_texture = 1, input_vertex_color = 2, input_maps = 4;
 
 template <typename T>
 Vec3<T> safe_normalize(const Vec3<T>& v) {
@@ -190,6 +201,40 @@ struct Kernel {
         else return (Inputs & input_vertex_color) && !d.primitive->colors.empty();
     }
 
+    static bool mapped(const Draw& d) {
+        if constexpr (Inputs == dynamic) return d.mapped;
+        else return (Inputs & input_maps) && d.mapped;
+    }
+
+    /// A mapped draw's material at the sample: every slot sampled, then the mapping
+    /// (Material::at), with vertex colours modulating ambient and diffuse.
+    static ClassicMaterial mapped_material(const Frame& frame, const Draw& d, const ScreenTriangle& t, const glm::vec3& w,
+                                           double px, double py, MapTexels& texels) {
+        const MapVaryings& a = frame.maps[t.attributes[0]];
+        const MapVaryings& b = frame.maps[t.attributes[1]];
+        const MapVaryings& c = frame.maps[t.attributes[2]];
+        const glm::vec3 wx = perspective_weights(t, screen_weights(t, px + 1.0, py));
+        const glm::vec3 wy = perspective_weights(t, screen_weights(t, px, py + 1.0));
+        UvAtPoint sets[2];
+        for (int k = 0; k < 2; ++k) {
+            sets[k].uv = interpolate<float>(w, a.uv[k], b.uv[k], c.uv[k]);
+            sets[k].dx = interpolate<float>(wx, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
+            sets[k].dy = interpolate<float>(wy, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
+        }
+        texels = sample_maps(d, sets);
+        ClassicMaterial m = d.material.at(texels);
+        if (vertex_colored(d)) {
+            const Varyings& va = frame.varyings[t.attributes[0]];
+            const Varyings& vb = frame.varyings[t.attributes[1]];
+            const Varyings& vc = frame.varyings[t.attributes[2]];
+            const glm::vec4 colour = interpolate<float>(w, va.color, vb.color, vc.color);
+            m.ambient *= glm::vec3(colour);
+            m.diffuse *= glm::vec3(colour);
+            m.alpha *= colour.a;
+        }
+        return m;
+    }
+
     static Sample shade_sample(const Frame& frame, const Options& options, const ScreenTriangle& t, double px, double py) {
         const RenderPlan& plan = *frame.plan;
         const Draw& d = frame.draws[t.draw];
@@ -206,8 +251,14 @@ struct Kernel {
             out.depth = glm::dot(p - plan.view.eye, plan.view.forward);
         }
 
+        // The classic path's base texture, or a mapped draw's every slot.
         glm::vec4 texel4(1.0f);
-        if (textured(d)) {
+        ClassicMaterial mapped_at;
+        MapTexels texels;
+        const bool is_mapped = mapped(d);
+        if (is_mapped) {
+            mapped_at = mapped_material(frame, d, t, glm::vec3(w), px, py, texels);
+        } else if (textured(d)) {
             const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
             // The uv one pixel right and one down, on the triangle's plane, give the
             // screen-space derivatives that choose the mip level.
@@ -218,13 +269,30 @@ struct Kernel {
         const glm::vec3 texel(texel4);
         if constexpr (Blend) {
             if (d.material.alpha_mode == AlphaMode::blend) {
-                out.alpha = d.material.alpha * texel4.a;
-                if (vertex_colored(d)) out.alpha *= interpolate<float>(w, a.color.a, b.color.a, c.color.a);
+                if (is_mapped) {
+                    out.alpha = mapped_at.alpha;
+                } else {
+                    out.alpha = d.material.alpha * texel4.a;
+                    if (vertex_colored(d)) out.alpha *= interpolate<float>(w, a.color.a, b.color.a, c.color.a);
+                }
             }
         }
 
-        // Vertex colours are already inside the per-vertex and per-face lighting;
-        // there only the texture is left to modulate ambient and diffuse.
+        // Vertex colours are already inside the per-vertex and per-face lighting of
+        // classic draws; there only the texture is left to modulate ambient and
+        // diffuse. Mapped draws were lit with a unit material: the whole material
+        // multiplies each term here.
+        const auto apply_material = [&](Sample& s) {
+            if (is_mapped) {
+                s.terms.emission = mapped_at.emission;
+                s.terms.ambient *= mapped_at.ambient;
+                s.terms.diffuse *= mapped_at.diffuse;
+                s.terms.specular *= mapped_at.specular;
+            } else {
+                s.terms.ambient *= texel;
+                s.terms.diffuse *= texel;
+            }
+        };
         switch (mode(d)) {
             case ShadingMode::gouraud:
             {
@@ -233,15 +301,13 @@ struct Kernel {
                 const VertexLight& lc = frame.lights[t.attributes[2]];
                 out.terms = back ? interpolate_terms(w, la.back, lb.back, lc.back) : interpolate_terms(w, la.front, lb.front, lc.front);
             }
-                out.terms.ambient *= texel;
-                out.terms.diffuse *= texel;
+                apply_material(out);
                 if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
                 return finish(plan, out);
             case ShadingMode::flat: {
                 const Face& f = frame.faces[t.face];
                 out.terms = back ? f.lit_back : f.lit;
-                out.terms.ambient *= texel;
-                out.terms.diffuse *= texel;
+                apply_material(out);
                 if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
                 return finish(plan, out);
             }
@@ -249,15 +315,29 @@ struct Kernel {
             default: {
                 const Vec3<T> p = interpolate<T>(w, Vec3<T>(a.world), Vec3<T>(b.world), Vec3<T>(c.world));
                 Vec3<T> n = safe_normalize(interpolate<T>(w, Vec3<T>(a.normal), Vec3<T>(b.normal), Vec3<T>(c.normal)));
-                if (back) n = -n;
-                glm::vec3 modulate = texel;
-                if (vertex_colored(d)) modulate *= glm::vec3(interpolate<float>(w, a.color, b.color, c.color));
                 SurfaceMaterial<T> m;
-                m.ambient = Vec3<T>(d.material.ambient * modulate);
-                m.diffuse = Vec3<T>(d.material.diffuse * modulate);
-                m.specular = Vec3<T>(d.material.specular);
-                m.emission = Vec3<T>(d.material.emission);
-                m.shininess = T(d.material.shininess);
+                if (is_mapped) {
+                    if (d.normal_mapped) {
+                        const glm::vec4 tangent = interpolate<float>(glm::vec3(w), frame.maps[t.attributes[0]].tangent,
+                                                                     frame.maps[t.attributes[1]].tangent, frame.maps[t.attributes[2]].tangent);
+                        n = perturb_normal(n, tangent, texels[MapSlot::normal], d.material.gltf->normal_scale);
+                        if constexpr (Aovs) out.normal = back ? -glm::vec3(n) : glm::vec3(n);
+                    }
+                    m.ambient = Vec3<T>(mapped_at.ambient);
+                    m.diffuse = Vec3<T>(mapped_at.diffuse);
+                    m.specular = Vec3<T>(mapped_at.specular);
+                    m.emission = Vec3<T>(mapped_at.emission);
+                    m.shininess = T(mapped_at.shininess);
+                } else {
+                    glm::vec3 modulate = texel;
+                    if (vertex_colored(d)) modulate *= glm::vec3(interpolate<float>(w, a.color, b.color, c.color));
+                    m.ambient = Vec3<T>(d.material.ambient * modulate);
+                    m.diffuse = Vec3<T>(d.material.diffuse * modulate);
+                    m.specular = Vec3<T>(d.material.specular);
+                    m.emission = Vec3<T>(d.material.emission);
+                    m.shininess = T(d.material.shininess);
+                }
+                if (back) n = -n;
                 const LightingTerms<T> terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
                 out.terms = {glm::vec3(terms.emission), glm::vec3(terms.ambient), glm::vec3(terms.diffuse), glm::vec3(terms.specular)};
                 if (Fog && plan.fog.mode != FogMode::none) {
@@ -380,6 +460,7 @@ PixelKernel variant() {
     }
     if (Inputs & input_texture) name += "_tex";
     if (Inputs & input_vertex_color) name += "_vcol";
+    if (Inputs & input_maps) name += "_maps";
     if (Fog) name += "_fog";
     return {&Kernel<float, Mode, Model, Local, Inputs, Fog>::shade_tile, name};
 }
@@ -404,12 +485,18 @@ PixelKernel phong_variant(SpecularModel model, bool local, bool fog) {
     return fog ? phong_variant<Inputs, true>(model, local) : phong_variant<Inputs, false>(model, local);
 }
 
-template <int Mode>
-PixelKernel vertex_lit_variant(bool textured, bool fog) {
+template <int Mode, bool Fog>
+PixelKernel vertex_lit_variant(bool textured, bool mapped) {
     // Flat and Gouraud pixels only interpolate or look up colours; the specular
-    // model and viewer live in the vertex and face lighting.
-    if (fog) return textured ? variant<Mode, 4, 0, input_texture, true>() : variant<Mode, 4, 0, 0, true>();
-    return textured ? variant<Mode, 4, 0, input_texture, false>() : variant<Mode, 4, 0, 0, false>();
+    // model and viewer live in the vertex and face lighting. Mapped frames read
+    // vertex colours at the pixel (their vertices are lit with a unit material).
+    if (mapped) return variant<Mode, 4, 0, input_texture | input_vertex_color | input_maps, Fog>();
+    return textured ? variant<Mode, 4, 0, input_texture, Fog>() : variant<Mode, 4, 0, 0, Fog>();
+}
+
+template <int Mode>
+PixelKernel vertex_lit_variant(bool textured, bool mapped, bool fog) {
+    return fog ? vertex_lit_variant<Mode, true>(textured, mapped) : vertex_lit_variant<Mode, false>(textured, mapped);
 }
 
 }  // namespace
@@ -420,6 +507,25 @@ float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, doub
     const Varyings& b = frame.varyings[t.attributes[1]];
     const Varyings& c = frame.varyings[t.attributes[2]];
     const glm::vec3 w = perspective_weights(t, screen_weights(t, px, py));
+    if (d.mapped) {
+        // Only the base colour carries alpha.
+        const MapVaryings& ma = frame.maps[t.attributes[0]];
+        const MapVaryings& mb = frame.maps[t.attributes[1]];
+        const MapVaryings& mc = frame.maps[t.attributes[2]];
+        MapTexels texels;
+        if (d.maps[std::size_t(MapSlot::base_color)]) {
+            const TextureSlot& slot = d.material.gltf->map(MapSlot::base_color);
+            const int k = slot.texcoord;
+            UvAtPoint sets[2];
+            sets[k].uv = interpolate<float>(w, ma.uv[k], mb.uv[k], mc.uv[k]);
+            sets[k].dx = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), ma.uv[k], mb.uv[k], mc.uv[k]) - sets[k].uv;
+            sets[k].dy = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), ma.uv[k], mb.uv[k], mc.uv[k]) - sets[k].uv;
+            texels = sample_maps(d, sets, int(MapSlot::base_color));
+        }
+        float alpha = d.material.at(texels).alpha;
+        if (!d.primitive->colors.empty()) alpha *= interpolate<float>(w, a.color.a, b.color.a, c.color.a);
+        return alpha;
+    }
     float alpha = d.material.alpha;
     if (d.texture) {
         const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
@@ -441,11 +547,12 @@ PixelKernel select_kernel(const Frame& frame, bool aovs) {
     // generic kernel rather than doubling the number of specialised variants.
     if (aovs) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile, "generic_aov"};
     if (plan.features.transparency) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, "generic_blend"};
-    bool uniform = true, textured = false, vertex_colored = false;
+    bool uniform = true, textured = false, vertex_colored = false, mapped = false;
     for (const Draw& d : frame.draws) {
         uniform &= d.mode == frame.draws.front().mode;
         textured |= d.texture != nullptr;
         vertex_colored |= !d.primitive->colors.empty();
+        mapped |= d.mapped;
     }
     if (plan.kernel == KernelChoice::generic || !uniform) {
         return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, uniform ? "generic" : "generic_mixed_modes"};
@@ -453,14 +560,18 @@ PixelKernel select_kernel(const Frame& frame, bool aovs) {
     const ShadingMode mode = frame.draws.empty() ? plan.shading : frame.draws.front().mode;
     const bool fog = plan.fog.mode != FogMode::none;
     switch (mode) {
-        case ShadingMode::flat: return vertex_lit_variant<int(ShadingMode::flat)>(textured, fog);
-        case ShadingMode::gouraud: return vertex_lit_variant<int(ShadingMode::gouraud)>(textured, fog);
+        case ShadingMode::flat: return vertex_lit_variant<int(ShadingMode::flat)>(textured, mapped, fog);
+        case ShadingMode::gouraud: return vertex_lit_variant<int(ShadingMode::gouraud)>(textured, mapped, fog);
         case ShadingMode::phong:
         default: {
             const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
             const bool local = plan.params.local_viewer;
-            const int inputs = (textured ? input_texture : 0) | (vertex_colored ? input_vertex_color : 0);
+            // A frame with maps also runs its classic draws' textures in the same kernel.
+            const int inputs = (textured || mapped ? input_texture : 0) | (vertex_colored ? input_vertex_color : 0) | (mapped ? input_maps : 0);
             switch (inputs) {
+                case input_texture | input_maps: return phong_variant<input_texture | input_maps>(model, local, fog);
+                case input_texture | input_vertex_color | input_maps:
+                    return phong_variant<input_texture | input_vertex_color | input_maps>(model, local, fog);
                 case 0: return phong_variant<0>(model, local, fog);
                 case input_texture: return phong_variant<input_texture>(model, local, fog);
                 case input_vertex_color: return phong_variant<input_vertex_color>(model, local, fog);

@@ -37,11 +37,16 @@ struct Primitive {
     std::string name;  ///< "<mesh name>/<primitive index>"
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
-    std::vector<glm::vec2> texcoords;  ///< TEXCOORD_n selected by the material
-    std::vector<glm::vec4> colors;     ///< COLOR_0, vec3 widened with alpha 1
+    std::vector<glm::vec2> texcoords;   ///< TEXCOORD_0
+    std::vector<glm::vec2> texcoords1;  ///< TEXCOORD_1
+    std::vector<glm::vec4> colors;      ///< COLOR_0, vec3 widened with alpha 1
+    /// TANGENT (xyz unit, w = ±1 the bitangent's sign), from the file or generated
+    /// (generate_tangents) when the material has a normal map.
+    std::vector<glm::vec4> tangents;
     std::vector<std::uint32_t> indices;  ///< three per triangle
     int material = -1;                 ///< -1: the default material
     bool normals_generated = false;    ///< no NORMAL in the file: flat normals made
+    bool tangents_generated = false;   ///< no TANGENT in the file: made by generate_tangents
     std::size_t normals_repaired = 0;  ///< zero, denormal, NaN or Inf normals replaced from the faces
 
     std::size_t triangle_count() const { return indices.size() / 3; }
@@ -79,6 +84,8 @@ struct Node {
     int camera = -1;
     int light = -1;
     std::vector<int> children;
+    /// EXT_mesh_gpu_instancing: the mesh is drawn once per transform (node-relative).
+    std::vector<glm::mat4> instances;
 };
 
 struct Scene {
@@ -90,11 +97,20 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Texture> textures;
     std::vector<Camera> cameras;  ///< placed cameras of the default scene, in node order
-    std::vector<Light> lights;    ///< KHR_lights_punctual lights placed in the world
+    /// KHR_lights_punctual lights placed in the world; their colours carry the file's
+    /// photometric intensity (cd, or lux for directional), before the plan's light_scale.
+    std::vector<Light> lights;
     int scene_index = 0;
     int scene_count = 0;
     Bounds world_bounds;
     std::vector<std::string> warnings;  ///< what loading repaired or left out
+    /// What the file uses that the render does not model: one entry per feature and
+    /// place (each is also one of the warnings).
+    struct Ignored {
+        std::string feature;  ///< e.g. "KHR_materials_clearcoat", "skin", "POINTS primitive"
+        std::string where;    ///< e.g. "materials[2] ('Paint')"
+    };
+    std::vector<Ignored> ignored;
     /// Every file loading read (the scene file itself, buffers, images), relative to
     /// the scene's folder, with a fingerprint of the bytes read: what a render's
     /// inputs hash is made of, without reading the files a second time.
@@ -113,6 +129,14 @@ struct Scene {
 /// degenerate: the vertex is then lit by emission and ambient only). Returns the
 /// number replaced.
 std::size_t repair_normals(Primitive& primitive);
+
+/// MikkTSpace's conventions for a primitive without TANGENT: per-triangle
+/// tangents from the uv gradients of `uv_set` (0 or 1), summed at each vertex
+/// weighted by the corner angle, made orthogonal to the normal (Gram-Schmidt), w
+/// the bitangent's handedness. A vertex whose triangles disagree on handedness (a
+/// mirrored-uv seam) is split, as MikkTSpace splits it. Triangles with no uv area
+/// add nothing; a vertex left without a tangent gets one perpendicular to its normal.
+void generate_tangents(Primitive& primitive, int uv_set);
 
 /// Loads a .gltf or .glb file through tinygltf. Throws InputError naming the file
 /// and the offending element on anything malformed or unsupported.

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -27,6 +29,20 @@ constexpr std::size_t max_elements_without_data = std::size_t(1) << 26;
 /// External buffers and images larger than this are refused rather than read.
 constexpr std::uintmax_t max_external_file_bytes = std::uintmax_t(4) << 30;
 
+/// Every extension the loader models; anything else the file uses is reported.
+constexpr const char* modelled_extensions[] = {
+    "KHR_lights_punctual",      "KHR_materials_emissive_strength", "KHR_materials_unlit",
+    "KHR_texture_transform",    "KHR_mesh_quantization",           "EXT_mesh_gpu_instancing",
+    "KHR_materials_pbrSpecularGlossiness", "KHR_materials_specular"};
+
+bool modelled(const std::string& ext) {
+    return std::find(std::begin(modelled_extensions), std::end(modelled_extensions), ext) != std::end(modelled_extensions);
+}
+bool material_extension_modelled(const std::string& ext) {
+    return ext == "KHR_materials_emissive_strength" || ext == "KHR_materials_unlit" ||
+           ext == "KHR_materials_pbrSpecularGlossiness" || ext == "KHR_materials_specular";
+}
+
 class Loader {
 public:
     Loader(const std::filesystem::path& path, const tinygltf::Model& model, Scene& scene)
@@ -34,12 +50,13 @@ public:
 
     void load() {
         check_required_extensions();
-        load_textures();
-        load_materials();
+        decoded_.resize(model_.images.size());
+        load_materials();  // decodes the images their slots use, and only those
         load_meshes();
         load_lights();
         load_nodes();
         place_default_scene();
+        report_unmodelled();
         scene_.world_bounds = compute_world_bounds(scene_);
     }
 
@@ -48,13 +65,36 @@ private:
         throw InputError(stage, path_.string() + ": " + where + ": " + what);
     }
 
+    /// What the file uses and the render leaves out: one warning per feature and place.
+    void ignore(const std::string& feature, const std::string& where, const std::string& consequence) const {
+        for (const Scene::Ignored& i : scene_.ignored) {
+            if (i.feature == feature && i.where == where) return;
+        }
+        scene_.ignored.push_back({feature, where});
+        scene_.warnings.push_back(path_.string() + ": " + where + ": " + feature + " is not modelled (" + consequence + ")");
+    }
+
     void check_required_extensions() const {
-        static const char* supported[] = {"KHR_lights_punctual", "KHR_materials_emissive_strength",
-                                          "KHR_materials_unlit"};
         for (const std::string& ext : model_.extensionsRequired) {
-            if (std::find(std::begin(supported), std::end(supported), ext) == std::end(supported)) {
-                fail("extensionsRequired", "extension '" + ext + "' is required by the file but not supported");
+            if (modelled(ext)) continue;
+            std::string why = "it is required by the file but not supported";
+            if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression") {
+                why += " (compressed meshes: decompress the file first, e.g. with gltf-transform)";
             }
+            fail("extensionsRequired", "extension '" + ext + "': " + why);
+        }
+    }
+
+    /// Extensions the file lists as used that no loader step met (and so no warning
+    /// has named yet), skins and animations.
+    void report_unmodelled() const {
+        for (const std::string& ext : model_.extensionsUsed) {
+            if (modelled(ext)) continue;
+            const bool named = std::any_of(scene_.ignored.begin(), scene_.ignored.end(), [&](const Scene::Ignored& i) { return i.feature == ext; });
+            if (!named) ignore(ext, "extensionsUsed", "nothing of it is drawn");
+        }
+        if (!model_.animations.empty()) {
+            ignore("animation", "animations (" + std::to_string(model_.animations.size()) + ")", "the scene is drawn as its nodes place it");
         }
     }
 
@@ -258,47 +298,57 @@ private:
         return out;
     }
 
-    void load_textures() {
-        texture_of_gltf_texture_.assign(model_.textures.size(), -1);
-        for (std::size_t t = 0; t < model_.textures.size(); ++t) {
-            const tinygltf::Texture& tex = model_.textures[t];
-            const std::string where = "textures[" + std::to_string(t) + "]";
-            if (tex.source < 0) continue;  // no image (e.g. only an extension source): sampled as white
-            if (std::size_t(tex.source) >= model_.images.size()) fail(where, "source image does not exist");
-            const tinygltf::Image& img = model_.images[std::size_t(tex.source)];
-            if (img.width <= 0 || img.height <= 0 || img.image.empty()) {
-                fail("images[" + std::to_string(tex.source) + "]", "image '" + img.uri + "' could not be decoded");
-            }
-            Sampler sampler;
-            if (tex.sampler >= 0 && std::size_t(tex.sampler) < model_.samplers.size()) {
-                sampler = to_sampler(model_.samplers[std::size_t(tex.sampler)]);
-            }
-            const std::size_t pixels = std::size_t(img.width) * std::size_t(img.height);
-            const int comp = img.component;
-            const int bytes = img.bits == 16 ? 2 : 1;
-            if (comp < 1 || comp > 4 || img.image.size() < pixels * std::size_t(comp * bytes)) {
-                fail("images[" + std::to_string(tex.source) + "]", "decoded image data is shorter than its size says");
-            }
-            std::vector<std::uint8_t> rgba(pixels * 4);
-            for (std::size_t i = 0; i < pixels; ++i) {
-                std::uint8_t c[4] = {0, 0, 0, 255};
-                for (int k = 0; k < comp; ++k) {
-                    // 16-bit images keep their high byte: base colour is 8-bit sRGB in practice.
-                    const std::size_t at = (i * std::size_t(comp) + std::size_t(k)) * std::size_t(bytes);
-                    c[k] = bytes == 2 ? img.image[at + 1] : img.image[at];
-                }
-                if (comp <= 2) {  // grey (+ alpha)
-                    const std::uint8_t a = comp == 2 ? c[1] : 255;
-                    c[1] = c[2] = c[0];
-                    c[3] = a;
-                }
-                std::memcpy(&rgba[i * 4], c, 4);
-            }
-            texture_of_gltf_texture_[t] = int(scene_.textures.size());
-            std::string name = !img.name.empty() ? img.name : !img.uri.empty() ? img.uri : "image " + std::to_string(tex.source);
-            if (name.size() > 64) name = "image " + std::to_string(tex.source);  // data URIs
-            scene_.textures.push_back(Texture::from_srgb8(name, img.width, img.height, rgba.data(), sampler));
+    /// Images are kept encoded at parse time (keep_encoded) and decoded here, the
+    /// first time a slot the render reads needs them: an image no slot uses is never
+    /// decoded, and one that cannot be decoded fails only the slot that needs it.
+    const tinygltf::Image& decoded_image(const std::string& where, int index) {
+        if (index < 0 || std::size_t(index) >= model_.images.size()) fail(where, "source image " + std::to_string(index) + " does not exist");
+        auto& slot = decoded_[std::size_t(index)];
+        if (slot) return *slot;
+        const tinygltf::Image& encoded = model_.images[std::size_t(index)];
+        const std::string name = "images[" + std::to_string(index) + "]" + (encoded.uri.empty() || encoded.uri.size() > 64 ? "" : " ('" + encoded.uri + "')");
+        if (encoded.image.empty()) fail(where, name + " has no data");
+        tinygltf::Image out;
+        out.name = encoded.name;
+        std::string err, warn;
+        // No options: tinygltf then expands every image to RGBA (8 or 16 bits).
+        if (encoded.image.size() > std::size_t(std::numeric_limits<int>::max()) ||
+            !tinygltf::LoadImageData(&out, index, &err, &warn, 0, 0, encoded.image.data(), int(encoded.image.size()), nullptr)) {
+            fail(where, name + " could not be decoded (shade reads PNG, JPEG, BMP, GIF, TGA, PSD, HDR and PNM images)");
         }
+        const std::size_t bytes = std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.component) * std::size_t(out.bits / 8);
+        if (out.component < 1 || out.component > 4 || (out.bits != 8 && out.bits != 16) || out.image.size() < bytes) {
+            fail(where, name + ": decoded image data is shorter than its size says");
+        }
+        slot = std::move(out);
+        return *slot;
+    }
+
+    /// The texture of glTF texture `index` for a slot: decoded from sRGB for colour
+    /// slots, as stored for data slots. -1 when the texture has no core image.
+    int texture_for(const std::string& where, int index, MapSlot map) {
+        if (index < 0 || std::size_t(index) >= model_.textures.size()) fail(where, "texture " + std::to_string(index) + " does not exist");
+        const bool srgb = slot_is_srgb(map);
+        const auto key = std::make_pair(index, srgb);
+        if (auto it = texture_cache_.find(key); it != texture_cache_.end()) return it->second;
+        const tinygltf::Texture& tex = model_.textures[std::size_t(index)];
+        if (tex.source < 0) {
+            std::string source = "an extension's image";
+            for (const auto& [name, value] : tex.extensions) source = name;
+            ignore(source + " texture source", where + " (textures[" + std::to_string(index) + "])", "the slot is left empty");
+            return texture_cache_[key] = -1;
+        }
+        const tinygltf::Image& img = decoded_image(where, tex.source);
+        Sampler sampler;
+        if (tex.sampler >= 0 && std::size_t(tex.sampler) < model_.samplers.size()) {
+            sampler = to_sampler(model_.samplers[std::size_t(tex.sampler)]);
+        }
+        const tinygltf::Image& encoded = model_.images[std::size_t(tex.source)];
+        std::string name = !encoded.name.empty() ? encoded.name : !encoded.uri.empty() ? encoded.uri : "image " + std::to_string(tex.source);
+        if (name.size() > 64) name = "image " + std::to_string(tex.source);  // data URIs
+        scene_.textures.push_back(Texture::from_pixels(name + (srgb ? "" : " (linear)"), img.width, img.height, img.image.data(),
+                                                       img.component, img.bits, srgb, sampler));
+        return texture_cache_[key] = int(scene_.textures.size() - 1);
     }
 
     static glm::vec4 vec4_or(const std::vector<double>& v, glm::vec4 fallback) {
@@ -309,40 +359,131 @@ private:
         if (v.size() < 3) return fallback;
         return glm::vec3(float(v[0]), float(v[1]), float(v[2]));
     }
+    static float number_or(const tinygltf::Value& object, const char* key, float fallback) {
+        if (!object.IsObject() || !object.Has(key)) return fallback;
+        const tinygltf::Value& v = object.Get(key);
+        return v.IsNumber() ? float(v.GetNumberAsDouble()) : fallback;
+    }
+    static glm::vec4 numbers_or(const tinygltf::Value& object, const char* key, glm::vec4 fallback, int count) {
+        if (!object.IsObject() || !object.Has(key)) return fallback;
+        const tinygltf::Value& v = object.Get(key);
+        if (!v.IsArray() || int(v.ArrayLen()) != count) return fallback;
+        for (int i = 0; i < count; ++i) fallback[i] = v.Get(i).IsNumber() ? float(v.Get(i).GetNumberAsDouble()) : fallback[i];
+        return fallback;
+    }
+
+    /// A textureInfo: its texture for the slot, TEXCOORD_n and KHR_texture_transform.
+    TextureSlot read_slot(const std::string& where, int index, int texcoord, const tinygltf::ExtensionMap& extensions, MapSlot map) {
+        TextureSlot slot;
+        if (index < 0) return slot;
+        if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
+            const tinygltf::Value& t = it->second;
+            const glm::vec4 offset = numbers_or(t, "offset", glm::vec4(0.0f), 2);
+            const glm::vec4 scale = numbers_or(t, "scale", glm::vec4(1.0f), 2);
+            slot.uv_transform = texture_transform(glm::vec2(offset), number_or(t, "rotation", 0.0f), glm::vec2(scale));
+            slot.transformed = true;
+            if (t.Has("texCoord") && t.Get("texCoord").IsInt()) texcoord = t.Get("texCoord").GetNumberAsInt();
+        }
+        if (texcoord != 0 && texcoord != 1) {
+            ignore("TEXCOORD_" + std::to_string(texcoord), where, "shade reads TEXCOORD_0 and TEXCOORD_1; the slot is left empty");
+            return slot;
+        }
+        slot.texcoord = texcoord;
+        slot.texture = texture_for(where, index, map);
+        return slot;
+    }
+
+    /// A textureInfo held in an extension (a JSON object rather than a tinygltf struct).
+    TextureSlot read_slot(const std::string& where, const tinygltf::Value& info, MapSlot map) {
+        if (!info.IsObject() || !info.Has("index") || !info.Get("index").IsInt()) return {};
+        tinygltf::ExtensionMap extensions;
+        if (info.Has("extensions") && info.Get("extensions").IsObject()) {
+            const tinygltf::Value& e = info.Get("extensions");
+            for (const std::string& key : e.Keys()) extensions[key] = e.Get(key);
+        }
+        const int texcoord = info.Has("texCoord") && info.Get("texCoord").IsInt() ? info.Get("texCoord").GetNumberAsInt() : 0;
+        return read_slot(where, info.Get("index").GetNumberAsInt(), texcoord, extensions, map);
+    }
+
+    GltfMaterialInputs material_inputs(const tinygltf::Material& gm, const std::string& where) {
+        const auto& pbr = gm.pbrMetallicRoughness;
+        GltfMaterialInputs in;
+        in.base_color = vec4_or(pbr.baseColorFactor, glm::vec4(1.0f));
+        in.metallic = float(pbr.metallicFactor);
+        in.roughness = float(pbr.roughnessFactor);
+        in.emissive = vec3_or(gm.emissiveFactor, glm::vec3(0.0f));
+        in.normal_scale = float(gm.normalTexture.scale);
+        in.occlusion_strength = float(gm.occlusionTexture.strength);
+        auto slot_where = [&](const char* name) { return where + " " + name; };
+        in.map(MapSlot::normal) = read_slot(slot_where("normalTexture"), gm.normalTexture.index, gm.normalTexture.texCoord,
+                                            gm.normalTexture.extensions, MapSlot::normal);
+        in.map(MapSlot::occlusion) = read_slot(slot_where("occlusionTexture"), gm.occlusionTexture.index, gm.occlusionTexture.texCoord,
+                                               gm.occlusionTexture.extensions, MapSlot::occlusion);
+        in.map(MapSlot::emissive) = read_slot(slot_where("emissiveTexture"), gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
+                                              gm.emissiveTexture.extensions, MapSlot::emissive);
+        if (auto it = gm.extensions.find("KHR_materials_emissive_strength"); it != gm.extensions.end()) {
+            in.emissive *= number_or(it->second, "emissiveStrength", 1.0f);
+        }
+        if (auto it = gm.extensions.find("KHR_materials_pbrSpecularGlossiness"); it != gm.extensions.end()) {
+            // The extension replaces metallic-roughness (its inputs are the lecture's own).
+            const tinygltf::Value& sg = it->second;
+            in.workflow = Workflow::specular_glossiness;
+            in.base_color = numbers_or(sg, "diffuseFactor", glm::vec4(1.0f), 4);
+            in.specular_color = glm::vec3(numbers_or(sg, "specularFactor", glm::vec4(1.0f), 3));
+            in.roughness = 1.0f - number_or(sg, "glossinessFactor", 1.0f);
+            in.metallic = 0.0f;
+            if (sg.Has("diffuseTexture")) in.map(MapSlot::base_color) = read_slot(slot_where("diffuseTexture"), sg.Get("diffuseTexture"), MapSlot::base_color);
+            if (sg.Has("specularGlossinessTexture")) {
+                in.map(MapSlot::specular_glossiness) =
+                    read_slot(slot_where("specularGlossinessTexture"), sg.Get("specularGlossinessTexture"), MapSlot::specular_glossiness);
+            }
+            return in;
+        }
+        in.map(MapSlot::base_color) = read_slot(slot_where("baseColorTexture"), pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                                pbr.baseColorTexture.extensions, MapSlot::base_color);
+        in.map(MapSlot::metallic_roughness) =
+            read_slot(slot_where("metallicRoughnessTexture"), pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                      pbr.metallicRoughnessTexture.extensions, MapSlot::metallic_roughness);
+        if (auto it = gm.extensions.find("KHR_materials_specular"); it != gm.extensions.end()) {
+            const tinygltf::Value& s = it->second;
+            in.specular_weight = number_or(s, "specularFactor", 1.0f);
+            in.specular_color = glm::vec3(numbers_or(s, "specularColorFactor", glm::vec4(1.0f), 3));
+            if (s.Has("specularTexture")) in.map(MapSlot::specular) = read_slot(slot_where("specularTexture"), s.Get("specularTexture"), MapSlot::specular);
+            if (s.Has("specularColorTexture")) {
+                in.map(MapSlot::specular_color) = read_slot(slot_where("specularColorTexture"), s.Get("specularColorTexture"), MapSlot::specular_color);
+            }
+        }
+        if (gm.extensions.count("KHR_materials_unlit")) in.workflow = Workflow::unlit;
+        return in;
+    }
 
     void load_materials() {
         for (std::size_t i = 0; i < model_.materials.size(); ++i) {
             const tinygltf::Material& gm = model_.materials[i];
-            const auto& pbr = gm.pbrMetallicRoughness;
-            MetallicRoughness mr;
-            mr.base_color = vec4_or(pbr.baseColorFactor, glm::vec4(1.0f));
-            mr.metallic = float(pbr.metallicFactor);
-            mr.roughness = float(pbr.roughnessFactor);
-            mr.emissive = vec3_or(gm.emissiveFactor, glm::vec3(0.0f));
-            if (auto it = gm.extensions.find("KHR_materials_emissive_strength"); it != gm.extensions.end()) {
-                const tinygltf::Value& s = it->second.Get("emissiveStrength");
-                if (s.IsNumber()) mr.emissive_strength = float(s.GetNumberAsDouble());
+            const std::string name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
+            const std::string where = "materials[" + std::to_string(i) + "] ('" + name + "')";
+            for (const auto& [ext, value] : gm.extensions) {
+                if (!material_extension_modelled(ext)) ignore(ext, where, "the material is drawn without it");
             }
-            Material m = material_from_metallic_roughness(mr);
-            if (gm.extensions.count("KHR_materials_unlit")) {
-                // Unlit: the base colour is shown as is, which in this model is emission.
-                m.emission = glm::vec3(mr.base_color);
-                m.ambient = m.diffuse = m.specular = glm::vec3(0.0f);
-            }
-            m.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
+            const GltfMaterialInputs in = material_inputs(gm, where);
+            const ClassicMaterial c = classic_from_gltf(in, MapTexels{});
+            Material m;
+            m.ambient = c.ambient;
+            m.diffuse = c.diffuse;
+            m.specular = c.specular;
+            m.emission = c.emission;
+            m.shininess = c.shininess;
+            m.alpha = c.alpha;
+            m.gltf = in;
+            m.name = name;
             m.alpha_mode = gm.alphaMode == "BLEND" ? AlphaMode::blend
                            : gm.alphaMode == "MASK" ? AlphaMode::mask
                                                     : AlphaMode::opaque;
             m.alpha_cutoff = float(gm.alphaCutoff);
             m.double_sided = gm.doubleSided;
-            const int tex = pbr.baseColorTexture.index;
-            if (tex >= 0) {
-                if (std::size_t(tex) >= model_.textures.size()) {
-                    fail("materials[" + std::to_string(i) + "]", "baseColorTexture " + std::to_string(tex) + " does not exist");
-                }
-                m.base_color_texture = texture_of_gltf_texture_[std::size_t(tex)];
-                m.base_color_texcoord = pbr.baseColorTexture.texCoord;
-            }
+            const TextureSlot& base = in.map(MapSlot::base_color);
+            m.base_color_texture = base.texture;
+            m.base_color_texcoord = base.texcoord;
             scene_.materials.push_back(std::move(m));
         }
     }
@@ -392,7 +533,9 @@ private:
         };
         unweld(p.positions);
         unweld(p.texcoords);
+        unweld(p.texcoords1);
         unweld(p.colors);
+        unweld(p.tangents);
         for (std::size_t i = 0; i < p.indices.size(); ++i) p.indices[i] = std::uint32_t(i);
         p.normals.assign(p.positions.size(), glm::vec3(0.0f));
         for (std::size_t t = 0; t + 2 < p.positions.size(); t += 3) {
@@ -405,82 +548,139 @@ private:
         p.normals_generated = true;
     }
 
-    void load_meshes() {
-        for (std::size_t m = 0; m < model_.meshes.size(); ++m) {
-            const tinygltf::Mesh& gm = model_.meshes[m];
-            Mesh mesh;
-            mesh.name = gm.name.empty() ? "mesh " + std::to_string(m) : gm.name;
-            for (std::size_t k = 0; k < gm.primitives.size(); ++k) {
-                const tinygltf::Primitive& gp = gm.primitives[k];
-                const std::string where = "meshes[" + std::to_string(m) + "] ('" + mesh.name + "') primitive " + std::to_string(k);
-                if (gp.mode != TINYGLTF_MODE_TRIANGLES && gp.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
-                    gp.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-                    fail(where, std::string("mode ") + mode_name(gp.mode) + " is not supported: shade renders triangles only");
-                }
-                Primitive p;
-                p.name = mesh.name + "/" + std::to_string(k);
-                p.material = gp.material;
-                if (p.material >= int(scene_.materials.size())) fail(where, "material " + std::to_string(p.material) + " does not exist");
+    /// An attribute of `count` elements of `components` floats, or empty when absent.
+    std::vector<float> attribute(const std::string& where, const std::map<std::string, int>& attributes, const std::string& name,
+                                 int components, std::size_t count) const {
+        auto it = attributes.find(name);
+        if (it == attributes.end()) return {};
+        std::vector<float> v = read_floats(where + " " + name, it->second, components);
+        if (v.size() / std::size_t(components) != count) fail(where, name + " count differs from POSITION count");
+        return v;
+    }
 
-                auto pos_it = gp.attributes.find("POSITION");
-                if (pos_it == gp.attributes.end()) fail(where, "has no POSITION attribute");
-                const std::vector<float> pos = read_floats(where + " POSITION", pos_it->second, 3);
-                const std::size_t n = pos.size() / 3;
-                p.positions.resize(n);
-                for (std::size_t i = 0; i < n; ++i) p.positions[i] = glm::vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-
-                if (auto it = gp.attributes.find("NORMAL"); it != gp.attributes.end()) {
-                    const std::vector<float> v = read_floats(where + " NORMAL", it->second, 3);
-                    if (v.size() / 3 != n) fail(where, "NORMAL count differs from POSITION count");
-                    p.normals.resize(n);
-                    for (std::size_t i = 0; i < n; ++i) p.normals[i] = glm::vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-                }
-                const int texcoord_set = p.material >= 0 ? scene_.materials[std::size_t(p.material)].base_color_texcoord : 0;
-                if (auto it = gp.attributes.find("TEXCOORD_" + std::to_string(texcoord_set)); it != gp.attributes.end()) {
-                    const std::vector<float> v = read_floats(where + " TEXCOORD", it->second, 2);
-                    if (v.size() / 2 != n) fail(where, "TEXCOORD count differs from POSITION count");
-                    p.texcoords.resize(n);
-                    for (std::size_t i = 0; i < n; ++i) p.texcoords[i] = glm::vec2(v[2 * i], v[2 * i + 1]);
-                }
-                if (auto it = gp.attributes.find("COLOR_0"); it != gp.attributes.end()) {
-                    const tinygltf::Accessor& acc = accessor(where + " COLOR_0", it->second);
-                    const int comps = acc.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
-                    const std::vector<float> v = read_floats(where + " COLOR_0", it->second, comps);
-                    if (v.size() / std::size_t(comps) != n) fail(where, "COLOR_0 count differs from POSITION count");
-                    p.colors.resize(n);
-                    for (std::size_t i = 0; i < n; ++i) {
-                        const float* c = &v[i * std::size_t(comps)];
-                        p.colors[i] = glm::vec4(c[0], c[1], c[2], comps == 4 ? c[3] : 1.0f);
-                    }
-                }
-
-                std::vector<std::uint32_t> idx;
-                if (gp.indices >= 0) {
-                    idx = read_indices(where + " indices", gp.indices);
-                    for (std::uint32_t i : idx) {
-                        if (i >= n) fail(where, "index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
-                    }
-                } else {
-                    idx.resize(n);
-                    for (std::size_t i = 0; i < n; ++i) idx[i] = std::uint32_t(i);
-                }
-                p.indices = to_triangle_list(gp.mode, std::move(idx));
-                if (p.normals.empty()) make_flat_normals(p);
-                if (const std::size_t repaired = repair_normals(p)) {
-                    scene_.warnings.push_back(path_.string() + ": " + where + ": " + std::to_string(repaired) +
-                                              " zero, denormal, NaN or Inf normals replaced by the faces' normal");
-                }
-                std::size_t non_finite = 0;
-                for (const glm::vec3& v : p.positions) non_finite += !std::isfinite(v.x + v.y + v.z);
-                if (non_finite) {
-                    scene_.warnings.push_back(path_.string() + ": " + where + ": " + std::to_string(non_finite) +
-                                              " NaN or Inf positions; their triangles are not drawn");
-                }
-                mesh.primitives.push_back(int(scene_.primitives.size()));
-                scene_.primitives.push_back(std::move(p));
-            }
-            scene_.meshes.push_back(std::move(mesh));
+    template <typename V>
+    static std::vector<V> as_vectors(const std::vector<float>& v) {
+        constexpr int n = V::length();
+        std::vector<V> out(v.size() / n);
+        for (std::size_t i = 0; i < out.size(); ++i) {
+            for (int c = 0; c < n; ++c) out[i][c] = v[i * n + std::size_t(c)];
         }
+        return out;
+    }
+
+    /// Morph targets at the given weights: position, normal and tangent displacements
+    /// added, weighted (glTF 2.0, 3.7.2.2).
+    void apply_morph_targets(const std::string& where, const tinygltf::Primitive& gp, const std::vector<double>& weights, Primitive& p) const {
+        if (gp.targets.empty()) return;
+        const std::size_t n = p.positions.size();
+        for (std::size_t t = 0; t < gp.targets.size() && t < weights.size(); ++t) {
+            const float w = float(weights[t]);
+            if (w == 0.0f) continue;
+            const std::string at = where + " targets[" + std::to_string(t) + "]";
+            const std::vector<float> dp = attribute(at, gp.targets[t], "POSITION", 3, n);
+            for (std::size_t i = 0; i < dp.size() / 3; ++i) p.positions[i] += w * glm::vec3(dp[3 * i], dp[3 * i + 1], dp[3 * i + 2]);
+            const std::vector<float> dn = attribute(at, gp.targets[t], "NORMAL", 3, n);
+            if (!p.normals.empty()) {
+                for (std::size_t i = 0; i < dn.size() / 3; ++i) p.normals[i] += w * glm::vec3(dn[3 * i], dn[3 * i + 1], dn[3 * i + 2]);
+            }
+            const std::vector<float> dt = attribute(at, gp.targets[t], "TANGENT", 3, n);
+            if (!p.tangents.empty()) {
+                for (std::size_t i = 0; i < dt.size() / 3; ++i) p.tangents[i] += glm::vec4(w * glm::vec3(dt[3 * i], dt[3 * i + 1], dt[3 * i + 2]), 0.0f);
+            }
+        }
+        // Blended normals and tangents are no longer unit.
+        for (glm::vec3& v : p.normals) {
+            const float len = glm::length(v);
+            if (len > 0.0f && std::isfinite(len)) v /= len;
+        }
+        for (glm::vec4& v : p.tangents) {
+            const float len = glm::length(glm::vec3(v));
+            if (len > 0.0f && std::isfinite(len)) v = glm::vec4(glm::vec3(v) / len, v.w);
+        }
+    }
+
+    Primitive load_primitive(const tinygltf::Primitive& gp, const std::string& where, const std::string& name,
+                             const std::vector<double>& weights) const {
+        Primitive p;
+        p.name = name;
+        p.material = gp.material;
+        if (p.material >= int(scene_.materials.size())) fail(where, "material " + std::to_string(p.material) + " does not exist");
+
+        if (!gp.attributes.count("POSITION")) fail(where, "has no POSITION attribute");
+        p.positions = as_vectors<glm::vec3>(read_floats(where + " POSITION", gp.attributes.at("POSITION"), 3));
+        const std::size_t n = p.positions.size();
+        p.normals = as_vectors<glm::vec3>(attribute(where, gp.attributes, "NORMAL", 3, n));
+        p.texcoords = as_vectors<glm::vec2>(attribute(where, gp.attributes, "TEXCOORD_0", 2, n));
+        p.texcoords1 = as_vectors<glm::vec2>(attribute(where, gp.attributes, "TEXCOORD_1", 2, n));
+        p.tangents = as_vectors<glm::vec4>(attribute(where, gp.attributes, "TANGENT", 4, n));
+        if (auto it = gp.attributes.find("COLOR_0"); it != gp.attributes.end()) {
+            const tinygltf::Accessor& acc = accessor(where + " COLOR_0", it->second);
+            const int comps = acc.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+            const std::vector<float> v = attribute(where, gp.attributes, "COLOR_0", comps, n);
+            p.colors.resize(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                const float* c = &v[i * std::size_t(comps)];
+                p.colors[i] = glm::vec4(c[0], c[1], c[2], comps == 4 ? c[3] : 1.0f);
+            }
+        }
+        apply_morph_targets(where, gp, weights, p);
+
+        std::vector<std::uint32_t> idx;
+        if (gp.indices >= 0) {
+            idx = read_indices(where + " indices", gp.indices);
+            for (std::uint32_t i : idx) {
+                if (i >= n) fail(where, "index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
+            }
+        } else {
+            idx.resize(n);
+            for (std::size_t i = 0; i < n; ++i) idx[i] = std::uint32_t(i);
+        }
+        p.indices = to_triangle_list(gp.mode, std::move(idx));
+        if (p.normals.empty()) make_flat_normals(p);
+        if (const std::size_t repaired = repair_normals(p)) {
+            scene_.warnings.push_back(path_.string() + ": " + where + ": " + std::to_string(repaired) +
+                                      " zero, denormal, NaN or Inf normals replaced by the faces' normal");
+        }
+        // A normal map needs a tangent frame: the file's, or MikkTSpace's rule.
+        const Material* material = p.material >= 0 ? &scene_.materials[std::size_t(p.material)] : nullptr;
+        if (material && material->has_map(MapSlot::normal) && p.tangents.empty()) {
+            generate_tangents(p, material->gltf->map(MapSlot::normal).texcoord);
+        }
+        std::size_t non_finite = 0;
+        for (const glm::vec3& v : p.positions) non_finite += !std::isfinite(v.x + v.y + v.z);
+        if (non_finite) {
+            scene_.warnings.push_back(path_.string() + ": " + where + ": " + std::to_string(non_finite) +
+                                      " NaN or Inf positions; their triangles are not drawn");
+        }
+        return p;
+    }
+
+    /// One glTF mesh at the given morph weights (the mesh's own, or a node's).
+    Mesh build_mesh(std::size_t m, const std::vector<double>& weights) {
+        const tinygltf::Mesh& gm = model_.meshes[m];
+        Mesh mesh;
+        mesh.name = gm.name.empty() ? "mesh " + std::to_string(m) : gm.name;
+        for (std::size_t k = 0; k < gm.primitives.size(); ++k) {
+            const tinygltf::Primitive& gp = gm.primitives[k];
+            const std::string where = "meshes[" + std::to_string(m) + "] ('" + mesh.name + "') primitive " + std::to_string(k);
+            if (gp.mode != TINYGLTF_MODE_TRIANGLES && gp.mode != TINYGLTF_MODE_TRIANGLE_STRIP && gp.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+                ignore(std::string(mode_name(gp.mode)) + " primitive", where, "skipped: shade renders triangles");
+                continue;
+            }
+            for (const auto& [ext, value] : gp.extensions) {
+                // Reached only when the file does not require it: the primitive then carries
+                // uncompressed data too, which is what is drawn.
+                ignore(ext, where, "the uncompressed attributes are drawn");
+            }
+            Primitive p = load_primitive(gp, where, mesh.name + "/" + std::to_string(k), weights);
+            mesh.primitives.push_back(int(scene_.primitives.size()));
+            scene_.primitives.push_back(std::move(p));
+        }
+        return mesh;
+    }
+
+    void load_meshes() {
+        for (std::size_t m = 0; m < model_.meshes.size(); ++m) scene_.meshes.push_back(build_mesh(m, model_.meshes[m].weights));
     }
 
     // ---- lights, nodes, the default scene ----------------------------------
@@ -497,6 +697,7 @@ private:
             const glm::vec3 colour = vec3_or(gl.color, glm::vec3(1.0f)) * float(gl.intensity);
             l.ambient = glm::vec3(0.0f);
             l.diffuse = l.specular = colour;
+            l.photometric = true;
             l.falloff = Falloff::inverse_square;
             l.range = float(gl.range);
             if (l.type == LightType::spot) {
@@ -530,7 +731,49 @@ private:
                 }
             }
             node.children = gn.children;
+            if (gn.skin >= 0) ignore("skin", where + " ('" + node.name + "')", "drawn in its bind pose");
+            // A node's own morph weights override its mesh's: it draws a copy of the mesh.
+            if (gn.mesh >= 0 && !gn.weights.empty() && gn.weights != model_.meshes[std::size_t(gn.mesh)].weights) {
+                Mesh variant = build_mesh(std::size_t(gn.mesh), gn.weights);
+                variant.name += " (morph weights of " + node.name + ")";
+                node.mesh = int(scene_.meshes.size());
+                scene_.meshes.push_back(std::move(variant));
+            }
+            if (auto it = gn.extensions.find("EXT_mesh_gpu_instancing"); it != gn.extensions.end() && gn.mesh >= 0) {
+                node.instances = read_instances(where + " EXT_mesh_gpu_instancing", it->second);
+            }
         }
+    }
+
+    /// EXT_mesh_gpu_instancing: one transform T·R·S per instance, from the
+    /// TRANSLATION, ROTATION (a unit quaternion, possibly normalized integers) and
+    /// SCALE accessors, each optional, all of one count.
+    std::vector<glm::mat4> read_instances(const std::string& where, const tinygltf::Value& ext) const {
+        const tinygltf::Value& attrs = ext.Get("attributes");
+        if (!attrs.IsObject()) fail(where, "expected an 'attributes' object");
+        std::size_t count = 0;
+        bool counted = false;
+        auto read = [&](const char* name, int components) {
+            if (!attrs.Has(name)) return std::vector<float>{};
+            const tinygltf::Value& index = attrs.Get(name);
+            if (!index.IsInt()) fail(where, std::string(name) + ": expected an accessor index");
+            std::vector<float> v = read_floats(where + " " + name, index.GetNumberAsInt(), components);
+            const std::size_t n = v.size() / std::size_t(components);
+            if (counted && n != count) fail(where, std::string(name) + " has " + std::to_string(n) + " instances, another attribute " + std::to_string(count));
+            count = n;
+            counted = true;
+            return v;
+        };
+        const std::vector<float> t = read("TRANSLATION", 3), r = read("ROTATION", 4), s = read("SCALE", 3);
+        std::vector<glm::mat4> out(count);
+        for (std::size_t i = 0; i < count; ++i) {
+            glm::dmat4 m(1.0);
+            if (!t.empty()) m = glm::translate(m, glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]));
+            if (!r.empty()) m *= glm::mat4_cast(glm::normalize(glm::dquat(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2])));
+            if (!s.empty()) m = glm::scale(m, glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
+            out[i] = glm::mat4(m);
+        }
+        return out;
     }
 
     static glm::mat4 local_transform(const tinygltf::Node& n) {
@@ -568,7 +811,8 @@ private:
             const tinygltf::Node& gn = model_.nodes[std::size_t(index)];
             const Node& node = scene_.nodes[std::size_t(index)];
             const glm::mat4 world = parent * local_transform(gn);
-            if (node.mesh >= 0) scene_.instances.push_back({node.mesh, index, world});
+            if (node.mesh >= 0 && node.instances.empty()) scene_.instances.push_back({node.mesh, index, world});
+            for (const glm::mat4& instance : node.instances) scene_.instances.push_back({node.mesh, index, world * instance});
             if (node.camera >= 0) place_camera(node.camera, world);
             if (node.light >= 0) place_light(node.light, world);
             for (int c : gn.children) visit(c, world);
@@ -609,7 +853,8 @@ private:
     const std::filesystem::path& path_;
     const tinygltf::Model& model_;
     Scene& scene_;
-    std::vector<int> texture_of_gltf_texture_;
+    std::vector<std::optional<tinygltf::Image>> decoded_;  ///< per image, once a slot needs it
+    std::map<std::pair<int, bool>, int> texture_cache_;    ///< (glTF texture, sRGB) → Scene::textures
     std::vector<Light> gltf_lights_;
 };
 
@@ -652,6 +897,14 @@ bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std
     return true;
 }
 
+/// tinygltf's image callback: keeps the encoded bytes; the loader decodes an image
+/// only when a slot it reads needs it (Loader::decoded_image).
+bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
+    image->image.assign(bytes, bytes + std::max(size, 0));
+    image->as_is = true;
+    return true;
+}
+
 }  // namespace
 
 Scene load_gltf(const std::filesystem::path& path) {
@@ -663,6 +916,7 @@ Scene load_gltf(const std::filesystem::path& path) {
     Sandbox sandbox;
     sandbox.root = std::filesystem::weakly_canonical(std::filesystem::absolute(path)).parent_path();
     gltf.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &sandboxed_read, &tinygltf::WriteWholeFile, &sandbox});
+    gltf.SetImageLoader(&keep_encoded, nullptr);
     tinygltf::Model model;
     std::string err, warn;
     const std::string ext = path.extension().string();

@@ -52,6 +52,11 @@ MipLevel downsample(const MipLevel& src) {
 
 Texture Texture::from_srgb8(std::string name, int width, int height, const std::uint8_t* rgba,
                             Sampler sampler) {
+    return from_pixels(std::move(name), width, height, rgba, 4, 8, true, sampler);
+}
+
+Texture Texture::from_pixels(std::string name, int width, int height, const std::uint8_t* data, int channels, int bits,
+                             bool srgb, Sampler sampler) {
     Texture t;
     t.name = std::move(name);
     t.sampler = sampler;
@@ -59,11 +64,30 @@ Texture Texture::from_srgb8(std::string name, int width, int height, const std::
     base.width = width;
     base.height = height;
     base.texels.resize(std::size_t(width) * height);
-    float decode[256];
-    for (int i = 0; i < 256; ++i) decode[i] = srgb_decode(float(i) / 255.0f);
+    const bool wide = bits == 16;
+    const float max_code = wide ? 65535.0f : 255.0f;
+    // A table per code for 8 bits; 16-bit codes are decoded one by one.
+    float decode8[256];
+    for (int i = 0; i < 256; ++i) decode8[i] = srgb ? srgb_decode(float(i) / 255.0f) : float(i) / 255.0f;
+    auto channel = [&](std::size_t pixel, int k) {
+        const std::size_t at = pixel * std::size_t(channels) + std::size_t(k);
+        const unsigned code = wide ? unsigned(data[2 * at]) | unsigned(data[2 * at + 1]) << 8 : data[at];
+        return code;
+    };
+    auto colour = [&](unsigned code) {
+        if (!wide) return decode8[code];
+        const float v = float(code) / max_code;
+        return srgb ? srgb_decode(v) : v;
+    };
     for (std::size_t i = 0; i < base.texels.size(); ++i) {
-        const std::uint8_t* p = rgba + 4 * i;
-        base.texels[i] = glm::vec4(decode[p[0]], decode[p[1]], decode[p[2]], float(p[3]) / 255.0f);
+        glm::vec4 texel(0.0f, 0.0f, 0.0f, 1.0f);
+        if (channels <= 2) {  // grey (+ alpha)
+            texel = glm::vec4(glm::vec3(colour(channel(i, 0))), channels == 2 ? float(channel(i, 1)) / max_code : 1.0f);
+        } else {
+            for (int k = 0; k < 3; ++k) texel[k] = colour(channel(i, k));
+            if (channels == 4) texel.a = float(channel(i, 3)) / max_code;
+        }
+        base.texels[i] = texel;
     }
     t.levels.push_back(std::move(base));
     // Mip levels are averaged in linear light, where averaging is physically right.

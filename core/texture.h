@@ -1,5 +1,6 @@
-// Base-colour textures: decoded from sRGB to linear once at load, mip-mapped,
-// and sampled with the glTF sampler's wrap and filter modes.
+// Textures: decoded once at load (colour slots from sRGB to linear, data slots
+// as stored), mip-mapped in linear values, and sampled with the glTF sampler's
+// wrap and filter modes.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +36,13 @@ struct Texture {
     /// Builds a texture from 8-bit sRGB-encoded RGBA (alpha is linear, as glTF says).
     static Texture from_srgb8(std::string name, int width, int height,
                               const std::uint8_t* rgba, Sampler sampler);
+
+    /// Builds a texture from decoded image data: `channels` (1–4: grey, grey + alpha,
+    /// RGB, RGBA) of 8 or 16 bits, little-endian. `srgb` decodes the colour channels
+    /// from sRGB (glTF's colour slots); otherwise they are data, used as stored.
+    /// Alpha is always linear.
+    static Texture from_pixels(std::string name, int width, int height, const std::uint8_t* data, int channels,
+                               int bits, bool srgb, Sampler sampler);
 
     /// Samples at uv with the screen-space derivatives of uv choosing the mip level.
     glm::vec4 sample(glm::vec2 uv, glm::vec2 duv_dx, glm::vec2 duv_dy) const;

@@ -41,6 +41,14 @@ def variant(name, change):
     write_json(name, g)
 
 
+def undecodable_texture(g):
+    """A base-colour texture whose image is not an image: an error, since a slot the render reads needs it."""
+    g["meshes"][0]["primitives"][0]["material"] = 0
+    g["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+    g["textures"] = [{"source": 0}]
+    g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(b"not a png at all").decode()}]
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     box = open(os.path.join(ROOT, "examples", "models", "Box", "glTF-Binary", "Box.glb"), "rb").read()
@@ -60,7 +68,7 @@ def main():
     variant("cyclic-nodes.gltf", lambda g: g.update(nodes=[{"children": [1]}, {"children": [0], "mesh": 0}]))
     variant("bad-buffer-view.gltf", lambda g: g["accessors"][0].update(bufferView=7))
     variant("no-position.gltf", lambda g: g["meshes"][0]["primitives"][0].update(attributes={}))
-    variant("points-mode.gltf", lambda g: g["meshes"][0]["primitives"][0].update(mode=0))
+    variant("undecodable-texture.gltf", undecodable_texture)
     variant("bad-material.gltf", lambda g: g["meshes"][0]["primitives"][0].update(material=5))
     open(os.path.join(OUT, "wrong-yaml-types.yaml"), "w").write("image: {width: [960]}\nlights: many\n")
     open(os.path.join(OUT, "not-a-mapping.yaml"), "w").write("- just\n- a list\n")

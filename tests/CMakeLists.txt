@@ -22,6 +22,7 @@ add_executable(shade_tests
   render_test.cpp
   scene_test.cpp
   shading_test.cpp
+  tangents_test.cpp
   texture_test.cpp
   trade_test.cpp
   transparency_test.cpp

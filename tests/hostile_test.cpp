@@ -52,7 +52,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Hostile{"cyclic-nodes.gltf", "the node graph has a cycle"},
                       Hostile{"bad-buffer-view.gltf", "bufferView 7 does not exist"},
                       Hostile{"no-position.gltf", "has no POSITION attribute"},
-                      Hostile{"points-mode.gltf", "mode POINTS is not supported"},
+                      Hostile{"undecodable-texture.gltf", "materials[0] ('material 0') baseColorTexture: images[0] could not be decoded"},
                       Hostile{"bad-material.gltf", "material 5 does not exist"},
                       Hostile{"wrong-yaml-types.yaml", ":1:16: image.width: expected a finite number"},
                       Hostile{"not-a-mapping.yaml", "expected a mapping, got a list of 2"},

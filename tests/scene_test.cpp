@@ -204,15 +204,15 @@ TEST(Scene, TriangleStripAndFanBecomeLists) {
     }
 }
 
-TEST(Scene, PointsAndLinesAreRejectedNamingTheMesh) {
+TEST(Scene, PointsAndLinesAreSkippedWithOneWarningEach) {
     test::TempDir dir;
-    try {
-        load_json(dir, quad_gltf(1, {0, 1, 2, 3}));
-        FAIL() << "LINES accepted";
-    } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()), (dir / "g.gltf").string() +
-                                             ": meshes[0] ('quad') primitive 0: mode LINES is not supported: shade renders triangles only");
-    }
+    const Scene scene = load_json(dir, quad_gltf(1, {0, 1, 2, 3}));
+    EXPECT_TRUE(scene.meshes[0].primitives.empty());
+    ASSERT_EQ(scene.ignored.size(), 1u);
+    EXPECT_EQ(scene.ignored[0].feature, "LINES primitive");
+    ASSERT_EQ(scene.warnings.size(), 1u);
+    EXPECT_EQ(scene.warnings[0], (dir / "g.gltf").string() +
+                                     ": meshes[0] ('quad') primitive 0: LINES primitive is not modelled (skipped: shade renders triangles)");
 }
 
 TEST(Scene, IndexOutOfRangeIsRejected) {

@@ -28,11 +28,14 @@ protected:
     static void SetUpTestSuite() {
         Scene scene = load_gltf(test::models_dir() / "AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf");
         // Unlit by lights, lit by a white global ambient: pixels are the textures' colours.
+        // The bed is made black, so what shows through a cut or a blend is known.
         Config config = parse_config(
             "image: {width: 960, height: 400, background: [0.2, 0.2, 0.2, 1]}\n"
             "camera: {eye: [0, 1.1, 6.5], target: [0, 1.1, 0], fov_y: 38}\n"
-            "ambient: [1, 1, 1]\nscene_lights: replace\n",
+            "ambient: [1, 1, 1]\nscene_lights: replace\n"
+            "materials: {MatBed: {ambient: [0, 0, 0], diffuse: [0, 0, 0]}}\n",
             "alpha.yaml");
+        apply_material_overrides(config, scene);
         image_ = new Image(render(scene, make_plan(scene, config)).beauty);
     }
     static void TearDownTestSuite() { delete image_; }
