@@ -28,7 +28,8 @@ glm::mat3 texture_transform(glm::vec2 offset, float rotation, glm::vec2 scale) {
     const float c = std::cos(rotation), s = std::sin(rotation);
     // Column-major: u' = c·u + s·v, v' = −s·u + c·v. The extension's GLSL listing
     // reads as the transpose; its sample model (TextureTransformTest: the arrow must
-    // meet the green marker, not the red one) decides, and tests/scene_test.cpp pins it.
+    // meet the green marker, not the red one) decides; tests/gltf_samples_test.cpp and
+    // tests/materials_test.cpp pin it.
     const glm::mat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
     const glm::mat3 rotate(c, -s, 0, s, c, 0, 0, 0, 1);
     const glm::mat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
@@ -118,7 +119,7 @@ bool Material::needs_maps() const {
     // the mapping exactly when the texel enters nothing else.
     switch (gltf->workflow) {
         case Workflow::unlit: return !fixed.emission;
-        case Workflow::specular_glossiness: return false;
+        case Workflow::specular_glossiness: return true;  // the texel enters diffuse's α·s share and ambient's specular too
         case Workflow::metallic_roughness:
         default: return gltf->metallic > 0.0f && !fixed.specular;
     }

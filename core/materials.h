@@ -160,8 +160,8 @@ struct Material {
     FixedParameters fixed;  ///< set by config overrides
 
     /// False when the classic path is exact for this material: at most a base-colour
-    /// texture without a transform, on a dielectric (metallic 0) or with the
-    /// specular fixed by the config. Otherwise every point is evaluated through
+    /// texture without a transform, on a metallic-roughness dielectric (metallic 0)
+    /// or with the specular fixed by the config. Otherwise every point is evaluated through
     /// classic_from_gltf.
     bool needs_maps() const;
     bool has_map(MapSlot s) const { return gltf && gltf->map(s).used(); }

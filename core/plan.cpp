@@ -85,6 +85,9 @@ void plan_maps(const Material& m, const Config& config, RenderPlan& plan) {
                 ignore(plan, std::string(to_string(MapSlot(s))) + " map", where, "gl_compat: fixed-function GL 2.1 has the base-colour texture only");
             }
         }
+        if (m.has_map(MapSlot::base_color) && m.gltf->map(MapSlot::base_color).transformed) {
+            ignore(plan, "KHR_texture_transform", where, "gl_compat: the base-colour texture is drawn untransformed");
+        }
         return;
     }
     if (!m.needs_maps()) return;

@@ -12,6 +12,7 @@ add_executable(shade_tests
   config_test.cpp
   extremes_test.cpp
   fog_test.cpp
+  gltf_samples_test.cpp
   hostile_test.cpp
   image_io_test.cpp
   materials_test.cpp

@@ -286,6 +286,68 @@ TEST_P(Conformance, MatchesMesa) {
     EXPECT_LT(r.pixels_over_2, 0.005);
 }
 
+/// A 256×256 normal map of bumps (a height field's gradient), as glTF stores it:
+/// linear, (n + 1)/2, green up.
+Texture bump_map() {
+    constexpr int size = 256;
+    std::vector<std::uint8_t> rgba(std::size_t(size * size * 4));
+    for (int y = 0; y < size; ++y) {
+        for (int x = 0; x < size; ++x) {
+            // h = 0.04·sin(2π·6u)·sin(2π·3v); the bitangent points up the image (−v).
+            const double u = (x + 0.5) / size, v = (y + 0.5) / size, k = 2.0 * 3.14159265358979;
+            const double dh_du = 0.04 * 6 * k * std::cos(k * 6 * u) * std::sin(k * 3 * v);
+            const double dh_dv = 0.04 * 3 * k * std::sin(k * 6 * u) * std::cos(k * 3 * v);
+            const glm::dvec3 n = glm::normalize(glm::dvec3(-dh_du, dh_dv, 1.0));
+            std::uint8_t* p = &rgba[std::size_t(y * size + x) * 4];
+            for (int c = 0; c < 3; ++c) p[c] = std::uint8_t(std::lround((n[c] * 0.5 + 0.5) * 255.0));
+            p[3] = 255;
+        }
+    }
+    return Texture::from_pixels("bumps", size, size, rgba.data(), 4, 8, false, Sampler{});
+}
+
+TEST(Conformance, NormalMappedSphereMatchesMesa) {
+    // Not gl_compat (fixed-function GL has no normal maps): per-pixel Blinn-Phong as the
+    // peer's GLSL computes it, with the lecture's normal-mapping step added on both sides.
+    Scene scene;
+    constexpr int segments = 64, rings = 32;
+    Primitive sphere = make_uv_sphere(segments, rings, 1.0f);
+    for (int r = 0; r <= rings; ++r) {  // the sphere's own grid: u around, v from the top pole down
+        for (int k = 0; k <= segments; ++k) sphere.texcoords.emplace_back(float(k) / segments, float(r) / rings);
+    }
+    generate_tangents(sphere, 0);
+    Material m = material("bumpy", {0.7f, 0.45f, 0.3f}, glm::vec3(0.5f), 30.0f);
+    GltfMaterialInputs in;
+    in.map(MapSlot::normal).texture = 0;
+    in.normal_scale = 1.0f;
+    m.gltf = in;
+    // The classic parameters stay the config's: only the normal map varies per point.
+    m.fixed.ambient = m.fixed.diffuse = m.fixed.specular = m.fixed.emission = m.fixed.shininess = m.fixed.alpha = true;
+    scene.textures.push_back(bump_map());
+    add(scene, std::move(sphere), m, glm::mat4(1.0f));
+    scene.world_bounds = compute_world_bounds(scene);
+    const Config config = parse_config(
+        "image: {width: 320, height: 240, background: [0.05, 0.05, 0.08, 1]}\nambient: [0.2, 0.2, 0.2]\n"
+        "camera: {eye: [0.4, 0.8, 3.2], target: [0, 0, 0], fov_y: 45, near: 0.5, far: 30}\n"
+        "shading: {mode: phong, specular: blinn, local_viewer: true}\n"
+        "lights: [{type: directional, direction: [-0.5, -0.6, -0.7], diffuse: [0.8, 0.8, 0.8], specular: [0.5, 0.5, 0.5]}]\n",
+        "normal_map.yaml");
+    RenderPlan plan = make_plan(scene, config);
+    plan.threads = 2;
+    const RenderResult r = render(scene, plan);
+    EXPECT_NE(r.stats.kernel.find("_maps"), std::string::npos) << r.stats.kernel;
+    const Image mesa = render_with_mesa(scene, plan);
+    const Agreement a = agreement(r.beauty, mesa);
+    // And the map matters: without it the sphere is far from Mesa's bumpy one.
+    Scene flat = scene;
+    flat.materials[0].gltf.reset();
+    const Agreement without = agreement(render(flat, plan).beauty, mesa);
+    std::printf("conformance %-30s PSNR %6.2f dB  pixels off > 2/255: %6.3f %%  max %2d codes  | without the map: %6.2f dB\n",
+                "normal_map_phong", a.psnr, 100.0 * a.pixels_over_2, a.max_codes, without.psnr);
+    EXPECT_GE(a.psnr, 45.0);
+    EXPECT_LT(without.psnr, 40.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Mesa, Conformance, ::testing::ValuesIn(cases),
                          [](const ::testing::TestParamInfo<Case>& param) { return std::string(param.param.name); });
 

@@ -27,19 +27,23 @@ in vec3 vertex;
 in vec3 normal;
 in vec4 color;      // COLOR_0 (1 when the primitive has none)
 in vec2 texcoord;
+in vec4 tangent;    // glTF TANGENT: xyz, w the bitangent's sign
 uniform mat4 modelViewProjectionMatrix;
 uniform mat4 modelViewMatrix;
 uniform mat3 normalMatrix;
+uniform float handedness;  // −1 when the model-view matrix mirrors
 out vec3 N;         // eye space, renormalised per pixel
 out vec3 position;  // eye space
 out vec4 vertexColor;
 out vec2 uv;
+out vec4 T;         // eye-space tangent, w the bitangent's sign
 void main() {
     gl_Position = modelViewProjectionMatrix * vec4(vertex, 1.0);
     vertexColor = color;
     uv = texcoord;
     position = vec3(modelViewMatrix * vec4(vertex, 1.0));
     N = normalize(normalMatrix * normal);
+    T = vec4(normalize(mat3(modelViewMatrix) * tangent.xyz), tangent.w * handedness);
 }
 )";
 
@@ -49,8 +53,12 @@ in vec3 N;
 in vec3 position;
 in vec4 vertexColor;
 in vec2 uv;
+in vec4 T;
 uniform bool textured;
 uniform sampler2D baseColor;
+uniform bool normalMapped;
+uniform sampler2D normalMap;  // glTF's: tangent space, green up
+uniform float normalScale;
 uniform int lightCount;
 uniform vec4 lightPos[MAX_LIGHTS];        // eye space; w = 0: toward a directional light
 uniform vec3 lightAmb[MAX_LIGHTS], lightDiffuse[MAX_LIGHTS], lightSpec[MAX_LIGHTS];
@@ -72,6 +80,14 @@ float specularPower(float x) { return shininess == 0.0 ? 1.0 : pow(max(x, 0.0), 
 
 void main() {
     vec3 n = normalize(N);  // renormalise after the interpolation
+    if (normalMapped) {
+        // glTF 2.0's normal map: the texel in the frame of n, the tangent made
+        // orthogonal to it, and b = w·(n × t).
+        vec3 t = normalize(T.xyz - n * dot(n, T.xyz));
+        vec3 b = (T.w < 0.0 ? -1.0 : 1.0) * cross(n, t);
+        vec3 c = texture(normalMap, uv).xyz * 2.0 - 1.0;
+        n = normalize(c.x * normalScale * t + c.y * normalScale * b + c.z * n);
+    }
     if (twoSided && !gl_FrontFacing) n = -n;
     vec3 viewVec = localViewer ? normalize(-position) : vec3(0.0, 0.0, 1.0);
     // The vertex colour modulates ambient and diffuse (colour material).
@@ -122,7 +138,7 @@ void main() {
 }
 )";
 
-constexpr GLuint attribute_vertex = 0, attribute_normal = 1, attribute_color = 2, attribute_texcoord = 3;
+constexpr GLuint attribute_vertex = 0, attribute_normal = 1, attribute_color = 2, attribute_texcoord = 3, attribute_tangent = 4;
 
 GLint gl_wrap(Wrap w) {
     switch (w) {
@@ -194,6 +210,9 @@ struct PeerDraw {
     bool two_sided = false, mirrored = false;
     bool colors = false;  ///< COLOR_0 in the buffer, after position and normal
     GLuint texture = 0;   ///< the base-colour texture; its uv follow in the buffer
+    GLuint normal_map = 0;  ///< a glTF normal map (per-pixel shading): uv and TANGENT in the buffer
+    float normal_scale = 1.0f;
+    bool uvs() const { return texture || normal_map; }
     glm::dmat4 world_from_object{1.0};
     float depth = 0.0f;  ///< view depth of the world-bounds centre (sort: object)
 };
@@ -220,6 +239,7 @@ struct MesaPeer::State {
         if (!context) return;
         for (PeerDraw& d : draws) {
             if (d.texture) glDeleteTextures(1, &d.texture);
+            if (d.normal_map) glDeleteTextures(1, &d.normal_map);
             glDeleteBuffers(1, &d.vertices);
             glDeleteBuffers(1, &d.elements);
         }
@@ -344,6 +364,20 @@ struct MesaPeer::State {
                 d.colors = !prim.colors.empty();
                 const bool textured = d.material.base_color_texture >= 0 && !prim.texcoords.empty();
                 if (textured) d.texture = upload_texture(scene.textures[std::size_t(d.material.base_color_texture)]);
+                if (d.material.needs_maps()) {
+                    // Only the normal map is drawn: any other map would change the material per point.
+                    for (int s = 0; s < map_slot_count; ++s) {
+                        if (MapSlot(s) != MapSlot::normal && MapSlot(s) != MapSlot::base_color && d.material.has_map(MapSlot(s))) {
+                            fail(prim.name + ": the peer draws no " + to_string(MapSlot(s)) + " map");
+                        }
+                    }
+                    const TextureSlot& slot = d.material.gltf->map(MapSlot::normal);
+                    if (d.mode != ShadingMode::phong || slot.transformed || slot.texcoord != 0 || prim.tangents.empty() || prim.texcoords.empty()) {
+                        fail(prim.name + ": the peer draws a normal map with Phong shading, TEXCOORD_0, no transform and TANGENT only");
+                    }
+                    d.normal_map = upload_texture(scene.textures[std::size_t(slot.texture)]);
+                    d.normal_scale = d.material.gltf->normal_scale;
+                }
                 // Fixed-function colour material replaces ambient and diffuse by the colour,
                 // where ours multiplies them by it: the same only when they are equal, and
                 // then the colour given is diffuse × COLOR_0 (alpha × COLOR_0's alpha).
@@ -361,7 +395,11 @@ struct MesaPeer::State {
                         if (fixed_function) c = glm::vec4(glm::vec3(c) * d.material.diffuse, c.a * d.material.alpha);
                         interleaved.insert(interleaved.end(), {c.r, c.g, c.b, c.a});
                     }
-                    if (d.texture) interleaved.insert(interleaved.end(), {prim.texcoords[i].x, prim.texcoords[i].y});
+                    if (d.uvs()) interleaved.insert(interleaved.end(), {prim.texcoords[i].x, prim.texcoords[i].y});
+                    if (d.normal_map) {
+                        const glm::vec4 t = prim.tangents[i];
+                        interleaved.insert(interleaved.end(), {t.x, t.y, t.z, t.w});
+                    }
                 }
                 glGenBuffers(1, &d.vertices);
                 glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
@@ -421,11 +459,12 @@ struct MesaPeer::State {
 
         glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.elements);
-        const std::size_t floats = 6 + (d.colors ? 4 : 0) + (d.texture ? 2 : 0);
+        const std::size_t floats = 6 + (d.colors ? 4 : 0) + (d.uvs() ? 2 : 0) + (d.normal_map ? 4 : 0);
         const GLsizei stride = GLsizei(floats * sizeof(float));
         const void* normal_offset = reinterpret_cast<const void*>(3 * sizeof(float));
         const void* color_offset = reinterpret_cast<const void*>(6 * sizeof(float));
         const void* uv_offset = reinterpret_cast<const void*>((d.colors ? 10 : 6) * sizeof(float));
+        const void* tangent_offset = reinterpret_cast<const void*>((d.colors ? 12 : 8) * sizeof(float));
         glBindTexture(GL_TEXTURE_2D, d.texture);
         if (d.mode == ShadingMode::phong) {
             glUseProgram(program);
@@ -456,11 +495,25 @@ struct MesaPeer::State {
             }
             glUniform1i(uniform("textured"), d.texture != 0);
             glUniform1i(uniform("baseColor"), 0);
-            if (d.texture) {
+            if (d.uvs()) {
                 glEnableVertexAttribArray(attribute_texcoord);
                 glVertexAttribPointer(attribute_texcoord, 2, GL_FLOAT, GL_FALSE, stride, uv_offset);
             } else {
                 glDisableVertexAttribArray(attribute_texcoord);
+            }
+            glUniform1i(uniform("normalMapped"), d.normal_map != 0);
+            glUniform1i(uniform("normalMap"), 1);
+            glUniform1f(uniform("normalScale"), d.normal_scale);
+            glUniform1f(uniform("handedness"), glm::determinant(glm::mat3(mv)) < 0.0f ? -1.0f : 1.0f);
+            if (d.normal_map) {
+                glActiveTexture(GL_TEXTURE1);
+                glBindTexture(GL_TEXTURE_2D, d.normal_map);
+                glActiveTexture(GL_TEXTURE0);
+                glEnableVertexAttribArray(attribute_tangent);
+                glVertexAttribPointer(attribute_tangent, 4, GL_FLOAT, GL_FALSE, stride, tangent_offset);
+            } else {
+                glDisableVertexAttribArray(attribute_tangent);
+                glVertexAttrib4f(attribute_tangent, 1.0f, 0.0f, 0.0f, 1.0f);
             }
         } else {
             glUseProgram(0);
@@ -473,6 +526,7 @@ struct MesaPeer::State {
             glNormalPointer(GL_FLOAT, stride, normal_offset);
             glDisableVertexAttribArray(attribute_color);
             glDisableVertexAttribArray(attribute_texcoord);
+            glDisableVertexAttribArray(attribute_tangent);
             // GL_MODULATE: the texture times the whole lit colour (GL_SINGLE_COLOR).
             if (d.texture) {
                 glEnable(GL_TEXTURE_2D);
@@ -516,6 +570,7 @@ MesaPeer::MesaPeer(const Scene& scene, const RenderPlan& plan) : state_(std::mak
     glBindAttribLocation(s.program, attribute_normal, "normal");
     glBindAttribLocation(s.program, attribute_color, "color");
     glBindAttribLocation(s.program, attribute_texcoord, "texcoord");
+    glBindAttribLocation(s.program, attribute_tangent, "tangent");
     glLinkProgram(s.program);
     glDeleteShader(vs);
     glDeleteShader(fs);

@@ -20,7 +20,9 @@ namespace shade {
 /// scene's geometry in buffer objects. Throws std::runtime_error when OSMesa fails or
 /// the scene needs what the peer does not draw (alpha mask, more than 8 lights, the
 /// glTF falloff and cone: use gl_compat; vertex colours in flat or Gouraud shading
-/// with ambient ≠ diffuse). Textures are uploaded with every mip level we made.
+/// with ambient ≠ diffuse; texture maps other than a normal map). Textures are
+/// uploaded with every mip level we made; a glTF normal map is drawn in per-pixel
+/// shading by a GLSL normal-mapping step (tangent space, b = w·(n × t)).
 class MesaPeer {
 public:
     MesaPeer(const Scene& scene, const RenderPlan& plan);
