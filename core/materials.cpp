@@ -94,6 +94,10 @@ Material material_from_metallic_roughness(const MetallicRoughness& mr) {
     in.metallic = mr.metallic;
     in.roughness = mr.roughness;
     in.emissive = mr.emissive * mr.emissive_strength;
+    return material_from_gltf(in);
+}
+
+Material material_from_gltf(const GltfMaterialInputs& in) {
     const ClassicMaterial c = classic_from_gltf(in, MapTexels{});
     Material m;
     m.ambient = c.ambient;

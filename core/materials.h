@@ -125,6 +125,9 @@ struct MetallicRoughness {
 /// The classic material of factors alone (every slot empty).
 struct Material;
 Material material_from_metallic_roughness(const MetallicRoughness& mr);
+/// A material from glTF inputs: the classic parameters of its factors (every map
+/// white), the inputs kept for the maps.
+Material material_from_gltf(const GltfMaterialInputs& in);
 
 /// Which classic parameters a config has fixed (they then win over what the
 /// glTF inputs and maps would give).

@@ -466,15 +466,7 @@ private:
                 if (!material_extension_modelled(ext)) ignore(ext, where, "the material is drawn without it");
             }
             const GltfMaterialInputs in = material_inputs(gm, where);
-            const ClassicMaterial c = classic_from_gltf(in, MapTexels{});
-            Material m;
-            m.ambient = c.ambient;
-            m.diffuse = c.diffuse;
-            m.specular = c.specular;
-            m.emission = c.emission;
-            m.shininess = c.shininess;
-            m.alpha = c.alpha;
-            m.gltf = in;
+            Material m = material_from_gltf(in);
             m.name = name;
             m.alpha_mode = gm.alphaMode == "BLEND" ? AlphaMode::blend
                            : gm.alphaMode == "MASK" ? AlphaMode::mask
