@@ -21,7 +21,10 @@ option(SHADE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   # Undefined behaviour stops the program, so a test that meets it fails.
-  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  # Line tables only: enough for the sanitizers' stack traces, and it compiles much
+  # faster than full debug information (the sanitized build is the test command's cost).
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SHADE_FUZZ)

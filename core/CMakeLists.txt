@@ -15,6 +15,7 @@ add_library(shade_core STATIC
   render.cpp
   render_kernels.cpp  # the pixel kernels, one instantiation per feature set
   scene.cpp
+  scene_files.cpp
   scene_gltf.cpp  # the only file that includes tiny_gltf.h
   tangents.cpp
   texture.cpp

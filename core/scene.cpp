@@ -84,6 +84,52 @@ const char* alpha_mode_name(AlphaMode m) {
 
 }  // namespace
 
+std::vector<std::uint32_t> to_triangle_list(int mode, std::vector<std::uint32_t> idx) {
+    if (mode == gltf_triangles) {
+        idx.resize(idx.size() / 3 * 3);
+        return idx;
+    }
+    std::vector<std::uint32_t> out;
+    if (idx.size() < 3) return out;
+    out.reserve((idx.size() - 2) * 3);
+    for (std::size_t i = 0; i + 2 < idx.size(); ++i) {
+        if (mode == gltf_triangle_strip) {
+            // Odd triangles swap their first two vertices to keep the winding.
+            if (i % 2 == 0) out.insert(out.end(), {idx[i], idx[i + 1], idx[i + 2]});
+            else out.insert(out.end(), {idx[i + 1], idx[i], idx[i + 2]});
+        } else {  // fan: (i+1, i+2, 0) as the glTF spec orders it
+            out.insert(out.end(), {idx[i + 1], idx[i + 2], idx[0]});
+        }
+    }
+    return out;
+}
+
+void make_flat_normals(Primitive& p) {
+    auto unweld = [&](auto& attribute) {
+        using T = typename std::decay_t<decltype(attribute)>::value_type;
+        if (attribute.empty()) return;
+        std::vector<T> out;
+        out.reserve(p.indices.size());
+        for (std::uint32_t i : p.indices) out.push_back(attribute[i]);
+        attribute = std::move(out);
+    };
+    unweld(p.positions);
+    unweld(p.texcoords);
+    unweld(p.texcoords1);
+    unweld(p.colors);
+    unweld(p.tangents);
+    for (std::size_t i = 0; i < p.indices.size(); ++i) p.indices[i] = std::uint32_t(i);
+    p.normals.assign(p.positions.size(), glm::vec3(0.0f));
+    for (std::size_t t = 0; t + 2 < p.positions.size(); t += 3) {
+        const glm::vec3 n = glm::cross(p.positions[t + 1] - p.positions[t], p.positions[t + 2] - p.positions[t]);
+        const float len = glm::length(n);
+        // A degenerate triangle keeps a zero normal; shading treats it as unlit-by-direction.
+        const glm::vec3 unit = len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0.0f);
+        p.normals[t] = p.normals[t + 1] = p.normals[t + 2] = unit;
+    }
+    p.normals_generated = true;
+}
+
 nlohmann::json describe_scene(const Scene& scene) {
     using nlohmann::json;
     json meshes = json::array();

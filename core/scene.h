@@ -130,6 +130,15 @@ struct Scene {
 /// number replaced.
 std::size_t repair_normals(Primitive& primitive);
 
+/// glTF's TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (the file's mode numbers) as a
+/// triangle list; a strip's odd triangles keep the winding, a fan is (i+1, i+2, 0).
+inline constexpr int gltf_triangles = 4, gltf_triangle_strip = 5, gltf_triangle_fan = 6;
+std::vector<std::uint32_t> to_triangle_list(int mode, std::vector<std::uint32_t> indices);
+
+/// glTF: a primitive without NORMAL is flat shaded. Unwelding gives each triangle
+/// its own three vertices carrying the face normal (zero for a degenerate one).
+void make_flat_normals(Primitive& primitive);
+
 /// MikkTSpace's conventions for a primitive without TANGENT: per-triangle
 /// tangents from the uv gradients of `uv_set` (0 or 1), summed at each vertex
 /// weighted by the corner angle, made orthogonal to the normal (Gram-Schmidt), w

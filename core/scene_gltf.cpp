@@ -13,11 +13,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
-#include <OpenImageIO/hash.h>
 #include <tiny_gltf.h>
 
 #include "core/error.h"
 #include "core/scene.h"
+#include "core/scene_files.h"
 
 namespace shade {
 namespace {
@@ -26,8 +26,6 @@ constexpr const char* stage = "scene";
 /// An accessor with no bufferView is all zeros (plus sparse values); more than this
 /// many such elements is taken for a hostile count, not allocated.
 constexpr std::size_t max_elements_without_data = std::size_t(1) << 26;
-/// External buffers and images larger than this are refused rather than read.
-constexpr std::uintmax_t max_external_file_bytes = std::uintmax_t(4) << 30;
 
 /// Every extension the loader models; anything else the file uses is reported.
 constexpr const char* modelled_extensions[] = {
@@ -482,26 +480,6 @@ private:
 
     // ---- meshes ------------------------------------------------------------
 
-    static std::vector<std::uint32_t> to_triangle_list(int mode, std::vector<std::uint32_t> idx) {
-        if (mode == TINYGLTF_MODE_TRIANGLES) {
-            idx.resize(idx.size() / 3 * 3);
-            return idx;
-        }
-        std::vector<std::uint32_t> out;
-        if (idx.size() < 3) return out;
-        out.reserve((idx.size() - 2) * 3);
-        for (std::size_t i = 0; i + 2 < idx.size(); ++i) {
-            if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-                // Odd triangles swap their first two vertices to keep the winding.
-                if (i % 2 == 0) out.insert(out.end(), {idx[i], idx[i + 1], idx[i + 2]});
-                else out.insert(out.end(), {idx[i + 1], idx[i], idx[i + 2]});
-            } else {  // fan: (i+1, i+2, 0) as the glTF spec orders it
-                out.insert(out.end(), {idx[i + 1], idx[i + 2], idx[0]});
-            }
-        }
-        return out;
-    }
-
     static const char* mode_name(int mode) {
         switch (mode) {
             case TINYGLTF_MODE_POINTS: return "POINTS";
@@ -510,34 +488,6 @@ private:
             case TINYGLTF_MODE_LINE_STRIP: return "LINE_STRIP";
             default: return "an unknown mode";
         }
-    }
-
-    /// glTF: a primitive without NORMAL is flat shaded. Unwelding gives each
-    /// triangle its own three vertices carrying the face normal.
-    static void make_flat_normals(Primitive& p) {
-        auto unweld = [&](auto& attribute) {
-            using T = typename std::decay_t<decltype(attribute)>::value_type;
-            if (attribute.empty()) return;
-            std::vector<T> out;
-            out.reserve(p.indices.size());
-            for (std::uint32_t i : p.indices) out.push_back(attribute[i]);
-            attribute = std::move(out);
-        };
-        unweld(p.positions);
-        unweld(p.texcoords);
-        unweld(p.texcoords1);
-        unweld(p.colors);
-        unweld(p.tangents);
-        for (std::size_t i = 0; i < p.indices.size(); ++i) p.indices[i] = std::uint32_t(i);
-        p.normals.assign(p.positions.size(), glm::vec3(0.0f));
-        for (std::size_t t = 0; t + 2 < p.positions.size(); t += 3) {
-            const glm::vec3 n = glm::cross(p.positions[t + 1] - p.positions[t], p.positions[t + 2] - p.positions[t]);
-            const float len = glm::length(n);
-            // A degenerate triangle keeps a zero normal; shading treats it as unlit-by-direction.
-            const glm::vec3 unit = len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0.0f);
-            p.normals[t] = p.normals[t + 1] = p.normals[t + 2] = unit;
-        }
-        p.normals_generated = true;
     }
 
     /// An attribute of `count` elements of `components` floats, or empty when absent.
@@ -627,7 +577,7 @@ private:
             idx.resize(n);
             for (std::size_t i = 0; i < n; ++i) idx[i] = std::uint32_t(i);
         }
-        p.indices = to_triangle_list(gp.mode, std::move(idx));
+        p.indices = to_triangle_list(gp.mode, std::move(idx));  // TINYGLTF_MODE_* are glTF's mode numbers
         if (p.normals.empty()) make_flat_normals(p);
         if (const std::size_t repaired = repair_normals(p)) {
             scene_.warnings.push_back(path_.string() + ": " + where + ": " + std::to_string(repaired) +
@@ -660,9 +610,10 @@ private:
                 continue;
             }
             for (const auto& [ext, value] : gp.extensions) {
-                // Reached only when the file does not require it: the primitive then carries
-                // uncompressed data too, which is what is drawn.
-                ignore(ext, where, "the uncompressed attributes are drawn");
+                // A compression extension the file does not require comes with uncompressed
+                // data, which is what is drawn.
+                const bool compression = ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression";
+                ignore(ext, where, compression ? "the uncompressed attributes are drawn" : "the primitive is drawn without it");
             }
             Primitive p = load_primitive(gp, where, mesh.name + "/" + std::to_string(k), weights);
             mesh.primitives.push_back(int(scene_.primitives.size()));
@@ -850,45 +801,6 @@ private:
     std::vector<Light> gltf_lights_;
 };
 
-/// External files (buffers, images) may only come from the scene's own folder or
-/// below it: a URI like ../../etc/passwd is refused, not read.
-struct Sandbox {
-    std::filesystem::path root;
-    std::string refused;  ///< the first URI refused, for the message
-    std::vector<Scene::SourceFile> read;  ///< what was read, relative to root
-};
-
-bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-    auto* sandbox = static_cast<Sandbox*>(user);
-    std::error_code ec;
-    const std::filesystem::path file = std::filesystem::weakly_canonical(path, ec);
-    const std::filesystem::path rel = file.lexically_relative(sandbox->root);
-    if (ec || rel.empty() || *rel.begin() == "..") {
-        if (sandbox->refused.empty()) sandbox->refused = path;
-        if (err) *err += "refused to read '" + path + "': it is outside the scene's folder\n";
-        return false;
-    }
-    // Read here rather than by tinygltf's reader, which takes a folder for a file of
-    // size 2^63 − 1 and asks for that much memory.
-    if (!std::filesystem::is_regular_file(file, ec)) {
-        if (err) *err += "'" + path + "' is not a file\n";
-        return false;
-    }
-    const std::uintmax_t size = std::filesystem::file_size(file, ec);
-    if (ec || size > max_external_file_bytes) {
-        if (err) *err += "'" + path + "' is larger than shade reads (" + std::to_string(max_external_file_bytes >> 30) + " GiB)\n";
-        return false;
-    }
-    std::ifstream in(file, std::ios::binary);
-    out->resize(std::size_t(size));
-    if (!in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) {
-        if (err) *err += "cannot read '" + path + "'\n";
-        return false;
-    }
-    sandbox->read.push_back({rel.generic_string(), OIIO::farmhash::Fingerprint64(reinterpret_cast<const char*>(out->data()), out->size())});
-    return true;
-}
-
 /// tinygltf's image callback: keeps the encoded bytes; the loader decodes an image
 /// only when a slot it reads needs it (Loader::decoded_image).
 bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
@@ -905,7 +817,7 @@ Scene load_gltf(const std::filesystem::path& path) {
         throw InputError(stage, path.string() + ": no such file");
     }
     tinygltf::TinyGLTF gltf;
-    Sandbox sandbox;
+    SceneSandbox sandbox;
     sandbox.root = std::filesystem::weakly_canonical(std::filesystem::absolute(path)).parent_path();
     gltf.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &sandboxed_read, &tinygltf::WriteWholeFile, &sandbox});
     gltf.SetImageLoader(&keep_encoded, nullptr);

@@ -9,10 +9,18 @@ cd "$(dirname "$0")/.."
 if [[ ! -f build-san/CMakeCache.txt ]]; then
   # SHADE_FUZZ: -O1 with ASan + UBSan, and libFuzzer's coverage instrumentation (which
   # the tests carry without harm); sanitizer builds are for finding errors.
-  CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADE_FUZZ=ON -DSHADE_BUILD_BENCH=OFF > /dev/null
+  # The build type's own flags are replaced: -O2 -g would only be overridden (-O1) or
+  # cost compile time (full debug information).
+  CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-DNDEBUG" \
+    -DSHADE_FUZZ=ON -DSHADE_BUILD_BENCH=OFF > /dev/null
 fi
+# Paths below the repository are hashed relative to it: a fresh clone reuses the cache.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 cmake --build build-san -j2
 [[ ${1:-} == --build-only ]] && exit 0
 cd build-san
 # Leaks are not checked: the image and colour libraries keep caches alive until exit.
-ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j2
+# The 16384² image is left to the release suite: under ASan it alone took 38 s, and
+# its code is the same as every other render's.
+ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders' ctest --output-on-failure -j2

@@ -1,5 +1,4 @@
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 # One executable for the suite keeps link time down; files mirror core/.
 add_executable(shade_tests
@@ -29,11 +28,17 @@ add_executable(shade_tests
   transparency_test.cpp
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
-target_compile_definitions(shade_tests PRIVATE
-  SHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SHADE_BINARY="$<TARGET_FILE:shade>")
 add_dependencies(shade_tests shade)
-gtest_discover_tests(shade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Run as a few shards (gtest's own sharding) rather than one process per case: a
+# process per case paid the start-up (the image libraries, OSMesa) and each suite's
+# fixture ~300 times. One case: build/bin/shade_tests --gtest_filter='Suite.Case'.
+set(SHADE_TEST_SHARDS 8)
+math(EXPR last_shard "${SHADE_TEST_SHARDS} - 1")
+foreach(shard RANGE ${last_shard})
+  add_test(NAME shade_tests_${shard}_of_${SHADE_TEST_SHARDS} COMMAND shade_tests --gtest_brief=1)
+  set_tests_properties(shade_tests_${shard}_of_${SHADE_TEST_SHARDS} PROPERTIES TIMEOUT 900
+                       ENVIRONMENT "GTEST_TOTAL_SHARDS=${SHADE_TEST_SHARDS};GTEST_SHARD_INDEX=${shard};SHADE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
 
 # The JSON Schema of the config, checked against the bundled example configs.
 add_test(NAME config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py)

@@ -14,7 +14,16 @@
 
 namespace shade::test {
 
-inline std::filesystem::path source_dir() { return SHADE_SOURCE_DIR; }
+/// The folder the test executable is in: <build folder>/bin.
+inline std::filesystem::path executable_dir() { return std::filesystem::canonical("/proc/self/exe").parent_path(); }
+
+/// The repository: $SHADE_SOURCE_DIR (ctest sets it), else the folder above the build
+/// folder. Found at run time, not compiled in, so a fresh clone's compiler cache can
+/// reuse the test objects of another checkout.
+inline std::filesystem::path source_dir() {
+    if (const char* dir = std::getenv("SHADE_SOURCE_DIR"); dir && *dir) return dir;
+    return executable_dir().parent_path().parent_path();
+}
 inline std::filesystem::path models_dir() { return source_dir() / "examples" / "models"; }
 
 struct CommandResult {
@@ -42,7 +51,8 @@ inline std::string quote(const std::filesystem::path& p) {
     return q;
 }
 
-inline std::string shade_command(const std::string& args) { return quote(SHADE_BINARY) + " " + args; }
+/// The shade executable built beside the tests.
+inline std::string shade_command(const std::string& args) { return quote(executable_dir() / "shade") + " " + args; }
 
 /// A fresh folder under the system temp dir, removed when the object dies.
 class TempDir {
