@@ -144,6 +144,8 @@ nlohmann::json describe_scene(const Scene& scene) {
                              {"vertices", prim.positions.size()},
                              {"material", prim.material >= 0 ? json(scene.materials[std::size_t(prim.material)].name) : json(nullptr)},
                              {"normals", prim.normals_generated ? "generated (flat)" : "from file"},
+                             {"tangents", prim.tangents.empty() ? "none" : prim.tangents_generated ? "generated (MikkTSpace rule)" : "from file"},
+                             {"texcoords1", !prim.texcoords1.empty()},
                              {"texcoords", !prim.texcoords.empty()},
                              {"colors", !prim.colors.empty()}});
         }
@@ -152,12 +154,24 @@ nlohmann::json describe_scene(const Scene& scene) {
     }
     json materials = json::array();
     for (const Material& m : scene.materials) {
+        // The classic parameters are the factors' mapping; the maps vary them per point.
+        json maps = json::object();
+        if (m.gltf) {
+            for (int k = 0; k < map_slot_count; ++k) {
+                const TextureSlot& slot = m.gltf->maps[std::size_t(k)];
+                if (!slot.used()) continue;
+                maps[to_string(MapSlot(k))] = {{"texture", slot.texture}, {"texcoord", slot.texcoord}, {"transformed", slot.transformed}};
+            }
+        }
         materials.push_back({{"name", m.name}, {"ambient", vec_json(m.ambient)}, {"diffuse", vec_json(m.diffuse)},
                              {"specular", vec_json(m.specular)}, {"emission", vec_json(m.emission)},
                              {"shininess", m.shininess}, {"alpha", m.alpha}, {"alpha_mode", alpha_mode_name(m.alpha_mode)},
                              {"alpha_cutoff", m.alpha_cutoff}, {"double_sided", m.double_sided},
-                             {"base_color_texture", m.base_color_texture >= 0 ? json(m.base_color_texture) : json(nullptr)}});
+                             {"base_color_texture", m.base_color_texture >= 0 ? json(m.base_color_texture) : json(nullptr)},
+                             {"maps", maps}, {"per_point", m.needs_maps()}});
     }
+    json ignored = json::array();
+    for (const Scene::Ignored& i : scene.ignored) ignored.push_back({{"feature", i.feature}, {"where", i.where}});
     json textures = json::array();
     for (const Texture& t : scene.textures) {
         textures.push_back({{"name", t.name}, {"width", t.levels[0].width}, {"height", t.levels[0].height}, {"mip_levels", t.levels.size()}});
@@ -209,7 +223,8 @@ nlohmann::json describe_scene(const Scene& scene) {
             {"textures", textures},
             {"cameras", cameras},
             {"lights", lights},
-            {"world_bounds", bounds}};
+            {"world_bounds", bounds},
+            {"ignored", ignored}};
 }
 
 }  // namespace shade

@@ -30,19 +30,32 @@ for f in configs/*.yaml configs/*.json tests/hostile/*.yaml; do
   if [[ $f == *.json ]]; then printf '\x01' > "$work/config/seed$i"; else printf '\x00' > "$work/config/seed$i"; fi
   cat "$f" >> "$work/config/seed$i"; i=$((i + 1))
 done
-for target in gltf config; do
-  echo "fuzz_$target: $what"
-  rc=0
+# The two targets run side by side: each is one process on one core.
+run_target() {
+  local target=$1
   # A hostile count may ask for terabytes: the allocation must fail (bad_alloc, which the
   # loader answers with an input error), not abort the sanitizer.
   ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 build-san/bin/fuzz_$target "$work/$target" "${limit[@]}" -max_len=65536 \
-    -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix=build-san/ > "$work/$target.log" 2>&1 || rc=$?
+    -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix=build-san/fuzz_$target- > "$work/$target.log" 2>&1
+}
+pids=()
+for target in gltf config; do
+  run_target $target &
+  pids+=($!)
+done
+failed=0
+for k in 0 1; do
+  target=$([[ $k -eq 0 ]] && echo gltf || echo config)
+  rc=0
+  wait "${pids[$k]}" || rc=$?
+  echo "fuzz_$target: $what"
   grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added|==.*ERROR|SUMMARY)" "$work/$target.log" || true
   echo "corpus: $(ls "$work/$target" | wc -l) inputs"
   if [[ $rc -ne 0 ]]; then
     tail -40 "$work/$target.log"
     echo "fuzz_$target failed (exit $rc)"
-    exit 1
+    failed=1
   fi
 done
+[[ $failed -eq 0 ]] || exit 1
 echo "fuzzing: no crash"
