@@ -221,12 +221,13 @@ void DisplayPipeline::apply(float* rgb, std::size_t count) const {
     for (std::size_t i = 0; i < n; ++i) rgb[i] = std::isnan(rgb[i]) ? 0.0f : std::clamp(rgb[i], 0.0f, 1.0f);
 }
 
-std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, int channels, int bits, bool dither) {
+std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, int channels, int bits, bool dither,
+                                    int dithered_channels) {
     const double top = bits == 16 ? 65535.0 : 255.0;
     std::vector<std::uint16_t> out(codes.size());
     for (std::size_t i = 0; i < codes.size(); ++i) {
         double v = double(codes[i]) * top;
-        if (dither) {
+        if (dither && int(i % std::size_t(channels)) < dithered_channels) {
             // Triangular noise in (−1, 1) codes from two uniform values hashed from the
             // pixel position: deterministic, so identical inputs give identical bytes.
             const std::size_t pixel = i / std::size_t(channels);

@@ -92,8 +92,11 @@ private:
 };
 
 /// Code values in [0, 1] to integers of `bits` (8 or 16) bits, rounding to nearest.
-/// With `dither`, triangular noise of ±1 code is added first; the noise is a hash
-/// of (x, y, channel), so the same image always gives the same bytes.
-std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, int channels, int bits, bool dither);
+/// With `dither`, triangular noise of ±1 code is added first to the first
+/// `dithered_channels` of each pixel (colour, never alpha: coverage is no gradient to
+/// hide, and a dithered 1 would make opaque pixels 254); the noise is a hash of
+/// (x, y, channel), so the same image always gives the same bytes.
+std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, int channels, int bits, bool dither,
+                                    int dithered_channels = 3);
 
 }  // namespace shade

@@ -144,7 +144,12 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
     }
     const std::vector<std::uint16_t> q = quantise(codes, image.width, channels, bits, options.dither);
     OIIO::ImageSpec spec(image.width, image.height, channels, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
-    if (channels == 4) spec.alpha_channel = 3;
+    if (channels == 4) {
+        spec.alpha_channel = 3;
+        // The colour is already straight (divided by alpha above): without this, OIIO's
+        // PNG and TIFF writers take it for premultiplied and divide it by alpha again.
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+    }
     spec.attribute("oiio:ColorSpace", pipeline.output_colorspace());
     for (const auto& [key, value] : metadata) spec.attribute(key, value);
     if (pipeline.settings().transform.kind == TransformKind::gamma) {
@@ -178,7 +183,10 @@ Image read_image(const std::filesystem::path& path) {
 }
 
 DisplayFile read_display(const std::filesystem::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
+    // The codes as stored: OIIO would otherwise premultiply a PNG's colour by its alpha.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path.string(), &config);
     if (!in) throw InputError("input", path.string() + ": " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     DisplayFile f;

@@ -29,13 +29,9 @@ add_executable(shade_tests
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 # Test code is compiled with little optimisation: it is built twice by the test command
-# and its time is in core/, which keeps the build's own flags.
-# (-O0 in the sanitized build, where core/ itself is -O1.)
-if(SHADE_SANITIZE OR SHADE_FUZZ)
-  target_compile_options(shade_tests PRIVATE -O0)
-else()
-  target_compile_options(shade_tests PRIVATE -O1)
-endif()
+# and its time is in core/, which keeps the build's own flags. (-O0 was tried for the
+# sanitized build: 24 s less compiling, 24 s more running the images' loops.)
+target_compile_options(shade_tests PRIVATE -O1)
 add_dependencies(shade_tests shade)
 # Run as a few shards (gtest's own sharding) rather than one process per case: a
 # process per case paid the start-up (the image libraries, OSMesa) and each suite's

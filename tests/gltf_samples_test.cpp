@@ -149,7 +149,7 @@ TEST(GltfSamples, TextureTransformTestArrowsPointAtTheGreenMarkers) {
     scene.instances = cells;
     RenderPlan plan;
     // A white background: only the arrow is black.
-    const Image image = render_with(scene, "ambient: [1, 1, 1]\nscene_lights: replace\nimage: {width: 1280, height: 960, background: [1, 1, 1, 1]}\n", &plan).beauty;
+    const Image image = render_with(scene, "ambient: [1, 1, 1]\nscene_lights: replace\nimage: {width: 960, height: 720, background: [1, 1, 1, 1]}\n", &plan).beauty;
     for (const Instance& m : markers) {
         const std::string& name = scene.nodes[std::size_t(m.node)].name;
         Bounds b;
@@ -306,13 +306,13 @@ std::vector<std::array<int, 4>> cells(const Image& image) {
         for (int x = 0; x < image.width; ++x) rows[std::size_t(y)] += image.at(x, y).a > 0.5f;
     }
     std::vector<std::array<int, 4>> out;
-    for (const auto& r : runs(rows, 30)) {
+    for (const auto& r : runs(rows, 24)) {
         // Columns counted within the row's band only: perspective shifts lower rows.
         std::vector<int> columns(std::size_t(image.width), 0);
         for (int y = r[0]; y < r[1]; ++y) {
             for (int x = 0; x < image.width; ++x) columns[std::size_t(x)] += image.at(x, y).a > 0.5f;
         }
-        for (const auto& c : runs(columns, 30)) {
+        for (const auto& c : runs(columns, 24)) {
             const int pieces = std::max(1, int(std::lround(double(c[1] - c[0]) / double(r[1] - r[0]))));
             for (int k = 0; k < pieces; ++k) {
                 out.push_back({c[0] + (c[1] - c[0]) * k / pieces, r[0], c[0] + (c[1] - c[0]) * (k + 1) / pieces, r[1]});
@@ -343,12 +343,12 @@ float lit_toward(const Image& image, const std::array<int, 4>& cell, int sx, int
 void expect_lit_from_upper_left(Scene& scene, std::size_t min_cells) {
     const std::filesystem::path file = scene.path;
     const Image image = render_with(scene,
-                                    "image: {width: 1280, height: 960, background: [0, 0, 0, 0]}\nambient: [0, 0, 0]\n"
+                                    "image: {width: 960, height: 720, background: [0, 0, 0, 0]}\nambient: [0, 0, 0]\n"
                                     "lights: [{type: directional, direction: [1, -1, -1], specular: [0, 0, 0]}]\n")
                             .beauty;
     std::size_t checked = 0;
     for (const auto& cell : cells(image)) {
-        if (cell[2] - cell[0] < 40 || cell[3] - cell[1] < 40) continue;  // labels
+        if (cell[2] - cell[0] < 30 || cell[3] - cell[1] < 30) continue;  // labels
         const float left = lit_toward(image, cell, -1, 0), up = lit_toward(image, cell, 0, -1);
         if (std::abs(left) < 1e-3f && std::abs(up) < 1e-3f) continue;  // a dark (metal) cell: no diffuse to judge by
         ++checked;

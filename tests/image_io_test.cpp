@@ -5,6 +5,9 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+
+#include "core/colour.h"
 #include "core/error.h"
 #include "tests/test_util.h"
 
@@ -110,6 +113,44 @@ TEST(ImageIo, PremultipliedPixelsAreStraightInDisplayFiles) {
     const DisplayFile f = read_display(dir / "p.png");
     EXPECT_EQ(f.codes[0], 128);
     EXPECT_EQ(f.codes[3], 128);
+}
+
+TEST(ImageIo, TransparentRenderPngIsTheExrColourOverAlphaEncodedOnce) {
+    // Colour is divided by alpha exactly once (shade does it; OIIO is told the data is
+    // straight), at every partly covered pixel of an antialiased edge.
+    test::TempDir dir;
+    const std::filesystem::path duck = test::models_dir() / "Duck" / "glTF-Binary" / "Duck.glb";
+    std::ofstream(dir / "c.yaml") << "image: {width: 160, height: 120, samples: 4, background: [0, 0, 0, 0]}\n";
+    const auto r = test::run(test::shade_command("render " + test::quote(duck) + " -c " + test::quote(dir / "c.yaml") + " -q --no-dither -o " +
+                                                 test::quote(dir / "d.exr") + " --display " + test::quote(dir / "d.png")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Image exr = read_image(dir / "d.exr");
+    const DisplayFile png = read_display(dir / "d.png");
+    ASSERT_EQ(png.channels, 4);
+    int edges = 0, worst = 0;
+    for (std::size_t i = 0; i < exr.pixels.size(); ++i) {
+        const glm::vec4 p = exr.pixels[i];
+        if (!(p.a > 0.0f && p.a < 1.0f)) continue;
+        ++edges;
+        for (int c = 0; c < 3; ++c) {
+            const float straight = std::clamp(p[c] / p.a, 0.0f, 1.0f);
+            const int expected = int(std::lround(srgb_encode(double(straight)) * 255.0));
+            worst = std::max(worst, std::abs(int(png.codes[i * 4 + std::size_t(c)]) - expected));
+        }
+        EXPECT_EQ(png.codes[i * 4 + 3], std::lround(p.a * 255.0f));
+    }
+    EXPECT_GT(edges, 50);
+    EXPECT_LE(worst, 1);
+}
+
+TEST(ImageIo, OpaqueRenderPngAlphaIs255EverywhereWithDither) {
+    // The default 8-bit dither touches colour only: coverage is no gradient to hide.
+    test::TempDir dir;
+    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 96 --height 64 -q --display " + test::quote(dir / "b.png")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const DisplayFile png = read_display(dir / "b.png");
+    ASSERT_EQ(png.channels, 4);
+    for (std::size_t i = 3; i < png.codes.size(); i += 4) ASSERT_EQ(png.codes[i], 255) << "pixel " << i / 4;
 }
 
 TEST(ImageIo, NoTemporaryFileIsLeftWhenWritingFails) {
