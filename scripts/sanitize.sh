@@ -20,7 +20,9 @@ cmake --build build-san -j2
 [[ ${1:-} == --build-only ]] && exit 0
 cd build-san
 # Leaks are not checked: the image and colour libraries keep caches alive until exit.
-# The 16384² image is left to the release suite: under ASan it alone took 38 s, and
-# its code is the same as every other render's.
+# Left to the release suite: the 16384² image (under ASan it alone took 38 s, and its
+# code is every render's) and the byte-identity of batch outputs across thread counts
+# and shards (16 s of the same renders again: a determinism check, not a memory one).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders' ctest --output-on-failure -j2
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders' \
+  ctest --output-on-failure -j2

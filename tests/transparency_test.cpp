@@ -23,6 +23,8 @@ glm::vec3 patch_mean(const Image& image, int x0, int y0, int x1, int y1) {
     return sum / float((x1 - x0) * (y1 - y0));
 }
 
+/// One render for the three checks: the model's textures (base, metallic-roughness,
+/// normal, occlusion, 2k each) dominate, and gtest's shards would each load them.
 class AlphaBlendModeTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
@@ -43,32 +45,35 @@ protected:
 };
 Image* AlphaBlendModeTest::image_ = nullptr;
 
-TEST_F(AlphaBlendModeTest, OpaqueIgnoresTheTexturesAlpha) {
-    // The texture's alpha ramps from 0 at the top to 1 at the bottom: OPAQUE shows both ends alike.
-    const glm::vec3 top = patch_mean(*image_, 200, 140, 250, 160), bottom = patch_mean(*image_, 200, 245, 250, 265);
-    EXPECT_NEAR(top.g, bottom.g, 0.01f);
-    EXPECT_GT(top.g, 0.5f);
-    // The green check next to the OPAQUE label stays; its zero alpha must not hide it.
-    const glm::vec3 check = patch_mean(*image_, 225, 298, 240, 308);
-    EXPECT_GT(check.g - check.r, 0.1f);
-}
-
-TEST_F(AlphaBlendModeTest, BlendFollowsTheAlphaRamp) {
-    const glm::vec3 top = patch_mean(*image_, 320, 140, 370, 160), bottom = patch_mean(*image_, 320, 245, 370, 265);
-    EXPECT_LT(top.g, 0.15f);  // nearly transparent over the black bed
-    EXPECT_GT(bottom.g, 0.45f);
-    // The red X above the BLEND label has zero alpha: blended away, the green check shows.
-    const glm::vec3 check = patch_mean(*image_, 368, 298, 382, 308);
-    EXPECT_GT(check.g - check.r, 0.1f);
-}
-
-TEST_F(AlphaBlendModeTest, MaskCutsAtEachCutoff) {
-    // Each MASK box is cut where the ramp crosses its cutoff (0.25, 0.5 default, 0.75):
-    // above the cut the bed (black) shows, below it the stripes.
-    const std::array<std::array<int, 3>, 3> boxes = {{{480, 150, 200}, {615, 190, 225}, {750, 226, 255}}};
-    for (const auto& [x, above, below] : boxes) {
-        EXPECT_EQ(patch_mean(*image_, x, above - 4, x + 20, above + 4), glm::vec3(0.0f)) << x;
-        EXPECT_GT(patch_mean(*image_, x, below - 8, x + 20, below + 8).g, 0.5f) << x;
+TEST_F(AlphaBlendModeTest, OpaqueIgnoresTheAlphaBlendFollowsItMaskCutsAtEachCutoff) {
+    {
+        SCOPED_TRACE("OPAQUE");
+        // The texture's alpha ramps from 0 at the top to 1 at the bottom: OPAQUE shows both ends alike.
+        const glm::vec3 top = patch_mean(*image_, 200, 140, 250, 160), bottom = patch_mean(*image_, 200, 245, 250, 265);
+        EXPECT_NEAR(top.g, bottom.g, 0.01f);
+        EXPECT_GT(top.g, 0.5f);
+        // The green check next to the OPAQUE label stays; its zero alpha must not hide it.
+        const glm::vec3 check = patch_mean(*image_, 225, 298, 240, 308);
+        EXPECT_GT(check.g - check.r, 0.1f);
+    }
+    {
+        SCOPED_TRACE("BLEND");
+        const glm::vec3 top = patch_mean(*image_, 320, 140, 370, 160), bottom = patch_mean(*image_, 320, 245, 370, 265);
+        EXPECT_LT(top.g, 0.15f);  // nearly transparent over the black bed
+        EXPECT_GT(bottom.g, 0.45f);
+        // The red X above the BLEND label has zero alpha: blended away, the green check shows.
+        const glm::vec3 check = patch_mean(*image_, 368, 298, 382, 308);
+        EXPECT_GT(check.g - check.r, 0.1f);
+    }
+    {
+        SCOPED_TRACE("MASK");
+        // Each MASK box is cut where the ramp crosses its cutoff (0.25, 0.5 default, 0.75):
+        // above the cut the bed (black) shows, below it the stripes.
+        const std::array<std::array<int, 3>, 3> boxes = {{{480, 150, 200}, {615, 190, 225}, {750, 226, 255}}};
+        for (const auto& [x, above, below] : boxes) {
+            EXPECT_EQ(patch_mean(*image_, x, above - 4, x + 20, above + 4), glm::vec3(0.0f)) << x;
+            EXPECT_GT(patch_mean(*image_, x, below - 8, x + 20, below + 8).g, 0.5f) << x;
+        }
     }
 }
 
