@@ -70,6 +70,21 @@ A interpolate(const W& w, const A& a, const A& b, const A& c) {
     return A(T(w.x) * a + T(w.y) * b + T(w.z) * c);
 }
 
+/// A mapped draw's two uv sets at a sample, with their screen-space derivatives (the
+/// uv one pixel right and one down, on the triangle's plane) that choose the mip level.
+void map_uvs_at(const Frame& frame, const ScreenTriangle& t, const glm::vec3& w, double px, double py, UvAtPoint (&sets)[2]) {
+    const MapVaryings& a = frame.maps[t.attributes[0]];
+    const MapVaryings& b = frame.maps[t.attributes[1]];
+    const MapVaryings& c = frame.maps[t.attributes[2]];
+    const glm::vec3 wx = perspective_weights(t, screen_weights(t, px + 1.0, py));
+    const glm::vec3 wy = perspective_weights(t, screen_weights(t, px, py + 1.0));
+    for (int k = 0; k < 2; ++k) {
+        sets[k].uv = interpolate<float>(w, a.uv[k], b.uv[k], c.uv[k]);
+        sets[k].dx = interpolate<float>(wx, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
+        sets[k].dy = interpolate<float>(wy, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
+    }
+}
+
 template <typename T>
 const LightSet<T>& lights_of(const RenderPlan& plan) {
     if constexpr (std::is_same_v<T, float>) return plan.lights_f;
@@ -210,17 +225,8 @@ struct Kernel {
     /// (Material::at), with vertex colours modulating ambient and diffuse.
     static ClassicMaterial mapped_material(const Frame& frame, const Draw& d, const ScreenTriangle& t, const glm::vec3& w,
                                            double px, double py, MapTexels& texels) {
-        const MapVaryings& a = frame.maps[t.attributes[0]];
-        const MapVaryings& b = frame.maps[t.attributes[1]];
-        const MapVaryings& c = frame.maps[t.attributes[2]];
-        const glm::vec3 wx = perspective_weights(t, screen_weights(t, px + 1.0, py));
-        const glm::vec3 wy = perspective_weights(t, screen_weights(t, px, py + 1.0));
         UvAtPoint sets[2];
-        for (int k = 0; k < 2; ++k) {
-            sets[k].uv = interpolate<float>(w, a.uv[k], b.uv[k], c.uv[k]);
-            sets[k].dx = interpolate<float>(wx, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
-            sets[k].dy = interpolate<float>(wy, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
-        }
+        map_uvs_at(frame, t, w, px, py, sets);
         texels = sample_maps(d, sets);
         ClassicMaterial m = d.material.at(texels);
         if (vertex_colored(d)) {
@@ -509,17 +515,10 @@ float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, doub
     const glm::vec3 w = perspective_weights(t, screen_weights(t, px, py));
     if (d.mapped) {
         // Only the base colour carries alpha.
-        const MapVaryings& ma = frame.maps[t.attributes[0]];
-        const MapVaryings& mb = frame.maps[t.attributes[1]];
-        const MapVaryings& mc = frame.maps[t.attributes[2]];
         MapTexels texels;
         if (d.maps[std::size_t(MapSlot::base_color)]) {
-            const TextureSlot& slot = d.material.gltf->map(MapSlot::base_color);
-            const int k = slot.texcoord;
             UvAtPoint sets[2];
-            sets[k].uv = interpolate<float>(w, ma.uv[k], mb.uv[k], mc.uv[k]);
-            sets[k].dx = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), ma.uv[k], mb.uv[k], mc.uv[k]) - sets[k].uv;
-            sets[k].dy = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), ma.uv[k], mb.uv[k], mc.uv[k]) - sets[k].uv;
+            map_uvs_at(frame, t, w, px, py, sets);
             texels = sample_maps(d, sets, int(MapSlot::base_color));
         }
         float alpha = d.material.at(texels).alpha;
