@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli/progress.h"
+#include "cli/signals.h"
 #include "core/batch.h"
 #include "core/compare.h"
 #include "core/error.h"
@@ -120,39 +122,39 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
         }
         return exit_ok;
     }
-    std::FILE* log = stdout;
-    std::string log_temp;
-    std::error_code ec;
-    const bool special = !log_path.empty() && std::filesystem::exists(log_path, ec) && !std::filesystem::is_regular_file(log_path, ec);
-    if (special) {
-        log = std::fopen(log_path.c_str(), "w");  // /dev/stdout, a FIFO: written as it goes
-        if (!log) throw shade::RuntimeFailure("batch", log_path + ": cannot write the log");
-    } else if (!log_path.empty()) {
-        // Written under a temporary name and renamed at the end, as every output is.
-        log_temp = log_path + ".tmp-" + std::to_string(::getpid());
-        log = std::fopen(log_temp.c_str(), "w");
-        if (!log) throw shade::RuntimeFailure("batch", log_path + ": cannot write the log");
-    }
+    // The log is written as it goes, a whole line per job, so a killed batch leaves
+    // the lines of the jobs it finished; stdout when no --log is given.
+    std::optional<shade::LineFile> log;
+    if (!log_path.empty()) log.emplace(log_path);
+    std::string log_failure;
     shade_cli::Progress progress(shade_cli::Progress::choose(quiet), mine.size());
     shade::BatchObserver observer;
     observer.started = [&](const shade::BatchJobSpec& j, std::shared_ptr<shade::RenderProgress> tiles) { progress.started(j.name, std::move(tiles)); };
     observer.finished = [&](const shade::JobRecord& r) {
-        std::fprintf(log, "%s\n", r.to_json().dump().c_str());
-        std::fflush(log);
-        char line[512];
-        std::snprintf(line, sizeof line, "%s %s (%.2f s)%s%s", r.name.c_str(), r.status.c_str(), r.time_ms / 1000.0,
+        const std::string line = r.to_json().dump();
+        if (log) {
+            if (auto failure = log->append(line); failure && log_failure.empty()) log_failure = *failure;
+        } else {
+            std::fprintf(stdout, "%s\n", line.c_str());
+            std::fflush(stdout);
+        }
+        char text[512];
+        std::snprintf(text, sizeof text, "%s %s (%.2f s)%s%s", r.name.c_str(), r.status.c_str(), r.time_ms / 1000.0,
                       r.error.empty() ? "" : ": ", shade::one_line(r.error).c_str());
-        progress.finished(line);
+        progress.finished(text);
     };
     const shade::BatchSummary summary = shade::run_batch(batch, options, observer);
     progress.stop();
-    if (log != stdout) {
-        std::fclose(log);
-        if (!special) std::filesystem::rename(log_temp, log_path);
+    if (log) {
+        if (auto failure = log->close(); failure && log_failure.empty()) log_failure = *failure;
     }
     if (!quiet) {
         std::fprintf(stderr, "shade: batch: %zu done, %zu up to date, %zu failed (shard %d/%d, %zu of %zu jobs)\n", summary.done,
                      summary.skipped, summary.failed, options.shard.index, options.shard.count, mine.size(), batch.jobs.size());
+    }
+    if (!log_failure.empty()) {
+        print_error("output", log_failure + " (the log holds whole lines only; the jobs' outputs are as reported above)");
+        return exit_failure;
     }
     return summary.failed > 0 ? exit_failure : exit_ok;
 }
@@ -160,6 +162,7 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
 }  // namespace
 
 int main(int argc, char** argv) {
+    shade_cli::end_cleanly_on_signals();
     // A frame allocates its vertex, triangle and tile arrays afresh (tens of MB for a
     // million triangles). glibc would map each from the kernel and unmap it on free, so
     // every frame of a batch paid first-touch page faults again; kept in the heap, the
@@ -278,9 +281,22 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        const int code = app.exit(e);
-        return code == 0 ? exit_ok : exit_bad_input;
+        // One line in the format of every other error, not CLI11's two.
+        std::string message = e.what();
+        const std::string conversion = "Could not convert: ";
+        if (const auto eq = message.find(" = "); message.rfind(conversion, 0) == 0 && eq != std::string::npos) {
+            message = message.substr(conversion.size(), eq - conversion.size()) + ": cannot read '" + message.substr(eq + 3) +
+                      "' (not a number, or out of range)";
+        }
+        print_error("arguments", message + " (see --help)");
+        return exit_bad_input;
     }
 
     try {

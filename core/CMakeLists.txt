@@ -6,6 +6,7 @@ add_library(shade_core STATIC
   compare.cpp
   config.cpp
   image_io.cpp
+  output_files.cpp
   job.cpp
   materials.cpp
   meshes.cpp

@@ -196,14 +196,11 @@ CompareResult run_compare(const CompareJob& job) {
     }
     result.table = table;
     result.markdown = md;
-    for (PendingFile& f : pending) {
-        f.commit();
-        result.written.push_back(f.target());
-    }
-    write_text_file(job.out_dir / "table.md", md);
-    write_text_file(job.out_dir / "table.json", table.dump(2) + "\n");
-    result.written.push_back(job.out_dir / "table.md");
-    result.written.push_back(job.out_dir / "table.json");
+    pending.emplace_back(job.out_dir / "table.md", md);
+    const std::string json_text = table.dump(2) + "\n";
+    pending.emplace_back(job.out_dir / "table.json", json_text);
+    commit_all(pending);
+    for (const PendingFile& f : pending) result.written.push_back(f.target());
     return result;
 }
 

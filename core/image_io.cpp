@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <random>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "core/error.h"
@@ -14,67 +13,27 @@ namespace {
 
 constexpr const char* stage = "output";
 
-std::filesystem::path temp_name_for(const std::filesystem::path& target) {
-    // Hidden, in the same folder (so the rename is atomic), unique per process and
-    // attempt, and ending in the real extension so tools that look at names still work.
-    static std::mt19937_64 rng{std::random_device{}()};
-    // Built by appending: GCC 12 misreports `"." + std::string&&` (-Wrestrict, bug 105651).
-    std::string name = ".";
-    name += target.filename().string();
-    name += ".tmp" + std::to_string(rng() % 1000000000ULL);
-    name += target.extension().string();
-    return target.parent_path() / name;
-}
-
-void ensure_parent(const std::filesystem::path& path) {
-    const std::filesystem::path parent = path.parent_path();
-    if (parent.empty()) return;
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-    if (ec) throw RuntimeFailure(stage, path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
-}
-
-/// Writes `pixels` (in `data_format`; OpenImageIO converts to the spec's format).
-void write_with_oiio(const std::filesystem::path& target, const std::filesystem::path& temp, const OIIO::ImageSpec& spec,
-                     OIIO::TypeDesc data_format, const void* pixels) {
+/// Encodes `pixels` (in `data_format`; OpenImageIO converts to the spec's format)
+/// into the bytes of the file `target` names, then writes them under a temporary name.
+PendingFile write_with_oiio(const std::filesystem::path& target, OIIO::ImageSpec spec, OIIO::TypeDesc data_format,
+                            const void* pixels) {
     auto out = OIIO::ImageOutput::create(target.string());
     if (!out) throw RuntimeFailure(stage, target.string() + ": no image format writes this extension: " + OIIO::geterror());
-    if (!out->open(temp.string(), spec)) throw RuntimeFailure(stage, target.string() + ": " + out->geterror());
-    const bool ok = out->write_image(data_format, pixels);
-    const bool closed = out->close();
-    if (!ok || !closed) {
-        std::error_code ec;
-        std::filesystem::remove(temp, ec);
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    OIIO::Filesystem::IOProxy* proxy = &memory;
+    spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    if (!out->open(target.string(), spec) || !out->write_image(data_format, pixels) || !out->close()) {
         throw RuntimeFailure(stage, target.string() + ": " + out->geterror());
     }
+    out->geterror();  // TIFF notes a missing Exif block even on success
+    return PendingFile(target, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
 
-PendingFile::PendingFile(std::filesystem::path target) : target_(std::move(target)), temp_(temp_name_for(target_)) {}
-
-PendingFile::PendingFile(PendingFile&& other) noexcept
-    : target_(std::move(other.target_)), temp_(std::move(other.temp_)), committed_(other.committed_) {
-    other.committed_ = true;
-}
-
-PendingFile::~PendingFile() {
-    if (committed_) return;
-    std::error_code ec;
-    std::filesystem::remove(temp_, ec);
-}
-
-void PendingFile::commit() {
-    std::error_code ec;
-    std::filesystem::rename(temp_, target_, ec);
-    if (ec) throw RuntimeFailure(stage, target_.string() + ": cannot move the finished file into place: " + ec.message());
-    committed_ = true;
-}
-
 PendingFile write_exr(const std::filesystem::path& path, const Image& image, const std::vector<ExrLayer>& layers,
                       const std::map<std::string, std::string>& metadata, const ExrOptions& options, ExrReport* report) {
-    ensure_parent(path);
-    PendingFile file(path);
     std::size_t channels = 4;
     for (const ExrLayer& l : layers) channels += l.channels.size();
     OIIO::ImageSpec spec(image.width, image.height, int(channels), options.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
@@ -112,14 +71,11 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
         }
         if (report) report->clamped_to_half = clamped;
     }
-    write_with_oiio(path, file.temp_path(), spec, OIIO::TypeDesc::FLOAT, data.data());
-    return file;
+    return write_with_oiio(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
                           const DisplayOptions& options, const std::map<std::string, std::string>& metadata) {
-    ensure_parent(path);
-    PendingFile file(path);
     const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
     std::vector<float> rgb(pixels * 3);
     std::vector<float> alpha(pixels);
@@ -155,13 +111,9 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
     if (pipeline.settings().transform.kind == TransformKind::gamma) {
         spec.attribute("oiio:Gamma", float(pipeline.settings().transform.model.gamma));
     }
-    if (bits == 16) {
-        write_with_oiio(path, file.temp_path(), spec, OIIO::TypeDesc::UINT16, q.data());
-    } else {
-        std::vector<std::uint8_t> bytes(q.begin(), q.end());
-        write_with_oiio(path, file.temp_path(), spec, OIIO::TypeDesc::UINT8, bytes.data());
-    }
-    return file;
+    if (bits == 16) return write_with_oiio(path, spec, OIIO::TypeDesc::UINT16, q.data());
+    const std::vector<std::uint8_t> bytes(q.begin(), q.end());
+    return write_with_oiio(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
 }
 
 Image read_image(const std::filesystem::path& path) {
@@ -205,15 +157,17 @@ DisplayFile read_display(const std::filesystem::path& path) {
     return f;
 }
 
-void write_text_file(const std::filesystem::path& path, const std::string& text) {
-    ensure_parent(path);
-    PendingFile file(path);
-    {
-        std::ofstream out(file.temp_path(), std::ios::binary);
-        out << text;
-        if (!out) throw RuntimeFailure(stage, path.string() + ": cannot write");
+bool image_reads_whole(const std::filesystem::path& path) {
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) {
+        OIIO::geterror();
+        return false;
     }
-    file.commit();
+    const OIIO::ImageSpec& spec = in->spec();
+    std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+    const bool ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data());
+    const std::string error = in->geterror();  // libjpeg reports a truncated file only here
+    return ok && error.empty();
 }
 
 bool can_write_image(const std::filesystem::path& path) {

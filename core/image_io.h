@@ -1,6 +1,6 @@
-// Writing images through OpenImageIO. Every file is written to a temporary name
-// in its target folder and renamed into place only when complete, so a failed
-// or killed render never leaves a partial file or clobbers the previous one.
+// Images through OpenImageIO. Writers encode in memory (so no codec's error path
+// ever meets a full disk) and hand the bytes to a PendingFile (core/output_files.h):
+// nothing appears under the target's name until the caller commits.
 #pragma once
 
 #include <filesystem>
@@ -10,28 +10,9 @@
 
 #include "core/colour.h"
 #include "core/image.h"
+#include "core/output_files.h"
 
 namespace shade {
-
-/// A file written under a temporary name; commit() renames it into place, and
-/// the destructor removes it when commit() was never reached.
-class PendingFile {
-public:
-    explicit PendingFile(std::filesystem::path target);
-    ~PendingFile();
-    PendingFile(const PendingFile&) = delete;
-    PendingFile& operator=(const PendingFile&) = delete;
-    PendingFile(PendingFile&& other) noexcept;
-
-    const std::filesystem::path& temp_path() const { return temp_; }
-    const std::filesystem::path& target() const { return target_; }
-    /// Throws RuntimeFailure when the rename fails.
-    void commit();
-
-private:
-    std::filesystem::path target_, temp_;
-    bool committed_ = false;
-};
 
 /// Extra channels of an EXR: `channels` values per pixel named `<layer>.<name>`.
 struct ExrLayer {
@@ -82,9 +63,8 @@ struct DisplayFile {
 };
 DisplayFile read_display(const std::filesystem::path& path);
 
-/// Writes a text file atomically (temporary file, then rename), creating its folder.
-/// Throws RuntimeFailure naming the file.
-void write_text_file(const std::filesystem::path& path, const std::string& text);
+/// Whether the file decodes to its last pixel (a truncated or damaged output does not).
+bool image_reads_whole(const std::filesystem::path& path);
 
 /// Whether OpenImageIO can write a file with this name's extension.
 bool can_write_image(const std::filesystem::path& path);

@@ -206,8 +206,7 @@ void convert_image(const std::filesystem::path& input, const std::filesystem::pa
     check_outputs(check);
     const DisplayPipeline pipeline(settings.colour);
     const Image image = read_image(input);
-    PendingFile file = write_display(output, image, pipeline, {settings.bits, settings.dithered()});
-    file.commit();
+    commit(write_display(output, image, pipeline, {settings.bits, settings.dithered()}));
 }
 
 std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings) {
@@ -221,11 +220,9 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
     std::vector<PendingFile> pending;
     if (settings.hdr) pending.push_back(write_exr(*settings.hdr, chart, {}, {{"shade:version", SHADE_VERSION}}, {settings.half, settings.compression}));
     if (settings.display) pending.push_back(write_display(*settings.display, chart, pipeline, {settings.bits, settings.dithered()}));
+    commit_all(pending);
     std::vector<std::filesystem::path> written;
-    for (PendingFile& f : pending) {
-        f.commit();
-        written.push_back(f.target());
-    }
+    for (const PendingFile& f : pending) written.push_back(f.target());
     return written;
 }
 
@@ -290,6 +287,7 @@ bool outputs_up_to_date(const RenderJob& job, const Config& config) {
     for (const auto& p : outputs) {
         if (!std::filesystem::is_regular_file(p, ec)) return false;
     }
+    bool hash_matches = false;
     for (const auto& p : outputs) {
         const std::string ext = p.extension().string();
         if (ext != ".exr" && ext != ".png" && ext != ".EXR" && ext != ".PNG") continue;
@@ -302,9 +300,16 @@ bool outputs_up_to_date(const RenderJob& job, const Config& config) {
             if (!fingerprint) return false;  // a recorded input is gone: the scene changed
             files.push_back({name, *fingerprint});
         }
-        return hash == job_inputs_hash(config, files);
+        hash_matches = hash == job_inputs_hash(config, files);
+        break;
     }
-    return false;
+    if (!hash_matches) return false;
+    // The header alone does not tell a whole file from one cut short (a disk that
+    // filled, a copy interrupted): every output must decode to its last pixel.
+    for (const auto& p : outputs) {
+        if (!image_reads_whole(p)) return false;
+    }
+    return true;
 }
 
 JobResult run_render_job(const RenderJob& job) { return run_render_job(job, resolve_config(job)); }
@@ -373,10 +378,8 @@ JobResult run_render_job(const RenderJob& job, Config config) {
                                         {config.output.bits, config.output.dithered()},
                                         {{"shade:inputs_hash", result.inputs_hash}, {"shade:inputs", inputs.dump()}}));
     }
-    for (PendingFile& f : pending) {
-        f.commit();
-        result.written.push_back(f.target());
-    }
+    commit_all(pending);
+    for (const PendingFile& f : pending) result.written.push_back(f.target());
     nlohmann::json outputs = nlohmann::json::array();
     for (const auto& p : result.written) outputs.push_back(p.string());
     result.stats["outputs"] = outputs;

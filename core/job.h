@@ -92,9 +92,9 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
 /// among them, see Scene::files_read). 16 hex digits (farmhash Fingerprint64).
 std::string job_inputs_hash(const Config& config, const std::vector<Scene::SourceFile>& files);
 
-/// Whether every output of the job exists and the first that can carry metadata
-/// (EXR, PNG) records the hash of the job's inputs as they are now. A job writing
-/// only TIFF or JPEG is never up to date.
+/// Whether every output of the job exists and decodes whole, and the first that can
+/// carry metadata (EXR, PNG) records the hash of the job's inputs as they are now.
+/// A job writing only TIFF or JPEG is never up to date.
 bool outputs_up_to_date(const RenderJob& job, const Config& config);
 
 /// Runs the job. Every input is checked before the render starts, and outputs

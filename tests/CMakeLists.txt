@@ -17,6 +17,7 @@ add_executable(shade_tests
   materials_test.cpp
   meshes_test.cpp
   metrics_test.cpp
+  output_files_test.cpp
   plan_test.cpp
   raster_test.cpp
   render_test.cpp

@@ -17,13 +17,6 @@ namespace {
 
 using namespace shade::test;
 
-std::string bytes_of(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 TEST(Batch, ShardsCoverEveryJobExactlyOnce) {
     for (std::size_t jobs : {0u, 1u, 5u, 20u, 23u}) {
         for (int n : {1, 2, 3, 7}) {
@@ -107,6 +100,24 @@ struct Workspace {
         return by_name;
     }
 };
+
+TEST(Batch, ResumeRendersAnOutputCutShortAgain) {
+    // A file cut short keeps its header, hash and all: resume must read it to the end.
+    for (const char* cut : {"duck-a.png", "duck-a.exr"}) {
+        Workspace w;
+        const std::string batch = shade_command("batch -q " + quote(w.jobs()));
+        ASSERT_EQ(run(batch).exit_code, 0);
+        const std::filesystem::path file = w.dir / "out" / cut;
+        const std::string whole = file_bytes(file);
+        std::filesystem::resize_file(file, whole.size() * 3 / 4);
+        const CommandResult r = run(batch + " --resume");
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        auto log = w.log(r.output);
+        EXPECT_EQ(log["duck-a"]["status"], "done") << cut;
+        EXPECT_EQ(log["box-a"]["status"], "skipped") << cut;
+        EXPECT_EQ(file_bytes(file), whole) << cut;
+    }
+}
 
 TEST(Batch, ResumeRendersOnlyWhatChanged) {
     Workspace w;
@@ -199,11 +210,11 @@ TEST(Batch, OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders) {
     for (const char* name : {"box-a", "box-b", "duck-a", "duck-big"}) {
         for (const char* ext : {".exr", ".png"}) {
             const std::string file = std::string(name) + ext;
-            const std::string reference = bytes_of(w.dir / "one-thread" / file);
+            const std::string reference = file_bytes(w.dir / "one-thread" / file);
             ASSERT_FALSE(reference.empty()) << file;
-            EXPECT_EQ(bytes_of(w.dir / "two-threads" / file), reference) << file;
-            EXPECT_EQ(bytes_of(w.dir / "shards" / file), reference) << file;
-            EXPECT_EQ(bytes_of(single / file), reference) << file;
+            EXPECT_EQ(file_bytes(w.dir / "two-threads" / file), reference) << file;
+            EXPECT_EQ(file_bytes(w.dir / "shards" / file), reference) << file;
+            EXPECT_EQ(file_bytes(single / file), reference) << file;
             ++compared;
         }
     }

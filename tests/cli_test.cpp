@@ -73,6 +73,21 @@ TEST(Cli, UnknownFlagExitsTwo) {
     EXPECT_NE(r.output.find("--bogus"), std::string::npos);
 }
 
+TEST(Cli, ArgumentParserErrorsAreOneLineInTheCommonFormat) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"render " + quote(box) + " --width 3000000000", "--width: cannot read '3000000000' (not a number, or out of range) (see --help)"},
+        {"render " + quote(box) + " --samples abc", "--samples: cannot read 'abc' (not a number, or out of range) (see --help)"},
+        {"render " + quote(box) + " --bogus", "The following argument was not expected: --bogus (see --help)"},
+        {"render", "scene is required (see --help)"},
+        {"", "A subcommand is required (see --help)"},
+    };
+    for (const auto& [args, message] : cases) {
+        const auto r = run(shade_command(args));
+        EXPECT_EQ(r.exit_code, 2) << args;
+        EXPECT_EQ(r.output, "shade: error: arguments: " + message + "\n") << args;
+    }
+}
+
 TEST(Cli, MissingSceneExitsTwo) {
     TempDir dir;
     const auto r = run(shade_command("render " + quote(dir / "nope.gltf") + " -o " + quote(dir / "a.exr")));

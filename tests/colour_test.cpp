@@ -191,7 +191,7 @@ protected:
         const int n = 4096;
         Image ramp(n, 1);
         for (int i = 0; i < n; ++i) ramp.pixels[std::size_t(i)] = glm::vec4(glm::vec3(float(i) / float(n - 1)), 1.0f);
-        write_exr(dir / "ramp.exr", ramp, {}, {}, {}).commit();
+        commit(write_exr(dir / "ramp.exr", ramp, {}, {}, {}));
         const auto ours = test::run(test::shade_command("convert " + test::quote(dir / "ramp.exr") + " " + test::quote(dir / "ours.png") +
                                                         " --transform srgb --no-dither"));
         ASSERT_EQ(ours.exit_code, 0) << ours.output;

@@ -269,8 +269,8 @@ TEST_P(Conformance, MatchesMesa) {
     if (const char* dir = std::getenv("SHADE_CONFORMANCE_DIR")) {
         const DisplayPipeline pipeline{DisplaySettings{}};
         const std::filesystem::path base = std::filesystem::path(dir) / c.name;
-        write_display(base.string() + ".shade.png", ours, pipeline, {8, false}).commit();
-        write_display(base.string() + ".mesa.png", mesa, pipeline, {8, false}).commit();
+        commit(write_display(base.string() + ".shade.png", ours, pipeline, {8, false}));
+        commit(write_display(base.string() + ".mesa.png", mesa, pipeline, {8, false}));
     }
     const Agreement r = agreement(ours, mesa);
     // The same settings without gl_compat: how far our own rules are from GL's (reported, not asserted).

@@ -46,7 +46,7 @@ TEST(ImageIo, HalfOutputClampsBeyond65504AndSaysSo) {
     Image image(4, 1, glm::vec4(1e6f, 70000.0f, 1.0f, 1.0f));
     image.pixels[1] = glm::vec4(-1e6f, 0.5f, std::numeric_limits<float>::infinity(), 1.0f);
     ExrReport report;
-    write_exr(dir / "h.exr", image, {}, {}, {true, "piz"}, &report).commit();
+    commit(write_exr(dir / "h.exr", image, {}, {}, {true, "piz"}, &report));
     EXPECT_EQ(report.clamped_to_half, 3u * 2 + 1);  // 1e6 and 70000 in three pixels, −1e6 in one; inf is not finite
     const Image back = read_image(dir / "h.exr");
     EXPECT_EQ(back.pixels[0].r, 65504.0f);
@@ -94,13 +94,13 @@ TEST(ImageIo, SixteenBitPngAndTiff) {
     s.transform.parse("none");
     const DisplayPipeline pipeline(s);
     for (const char* name : {"r.png", "r.tif"}) {
-        write_display(dir / name, ramp, pipeline, {16, false}).commit();
+        commit(write_display(dir / name, ramp, pipeline, {16, false}));
         const DisplayFile f = read_display(dir / name);
         EXPECT_EQ(f.bits, 16) << name;
         EXPECT_EQ(f.codes[4 * 255], 65535);
         EXPECT_EQ(f.codes[4 * 128], std::uint16_t(std::lround(128.0 / 255.0 * 65535.0)));
     }
-    write_display(dir / "r.jpg", ramp, pipeline, {8, false}).commit();
+    commit(write_display(dir / "r.jpg", ramp, pipeline, {8, false}));
     EXPECT_EQ(read_display(dir / "r.jpg").channels, 3);
 }
 
@@ -109,7 +109,7 @@ TEST(ImageIo, PremultipliedPixelsAreStraightInDisplayFiles) {
     Image image(1, 1, glm::vec4(0.25f, 0.25f, 0.25f, 0.5f));  // premultiplied 0.5 grey at half coverage
     DisplaySettings s;
     s.transform.parse("none");
-    write_display(dir / "p.png", image, DisplayPipeline(s), {8, false}).commit();
+    commit(write_display(dir / "p.png", image, DisplayPipeline(s), {8, false}));
     const DisplayFile f = read_display(dir / "p.png");
     EXPECT_EQ(f.codes[0], 128);
     EXPECT_EQ(f.codes[3], 128);
