@@ -5,6 +5,7 @@ add_library(shade_core STATIC
   colour.cpp
   compare.cpp
   config.cpp
+  gltf_integers.cpp
   image_io.cpp
   output_files.cpp
   job.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -155,6 +156,24 @@ DisplayFile read_display(const std::filesystem::path& path) {
         for (auto& c : f.codes) c = std::uint16_t(c / 257);  // OIIO widened 8 to 16 bits as c·257
     }
     return f;
+}
+
+std::optional<std::pair<int, int>> encoded_image_size(const unsigned char* bytes, std::size_t size) {
+    const char* format = nullptr;
+    if (size >= 8 && std::memcmp(bytes, "\x89PNG\r\n\x1a\n", 8) == 0) format = "png";
+    else if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) format = "jpeg";
+    if (!format) return std::nullopt;
+    OIIO::Filesystem::IOMemReader memory(const_cast<unsigned char*>(bytes), size);
+    OIIO::Filesystem::IOProxy* proxy = &memory;
+    OIIO::ImageSpec config;
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    auto in = OIIO::ImageInput::create(format, false, &config);
+    OIIO::ImageSpec spec;
+    if (!in || !in->open(std::string("memory.") + format, spec, config)) {
+        OIIO::geterror();
+        return std::nullopt;
+    }
+    return std::make_pair(spec.width, spec.height);
 }
 
 bool image_reads_whole(const std::filesystem::path& path) {

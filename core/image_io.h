@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -62,6 +64,10 @@ struct DisplayFile {
     std::string colorspace;
 };
 DisplayFile read_display(const std::filesystem::path& path);
+
+/// Width and height from the header of an encoded PNG or JPEG in memory, without
+/// decoding it; none for other formats or an unreadable header.
+std::optional<std::pair<int, int>> encoded_image_size(const unsigned char* bytes, std::size_t size);
 
 /// Whether the file decodes to its last pixel (a truncated or damaged output does not).
 bool image_reads_whole(const std::filesystem::path& path);

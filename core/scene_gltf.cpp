@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -16,6 +17,8 @@
 #include <tiny_gltf.h>
 
 #include "core/error.h"
+#include "core/gltf_integers.h"
+#include "core/image_io.h"
 #include "core/scene.h"
 #include "core/scene_files.h"
 
@@ -26,6 +29,9 @@ constexpr const char* stage = "scene";
 /// An accessor with no bufferView is all zeros (plus sparse values); more than this
 /// many such elements is taken for a hostile count, not allocated.
 constexpr std::size_t max_elements_without_data = std::size_t(1) << 26;
+/// Larger textures are refused: a 16384² texture already takes 5.3 GiB as float RGBA with
+/// its mipmaps, and it is the largest side GPUs commonly sample.
+constexpr int max_texture_side = 16384;
 
 /// Every extension the loader models; anything else the file uses is reported.
 constexpr const char* modelled_extensions[] = {
@@ -306,6 +312,13 @@ private:
         const tinygltf::Image& encoded = model_.images[std::size_t(index)];
         const std::string name = "images[" + std::to_string(index) + "]" + (encoded.uri.empty() || encoded.uri.size() > 64 ? "" : " ('" + encoded.uri + "')");
         if (encoded.image.empty()) fail(where, name + " has no data");
+        // Refused by its header before a decoder is asked for gigabytes (the decoder
+        // would only say "unknown image format").
+        if (const auto size = encoded_image_size(encoded.image.data(), encoded.image.size());
+            size && (size->first > max_texture_side || size->second > max_texture_side)) {
+            fail(where, name + " is " + std::to_string(size->first) + "×" + std::to_string(size->second) + " pixels; shade reads textures up to " +
+                            std::to_string(max_texture_side) + " on a side");
+        }
         tinygltf::Image out;
         out.name = encoded.name;
         std::string err, warn;
@@ -809,6 +822,21 @@ bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*,
     return true;
 }
 
+/// The JSON of a .gltf, or the JSON chunk of a .glb; empty when a .glb's header is
+/// malformed (tinygltf then reports what is wrong).
+std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary) {
+    const char* text = reinterpret_cast<const char*>(bytes.data());
+    if (!binary) return std::string_view(text, bytes.size());
+    auto u32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        std::memcpy(&v, bytes.data() + at, 4);
+        return v;
+    };
+    constexpr std::uint32_t json_chunk = 0x4E4F534A;  // "JSON", little-endian
+    if (bytes.size() < 20 || std::memcmp(text, "glTF", 4) != 0 || u32(16) != json_chunk || u32(12) > bytes.size() - 20) return {};
+    return std::string_view(text + 20, u32(12));
+}
+
 }  // namespace
 
 Scene load_gltf(const std::filesystem::path& path) {
@@ -826,10 +854,20 @@ Scene load_gltf(const std::filesystem::path& path) {
     const std::string ext = path.extension().string();
     const bool binary = ext == ".glb" || ext == ".GLB";
     if (!binary && ext != ".gltf" && ext != ".GLTF") throw InputError(stage, path.string() + ": expected a .gltf or .glb file");
+    // Read here (fingerprinted like every file the scene reads) so that the integer
+    // fields can be checked before tinygltf narrows them.
+    std::vector<unsigned char> bytes;
+    if (!sandboxed_read(&bytes, &err, path.string(), &sandbox)) throw InputError(stage, path.string() + ": " + one_line(err));
+    if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw InputError(stage, path.string() + ": larger than 4 GiB");
+    if (const std::string_view json = json_text(bytes, binary); !json.empty()) {
+        const nlohmann::json tree = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+        if (!tree.is_discarded()) check_gltf_integers(tree, path.string());  // invalid JSON: tinygltf says where
+    }
+    const std::string base_dir = path.parent_path().string();
     bool ok = false;
     try {
-        ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                    : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
+        ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir)
+                    : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()), unsigned(bytes.size()), base_dir);
     } catch (const std::bad_alloc&) {
         throw InputError(stage, path.string() + ": the file asks for more memory than there is");
     } catch (const std::exception& e) {

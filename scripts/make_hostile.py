@@ -9,6 +9,7 @@ import copy
 import json
 import os
 import struct
+import zlib
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 OUT = os.path.join(ROOT, "tests", "hostile")
@@ -49,6 +50,30 @@ def undecodable_texture(g):
     g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(b"not a png at all").decode()}]
 
 
+def sparse_count(g):
+    """A sparse accessor whose count does not fit tinygltf's int: refused by the field's path, not dropped."""
+    g["accessors"][0]["sparse"] = {"count": 2 ** 31, "indices": {"bufferView": 1, "componentType": 5123},
+                                   "values": {"bufferView": 0}}
+
+
+def huge_png(width, height):
+    """A valid 1-bit greyscale PNG of width x height, all black: small on disk, gigabytes decoded."""
+    row = b"\0" + bytes((width + 7) // 8)
+    compressor = zlib.compressobj(9)
+    data = b"".join(compressor.compress(row) for _ in range(height)) + compressor.flush()
+
+    def chunk(kind, body):
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 1, 0, 0, 0, 0)) +
+            chunk(b"IDAT", data) + chunk(b"IEND", b""))
+
+
+def huge_texture(g):
+    """A 30000x30000 base-colour texture: refused as too large, not as an unknown format."""
+    undecodable_texture(g)
+    g["images"] = [{"uri": "huge-texture.png"}]
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     box = open(os.path.join(ROOT, "examples", "models", "Box", "glTF-Binary", "Box.glb"), "rb").read()
@@ -69,6 +94,10 @@ def main():
     variant("bad-buffer-view.gltf", lambda g: g["accessors"][0].update(bufferView=7))
     variant("no-position.gltf", lambda g: g["meshes"][0]["primitives"][0].update(attributes={}))
     variant("undecodable-texture.gltf", undecodable_texture)
+    variant("negative-index.gltf", lambda g: g["meshes"][0]["primitives"][0].update(indices=-5))
+    variant("sparse-count.gltf", sparse_count)
+    open(os.path.join(OUT, "huge-texture.png"), "wb").write(huge_png(30000, 30000))
+    variant("huge-texture.gltf", huge_texture)
     variant("bad-material.gltf", lambda g: g["meshes"][0]["primitives"][0].update(material=5))
     open(os.path.join(OUT, "wrong-yaml-types.yaml"), "w").write("image: {width: [960]}\nlights: many\n")
     open(os.path.join(OUT, "not-a-mapping.yaml"), "w").write("- just\n- a list\n")

@@ -11,6 +11,7 @@ add_executable(shade_tests
   config_test.cpp
   extremes_test.cpp
   fog_test.cpp
+  gltf_integers_test.cpp
   gltf_samples_test.cpp
   hostile_test.cpp
   image_io_test.cpp

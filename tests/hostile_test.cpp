@@ -47,13 +47,16 @@ INSTANTIATE_TEST_SUITE_P(
                       Hostile{"uri-escapes-folder.gltf", "URIs must stay inside the scene's folder"},
                       Hostile{"uri-is-a-folder.gltf", "is not a file"},  // found by fuzz_gltf
                       Hostile{"fuzz-a028e52a.gltf", "is not a file"},    // fuzz_gltf: a URI with a NUL, naming the folder
-                      Hostile{"fuzz-ac9231da.glb", "malformed glTF"},     // fuzz_gltf: tinygltf threw out_of_range
+                      Hostile{"fuzz-ac9231da.glb", "Too short data size for glTF Binary"},  // fuzz_gltf: tinygltf threw out_of_range from a file
                       Hostile{"malformed-data-uri.gltf", "Failed to decode 'uri'"},
                       Hostile{"cyclic-nodes.gltf", "the node graph has a cycle"},
                       Hostile{"bad-buffer-view.gltf", "bufferView 7 does not exist"},
                       Hostile{"no-position.gltf", "has no POSITION attribute"},
                       Hostile{"undecodable-texture.gltf", "materials[0] ('material 0') baseColorTexture: images[0] could not be decoded"},
                       Hostile{"bad-material.gltf", "material 5 does not exist"},
+                      Hostile{"negative-index.gltf", "meshes[0].primitives[0].indices: expected an integer from 0 to 2147483647, got -5"},
+                      Hostile{"sparse-count.gltf", "accessors[0].sparse.count: expected an integer from 1 to 2147483647, got 2147483648"},
+                      Hostile{"huge-texture.gltf", "images[0] ('huge-texture.png') is 30000×30000 pixels; shade reads textures up to 16384 on a side"},
                       Hostile{"wrong-yaml-types.yaml", ":1:16: image.width: expected a finite number"},
                       Hostile{"not-a-mapping.yaml", "expected a mapping, got a list of 2"},
                       Hostile{"binary-garbage.yaml", "expected a mapping"},
