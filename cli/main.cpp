@@ -189,7 +189,8 @@ int main(int argc, char** argv) {
     render->add_option("--display", render_out.display, "Display output (.png, .jpg, .tif); default out/<scene>.png when no output is named");
     add_display_flags(render, render_out);
     add_exr_flags(render, render_out);
-    render->add_option("--aov", render_out.aovs, "EXR layers besides beauty: ambient, diffuse, specular, emission, alpha, depth, normal")
+    render->add_option("--aov", render_out.aovs, "EXR layers besides beauty: ambient, diffuse, specular, emission, fog, fog_factor, alpha (coverage), "
+                                          "depth (+inf where no surface), normal")
         ->delimiter(',');
     render->add_option("--width", width, "Image width in pixels (overrides image.width)");
     render->add_option("--height", height, "Image height in pixels (overrides image.height)");

@@ -345,6 +345,11 @@ JobResult run_render_job(const RenderJob& job, Config config) {
         throw InputError("memory", message);
     }
     result.render = render(scene, plan);
+    if (const NonFiniteCount& bad = result.render.stats.non_finite; bad.total() > 0) {
+        result.warnings.push_back(std::to_string(bad.total()) + " image values were not finite (" + std::to_string(bad.nan) + " NaN, " +
+                                  std::to_string(bad.inf) + " ±Inf; an input beyond float's range): NaN written as 0, ±Inf as "
+                                  "±3.4e38 (±65504 in a half EXR)");
+    }
     result.stats = stats_json(plan, result.render.stats);
     result.stats["scene"] = job.scene.string();
     result.stats["config"] = job.config ? job.config->string() : "built-in defaults";

@@ -570,7 +570,18 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
 
 RenderResult render(const Scene& scene, const RenderPlan& plan) {
     try {
-        return Renderer(scene, plan).run();
+        RenderResult result = Renderer(scene, plan).run();
+        auto guard = [&](Image& image) {
+            result.stats.non_finite += replace_non_finite(&image.pixels.data()->x, image.pixels.size() * 4);
+        };
+        guard(result.beauty);
+        if (result.aovs) {
+            AovImages& a = *result.aovs;
+            for (Image* image : {&a.ambient, &a.diffuse, &a.specular, &a.emission, &a.fog, &a.normal}) guard(*image);
+            result.stats.non_finite += replace_non_finite(a.fog_factor.data(), a.fog_factor.size());
+            // depth stays +inf where no surface is seen: that is its meaning (documented with --aov).
+        }
+        return result;
     } catch (const std::bad_alloc&) {
         throw RuntimeFailure("render", "out of memory rendering " + std::to_string(plan.width) + "×" +
                                            std::to_string(plan.height));
@@ -604,6 +615,7 @@ nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
                        {"rasterised", s.triangles_rasterised}}},
         {"fragments", s.fragments},
         {"samples_shaded", s.samples_shaded},
+        {"non_finite_replaced", {{"nan", s.non_finite.nan}, {"inf", s.non_finite.inf}}},
         // raster and shade are summed over threads (CPU time); total is wall time.
         {"time_ms", {{"vertex", s.vertex_ms}, {"setup_and_binning", s.setup_ms}, {"raster_cpu", s.raster_ms},
                      {"shade_cpu", s.shade_ms}, {"total", s.total_ms}}},

@@ -11,6 +11,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "core/image.h"
+#include "core/non_finite.h"
 #include "core/plan.h"
 #include "core/scene.h"
 
@@ -23,20 +24,23 @@ struct RenderStats {
     std::uint64_t triangles_rasterised = 0; ///< screen triangles after clipping
     std::uint64_t fragments = 0;            ///< samples covered (before the depth test)
     std::uint64_t samples_shaded = 0;       ///< visible samples, each shaded once
+    NonFiniteCount non_finite;              ///< values replaced in the images (see core/non_finite.h)
     double vertex_ms = 0, setup_ms = 0, raster_ms = 0, shade_ms = 0, total_ms = 0;
     std::string kernel;
 };
 
 /// Per-pixel images of the equation's terms and of the geometry, filled when the
 /// plan asks for AOVs. Terms are averaged over all samples (a sample that sees the
-/// background adds 0), so beauty = Σ terms + fog + (1 − coverage)·f_bg·background.
+/// background adds 0), so beauty = Σ terms + fog + (1 − coverage)·f_bg·background
+/// at every sample count and background alpha (under the multiply blend, which tints
+/// the background per channel, coverage counts the glass's alpha only).
 struct AovImages {
     Image ambient, diffuse, specular, emission;  ///< after fog: f times the unfogged term
     Image fog;                   ///< what fog adds: (1 − f)·c_fog (the background's too, when it is fogged)
     std::vector<float> fog_factor;  ///< f of the covered samples, averaged (1: no fog)
     Image normal;                ///< world-space shading normal, averaged over covered samples
     std::vector<float> depth;    ///< eye-space depth of the nearest covered sample (inf: none)
-    std::vector<float> coverage; ///< fraction of samples covered
+    std::vector<float> coverage; ///< how much of the background surfaces hide: covered samples, glass by its alpha
     explicit AovImages(int w = 0, int h = 0)
         : ambient(w, h), diffuse(w, h), specular(w, h), emission(w, h), fog(w, h),
           fog_factor(std::size_t(w) * std::size_t(h), 1.0f), normal(w, h),

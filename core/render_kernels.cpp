@@ -115,6 +115,10 @@ struct SampleColour {
     glm::vec3 fog{0.0f};
     glm::vec3 background{0.0f};
     float alpha = 0.0f;
+    /// How much of the background the sample still shows: 1 for a sample no surface
+    /// covers, 0 behind an opaque one, Π(1 − α) behind glass. 1 − it is the alpha AOV,
+    /// so the AOVs sum to the beauty at any background alpha and sample count.
+    float background_share = 0.0f;
 
     glm::vec3 rgb() const { return terms.sum() + fog + background; }
 };
@@ -162,6 +166,8 @@ void blend(SampleColour& dst, const Sample& src, BlendMode mode) {
         }
     }
     dst.alpha = a + (1.0f - a) * dst.alpha;
+    // multiply tints the background per channel; the share counts the glass's alpha only.
+    if (mode != BlendMode::additive) dst.background_share *= 1.0f - a;
 }
 
 /// f·terms + (1 − f)·c_fog, keeping the split.
@@ -415,6 +421,7 @@ struct Kernel {
                         c.background = background_rgb;
                         c.fog = background_fog;
                         c.alpha = plan.background.a;
+                        c.background_share = 1.0f;
                     }
                     if (blending) {
                         const std::size_t k = first + std::size_t(s);
@@ -431,12 +438,13 @@ struct Kernel {
                     sum.fog += c.fog;
                     sum.background += c.background;
                     sum.alpha += c.alpha;
+                    sum.background_share += c.background_share;
                 }
                 // Resolved in linear light.
                 image.at(x, y) = glm::vec4(sum.rgb() * inv_samples, sum.alpha * inv_samples);
                 if constexpr (Aovs) {
                     const std::size_t i = std::size_t(y) * std::size_t(image.width) + std::size_t(x);
-                    const float coverage = sum.alpha * inv_samples;
+                    const float coverage = 1.0f - sum.background_share * inv_samples;
                     aovs->emission.pixels[i] = glm::vec4(sum.terms.emission * inv_samples, coverage);
                     aovs->ambient.pixels[i] = glm::vec4(sum.terms.ambient * inv_samples, coverage);
                     aovs->diffuse.pixels[i] = glm::vec4(sum.terms.diffuse * inv_samples, coverage);

@@ -96,13 +96,17 @@ PreparedLight<T> prepare_light(const Light& light, const Vec3<T>& infinite_view_
 }
 
 /// 1/(c + l·d + q·d²) (GL), or the physical 1/d² windowed by the glTF range:
-/// clamp(1 − (d/range)⁴, 0, 1)² / d². d² is floored at 1e-12 so a light at the
-/// shaded point stays finite.
+/// clamp(1 − (d/range)⁴, 0, 1)² / d². The distance is floored at 1e-6 (d² at 1e-12)
+/// in both, so a light at the shaded point stays finite: 1/c when c > 0, and
+/// 1/(l·1e-6 + q·1e-12) when c = 0 (GL would divide by zero there).
+inline constexpr double min_light_distance = 1e-6;
+
 template <typename T>
 T attenuation(const PreparedLight<T>& light, T d) {
     if (light.type == LightType::directional) return T(1);
     if (light.falloff == Falloff::polynomial) {
-        return T(1) / (light.constant + light.linear * d + light.quadratic * d * d);
+        const T df = std::max(d, T(min_light_distance));
+        return T(1) / (light.constant + light.linear * df + light.quadratic * df * df);
     }
     T window = T(1);
     if (light.range > T(0)) {
@@ -110,7 +114,7 @@ T attenuation(const PreparedLight<T>& light, T d) {
         const T w = std::clamp(T(1) - r * r * r * r, T(0), T(1));
         window = w * w;
     }
-    return window / std::max(d * d, T(1e-12));
+    return window / std::max(d * d, T(min_light_distance * min_light_distance));
 }
 
 /// GL: max(−l·s, 0)^exponent inside the cut-off cone, else 0 (a 180° cut-off is

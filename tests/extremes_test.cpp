@@ -1,11 +1,13 @@
 // Stability at the extremes: every case has a defined behaviour (docs/extremes.md)
 // and none lets a NaN or Inf reach the image.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/image_io.h"
 #include "core/job.h"
 #include "core/meshes.h"
 #include "core/plan.h"
@@ -124,6 +126,64 @@ TEST(Extremes, HugeAttenuationAndIntensitiesStayFinite) {
         const auto t = one_light(s, D3(0, 0, 1), 10.0, SpecularModel::blinn, D3(0, 0, 5));
         EXPECT_NEAR(t.diffuse.x / intensity, 0.8, 1e-6);
         EXPECT_TRUE(std::isfinite(t.sum().x));
+    }
+}
+
+TEST(Extremes, ALightOnTheSurfaceWithNoConstantTermStaysFinite) {
+    // GL's 1/(c + l·d + q·d²) divides by zero at d = 0 when c = 0; the distance is
+    // floored at 1e-6, so q = 1 gives 1e12 there, and c > 0 gives 1/c as before.
+    Light l;
+    l.type = LightType::point;
+    l.position = glm::vec3(0, 0, 0);
+    l.constant = 0.0f;
+    l.linear = 0.0f;
+    l.quadratic = 1.0f;
+    const auto t = one_light(l, D3(0, 0, 1), 10.0, SpecularModel::blinn, D3(0, 0, 5));
+    EXPECT_NEAR(t.diffuse.x / 1e12, 0.8, 1e-6);  // lit head-on (l = n) at the floored distance
+    EXPECT_TRUE(std::isfinite(t.sum().x));
+    l.constant = 2.0f;
+    EXPECT_NEAR(one_light(l, D3(0, 0, 1), 10.0, SpecularModel::blinn, D3(0, 0, 5)).diffuse.x, 0.4, 1e-9);
+}
+
+/// Renders `config_yaml` onto the Box to a float and a half EXR; the warnings.
+std::vector<std::string> render_box_to_exrs(const test::TempDir& dir, const std::string& config_yaml) {
+    RenderJob job;
+    job.scene = test::models_dir() / "Box" / "glTF" / "Box.gltf";
+    job.config = dir.write("c.yaml", config_yaml);
+    job.overrides.hdr = dir / "float.exr";
+    job.overrides.display = dir / "display.png";
+    std::vector<std::string> warnings = run_render_job(job).warnings;
+    job.overrides.hdr = dir / "half.exr";
+    job.overrides.half = true;
+    for (const std::string& w : run_render_job(job).warnings) warnings.push_back(w);
+    return warnings;
+}
+
+TEST(Extremes, NoOutputHoldsNaNOrInfAndWhatWasReplacedIsWarned) {
+    const std::string base = "image: {width: 64, height: 64, samples: 4}\nshading: {mode: phong}\n";
+    const struct {
+        const char* what;
+        std::string config;
+        bool overflows;  ///< float overflows, so values are replaced (and warned about)
+    } cases[] = {
+        {"a light on a corner of the box, no constant term",
+         base + "lights: [{type: point, position: [0.5, 0.5, 0.5], color: [1, 1, 1], intensity: 1, attenuation: {constant: 0, quadratic: 1}}]\n",
+         false},
+        {"intensity 1e30 times diffuse 1e10",
+         base + "lights: [{type: directional, direction: [-0.3, -1, -0.5], color: [1, 1, 1], intensity: 1e30}]\n"
+                "materials: {Red: {diffuse: [1e10, 1e10, 1e10]}}\n",
+         true},
+    };
+    for (const auto& c : cases) {
+        test::TempDir dir;
+        const std::vector<std::string> warnings = render_box_to_exrs(dir, c.config);
+        for (const char* file : {"float.exr", "half.exr"}) {
+            const Image image = read_image(dir / file);
+            EXPECT_TRUE(all_finite(image)) << c.what << ": " << file;
+        }
+        const auto warned = std::count_if(warnings.begin(), warnings.end(),
+                                          [](const std::string& w) { return w.find("were not finite") != std::string::npos; });
+        EXPECT_EQ(warned, c.overflows ? 2 : 0) << c.what;
     }
 }
 

@@ -485,36 +485,51 @@ TEST(Render, TiltedCheckerIsPerspectiveCorrect) {
 }
 
 TEST(Render, AovsSumToTheBeauty) {
-    // Every term present: emission, global and per-light ambient, diffuse, specular.
+    // Every term present: emission, global and per-light ambient, diffuse, specular;
+    // beauty = Σ terms + fog + (1 − alpha AOV)·background at every pixel, edges too.
     Material m = test_material();
     m.emission = glm::vec3(0.05f, 0.02f, 0.01f);
     const Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
-    for (ShadingMode mode : {ShadingMode::phong, ShadingMode::gouraud, ShadingMode::flat}) {
-        for (int samples : {1, 4}) {
-            Config config = test_config({sun(), bulb(), spotlight()});
-            config.shading = mode;
-            config.samples = samples;
-            config.background = glm::vec4(0.0f);
-            config.fog.mode = FogMode::exp;  // fog is an AOV of its own
-            config.fog.density = 0.1f;
-            config.fog.color = glm::vec3(0.3f, 0.4f, 0.5f);
-            RenderPlan plan = make_plan(scene, config);
-            plan.aovs = true;
-            const RenderResult r = render(scene, plan);
-            ASSERT_TRUE(r.aovs);
-            const AovImages& a = *r.aovs;
-            double worst = 0.0, diffuse_total = 0.0, specular_total = 0.0;
-            for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i) {
-                const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) +
-                                      glm::vec3(a.specular.pixels[i]) + glm::vec3(a.emission.pixels[i]) + glm::vec3(a.fog.pixels[i]);
-                for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
-                EXPECT_FLOAT_EQ(a.coverage[i], r.beauty.pixels[i].a);
-                diffuse_total += a.diffuse.pixels[i].g;
-                specular_total += a.specular.pixels[i].g;
+    for (const glm::vec4 background : {glm::vec4(0.0f), glm::vec4(0.2f, 0.3f, 0.4f, 1.0f)}) {
+        for (ShadingMode mode : {ShadingMode::phong, ShadingMode::gouraud, ShadingMode::flat}) {
+            for (int samples : {1, 4, 16}) {
+                Config config = test_config({sun(), bulb(), spotlight()});
+                config.shading = mode;
+                config.samples = samples;
+                config.background = background;
+                config.fog.mode = FogMode::exp;  // fog is an AOV of its own
+                config.fog.density = 0.1f;
+                config.fog.color = glm::vec3(0.3f, 0.4f, 0.5f);
+                RenderPlan plan = make_plan(scene, config);
+                plan.aovs = true;
+                const RenderResult r = render(scene, plan);
+                ASSERT_TRUE(r.aovs);
+                const AovImages& a = *r.aovs;
+                const std::string what = std::string(to_string(mode)) + " at " + std::to_string(samples) + " spp, background alpha " +
+                                         std::to_string(background.a);
+                double worst = 0.0, diffuse_total = 0.0, specular_total = 0.0;
+                int edges = 0;
+                for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i) {
+                    const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) + glm::vec3(a.specular.pixels[i]) +
+                                          glm::vec3(a.emission.pixels[i]) + glm::vec3(a.fog.pixels[i]) +
+                                          (1.0f - a.coverage[i]) * glm::vec3(background);
+                    for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
+                    if (background.a == 0.0f) {
+                        EXPECT_FLOAT_EQ(a.coverage[i], r.beauty.pixels[i].a);
+                    } else {
+                        EXPECT_EQ(r.beauty.pixels[i].a, 1.0f);
+                    }
+                    edges += a.coverage[i] > 0.0f && a.coverage[i] < 1.0f;
+                    diffuse_total += a.diffuse.pixels[i].g;
+                    specular_total += a.specular.pixels[i].g;
+                }
+                EXPECT_LT(worst, 1e-6) << what;
+                if (samples > 1) {
+                    EXPECT_GT(edges, 50) << what;  // partly covered pixels were tested
+                }
+                EXPECT_GT(diffuse_total, 100.0);
+                EXPECT_GT(specular_total, 1.0);
             }
-            EXPECT_LT(worst, 1e-6) << to_string(mode) << " " << samples;
-            EXPECT_GT(diffuse_total, 100.0);
-            EXPECT_GT(specular_total, 1.0);
         }
     }
 }

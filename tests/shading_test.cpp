@@ -160,7 +160,7 @@ TEST(Shading, InverseSquareWithRangeWindow) {
 TEST(Shading, LightAtDistanceZeroIsFiniteAndLightsHeadOn) {
     const Light l = point(glm::vec3(0), 1.0f, 0.0f, 1.0f);
     const auto t = shade_one(l, D3(0), D3(0, 0, 1), material(0.8, 1.0, 10.0));
-    EXPECT_DOUBLE_EQ(t.diffuse.x, 0.8);  // atten = 1/c, n·l = 1
+    EXPECT_NEAR(t.diffuse.x, 0.8, 1e-11);  // atten = 1/(c + q·(1e-6)²), the distance floored; n·l = 1
     EXPECT_TRUE(std::isfinite(t.specular.x));
     Light physical = l;
     physical.falloff = Falloff::inverse_square;
