@@ -75,8 +75,26 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
     return write_with_oiio(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 
+namespace {
+
+bool is_jpeg(const std::filesystem::path& path) {
+    const std::string ext = path.extension().string();
+    return ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG";
+}
+
+}  // namespace
+
+void check_display_size(const std::filesystem::path& path, int width, int height) {
+    constexpr int jpeg_max_side = 65500;
+    if (is_jpeg(path) && (width > jpeg_max_side || height > jpeg_max_side)) {
+        throw InputError("arguments", path.string() + ": JPEG holds at most " + std::to_string(jpeg_max_side) + " pixels on a side, not " +
+                                          std::to_string(width) + "×" + std::to_string(height) + "; use .png or .tif");
+    }
+}
+
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
                           const DisplayOptions& options, const std::map<std::string, std::string>& metadata) {
+    check_display_size(path, image.width, image.height);
     const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
     std::vector<float> rgb(pixels * 3);
     std::vector<float> alpha(pixels);
@@ -89,8 +107,7 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
         alpha[i] = a;
     }
     pipeline.apply(rgb.data(), pixels);
-    const std::string ext = path.extension().string();
-    const bool jpeg = ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG";
+    const bool jpeg = is_jpeg(path);
     const int bits = jpeg ? 8 : options.bits;
     const int channels = jpeg ? 3 : 4;  // JPEG has no alpha
     std::vector<float> codes(pixels * std::size_t(channels));

@@ -54,6 +54,10 @@ struct DisplayOptions {
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
                           const DisplayOptions& options, const std::map<std::string, std::string>& metadata = {});
 
+/// Refuses a display image its format cannot hold (JPEG: 65500 pixels on a side; libjpeg
+/// would end the process). Throws InputError("arguments", ...) naming the file.
+void check_display_size(const std::filesystem::path& path, int width, int height);
+
 /// Reads any image OpenImageIO reads as float RGBA, as stored (tests and `convert`).
 Image read_image(const std::filesystem::path& path);
 

@@ -215,6 +215,7 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
     }
     if (steps < 2 || steps > 4096) throw InputError("arguments", "chart: --steps: expected 2 to 4096");
     check_outputs(settings);
+    if (settings.display) check_display_size(*settings.display, width, height);
     const DisplayPipeline pipeline(settings.colour);
     const Image chart = make_gamma_chart(width, height, steps);
     std::vector<PendingFile> pending;
@@ -318,6 +319,7 @@ JobResult run_render_job(const RenderJob& job, Config config) {
     const auto start = std::chrono::steady_clock::now();
     default_outputs(job.scene, config.output);
     check_outputs(config.output);
+    if (config.output.display) check_display_size(*config.output.display, config.width, config.height);
 
     // Built before rendering so a bad OpenColorIO config, display or view fails first.
     const DisplayPipeline pipeline(config.output.colour);

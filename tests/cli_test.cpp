@@ -88,6 +88,16 @@ TEST(Cli, ArgumentParserErrorsAreOneLineInTheCommonFormat) {
     }
 }
 
+TEST(Cli, AJpegWiderThanItsFormatIsRefusedBeforeRendering) {
+    // libjpeg would print its own message and end the process.
+    TempDir dir;
+    const auto r = run(shade_command("render " + quote(box) + " --width 65536 --height 4 --display " + quote(dir / "w.jpg")));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "shade: error: arguments: " + (dir / "w.jpg").string() +
+                            ": JPEG holds at most 65500 pixels on a side, not 65536×4; use .png or .tif\n");
+    EXPECT_TRUE(dir.empty_except(""));
+}
+
 TEST(Cli, MissingSceneExitsTwo) {
     TempDir dir;
     const auto r = run(shade_command("render " + quote(dir / "nope.gltf") + " -o " + quote(dir / "a.exr")));

@@ -169,6 +169,13 @@ TEST(Extremes, NoOutputHoldsNaNOrInfAndWhatWasReplacedIsWarned) {
         {"a light on a corner of the box, no constant term",
          base + "lights: [{type: point, position: [0.5, 0.5, 0.5], color: [1, 1, 1], intensity: 1, attenuation: {constant: 0, quadratic: 1}}]\n",
          false},
+        {"attenuation coefficients of 1e30",
+         base + "lights: [{type: point, position: [0.5, 2, 0.5], color: [1, 1, 1], intensity: 1, attenuation: {constant: 1e30, linear: 1e30, quadratic: 1e30}}]\n",
+         false},
+        {"intensities 1e30 and 1e-30",
+         base + "lights: [{type: directional, direction: [-0.3, -1, -0.5], color: [1, 1, 1], intensity: 1e30},"
+                " {type: point, position: [0, 2, 0], color: [1, 1, 1], intensity: 1e-30}]\n",
+         false},
         {"intensity 1e30 times diffuse 1e10",
          base + "lights: [{type: directional, direction: [-0.3, -1, -0.5], color: [1, 1, 1], intensity: 1e30}]\n"
                 "materials: {Red: {diffuse: [1e10, 1e10, 1e10]}}\n",

@@ -181,7 +181,10 @@ INSTANTIATE_TEST_SUITE_P(
                      {"a.exr", "a.png"}, 55000},
         FullDiskCase{"convert {dir}/in.exr {dir}/c.png --transform gamma:2.2", "c.png", {"c.png"}},
         FullDiskCase{"convert {dir}/in.exr {dir}/c.jpg", "c.jpg", {"c.jpg"}},
+        FullDiskCase{"convert {dir}/in.exr {dir}/c.tif --bits 16", "c.tif", {"c.tif"}},
         FullDiskCase{"chart --display {dir}/chart.tif", "chart.tif", {"chart.tif"}},
+        FullDiskCase{"chart --display {dir}/chart.jpg", "chart.jpg", {"chart.jpg"}},
+        FullDiskCase{"chart -o {dir}/chart.exr", "chart.exr", {"chart.exr"}},
         FullDiskCase{"chart -o {dir}/chart.exr --display {dir}/chart.png", "chart.png", {"chart.exr", "chart.png"}, 100000}));
 
 TEST(FullDiskBatch, TheJobThatDoesNotFitFailsTheRestRunAndTheLogIsValid) {
@@ -192,7 +195,9 @@ TEST(FullDiskBatch, TheJobThatDoesNotFitFailsTheRestRunAndTheLogIsValid) {
     dir.write("jobs.yaml", "jobs:\n"
                            "  - {name: big" + scene + "config: big.yaml, display: big.png}\n"
                            "  - {name: tiny" + scene + "config: tiny.yaml, display: tiny.png}\n"
-                           "  - {name: jpeg" + scene + "config: big.yaml, display: big.jpg}\n");
+                           "  - {name: jpeg" + scene + "config: big.yaml, display: big.jpg}\n"
+                           "  - {name: exr" + scene + "config: big.yaml, hdr: big.exr}\n"
+                           "  - {name: tiff" + scene + "config: big.yaml, display: big.tif}\n");
     const CommandResult r = run_limited(4096, shade_command("batch -q --jobs 1 " + quote(dir / "jobs.yaml") + " --log " + quote(dir / "log.jsonl")));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     std::map<std::string, nlohmann::json> log;
@@ -201,13 +206,15 @@ TEST(FullDiskBatch, TheJobThatDoesNotFitFailsTheRestRunAndTheLogIsValid) {
         const auto j = nlohmann::json::parse(line);  // every line whole
         log[j["name"]] = j;
     }
-    ASSERT_EQ(log.size(), 3u);
-    EXPECT_EQ(log["big"]["status"], "failed");
-    EXPECT_NE(log["big"]["error"].get<std::string>().find("big.png: cannot write: File too large"), std::string::npos);
+    ASSERT_EQ(log.size(), 5u);
+    for (const auto& [job, file] : {std::pair{"big", "big.png"}, {"jpeg", "big.jpg"}, {"exr", "big.exr"}, {"tiff", "big.tif"}}) {
+        EXPECT_EQ(log[job]["status"], "failed") << job;
+        EXPECT_NE(log[job]["error"].get<std::string>().find(std::string(file) + ": cannot write: File too large"), std::string::npos)
+            << log[job]["error"];
+        EXPECT_FALSE(std::filesystem::exists(dir / file)) << file;
+    }
     EXPECT_EQ(log["tiny"]["status"], "done");
-    EXPECT_EQ(log["jpeg"]["status"], "failed");
     EXPECT_TRUE(std::filesystem::exists(dir / "tiny.png"));
-    EXPECT_FALSE(std::filesystem::exists(dir / "big.png"));
     EXPECT_TRUE(temporaries_in(dir.path()).empty());
 }
 
