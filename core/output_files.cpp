@@ -49,23 +49,40 @@ const std::string& host_tag() {
     return tag;
 }
 
+/// `.<name>.tmp`, what every temporary name of `target` starts with. Built by
+/// appending: GCC 12 misreports `"." + std::string&&` (-Wrestrict, bug 105651).
+std::string temp_prefix(const std::filesystem::path& target) {
+    std::string prefix = ".";
+    prefix += target.filename().string();
+    prefix += ".tmp";
+    return prefix;
+}
+
 /// `.<name>.tmp-<host>-<pid>-<n><ext>`: hidden, in the target's folder (so the rename
 /// is atomic), unique per host, process and attempt, telling a later run whose it
 /// is, and ending in the real extension for tools that look at names.
 std::filesystem::path temp_name_for(const std::filesystem::path& target) {
     static std::atomic<unsigned long long> counter{0};
-    std::string name = ".";
-    name += target.filename().string();
-    name += ".tmp-" + host_tag() + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    std::string name = temp_prefix(target);
+    name += "-" + host_tag() + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
     name += target.extension().string();
     return target.parent_path() / name;
 }
 
-void register_temp(const std::filesystem::path& temp) {
+/// Creates the temporary file and registers it in one step under the registry's lock,
+/// so that remove_temporary_files never misses a file created as it runs. The fd, or
+/// the reason it could not be created.
+int create_registered(const std::filesystem::path& temp, std::string& failure) {
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
-    if (r.closing) throw RuntimeFailure(stage, temp.parent_path().string() + ": the process is ending; nothing more is written");
-    r.live.insert(temp.string());
+    if (r.closing) {
+        failure = "the process is ending; nothing more is written";
+        return -1;
+    }
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) failure = "cannot create " + temp.filename().string() + ": " + errno_text(errno);
+    else r.live.insert(temp.string());
+    return fd;
 }
 
 void unregister_temp(const std::filesystem::path& temp) {
@@ -82,10 +99,8 @@ void ensure_parent(const std::filesystem::path& path) {
     if (ec) throw RuntimeFailure(stage, path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
 }
 
-/// Writes all of `bytes` to a new file and fsyncs it; the reason on failure.
-std::optional<std::string> write_whole_file(const std::filesystem::path& path, std::string_view bytes) {
-    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0) return "cannot create " + path.filename().string() + ": " + errno_text(errno);
+/// Writes all of `bytes` to `fd`, fsyncs and closes it; the reason on failure.
+std::optional<std::string> write_whole_file(int fd, std::string_view bytes) {
     std::optional<std::string> failure;
     std::size_t done = 0;
     while (!failure && done < bytes.size()) {
@@ -119,7 +134,7 @@ bool all_digits(std::string_view s) {
 
 /// Whether a temporary file of `target` named `file_name` belongs to no live run.
 bool is_stale(const std::filesystem::path& target, const std::string& file_name, const std::filesystem::path& path) {
-    const std::string prefix = "." + target.filename().string() + ".tmp";
+    const std::string prefix = temp_prefix(target);
     const std::string ext = target.extension().string();
     if (file_name.size() <= prefix.size() + ext.size() || file_name.compare(0, prefix.size(), prefix) != 0 ||
         file_name.compare(file_name.size() - ext.size(), ext.size(), ext) != 0) {
@@ -154,8 +169,13 @@ std::size_t remove_stale_locked(const std::filesystem::path& target);
 PendingFile::PendingFile(std::filesystem::path target, std::string_view bytes) : target_(std::move(target)) {
     ensure_parent(target_);
     temp_ = temp_name_for(target_);
-    register_temp(temp_);
-    if (const auto failure = write_whole_file(temp_, bytes)) {
+    std::string create_failure;
+    const int fd = create_registered(temp_, create_failure);
+    if (fd < 0) {
+        owned_ = false;
+        throw RuntimeFailure(stage, target_.string() + ": " + create_failure);
+    }
+    if (const auto failure = write_whole_file(fd, bytes)) {
         ::unlink(temp_.c_str());
         unregister_temp(temp_);
         owned_ = false;
@@ -265,14 +285,7 @@ std::size_t remove_stale_locked(const std::filesystem::path& target) {
 
 }  // namespace
 
-bool is_temporary_name_of(const std::filesystem::path& target, const std::string& file_name) {
-    const std::string prefix = "." + target.filename().string() + ".tmp";
-    return file_name.compare(0, prefix.size(), prefix) == 0;
-}
 
-}  // namespace shade
-
-namespace shade {
 
 LineFile::LineFile(const std::filesystem::path& path) : path_(path) {
     ensure_parent(path);

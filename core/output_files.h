@@ -61,12 +61,6 @@ void remove_temporary_files();
 /// were removed; commit_all calls it for each target it moved into place.
 std::size_t remove_stale_temporaries(const std::filesystem::path& target);
 
-/// The temporary name a PendingFile of this process uses for `target` (tests).
-bool is_temporary_name_of(const std::filesystem::path& target, const std::string& file_name);
-
-}  // namespace shade
-
-namespace shade {
 
 /// A file written as it goes, one whole line per write(), so that after a kill it
 /// holds every line written so far and nothing else (a batch's log).

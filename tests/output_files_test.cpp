@@ -270,5 +270,37 @@ TEST(Signals, ATerminatedWriteLeavesNoTemporaryAndExitsWith128PlusTheSignal) {
     }
 }
 
+TEST(Signals, ATerminatedBatchLeavesAWholeLineForEveryJobItFinished) {
+    TempDir dir;
+    dir.write("c.yaml", "image: {width: 512, height: 512}\n");
+    std::string jobs = "jobs:\n";
+    for (int i = 0; i < 12; ++i) jobs += "  - {name: j" + std::to_string(i) + ", scene: " + duck() + ", config: c.yaml}\n";
+    dir.write("jobs.yaml", "output_dir: out\n" + jobs);
+    const pid_t pid = spawn_shade({"batch", "-q", "--jobs", "1", "--threads", "1", (dir / "jobs.yaml").string(), "--log",
+                                   (dir / "log.jsonl").string()});
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (file_bytes(dir / "log.jsonl").find('\n') == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+    const std::string log = file_bytes(dir / "log.jsonl");
+    ASSERT_FALSE(log.empty());
+    EXPECT_EQ(log.back(), '\n');
+    std::istringstream lines(log);
+    int count = 0;
+    for (std::string line; std::getline(lines, line); ++count) {
+        const auto j = nlohmann::json::parse(line);
+        EXPECT_EQ(j["status"], "done");
+        EXPECT_TRUE(std::filesystem::exists(dir / "out" / (j["name"].get<std::string>() + ".exr")));
+    }
+    EXPECT_GE(count, 1);
+    EXPECT_LT(count, 12);  // it was stopped part way
+    EXPECT_TRUE(temporaries_in(dir.path()).empty());
+}
+
 }  // namespace
 }  // namespace shade
