@@ -40,6 +40,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenImageIO REQUIRED)
+find_package(hwy REQUIRED)  # Google Highway: SIMD with run-time dispatch (core/shade_simd.cpp)
 # Debian's OpenImageIO target lists /usr/include/opencv4 among its include
 # folders although shade never needs OpenCV; drop folders that do not exist
 # rather than pulling in libopencv-dev.

@@ -25,6 +25,12 @@ namespace {
 
 using namespace shade;
 
+std::string format_ms(double ms) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f", ms);
+    return text;
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
@@ -51,6 +57,7 @@ int main(int argc, char** argv) {
     std::printf("| triangles | lights | shade ms | llvmpipe ms | llvmpipe / shade | PSNR shade vs Mesa (8-bit sRGB) |\n");
     std::printf("|---:|---:|---:|---:|---:|---:|\n");
 
+    std::string stage_rows;
     Material m;
     m.ambient = glm::vec3(0.35f, 0.25f, 0.15f);
     m.diffuse = glm::vec3(0.7f, 0.5f, 0.3f);
@@ -68,9 +75,11 @@ int main(int argc, char** argv) {
             mesa.draw();  // warm-up: llvmpipe compiles its shaders on the first draw
             Image ours = render(scene, plan).beauty;
             std::vector<double> ours_ms, mesa_ms;
+            std::vector<RenderStats> stages;
             for (int i = 0; i < frames; ++i) {
                 const RenderResult r = render(scene, plan);
                 ours_ms.push_back(r.stats.total_ms);
+                stages.push_back(r.stats);
                 mesa_ms.push_back(mesa.draw());
                 if (i == 0) ours = r.beauty;
             }
@@ -79,9 +88,18 @@ int main(int argc, char** argv) {
             const double a = median(ours_ms), b = median(mesa_ms);
             std::printf("| %zu | %zu | %.1f | %.1f | %.2f | %.1f dB |\n", scene.instanced_triangle_count(), plan.lights.size(), a, b, b / a,
                         psnr_db);
+            // The stages of the median frame; raster and shade are CPU time over all threads.
+            std::sort(stages.begin(), stages.end(), [](const RenderStats& x, const RenderStats& y) { return x.total_ms < y.total_ms; });
+            const RenderStats& s = stages[stages.size() / 2];
+            stage_rows += "| " + std::to_string(s.triangles_in) + " | " + std::to_string(plan.lights.size()) + " | " +
+                          format_ms(s.vertex_ms) + " | " + format_ms(s.setup_ms) + " | " + format_ms(s.raster_ms / plan.threads) + " | " +
+                          format_ms(s.shade_ms / plan.threads) + " | " + format_ms(s.total_ms) + " |\n";
             std::fflush(stdout);
         }
     }
     std::printf("\nllvmpipe / shade > 1: shade is faster by that factor.\n");
+    std::printf("\nshade's stages (median frame; coverage and shading are CPU time over all threads ÷ threads):\n\n"
+                "| triangles | lights | vertex ms | set-up + binning ms | coverage ms | shade ms | frame ms |\n"
+                "|---:|---:|---:|---:|---:|---:|---:|\n%s", stage_rows.c_str());
     return 0;
 }

@@ -199,7 +199,8 @@ int main(int argc, char** argv) {
     render->add_option("--specular", specular, "phong, blinn, blinn-matched, blinn-normalized or none (overrides shading.specular)");
     render->add_option("--precision", precision, "float or double: the scalar the lighting is evaluated in")
         ->check(CLI::IsMember({"float", "double"}));
-    render->add_option("--kernel", kernel, "auto (specialised to the scene) or generic")->check(CLI::IsMember({"auto", "generic"}));
+    render->add_option("--kernel", kernel, "auto (SIMD where the scene allows, else scalar specialised to it), scalar (the reference) or generic")
+        ->check(CLI::IsMember({"auto", "scalar", "generic"}));
     render->add_option("--sort", sort, "Transparency order: none, object, triangle (default) or exact (overrides transparency.sort)");
     render->add_option("--blend", blend, "Transparency blend: over (default), premultiplied, additive or multiply");
     render->add_option("--threads", threads, "Worker threads; 0 = one per hardware thread");

@@ -16,9 +16,11 @@ add_library(shade_core STATIC
   raster.cpp
   render.cpp
   render_kernels.cpp  # the pixel kernels, one instantiation per feature set
+  render_simd.cpp  # the SIMD pixel path
   scene.cpp
   scene_files.cpp
   scene_gltf.cpp  # the only file that includes tiny_gltf.h
+  shade_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
   tangents.cpp
   texture.cpp
   trade.cpp
@@ -29,4 +31,4 @@ target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
   SHADE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/configs/ocio/config.ocio")
 target_link_libraries(shade_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE shade_warnings TinyGLTF::TinyGLTF yaml-cpp OpenImageIO::OpenImageIO PkgConfig::OpenColorIO)
+  PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenImageIO::OpenImageIO PkgConfig::OpenColorIO)

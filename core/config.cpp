@@ -334,7 +334,7 @@ void read_shading(const ConfigNode& n, Config& c) {
     if (auto* v = f["mode"]) c.shading = read_shading_mode(*v);
     if (auto* v = f["flat"]) c.flat_source = read_enum<FlatSource>(*v, {{"face", FlatSource::face}, {"provoking", FlatSource::provoking}});
     if (auto* v = f["precision"]) c.precision = read_enum<Precision>(*v, {{"float", Precision::single}, {"double", Precision::double_}});
-    if (auto* v = f["kernel"]) c.kernel = read_enum<KernelChoice>(*v, {{"auto", KernelChoice::automatic}, {"generic", KernelChoice::generic}});
+    if (auto* v = f["kernel"]) c.kernel = read_enum<KernelChoice>(*v, {{"auto", KernelChoice::automatic}, {"scalar", KernelChoice::scalar}, {"generic", KernelChoice::generic}});
     if (auto* v = f["specular"]) {
         c.specular = read_enum<SpecularModel>(*v, {{"phong", SpecularModel::phong},
                                                    {"blinn", SpecularModel::blinn},
@@ -644,7 +644,7 @@ nlohmann::json config_to_json(const Config& c) {
             {"camera", camera},
             {"shading", {{"mode", to_string(c.shading)}, {"specular", to_string(c.specular)}, {"local_viewer", c.local_viewer},
                          {"two_sided", c.two_sided}, {"flat", to_string(c.flat_source)}, {"precision", to_string(c.precision)},
-                         {"kernel", c.kernel == KernelChoice::generic ? "generic" : "auto"}}},
+                         {"kernel", c.kernel == KernelChoice::generic ? "generic" : c.kernel == KernelChoice::scalar ? "scalar" : "auto"}}},
             {"ambient", vec_json(c.global_ambient)},
             {"lights", lights},
             {"scene_lights", to_string(c.scene_lights)},

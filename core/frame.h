@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -113,8 +114,11 @@ using TileShader = void (*)(const Frame& frame, const TileVisibility& tile, Imag
 
 struct PixelKernel {
     TileShader shade = nullptr;
-    std::string name;  ///< the variant, e.g. "phong_blinn_local_tex" or "generic_double"
+    std::string name;  ///< the variant, e.g. "phong_blinn_local_tex", "generic_double" or "simd_phong_blinn_local"
 };
+
+/// The SIMD kernel (core/render_simd.cpp) when the frame's features allow it.
+std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs);
 
 /// The kernel specialised for exactly the frame's features (or the generic one
 /// when the plan asks for it, the modes are mixed, precision is double, or AOVs

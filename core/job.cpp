@@ -70,8 +70,10 @@ void apply_variant_setting(Overrides& o, const std::string& key, const std::stri
         if (value != "float" && value != "double") throw InputError("arguments", key + "=" + value + ": expected float or double");
         o.precision = value == "double" ? Precision::double_ : Precision::single;
     } else if (key == "kernel") {
-        if (value != "auto" && value != "generic") throw InputError("arguments", key + "=" + value + ": expected auto or generic");
-        o.kernel = value == "generic" ? KernelChoice::generic : KernelChoice::automatic;
+        if (value != "auto" && value != "scalar" && value != "generic") {
+            throw InputError("arguments", key + "=" + value + ": expected auto, scalar or generic");
+        }
+        o.kernel = value == "generic" ? KernelChoice::generic : value == "scalar" ? KernelChoice::scalar : KernelChoice::automatic;
     } else if (key == "flat") {
         if (value != "face" && value != "provoking") throw InputError("arguments", key + "=" + value + ": expected face or provoking");
         o.flat = value == "face" ? FlatSource::face : FlatSource::provoking;

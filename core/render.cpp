@@ -10,6 +10,7 @@
 #include "core/frame.h"
 #include "core/parallel.h"
 #include "core/raster.h"
+#include "core/shade_simd.h"
 #include "core/shading.h"
 
 namespace shade {
@@ -88,6 +89,7 @@ public:
         const PixelKernel kernel = select_kernel(frame_, plan_.aovs);
         if (plan_.aovs) result.aovs = std::make_shared<AovImages>(plan_.width, plan_.height);
         result.stats.kernel = kernel.name;
+        if (kernel.name.rfind("simd_", 0) == 0) result.stats.simd_target = simd_target();
         rasterise_and_shade(bins, kernel, result);
         result.stats.total_ms = ms_since(start);
         return result;
@@ -610,6 +612,7 @@ nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
         {"ignored", ignored},
         {"features", features_json(plan.features)},
         {"kernel", s.kernel},
+        {"simd_target", s.simd_target.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.simd_target)},
         {"threads", plan.threads},
         {"triangles", {{"in", s.triangles_in}, {"culled", s.triangles_culled}, {"clipped", s.triangles_clipped},
                        {"rasterised", s.triangles_rasterised}}},

@@ -27,6 +27,7 @@ struct RenderStats {
     NonFiniteCount non_finite;              ///< values replaced in the images (see core/non_finite.h)
     double vertex_ms = 0, setup_ms = 0, raster_ms = 0, shade_ms = 0, total_ms = 0;
     std::string kernel;
+    std::string simd_target;  ///< the instruction set the SIMD kernel ran ("AVX3", "AVX2", ...); empty: scalar
 };
 
 /// Per-pixel images of the equation's terms and of the geometry, filled when the

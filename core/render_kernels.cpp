@@ -545,6 +545,7 @@ float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, doub
 }
 
 PixelKernel select_kernel(const Frame& frame, bool aovs) {
+    if (auto simd = simd_kernel(frame, aovs)) return *simd;
     const RenderPlan& plan = *frame.plan;
     if (plan.precision == Precision::double_) {
         if (aovs) return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile, "generic_double_aov"};

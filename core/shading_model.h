@@ -13,7 +13,10 @@ enum class FlatSource { face, provoking };
 /// The scalar the equation is evaluated in.
 enum class Precision { single, double_ };
 /// Which pixel kernel runs: the one specialised to the scene's features, or the generic one.
-enum class KernelChoice { automatic, generic };
+/// automatic: the SIMD kernel where the frame's features allow it, else the scalar one
+/// specialised to them; scalar: always the specialised scalar kernel (the reference);
+/// generic: the scalar kernel that reads every feature at run time.
+enum class KernelChoice { automatic, scalar, generic };
 
 /// The order transparent surfaces are blended in: as submitted, back to front by
 /// object (bounds centre) or by triangle (centroid), or exactly per sample (an A-buffer).

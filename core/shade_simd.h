@@ -1,0 +1,89 @@
+// The lighting equation of core/shading.h over many points at once, in SIMD lanes
+// through Google Highway with run-time dispatch: one binary runs AVX-512, AVX2,
+// SSE4 or SSE2, whichever the CPU has. Same equation and terms; the per-light sums
+// are taken before the material multiplies them, and x^e is exp(e·ln x) (Highway's
+// contrib/math), so results agree with the scalar reference within
+// simd_relative_tolerance, not to the bit. Directional, point and spot lights.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/lights.h"
+#include "core/shading_model.h"
+
+namespace shade {
+
+/// |simd − scalar| ≤ simd_relative_tolerance · max(1, |scalar|) per channel: pinned by
+/// tests/shade_simd_test.cpp on every target the CPU supports.
+inline constexpr float simd_relative_tolerance = 2e-5f;
+
+/// Lanes are at most this wide (AVX-512 floats): point arrays are padded to a multiple.
+inline constexpr std::size_t simd_max_lanes = 16;
+
+/// Surface points, structure of arrays, `count` used and padded with valid points to
+/// a multiple of simd_max_lanes. n need not be unit length (zero: lit by ambient and
+/// emission only, as safe_normalize gives).
+struct SimdPoints {
+    std::size_t count = 0;
+    std::vector<float> px, py, pz, nx, ny, nz;
+    std::vector<std::int32_t> material;  ///< index into SimdMaterials
+
+    void clear() { count = 0; px.clear(), py.clear(), pz.clear(), nx.clear(), ny.clear(), nz.clear(), material.clear(); }
+    void push(const glm::vec3& p, const glm::vec3& n, std::int32_t m);
+    /// Pads to a multiple of simd_max_lanes with copies of the last point.
+    void pad();
+};
+
+/// Materials, structure of arrays (GL colour material already applied).
+struct SimdMaterials {
+    std::vector<float> ambient[3], diffuse[3], specular[3], emission[3], shininess;
+    std::size_t size() const { return shininess.size(); }
+    void clear();
+    std::int32_t push(const glm::vec3& ambient, const glm::vec3& diffuse, const glm::vec3& specular, const glm::vec3& emission,
+                      float shininess);
+};
+
+struct SimdLight {
+    LightType type = LightType::directional;
+    glm::vec3 position{0.0f}, to_light{0.0f, 0.0f, 1.0f}, fixed_half{0.0f, 0.0f, 1.0f};
+    glm::vec3 ambient{0.0f}, diffuse{0.0f}, specular{0.0f};
+    Falloff falloff = Falloff::polynomial;
+    float constant = 1.0f, linear = 0.0f, quadratic = 0.0f, range = 0.0f;
+    // Spot lights, as spot_factor in core/shading.h.
+    glm::vec3 spot_direction{0.0f, 0.0f, -1.0f};
+    SpotShape spot_shape = SpotShape::gl_exponent;
+    bool has_cone = false;
+    float spot_exponent = 0.0f, cos_cutoff = -1.0f, cos_inner = 1.0f, cos_outer = 0.0f;
+};
+
+struct SimdLighting {
+    std::vector<SimdLight> lights;
+    glm::vec3 global_ambient{0.2f}, eye{0.0f}, view_direction{0.0f, 0.0f, 1.0f};
+    SpecularModel specular = SpecularModel::blinn;
+    bool local_viewer = true;
+    bool clamp = false;  ///< gl_compat: each channel of the colour clamped to 1
+};
+
+/// The colour at each point (emission + ambient + Σ lights), written to r, g, b
+/// (each at least points.px.size() floats).
+void shade_points(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g, float* b);
+
+/// The same with the scalar reference of core/shading.h, point by point (tests).
+void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g,
+                         float* b);
+
+/// The target shade_points runs on this CPU, e.g. "AVX3" (AVX-512), "AVX2", "SSE4".
+std::string simd_target();
+
+/// Every target compiled in that this CPU runs (tests run each).
+std::vector<std::int64_t> simd_targets_available();
+std::string simd_target_name(std::int64_t target);
+/// Makes shade_points use `target` (0: the best again). For tests.
+void use_simd_target(std::int64_t target);
+
+}  // namespace shade

@@ -1,0 +1,112 @@
+// The SIMD lighting (core/shade_simd.h) against the scalar equation of
+// core/shading.h, on every SIMD target this CPU runs, at ordinary and extreme
+// inputs: the stated tolerance holds everywhere, and nothing non-finite appears.
+#include "core/shade_simd.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace shade {
+namespace {
+
+struct Inputs {
+    SimdPoints points;
+    SimdMaterials materials;
+    SimdLighting lighting;
+};
+
+Inputs random_inputs(std::uint32_t seed, SpecularModel model, bool local) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), colour(0.0f, 1.0f);
+    Inputs in;
+    // Shininess from 0 to 1e6 (the extremes table's range), one material each.
+    for (float shininess : {0.0f, 1.0f, 10.0f, 128.0f, 1e3f, 1e6f}) {
+        in.materials.push({colour(rng), colour(rng), colour(rng)}, {colour(rng), colour(rng), colour(rng)},
+                          {colour(rng), colour(rng), colour(rng)}, {0.01f, 0.02f, 0.03f}, shininess);
+    }
+    for (int i = 0; i < 997; ++i) {  // not a multiple of any lane count
+        const glm::vec3 p(unit(rng), unit(rng), unit(rng));
+        glm::vec3 n(unit(rng), unit(rng), unit(rng));
+        if (i % 50 == 0) n = glm::vec3(0.0f);  // a zero normal: ambient and emission only
+        in.points.push(p, n, std::int32_t(i % int(in.materials.size())));
+    }
+    in.points.push(glm::vec3(2.0f, 1.0f, 2.0f), glm::vec3(0, 1, 0), 1);  // exactly on the point light
+    in.points.pad();
+    SimdLight sun;
+    sun.to_light = glm::normalize(glm::vec3(0.3f, 1.0f, 0.5f));
+    sun.fixed_half = glm::normalize(sun.to_light + glm::vec3(0, 0, 1));
+    sun.diffuse = sun.specular = glm::vec3(0.9f);
+    SimdLight bulb;
+    bulb.type = LightType::point;
+    bulb.position = glm::vec3(2.0f, 1.0f, 2.0f);
+    bulb.diffuse = glm::vec3(0.3f, 0.4f, 0.9f), bulb.specular = glm::vec3(1.0f), bulb.ambient = glm::vec3(0.05f);
+    bulb.constant = 0.0f, bulb.quadratic = 1.0f;  // 1/d², floored at the light
+    SimdLight physical = bulb;
+    physical.position = glm::vec3(-2.0f, 0.5f, 1.5f);
+    physical.falloff = Falloff::inverse_square;
+    physical.range = 3.0f;
+    SimdLight spot;
+    spot.type = LightType::spot;
+    spot.position = glm::vec3(0, 3, 1);
+    spot.spot_direction = glm::normalize(glm::vec3(0, -1, -0.3f));
+    spot.has_cone = true;
+    spot.spot_exponent = 10.0f;
+    spot.cos_cutoff = std::cos(35.0f * 3.14159265f / 180.0f);
+    SimdLight cone = spot;
+    cone.spot_shape = SpotShape::smooth_cone;
+    cone.cos_inner = std::cos(0.2f), cone.cos_outer = std::cos(0.6f);
+    in.lighting.lights = {sun, bulb, physical, spot, cone};
+    in.lighting.eye = glm::vec3(0.0f, 0.3f, 2.6f);
+    in.lighting.view_direction = glm::vec3(0, 0, 1);
+    in.lighting.specular = model;
+    in.lighting.local_viewer = local;
+    return in;
+}
+
+TEST(ShadeSimd, EveryTargetAgreesWithTheScalarEquationWithinTheTolerance) {
+    const std::vector<std::int64_t> targets = simd_targets_available();
+    ASSERT_FALSE(targets.empty());
+    for (std::int64_t target : targets) {
+        use_simd_target(target);
+        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched,
+                                    SpecularModel::blinn_normalized, SpecularModel::none}) {
+            for (bool local : {true, false}) {
+                const Inputs in = random_inputs(7, model, local);
+                const std::size_t n = in.points.px.size();
+                std::vector<float> r(n), g(n), b(n), rs(n), gs(n), bs(n);
+                shade_points(in.points, in.materials, in.lighting, r.data(), g.data(), b.data());
+                shade_points_scalar(in.points, in.materials, in.lighting, rs.data(), gs.data(), bs.data());
+                double worst = 0.0;
+                for (std::size_t i = 0; i < in.points.count; ++i) {
+                    for (auto [simd, scalar] : {std::pair{r[i], rs[i]}, std::pair{g[i], gs[i]}, std::pair{b[i], bs[i]}}) {
+                        ASSERT_TRUE(std::isfinite(simd)) << simd_target_name(target) << " point " << i;
+                        worst = std::max(worst, double(std::abs(simd - scalar)) / std::max(1.0, double(std::abs(scalar))));
+                    }
+                }
+                EXPECT_LE(worst, double(simd_relative_tolerance)) << simd_target_name(target) << " model " << int(model) << " local " << local;
+            }
+        }
+    }
+    use_simd_target(0);
+    EXPECT_EQ(simd_target(), simd_target_name(targets.front()));
+}
+
+TEST(ShadeSimd, GlCompatClampsEachChannelAtOne) {
+    Inputs in = random_inputs(3, SpecularModel::blinn, true);
+    for (SimdLight& l : in.lighting.lights) l.diffuse *= 50.0f;
+    in.lighting.clamp = true;
+    const std::size_t n = in.points.px.size();
+    std::vector<float> r(n), g(n), b(n);
+    shade_points(in.points, in.materials, in.lighting, r.data(), g.data(), b.data());
+    int clamped = 0;
+    for (std::size_t i = 0; i < in.points.count; ++i) {
+        EXPECT_LE(r[i], 1.0f);
+        clamped += r[i] == 1.0f;
+    }
+    EXPECT_GT(clamped, 100);
+}
+
+}  // namespace
+}  // namespace shade
