@@ -19,6 +19,7 @@
 #include "core/metrics.h"
 #include "core/plan.h"
 #include "core/render.h"
+#include "core/shade_simd.h"
 #include "peer/mesa_peer.h"
 
 namespace {
@@ -54,8 +55,8 @@ int main(int argc, char** argv) {
     setenv("LP_NUM_THREADS", "2", 0);  // before the first context: llvmpipe reads it once
     std::printf("shade vs Mesa llvmpipe, 1920x1080, per-pixel Blinn-Phong, 2 threads each (LP_NUM_THREADS=%s), median of %d frames\n\n",
                 std::getenv("LP_NUM_THREADS"), frames);
-    std::printf("| triangles | lights | shade ms | llvmpipe ms | llvmpipe / shade | PSNR shade vs Mesa (8-bit sRGB) |\n");
-    std::printf("|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| triangles | lights | shade ms | llvmpipe ms | llvmpipe / shade | shade --kernel scalar ms | SIMD gain | PSNR shade vs Mesa (8-bit sRGB) |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 
     std::string stage_rows;
     Material m;
@@ -71,23 +72,26 @@ int main(int argc, char** argv) {
                                                  "camera: {eye: [0, 0.3, 2.6], target: [0, 0, 0]}\n"
                                                  "shading: {mode: phong, specular: blinn, local_viewer: true}\n") + lights;
             const RenderPlan plan = make_plan(scene, parse_config(yaml, "bench.yaml"));
+            RenderPlan scalar_plan = plan;
+            scalar_plan.kernel = KernelChoice::scalar;
             MesaPeer mesa(scene, plan);
             mesa.draw();  // warm-up: llvmpipe compiles its shaders on the first draw
             Image ours = render(scene, plan).beauty;
-            std::vector<double> ours_ms, mesa_ms;
+            std::vector<double> ours_ms, mesa_ms, scalar_ms;
             std::vector<RenderStats> stages;
             for (int i = 0; i < frames; ++i) {
                 const RenderResult r = render(scene, plan);
                 ours_ms.push_back(r.stats.total_ms);
                 stages.push_back(r.stats);
                 mesa_ms.push_back(mesa.draw());
+                scalar_ms.push_back(render(scene, scalar_plan).stats.total_ms);
                 if (i == 0) ours = r.beauty;
             }
             const DisplayPipeline display{DisplaySettings{}};
             const double psnr_db = psnr(to_display(ours, display), to_display(mesa.image(), display));
-            const double a = median(ours_ms), b = median(mesa_ms);
-            std::printf("| %zu | %zu | %.1f | %.1f | %.2f | %.1f dB |\n", scene.instanced_triangle_count(), plan.lights.size(), a, b, b / a,
-                        psnr_db);
+            const double a = median(ours_ms), b = median(mesa_ms), c = median(scalar_ms);
+            std::printf("| %zu | %zu | %.1f | %.1f | %.2f | %.1f | %.2f | %.1f dB |\n", scene.instanced_triangle_count(), plan.lights.size(), a, b,
+                        b / a, c, c / a, psnr_db);
             // The stages of the median frame; raster and shade are CPU time over all threads.
             std::sort(stages.begin(), stages.end(), [](const RenderStats& x, const RenderStats& y) { return x.total_ms < y.total_ms; });
             const RenderStats& s = stages[stages.size() / 2];
@@ -97,7 +101,8 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
         }
     }
-    std::printf("\nllvmpipe / shade > 1: shade is faster by that factor.\n");
+    std::printf("\nllvmpipe / shade > 1: shade is faster by that factor. SIMD gain: the scalar kernel's frame time / the SIMD one's (%s).\n",
+                simd_target().c_str());
     std::printf("\nshade's stages (median frame; coverage and shading are CPU time over all threads ÷ threads):\n\n"
                 "| triangles | lights | vertex ms | set-up + binning ms | coverage ms | shade ms | frame ms |\n"
                 "|---:|---:|---:|---:|---:|---:|---:|\n%s", stage_rows.c_str());

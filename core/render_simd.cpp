@@ -61,6 +61,43 @@ struct TileWork {
     std::vector<std::uint16_t> covered;
 };
 
+/// One triangle as the gather reads it: the perspective-correct weights at (px, py) are
+/// q_i / Σ q_j with q_i = a_i·px + b_i·py + c_i (the edge functions times 1/w; the
+/// area cancels), so a sample costs six multiply-adds and a division, not a call.
+struct GatherTriangle {
+    std::int32_t owner = -1;
+    double a[3]{}, b[3]{}, c[3]{};
+    glm::vec3 world[3]{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)}, normal[3]{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
+    bool flip = false;
+    std::int32_t material = 0;
+
+    glm::vec3 weights(double px, double py) const {
+        const double q0 = (a[0] * px + b[0] * py + c[0]), q1 = (a[1] * px + b[1] * py + c[1]), q2 = (a[2] * px + b[2] * py + c[2]);
+        const double inv = 1.0 / (q0 + q1 + q2);
+        return glm::vec3(float(q0 * inv), float(q1 * inv), float(q2 * inv));
+    }
+};
+
+std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw);
+
+void prepare(GatherTriangle& g, TileWork& work, const Frame& frame, std::int32_t owner) {
+    const ScreenTriangle& t = frame.triangles[std::size_t(owner)];
+    g.owner = owner;
+    for (int i = 0; i < 3; ++i) {
+        // screen_weights' edge function e_i, expanded into a plane and scaled by 1/w_i.
+        const std::size_t from = std::size_t((i + 1) % 3), to = std::size_t((i + 2) % 3);
+        const double dx = t.fx[to] - t.fx[from], dy = t.fy[to] - t.fy[from];
+        g.a[i] = -dy * t.inv_w[std::size_t(i)];
+        g.b[i] = dx * t.inv_w[std::size_t(i)];
+        g.c[i] = (dy * t.fx[from] - dx * t.fy[from]) * t.inv_w[std::size_t(i)];
+        const Varyings& v = frame.varyings[t.attributes[std::size_t(i)]];
+        g.world[i] = v.world;
+        g.normal[i] = v.normal;
+    }
+    g.flip = !t.front_facing && frame.draws[t.draw].two_sided;
+    g.material = material_slot(work, frame, t.draw);
+}
+
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw) {
     for (const auto& [d, slot] : work.material_of_draw) {
         if (d == draw) return slot;
@@ -79,6 +116,7 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
     work.material_of_draw.clear();
     work.pixel_of.clear();
     const int width = tile.x1 - tile.x0 + 1;
+    GatherTriangle g;  // the last triangle seen: neighbouring samples mostly share it
     for (int y = tile.y0; y <= tile.y1; ++y) {
         for (int x = tile.x0; x <= tile.x1; ++x) {
             const std::size_t first = std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
@@ -87,16 +125,12 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
                 if (owner < 0) continue;
                 const double sx = tile.samples == 1 ? x + 0.5 : x + double(tile.sample_offsets[s].x) / double(subpixel_one);
                 const double sy = tile.samples == 1 ? y + 0.5 : y + double(tile.sample_offsets[s].y) / double(subpixel_one);
-                const ScreenTriangle& t = frame.triangles[std::size_t(owner)];
-                const Varyings& a = frame.varyings[t.attributes[0]];
-                const Varyings& b = frame.varyings[t.attributes[1]];
-                const Varyings& c = frame.varyings[t.attributes[2]];
-                const glm::vec3 w = perspective_weights<float>(t, screen_weights(t, sx, sy));
-                const glm::vec3 p = w.x * a.world + w.y * b.world + w.z * c.world;
-                glm::vec3 n = w.x * a.normal + w.y * b.normal + w.z * c.normal;
-                const Draw& d = frame.draws[t.draw];
-                if (!t.front_facing && d.two_sided) n = -n;
-                work.points.push(p, n, material_slot(work, frame, t.draw));
+                if (owner != g.owner) prepare(g, work, frame, owner);
+                const glm::vec3 w = g.weights(sx, sy);
+                const glm::vec3 p = w.x * g.world[0] + w.y * g.world[1] + w.z * g.world[2];
+                glm::vec3 n = w.x * g.normal[0] + w.y * g.normal[1] + w.z * g.normal[2];
+                if (g.flip) n = -n;
+                work.points.push(p, n, g.material);
                 work.pixel_of.push_back(std::uint16_t((y - tile.y0) * width + (x - tile.x0)));
             }
         }
