@@ -52,50 +52,41 @@ SimdLighting simd_lighting(const RenderPlan& plan) {
 
 /// A tile's worth of gathered samples, kept per thread between tiles.
 struct TileWork {
-    SimdPoints points;
+    SimdSamples samples;
+    SimdTriangles triangles;
     SimdMaterials materials;
     std::vector<std::pair<std::uint32_t, std::int32_t>> material_of_draw;  ///< the tile's draws
     std::vector<std::uint16_t> pixel_of;  ///< the tile pixel each point belongs to
     std::vector<float> r, g, b;
+    /// The tile's slot of each frame triangle (-1: not yet in the tile), reset after
+    /// each tile for the triangles it saw: each triangle is set up once per tile.
+    std::vector<std::int32_t> slot_of_triangle;
+    std::vector<std::int32_t> seen;
     std::vector<glm::vec3> sum;
     std::vector<std::uint16_t> covered;
 };
 
-/// One triangle as the gather reads it: the perspective-correct weights at (px, py) are
-/// q_i / Σ q_j with q_i = a_i·px + b_i·py + c_i (the edge functions times 1/w; the
-/// area cancels), so a sample costs six multiply-adds and a division, not a call.
-struct GatherTriangle {
-    std::int32_t owner = -1;
-    double a[3]{}, b[3]{}, c[3]{};
-    glm::vec3 world[3]{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)}, normal[3]{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
-    bool flip = false;
-    std::int32_t material = 0;
-
-    glm::vec3 weights(double px, double py) const {
-        const double q0 = (a[0] * px + b[0] * py + c[0]), q1 = (a[1] * px + b[1] * py + c[1]), q2 = (a[2] * px + b[2] * py + c[2]);
-        const double inv = 1.0 / (q0 + q1 + q2);
-        return glm::vec3(float(q0 * inv), float(q1 * inv), float(q2 * inv));
-    }
-};
-
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw);
 
-void prepare(GatherTriangle& g, TileWork& work, const Frame& frame, std::int32_t owner) {
+/// Adds triangle `owner` to the tile's table: screen_weights' edge functions e_i as
+/// planes, times 1/w_i (so that q_i / Σ q are the perspective-correct weights; the
+/// area cancels), moved to the tile's corner (x0, y0) so float keeps their precision.
+std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
     const ScreenTriangle& t = frame.triangles[std::size_t(owner)];
-    g.owner = owner;
+    double a[3], b[3], c[3];
+    glm::vec3 world[3], normal[3];
+    const bool flip = !t.front_facing && frame.draws[t.draw].two_sided;
     for (int i = 0; i < 3; ++i) {
-        // screen_weights' edge function e_i, expanded into a plane and scaled by 1/w_i.
-        const std::size_t from = std::size_t((i + 1) % 3), to = std::size_t((i + 2) % 3);
+        const std::size_t k = std::size_t(i), from = std::size_t((i + 1) % 3), to = std::size_t((i + 2) % 3);
         const double dx = t.fx[to] - t.fx[from], dy = t.fy[to] - t.fy[from];
-        g.a[i] = -dy * t.inv_w[std::size_t(i)];
-        g.b[i] = dx * t.inv_w[std::size_t(i)];
-        g.c[i] = (dy * t.fx[from] - dx * t.fy[from]) * t.inv_w[std::size_t(i)];
-        const Varyings& v = frame.varyings[t.attributes[std::size_t(i)]];
-        g.world[i] = v.world;
-        g.normal[i] = v.normal;
+        a[i] = -dy * t.inv_w[k];
+        b[i] = dx * t.inv_w[k];
+        c[i] = (dy * (t.fx[from] - x0) - dx * (t.fy[from] - y0)) * t.inv_w[k];
+        const Varyings& v = frame.varyings[t.attributes[k]];
+        world[i] = v.world;
+        normal[i] = flip ? -v.normal : v.normal;
     }
-    g.flip = !t.front_facing && frame.draws[t.draw].two_sided;
-    g.material = material_slot(work, frame, t.draw);
+    return work.triangles.push(a, b, c, world, normal, material_slot(work, frame, t.draw));
 }
 
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw) {
@@ -111,51 +102,79 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& image, AovImages*) {
     const RenderPlan& plan = *frame.plan;
     thread_local TileWork work;
-    work.points.clear();
+    work.triangles.clear();
     work.materials.clear();
     work.material_of_draw.clear();
-    work.pixel_of.clear();
-    const int width = tile.x1 - tile.x0 + 1;
-    GatherTriangle g;  // the last triangle seen: neighbouring samples mostly share it
-    for (int y = tile.y0; y <= tile.y1; ++y) {
-        for (int x = tile.x0; x <= tile.x1; ++x) {
-            const std::size_t first = std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
+    const int width = tile.x1 - tile.x0 + 1, height = tile.y1 - tile.y0 + 1;
+    // Sized for every sample of the tile (and the padding), then written by index: the
+    // gather is the scalar part of this path, so it does no more than it must.
+    const std::size_t most = std::size_t(width * height * tile.samples) + simd_max_lanes;
+    SimdSamples& samples = work.samples;
+    samples.x.resize(most), samples.y.resize(most), samples.triangle.resize(most);
+    work.pixel_of.resize(most);
+    float offset_x[256], offset_y[256];
+    for (int s = 0; s < tile.samples; ++s) {
+        offset_x[s] = tile.samples == 1 ? 0.5f : float(double(tile.sample_offsets[s].x) / double(subpixel_one));
+        offset_y[s] = tile.samples == 1 ? 0.5f : float(double(tile.sample_offsets[s].y) / double(subpixel_one));
+    }
+    if (work.slot_of_triangle.size() != frame.triangles.size()) work.slot_of_triangle.assign(frame.triangles.size(), -1);
+    std::size_t count = 0;
+    std::int32_t last_owner = -1, last_slot = -1;  // neighbouring samples mostly see one triangle
+    for (int dy = 0; dy < height; ++dy) {
+        const std::int32_t* row = tile.owner + std::size_t(dy * tile_size * tile.samples);
+        for (int dx = 0; dx < width; ++dx) {
             for (int s = 0; s < tile.samples; ++s) {
-                const std::int32_t owner = tile.owner[first + std::size_t(s)];
+                const std::int32_t owner = row[dx * tile.samples + s];
                 if (owner < 0) continue;
-                const double sx = tile.samples == 1 ? x + 0.5 : x + double(tile.sample_offsets[s].x) / double(subpixel_one);
-                const double sy = tile.samples == 1 ? y + 0.5 : y + double(tile.sample_offsets[s].y) / double(subpixel_one);
-                if (owner != g.owner) prepare(g, work, frame, owner);
-                const glm::vec3 w = g.weights(sx, sy);
-                const glm::vec3 p = w.x * g.world[0] + w.y * g.world[1] + w.z * g.world[2];
-                glm::vec3 n = w.x * g.normal[0] + w.y * g.normal[1] + w.z * g.normal[2];
-                if (g.flip) n = -n;
-                work.points.push(p, n, g.material);
-                work.pixel_of.push_back(std::uint16_t((y - tile.y0) * width + (x - tile.x0)));
+                if (owner != last_owner) {
+                    last_owner = owner;
+                    std::int32_t& slot = work.slot_of_triangle[std::size_t(owner)];
+                    if (slot < 0) {
+                        slot = add_triangle(work, frame, owner, tile.x0, tile.y0);
+                        work.seen.push_back(owner);
+                    }
+                    last_slot = slot;
+                }
+                samples.x[count] = float(dx) + offset_x[s];
+                samples.y[count] = float(dy) + offset_y[s];
+                samples.triangle[count] = last_slot;
+                work.pixel_of[count] = std::uint16_t(dy * tile_size + dx);
+                ++count;
             }
         }
     }
-    if (work.points.px.empty()) return;
-    work.points.pad();
-    const std::size_t padded = work.points.px.size();
+    for (std::int32_t t : work.seen) work.slot_of_triangle[std::size_t(t)] = -1;
+    work.seen.clear();
+    if (count == 0) return;
+    samples.count = count;
+    for (std::size_t k = count; k % simd_max_lanes != 0; ++k) {  // padding: copies of the last sample
+        samples.x[k] = samples.x[count - 1], samples.y[k] = samples.y[count - 1], samples.triangle[k] = samples.triangle[count - 1];
+    }
+    const std::size_t padded = (count + simd_max_lanes - 1) / simd_max_lanes * simd_max_lanes;
     work.r.resize(padded), work.g.resize(padded), work.b.resize(padded);
-    shade_points(work.points, work.materials, simd_lighting(plan), work.r.data(), work.g.data(), work.b.data());
+    shade_samples(samples, work.triangles, work.materials, simd_lighting(plan), work.r.data(), work.g.data(), work.b.data());
 
+    auto pixel = [&](std::uint16_t p) -> glm::vec4& { return image.at(tile.x0 + p % tile_size, tile.y0 + p / tile_size); };
+    if (tile.samples == 1) {
+        for (std::size_t k = 0; k < count; ++k) pixel(work.pixel_of[k]) = glm::vec4(work.r[k], work.g[k], work.b[k], 1.0f);
+        return;
+    }
     // The resolve, in linear light: covered samples, and the background for the rest.
-    const std::size_t pixels = std::size_t(width) * std::size_t(tile.y1 - tile.y0 + 1);
-    work.sum.assign(pixels, glm::vec3(0.0f));
-    work.covered.assign(pixels, 0);
-    for (std::size_t k = 0; k < work.points.count; ++k) {
+    work.sum.assign(std::size_t(tile_size * tile_size), glm::vec3(0.0f));
+    work.covered.assign(std::size_t(tile_size * tile_size), 0);
+    for (std::size_t k = 0; k < count; ++k) {
         work.sum[work.pixel_of[k]] += glm::vec3(work.r[k], work.g[k], work.b[k]);
         ++work.covered[work.pixel_of[k]];
     }
     const float inv_samples = 1.0f / float(tile.samples);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        if (work.covered[i] == 0) continue;  // the image already holds the background
-        const float uncovered = float(tile.samples - work.covered[i]);
-        const glm::vec3 rgb = (work.sum[i] + uncovered * glm::vec3(plan.background)) * inv_samples;
-        const float alpha = (float(work.covered[i]) + uncovered * plan.background.a) * inv_samples;
-        image.at(tile.x0 + int(i % std::size_t(width)), tile.y0 + int(i / std::size_t(width))) = glm::vec4(rgb, alpha);
+    for (int dy = 0; dy < height; ++dy) {
+        for (int dx = 0; dx < width; ++dx) {
+            const auto p = std::uint16_t(dy * tile_size + dx);
+            if (work.covered[p] == 0) continue;  // the image already holds the background
+            const float uncovered = float(tile.samples - work.covered[p]);
+            const glm::vec3 rgb = (work.sum[p] + uncovered * glm::vec3(plan.background)) * inv_samples;
+            pixel(p) = glm::vec4(rgb, (float(work.covered[p]) + uncovered * plan.background.a) * inv_samples);
+        }
     }
 }
 

@@ -11,6 +11,9 @@
 #include "core/shade_simd.h"
 #include "core/shading.h"
 
+#include <algorithm>
+#include <cmath>
+
 HWY_BEFORE_NAMESPACE();
 namespace shade {
 namespace HWY_NAMESPACE {
@@ -111,44 +114,77 @@ void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const 
     for (int c = 0; c < 3; ++c) acc.specular[c] = hn::MulAdd(specular, hn::Set(d, light.specular[c]), acc.specular[c]);
 }
 
+/// The equation for one group of lanes: the colour of each point, stored at out[c] + i.
+HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::RebindToSigned<D>> index, const SimdMaterials& materials,
+                            const SimdLighting& lighting, float* const out[3], std::size_t i) {
+    const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
+    const Vec3V n = normalize_or(d, n_in, zero);
+    Vec3V v{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y), hn::Set(d, lighting.view_direction.z)};
+    if (lighting.specular != SpecularModel::none && lighting.local_viewer) {
+        const Vec3V to_eye{hn::Sub(hn::Set(d, lighting.eye.x), p.x), hn::Sub(hn::Set(d, lighting.eye.y), p.y),
+                           hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
+        v = normalize_or(d, to_eye, n);
+    }
+    const V shininess = hn::GatherIndex(d, materials.shininess.data(), index);
+    V exponent = shininess, normalization = hn::Set(d, 1.0f);
+    if (lighting.specular == SpecularModel::blinn_matched) exponent = hn::Mul(shininess, hn::Set(d, 4.0f));
+    if (lighting.specular == SpecularModel::blinn_normalized) {
+        normalization = hn::Mul(hn::Add(shininess, hn::Set(d, 8.0f)), hn::Set(d, float(1.0 / (8.0 * 3.14159265358979323846))));
+    }
+    Accumulated acc;
+    for (int c = 0; c < 3; ++c) acc.ambient[c] = acc.diffuse[c] = acc.specular[c] = hn::Zero(d);
+    for (const SimdLight& light : lighting.lights) add_light(d, light, lighting, p, n, v, exponent, normalization, acc);
+    for (int c = 0; c < 3; ++c) {
+        const V ambient = hn::GatherIndex(d, materials.ambient[c].data(), index);
+        const V diffuse = hn::GatherIndex(d, materials.diffuse[c].data(), index);
+        const V specular = hn::GatherIndex(d, materials.specular[c].data(), index);
+        V colour = hn::GatherIndex(d, materials.emission[c].data(), index);
+        colour = hn::MulAdd(hn::Add(hn::Set(d, lighting.global_ambient[c]), acc.ambient[c]), ambient, colour);
+        colour = hn::MulAdd(acc.diffuse[c], diffuse, colour);
+        colour = hn::MulAdd(acc.specular[c], specular, colour);
+        if (lighting.clamp) colour = hn::Min(colour, hn::Set(d, 1.0f));
+        hn::StoreU(colour, d, out[c] + i);
+    }
+}
+
 void ShadePoints(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* out_r, float* out_g,
                  float* out_b) {
     const D d;
     const hn::RebindToSigned<D> di;
-    const std::size_t lanes = hn::Lanes(d);
-    float* out[3] = {out_r, out_g, out_b};
-    const Vec3V view{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y), hn::Set(d, lighting.view_direction.z)};
-    const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
-    for (std::size_t i = 0; i < points.count; i += lanes) {
+    float* const out[3] = {out_r, out_g, out_b};
+    for (std::size_t i = 0; i < points.count; i += hn::Lanes(d)) {
         const Vec3V p{hn::LoadU(d, &points.px[i]), hn::LoadU(d, &points.py[i]), hn::LoadU(d, &points.pz[i])};
-        const Vec3V n = normalize_or(d, Vec3V{hn::LoadU(d, &points.nx[i]), hn::LoadU(d, &points.ny[i]), hn::LoadU(d, &points.nz[i])}, zero);
-        const auto index = hn::LoadU(di, &points.material[i]);
-        Vec3V v = view;
-        if (lighting.specular != SpecularModel::none && lighting.local_viewer) {
-            const Vec3V to_eye{hn::Sub(hn::Set(d, lighting.eye.x), p.x), hn::Sub(hn::Set(d, lighting.eye.y), p.y),
-                               hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
-            v = normalize_or(d, to_eye, n);
+        const Vec3V n{hn::LoadU(d, &points.nx[i]), hn::LoadU(d, &points.ny[i]), hn::LoadU(d, &points.nz[i])};
+        shade_lanes(d, p, n, hn::LoadU(di, &points.material[i]), materials, lighting, out, i);
+    }
+}
+
+void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,
+                  float* out_r, float* out_g, float* out_b) {
+    const D d;
+    const hn::RebindToSigned<D> di;
+    float* const out[3] = {out_r, out_g, out_b};
+    auto gather = [&](const std::vector<float>& field, hn::Vec<hn::RebindToSigned<D>> index) {
+        return hn::GatherIndex(d, field.data(), index);
+    };
+    for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
+        const auto t = hn::LoadU(di, &samples.triangle[i]);
+        const V x = hn::LoadU(d, &samples.x[i]), y = hn::LoadU(d, &samples.y[i]);
+        // Perspective-correct weights q_k / Σ q, q_k a plane in the tile's own coordinates.
+        V q[3];
+        for (int k = 0; k < 3; ++k) q[k] = hn::MulAdd(gather(triangles.a[k], t), x, hn::MulAdd(gather(triangles.b[k], t), y, gather(triangles.c[k], t)));
+        const V inv = hn::Div(hn::Set(d, 1.0f), hn::Add(q[0], hn::Add(q[1], q[2])));
+        for (V& qk : q) qk = hn::Mul(qk, inv);
+        Vec3V p{hn::Zero(d), hn::Zero(d), hn::Zero(d)}, n = p;
+        for (int k = 0; k < 3; ++k) {
+            p.x = hn::MulAdd(q[k], gather(triangles.world[k][0], t), p.x);
+            p.y = hn::MulAdd(q[k], gather(triangles.world[k][1], t), p.y);
+            p.z = hn::MulAdd(q[k], gather(triangles.world[k][2], t), p.z);
+            n.x = hn::MulAdd(q[k], gather(triangles.normal[k][0], t), n.x);
+            n.y = hn::MulAdd(q[k], gather(triangles.normal[k][1], t), n.y);
+            n.z = hn::MulAdd(q[k], gather(triangles.normal[k][2], t), n.z);
         }
-        const V shininess = hn::GatherIndex(d, materials.shininess.data(), index);
-        V exponent = shininess, normalization = hn::Set(d, 1.0f);
-        if (lighting.specular == SpecularModel::blinn_matched) exponent = hn::Mul(shininess, hn::Set(d, 4.0f));
-        if (lighting.specular == SpecularModel::blinn_normalized) {
-            normalization = hn::Mul(hn::Add(shininess, hn::Set(d, 8.0f)), hn::Set(d, float(1.0 / (8.0 * 3.14159265358979323846))));
-        }
-        Accumulated acc;
-        for (int c = 0; c < 3; ++c) acc.ambient[c] = acc.diffuse[c] = acc.specular[c] = hn::Zero(d);
-        for (const SimdLight& light : lighting.lights) add_light(d, light, lighting, p, n, v, exponent, normalization, acc);
-        for (int c = 0; c < 3; ++c) {
-            const V ambient = hn::GatherIndex(d, materials.ambient[c].data(), index);
-            const V diffuse = hn::GatherIndex(d, materials.diffuse[c].data(), index);
-            const V specular = hn::GatherIndex(d, materials.specular[c].data(), index);
-            V colour = hn::GatherIndex(d, materials.emission[c].data(), index);
-            colour = hn::MulAdd(hn::Add(hn::Set(d, lighting.global_ambient[c]), acc.ambient[c]), ambient, colour);
-            colour = hn::MulAdd(acc.diffuse[c], diffuse, colour);
-            colour = hn::MulAdd(acc.specular[c], specular, colour);
-            if (lighting.clamp) colour = hn::Min(colour, hn::Set(d, 1.0f));
-            hn::StoreU(colour, d, out[c] + i);
-        }
+        shade_lanes(d, p, n, hn::GatherIndex(di, triangles.material.data(), t), materials, lighting, out, i);
     }
 }
 
@@ -160,6 +196,44 @@ HWY_AFTER_NAMESPACE();
 namespace shade {
 
 HWY_EXPORT(ShadePoints);
+HWY_EXPORT(ShadeSamples);
+
+void SimdSamples::pad() {
+    count = x.size();
+    if (count == 0) return;
+    while (x.size() % simd_max_lanes != 0) {
+        x.push_back(x.back()), y.push_back(y.back());
+        triangle.push_back(triangle.back());
+    }
+}
+
+void SimdTriangles::clear() {
+    for (int k = 0; k < 3; ++k) {
+        a[k].clear(), b[k].clear(), c[k].clear();
+        for (int j = 0; j < 3; ++j) world[k][j].clear(), normal[k][j].clear();
+    }
+    material.clear();
+}
+
+std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plane_b)[3], const double (&plane_c)[3],
+                                 const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
+    // The planes are scaled so that the largest |c| is 1: q's common factor cancels in
+    // the weights, and float keeps its range whatever 1/w was.
+    double scale = 0.0;
+    for (int k = 0; k < 3; ++k) scale = std::max({scale, std::abs(plane_a[k]), std::abs(plane_b[k]), std::abs(plane_c[k])});
+    const double inv = scale > 0.0 ? 1.0 / scale : 1.0;
+    for (int k = 0; k < 3; ++k) {
+        a[k].push_back(float(plane_a[k] * inv)), b[k].push_back(float(plane_b[k] * inv)), c[k].push_back(float(plane_c[k] * inv));
+        for (int j = 0; j < 3; ++j) world[k][j].push_back(w[k][j]), normal[k][j].push_back(n[k][j]);
+    }
+    material.push_back(m);
+    return std::int32_t(material.size() - 1);
+}
+
+void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,
+                   float* r, float* g, float* b) {
+    HWY_DYNAMIC_DISPATCH(ShadeSamples)(samples, triangles, materials, lighting, r, g, b);
+}
 
 void SimdPoints::push(const glm::vec3& p, const glm::vec3& n, std::int32_t m) {
     px.push_back(p.x), py.push_back(p.y), pz.push_back(p.z);
@@ -206,23 +280,24 @@ void shade_points_scalar(const SimdPoints& points, const SimdMaterials& material
     params.local_viewer = lighting.local_viewer;
     params.eye = lighting.eye;
     params.view_direction = lighting.view_direction;
-    std::vector<Light> lights;
+    // The lights as prepared for the scalar equation, field for field (no re-derived
+    // cosines or half vectors: at an exponent of 1e6 one ulp of n·h shows).
+    LightSet<float> set;
     for (const SimdLight& s : lighting.lights) {
-        Light l;
+        PreparedLight<float> l;
         l.type = s.type;
         l.position = s.position;
-        l.direction = s.type == LightType::spot ? s.spot_direction : -s.to_light;
-        l.spot_shape = s.spot_shape;
-        l.spot_exponent = s.spot_exponent;
-        l.spot_cutoff_deg = s.has_cone ? float(std::acos(double(s.cos_cutoff)) * 180.0 / 3.14159265358979323846) : 180.0f;
-        l.inner_cone = float(std::acos(double(s.cos_inner)));
-        l.outer_cone = float(std::acos(double(s.cos_outer)));
+        l.to_light = s.to_light;
+        l.fixed_half = s.fixed_half;
+        l.spot_direction = s.spot_direction;
         l.ambient = s.ambient, l.diffuse = s.diffuse, l.specular = s.specular;
         l.falloff = s.falloff;
         l.constant = s.constant, l.linear = s.linear, l.quadratic = s.quadratic, l.range = s.range;
-        lights.push_back(l);
+        l.spot_shape = s.spot_shape;
+        l.spot_exponent = s.spot_exponent;
+        l.cos_cutoff = s.cos_cutoff, l.has_cone = s.has_cone, l.cos_inner = s.cos_inner, l.cos_outer = s.cos_outer;
+        (s.type == LightType::directional ? set.directional : s.type == LightType::point ? set.point : set.spot).push_back(l);
     }
-    const LightSet<float> set = make_light_set<float>(lights, params.view_direction);
     for (std::size_t i = 0; i < points.count; ++i) {
         const std::size_t k = std::size_t(points.material[i]);
         SurfaceMaterial<float> m;

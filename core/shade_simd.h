@@ -3,7 +3,7 @@
 // SSE4 or SSE2, whichever the CPU has. Same equation and terms; the per-light sums
 // are taken before the material multiplies them, and x^e is exp(e·ln x) (Highway's
 // contrib/math), so results agree with the scalar reference within
-// simd_relative_tolerance, not to the bit. Directional, point and spot lights.
+// simd_tolerance, not to the bit. Directional, point and spot lights.
 #pragma once
 
 #include <cstddef>
@@ -18,9 +18,12 @@
 
 namespace shade {
 
-/// |simd − scalar| ≤ simd_relative_tolerance · max(1, |scalar|) per channel: pinned by
-/// tests/shade_simd_test.cpp on every target the CPU supports.
-inline constexpr float simd_relative_tolerance = 2e-5f;
+/// |simd − scalar| ≤ simd_tolerance(e) · max(1, |scalar|) per channel for a shininess e,
+/// pinned by tests/shade_simd_test.cpp on every target the CPU supports: 2e-5, plus
+/// what two ulps of n·h (or r·v) make of x^e, e·2⁻²² relative. The second term is the
+/// exponent's conditioning, not an error of either kernel: they round n·h differently
+/// (fused multiply-adds), and at e = 1e6 two ulps move a highlight's peak by 24 %.
+inline constexpr double simd_tolerance(double shininess) { return 2e-5 + shininess * 2.384185791015625e-07; }
 
 /// Lanes are at most this wide (AVX-512 floats): point arrays are padded to a multiple.
 inline constexpr std::size_t simd_max_lanes = 16;
@@ -37,6 +40,28 @@ struct SimdPoints {
     void push(const glm::vec3& p, const glm::vec3& n, std::int32_t m);
     /// Pads to a multiple of simd_max_lanes with copies of the last point.
     void pad();
+};
+
+/// Samples of a tile to interpolate and shade: the sample position in the tile's own
+/// coordinates (pixels from its corner) and the triangle it sees (SimdTriangles).
+struct SimdSamples {
+    std::size_t count = 0;
+    std::vector<float> x, y;
+    std::vector<std::int32_t> triangle;
+    void clear() { count = 0, x.clear(), y.clear(), triangle.clear(); }
+    void pad();  ///< as SimdPoints::pad
+};
+
+/// The triangles a tile's samples see: the perspective-correct weights at (x, y) are
+/// q_k / Σ q with q_k = a_k·x + b_k·y + c_k (edge functions times 1/w), and the
+/// vertices' world positions and normals (already negated for lit back faces).
+struct SimdTriangles {
+    std::vector<float> a[3], b[3], c[3];
+    std::vector<float> world[3][3], normal[3][3];  ///< [vertex][axis]
+    std::vector<std::int32_t> material;
+    void clear();
+    std::int32_t push(const double (&a)[3], const double (&b)[3], const double (&c)[3], const glm::vec3 (&world)[3],
+                      const glm::vec3 (&normal)[3], std::int32_t material);
 };
 
 /// Materials, structure of arrays (GL colour material already applied).
@@ -73,7 +98,11 @@ struct SimdLighting {
 /// (each at least points.px.size() floats).
 void shade_points(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g, float* b);
 
-/// The same with the scalar reference of core/shading.h, point by point (tests).
+/// Interpolates each sample's position and normal on its triangle, then shade_points.
+void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,
+                   float* r, float* g, float* b);
+
+/// shade_points with the scalar reference of core/shading.h, point by point (tests).
 void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g,
                          float* b);
 

@@ -394,7 +394,7 @@ TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsTolerance) {
                             worst = std::max(worst, std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
                         }
                     }
-                    EXPECT_LE(worst, double(simd_relative_tolerance)) << simd.stats.kernel << " " << samples << " spp, gl " << gl;
+                    EXPECT_LE(worst, simd_tolerance(m.shininess)) << simd.stats.kernel << " " << samples << " spp, gl " << gl;
                 }
             }
         }

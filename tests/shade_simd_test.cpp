@@ -78,14 +78,15 @@ TEST(ShadeSimd, EveryTargetAgreesWithTheScalarEquationWithinTheTolerance) {
                 std::vector<float> r(n), g(n), b(n), rs(n), gs(n), bs(n);
                 shade_points(in.points, in.materials, in.lighting, r.data(), g.data(), b.data());
                 shade_points_scalar(in.points, in.materials, in.lighting, rs.data(), gs.data(), bs.data());
-                double worst = 0.0;
+                double worst = 0.0;  // the error as a share of each point's tolerance
                 for (std::size_t i = 0; i < in.points.count; ++i) {
+                    const double tolerance = simd_tolerance(in.materials.shininess[std::size_t(in.points.material[i])]);
                     for (auto [simd, scalar] : {std::pair{r[i], rs[i]}, std::pair{g[i], gs[i]}, std::pair{b[i], bs[i]}}) {
                         ASSERT_TRUE(std::isfinite(simd)) << simd_target_name(target) << " point " << i;
-                        worst = std::max(worst, double(std::abs(simd - scalar)) / std::max(1.0, double(std::abs(scalar))));
+                        worst = std::max(worst, double(std::abs(simd - scalar)) / std::max(1.0, double(std::abs(scalar))) / tolerance);
                     }
                 }
-                EXPECT_LE(worst, double(simd_relative_tolerance)) << simd_target_name(target) << " model " << int(model) << " local " << local;
+                EXPECT_LE(worst, 1.0) << simd_target_name(target) << " model " << int(model) << " local " << local;
             }
         }
     }
