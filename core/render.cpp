@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/denormals.h"
 #include "core/error.h"
 #include "core/frame.h"
 #include "core/parallel.h"
@@ -572,7 +573,10 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
 
 RenderResult render(const Scene& scene, const RenderPlan& plan) {
     try {
-        RenderResult result = Renderer(scene, plan).run();
+        RenderResult result = [&] {
+            const DenormalsFlushed flushed(plan.precision == Precision::single);
+            return Renderer(scene, plan).run();
+        }();
         auto guard = [&](Image& image) {
             result.stats.non_finite += replace_non_finite(&image.pixels.data()->x, image.pixels.size() * 4);
         };

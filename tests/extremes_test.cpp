@@ -2,6 +2,7 @@
 // and none lets a NaN or Inf reach the image.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -192,6 +193,31 @@ TEST(Extremes, NoOutputHoldsNaNOrInfAndWhatWasReplacedIsWarned) {
                                           [](const std::string& w) { return w.find("were not finite") != std::string::npos; });
         EXPECT_EQ(warned, c.overflows ? 2 : 0) << c.what;
     }
+}
+
+TEST(Extremes, FloatRendersFlushDenormalsAndDoubleRendersKeepThem) {
+    // A light of 1e-38 on a diffuse of 0.5 lights the sphere with 5e-39 and less: below
+    // float's smallest normal (1.2e-38). A float render flushes such values to zero
+    // (FTZ/DAZ, as llvmpipe); the float64 reference keeps them as IEEE denormals.
+    Material m = shiny(10.0f);
+    m.ambient = m.specular = m.emission = glm::vec3(0.0f);
+    m.diffuse = glm::vec3(0.5f);
+    const Scene scene = scene_of(make_uv_sphere(24, 12, 1.0f), m);
+    Light faint = sun(glm::vec3(0, 0, -1));
+    faint.diffuse = glm::vec3(1e-38f);
+    Config config = small_config({faint});
+    config.global_ambient = glm::vec3(0.0f);
+    config.background = glm::vec4(0.0f);
+    const auto brightest = [&](Precision precision) {
+        config.precision = precision;
+        float most = 0.0f;
+        for (const glm::vec4& p : render(scene, make_plan(scene, config)).beauty.pixels) most = std::max(most, p.g);
+        return most;
+    };
+    EXPECT_EQ(brightest(Precision::single), 0.0f);
+    const float kept = brightest(Precision::double_);
+    EXPECT_GT(kept, 4e-39f);
+    EXPECT_LT(kept, std::numeric_limits<float>::min());  // a denormal
 }
 
 // ---- geometry ---------------------------------------------------------------------
