@@ -179,6 +179,16 @@ TradeResult run_trade_study(const TradeStudy& s) {
             render_timed(fine_sphere, c, s.repeats), reference.image);
     }
 
+    // Exact pow (the scalar kernel, std::pow) vs the SIMD kernel's exp(e·ln x), with the
+    // reference's samples: the error left is the fast pow's and float's, the time the gain.
+    for (KernelChoice kernel : {KernelChoice::scalar, KernelChoice::automatic}) {
+        Config c = base;
+        c.samples = s.reference_samples;
+        c.kernel = kernel;
+        add("pow", kernel == KernelChoice::scalar ? "exact pow (scalar kernel)" : "fast pow exp(e·ln x) (SIMD kernel)",
+            mesh_name("sphere", s.reference_segments), 0, render_timed(fine_sphere, c, s.repeats), reference.image);
+    }
+
     // The specular model, with the reference's samples: what is left is the model.
     for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched}) {
         Config c = base;
@@ -260,6 +270,15 @@ std::string TradeResult::summary() const {
                   "(%.2f× the best fit's).\n",
                   best_blinn_factor, best_blinn_rmse, matched_blinn_rmse, best_blinn_rmse > 0 ? matched_blinn_rmse / best_blinn_rmse : 0.0);
     out += line;
+    const TradePoint *exact = nullptr, *fast = nullptr;
+    for (const TradePoint& p : points) {
+        if (p.study == "pow") (p.label.rfind("exact", 0) == 0 ? exact : fast) = &p;
+    }
+    if (exact && fast) {
+        std::snprintf(line, sizeof line, "Fast pow (SIMD kernel, exp(e·ln x)) against exact pow (scalar kernel): %.2f× the time, RMSE %.3g vs %.3g.\n",
+                      exact->ms > 0 ? fast->ms / exact->ms : 0.0, fast->error.rmse, exact->error.rmse);
+        out += line;
+    }
     return out;
 }
 

@@ -14,10 +14,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 source, target = sys.argv[1], sys.argv[2]
 data = json.load(open(source))
 points = [p for p in data["points"] if p["rmse"] > 0]
-studies = ["mesh_sphere", "mesh_torus", "model", "samples", "specular"]
+studies = ["mesh_sphere", "mesh_torus", "model", "samples", "specular", "pow"]
 titles = {"mesh_sphere": "sphere: shading mode × mesh density (16 spp)", "mesh_torus": "torus: shading mode × mesh density (16 spp)",
           "samples": "samples per pixel (finest sphere)", "specular": "specular model (64 spp)",
-          "model": "a real model: shading mode (16 spp)"}
+          "model": "a real model: shading mode (16 spp)", "pow": "exact pow (scalar) vs fast pow (SIMD), 64 spp"}
 colours = {"flat": "tab:red", "gouraud": "tab:orange", "phong": "tab:blue"}
 
 studies = [s for s in studies if any(p["study"] == s for p in points)]

@@ -42,6 +42,9 @@ TEST(Trade, SmallStudyConvergesWithMeshDensity) {
     EXPECT_LT(rmse_of("gouraud sphere 32x16"), rmse_of("gouraud sphere 8x4"));
     EXPECT_LT(rmse_of("phong sphere 32x16"), rmse_of("gouraud sphere 32x16"));
     EXPECT_LT(rmse_of("float"), 1e-5);  // float against the float64 reference at equal samples: rounding only
+    // The fast pow's error stays at float's rounding level, beside the exact pow's.
+    EXPECT_LT(rmse_of("fast pow exp(e·ln x) (SIMD kernel)"), 1e-5);
+    EXPECT_LT(rmse_of("exact pow (scalar kernel)"), 1e-5);
     EXPECT_GT(r.best_blinn_factor, 2.0);
     EXPECT_LT(r.best_blinn_factor, 6.0);
     EXPECT_LE(r.best_blinn_rmse, r.matched_blinn_rmse + 1e-12);
