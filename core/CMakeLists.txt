@@ -24,6 +24,7 @@ add_library(shade_core STATIC
   tangents.cpp
   texture.cpp
   trade.cpp
+  visibility.cpp  # coverage and the depth test per tile, the stage before shading
 )
 target_include_directories(shade_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"

@@ -13,6 +13,7 @@
 #include "core/raster.h"
 #include "core/shade_simd.h"
 #include "core/shading.h"
+#include "core/visibility.h"
 
 namespace shade {
 namespace {
@@ -448,83 +449,14 @@ private:
             vis.y1 = std::min(vis.y0 + tile_size, plan_.height) - 1;
             vis.samples = samples;
             vis.sample_offsets = offsets.data();
-            // The tile's visibility buffer: nearest depth and owning triangle per sample.
-            thread_local std::vector<double> depth;
-            thread_local std::vector<std::int32_t> owner;
-            const std::size_t n = std::size_t(tile_size * tile_size * samples);
-            depth.assign(n, std::numeric_limits<double>::infinity());
-            owner.assign(n, -1);
+            thread_local TileBuffers buffers;
             auto t0 = Clock::now();
-            std::uint64_t covered = 0;
-            // Calls visit(sample x, sample y, buffer index, window depth) for every sample
-            // of the tile the triangle covers.
-            auto cover_samples = [&](const ScreenTriangle& t, auto&& visit) {  // visit(x, y, k, depth)
-                for (int s = 0; s < samples; ++s) {
-                    const glm::i64vec2 o = offsets[std::size_t(s)];
-                    const double ox = double(o.x) / double(subpixel_one), oy = double(o.y) / double(subpixel_one);
-                    cover_tile(
-                        t, vis.x0, vis.y0, vis.x1, vis.y1,
-                        [&](int x, int y) {
-                            ++covered;
-                            const double sx = x + ox, sy = y + oy;
-                            const std::size_t k = std::size_t(((y - vis.y0) * tile_size + (x - vis.x0)) * samples + s);
-                            visit(sx, sy, k, window_depth(t, screen_weights(t, sx, sy)));
-                        },
-                        o.x, o.y);
-                }
-            };
-            // Opaque and MASK surfaces: depth test and depth write.
-            const std::vector<std::uint32_t>& list = bins.triangles[tile];
-            std::size_t next = 0;
-            for (; next < list.size() && list[next] < first_transparent_; ++next) {
-                const std::uint32_t ti = list[next];
-                const ScreenTriangle& t = frame_.triangles[ti];
-                const Material& material = frame_.draws[t.draw].material;
-                const bool masked = material.alpha_mode == AlphaMode::mask;
-                cover_samples(t, [&](double sx, double sy, std::size_t k, double z) {
-                    if (!(z < depth[k])) return;  // strict: the first triangle at a depth keeps the sample
-                    // glTF MASK: the alpha test decides coverage, and kept samples write depth.
-                    if (masked && surface_alpha(frame_, t, sx, sy) < material.alpha_cutoff) return;
-                    depth[k] = z;
-                    owner[k] = std::int32_t(ti);
-                });
-            }
-            // Transparent surfaces: depth test against the opaque depth, no depth write;
-            // every surviving fragment is kept for blending, in list (blending) order.
-            thread_local std::vector<std::pair<std::uint32_t, Fragment>> found;
-            thread_local std::vector<Fragment> fragments_sorted;
-            thread_local std::vector<std::uint32_t> starts;
-            found.clear();
-            for (; next < list.size(); ++next) {
-                const std::uint32_t ti = list[next];
-                const ScreenTriangle& t = frame_.triangles[ti];
-                cover_samples(t, [&](double, double, std::size_t k, double z) {
-                    if (z < depth[k]) found.push_back({std::uint32_t(k), Fragment{ti, z}});
-                });
-            }
-            if (has_transparency_) {
-                // Group by sample, keeping list order within each (a counting sort).
-                starts.assign(n + 1, 0);
-                for (const auto& f : found) ++starts[f.first + 1];
-                for (std::size_t k = 0; k < n; ++k) starts[k + 1] += starts[k];
-                fragments_sorted.resize(found.size());
-                std::vector<std::uint32_t> fill(starts.begin(), starts.end() - 1);
-                for (const auto& f : found) fragments_sorted[fill[f.first]++] = f.second;
-                if (plan_.transparency_sort == TransparencySort::exact) {
-                    // The A-buffer: each sample's fragments far to near (ties: list order).
-                    for (std::size_t k = 0; k < n; ++k) {
-                        std::stable_sort(fragments_sorted.begin() + std::ptrdiff_t(starts[k]), fragments_sorted.begin() + std::ptrdiff_t(starts[k + 1]),
-                                         [](const Fragment& a, const Fragment& b) { return a.depth > b.depth; });
-                    }
-                }
-                vis.fragments = fragments_sorted.data();
-                vis.fragment_start = starts.data();
-            }
+            const std::uint64_t covered =
+                tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
             auto t1 = Clock::now();
-            vis.owner = owner.data();
             kernel.shade(frame_, vis, image, result.aovs.get());
             std::uint64_t visible = 0;
-            for (std::int32_t o : owner) visible += o >= 0;
+            for (std::int32_t o : buffers.owner) visible += o >= 0;
             fragments[tile] = covered;
             shaded[tile] = visible;
             raster_ms[tile] = std::chrono::duration<double, std::milli>(t1 - t0).count();

@@ -29,6 +29,7 @@ add_executable(shade_tests
   texture_test.cpp
   trade_test.cpp
   transparency_test.cpp
+  visibility_test.cpp
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 # Test code is compiled with little optimisation: it is built twice by the test command
