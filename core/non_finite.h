@@ -6,7 +6,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+
+#include "core/image.h"
 
 namespace shade {
 
@@ -26,7 +29,16 @@ inline constexpr float nan_replacement = 0.0f;
 inline constexpr float inf_replacement = std::numeric_limits<float>::max();
 
 inline NonFiniteCount replace_non_finite(float* values, std::size_t count) {
+    // A first pass that only looks, without branches (it vectorises): values are
+    // almost always all finite, and then nothing more is done.
+    std::uint32_t any = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &values[i], sizeof bits);
+        any |= std::uint32_t((bits & 0x7f800000u) == 0x7f800000u);  // exponent all ones: Inf or NaN
+    }
     NonFiniteCount n;
+    if (!any) return n;
     for (std::size_t i = 0; i < count; ++i) {
         float& v = values[i];
         if (std::isfinite(v)) continue;
@@ -37,6 +49,18 @@ inline NonFiniteCount replace_non_finite(float* values, std::size_t count) {
             v = std::copysign(inf_replacement, v);
             ++n.inf;
         }
+    }
+    return n;
+}
+
+/// The same over the rectangle [x0, x1] × [y0, y1] of an image's pixels (a tile, while
+/// it is still in cache) and of an optional per-pixel float plane of the same size.
+inline NonFiniteCount replace_non_finite(Image& image, int x0, int y0, int x1, int y1, float* plane = nullptr) {
+    NonFiniteCount n;
+    const std::size_t row = std::size_t(x1 - x0 + 1);
+    for (int y = y0; y <= y1; ++y) {
+        n += replace_non_finite(&image.at(x0, y).x, row * 4);
+        if (plane) n += replace_non_finite(plane + std::size_t(y) * std::size_t(image.width) + std::size_t(x0), row);
     }
     return n;
 }

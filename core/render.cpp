@@ -435,6 +435,7 @@ private:
         const std::vector<glm::i64vec2> offsets = sample_pattern(samples);
         std::vector<std::uint64_t> fragments(tile_count, 0), shaded(tile_count, 0);
         std::vector<double> raster_ms(tile_count, 0.0), shade_ms(tile_count, 0.0);
+        std::vector<NonFiniteCount> non_finite(tile_count);
         Image& image = result.beauty;
         if (plan_.progress) {
             plan_.progress->tiles_done = 0;
@@ -455,6 +456,15 @@ private:
                 tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
             auto t1 = Clock::now();
             kernel.shade(frame_, vis, image, result.aovs.get());
+            // Nothing non-finite leaves the renderer unannounced: each tile is checked
+            // while it is in cache (the depth AOV keeps +inf where no surface is seen).
+            NonFiniteCount bad = replace_non_finite(image, vis.x0, vis.y0, vis.x1, vis.y1);
+            if (AovImages* a = result.aovs.get()) {
+                for (Image* aov : {&a->ambient, &a->diffuse, &a->specular, &a->emission, &a->fog})
+                    bad += replace_non_finite(*aov, vis.x0, vis.y0, vis.x1, vis.y1);
+                bad += replace_non_finite(a->normal, vis.x0, vis.y0, vis.x1, vis.y1, a->fog_factor.data());
+            }
+            non_finite[tile] = bad;
             std::uint64_t visible = 0;
             for (std::int32_t o : buffers.owner) visible += o >= 0;
             fragments[tile] = covered;
@@ -468,6 +478,7 @@ private:
             result.stats.samples_shaded += shaded[i];
             result.stats.raster_ms += raster_ms[i];
             result.stats.shade_ms += shade_ms[i];
+            result.stats.non_finite += non_finite[i];
         }
     }
 
@@ -509,16 +520,6 @@ RenderResult render(const Scene& scene, const RenderPlan& plan) {
             const DenormalsFlushed flushed(plan.precision == Precision::single);
             return Renderer(scene, plan).run();
         }();
-        auto guard = [&](Image& image) {
-            result.stats.non_finite += replace_non_finite(&image.pixels.data()->x, image.pixels.size() * 4);
-        };
-        guard(result.beauty);
-        if (result.aovs) {
-            AovImages& a = *result.aovs;
-            for (Image* image : {&a.ambient, &a.diffuse, &a.specular, &a.emission, &a.fog, &a.normal}) guard(*image);
-            result.stats.non_finite += replace_non_finite(a.fog_factor.data(), a.fog_factor.size());
-            // depth stays +inf where no surface is seen: that is its meaning (documented with --aov).
-        }
         return result;
     } catch (const std::bad_alloc&) {
         throw RuntimeFailure("render", "out of memory rendering " + std::to_string(plan.width) + "×" +
