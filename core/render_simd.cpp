@@ -21,26 +21,10 @@ namespace {
 /// The lights and the viewer as the SIMD code takes them (the plan's prepared lights).
 SimdLighting simd_lighting(const RenderPlan& plan) {
     SimdLighting s;
-    auto add = [&](const PreparedLight<float>& l) {
-        SimdLight out;
-        out.type = l.type;
-        out.position = l.position;
-        out.to_light = l.to_light;
-        out.fixed_half = l.fixed_half;
-        out.ambient = l.ambient, out.diffuse = l.diffuse, out.specular = l.specular;
-        out.falloff = l.falloff;
-        out.constant = l.constant, out.linear = l.linear, out.quadratic = l.quadratic, out.range = l.range;
-        out.spot_direction = l.spot_direction;
-        out.spot_shape = l.spot_shape;
-        out.has_cone = l.has_cone;
-        out.spot_exponent = l.spot_exponent;
-        out.cos_cutoff = l.cos_cutoff, out.cos_inner = l.cos_inner, out.cos_outer = l.cos_outer;
-        s.lights.push_back(out);
-    };
     // The scalar equation's order: directional lights, then point lights, then spots.
-    for (const auto& l : plan.lights_f.directional) add(l);
-    for (const auto& l : plan.lights_f.point) add(l);
-    for (const auto& l : plan.lights_f.spot) add(l);
+    for (const auto* group : {&plan.lights_f.directional, &plan.lights_f.point, &plan.lights_f.spot}) {
+        s.lights.insert(s.lights.end(), group->begin(), group->end());
+    }
     s.global_ambient = plan.params.global_ambient;
     s.eye = plan.params.eye;
     s.view_direction = plan.params.view_direction;

@@ -280,23 +280,9 @@ void shade_points_scalar(const SimdPoints& points, const SimdMaterials& material
     params.local_viewer = lighting.local_viewer;
     params.eye = lighting.eye;
     params.view_direction = lighting.view_direction;
-    // The lights as prepared for the scalar equation, field for field (no re-derived
-    // cosines or half vectors: at an exponent of 1e6 one ulp of n·h shows).
     LightSet<float> set;
-    for (const SimdLight& s : lighting.lights) {
-        PreparedLight<float> l;
-        l.type = s.type;
-        l.position = s.position;
-        l.to_light = s.to_light;
-        l.fixed_half = s.fixed_half;
-        l.spot_direction = s.spot_direction;
-        l.ambient = s.ambient, l.diffuse = s.diffuse, l.specular = s.specular;
-        l.falloff = s.falloff;
-        l.constant = s.constant, l.linear = s.linear, l.quadratic = s.quadratic, l.range = s.range;
-        l.spot_shape = s.spot_shape;
-        l.spot_exponent = s.spot_exponent;
-        l.cos_cutoff = s.cos_cutoff, l.has_cone = s.has_cone, l.cos_inner = s.cos_inner, l.cos_outer = s.cos_outer;
-        (s.type == LightType::directional ? set.directional : s.type == LightType::point ? set.point : set.spot).push_back(l);
+    for (const SimdLight& l : lighting.lights) {
+        (l.type == LightType::directional ? set.directional : l.type == LightType::point ? set.point : set.spot).push_back(l);
     }
     for (std::size_t i = 0; i < points.count; ++i) {
         const std::size_t k = std::size_t(points.material[i]);

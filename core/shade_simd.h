@@ -13,8 +13,7 @@
 
 #include <glm/glm.hpp>
 
-#include "core/lights.h"
-#include "core/shading_model.h"
+#include "core/shading.h"
 
 namespace shade {
 
@@ -73,21 +72,12 @@ struct SimdMaterials {
                       float shininess);
 };
 
-struct SimdLight {
-    LightType type = LightType::directional;
-    glm::vec3 position{0.0f}, to_light{0.0f, 0.0f, 1.0f}, fixed_half{0.0f, 0.0f, 1.0f};
-    glm::vec3 ambient{0.0f}, diffuse{0.0f}, specular{0.0f};
-    Falloff falloff = Falloff::polynomial;
-    float constant = 1.0f, linear = 0.0f, quadratic = 0.0f, range = 0.0f;
-    // Spot lights, as spot_factor in core/shading.h.
-    glm::vec3 spot_direction{0.0f, 0.0f, -1.0f};
-    SpotShape spot_shape = SpotShape::gl_exponent;
-    bool has_cone = false;
-    float spot_exponent = 0.0f, cos_cutoff = -1.0f, cos_inner = 1.0f, cos_outer = 0.0f;
-};
+/// A light as the scalar equation takes it (directional, point or spot; cosines and
+/// the infinite viewer's half vector precomputed): both paths read the same numbers.
+using SimdLight = PreparedLight<float>;
 
 struct SimdLighting {
-    std::vector<SimdLight> lights;
+    std::vector<SimdLight> lights;  ///< in the scalar equation's order: directional, point, spot
     glm::vec3 global_ambient{0.2f}, eye{0.0f}, view_direction{0.0f, 0.0f, 1.0f};
     SpecularModel specular = SpecularModel::blinn;
     bool local_viewer = true;
