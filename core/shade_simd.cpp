@@ -188,6 +188,11 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
     }
 }
 
+void PowArrays(const float* x, const float* e, float* out, std::size_t count) {
+    const D d;
+    for (std::size_t i = 0; i < count; i += hn::Lanes(d)) hn::StoreU(power(d, hn::LoadU(d, x + i), hn::LoadU(d, e + i)), d, out + i);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace shade
 HWY_AFTER_NAMESPACE();
@@ -197,6 +202,9 @@ namespace shade {
 
 HWY_EXPORT(ShadePoints);
 HWY_EXPORT(ShadeSamples);
+HWY_EXPORT(PowArrays);
+
+void simd_pow(const float* x, const float* e, float* out, std::size_t count) { HWY_DYNAMIC_DISPATCH(PowArrays)(x, e, out, count); }
 
 void SimdSamples::pad() {
     count = x.size();

@@ -96,6 +96,17 @@ void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, c
 void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g,
                          float* b);
 
+/// The SIMD kernels' x^e (x in [0, 1], e ≥ 0, 0^0 = 1) on arrays padded to a multiple
+/// of simd_max_lanes: exp(e·ln x) with Highway's Exp and Log. Its error against the
+/// exact power is within simd_pow_relative_error wherever x^e ≥ 1e-30 (tested over
+/// e from 0 to 1e6 and x from 0 to 1); smaller results are within 1e-30 absolute.
+void simd_pow(const float* x, const float* e, float* out, std::size_t count);
+
+/// The relative error of the SIMD kernels' x^e against x^e computed exactly from the
+/// same float inputs: ln x has 4 ulp, multiplied by e·ln x ≥ −69 (down to 1e-30) and
+/// then by exp (1 ulp).
+inline constexpr double simd_pow_relative_error = 3e-5;
+
 /// The target shade_points runs on this CPU, e.g. "AVX3" (AVX-512), "AVX2", "SSE4".
 std::string simd_target();
 

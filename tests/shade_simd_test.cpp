@@ -4,6 +4,7 @@
 #include "core/shade_simd.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -92,6 +93,39 @@ TEST(ShadeSimd, EveryTargetAgreesWithTheScalarEquationWithinTheTolerance) {
     }
     use_simd_target(0);
     EXPECT_EQ(simd_target(), simd_target_name(targets.front()));
+}
+
+TEST(ShadeSimd, FastPowIsWithinItsStatedErrorOverTheWholeRange) {
+    // Bases 0 to 1 (denser near 1, where highlights are), exponents 0 to 1e6.
+    std::vector<float> x, e;
+    for (int i = 0; i <= 2000; ++i) {
+        const double t = i / 2000.0;
+        for (double base : {t, 1.0 - std::pow(10.0, -7.0 * t)}) {
+            for (double exponent : {0.0, 1e-6, 0.5, 1.0, 4.0, 32.0, 128.0, 1e3, 1e4, 1e5, 1e6}) {
+                x.push_back(float(base));
+                e.push_back(float(exponent));
+            }
+        }
+    }
+    while (x.size() % simd_max_lanes != 0) x.push_back(1.0f), e.push_back(1.0f);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        std::vector<float> out(x.size());
+        simd_pow(x.data(), e.data(), out.data(), x.size());
+        double worst = 0.0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const double exact = e[i] == 0.0f ? 1.0 : std::pow(double(x[i]), double(e[i]));  // from the same float inputs
+            ASSERT_TRUE(std::isfinite(out[i]));
+            if (exact >= 1e-30) {
+                worst = std::max(worst, std::abs(out[i] - exact) / exact);
+            } else {
+                EXPECT_LE(out[i], 1e-30) << x[i] << "^" << e[i];
+            }
+        }
+        EXPECT_LE(worst, simd_pow_relative_error) << simd_target_name(target);
+        std::printf("fast pow, %s: max relative error %.3g\n", simd_target_name(target).c_str(), worst);
+    }
+    use_simd_target(0);
 }
 
 TEST(ShadeSimd, GlCompatClampsEachChannelAtOne) {
