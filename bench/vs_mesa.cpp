@@ -96,15 +96,19 @@ int main(int argc, char** argv) {
             std::sort(stages.begin(), stages.end(), [](const RenderStats& x, const RenderStats& y) { return x.total_ms < y.total_ms; });
             const RenderStats& s = stages[stages.size() / 2];
             stage_rows += "| " + std::to_string(s.triangles_in) + " | " + std::to_string(plan.lights.size()) + " | " +
-                          format_ms(s.vertex_ms) + " | " + format_ms(s.setup_ms) + " | " + format_ms(s.raster_ms / plan.threads) + " | " +
-                          format_ms(s.shade_ms / plan.threads) + " | " + format_ms(s.total_ms) + " |\n";
+                          format_ms(s.vertex_ms) + " | " + format_ms(s.setup_ms) + " | " + format_ms(s.binning_ms) + " | " +
+                          format_ms(s.raster_ms / plan.threads) + " | " + format_ms(s.shade_ms / plan.threads) + " | " +
+                          format_ms(s.total_ms - s.vertex_ms - s.setup_ms - s.binning_ms - (s.raster_ms + s.shade_ms) / plan.threads) + " | " +
+                          format_ms(s.total_ms) + " |\n";
             std::fflush(stdout);
         }
     }
     std::printf("\nllvmpipe / shade > 1: shade is faster by that factor. SIMD gain: the scalar kernel's frame time / the SIMD one's (%s).\n",
                 simd_target().c_str());
     std::printf("\nshade's stages (median frame; coverage and shading are CPU time over all threads ÷ threads):\n\n"
-                "| triangles | lights | vertex ms | set-up + binning ms | coverage ms | shade ms | frame ms |\n"
-                "|---:|---:|---:|---:|---:|---:|---:|\n%s", stage_rows.c_str());
+                "| triangles | lights | vertex ms | set-up ms | binning ms | coverage ms | shade ms | other ms | frame ms |\n"
+                "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n%s"
+                "\nother: the framebuffer's allocation and background, threads starting, and what the CPU-time split misses.\n",
+                stage_rows.c_str());
     return 0;
 }

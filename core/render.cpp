@@ -84,8 +84,10 @@ public:
         t = Clock::now();
         compute_draw_depths();
         setup_triangles(result.stats);
-        const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height, plan_.threads);
         result.stats.setup_ms = ms_since(t);
+        t = Clock::now();
+        const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height, plan_.threads);
+        result.stats.binning_ms = ms_since(t);
 
         has_transparency_ = first_transparent_ < frame_.triangles.size();
         const PixelKernel kernel = select_kernel(frame_, plan_.aovs);
@@ -557,7 +559,7 @@ nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
         {"samples_shaded", s.samples_shaded},
         {"non_finite_replaced", {{"nan", s.non_finite.nan}, {"inf", s.non_finite.inf}}},
         // raster and shade are summed over threads (CPU time); total is wall time.
-        {"time_ms", {{"vertex", s.vertex_ms}, {"setup_and_binning", s.setup_ms}, {"raster_cpu", s.raster_ms},
+        {"time_ms", {{"vertex", s.vertex_ms}, {"setup", s.setup_ms}, {"binning", s.binning_ms}, {"raster_cpu", s.raster_ms},
                      {"shade_cpu", s.shade_ms}, {"total", s.total_ms}}},
     };
 }

@@ -25,7 +25,7 @@ struct RenderStats {
     std::uint64_t fragments = 0;            ///< samples covered (before the depth test)
     std::uint64_t samples_shaded = 0;       ///< visible samples, each shaded once
     NonFiniteCount non_finite;              ///< values replaced in the images (see core/non_finite.h)
-    double vertex_ms = 0, setup_ms = 0, raster_ms = 0, shade_ms = 0, total_ms = 0;
+    double vertex_ms = 0, setup_ms = 0, binning_ms = 0, raster_ms = 0, shade_ms = 0, total_ms = 0;
     std::string kernel;
     std::string simd_target;  ///< the instruction set the SIMD kernel ran ("AVX3", "AVX2", ...); empty: scalar
 };
