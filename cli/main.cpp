@@ -283,11 +283,7 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
+    } catch (const CLI::Success& e) {  // --help, --help-all, --version: CLI11 prints them
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         // One line in the format of every other error, not CLI11's two.

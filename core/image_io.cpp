@@ -75,14 +75,10 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
     return write_with_oiio(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 
-namespace {
-
 bool is_jpeg(const std::filesystem::path& path) {
     const std::string ext = path.extension().string();
     return ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG";
 }
-
-}  // namespace
 
 void check_display_size(const std::filesystem::path& path, int width, int height) {
     constexpr int jpeg_max_side = 65500;

@@ -54,6 +54,9 @@ struct DisplayOptions {
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
                           const DisplayOptions& options, const std::map<std::string, std::string>& metadata = {});
 
+/// Whether the name is a JPEG's (.jpg or .jpeg, either case): 8 bits, no alpha.
+bool is_jpeg(const std::filesystem::path& path);
+
 /// Refuses a display image its format cannot hold (JPEG: 65500 pixels on a side; libjpeg
 /// would end the process). Throws InputError("arguments", ...) naming the file.
 void check_display_size(const std::filesystem::path& path, int width, int height);

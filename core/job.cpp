@@ -161,11 +161,8 @@ void check_outputs(const OutputSettings& output) {
     if (!output.aovs.empty() && !output.hdr) {
         throw InputError("arguments", "AOVs are EXR layers: name an EXR output (-o or output.hdr) to write them");
     }
-    if (output.display) {
-        const std::string ext = output.display->extension().string();
-        if (output.bits == 16 && (ext == ".jpg" || ext == ".jpeg")) {
-            throw InputError("arguments", output.display->string() + ": JPEG holds 8 bits only; use .png or .tif for 16");
-        }
+    if (output.display && output.bits == 16 && is_jpeg(*output.display)) {
+        throw InputError("arguments", output.display->string() + ": JPEG holds 8 bits only; use .png or .tif for 16");
     }
 }
 

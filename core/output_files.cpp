@@ -99,16 +99,22 @@ void ensure_parent(const std::filesystem::path& path) {
     if (ec) throw RuntimeFailure(stage, path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
 }
 
+/// Writes all of `bytes` to `fd`, however many write() calls it takes: 0, or the errno
+/// of the call that failed (a write of nothing counts as a full disk).
+int write_all(int fd, std::string_view bytes) {
+    for (std::size_t done = 0; done < bytes.size();) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return n < 0 ? errno : ENOSPC;
+        done += std::size_t(n);
+    }
+    return 0;
+}
+
 /// Writes all of `bytes` to `fd`, fsyncs and closes it; the reason on failure.
 std::optional<std::string> write_whole_file(int fd, std::string_view bytes) {
     std::optional<std::string> failure;
-    std::size_t done = 0;
-    while (!failure && done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) failure = "cannot write: " + errno_text(n < 0 ? errno : ENOSPC);
-        else done += std::size_t(n);
-    }
+    if (const int error = write_all(fd, bytes)) failure = "cannot write: " + errno_text(error);
     // Without fsync a power loss after the rename could leave the name on an empty file.
     if (!failure && ::fsync(fd) != 0) failure = "cannot flush to disk: " + errno_text(errno);
     if (::close(fd) != 0 && !failure) failure = "cannot close: " + errno_text(errno);
@@ -301,17 +307,10 @@ std::optional<std::string> LineFile::append(std::string_view line) {
     if (fd_ < 0) return "closed";
     std::string text(line);
     text += '\n';
-    std::size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const int error = n < 0 ? errno : ENOSPC;
-            if (done > 0) ::ftruncate(fd_, off_t(size_));  // no half line (a FIFO cannot be cut: nothing to do)
-            ::lseek(fd_, off_t(size_), SEEK_SET);
-            return path_.string() + ": cannot write: " + errno_text(error);
-        }
-        done += std::size_t(n);
+    if (const int error = write_all(fd_, text)) {
+        ::ftruncate(fd_, off_t(size_));  // no half line (a FIFO cannot be cut: nothing to do)
+        ::lseek(fd_, off_t(size_), SEEK_SET);
+        return path_.string() + ": cannot write: " + errno_text(error);
     }
     size_ += text.size();
     return std::nullopt;

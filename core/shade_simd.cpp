@@ -206,15 +206,6 @@ HWY_EXPORT(PowArrays);
 
 void simd_pow(const float* x, const float* e, float* out, std::size_t count) { HWY_DYNAMIC_DISPATCH(PowArrays)(x, e, out, count); }
 
-void SimdSamples::pad() {
-    count = x.size();
-    if (count == 0) return;
-    while (x.size() % simd_max_lanes != 0) {
-        x.push_back(x.back()), y.push_back(y.back());
-        triangle.push_back(triangle.back());
-    }
-}
-
 void SimdTriangles::clear() {
     for (int k = 0; k < 3; ++k) {
         a[k].clear(), b[k].clear(), c[k].clear();

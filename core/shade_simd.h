@@ -42,13 +42,12 @@ struct SimdPoints {
 };
 
 /// Samples of a tile to interpolate and shade: the sample position in the tile's own
-/// coordinates (pixels from its corner) and the triangle it sees (SimdTriangles).
+/// coordinates (pixels from its corner) and the triangle it sees (SimdTriangles); the
+/// caller pads the arrays past `count` to a multiple of simd_max_lanes.
 struct SimdSamples {
     std::size_t count = 0;
     std::vector<float> x, y;
     std::vector<std::int32_t> triangle;
-    void clear() { count = 0, x.clear(), y.clear(), triangle.clear(); }
-    void pad();  ///< as SimdPoints::pad
 };
 
 /// The triangles a tile's samples see: the perspective-correct weights at (x, y) are
