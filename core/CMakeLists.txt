@@ -5,6 +5,7 @@ add_library(shade_core STATIC
   colour.cpp
   compare.cpp
   config.cpp
+  coverage_simd.cpp  # compiled once per SIMD target, as shade_simd.cpp
   gltf_integers.cpp
   image_io.cpp
   output_files.cpp
@@ -33,3 +34,7 @@ target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
 target_link_libraries(shade_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenImageIO::OpenImageIO PkgConfig::OpenColorIO)
+# The SIMD coverage loop promises depths bit-identical to the scalar loop's: no
+# multiply-add fusing there (GCC fuses by default outside ISO C, and the AVX2 and
+# AVX-512 targets have FMA).
+set_source_files_properties(coverage_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -81,8 +81,30 @@ struct Frame {
     std::vector<VertexLight> lights;  ///< one per varyings entry when a draw is lit per vertex, else empty
     std::vector<MapVaryings> maps;    ///< one per varyings entry when a draw is mapped, else empty
     std::vector<glm::dvec4> clip;
+    /// Per varyings entry: the vertex projected once (valid where it was inside every
+    /// clip plane), which the triangles index.
+    std::vector<ScreenVertex> screen;
     std::vector<Face> faces;
-    std::vector<ScreenTriangle> triangles;
+    std::vector<TriangleRecord> triangles;
+
+    /// Triangle i with its vertices' screen data, as coverage and shading read it.
+    ScreenTriangle triangle(std::size_t i) const { return expand_triangle(triangles[i], screen.data()); }
+};
+
+/// The last triangle expanded, kept: neighbouring samples mostly see the same one.
+class TriangleCache {
+public:
+    const ScreenTriangle& get(const Frame& frame, std::size_t i) {
+        if (i != index_) {
+            triangle_ = frame.triangle(i);
+            index_ = i;
+        }
+        return triangle_;
+    }
+
+private:
+    std::size_t index_ = SIZE_MAX;
+    ScreenTriangle triangle_{};
 };
 
 /// A transparent surface seen at one sample, in front of the opaque surface there.

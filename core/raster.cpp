@@ -37,69 +37,104 @@ ClipPlanes make_clip_planes(int width, int height) {
     return p;
 }
 
-bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
-                    CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out) {
-    const ClipVertex* v[3] = {&a, &b, &c};
-    double inv_w[3];
-    // Snapped positions and the culling decision first: most rejected triangles (back
-    // faces, slivers) leave before the rest of the set-up is computed.
-    for (int i = 0; i < 3; ++i) {
-        const glm::dvec4& p = v[i]->clip;
-        if (!std::isfinite(p.x + p.y + p.z + p.w) || !(p.w > 0.0)) return false;  // NaN/Inf input, or not clipped
-        inv_w[i] = 1.0 / p.w;
-        const double sx = (p.x * inv_w[i] * 0.5 + 0.5) * width;
-        const double sy = (0.5 - p.y * inv_w[i] * 0.5) * height;  // y down
-        out.fx[std::size_t(i)] = sx;
-        out.fy[std::size_t(i)] = sy;
-        out.x[std::size_t(i)] = round_to_int(std::clamp(sx, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
-        out.y[std::size_t(i)] = round_to_int(std::clamp(sy, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one);
+std::uint8_t outcode(const glm::dvec4& clip, const ClipPlanes& planes) {
+    std::uint8_t code = 0;
+    for (int p = 0; p < planes.count; ++p) {
+        if (!(glm::dot(planes.planes[std::size_t(p)], clip) >= 0.0)) code |= std::uint8_t(1u << p);  // NaN counts as outside
     }
-    std::int64_t area2 = (out.x[1] - out.x[0]) * (out.y[2] - out.y[0]) - (out.y[1] - out.y[0]) * (out.x[2] - out.x[0]);
+    if (!std::isfinite(clip.x + clip.y + clip.z + clip.w) || !(clip.w > 0.0)) code |= outcode_unprojectable;
+    return code;
+}
+
+bool project_vertex(const glm::dvec4& p, int width, int height, ScreenVertex& out) {
+    if (!std::isfinite(p.x + p.y + p.z + p.w) || !(p.w > 0.0)) return false;  // NaN/Inf input, or not clipped
+    const double inv_w = 1.0 / p.w;
+    out.inv_w = inv_w;
+    out.fx = (p.x * inv_w * 0.5 + 0.5) * width;
+    out.fy = (0.5 - p.y * inv_w * 0.5) * height;  // y down
+    out.x = std::int32_t(round_to_int(std::clamp(out.fx, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one));
+    out.y = std::int32_t(round_to_int(std::clamp(out.fy, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one));
+    out.z = std::clamp(p.z * inv_w * 0.5 + 0.5, 0.0, 1.0);
+    return true;
+}
+
+namespace {
+
+std::int64_t snapped_area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
+    return (std::int64_t(b.x) - a.x) * (std::int64_t(c.y) - a.y) - (std::int64_t(b.y) - a.y) * (std::int64_t(c.x) - a.x);
+}
+
+double unsnapped_area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
+    return (b.fx - a.fx) * (c.fy - a.fy) - (b.fy - a.fy) * (c.fx - a.fx);
+}
+
+}  // namespace
+
+bool setup_record(const std::array<const ScreenVertex*, 3>& vertices, const std::array<std::uint32_t, 3>& indices, int width,
+                  int height, CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out) {
+    std::array<const ScreenVertex*, 3> v = vertices;
+    const std::int64_t area2 = snapped_area2(*v[0], *v[1], *v[2]);
     if (area2 == 0) return false;
     // y points down on screen, so a triangle counter-clockwise in NDC (a front face)
     // has negative area here.
     out.front_facing = area2 < 0;
     if (cull == CullMode::back && !out.front_facing) return false;
-    for (int i = 0; i < 3; ++i) {
-        out.z[std::size_t(i)] = std::clamp(v[i]->clip.z * inv_w[i] * 0.5 + 0.5, 0.0, 1.0);
-        out.inv_w[std::size_t(i)] = inv_w[i];
-        out.attributes[std::size_t(i)] = v[i]->attributes;
-    }
+    out.vertices = indices;
     if (area2 < 0) {
-        std::swap(out.x[1], out.x[2]);
-        std::swap(out.y[1], out.y[2]);
-        std::swap(out.fx[1], out.fx[2]);
-        std::swap(out.fy[1], out.fy[2]);
-        std::swap(out.z[1], out.z[2]);
-        std::swap(out.inv_w[1], out.inv_w[2]);
-        std::swap(out.attributes[1], out.attributes[2]);
-        area2 = -area2;
+        std::swap(v[1], v[2]);
+        std::swap(out.vertices[1], out.vertices[2]);
     }
-    out.area2 = area2;
-    out.farea2 = (out.fx[1] - out.fx[0]) * (out.fy[2] - out.fy[0]) - (out.fy[1] - out.fy[0]) * (out.fx[2] - out.fx[0]);
-    if (!(out.farea2 > 0.0)) {
-        // Snapping made a sliver of the opposite orientation (or none) non-degenerate:
-        // interpolate on the snapped triangle instead.
-        for (int i = 0; i < 3; ++i) {
-            out.fx[std::size_t(i)] = double(out.x[std::size_t(i)]) / double(subpixel_one);
-            out.fy[std::size_t(i)] = double(out.y[std::size_t(i)]) / double(subpixel_one);
-        }
-        out.farea2 = double(area2) / double(subpixel_one * subpixel_one);
-    }
+    // Snapping made a sliver of the opposite orientation (or none) non-degenerate:
+    // interpolate on the snapped triangle instead.
+    out.snapped_weights = !(unsnapped_area2(*v[0], *v[1], *v[2]) > 0.0);
     out.draw = draw;
     out.face = face;
-    const std::int64_t min_x = std::min({out.x[0], out.x[1], out.x[2]});
-    const std::int64_t max_x = std::max({out.x[0], out.x[1], out.x[2]});
-    const std::int64_t min_y = std::min({out.y[0], out.y[1], out.y[2]});
-    const std::int64_t max_y = std::max({out.y[0], out.y[1], out.y[2]});
-    out.min_x = int(std::max<std::int64_t>(0, floor_div(min_x, subpixel_one)));
-    out.min_y = int(std::max<std::int64_t>(0, floor_div(min_y, subpixel_one)));
-    out.max_x = int(std::min<std::int64_t>(width - 1, floor_div(max_x, subpixel_one)));
-    out.max_y = int(std::min<std::int64_t>(height - 1, floor_div(max_y, subpixel_one)));
+    const std::int64_t min_x = std::min({v[0]->x, v[1]->x, v[2]->x}), max_x = std::max({v[0]->x, v[1]->x, v[2]->x});
+    const std::int64_t min_y = std::min({v[0]->y, v[1]->y, v[2]->y}), max_y = std::max({v[0]->y, v[1]->y, v[2]->y});
+    out.min_x = std::int32_t(std::max<std::int64_t>(0, floor_div(min_x, subpixel_one)));
+    out.min_y = std::int32_t(std::max<std::int64_t>(0, floor_div(min_y, subpixel_one)));
+    out.max_x = std::int32_t(std::min<std::int64_t>(width - 1, floor_div(max_x, subpixel_one)));
+    out.max_y = std::int32_t(std::min<std::int64_t>(height - 1, floor_div(max_y, subpixel_one)));
     return out.min_x <= out.max_x && out.min_y <= out.max_y;
 }
 
-TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height, int threads) {
+ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vertices) {
+    ScreenTriangle t;
+    for (std::size_t i = 0; i < 3; ++i) {
+        const ScreenVertex& v = vertices[r.vertices[i]];
+        t.x[i] = v.x;
+        t.y[i] = v.y;
+        t.fx[i] = r.snapped_weights ? double(v.x) / double(subpixel_one) : v.fx;
+        t.fy[i] = r.snapped_weights ? double(v.y) / double(subpixel_one) : v.fy;
+        t.z[i] = v.z;
+        t.inv_w[i] = v.inv_w;
+    }
+    t.attributes = r.vertices;
+    t.area2 = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+    t.farea2 = r.snapped_weights ? double(t.area2) / double(subpixel_one * subpixel_one)
+                                 : (t.fx[1] - t.fx[0]) * (t.fy[2] - t.fy[0]) - (t.fy[1] - t.fy[0]) * (t.fx[2] - t.fx[0]);
+    t.draw = r.draw;
+    t.face = r.face;
+    t.front_facing = r.front_facing;
+    t.min_x = r.min_x, t.min_y = r.min_y, t.max_x = r.max_x, t.max_y = r.max_y;
+    return t;
+}
+
+bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
+                    CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out) {
+    std::array<ScreenVertex, 3> v;
+    if (!project_vertex(a.clip, width, height, v[0]) || !project_vertex(b.clip, width, height, v[1]) ||
+        !project_vertex(c.clip, width, height, v[2])) {
+        return false;
+    }
+    TriangleRecord r;
+    if (!setup_record({&v[0], &v[1], &v[2]}, {0, 1, 2}, width, height, cull, draw, face, r)) return false;
+    out = expand_triangle(r, v.data());
+    for (std::uint32_t& i : out.attributes) i = std::array<std::uint32_t, 3>{a.attributes, b.attributes, c.attributes}[i];
+    return true;
+}
+
+TileBins bin_triangles(const std::vector<TriangleRecord>& triangles, int width, int height, int threads) {
     TileBins bins;
     bins.tiles_x = (width + tile_size - 1) / tile_size;
     bins.tiles_y = (height + tile_size - 1) / tile_size;
@@ -111,7 +146,7 @@ TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, 
     parallel_for(runs, threads, [&](std::size_t r) {
         const std::size_t begin = triangles.size() * r / runs, end = triangles.size() * (r + 1) / runs;
         for (std::size_t i = begin; i < end; ++i) {
-            const ScreenTriangle& t = triangles[i];
+            const TriangleRecord& t = triangles[i];
             for (int ty = t.min_y / tile_size; ty <= t.max_y / tile_size; ++ty) {
                 for (int tx = t.min_x / tile_size; tx <= t.max_x / tile_size; ++tx) {
                     partial[r][std::size_t(ty) * std::size_t(bins.tiles_x) + std::size_t(tx)].push_back(std::uint32_t(i));

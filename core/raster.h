@@ -63,15 +63,49 @@ std::vector<ClipVertex> clip_triangle(const std::array<ClipVertex, 3>& tri, cons
     return poly;
 }
 
+/// A vertex projected to the screen once, in the vertex stage: every triangle that
+/// shares it reads it instead of projecting it again. Meaningful only for a vertex
+/// inside every clip plane (outcode 0).
+struct ScreenVertex {
+    double fx = 0.0, fy = 0.0;  ///< in pixels, y down, unsnapped: interpolation weights come from these
+    double z = 0.0;             ///< window depth in [0, 1], in double (see ClipVertex)
+    double inv_w = 0.0;         ///< 1/w_clip, for perspective correction
+    std::int32_t x = 0, y = 0;  ///< snapped, fixed point with subpixel_bits fraction (|x| ≤ 2^25)
+};
+
+/// The planes a clip-space position is outside of, a bit each (NaN counts as outside
+/// every one), and bit 7 when it cannot be projected (w ≤ 0 or not finite): 0 means
+/// the vertex is inside and its ScreenVertex is valid.
+std::uint8_t outcode(const glm::dvec4& clip, const ClipPlanes& planes);
+inline constexpr std::uint8_t outcode_unprojectable = 0x80;
+
+/// Projects and snaps one clip-space position; false when it cannot be (w ≤ 0, NaN/Inf).
+bool project_vertex(const glm::dvec4& clip, int width, int height, ScreenVertex& out);
+
+/// What set-up keeps of a triangle (40 bytes, against 200 for ScreenTriangle): its
+/// vertices' indices into the frame's ScreenVertex and attribute arrays, ordered so
+/// that the edge functions are positive inside, and its pixel bounds. Coverage and
+/// shading expand it with `expand_triangle`.
+struct TriangleRecord {
+    std::array<std::uint32_t, 3> vertices{};
+    std::uint32_t draw = 0;  ///< the caller's draw (material, primitive) index
+    std::uint32_t face = 0;  ///< the caller's index of the source triangle
+    std::int32_t min_x = 0, min_y = 0, max_x = 0, max_y = 0;  ///< inclusive pixel bounds, clamped to the image
+    bool front_facing = true;
+    bool snapped_weights = false;  ///< interpolate on the snapped positions (see ScreenTriangle::fx)
+};
+
 /// A triangle ready for coverage: snapped screen coordinates with y down and
 /// pixel centres at half-integers, ordered so that its edge functions are
 /// positive inside (area2 > 0) whichever way it faced.
 struct ScreenTriangle {
     std::array<std::int64_t, 3> x, y;  ///< fixed point, subpixel_bits fraction: coverage
     /// The unsnapped positions in pixels: interpolation weights come from these, so
-    /// snapping (needed for an exact fill rule) never moves a shaded point.
+    /// snapping (needed for an exact fill rule) never moves a shaded point. When
+    /// snapping turned a sliver the other way (or made it non-degenerate), these are
+    /// the snapped positions instead.
     std::array<double, 3> fx, fy;
-    double farea2 = 0.0;  ///< twice the unsnapped area, same sign as area2
+    double farea2 = 0.0;  ///< twice the area on (fx, fy), > 0
     std::array<double, 3> z;           ///< window depth in [0, 1], in double (see ClipVertex)
     std::array<double, 3> inv_w;       ///< 1/w_clip, for perspective correction
     std::array<std::uint32_t, 3> attributes;
@@ -84,9 +118,18 @@ struct ScreenTriangle {
 
 enum class CullMode { none, back };
 
-/// Projects, snaps and culls one clipped triangle. Returns false when it covers
-/// no pixel (zero area, culled, off the image, or a NaN/Inf coordinate). Front faces
-/// are counter-clockwise in normalized device coordinates, as in glTF and GL.
+/// Orders, culls and bounds one triangle of projected vertices (each inside every
+/// clip plane). Returns false when it covers no pixel (zero area, culled, off the
+/// image). Front faces are counter-clockwise in normalized device coordinates, as in
+/// glTF and GL.
+bool setup_record(const std::array<const ScreenVertex*, 3>& v, const std::array<std::uint32_t, 3>& indices, int width, int height,
+                  CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out);
+
+/// The record with its vertices' data, as coverage and shading read it.
+ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vertices);
+
+/// Projects, snaps and culls one clipped triangle: project_vertex, setup_record and
+/// expand_triangle in one (the reference the frame's split path must match).
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
                     CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out);
 
@@ -97,7 +140,7 @@ struct TileBins {
 };
 
 /// Bins on up to `threads` threads; the lists are the same whatever the count.
-TileBins bin_triangles(const std::vector<ScreenTriangle>& triangles, int width, int height, int threads = 1);
+TileBins bin_triangles(const std::vector<TriangleRecord>& triangles, int width, int height, int threads = 1);
 
 /// Visits every pixel of the tile whose sample point — (x, y) plus (sample_x,
 /// sample_y)/256, the centre by default — the triangle covers, following the

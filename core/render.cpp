@@ -69,6 +69,7 @@ public:
         frame_.plan = &plan;
         clip_from_world_ = plan.view.clip_from_world;
         frame_.world_from_clip = glm::inverse(clip_from_world_);
+        planes_ = make_clip_planes(plan.width, plan.height);
     }
 
     RenderResult run() {
@@ -123,6 +124,8 @@ private:
                 d.first_vertex = std::uint32_t(frame_.varyings.size());
                 frame_.varyings.resize(frame_.varyings.size() + d.primitive->positions.size());
                 frame_.clip.resize(frame_.varyings.size());
+                frame_.screen.resize(frame_.varyings.size());
+                outcodes_.resize(frame_.varyings.size());
                 vertex_lit_ |= lit_per_vertex(d);
                 frame_.draws.push_back(d);
             }
@@ -185,7 +188,13 @@ private:
                 const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
                 if (!base_uv.empty()) v.uv = base_uv[i];
                 if (!prim.colors.empty()) v.color = prim.colors[i];
-                frame_.clip[d.first_vertex + i] = clip_from_world_ * glm::dvec4(world);
+                // Projected once here, for every triangle that shares the vertex; set-up
+                // then reads the outcode to accept, reject or clip a triangle.
+                const glm::dvec4 clip = clip_from_world_ * glm::dvec4(world);
+                frame_.clip[d.first_vertex + i] = clip;
+                std::uint8_t& code = outcodes_[d.first_vertex + i];
+                code = outcode(clip, planes_);
+                if (code == 0) project_vertex(clip, plan_.width, plan_.height, frame_.screen[d.first_vertex + i]);
                 if (d.mapped) {
                     MapVaryings& m = frame_.maps[d.first_vertex + i];
                     if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
@@ -239,9 +248,10 @@ private:
     struct SetupSpan {
         std::uint32_t draw = 0;
         std::size_t begin = 0, end = 0;  ///< source triangles [begin, end)
-        std::vector<ScreenTriangle> triangles;
+        std::vector<TriangleRecord> triangles;
         std::vector<float> keys;
         std::vector<Varyings> clipped;
+        std::vector<ScreenVertex> clipped_screen;  ///< each clipped vertex projected (when projectable)
         std::vector<VertexLight> clipped_lights;  ///< when the frame lights vertices
         std::vector<MapVaryings> clipped_maps;    ///< when the frame has mapped draws
         std::vector<Face> faces;
@@ -249,7 +259,7 @@ private:
         std::uint64_t in = 0, culled = 0, clip_count = 0;
     };
 
-    void setup_span(SetupSpan& s, const ClipPlanes& planes, std::uint32_t base) const {
+    void setup_span(SetupSpan& s, std::uint32_t base) const {
         const Draw& d = frame_.draws[s.draw];
         const Primitive& prim = *d.primitive;
         const CullMode cull = d.material.double_sided ? CullMode::none : CullMode::back;
@@ -258,9 +268,11 @@ private:
         // and per-triangle writes to them (counters, vector ends) from two threads would
         // share cache lines.
         std::uint64_t culled = 0, clip_count = 0;
-        std::vector<ScreenTriangle> triangles;
+        std::vector<TriangleRecord> triangles;
         std::vector<float> keys;
         std::vector<Varyings> clipped;
+        std::vector<ScreenVertex> clipped_screen;
+        std::vector<std::uint8_t> clipped_codes;  // 0, or outcode_unprojectable
         std::vector<VertexLight> clipped_lights;
         std::vector<MapVaryings> clipped_maps;
         std::vector<Face> faces;
@@ -269,6 +281,8 @@ private:
             return i < base ? frame_.lights[i] : clipped_lights[i - base];
         };
         const auto map_varyings_of = [&](std::uint32_t i) -> const MapVaryings& { return i < base ? frame_.maps[i] : clipped_maps[i - base]; };
+        const auto screen_of = [&](std::uint32_t i) -> const ScreenVertex* { return i < base ? &frame_.screen[i] : &clipped_screen[i - base]; };
+        const auto code_of = [&](std::uint32_t i) { return i < base ? outcodes_[i] : clipped_codes[i - base]; };
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
             std::uint32_t i0 = d.first_vertex + prim.indices[t];
@@ -279,8 +293,6 @@ private:
                 faces.push_back(make_face(d, vertex(i0), vertex(i1), vertex(i2), vertex_lit_ ? &vertex_light_of(i2) : nullptr));
             }
             if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
-            const std::array<ClipVertex, 3> tri{ClipVertex{frame_.clip[i0], i0}, ClipVertex{frame_.clip[i1], i1},
-                                                ClipVertex{frame_.clip[i2], i2}};
             // Transparent triangles are blended back to front: by their centroid's view
             // depth (sort: triangle) or their draw's (sort: object). Clipped pieces keep
             // their source triangle's key.
@@ -290,34 +302,45 @@ private:
                 key = plan_.transparency_sort == TransparencySort::object ? draw_depth_[s.draw]
                                                                            : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
             }
-            // Set up in place at the end of the span's list; dropped again when it covers nothing.
-            auto emit = [&](const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
-                triangles.emplace_back();
-                if (!setup_triangle(a, b, c, plan_.width, plan_.height, cull, s.draw, face, triangles.back())) {
-                    triangles.pop_back();
+            // Each vertex was projected in the vertex stage; a vertex in a clipped
+            // polygon is inside every plane, so only its projectability is left to check.
+            TriangleRecord record;
+            auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+                if ((code_of(a) | code_of(b) | code_of(c)) & outcode_unprojectable) return false;
+                if (!setup_record({screen_of(a), screen_of(b), screen_of(c)}, {a, b, c}, plan_.width, plan_.height, cull, s.draw, face,
+                                  record)) {
                     return false;
                 }
+                triangles.push_back(record);
                 keys.push_back(key);
                 return true;
             };
+            const std::uint8_t c0 = outcodes_[i0], c1 = outcodes_[i1], c2 = outcodes_[i2];
             bool drawn = false;
-            if (all_inside(tri, planes)) {
-                drawn = emit(tri[0], tri[1], tri[2]);
-            } else {
+            if ((c0 | c1 | c2) == 0) {
+                drawn = emit(i0, i1, i2);
+            } else if ((c0 & c1 & c2 & ~outcode_unprojectable) == 0) {  // else wholly outside one plane: nothing to clip
                 ++clip_count;
-                poly = clip_triangle(tri, planes, [&](const ClipVertex& a, const ClipVertex& b, double k) {
+                const std::array<ClipVertex, 3> tri{ClipVertex{frame_.clip[i0], i0}, ClipVertex{frame_.clip[i1], i1},
+                                                    ClipVertex{frame_.clip[i2], i2}};
+                poly = clip_triangle(tri, planes_, [&](const ClipVertex& a, const ClipVertex& b, double k) {
                     clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
                     if (vertex_lit_) clipped_lights.push_back(lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
                     if (mapped_) clipped_maps.push_back(lerp(map_varyings_of(a.attributes), map_varyings_of(b.attributes), float(k)));
-                    return ClipVertex{glm::mix(a.clip, b.clip, k), base + std::uint32_t(clipped.size() - 1)};
+                    const glm::dvec4 clip = glm::mix(a.clip, b.clip, k);
+                    clipped_screen.emplace_back();
+                    clipped_codes.push_back(project_vertex(clip, plan_.width, plan_.height, clipped_screen.back()) ? 0 : outcode_unprojectable);
+                    return ClipVertex{clip, base + std::uint32_t(clipped.size() - 1)};
                 });
-                for (std::size_t k = 1; k + 1 < poly.size(); ++k) drawn |= emit(poly[0], poly[k], poly[k + 1]);  // the polygon's fan
+                // The polygon's fan.
+                for (std::size_t k = 1; k + 1 < poly.size(); ++k) drawn |= emit(poly[0].attributes, poly[k].attributes, poly[k + 1].attributes);
             }
             if (!drawn) ++culled;
         }
         s.triangles = std::move(triangles);
         s.keys = std::move(keys);
         s.clipped = std::move(clipped);
+        s.clipped_screen = std::move(clipped_screen);
         s.clipped_lights = std::move(clipped_lights);
         s.clipped_maps = std::move(clipped_maps);
         s.faces = std::move(faces);
@@ -327,7 +350,6 @@ private:
     }
 
     void setup_triangles(RenderStats& stats) {
-        const ClipPlanes planes = make_clip_planes(plan_.width, plan_.height);
         std::vector<SetupSpan> spans;
         for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
             const std::size_t n = frame_.draws[di].primitive->indices.size() / 3;
@@ -340,7 +362,7 @@ private:
             }
         }
         const auto base = std::uint32_t(frame_.varyings.size());
-        parallel_for(spans.size(), plan_.threads, [&](std::size_t i) { setup_span(spans[i], planes, base); });
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t i) { setup_span(spans[i], base); });
 
         // Merged in span order: each span's triangles go to their place in one
         // array (copied in parallel), with clipped-vertex and face numbers made global.
@@ -356,25 +378,27 @@ private:
         }
         frame_.triangles.resize(first_triangle.back());
         parallel_for(spans.size(), plan_.threads, [&](std::size_t i) {
-            ScreenTriangle* out = frame_.triangles.data() + first_triangle[i];
-            for (const ScreenTriangle& t : spans[i].triangles) {
+            TriangleRecord* out = frame_.triangles.data() + first_triangle[i];
+            for (const TriangleRecord& t : spans[i].triangles) {
                 *out = t;
-                for (std::uint32_t& a : out->attributes) {
+                for (std::uint32_t& a : out->vertices) {
                     if (a >= base) a += vertex_offset[i];
                 }
                 out->face += face_offset[i];
                 ++out;
             }
-            std::vector<ScreenTriangle>().swap(spans[i].triangles);  // free as we go
+            std::vector<TriangleRecord>().swap(spans[i].triangles);  // free as we go
         });
         sort_keys_.reserve(frame_.triangles.size());
         frame_.varyings.reserve(base + clipped);
+        frame_.screen.reserve(base + clipped);
         if (vertex_lit_) frame_.lights.reserve(base + clipped);
         if (mapped_) frame_.maps.reserve(base + clipped);
         frame_.faces.reserve(faces);
         for (SetupSpan& span : spans) {
             sort_keys_.insert(sort_keys_.end(), span.keys.begin(), span.keys.end());
             frame_.varyings.insert(frame_.varyings.end(), span.clipped.begin(), span.clipped.end());
+            frame_.screen.insert(frame_.screen.end(), span.clipped_screen.begin(), span.clipped_screen.end());
             frame_.lights.insert(frame_.lights.end(), span.clipped_lights.begin(), span.clipped_lights.end());
             frame_.maps.insert(frame_.maps.end(), span.clipped_maps.begin(), span.clipped_maps.end());
             frame_.faces.insert(frame_.faces.end(), span.faces.begin(), span.faces.end());
@@ -416,19 +440,10 @@ private:
         if (plan_.transparency_sort == TransparencySort::object || plan_.transparency_sort == TransparencySort::triangle) {
             std::stable_sort(split, order.end(), [&](std::uint32_t a, std::uint32_t b) { return sort_keys_[a] > sort_keys_[b]; });
         }
-        std::vector<ScreenTriangle> sorted;
+        std::vector<TriangleRecord> sorted;
         sorted.reserve(order.size());
         for (std::uint32_t i : order) sorted.push_back(frame_.triangles[i]);
         frame_.triangles.swap(sorted);
-    }
-
-    static bool all_inside(const std::array<ClipVertex, 3>& tri, const ClipPlanes& planes) {
-        for (int p = 0; p < planes.count; ++p) {
-            for (const ClipVertex& v : tri) {
-                if (!(glm::dot(planes.planes[std::size_t(p)], v.clip) >= 0.0)) return false;  // NaN counts as outside
-            }
-        }
-        return true;
     }
 
     void rasterise_and_shade(const TileBins& bins, const PixelKernel& kernel, RenderResult& result) {
@@ -488,6 +503,8 @@ private:
     const RenderPlan& plan_;
     Frame frame_;
     glm::dmat4 clip_from_world_{1.0};
+    ClipPlanes planes_;
+    std::vector<std::uint8_t> outcodes_;  ///< per source vertex (see outcode)
     std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
     std::uint32_t first_transparent_ = 0;
@@ -509,8 +526,8 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     }
     std::uint64_t bytes = pixels * sizeof(glm::vec4);                         // the framebuffer
     if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
-    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(glm::dvec4)) * 3 / 2;  // vertices (lit or not), and clipping's new ones
-    bytes += triangles * (sizeof(ScreenTriangle) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
+    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(glm::dvec4) + sizeof(ScreenVertex) + 1) * 3 / 2;  // vertices (lit or not), and clipping's new ones
+    bytes += triangles * (sizeof(TriangleRecord) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
     bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) * (sizeof(double) + sizeof(std::int32_t));
     bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions
     return bytes;

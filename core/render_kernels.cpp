@@ -367,6 +367,7 @@ struct Kernel {
         if constexpr (!static_lighting) options = DynamicLighting{plan.params.specular, plan.params.local_viewer};
         const float inv_samples = 1.0f / float(tile.samples);
         const bool blending = Blend && tile.fragments != nullptr;
+        TriangleCache cache;
         for (int y = tile.y0; y <= tile.y1; ++y) {
             for (int x = tile.x0; x <= tile.x1; ++x) {
                 const std::size_t first = std::size_t(((y - tile.y0) * tile_size + (x - tile.x0)) * tile.samples);
@@ -374,7 +375,7 @@ struct Kernel {
                 if constexpr (!Aovs && !Fog && !Blend) {
                     if (tile.samples == 1) {
                         if (owner[0] >= 0) {
-                            image.at(x, y) = glm::vec4(shade_sample(frame, options, frame.triangles[std::size_t(owner[0])], x + 0.5, y + 0.5).terms.sum(), 1.0f);
+                            image.at(x, y) = glm::vec4(shade_sample(frame, options, cache.get(frame, std::size_t(owner[0])), x + 0.5, y + 0.5).terms.sum(), 1.0f);
                         }
                         continue;
                     }
@@ -407,7 +408,7 @@ struct Kernel {
                     const double sy = y + double(tile.sample_offsets[s].y) / double(subpixel_one);
                     SampleColour c;
                     if (owner[s] >= 0) {
-                        const Sample sample = shade_sample(frame, options, frame.triangles[std::size_t(owner[s])], sx, sy);
+                        const Sample sample = shade_sample(frame, options, cache.get(frame, std::size_t(owner[s])), sx, sy);
                         c.terms = sample.terms;
                         c.fog = sample.fog;
                         c.alpha = 1.0f;
@@ -426,7 +427,7 @@ struct Kernel {
                     if (blending) {
                         const std::size_t k = first + std::size_t(s);
                         for (std::uint32_t i = tile.fragment_start[k]; i < tile.fragment_start[k + 1]; ++i) {
-                            const Sample glass = shade_sample(frame, options, frame.triangles[tile.fragments[i].triangle], sx, sy);
+                            const Sample glass = shade_sample(frame, options, frame.triangle(tile.fragments[i].triangle), sx, sy);
                             blend(c, glass, plan.blend);
                             if constexpr (Aovs) depth = std::min(depth, glass.depth);
                         }

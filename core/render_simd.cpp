@@ -56,7 +56,7 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 /// planes, times 1/w_i (so that q_i / Σ q are the perspective-correct weights; the
 /// area cancels), moved to the tile's corner (x0, y0) so float keeps their precision.
 std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
-    const ScreenTriangle& t = frame.triangles[std::size_t(owner)];
+    const ScreenTriangle t = frame.triangle(std::size_t(owner));
     double a[3], b[3], c[3];
     glm::vec3 world[3], normal[3];
     const bool flip = !t.front_facing && frame.draws[t.draw].two_sided;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/coverage_simd.h"
 #include "core/raster.h"
 
 namespace shade {
@@ -48,15 +49,26 @@ void group_fragments(std::size_t samples, TransparencySort sort, TileBuffers& b)
 std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles, bool transparency, TransparencySort sort,
                               TileVisibility& vis, TileBuffers& b) {
     const std::size_t n = std::size_t(tile_size * tile_size * vis.samples);
-    b.depth.assign(n, std::numeric_limits<double>::infinity());
-    b.owner.assign(n, -1);
+    b.depth.assign(n + coverage_padding, std::numeric_limits<double>::infinity());
+    b.owner.assign(n + coverage_padding, -1);
+    // One sample per pixel takes the SIMD loop, unless the scalar kernel was asked for.
+    const bool simd = vis.samples == 1 && frame.plan->kernel != KernelChoice::scalar;
+    const auto is_masked = [&](std::uint32_t ti) { return frame.draws[frame.triangles[ti].draw].material.alpha_mode == AlphaMode::mask; };
     std::uint64_t covered = 0;
     const std::vector<std::uint32_t>& list = *triangles.list;
     std::size_t next = 0;
     // Opaque and MASK surfaces: depth test and depth write.
     for (; next < list.size() && list[next] < triangles.first_transparent; ++next) {
+        if (simd && !is_masked(list[next])) {
+            std::size_t end = next + 1;
+            while (end < list.size() && list[end] < triangles.first_transparent && !is_masked(list[end])) ++end;
+            covered += cover_opaque_simd({frame.triangles.data(), frame.screen.data(), list.data() + next, end - next},
+                                         {vis.x0, vis.y0, vis.x1, vis.y1, b.depth.data(), b.owner.data()});
+            next = end - 1;
+            continue;
+        }
         const std::uint32_t ti = list[next];
-        const ScreenTriangle& t = frame.triangles[ti];
+        const ScreenTriangle t = frame.triangle(ti);
         const Material& material = frame.draws[t.draw].material;
         const bool masked = material.alpha_mode == AlphaMode::mask;
         covered += cover_samples(t, vis, [&](double sx, double sy, std::size_t k, double z) {
@@ -72,7 +84,7 @@ std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles
     b.found.clear();
     for (; next < list.size(); ++next) {
         const std::uint32_t ti = list[next];
-        covered += cover_samples(frame.triangles[ti], vis, [&](double, double, std::size_t k, double z) {
+        covered += cover_samples(frame.triangle(ti), vis, [&](double, double, std::size_t k, double z) {
             if (z < b.depth[k]) b.found.push_back({std::uint32_t(k), Fragment{ti, z}});
         });
     }

@@ -9,6 +9,7 @@ add_executable(shade_tests
   colour_test.cpp
   compare_test.cpp
   config_test.cpp
+  coverage_simd_test.cpp
   extremes_test.cpp
   fog_test.cpp
   gltf_integers_test.cpp

@@ -144,13 +144,22 @@ TEST(Raster, ClippingAgainstNearPlaneKeepsTheVisiblePart) {
     for (const ClipVertex& v : poly) EXPECT_GE(v.clip.z + v.clip.w, -1e-6f);
 }
 
+/// What binning reads of a triangle: its bounds.
+std::vector<TriangleRecord> bounds_of(const std::vector<ScreenTriangle>& tris) {
+    std::vector<TriangleRecord> out(tris.size());
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+        out[i].min_x = tris[i].min_x, out[i].min_y = tris[i].min_y, out[i].max_x = tris[i].max_x, out[i].max_y = tris[i].max_y;
+    }
+    return out;
+}
+
 TEST(Raster, BinningKeepsSubmissionOrder) {
     std::vector<ScreenTriangle> tris(3);
     for (std::uint32_t i = 0; i < 3; ++i) {
         ASSERT_TRUE(setup_triangle(at_pixel(1, 1, 200, 100, 0), at_pixel(190, 1, 200, 100, 1), at_pixel(1, 90, 200, 100, 2), 200, 100,
                                    CullMode::none, i, i, tris[i]));
     }
-    const TileBins bins = bin_triangles(tris, 200, 100);
+    const TileBins bins = bin_triangles(bounds_of(tris), 200, 100);
     EXPECT_EQ(bins.tiles_x, 4);
     EXPECT_EQ(bins.tiles_y, 2);
     EXPECT_EQ(bins.triangles[0], (std::vector<std::uint32_t>{0, 1, 2}));
@@ -164,7 +173,8 @@ TEST(Raster, ParallelBinningGivesTheSameListsAsSerial) {
         ASSERT_TRUE(setup_triangle(at_pixel(x, y, 200, 100, 0), at_pixel(std::min(199, x + size), y, 200, 100, 1),
                                    at_pixel(x, std::min(99, y + size / 2 + 1), 200, 100, 2), 200, 100, CullMode::none, i, i, tris[i]));
     }
-    const TileBins one = bin_triangles(tris, 200, 100, 1), two = bin_triangles(tris, 200, 100, 2), seven = bin_triangles(tris, 200, 100, 7);
+    const std::vector<TriangleRecord> records = bounds_of(tris);
+    const TileBins one = bin_triangles(records, 200, 100, 1), two = bin_triangles(records, 200, 100, 2), seven = bin_triangles(records, 200, 100, 7);
     EXPECT_EQ(one.triangles, two.triangles);
     EXPECT_EQ(one.triangles, seven.triangles);
     for (const auto& list : one.triangles) EXPECT_TRUE(std::is_sorted(list.begin(), list.end()));

@@ -17,23 +17,26 @@ struct QuadFrame {
     Primitive primitive;  // no vertex colours
     std::vector<std::uint32_t> list;
 
-    QuadFrame() {
-        frame.plan = &plan;
-        frame.varyings.resize(4);
-    }
-    /// Pixels [x0, x1) × [y0, y1) at NDC depth z, with `material`; returns its two triangles' indices.
+    QuadFrame() { frame.plan = &plan; }
+    /// Pixels [x0, x1) × [y0, y1) at NDC depth z, with `material`: four vertices of its
+    /// own and two triangles.
     void add(double x0, double y0, double x1, double y1, double z, const Material& material) {
         Draw d;
         d.primitive = &primitive;
         d.material = material;
         frame.draws.push_back(d);
-        auto at = [&](double x, double y, std::uint32_t id) {
-            return ClipVertex{glm::dvec4(x / size * 2.0 - 1.0, 1.0 - y / size * 2.0, z, 1.0), id};
-        };
+        const auto first = std::uint32_t(frame.screen.size());
+        frame.varyings.resize(first + 4);
+        frame.screen.resize(first + 4);
+        const double corners[4][2] = {{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}};
+        for (std::uint32_t k = 0; k < 4; ++k) {
+            const glm::dvec4 clip(corners[k][0] / size * 2.0 - 1.0, 1.0 - corners[k][1] / size * 2.0, z, 1.0);
+            EXPECT_TRUE(project_vertex(clip, size, size, frame.screen[first + k]));
+        }
         const std::uint32_t draw = std::uint32_t(frame.draws.size() - 1);
-        for (const auto& [a, b, c] : {std::array{at(x0, y0, 0), at(x0, y1, 1), at(x1, y1, 2)}, std::array{at(x0, y0, 0), at(x1, y1, 2), at(x1, y0, 3)}}) {
-            ScreenTriangle t;
-            EXPECT_TRUE(setup_triangle(a, b, c, size, size, CullMode::none, draw, 0, t));
+        for (const auto& [a, b, c] : {std::array{first, first + 1, first + 2}, std::array{first, first + 2, first + 3}}) {
+            TriangleRecord t;
+            EXPECT_TRUE(setup_record({&frame.screen[a], &frame.screen[b], &frame.screen[c]}, {a, b, c}, size, size, CullMode::none, draw, 0, t));
             list.push_back(std::uint32_t(frame.triangles.size()));
             frame.triangles.push_back(t);
         }
