@@ -16,6 +16,7 @@
 #include "core/render.h"
 #include "core/scene.h"
 #include "core/shading.h"
+#include "core/uninitialized.h"
 
 namespace shade {
 
@@ -80,10 +81,10 @@ struct Frame {
     std::vector<Varyings> varyings;
     std::vector<VertexLight> lights;  ///< one per varyings entry when a draw is lit per vertex, else empty
     std::vector<MapVaryings> maps;    ///< one per varyings entry when a draw is mapped, else empty
-    std::vector<glm::dvec4> clip;
+    UninitializedVector<glm::dvec4> clip;  ///< written whole by the vertex stage
     /// Per varyings entry: the vertex projected once (valid where it was inside every
     /// clip plane), which the triangles index.
-    std::vector<ScreenVertex> screen;
+    UninitializedVector<ScreenVertex> screen;
     std::vector<Face> faces;
     std::vector<TriangleRecord> triangles;
 

@@ -6,15 +6,20 @@
 
 #include <glm/glm.hpp>
 
+#include "core/uninitialized.h"
+
 namespace shade {
 
 struct Image {
     int width = 0, height = 0;
-    std::vector<glm::vec4> pixels;  ///< row-major, row 0 at the top
+    UninitializedVector<glm::vec4> pixels;  ///< row-major, row 0 at the top
 
     Image() = default;
     Image(int w, int h, glm::vec4 fill = glm::vec4(0.0f))
         : width(w), height(h), pixels(std::size_t(w) * std::size_t(h), fill) {}
+    /// Pixels left unwritten, for a caller that writes every one (the renderer's tiles).
+    struct Unwritten {};
+    Image(int w, int h, Unwritten) : width(w), height(h), pixels(std::size_t(w) * std::size_t(h)) {}
 
     glm::vec4& at(int x, int y) { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
     const glm::vec4& at(int x, int y) const { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 #include "core/image.h"
@@ -28,17 +27,14 @@ struct NonFiniteCount {
 inline constexpr float nan_replacement = 0.0f;
 inline constexpr float inf_replacement = std::numeric_limits<float>::max();
 
+/// Whether any of the values is Inf or NaN: the first pass, which only looks, in SIMD
+/// lanes (core/shade_simd.cpp): values are almost always all finite, and then nothing
+/// more is done.
+bool any_non_finite(const float* values, std::size_t count);
+
 inline NonFiniteCount replace_non_finite(float* values, std::size_t count) {
-    // A first pass that only looks, without branches (it vectorises): values are
-    // almost always all finite, and then nothing more is done.
-    std::uint32_t any = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-        std::uint32_t bits;
-        std::memcpy(&bits, &values[i], sizeof bits);
-        any |= std::uint32_t((bits & 0x7f800000u) == 0x7f800000u);  // exponent all ones: Inf or NaN
-    }
     NonFiniteCount n;
-    if (!any) return n;
+    if (!any_non_finite(values, count)) return n;
     for (std::size_t i = 0; i < count; ++i) {
         float& v = values[i];
         if (std::isfinite(v)) continue;

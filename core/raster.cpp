@@ -8,14 +8,6 @@
 namespace shade {
 namespace {
 
-// Snapped coordinates stay within ±2^17 pixels, so edge products stay below 2^51:
-// exact in int64 and in the doubles the weights are computed in.
-constexpr double max_pixel_coordinate = 131072.0;
-
-/// std::llround (half away from zero) without the libm call: exact here, since
-/// |x| ≤ 2^25 leaves x ± 0.5 exactly representable, and truncation then rounds.
-std::int64_t round_to_int(double x) { return static_cast<std::int64_t>(x + std::copysign(0.5, x)); }
-
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
     const std::int64_t q = a / b;
     return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
@@ -35,27 +27,6 @@ ClipPlanes make_clip_planes(int width, int height) {
                 glm::dvec4(0, 1, 0, gy)};  //             y ≥ −gy·w
     p.count = 6;
     return p;
-}
-
-std::uint8_t outcode(const glm::dvec4& clip, const ClipPlanes& planes) {
-    std::uint8_t code = 0;
-    for (int p = 0; p < planes.count; ++p) {
-        if (!(glm::dot(planes.planes[std::size_t(p)], clip) >= 0.0)) code |= std::uint8_t(1u << p);  // NaN counts as outside
-    }
-    if (!std::isfinite(clip.x + clip.y + clip.z + clip.w) || !(clip.w > 0.0)) code |= outcode_unprojectable;
-    return code;
-}
-
-bool project_vertex(const glm::dvec4& p, int width, int height, ScreenVertex& out) {
-    if (!std::isfinite(p.x + p.y + p.z + p.w) || !(p.w > 0.0)) return false;  // NaN/Inf input, or not clipped
-    const double inv_w = 1.0 / p.w;
-    out.inv_w = inv_w;
-    out.fx = (p.x * inv_w * 0.5 + 0.5) * width;
-    out.fy = (0.5 - p.y * inv_w * 0.5) * height;  // y down
-    out.x = std::int32_t(round_to_int(std::clamp(out.fx, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one));
-    out.y = std::int32_t(round_to_int(std::clamp(out.fy, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one));
-    out.z = std::clamp(p.z * inv_w * 0.5 + 0.5, 0.0, 1.0);
-    return true;
 }
 
 namespace {

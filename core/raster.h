@@ -6,7 +6,9 @@
 // perspective-correct weights it returns.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -66,21 +68,49 @@ std::vector<ClipVertex> clip_triangle(const std::array<ClipVertex, 3>& tri, cons
 /// A vertex projected to the screen once, in the vertex stage: every triangle that
 /// shares it reads it instead of projecting it again. Meaningful only for a vertex
 /// inside every clip plane (outcode 0).
+/// Trivial (no initialisers): the frame's array of them is allocated unwritten.
 struct ScreenVertex {
-    double fx = 0.0, fy = 0.0;  ///< in pixels, y down, unsnapped: interpolation weights come from these
-    double z = 0.0;             ///< window depth in [0, 1], in double (see ClipVertex)
-    double inv_w = 0.0;         ///< 1/w_clip, for perspective correction
-    std::int32_t x = 0, y = 0;  ///< snapped, fixed point with subpixel_bits fraction (|x| ≤ 2^25)
+    double fx, fy;    ///< in pixels, y down, unsnapped: interpolation weights come from these
+    double z;         ///< window depth in [0, 1], in double (see ClipVertex)
+    double inv_w;     ///< 1/w_clip, for perspective correction
+    std::int32_t x, y;  ///< snapped, fixed point with subpixel_bits fraction (|x| ≤ 2^25)
 };
+
+/// Snapped coordinates stay within ±2^17 pixels, so edge products stay below 2^51:
+/// exact in int64 and in the doubles the weights are computed in.
+inline constexpr double max_pixel_coordinate = 131072.0;
+
+/// std::llround (half away from zero) without the libm call: exact here, since
+/// |x| ≤ 2^25 leaves x ± 0.5 exactly representable, and truncation then rounds.
+inline std::int64_t round_to_int(double x) { return static_cast<std::int64_t>(x + std::copysign(0.5, x)); }
+
+inline constexpr std::uint8_t outcode_unprojectable = 0x80;
 
 /// The planes a clip-space position is outside of, a bit each (NaN counts as outside
 /// every one), and bit 7 when it cannot be projected (w ≤ 0 or not finite): 0 means
-/// the vertex is inside and its ScreenVertex is valid.
-std::uint8_t outcode(const glm::dvec4& clip, const ClipPlanes& planes);
-inline constexpr std::uint8_t outcode_unprojectable = 0x80;
+/// the vertex is inside and its ScreenVertex is valid. Inline: the vertex stage calls
+/// it (and project_vertex) once per vertex.
+inline std::uint8_t outcode(const glm::dvec4& clip, const ClipPlanes& planes) {
+    std::uint8_t code = 0;
+    for (int p = 0; p < planes.count; ++p) {
+        if (!(glm::dot(planes.planes[std::size_t(p)], clip) >= 0.0)) code |= std::uint8_t(1u << p);  // NaN counts as outside
+    }
+    if (!std::isfinite(clip.x + clip.y + clip.z + clip.w) || !(clip.w > 0.0)) code |= outcode_unprojectable;
+    return code;
+}
 
 /// Projects and snaps one clip-space position; false when it cannot be (w ≤ 0, NaN/Inf).
-bool project_vertex(const glm::dvec4& clip, int width, int height, ScreenVertex& out);
+inline bool project_vertex(const glm::dvec4& p, int width, int height, ScreenVertex& out) {
+    if (!std::isfinite(p.x + p.y + p.z + p.w) || !(p.w > 0.0)) return false;  // NaN/Inf input, or not clipped
+    const double inv_w = 1.0 / p.w;
+    out.inv_w = inv_w;
+    out.fx = (p.x * inv_w * 0.5 + 0.5) * width;
+    out.fy = (0.5 - p.y * inv_w * 0.5) * height;  // y down
+    out.x = std::int32_t(round_to_int(std::clamp(out.fx, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one));
+    out.y = std::int32_t(round_to_int(std::clamp(out.fy, -max_pixel_coordinate, max_pixel_coordinate) * subpixel_one));
+    out.z = std::clamp(p.z * inv_w * 0.5 + 0.5, 0.0, 1.0);
+    return true;
+}
 
 /// What set-up keeps of a triangle (40 bytes, against 200 for ScreenTriangle): its
 /// vertices' indices into the frame's ScreenVertex and attribute arrays, ordered so

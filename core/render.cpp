@@ -75,7 +75,7 @@ public:
     RenderResult run() {
         const auto start = Clock::now();
         RenderResult result;
-        result.beauty = Image(plan_.width, plan_.height, plan_.background);
+        result.beauty = Image(plan_.width, plan_.height, Image::Unwritten{});  // each tile writes its background
 
         auto t = Clock::now();
         make_draws();
@@ -469,6 +469,8 @@ private:
             vis.sample_offsets = offsets.data();
             thread_local TileBuffers buffers;
             auto t0 = Clock::now();
+            // The kernels write covered pixels only: the rest hold the background.
+            for (int y = vis.y0; y <= vis.y1; ++y) std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
             const std::uint64_t covered =
                 tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
             auto t1 = Clock::now();
@@ -504,7 +506,7 @@ private:
     Frame frame_;
     glm::dmat4 clip_from_world_{1.0};
     ClipPlanes planes_;
-    std::vector<std::uint8_t> outcodes_;  ///< per source vertex (see outcode)
+    UninitializedVector<std::uint8_t> outcodes_;  ///< per source vertex (see outcode), written whole by the vertex stage
     std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
     std::uint32_t first_transparent_ = 0;

@@ -55,20 +55,27 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 /// Adds triangle `owner` to the tile's table: screen_weights' edge functions e_i as
 /// planes, times 1/w_i (so that q_i / Σ q are the perspective-correct weights; the
 /// area cancels), moved to the tile's corner (x0, y0) so float keeps their precision.
+/// Read from the record and its vertices (what expand_triangle would give).
 std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
-    const ScreenTriangle t = frame.triangle(std::size_t(owner));
+    const TriangleRecord& t = frame.triangles[std::size_t(owner)];
+    const ScreenVertex* v[3] = {&frame.screen[t.vertices[0]], &frame.screen[t.vertices[1]], &frame.screen[t.vertices[2]]};
+    double fx[3], fy[3];
+    for (int i = 0; i < 3; ++i) {
+        fx[i] = t.snapped_weights ? double(v[i]->x) / double(subpixel_one) : v[i]->fx;
+        fy[i] = t.snapped_weights ? double(v[i]->y) / double(subpixel_one) : v[i]->fy;
+    }
     double a[3], b[3], c[3];
     glm::vec3 world[3], normal[3];
     const bool flip = !t.front_facing && frame.draws[t.draw].two_sided;
     for (int i = 0; i < 3; ++i) {
-        const std::size_t k = std::size_t(i), from = std::size_t((i + 1) % 3), to = std::size_t((i + 2) % 3);
-        const double dx = t.fx[to] - t.fx[from], dy = t.fy[to] - t.fy[from];
-        a[i] = -dy * t.inv_w[k];
-        b[i] = dx * t.inv_w[k];
-        c[i] = (dy * (t.fx[from] - x0) - dx * (t.fy[from] - y0)) * t.inv_w[k];
-        const Varyings& v = frame.varyings[t.attributes[k]];
-        world[i] = v.world;
-        normal[i] = flip ? -v.normal : v.normal;
+        const int from = (i + 1) % 3, to = (i + 2) % 3;
+        const double dx = fx[to] - fx[from], dy = fy[to] - fy[from];
+        a[i] = -dy * v[i]->inv_w;
+        b[i] = dx * v[i]->inv_w;
+        c[i] = (dy * (fx[from] - x0) - dx * (fy[from] - y0)) * v[i]->inv_w;
+        const Varyings& vary = frame.varyings[t.vertices[std::size_t(i)]];
+        world[i] = vary.world;
+        normal[i] = flip ? -vary.normal : vary.normal;
     }
     return work.triangles.push(a, b, c, world, normal, material_slot(work, frame, t.draw));
 }

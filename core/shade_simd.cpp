@@ -188,6 +188,22 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
     }
 }
 
+bool AnyNonFinite(const float* values, std::size_t count) {
+    const D d;
+    const hn::RebindToUnsigned<D> du;
+    const auto exponent = hn::Set(du, 0x7f800000u);
+    auto any = hn::Zero(du);
+    std::size_t i = 0;
+    // An exponent of all ones is Inf or NaN: (bits & exponent) + one exponent step
+    // carries into the sign bit exactly then.
+    for (; i + hn::Lanes(d) <= count; i += hn::Lanes(d)) {
+        any = hn::Or(any, hn::Add(hn::And(hn::BitCast(du, hn::LoadU(d, values + i)), exponent), hn::Set(du, 0x00800000u)));
+    }
+    bool tail = false;
+    for (; i < count; ++i) tail |= !std::isfinite(values[i]);
+    return tail || !hn::AllFalse(du, hn::Ne(hn::And(any, hn::Set(du, 0x80000000u)), hn::Zero(du)));
+}
+
 void PowArrays(const float* x, const float* e, float* out, std::size_t count) {
     const D d;
     for (std::size_t i = 0; i < count; i += hn::Lanes(d)) hn::StoreU(power(d, hn::LoadU(d, x + i), hn::LoadU(d, e + i)), d, out + i);
@@ -203,6 +219,9 @@ namespace shade {
 HWY_EXPORT(ShadePoints);
 HWY_EXPORT(ShadeSamples);
 HWY_EXPORT(PowArrays);
+HWY_EXPORT(AnyNonFinite);
+
+bool any_non_finite(const float* values, std::size_t count) { return HWY_DYNAMIC_DISPATCH(AnyNonFinite)(values, count); }
 
 void simd_pow(const float* x, const float* e, float* out, std::size_t count) { HWY_DYNAMIC_DISPATCH(PowArrays)(x, e, out, count); }
 

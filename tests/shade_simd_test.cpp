@@ -5,9 +5,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
+
+#include "core/non_finite.h"
 
 namespace shade {
 namespace {
@@ -141,6 +145,41 @@ TEST(ShadeSimd, GlCompatClampsEachChannelAtOne) {
         clamped += r[i] == 1.0f;
     }
     EXPECT_GT(clamped, 100);
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(NonFinite, EveryTargetFindsAnInfOrNaNAtAnyPlaceAndLengthAndNothingElse) {
+    const float bad[] = {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                         std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::quiet_NaN()};
+    const float fine[] = {0.0f, -0.0f, std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
+                          std::numeric_limits<float>::denorm_min(), 1.0f};
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (std::size_t length = 0; length <= 40; ++length) {
+            std::vector<float> values(length);
+            for (std::size_t i = 0; i < length; ++i) values[i] = fine[i % std::size(fine)];
+            EXPECT_FALSE(any_non_finite(values.data(), length)) << simd_target_name(target) << " length " << length;
+            for (std::size_t at = 0; at < length; ++at) {
+                for (float b : bad) {
+                    const float keep = values[at];
+                    values[at] = b;
+                    EXPECT_TRUE(any_non_finite(values.data(), length)) << simd_target_name(target) << " length " << length << " at " << at;
+                    values[at] = keep;
+                }
+            }
+        }
+        std::vector<float> image = {1.0f, std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::infinity(), 2.0f};
+        const NonFiniteCount n = replace_non_finite(image.data(), image.size());
+        EXPECT_EQ(n.nan, 1u);
+        EXPECT_EQ(n.inf, 1u);
+        EXPECT_EQ(image, (std::vector<float>{1.0f, nan_replacement, -inf_replacement, 2.0f}));
+    }
+    use_simd_target(0);
 }
 
 }  // namespace
