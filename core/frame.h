@@ -138,6 +138,9 @@ using TileShader = void (*)(const Frame& frame, const TileVisibility& tile, Imag
 struct PixelKernel {
     TileShader shade = nullptr;
     std::string name;  ///< the variant, e.g. "phong_blinn_local_tex", "generic_double" or "simd_phong_blinn_local"
+    /// The kernel writes the background itself wherever no surface is seen; otherwise
+    /// the tile is filled with it first and the kernel writes covered pixels only.
+    bool writes_every_pixel = false;
 };
 
 /// The SIMD kernel (core/render_simd.cpp) when the frame's features allow it.

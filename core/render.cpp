@@ -469,8 +469,9 @@ private:
             vis.sample_offsets = offsets.data();
             thread_local TileBuffers buffers;
             auto t0 = Clock::now();
-            // The kernels write covered pixels only: the rest hold the background.
-            for (int y = vis.y0; y <= vis.y1; ++y) std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
+            if (!kernel.writes_every_pixel) {  // the kernel writes covered pixels only: the rest hold the background
+                for (int y = vis.y0; y <= vis.y1; ++y) std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
+            }
             const std::uint64_t covered =
                 tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
             auto t1 = Clock::now();

@@ -136,7 +136,11 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
     }
     for (std::int32_t t : work.seen) work.slot_of_triangle[std::size_t(t)] = -1;
     work.seen.clear();
-    if (count == 0) return;
+    const glm::vec4 background = plan.background;
+    if (count == 0) {
+        for (int dy = 0; dy < height; ++dy) std::fill_n(&image.at(tile.x0, tile.y0 + dy), width, background);
+        return;
+    }
     samples.count = count;
     for (std::size_t k = count; k % simd_max_lanes != 0; ++k) {  // padding: copies of the last sample
         samples.x[k] = samples.x[count - 1], samples.y[k] = samples.y[count - 1], samples.triangle[k] = samples.triangle[count - 1];
@@ -147,7 +151,21 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
 
     auto pixel = [&](std::uint16_t p) -> glm::vec4& { return image.at(tile.x0 + p % tile_size, tile.y0 + p / tile_size); };
     if (tile.samples == 1) {
-        for (std::size_t k = 0; k < count; ++k) pixel(work.pixel_of[k]) = glm::vec4(work.r[k], work.g[k], work.b[k], 1.0f);
+        // Row by row, in the order the samples were collected: each pixel written once,
+        // with its colour or the background.
+        std::size_t k = 0;
+        for (int dy = 0; dy < height; ++dy) {
+            const std::int32_t* row = tile.owner + std::size_t(dy * tile_size);
+            glm::vec4* out = &image.at(tile.x0, tile.y0 + dy);
+            for (int dx = 0; dx < width; ++dx) {
+                if (row[dx] < 0) {
+                    out[dx] = background;
+                } else {
+                    out[dx] = glm::vec4(work.r[k], work.g[k], work.b[k], 1.0f);
+                    ++k;
+                }
+            }
+        }
         return;
     }
     // The resolve, in linear light: covered samples, and the background for the rest.
@@ -161,7 +179,10 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
     for (int dy = 0; dy < height; ++dy) {
         for (int dx = 0; dx < width; ++dx) {
             const auto p = std::uint16_t(dy * tile_size + dx);
-            if (work.covered[p] == 0) continue;  // the image already holds the background
+            if (work.covered[p] == 0) {
+                pixel(p) = background;
+                continue;
+            }
             const float uncovered = float(tile.samples - work.covered[p]);
             const glm::vec3 rgb = (work.sum[p] + uncovered * glm::vec3(plan.background)) * inv_samples;
             pixel(p) = glm::vec4(rgb, (float(work.covered[p]) + uncovered * plan.background.a) * inv_samples);
@@ -184,7 +205,7 @@ std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
     std::string name = std::string("simd_phong_") + model_names[int(model)];
     if (model != SpecularModel::none) name += plan.params.local_viewer ? "_local" : "_infinite";
-    return PixelKernel{&shade_tile_simd, name};
+    return PixelKernel{&shade_tile_simd, name, true};
 }
 
 }  // namespace shade

@@ -125,7 +125,13 @@ HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::
                            hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
         v = normalize_or(d, to_eye, n);
     }
-    const V shininess = hn::GatherIndex(d, materials.shininess.data(), index);
+    // One material (a tile of one draw, the common case) is broadcast, not gathered:
+    // gathers are most of this function's cost.
+    const bool one_material = materials.size() == 1;
+    const auto material = [&](const std::vector<float>& field) {
+        return one_material ? hn::Set(d, field[0]) : hn::GatherIndex(d, field.data(), index);
+    };
+    const V shininess = material(materials.shininess);
     V exponent = shininess, normalization = hn::Set(d, 1.0f);
     if (lighting.specular == SpecularModel::blinn_matched) exponent = hn::Mul(shininess, hn::Set(d, 4.0f));
     if (lighting.specular == SpecularModel::blinn_normalized) {
@@ -135,10 +141,10 @@ HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::
     for (int c = 0; c < 3; ++c) acc.ambient[c] = acc.diffuse[c] = acc.specular[c] = hn::Zero(d);
     for (const SimdLight& light : lighting.lights) add_light(d, light, lighting, p, n, v, exponent, normalization, acc);
     for (int c = 0; c < 3; ++c) {
-        const V ambient = hn::GatherIndex(d, materials.ambient[c].data(), index);
-        const V diffuse = hn::GatherIndex(d, materials.diffuse[c].data(), index);
-        const V specular = hn::GatherIndex(d, materials.specular[c].data(), index);
-        V colour = hn::GatherIndex(d, materials.emission[c].data(), index);
+        const V ambient = material(materials.ambient[c]);
+        const V diffuse = material(materials.diffuse[c]);
+        const V specular = material(materials.specular[c]);
+        V colour = material(materials.emission[c]);
         colour = hn::MulAdd(hn::Add(hn::Set(d, lighting.global_ambient[c]), acc.ambient[c]), ambient, colour);
         colour = hn::MulAdd(acc.diffuse[c], diffuse, colour);
         colour = hn::MulAdd(acc.specular[c], specular, colour);
@@ -184,7 +190,8 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
             n.y = hn::MulAdd(q[k], gather(triangles.normal[k][1], t), n.y);
             n.z = hn::MulAdd(q[k], gather(triangles.normal[k][2], t), n.z);
         }
-        shade_lanes(d, p, n, hn::GatherIndex(di, triangles.material.data(), t), materials, lighting, out, i);
+        const auto material = materials.size() == 1 ? hn::Zero(di) : hn::GatherIndex(di, triangles.material.data(), t);
+        shade_lanes(d, p, n, material, materials, lighting, out, i);
     }
 }
 
