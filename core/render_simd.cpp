@@ -111,25 +111,47 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
     if (work.slot_of_triangle.size() != frame.triangles.size()) work.slot_of_triangle.assign(frame.triangles.size(), -1);
     std::size_t count = 0;
     std::int32_t last_owner = -1, last_slot = -1;  // neighbouring samples mostly see one triangle
+    // Plain pointers: `work` is thread_local, and through it every store would
+    // re-read the thread's base.
+    float* const xs = samples.x.data();
+    float* const ys = samples.y.data();
+    std::int32_t* const slots = samples.triangle.data();
+    std::uint16_t* const pixels = work.pixel_of.data();
+    std::int32_t* const slot_of = work.slot_of_triangle.data();
+    const auto slot_for = [&](std::int32_t owner) {
+        if (owner != last_owner) {
+            last_owner = owner;
+            std::int32_t& slot = slot_of[std::size_t(owner)];
+            if (slot < 0) {
+                slot = add_triangle(work, frame, owner, tile.x0, tile.y0);
+                work.seen.push_back(owner);
+            }
+            last_slot = slot;
+        }
+        return last_slot;
+    };
     for (int dy = 0; dy < height; ++dy) {
         const std::int32_t* row = tile.owner + std::size_t(dy * tile_size * tile.samples);
+        if (tile.samples == 1) {
+            for (int dx = 0; dx < width; ++dx) {
+                const std::int32_t owner = row[dx];
+                if (owner < 0) continue;
+                xs[count] = float(dx) + 0.5f;
+                ys[count] = float(dy) + 0.5f;
+                slots[count] = slot_for(owner);
+                pixels[count] = std::uint16_t(dy * tile_size + dx);
+                ++count;
+            }
+            continue;
+        }
         for (int dx = 0; dx < width; ++dx) {
             for (int s = 0; s < tile.samples; ++s) {
                 const std::int32_t owner = row[dx * tile.samples + s];
                 if (owner < 0) continue;
-                if (owner != last_owner) {
-                    last_owner = owner;
-                    std::int32_t& slot = work.slot_of_triangle[std::size_t(owner)];
-                    if (slot < 0) {
-                        slot = add_triangle(work, frame, owner, tile.x0, tile.y0);
-                        work.seen.push_back(owner);
-                    }
-                    last_slot = slot;
-                }
-                samples.x[count] = float(dx) + offset_x[s];
-                samples.y[count] = float(dy) + offset_y[s];
-                samples.triangle[count] = last_slot;
-                work.pixel_of[count] = std::uint16_t(dy * tile_size + dx);
+                xs[count] = float(dx) + offset_x[s];
+                ys[count] = float(dy) + offset_y[s];
+                slots[count] = slot_for(owner);
+                pixels[count] = std::uint16_t(dy * tile_size + dx);
                 ++count;
             }
         }
@@ -157,11 +179,12 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
         for (int dy = 0; dy < height; ++dy) {
             const std::int32_t* row = tile.owner + std::size_t(dy * tile_size);
             glm::vec4* out = &image.at(tile.x0, tile.y0 + dy);
+            const float *r = work.r.data(), *g = work.g.data(), *b = work.b.data();
             for (int dx = 0; dx < width; ++dx) {
                 if (row[dx] < 0) {
                     out[dx] = background;
                 } else {
-                    out[dx] = glm::vec4(work.r[k], work.g[k], work.b[k], 1.0f);
+                    out[dx] = glm::vec4(r[k], g[k], b[k], 1.0f);
                     ++k;
                 }
             }
