@@ -132,16 +132,10 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
     };
     for (int dy = 0; dy < height; ++dy) {
         const std::int32_t* row = tile.owner + std::size_t(dy * tile_size * tile.samples);
-        if (tile.samples == 1) {
-            for (int dx = 0; dx < width; ++dx) {
-                const std::int32_t owner = row[dx];
-                if (owner < 0) continue;
-                xs[count] = float(dx) + 0.5f;
-                ys[count] = float(dy) + 0.5f;
-                slots[count] = slot_for(owner);
-                pixels[count] = std::uint16_t(dy * tile_size + dx);
-                ++count;
-            }
+        if (tile.samples == 1) {  // compacted in SIMD lanes; pixel_of is not needed (pixels are written in row order)
+            const std::size_t first = count;
+            count += collect_visible(row, width, float(dy) + 0.5f, xs + count, ys + count, slots + count);
+            for (std::size_t k = first; k < count; ++k) slots[k] = slot_for(slots[k]);
             continue;
         }
         for (int dx = 0; dx < width; ++dx) {

@@ -195,6 +195,23 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
     }
 }
 
+std::size_t CollectVisible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids) {
+    const hn::ScalableTag<std::int32_t> di;
+    const hn::Rebind<float, decltype(di)> df;
+    const int lanes = int(hn::Lanes(di));
+    std::size_t count = 0;
+    for (int x = 0; x < width; x += lanes) {
+        const auto owner = hn::LoadU(di, owners + x);
+        const auto seen = hn::And(hn::Gt(owner, hn::Set(di, -1)), hn::FirstN(di, std::size_t(width - x)));
+        if (hn::AllFalse(di, seen)) continue;
+        hn::CompressStore(owner, seen, di, ids + count);
+        hn::CompressStore(hn::Add(hn::Iota(df, float(x)), hn::Set(df, 0.5f)), hn::RebindMask(df, seen), df, xs + count);
+        hn::StoreU(hn::Set(df, y), df, ys + count);
+        count += hn::CountTrue(di, seen);
+    }
+    return count;
+}
+
 bool AnyNonFinite(const float* values, std::size_t count) {
     const D d;
     const hn::RebindToUnsigned<D> du;
@@ -227,6 +244,11 @@ HWY_EXPORT(ShadePoints);
 HWY_EXPORT(ShadeSamples);
 HWY_EXPORT(PowArrays);
 HWY_EXPORT(AnyNonFinite);
+HWY_EXPORT(CollectVisible);
+
+std::size_t collect_visible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids) {
+    return HWY_DYNAMIC_DISPATCH(CollectVisible)(owners, width, y, xs, ys, ids);
+}
 
 bool any_non_finite(const float* values, std::size_t count) { return HWY_DYNAMIC_DISPATCH(AnyNonFinite)(values, count); }
 

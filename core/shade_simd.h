@@ -91,6 +91,13 @@ void shade_points(const SimdPoints& points, const SimdMaterials& materials, cons
 void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,
                    float* r, float* g, float* b);
 
+/// The visible samples of one row of a tile at one sample per pixel: for each
+/// owners[x] ≥ 0 (x < width), in order, its owner to ids, x + 0.5 to xs and y to ys.
+/// Each output must have room for width + simd_max_lanes entries past what it holds
+/// (whole vectors are stored), and owners for whole vectors past width. Returns how
+/// many.
+std::size_t collect_visible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids);
+
 /// shade_points with the scalar reference of core/shading.h, point by point (tests).
 void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g,
                          float* b);

@@ -184,3 +184,34 @@ TEST(NonFinite, EveryTargetFindsAnInfOrNaNAtAnyPlaceAndLengthAndNothingElse) {
 
 }  // namespace
 }  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(ShadeSimd, CollectVisibleKeepsEachSeenSampleInOrderOnEveryTarget) {
+    std::mt19937 rng(3);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (int width : {1, 5, 16, 17, 63, 64}) {
+            std::vector<std::int32_t> owners(64 + simd_max_lanes, -1);
+            for (int x = 0; x < 64; ++x) owners[std::size_t(x)] = rng() % 3 == 0 ? -1 : std::int32_t(rng() % 1000);
+            std::vector<float> xs(64 + simd_max_lanes), ys(64 + simd_max_lanes);
+            std::vector<std::int32_t> ids(64 + simd_max_lanes);
+            const std::size_t n = collect_visible(owners.data(), width, 7.5f, xs.data(), ys.data(), ids.data());
+            std::size_t k = 0;
+            for (int x = 0; x < width; ++x) {
+                if (owners[std::size_t(x)] < 0) continue;
+                ASSERT_LT(k, n);
+                EXPECT_EQ(ids[k], owners[std::size_t(x)]) << simd_target_name(target);
+                EXPECT_EQ(xs[k], float(x) + 0.5f) << simd_target_name(target);
+                EXPECT_EQ(ys[k], 7.5f) << simd_target_name(target);
+                ++k;
+            }
+            EXPECT_EQ(n, k) << simd_target_name(target) << " width " << width;
+        }
+    }
+    use_simd_target(0);
+}
+
+}  // namespace
+}  // namespace shade
