@@ -170,25 +170,42 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
     const D d;
     const hn::RebindToSigned<D> di;
     float* const out[3] = {out_r, out_g, out_b};
-    auto gather = [&](const std::vector<float>& field, hn::Vec<hn::RebindToSigned<D>> index) {
-        return hn::GatherIndex(d, field.data(), index);
-    };
+    alignas(64) std::int32_t ids[simd_max_lanes];
     for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
         const auto t = hn::LoadU(di, &samples.triangle[i]);
+        // The lanes' triangle data, one triangle at a time: neighbouring samples mostly
+        // see a few triangles, and a broadcast and a blend per field and triangle cost
+        // far less than a gather per field (gathers were most of this function's time).
+        V a[3], b[3], c[3], world[3][3], normal[3][3];
+        hn::Store(t, di, ids);
+        auto remaining = hn::FirstN(d, hn::Lanes(d));
+        for (intptr_t lane; (lane = hn::FindFirstTrue(d, remaining)) >= 0;) {
+            const std::size_t id = std::size_t(ids[lane]);
+            const auto mine = hn::RebindMask(d, hn::Eq(t, hn::Set(di, ids[lane])));
+            const bool first = lane == 0;  // every lane starts with the first lane's triangle
+            const auto take = [&](V& v, const std::vector<float>& field) {
+                v = first ? hn::Set(d, field[id]) : hn::IfThenElse(mine, hn::Set(d, field[id]), v);
+            };
+            for (int k = 0; k < 3; ++k) {
+                take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
+                for (int j = 0; j < 3; ++j) take(world[k][j], triangles.world[k][j]), take(normal[k][j], triangles.normal[k][j]);
+            }
+            remaining = hn::AndNot(mine, remaining);
+        }
         const V x = hn::LoadU(d, &samples.x[i]), y = hn::LoadU(d, &samples.y[i]);
         // Perspective-correct weights q_k / Σ q, q_k a plane in the tile's own coordinates.
         V q[3];
-        for (int k = 0; k < 3; ++k) q[k] = hn::MulAdd(gather(triangles.a[k], t), x, hn::MulAdd(gather(triangles.b[k], t), y, gather(triangles.c[k], t)));
+        for (int k = 0; k < 3; ++k) q[k] = hn::MulAdd(a[k], x, hn::MulAdd(b[k], y, c[k]));
         const V inv = hn::Div(hn::Set(d, 1.0f), hn::Add(q[0], hn::Add(q[1], q[2])));
         for (V& qk : q) qk = hn::Mul(qk, inv);
         Vec3V p{hn::Zero(d), hn::Zero(d), hn::Zero(d)}, n = p;
         for (int k = 0; k < 3; ++k) {
-            p.x = hn::MulAdd(q[k], gather(triangles.world[k][0], t), p.x);
-            p.y = hn::MulAdd(q[k], gather(triangles.world[k][1], t), p.y);
-            p.z = hn::MulAdd(q[k], gather(triangles.world[k][2], t), p.z);
-            n.x = hn::MulAdd(q[k], gather(triangles.normal[k][0], t), n.x);
-            n.y = hn::MulAdd(q[k], gather(triangles.normal[k][1], t), n.y);
-            n.z = hn::MulAdd(q[k], gather(triangles.normal[k][2], t), n.z);
+            p.x = hn::MulAdd(q[k], world[k][0], p.x);
+            p.y = hn::MulAdd(q[k], world[k][1], p.y);
+            p.z = hn::MulAdd(q[k], world[k][2], p.z);
+            n.x = hn::MulAdd(q[k], normal[k][0], n.x);
+            n.y = hn::MulAdd(q[k], normal[k][1], n.y);
+            n.z = hn::MulAdd(q[k], normal[k][2], n.z);
         }
         const auto material = materials.size() == 1 ? hn::Zero(di) : hn::GatherIndex(di, triangles.material.data(), t);
         shade_lanes(d, p, n, material, materials, lighting, out, i);
