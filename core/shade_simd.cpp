@@ -271,27 +271,28 @@ bool any_non_finite(const float* values, std::size_t count) { return HWY_DYNAMIC
 
 void simd_pow(const float* x, const float* e, float* out, std::size_t count) { HWY_DYNAMIC_DISPATCH(PowArrays)(x, e, out, count); }
 
-void SimdTriangles::clear() {
-    for (int k = 0; k < 3; ++k) {
-        a[k].clear(), b[k].clear(), c[k].clear();
-        for (int j = 0; j < 3; ++j) world[k][j].clear(), normal[k][j].clear();
-    }
-    material.clear();
-}
-
 std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plane_b)[3], const double (&plane_c)[3],
                                  const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
+    if (count == material.size()) {
+        const std::size_t grown = std::max<std::size_t>(64, 2 * count);
+        for (int k = 0; k < 3; ++k) {
+            a[k].resize(grown), b[k].resize(grown), c[k].resize(grown);
+            for (int j = 0; j < 3; ++j) world[k][j].resize(grown), normal[k][j].resize(grown);
+        }
+        material.resize(grown);
+    }
     // The planes are scaled so that the largest |c| is 1: q's common factor cancels in
     // the weights, and float keeps its range whatever 1/w was.
     double scale = 0.0;
     for (int k = 0; k < 3; ++k) scale = std::max({scale, std::abs(plane_a[k]), std::abs(plane_b[k]), std::abs(plane_c[k])});
     const double inv = scale > 0.0 ? 1.0 / scale : 1.0;
+    const std::size_t i = count++;
     for (int k = 0; k < 3; ++k) {
-        a[k].push_back(float(plane_a[k] * inv)), b[k].push_back(float(plane_b[k] * inv)), c[k].push_back(float(plane_c[k] * inv));
-        for (int j = 0; j < 3; ++j) world[k][j].push_back(w[k][j]), normal[k][j].push_back(n[k][j]);
+        a[k][i] = float(plane_a[k] * inv), b[k][i] = float(plane_b[k] * inv), c[k][i] = float(plane_c[k] * inv);
+        for (int j = 0; j < 3; ++j) world[k][j][i] = w[k][j], normal[k][j][i] = n[k][j];
     }
-    material.push_back(m);
-    return std::int32_t(material.size() - 1);
+    material[i] = m;
+    return std::int32_t(i);
 }
 
 void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,

@@ -54,10 +54,11 @@ struct SimdSamples {
 /// q_k / Σ q with q_k = a_k·x + b_k·y + c_k (edge functions times 1/w), and the
 /// vertices' world positions and normals (already negated for lit back faces).
 struct SimdTriangles {
+    std::size_t count = 0;  ///< triangles held: the arrays only grow, so a tile's pushes are plain stores
     std::vector<float> a[3], b[3], c[3];
     std::vector<float> world[3][3], normal[3][3];  ///< [vertex][axis]
     std::vector<std::int32_t> material;
-    void clear();
+    void clear() { count = 0; }
     std::int32_t push(const double (&a)[3], const double (&b)[3], const double (&c)[3], const glm::vec3 (&world)[3],
                       const glm::vec3 (&normal)[3], std::int32_t material);
 };
