@@ -81,7 +81,6 @@ struct Frame {
     std::vector<Varyings> varyings;
     std::vector<VertexLight> lights;  ///< one per varyings entry when a draw is lit per vertex, else empty
     std::vector<MapVaryings> maps;    ///< one per varyings entry when a draw is mapped, else empty
-    UninitializedVector<glm::dvec4> clip;  ///< written whole by the vertex stage
     /// Per varyings entry: the vertex projected once (valid where it was inside every
     /// clip plane), which the triangles index.
     UninitializedVector<ScreenVertex> screen;

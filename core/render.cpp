@@ -123,7 +123,6 @@ private:
                 d.normal_matrix = glm::transpose(glm::inverse(m3));
                 d.first_vertex = std::uint32_t(frame_.varyings.size());
                 frame_.varyings.resize(frame_.varyings.size() + d.primitive->positions.size());
-                frame_.clip.resize(frame_.varyings.size());
                 frame_.screen.resize(frame_.varyings.size());
                 outcodes_.resize(frame_.varyings.size());
                 vertex_lit_ |= lit_per_vertex(d);
@@ -147,6 +146,8 @@ private:
         d.normal_mapped = d.maps[std::size_t(MapSlot::normal)] && d.mode == ShadingMode::phong && !d.primitive->tangents.empty();
         mapped_ = true;
     }
+
+    glm::dvec4 clip_position(const Varyings& v) const { return clip_from_world_ * glm::dvec4(glm::dvec3(v.world), 1.0); }
 
     /// Gouraud, and GL's flat shading (the provoking vertex's lighting), light vertices.
     bool lit_per_vertex(const Draw& d) const {
@@ -189,9 +190,10 @@ private:
                 if (!base_uv.empty()) v.uv = base_uv[i];
                 if (!prim.colors.empty()) v.color = prim.colors[i];
                 // Projected once here, for every triangle that shares the vertex; set-up
-                // then reads the outcode to accept, reject or clip a triangle.
-                const glm::dvec4 clip = clip_from_world_ * glm::dvec4(world);
-                frame_.clip[d.first_vertex + i] = clip;
+                // then reads the outcode to accept, reject or clip a triangle (and
+                // recomputes clip_position for the few it clips). glTF's node transforms
+                // are affine, so the world position's w is 1.
+                const glm::dvec4 clip = clip_position(v);
                 std::uint8_t& code = outcodes_[d.first_vertex + i];
                 code = outcode(clip, planes_);
                 if (code == 0) project_vertex(clip, plan_.width, plan_.height, frame_.screen[d.first_vertex + i]);
@@ -321,8 +323,8 @@ private:
                 drawn = emit(i0, i1, i2);
             } else if ((c0 & c1 & c2 & ~outcode_unprojectable) == 0) {  // else wholly outside one plane: nothing to clip
                 ++clip_count;
-                const std::array<ClipVertex, 3> tri{ClipVertex{frame_.clip[i0], i0}, ClipVertex{frame_.clip[i1], i1},
-                                                    ClipVertex{frame_.clip[i2], i2}};
+                const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(vertex(i0)), i0}, ClipVertex{clip_position(vertex(i1)), i1},
+                                                    ClipVertex{clip_position(vertex(i2)), i2}};
                 poly = clip_triangle(tri, planes_, [&](const ClipVertex& a, const ClipVertex& b, double k) {
                     clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
                     if (vertex_lit_) clipped_lights.push_back(lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
@@ -529,7 +531,7 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     }
     std::uint64_t bytes = pixels * sizeof(glm::vec4);                         // the framebuffer
     if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
-    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(glm::dvec4) + sizeof(ScreenVertex) + 1) * 3 / 2;  // vertices (lit or not), and clipping's new ones
+    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(ScreenVertex) + 1) * 3 / 2;  // vertices (lit or not), and clipping's new ones
     bytes += triangles * (sizeof(TriangleRecord) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
     bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) * (sizeof(double) + sizeof(std::int32_t));
     bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions
