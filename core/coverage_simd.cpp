@@ -25,7 +25,6 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
     const std::size_t lanes = hn::Lanes(dd);
     const VD lane_x = hn::Iota(dd, 0.0);
     std::uint64_t covered = 0;
-    alignas(64) std::int64_t offsets[3][16];
     alignas(8) std::uint8_t mask_bits[8];
     for (std::size_t n = 0; n < run.count; ++n) {
         const TriangleRecord& r = run.triangles[run.list[n]];
@@ -51,8 +50,8 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
             row[i] = dx * (py - v[a]->y) - dy * (px - v[a]->x) - (top_left ? 0 : 1);
             const std::int64_t step_x = -dy * subpixel_one;
             step_y[i] = dx * subpixel_one;
-            for (std::size_t l = 0; l < lanes; ++l) offsets[i][l] = std::int64_t(l) * step_x;
-            e_start[i] = hn::Load(di, offsets[i]);
+            // l·step_x for lane l, through double: exact, |l·step_x| < 2^40.
+            e_start[i] = hn::ConvertTo(di, hn::Mul(lane_x, hn::Set(dd, double(step_x))));
             step_vector[i] = hn::Set(di, std::int64_t(lanes) * step_x);
             ex[i] = fx[b] - fx[a];
             ey[i] = fy[b] - fy[a];

@@ -85,7 +85,7 @@ struct Frame {
     /// clip plane), which the triangles index.
     UninitializedVector<ScreenVertex> screen;
     std::vector<Face> faces;
-    std::vector<TriangleRecord> triangles;
+    UninitializedVector<TriangleRecord> triangles;  ///< written whole by set-up
 
     /// Triangle i with its vertices' screen data, as coverage and shading read it.
     ScreenTriangle triangle(std::size_t i) const { return expand_triangle(triangles[i], screen.data()); }

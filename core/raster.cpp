@@ -8,10 +8,6 @@
 namespace shade {
 namespace {
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
-}
 
 }  // namespace
 
@@ -27,46 +23,6 @@ ClipPlanes make_clip_planes(int width, int height) {
                 glm::dvec4(0, 1, 0, gy)};  //             y ≥ −gy·w
     p.count = 6;
     return p;
-}
-
-namespace {
-
-std::int64_t snapped_area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
-    return (std::int64_t(b.x) - a.x) * (std::int64_t(c.y) - a.y) - (std::int64_t(b.y) - a.y) * (std::int64_t(c.x) - a.x);
-}
-
-double unsnapped_area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
-    return (b.fx - a.fx) * (c.fy - a.fy) - (b.fy - a.fy) * (c.fx - a.fx);
-}
-
-}  // namespace
-
-bool setup_record(const std::array<const ScreenVertex*, 3>& vertices, const std::array<std::uint32_t, 3>& indices, int width,
-                  int height, CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out) {
-    std::array<const ScreenVertex*, 3> v = vertices;
-    const std::int64_t area2 = snapped_area2(*v[0], *v[1], *v[2]);
-    if (area2 == 0) return false;
-    // y points down on screen, so a triangle counter-clockwise in NDC (a front face)
-    // has negative area here.
-    out.front_facing = area2 < 0;
-    if (cull == CullMode::back && !out.front_facing) return false;
-    out.vertices = indices;
-    if (area2 < 0) {
-        std::swap(v[1], v[2]);
-        std::swap(out.vertices[1], out.vertices[2]);
-    }
-    // Snapping made a sliver of the opposite orientation (or none) non-degenerate:
-    // interpolate on the snapped triangle instead.
-    out.snapped_weights = !(unsnapped_area2(*v[0], *v[1], *v[2]) > 0.0);
-    out.draw = draw;
-    out.face = face;
-    const std::int64_t min_x = std::min({v[0]->x, v[1]->x, v[2]->x}), max_x = std::max({v[0]->x, v[1]->x, v[2]->x});
-    const std::int64_t min_y = std::min({v[0]->y, v[1]->y, v[2]->y}), max_y = std::max({v[0]->y, v[1]->y, v[2]->y});
-    out.min_x = std::int32_t(std::max<std::int64_t>(0, floor_div(min_x, subpixel_one)));
-    out.min_y = std::int32_t(std::max<std::int64_t>(0, floor_div(min_y, subpixel_one)));
-    out.max_x = std::int32_t(std::min<std::int64_t>(width - 1, floor_div(max_x, subpixel_one)));
-    out.max_y = std::int32_t(std::min<std::int64_t>(height - 1, floor_div(max_y, subpixel_one)));
-    return out.min_x <= out.max_x && out.min_y <= out.max_y;
 }
 
 ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vertices) {
@@ -98,14 +54,14 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
         !project_vertex(c.clip, width, height, v[2])) {
         return false;
     }
-    TriangleRecord r;
+    TriangleRecord r{};
     if (!setup_record({&v[0], &v[1], &v[2]}, {0, 1, 2}, width, height, cull, draw, face, r)) return false;
     out = expand_triangle(r, v.data());
     for (std::uint32_t& i : out.attributes) i = std::array<std::uint32_t, 3>{a.attributes, b.attributes, c.attributes}[i];
     return true;
 }
 
-TileBins bin_triangles(const std::vector<TriangleRecord>& triangles, int width, int height, int threads) {
+TileBins bin_triangles(std::span<const TriangleRecord> triangles, int width, int height, int threads) {
     TileBins bins;
     bins.tiles_x = (width + tile_size - 1) / tile_size;
     bins.tiles_y = (height + tile_size - 1) / tile_size;

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -116,13 +117,14 @@ inline bool project_vertex(const glm::dvec4& p, int width, int height, ScreenVer
 /// vertices' indices into the frame's ScreenVertex and attribute arrays, ordered so
 /// that the edge functions are positive inside, and its pixel bounds. Coverage and
 /// shading expand it with `expand_triangle`.
+/// Trivial (no initialisers), as ScreenVertex: setup_record writes every field.
 struct TriangleRecord {
-    std::array<std::uint32_t, 3> vertices{};
-    std::uint32_t draw = 0;  ///< the caller's draw (material, primitive) index
-    std::uint32_t face = 0;  ///< the caller's index of the source triangle
-    std::int32_t min_x = 0, min_y = 0, max_x = 0, max_y = 0;  ///< inclusive pixel bounds, clamped to the image
-    bool front_facing = true;
-    bool snapped_weights = false;  ///< interpolate on the snapped positions (see ScreenTriangle::fx)
+    std::array<std::uint32_t, 3> vertices;
+    std::uint32_t draw;  ///< the caller's draw (material, primitive) index
+    std::uint32_t face;  ///< the caller's index of the source triangle
+    std::int32_t min_x, min_y, max_x, max_y;  ///< inclusive pixel bounds, clamped to the image
+    bool front_facing;
+    bool snapped_weights;  ///< interpolate on the snapped positions (see ScreenTriangle::fx)
 };
 
 /// A triangle ready for coverage: snapped screen coordinates with y down and
@@ -151,9 +153,37 @@ enum class CullMode { none, back };
 /// Orders, culls and bounds one triangle of projected vertices (each inside every
 /// clip plane). Returns false when it covers no pixel (zero area, culled, off the
 /// image). Front faces are counter-clockwise in normalized device coordinates, as in
-/// glTF and GL.
-bool setup_record(const std::array<const ScreenVertex*, 3>& v, const std::array<std::uint32_t, 3>& indices, int width, int height,
-                  CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out);
+/// glTF and GL. Inline: set-up calls it once per triangle.
+inline bool setup_record(const std::array<const ScreenVertex*, 3>& vertices, const std::array<std::uint32_t, 3>& indices, int width,
+                         int height, CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out) {
+    std::array<const ScreenVertex*, 3> v = vertices;
+    const std::int64_t area2 = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
+                               (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
+    if (area2 == 0) return false;
+    // y points down on screen, so a triangle counter-clockwise in NDC (a front face)
+    // has negative area here.
+    out.front_facing = area2 < 0;
+    if (cull == CullMode::back && !out.front_facing) return false;
+    out.vertices = indices;
+    if (area2 < 0) {
+        std::swap(v[1], v[2]);
+        std::swap(out.vertices[1], out.vertices[2]);
+    }
+    // Snapping made a sliver of the opposite orientation (or none) non-degenerate:
+    // interpolate on the snapped triangle instead.
+    const double farea2 = (v[1]->fx - v[0]->fx) * (v[2]->fy - v[0]->fy) - (v[1]->fy - v[0]->fy) * (v[2]->fx - v[0]->fx);
+    out.snapped_weights = !(farea2 > 0.0);
+    out.draw = draw;
+    out.face = face;
+    // Floor division by subpixel_one of values within ±2^25: an arithmetic shift.
+    const std::int32_t min_x = std::min({v[0]->x, v[1]->x, v[2]->x}) >> subpixel_bits, max_x = std::max({v[0]->x, v[1]->x, v[2]->x}) >> subpixel_bits;
+    const std::int32_t min_y = std::min({v[0]->y, v[1]->y, v[2]->y}) >> subpixel_bits, max_y = std::max({v[0]->y, v[1]->y, v[2]->y}) >> subpixel_bits;
+    out.min_x = std::max(0, min_x);
+    out.min_y = std::max(0, min_y);
+    out.max_x = std::min(width - 1, max_x);
+    out.max_y = std::min(height - 1, max_y);
+    return out.min_x <= out.max_x && out.min_y <= out.max_y;
+}
 
 /// The record with its vertices' data, as coverage and shading read it.
 ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vertices);
@@ -170,7 +200,7 @@ struct TileBins {
 };
 
 /// Bins on up to `threads` threads; the lists are the same whatever the count.
-TileBins bin_triangles(const std::vector<TriangleRecord>& triangles, int width, int height, int threads = 1);
+TileBins bin_triangles(std::span<const TriangleRecord> triangles, int width, int height, int threads = 1);
 
 /// Visits every pixel of the tile whose sample point — (x, y) plus (sample_x,
 /// sample_y)/256, the centre by default — the triangle covers, following the

@@ -83,6 +83,7 @@ public:
         result.stats.vertex_ms = ms_since(t);
 
         t = Clock::now();
+        blending_ = std::any_of(frame_.draws.begin(), frame_.draws.end(), [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; });
         compute_draw_depths();
         setup_triangles(result.stats);
         result.stats.setup_ms = ms_since(t);
@@ -314,7 +315,7 @@ private:
                     return false;
                 }
                 triangles.push_back(record);
-                keys.push_back(key);
+                if (blending_) keys.push_back(key);  // only the transparent order reads them
                 return true;
             };
             const std::uint8_t c0 = outcodes_[i0], c1 = outcodes_[i1], c2 = outcodes_[i2];
@@ -381,6 +382,11 @@ private:
         frame_.triangles.resize(first_triangle.back());
         parallel_for(spans.size(), plan_.threads, [&](std::size_t i) {
             TriangleRecord* out = frame_.triangles.data() + first_triangle[i];
+            if (spans[i].clipped.empty() && face_offset[i] == 0) {  // nothing to renumber
+                std::copy(spans[i].triangles.begin(), spans[i].triangles.end(), out);
+                std::vector<TriangleRecord>().swap(spans[i].triangles);
+                return;
+            }
             for (const TriangleRecord& t : spans[i].triangles) {
                 *out = t;
                 for (std::uint32_t& a : out->vertices) {
@@ -430,7 +436,7 @@ private:
     /// sample later), or back to front by key (a stable sort, so ties keep submission
     /// order and the result is the same whatever the thread count).
     void order_transparent_last() {
-        if (std::none_of(frame_.draws.begin(), frame_.draws.end(), [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; })) {
+        if (!blending_) {
             first_transparent_ = std::uint32_t(frame_.triangles.size());
             return;  // all opaque: submission order stands
         }
@@ -442,7 +448,7 @@ private:
         if (plan_.transparency_sort == TransparencySort::object || plan_.transparency_sort == TransparencySort::triangle) {
             std::stable_sort(split, order.end(), [&](std::uint32_t a, std::uint32_t b) { return sort_keys_[a] > sort_keys_[b]; });
         }
-        std::vector<TriangleRecord> sorted;
+        UninitializedVector<TriangleRecord> sorted;
         sorted.reserve(order.size());
         for (std::uint32_t i : order) sorted.push_back(frame_.triangles[i]);
         frame_.triangles.swap(sorted);
@@ -516,6 +522,7 @@ private:
     bool vertex_lit_ = false;  ///< some draw lights its vertices: frame_.lights is filled
     bool mapped_ = false;      ///< some draw is mapped: frame_.maps is filled
     bool has_transparency_ = false;
+    bool blending_ = false;  ///< some draw is BLEND: set-up keeps sort keys
 };
 
 }  // namespace
