@@ -20,13 +20,15 @@
 
 namespace shade {
 
-/// What one vertex carries to the pixels.
+/// What one vertex carries to the pixels. Trivial (no initialisers), so the frame's
+/// array is allocated unwritten: the vertex stage writes every field (uv 0, colour 1
+/// and fog 1 where the primitive or the frame has none).
 struct Varyings {
-    glm::vec3 world{0.0f};
-    glm::vec3 normal{0.0f};
-    glm::vec2 uv{0.0f};
-    glm::vec4 color{1.0f};
-    float fog = 1.0f;  ///< fog factor f at the vertex (Gouraud and flat; gl_compat: the fog coordinate)
+    glm::vec3 world;
+    glm::vec3 normal;
+    glm::vec2 uv;
+    glm::vec4 color;
+    float fog;  ///< fog factor f at the vertex (Gouraud and flat; gl_compat: the fog coordinate)
 };
 
 /// The lighting at a vertex, for Gouraud and GL-flat shading: kept apart from
@@ -78,7 +80,7 @@ struct Frame {
     const RenderPlan* plan = nullptr;
     glm::dmat4 world_from_clip{1.0};  ///< for the background's view rays
     std::vector<Draw> draws;
-    std::vector<Varyings> varyings;
+    UninitializedVector<Varyings> varyings;  ///< written whole by the vertex stage
     std::vector<VertexLight> lights;  ///< one per varyings entry when a draw is lit per vertex, else empty
     std::vector<MapVaryings> maps;    ///< one per varyings entry when a draw is mapped, else empty
     /// Per varyings entry: the vertex projected once (valid where it was inside every

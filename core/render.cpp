@@ -188,8 +188,9 @@ private:
                 v.world = glm::vec3(world);
                 v.normal = safe_normalize(d.normal_matrix * prim.normals[i]);
                 const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
-                if (!base_uv.empty()) v.uv = base_uv[i];
-                if (!prim.colors.empty()) v.color = prim.colors[i];
+                v.uv = base_uv.empty() ? glm::vec2(0.0f) : base_uv[i];
+                v.color = prim.colors.empty() ? glm::vec4(1.0f) : prim.colors[i];
+                v.fog = 1.0f;
                 // Projected once here, for every triangle that shares the vertex; set-up
                 // then reads the outcode to accept, reject or clip a triangle (and
                 // recomputes clip_position for the few it clips). glTF's node transforms

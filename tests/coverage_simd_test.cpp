@@ -48,7 +48,7 @@ struct RandomFrame {
                 frame.triangles.push_back(r);
             }
         }
-        frame.varyings.resize(frame.screen.size());
+        frame.varyings.resize(frame.screen.size(), Varyings{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), glm::vec2(0.0f), glm::vec4(1.0f), 1.0f});
     }
 
     /// The owners and depths of tile (tx, ty) with the given kernel choice.

@@ -26,7 +26,7 @@ struct QuadFrame {
         d.material = material;
         frame.draws.push_back(d);
         const auto first = std::uint32_t(frame.screen.size());
-        frame.varyings.resize(first + 4);
+        frame.varyings.resize(first + 4, Varyings{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), glm::vec2(0.0f), glm::vec4(1.0f), 1.0f});
         frame.screen.resize(first + 4);
         const double corners[4][2] = {{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}};
         for (std::uint32_t k = 0; k < 4; ++k) {
