@@ -321,8 +321,13 @@ private:
             };
             const std::uint8_t c0 = outcodes_[i0], c1 = outcodes_[i1], c2 = outcodes_[i2];
             bool drawn = false;
-            if ((c0 | c1 | c2) == 0) {
-                drawn = emit(i0, i1, i2);
+            if ((c0 | c1 | c2) == 0) {  // the common case, without emit's checks of clipped vertices
+                const ScreenVertex* screen = frame_.screen.data();
+                drawn = setup_record({screen + i0, screen + i1, screen + i2}, {i0, i1, i2}, plan_.width, plan_.height, cull, s.draw, face, record);
+                if (drawn) {
+                    triangles.push_back(record);
+                    if (blending_) keys.push_back(key);
+                }
             } else if ((c0 & c1 & c2 & ~outcode_unprojectable) == 0) {  // else wholly outside one plane: nothing to clip
                 ++clip_count;
                 const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(vertex(i0)), i0}, ClipVertex{clip_position(vertex(i1)), i1},
