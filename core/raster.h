@@ -150,12 +150,21 @@ struct ScreenTriangle {
 
 enum class CullMode { none, back };
 
+/// Where in a pixel its sample points lie, in 1/256 pixel (inclusive): a triangle's
+/// bounds are the pixels whose samples can fall in its box. The default, the whole
+/// pixel, suits any pattern; one centred sample gives {128, 128, 128, 128}, and then
+/// a small triangle that misses every pixel centre is dropped at set-up.
+struct SampleExtent {
+    std::int32_t x_lo = 0, x_hi = subpixel_one - 1, y_lo = 0, y_hi = subpixel_one - 1;
+};
+
 /// Orders, culls and bounds one triangle of projected vertices (each inside every
-/// clip plane). Returns false when it covers no pixel (zero area, culled, off the
-/// image). Front faces are counter-clockwise in normalized device coordinates, as in
-/// glTF and GL. Inline: set-up calls it once per triangle.
+/// clip plane). Returns false when it covers no sample (zero area, culled, off the
+/// image, or between samples). Front faces are counter-clockwise in normalized
+/// device coordinates, as in glTF and GL. Inline: set-up calls it once per triangle.
 inline bool setup_record(const std::array<const ScreenVertex*, 3>& vertices, const std::array<std::uint32_t, 3>& indices, int width,
-                         int height, CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out) {
+                         int height, CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out,
+                         const SampleExtent& samples = {}) {
     std::array<const ScreenVertex*, 3> v = vertices;
     const std::int64_t area2 = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
                                (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
@@ -175,9 +184,14 @@ inline bool setup_record(const std::array<const ScreenVertex*, 3>& vertices, con
     out.snapped_weights = !(farea2 > 0.0);
     out.draw = draw;
     out.face = face;
-    // Floor division by subpixel_one of values within ±2^25: an arithmetic shift.
-    const std::int32_t min_x = std::min({v[0]->x, v[1]->x, v[2]->x}) >> subpixel_bits, max_x = std::max({v[0]->x, v[1]->x, v[2]->x}) >> subpixel_bits;
-    const std::int32_t min_y = std::min({v[0]->y, v[1]->y, v[2]->y}) >> subpixel_bits, max_y = std::max({v[0]->y, v[1]->y, v[2]->y}) >> subpixel_bits;
+    // Pixel p's samples lie in [p·256 + lo, p·256 + hi]: the pixels from
+    // ceil((min − hi)/256) to floor((max − lo)/256) can have one in the box. Floor
+    // division by 256 of values within ±2^26 is an arithmetic shift; ceil(a/256) is
+    // −floor(−a/256).
+    const std::int32_t min_x = -((samples.x_hi - std::min({v[0]->x, v[1]->x, v[2]->x})) >> subpixel_bits);
+    const std::int32_t max_x = (std::max({v[0]->x, v[1]->x, v[2]->x}) - samples.x_lo) >> subpixel_bits;
+    const std::int32_t min_y = -((samples.y_hi - std::min({v[0]->y, v[1]->y, v[2]->y})) >> subpixel_bits);
+    const std::int32_t max_y = (std::max({v[0]->y, v[1]->y, v[2]->y}) - samples.y_lo) >> subpixel_bits;
     out.min_x = std::max(0, min_x);
     out.min_y = std::max(0, min_y);
     out.max_x = std::min(width - 1, max_x);

@@ -70,6 +70,12 @@ public:
         clip_from_world_ = plan.view.clip_from_world;
         frame_.world_from_clip = glm::inverse(clip_from_world_);
         planes_ = make_clip_planes(plan.width, plan.height);
+        // Where the pattern's samples lie in a pixel: triangles are bounded by them.
+        sample_extent_ = {subpixel_one, -1, subpixel_one, -1};
+        for (const glm::i64vec2& o : sample_pattern(plan.samples)) {
+            sample_extent_.x_lo = std::min(sample_extent_.x_lo, std::int32_t(o.x)), sample_extent_.x_hi = std::max(sample_extent_.x_hi, std::int32_t(o.x));
+            sample_extent_.y_lo = std::min(sample_extent_.y_lo, std::int32_t(o.y)), sample_extent_.y_hi = std::max(sample_extent_.y_hi, std::int32_t(o.y));
+        }
     }
 
     RenderResult run() {
@@ -312,7 +318,7 @@ private:
             auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
                 if ((code_of(a) | code_of(b) | code_of(c)) & outcode_unprojectable) return false;
                 if (!setup_record({screen_of(a), screen_of(b), screen_of(c)}, {a, b, c}, plan_.width, plan_.height, cull, s.draw, face,
-                                  record)) {
+                                  record, sample_extent_)) {
                     return false;
                 }
                 triangles.push_back(record);
@@ -323,7 +329,8 @@ private:
             bool drawn = false;
             if ((c0 | c1 | c2) == 0) {  // the common case, without emit's checks of clipped vertices
                 const ScreenVertex* screen = frame_.screen.data();
-                drawn = setup_record({screen + i0, screen + i1, screen + i2}, {i0, i1, i2}, plan_.width, plan_.height, cull, s.draw, face, record);
+                drawn = setup_record({screen + i0, screen + i1, screen + i2}, {i0, i1, i2}, plan_.width, plan_.height, cull, s.draw, face, record,
+                                     sample_extent_);
                 if (drawn) {
                     triangles.push_back(record);
                     if (blending_) keys.push_back(key);
@@ -521,6 +528,7 @@ private:
     Frame frame_;
     glm::dmat4 clip_from_world_{1.0};
     ClipPlanes planes_;
+    SampleExtent sample_extent_;
     UninitializedVector<std::uint8_t> outcodes_;  ///< per source vertex (see outcode), written whole by the vertex stage
     std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre

@@ -3,6 +3,8 @@
 
 #include <random>
 
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 namespace shade {
@@ -178,6 +180,33 @@ TEST(Raster, ParallelBinningGivesTheSameListsAsSerial) {
     EXPECT_EQ(one.triangles, two.triangles);
     EXPECT_EQ(one.triangles, seven.triangles);
     for (const auto& list : one.triangles) EXPECT_TRUE(std::is_sorted(list.begin(), list.end()));
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(Raster, AtOneSampleATriangleBetweenPixelCentresIsDroppedAtSetUp) {
+    // Inside pixel (10, 10), away from its centre (10.5, 10.5).
+    std::array<ScreenVertex, 3> v;
+    for (const auto& [i, x, y] : {std::tuple{0, 10.05, 10.05}, std::tuple{1, 10.05, 10.3}, std::tuple{2, 10.3, 10.05}}) {
+        ASSERT_TRUE(project_vertex(glm::dvec4(x / 32.0 * 2.0 - 1.0, 1.0 - y / 32.0 * 2.0, 0.0, 1.0), 32, 32, v[std::size_t(i)]));
+    }
+    TriangleRecord r{};
+    EXPECT_TRUE(setup_record({&v[0], &v[1], &v[2]}, {0, 1, 2}, 32, 32, CullMode::none, 0, 0, r));  // any pattern: kept
+    EXPECT_EQ(r.min_x, 10);
+    EXPECT_EQ(r.max_x, 10);
+    const SampleExtent centre{subpixel_one / 2, subpixel_one / 2, subpixel_one / 2, subpixel_one / 2};
+    EXPECT_FALSE(setup_record({&v[0], &v[1], &v[2]}, {0, 1, 2}, 32, 32, CullMode::none, 0, 0, r, centre));
+    // A triangle over the centre keeps exactly that pixel.
+    ASSERT_TRUE(project_vertex(glm::dvec4(10.8 / 32.0 * 2.0 - 1.0, 1.0 - 10.8 / 32.0 * 2.0, 0.0, 1.0), 32, 32, v[0]));
+    ASSERT_TRUE(setup_record({&v[0], &v[1], &v[2]}, {0, 1, 2}, 32, 32, CullMode::none, 0, 0, r, centre));
+    EXPECT_EQ(r.min_x, 10);
+    EXPECT_EQ(r.max_x, 10);
+    EXPECT_EQ(r.min_y, 10);
+    EXPECT_EQ(r.max_y, 10);
 }
 
 }  // namespace
