@@ -22,6 +22,9 @@ ClipPlanes make_clip_planes(int width, int height) {
                 glm::dvec4(0, -1, 0, gy),  //             y ≤ gy·w
                 glm::dvec4(0, 1, 0, gy)};  //             y ≥ −gy·w
     p.count = 6;
+    p.standard = true;
+    p.guard_x = gx;
+    p.guard_y = gy;
     return p;
 }
 

@@ -31,6 +31,10 @@ struct ClipVertex {
 struct ClipPlanes {
     std::array<glm::dvec4, 6> planes;
     int count = 0;
+    /// make_clip_planes' set: near, far and the guard band x ≤ ±guard_x·w, y ≤ ±guard_y·w,
+    /// which outcode tests with one subtraction each.
+    bool standard = false;
+    double guard_x = 0.0, guard_y = 0.0;
 };
 
 /// Near and far planes, and a guard band on x and y wide enough that snapped
@@ -92,6 +96,15 @@ inline constexpr std::uint8_t outcode_unprojectable = 0x80;
 /// the vertex is inside and its ScreenVertex is valid. Inline: the vertex stage calls
 /// it (and project_vertex) once per vertex.
 inline std::uint8_t outcode(const glm::dvec4& clip, const ClipPlanes& planes) {
+    const bool finite = std::isfinite(clip.x + clip.y + clip.z + clip.w);
+    if (planes.standard && finite) {
+        // The dot products below with their zero terms dropped: the same values for
+        // finite input (only a zero's sign can differ, and the test is ≥ 0).
+        const double gw_x = planes.guard_x * clip.w, gw_y = planes.guard_y * clip.w;
+        const auto outside = [](double d, int bit) { return d >= 0.0 ? 0 : 1 << bit; };
+        return std::uint8_t(outside(clip.z + clip.w, 0) | outside(clip.w - clip.z, 1) | outside(gw_x - clip.x, 2) | outside(gw_x + clip.x, 3) |
+                            outside(gw_y - clip.y, 4) | outside(gw_y + clip.y, 5) | (clip.w > 0.0 ? 0 : outcode_unprojectable));
+    }
     std::uint8_t code = 0;
     for (int p = 0; p < planes.count; ++p) {
         if (!(glm::dot(planes.planes[std::size_t(p)], clip) >= 0.0)) code |= std::uint8_t(1u << p);  // NaN counts as outside

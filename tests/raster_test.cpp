@@ -211,3 +211,26 @@ TEST(Raster, AtOneSampleATriangleBetweenPixelCentresIsDroppedAtSetUp) {
 
 }  // namespace
 }  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(Raster, TheStandardPlanesOutcodeIsTheGenericOne) {
+    const ClipPlanes fast = make_clip_planes(1920, 1080);
+    ClipPlanes generic = fast;
+    generic.standard = false;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    const double gx = fast.guard_x, gy = fast.guard_y;
+    const glm::dvec4 edges[] = {{0, 0, -1, 1}, {0, 0, 1, 1}, {gx, 0, 0, 1}, {-gx, 0, 0, 1}, {0, gy, 0, 1}, {0, -gy, 0, 1},
+                                {0, 0, 0, 0}, {0, 0, 0, -1}, {-0.0, -0.0, -0.0, 1}};
+    for (const glm::dvec4& c : edges) EXPECT_EQ(outcode(c, fast), outcode(c, generic)) << c.x << " " << c.y << " " << c.z << " " << c.w;
+    for (int i = 0; i < 100000; ++i) {
+        const double w = u(rng);
+        const glm::dvec4 c(u(rng) * gx * 1.5, u(rng) * gy * 1.5, u(rng), w);
+        ASSERT_EQ(outcode(c, fast), outcode(c, generic)) << c.x << " " << c.y << " " << c.z << " " << c.w;
+    }
+}
+
+}  // namespace
+}  // namespace shade
