@@ -5,6 +5,7 @@
 #define HWY_TARGET_INCLUDE "core/coverage_simd.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
 
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include "core/coverage_simd.h"
@@ -15,6 +16,8 @@ HWY_BEFORE_NAMESPACE();
 namespace shade {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+
+constexpr std::size_t prefetch_distance = 8;
 
 std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
     const hn::ScalableTag<double> dd;
@@ -27,6 +30,15 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
     std::uint64_t covered = 0;
     alignas(8) std::uint8_t mask_bits[8];
     for (std::size_t n = 0; n < run.count; ++n) {
+        // The vertices of a triangle a few ahead: a tile's triangles index vertices
+        // spread over the mesh, so their loads would otherwise miss the cache in turn.
+        if (n + prefetch_distance < run.count) {
+            const TriangleRecord& ahead = run.triangles[run.list[n + prefetch_distance]];
+            for (std::uint32_t i : ahead.vertices) {
+                hwy::Prefetch(&run.vertices[i]);
+                if (run.attributes) hwy::Prefetch(static_cast<const char*>(run.attributes) + std::size_t(i) * run.attribute_stride);
+            }
+        }
         const TriangleRecord& r = run.triangles[run.list[n]];
         const int x0 = std::max(r.min_x, tile.x0), x1 = std::min(r.max_x, tile.x1);
         const int y0 = std::max(r.min_y, tile.y0), y1 = std::min(r.max_y, tile.y1);

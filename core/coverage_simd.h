@@ -18,6 +18,10 @@ struct OpaqueRun {
     const ScreenVertex* vertices = nullptr;
     const std::uint32_t* list = nullptr;  ///< indices into `triangles`, in submission order
     std::size_t count = 0;
+    /// Per-vertex data the next stage reads for the triangles seen (the frame's
+    /// Varyings), fetched into the cache along with their vertices; may be null.
+    const void* attributes = nullptr;
+    std::size_t attribute_stride = 0;
 };
 
 /// A tile's depth and owner buffers at one sample per pixel, rows tile_size apart;

@@ -62,7 +62,8 @@ std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles
         if (simd && !is_masked(list[next])) {
             std::size_t end = next + 1;
             while (end < list.size() && list[end] < triangles.first_transparent && !is_masked(list[end])) ++end;
-            covered += cover_opaque_simd({frame.triangles.data(), frame.screen.data(), list.data() + next, end - next},
+            covered += cover_opaque_simd({frame.triangles.data(), frame.screen.data(), list.data() + next, end - next, frame.varyings.data(),
+                                          sizeof(Varyings)},
                                          {vis.x0, vis.y0, vis.x1, vis.y1, b.depth.data(), b.owner.data()});
             next = end - 1;
             continue;
