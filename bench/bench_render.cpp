@@ -1,12 +1,19 @@
 // Frame time at 1920×1080 on a ~100k-triangle mesh: 1 and 2 threads and the
-// speed-up; and the kernel specialised for a diffuse-only scene against the
-// generic kernel. Run: build/bin/shade_bench (add --benchmark_repetitions=N).
+// speed-up; the kernel specialised for a diffuse-only scene against the generic
+// kernel; then the stages of issue 15's four frames (bench/frames.h, the frames of
+// shade_vs_mesa) and the 1 M-triangle, 4-light frame's speed-up from 1 to 2 threads,
+// frames alternating between the two. Run: build/bin/shade_bench (add
+// --benchmark_repetitions=N).
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <numbers>
 
+#include <malloc.h>
+
 #include <benchmark/benchmark.h>
+
+#include "bench/frames.h"
 
 #include "core/meshes.h"
 #include "core/plan.h"
@@ -118,6 +125,35 @@ int main(int argc, char** argv) {
                 t2 > 0 ? t1 / t2 : 0.0);
     std::printf("diffuse-only scene, 1 thread:\n  specialised / generic frame time  %.3f (generic is %.2fx slower)\n",
                 generic > 0 ? fast / generic : 0.0, fast > 0 ? generic / fast : 0.0);
+
+    // As `shade` itself does (cli/main.cpp): frame arrays stay in the heap between frames.
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    constexpr int frames = 7;
+    std::string rows;
+    double one_thread = 0.0, two_threads = 0.0;
+    for (const int segments : bench::sphere_segments) {
+        const Scene scene = bench::sphere(segments);
+        for (const char* lights : {bench::one_light, bench::four_lights}) {
+            const RenderPlan plan = bench::plan_for(scene, lights), single = bench::plan_for(scene, lights, 1);
+            const bool scaling = segments == bench::sphere_segments[1] && lights == bench::four_lights;
+            render(scene, plan);  // warm-up: the first frame touches its memory for the first time
+            std::vector<RenderStats> stages;
+            std::vector<double> ms1, ms2;
+            for (int i = 0; i < frames; ++i) {
+                stages.push_back(render(scene, plan).stats);
+                ms2.push_back(stages.back().total_ms);
+                if (scaling) ms1.push_back(render(scene, single).stats.total_ms);
+            }
+            rows += bench::stage_row(stages, plan.threads, plan.lights.size());
+            if (scaling) one_thread = bench::median(ms1), two_threads = bench::median(ms2);
+        }
+    }
+    std::printf("\nissue 15's frames (1920x1080, per-pixel Blinn-Phong, 2 threads), stages of the median of %d frames "
+                "(coverage, shading and resolve: CPU time over both threads / 2):\n\n%s%s",
+                frames, bench::stage_header, rows.c_str());
+    std::printf("\n1,001,112 triangles, 4 lights: 1 thread %.1f ms, 2 threads %.1f ms, speed-up %.2fx (medians of %d alternating frames)\n",
+                one_thread, two_threads, two_threads > 0 ? one_thread / two_threads : 0.0, frames);
     benchmark::Shutdown();
     return 0;
 }

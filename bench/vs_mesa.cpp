@@ -14,38 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
-#include "core/meshes.h"
+#include "bench/frames.h"
 #include "core/metrics.h"
-#include "core/plan.h"
-#include "core/render.h"
 #include "core/shade_simd.h"
 #include "peer/mesa_peer.h"
 
-namespace {
-
 using namespace shade;
-
-std::string format_ms(double ms) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.1f", ms);
-    return text;
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
-
-constexpr const char* one_light = "lights: [{type: directional, direction: [-1, -0.5, -1]}]\n";
-constexpr const char* four_lights =
-    "lights:\n"
-    "  - {type: directional, direction: [-1, -0.5, -1], diffuse: [0.6, 0.6, 0.6]}\n"
-    "  - {type: point, position: [2, 1, 2], diffuse: [0.3, 0.4, 0.9], attenuation: {constant: 1, linear: 0.1, quadratic: 0}}\n"
-    "  - {type: point, position: [-2, 0.5, 1.5], diffuse: [0.8, 0.4, 0.2], attenuation: {constant: 1, linear: 0, quadratic: 0.1}}\n"
-    "  - {type: spot, position: [0, 3, 1], direction: [0, -1, -0.3], spot: {exponent: 10, cutoff: 35}}\n";
-
-}  // namespace
+using namespace shade::bench;
 
 int main(int argc, char** argv) {
     const int frames = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
@@ -59,19 +34,10 @@ int main(int argc, char** argv) {
     std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 
     std::string stage_rows;
-    Material m;
-    m.ambient = glm::vec3(0.35f, 0.25f, 0.15f);
-    m.diffuse = glm::vec3(0.7f, 0.5f, 0.3f);
-    m.specular = glm::vec3(0.5f);
-    m.shininess = 40.0f;
-    const int sizes[][2] = {{224, 224}, {708, 708}};  // 99,904 and 1,001,112 triangles
-    for (const auto& size : sizes) {
-        const Scene scene = scene_of(make_uv_sphere(size[0], size[1], 1.0f), m);
+    for (const int segments : sphere_segments) {
+        const Scene scene = sphere(segments);
         for (const char* lights : {one_light, four_lights}) {
-            const std::string yaml = std::string("gl_compat: true\nthreads: 2\nimage: {width: 1920, height: 1080}\n"
-                                                 "camera: {eye: [0, 0.3, 2.6], target: [0, 0, 0]}\n"
-                                                 "shading: {mode: phong, specular: blinn, local_viewer: true}\n") + lights;
-            const RenderPlan plan = make_plan(scene, parse_config(yaml, "bench.yaml"));
+            const RenderPlan plan = plan_for(scene, lights);
             RenderPlan scalar_plan = plan;
             scalar_plan.kernel = KernelChoice::scalar;
             MesaPeer mesa(scene, plan);
@@ -92,23 +58,14 @@ int main(int argc, char** argv) {
             const double a = median(ours_ms), b = median(mesa_ms), c = median(scalar_ms);
             std::printf("| %zu | %zu | %.1f | %.1f | %.2f | %.1f | %.2f | %.1f dB |\n", scene.instanced_triangle_count(), plan.lights.size(), a, b,
                         b / a, c, c / a, psnr_db);
-            // The stages of the median frame; raster and shade are CPU time over all threads.
-            std::sort(stages.begin(), stages.end(), [](const RenderStats& x, const RenderStats& y) { return x.total_ms < y.total_ms; });
-            const RenderStats& s = stages[stages.size() / 2];
-            stage_rows += "| " + std::to_string(s.triangles_in) + " | " + std::to_string(plan.lights.size()) + " | " +
-                          format_ms(s.vertex_ms) + " | " + format_ms(s.setup_ms) + " | " + format_ms(s.binning_ms) + " | " +
-                          format_ms(s.raster_ms / plan.threads) + " | " + format_ms(s.shade_ms / plan.threads) + " | " +
-                          format_ms(s.total_ms - s.vertex_ms - s.setup_ms - s.binning_ms - (s.raster_ms + s.shade_ms) / plan.threads) + " | " +
-                          format_ms(s.total_ms) + " |\n";
+            stage_rows += stage_row(stages, plan.threads, plan.lights.size());
             std::fflush(stdout);
         }
     }
     std::printf("\nllvmpipe / shade > 1: shade is faster by that factor. SIMD gain: the scalar kernel's frame time / the SIMD one's (%s).\n",
                 simd_target().c_str());
-    std::printf("\nshade's stages (median frame; coverage and shading are CPU time over all threads ÷ threads):\n\n"
-                "| triangles | lights | vertex ms | set-up ms | binning ms | coverage ms | shade ms | other ms | frame ms |\n"
-                "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n%s"
-                "\nother: the framebuffer's allocation and background, threads starting, and what the CPU-time split misses.\n",
-                stage_rows.c_str());
+    std::printf("\nshade's stages (median frame; coverage, shading and resolve are CPU time over all threads ÷ threads):\n\n%s%s"
+                "\nother: threads starting, the frame's arrays, and what the CPU-time split misses.\n",
+                stage_header, stage_rows.c_str());
     return 0;
 }

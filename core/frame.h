@@ -134,7 +134,11 @@ float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, doub
 
 /// Shades the visible samples of one tile and writes the resolved pixels (and the
 /// AOVs, when `aovs` is not null).
-using TileShader = void (*)(const Frame& frame, const TileVisibility& tile, Image& image, AovImages* aovs);
+/// What a kernel measured of its own stages, in milliseconds of this thread.
+struct TileTimes {
+    double resolve_ms = 0.0;  ///< the resolve, when the kernel does it apart (0: inside shading)
+};
+using TileShader = TileTimes (*)(const Frame& frame, const TileVisibility& tile, Image& image, AovImages* aovs);
 
 struct PixelKernel {
     TileShader shade = nullptr;

@@ -472,7 +472,7 @@ private:
         const int samples = plan_.samples;
         const std::vector<glm::i64vec2> offsets = sample_pattern(samples);
         std::vector<std::uint64_t> fragments(tile_count, 0), shaded(tile_count, 0);
-        std::vector<double> raster_ms(tile_count, 0.0), shade_ms(tile_count, 0.0);
+        std::vector<double> raster_ms(tile_count, 0.0), shade_ms(tile_count, 0.0), resolve_ms(tile_count, 0.0);
         std::vector<NonFiniteCount> non_finite(tile_count);
         Image& image = result.beauty;
         if (plan_.progress) {
@@ -496,7 +496,7 @@ private:
             const std::uint64_t covered =
                 tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
             auto t1 = Clock::now();
-            kernel.shade(frame_, vis, image, result.aovs.get());
+            resolve_ms[tile] = kernel.shade(frame_, vis, image, result.aovs.get()).resolve_ms;
             // Nothing non-finite leaves the renderer unannounced: each tile is checked
             // while it is in cache (the depth AOV keeps +inf where no surface is seen).
             NonFiniteCount bad = replace_non_finite(image, vis.x0, vis.y0, vis.x1, vis.y1);
@@ -519,6 +519,7 @@ private:
             result.stats.samples_shaded += shaded[i];
             result.stats.raster_ms += raster_ms[i];
             result.stats.shade_ms += shade_ms[i];
+            result.stats.resolve_ms += resolve_ms[i];
             result.stats.non_finite += non_finite[i];
         }
     }
@@ -603,7 +604,7 @@ nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
         {"non_finite_replaced", {{"nan", s.non_finite.nan}, {"inf", s.non_finite.inf}}},
         // raster and shade are summed over threads (CPU time); total is wall time.
         {"time_ms", {{"vertex", s.vertex_ms}, {"setup", s.setup_ms}, {"binning", s.binning_ms}, {"raster_cpu", s.raster_ms},
-                     {"shade_cpu", s.shade_ms}, {"total", s.total_ms}}},
+                     {"shade_cpu", s.shade_ms}, {"resolve_cpu", s.resolve_ms}, {"total", s.total_ms}}},
     };
 }
 

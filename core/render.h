@@ -26,6 +26,7 @@ struct RenderStats {
     std::uint64_t samples_shaded = 0;       ///< visible samples, each shaded once
     NonFiniteCount non_finite;              ///< values replaced in the images (see core/non_finite.h)
     double vertex_ms = 0, setup_ms = 0, binning_ms = 0, raster_ms = 0, shade_ms = 0, total_ms = 0;
+    double resolve_ms = 0;  ///< CPU time of the resolve, within shade_ms (0 where the kernel resolves as it shades)
     std::string kernel;
     std::string simd_target;  ///< the instruction set the SIMD kernel ran ("AVX3", "AVX2", ...); empty: scalar
 };

@@ -361,7 +361,8 @@ struct Kernel {
         }
     }
 
-    static void shade_tile(const Frame& frame, const TileVisibility& tile, Image& image, AovImages* aovs) {
+    /// Shades, blends and resolves pixel by pixel: the resolve is not timed apart.
+    static TileTimes shade_tile(const Frame& frame, const TileVisibility& tile, Image& image, AovImages* aovs) {
         const RenderPlan& plan = *frame.plan;
         Options options;
         if constexpr (!static_lighting) options = DynamicLighting{plan.params.specular, plan.params.local_viewer};
@@ -459,6 +460,7 @@ struct Kernel {
                 }
             }
         }
+        return {};
     }
 };
 

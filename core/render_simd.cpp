@@ -6,6 +6,7 @@
 // colour or maps), without fog, blending or AOVs; every other frame
 // keeps the scalar kernels of core/render_kernels.cpp, which stay the reference.
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <string>
 #include <utility>
@@ -13,6 +14,7 @@
 
 #include "core/frame.h"
 #include "core/raster.h"
+#include "core/resolve.h"
 #include "core/shade_simd.h"
 
 namespace shade {
@@ -46,8 +48,7 @@ struct TileWork {
     /// each tile for the triangles it saw: each triangle is set up once per tile.
     std::vector<std::int32_t> slot_of_triangle;
     std::vector<std::int32_t> seen;
-    std::vector<glm::vec3> sum;
-    std::vector<std::uint16_t> covered;
+    ResolveBuffers resolve;
 };
 
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw);
@@ -90,7 +91,7 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
     return slot;
 }
 
-void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& image, AovImages*) {
+TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& image, AovImages*) {
     const RenderPlan& plan = *frame.plan;
     thread_local TileWork work;
     work.triangles.clear();
@@ -155,7 +156,7 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
     const glm::vec4 background = plan.background;
     if (count == 0) {
         for (int dy = 0; dy < height; ++dy) std::fill_n(&image.at(tile.x0, tile.y0 + dy), width, background);
-        return;
+        return {};
     }
     samples.count = count;
     for (std::size_t k = count; k % simd_max_lanes != 0; ++k) {  // padding: copies of the last sample
@@ -165,46 +166,15 @@ void shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& imag
     work.r.resize(padded), work.g.resize(padded), work.b.resize(padded);
     shade_samples(samples, work.triangles, work.materials, simd_lighting(plan), work.r.data(), work.g.data(), work.b.data());
 
-    auto pixel = [&](std::uint16_t p) -> glm::vec4& { return image.at(tile.x0 + p % tile_size, tile.y0 + p / tile_size); };
+    const auto resolve_start = std::chrono::steady_clock::now();
+    const TileBounds bounds{tile.x0, tile.y0, tile.x1, tile.y1};
     if (tile.samples == 1) {
-        // Row by row, in the order the samples were collected: each pixel written once,
-        // with its colour or the background.
-        std::size_t k = 0;
-        for (int dy = 0; dy < height; ++dy) {
-            const std::int32_t* row = tile.owner + std::size_t(dy * tile_size);
-            glm::vec4* out = &image.at(tile.x0, tile.y0 + dy);
-            const float *r = work.r.data(), *g = work.g.data(), *b = work.b.data();
-            for (int dx = 0; dx < width; ++dx) {
-                if (row[dx] < 0) {
-                    out[dx] = background;
-                } else {
-                    out[dx] = glm::vec4(r[k], g[k], b[k], 1.0f);
-                    ++k;
-                }
-            }
-        }
-        return;
+        resolve_one_sample(tile.owner, work.r.data(), work.g.data(), work.b.data(), bounds, background, image);
+    } else {
+        resolve_samples(work.pixel_of.data(), work.r.data(), work.g.data(), work.b.data(), count, tile.samples, bounds, background,
+                        work.resolve, image);
     }
-    // The resolve, in linear light: covered samples, and the background for the rest.
-    work.sum.assign(std::size_t(tile_size * tile_size), glm::vec3(0.0f));
-    work.covered.assign(std::size_t(tile_size * tile_size), 0);
-    for (std::size_t k = 0; k < count; ++k) {
-        work.sum[work.pixel_of[k]] += glm::vec3(work.r[k], work.g[k], work.b[k]);
-        ++work.covered[work.pixel_of[k]];
-    }
-    const float inv_samples = 1.0f / float(tile.samples);
-    for (int dy = 0; dy < height; ++dy) {
-        for (int dx = 0; dx < width; ++dx) {
-            const auto p = std::uint16_t(dy * tile_size + dx);
-            if (work.covered[p] == 0) {
-                pixel(p) = background;
-                continue;
-            }
-            const float uncovered = float(tile.samples - work.covered[p]);
-            const glm::vec3 rgb = (work.sum[p] + uncovered * glm::vec3(plan.background)) * inv_samples;
-            pixel(p) = glm::vec4(rgb, (float(work.covered[p]) + uncovered * plan.background.a) * inv_samples);
-        }
-    }
+    return {std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - resolve_start).count()};
 }
 
 }  // namespace

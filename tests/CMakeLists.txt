@@ -23,6 +23,7 @@ add_executable(shade_tests
   plan_test.cpp
   raster_test.cpp
   render_test.cpp
+  resolve_test.cpp
   scene_test.cpp
   shade_simd_test.cpp
   shading_test.cpp
