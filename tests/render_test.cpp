@@ -418,20 +418,29 @@ TEST(Render, PerMaterialShadingModeMixesKernels) {
     }, 1e-4);
 }
 
-TEST(Render, ImageIsIdenticalForOneTwoAndEightThreads) {
-    const Scene scene = scene_of(make_uv_sphere(64, 32, 1.0f), test_material());
+TEST(Render, ImageIsIdenticalForOneTwoAndSevenThreads) {
+    // Over 65,536 triangles: several set-up spans and binning runs, merged in order.
+    const Scene scene = scene_of(make_uv_sphere(256, 160, 1.0f), test_material());
+    ASSERT_GT(scene.instanced_triangle_count(), 65536u);
     for (int samples : {1, 4}) {
-        Config config = test_config({sun(), bulb()});
-        config.width = 200;
-        config.height = 150;
-        config.samples = samples;
-        std::vector<Image> images;
-        for (int threads : {1, 2, 8}) {
-            config.threads = threads;
-            images.push_back(render(scene, make_plan(scene, config)).beauty);
+        for (KernelChoice kernel : {KernelChoice::automatic, KernelChoice::scalar}) {
+            Config config = test_config({sun(), bulb()});
+            config.width = 200;
+            config.height = 150;
+            config.samples = samples;
+            config.kernel = kernel;
+            std::vector<Image> images;
+            for (int threads : {1, 2, 7}) {
+                config.threads = threads;
+                const RenderResult r = render(scene, make_plan(scene, config));
+                if (kernel == KernelChoice::automatic) {
+                    EXPECT_EQ(r.stats.kernel.rfind("simd_", 0), 0u) << r.stats.kernel;
+                }
+                images.push_back(r.beauty);
+            }
+            EXPECT_EQ(images[0].pixels, images[1].pixels) << samples;
+            EXPECT_EQ(images[0].pixels, images[2].pixels) << samples;
         }
-        EXPECT_EQ(images[0].pixels, images[1].pixels) << samples;
-        EXPECT_EQ(images[0].pixels, images[2].pixels) << samples;
     }
 }
 
