@@ -362,43 +362,50 @@ TEST(Render, DiffuseOnlySceneRunsTheKernelWithoutSpecular) {
     EXPECT_EQ(render(scene, make_plan(scene, scalar)).stats.kernel, "phong_nospec");
 }
 
-TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsTolerance) {
+TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryTarget) {
     // Every light type, both viewers, every specular model, two-sided lighting, 1 and
-    // 4 samples, with and without gl_compat's clamp; the scalar kernel is the reference.
+    // 4 samples, with and without gl_compat's clamp, on every SIMD target this machine
+    // runs (the SIMD coverage, collection and shading all dispatch); the scalar kernel
+    // is the reference.
     Material m = test_material();
     m.emission = glm::vec3(0.02f, 0.01f, 0.0f);
     m.double_sided = true;
     Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
-    for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched, SpecularModel::blinn_normalized,
-                                SpecularModel::none}) {
-        for (bool local : {true, false}) {
-            for (int samples : {1, 4}) {
-                for (bool gl : {false, true}) {
-                    if (gl && model == SpecularModel::blinn_normalized) continue;  // not OpenGL's: gl_compat refuses it
-                    Config config = test_config({sun(), bulb(), spotlight()});
-                    config.specular = model;
-                    config.local_viewer = local;
-                    config.samples = samples;
-                    config.gl_compat = gl;
-                    config.two_sided = true;
-                    const RenderResult simd = render(scene, make_plan(scene, config));
-                    config.kernel = KernelChoice::scalar;
-                    const RenderResult scalar = render(scene, make_plan(scene, config));
-                    ASSERT_EQ(simd.stats.kernel.rfind("simd_phong", 0), 0u) << simd.stats.kernel;
-                    EXPECT_FALSE(simd.stats.simd_target.empty());
-                    EXPECT_EQ(scalar.stats.kernel.rfind("phong", 0), 0u) << scalar.stats.kernel;
-                    double worst = 0.0;
-                    for (std::size_t i = 0; i < simd.beauty.pixels.size(); ++i) {
-                        for (int c = 0; c < 4; ++c) {
-                            const double s = scalar.beauty.pixels[i][c];
-                            worst = std::max(worst, std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched, SpecularModel::blinn_normalized,
+                                    SpecularModel::none}) {
+            for (bool local : {true, false}) {
+                for (int samples : {1, 4}) {
+                    for (bool gl : {false, true}) {
+                        if (gl && model == SpecularModel::blinn_normalized) continue;  // not OpenGL's: gl_compat refuses it
+                        Config config = test_config({sun(), bulb(), spotlight()});
+                        config.specular = model;
+                        config.local_viewer = local;
+                        config.samples = samples;
+                        config.gl_compat = gl;
+                        config.two_sided = true;
+                        const RenderResult simd = render(scene, make_plan(scene, config));
+                        config.kernel = KernelChoice::scalar;
+                        const RenderResult scalar = render(scene, make_plan(scene, config));
+                        ASSERT_EQ(simd.stats.kernel.rfind("simd_phong", 0), 0u) << simd.stats.kernel;
+                        EXPECT_FALSE(simd.stats.simd_target.empty());
+                        EXPECT_EQ(scalar.stats.kernel.rfind("phong", 0), 0u) << scalar.stats.kernel;
+                        double worst = 0.0;
+                        for (std::size_t i = 0; i < simd.beauty.pixels.size(); ++i) {
+                            for (int c = 0; c < 4; ++c) {
+                                const double s = scalar.beauty.pixels[i][c];
+                                worst = std::max(worst, std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
+                            }
                         }
+                        EXPECT_LE(worst, simd_tolerance(m.shininess))
+                            << simd_target_name(target) << " " << simd.stats.kernel << " " << samples << " spp, gl " << gl;
                     }
-                    EXPECT_LE(worst, simd_tolerance(m.shininess)) << simd.stats.kernel << " " << samples << " spp, gl " << gl;
                 }
             }
         }
     }
+    use_simd_target(0);
 }
 
 TEST(Render, PerMaterialShadingModeMixesKernels) {
