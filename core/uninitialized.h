@@ -5,6 +5,7 @@
 // make_unique_for_overwrite covers arrays, not vectors).
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <new>
 #include <vector>
@@ -12,8 +13,12 @@
 
 namespace shade {
 
+/// Also aligned to a cache line: the render threads write neighbouring tiles of the
+/// framebuffer, and a tile's edge must not share a line with the next tile's (with
+/// malloc's 16-byte alignment every tile row's edge did, and two threads wrote it).
 template <typename T>
 struct DefaultInitAllocator : std::allocator<T> {
+    static constexpr std::size_t alignment = 64;
     template <typename U>
     struct rebind {
         using other = DefaultInitAllocator<U>;
@@ -21,6 +26,12 @@ struct DefaultInitAllocator : std::allocator<T> {
     DefaultInitAllocator() = default;
     template <typename U>
     DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+
+    T* allocate(std::size_t n) {
+        if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+        return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(alignment)));
+    }
+    void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(alignment)); }
 
     template <typename U>
     void construct(U* p) noexcept(noexcept(::new (static_cast<void*>(p)) U)) {
