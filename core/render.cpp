@@ -479,40 +479,49 @@ private:
             plan_.progress->tiles_done = 0;
             plan_.progress->tiles_total = tile_count;
         }
-        parallel_for(tile_count, plan_.threads, [&](std::size_t tile) {
-            const int tx = int(tile % std::size_t(bins.tiles_x)), ty = int(tile / std::size_t(bins.tiles_x));
-            TileVisibility vis;
-            vis.x0 = tx * tile_size;
-            vis.y0 = ty * tile_size;
-            vis.x1 = std::min(vis.x0 + tile_size, plan_.width) - 1;
-            vis.y1 = std::min(vis.y0 + tile_size, plan_.height) - 1;
-            vis.samples = samples;
-            vis.sample_offsets = offsets.data();
-            thread_local TileBuffers buffers;
-            auto t0 = Clock::now();
-            if (!kernel.writes_every_pixel) {  // the kernel writes covered pixels only: the rest hold the background
-                for (int y = vis.y0; y <= vis.y1; ++y) std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
+        // Threads claim runs of consecutive tiles in row order, not single tiles: the
+        // triangles a tile shares with its neighbour then stay in one core's cache
+        // (single-tile claims alternated tiles between the cores, and shading took a
+        // third more CPU time with two threads than with one). About eight runs per
+        // thread, at most a row, keep the load balanced.
+        const std::size_t run = std::clamp<std::size_t>(tile_count / (std::size_t(std::max(plan_.threads, 1)) * 8), 1,
+                                                         std::size_t(bins.tiles_x));
+        parallel_for((tile_count + run - 1) / run, plan_.threads, [&](std::size_t run_index) {
+            for (std::size_t tile = run_index * run; tile < std::min(tile_count, (run_index + 1) * run); ++tile) {
+                const int tx = int(tile % std::size_t(bins.tiles_x)), ty = int(tile / std::size_t(bins.tiles_x));
+                TileVisibility vis;
+                vis.x0 = tx * tile_size;
+                vis.y0 = ty * tile_size;
+                vis.x1 = std::min(vis.x0 + tile_size, plan_.width) - 1;
+                vis.y1 = std::min(vis.y0 + tile_size, plan_.height) - 1;
+                vis.samples = samples;
+                vis.sample_offsets = offsets.data();
+                thread_local TileBuffers buffers;
+                auto t0 = Clock::now();
+                if (!kernel.writes_every_pixel) {  // the kernel writes covered pixels only: the rest hold the background
+                    for (int y = vis.y0; y <= vis.y1; ++y) std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
+                }
+                const std::uint64_t covered =
+                    tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
+                auto t1 = Clock::now();
+                resolve_ms[tile] = kernel.shade(frame_, vis, image, result.aovs.get()).resolve_ms;
+                // Nothing non-finite leaves the renderer unannounced: each tile is checked
+                // while it is in cache (the depth AOV keeps +inf where no surface is seen).
+                NonFiniteCount bad = replace_non_finite(image, vis.x0, vis.y0, vis.x1, vis.y1);
+                if (AovImages* a = result.aovs.get()) {
+                    for (Image* aov : {&a->ambient, &a->diffuse, &a->specular, &a->emission, &a->fog})
+                        bad += replace_non_finite(*aov, vis.x0, vis.y0, vis.x1, vis.y1);
+                    bad += replace_non_finite(a->normal, vis.x0, vis.y0, vis.x1, vis.y1, a->fog_factor.data());
+                }
+                non_finite[tile] = bad;
+                std::uint64_t visible = 0;
+                for (std::int32_t o : buffers.owner) visible += o >= 0;
+                fragments[tile] = covered;
+                shaded[tile] = visible;
+                raster_ms[tile] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+                shade_ms[tile] = ms_since(t1);
+                if (plan_.progress) ++plan_.progress->tiles_done;
             }
-            const std::uint64_t covered =
-                tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
-            auto t1 = Clock::now();
-            resolve_ms[tile] = kernel.shade(frame_, vis, image, result.aovs.get()).resolve_ms;
-            // Nothing non-finite leaves the renderer unannounced: each tile is checked
-            // while it is in cache (the depth AOV keeps +inf where no surface is seen).
-            NonFiniteCount bad = replace_non_finite(image, vis.x0, vis.y0, vis.x1, vis.y1);
-            if (AovImages* a = result.aovs.get()) {
-                for (Image* aov : {&a->ambient, &a->diffuse, &a->specular, &a->emission, &a->fog})
-                    bad += replace_non_finite(*aov, vis.x0, vis.y0, vis.x1, vis.y1);
-                bad += replace_non_finite(a->normal, vis.x0, vis.y0, vis.x1, vis.y1, a->fog_factor.data());
-            }
-            non_finite[tile] = bad;
-            std::uint64_t visible = 0;
-            for (std::int32_t o : buffers.owner) visible += o >= 0;
-            fragments[tile] = covered;
-            shaded[tile] = visible;
-            raster_ms[tile] = std::chrono::duration<double, std::milli>(t1 - t0).count();
-            shade_ms[tile] = ms_since(t1);
-            if (plan_.progress) ++plan_.progress->tiles_done;
         });
         for (std::size_t i = 0; i < tile_count; ++i) {
             result.stats.fragments += fragments[i];
