@@ -21,8 +21,8 @@ cmake --build build-san -j2
 cd build-san
 # Leaks are not checked: the image and colour libraries keep caches alive until exit.
 # Left to the release suite: the 16384² image (under ASan it alone took 38 s, and its
-# code is every render's) and the byte-identity of batch outputs across thread counts
-# and shards (16 s of the same renders again: a determinism check, not a memory one).
+# code is every render's) and the byte-identity of outputs across thread counts and
+# shards (the same renders again: determinism checks, not memory ones).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads' \
   ctest --output-on-failure -j2
