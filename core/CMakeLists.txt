@@ -18,6 +18,7 @@ add_library(shade_core STATIC
   render.cpp
   render_kernels.cpp  # the pixel kernels, one instantiation per feature set
   render_simd.cpp  # the SIMD pixel path
+  render_stats.cpp  # --stats json
   resolve.cpp  # a tile's shaded samples into pixels
   scene.cpp
   scene_files.cpp
