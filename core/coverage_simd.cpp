@@ -50,11 +50,9 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
         const std::int64_t px = std::int64_t(x0) * subpixel_one + subpixel_one / 2;
         const std::int64_t py = std::int64_t(y0) * subpixel_one + subpixel_one / 2;
         // The screen weights as screen_weights computes them, on the same positions.
-        double fx[3], fy[3], ex[3], ey[3];
-        for (int i = 0; i < 3; ++i) {
-            fx[i] = r.snapped_weights ? double(v[i]->x) / double(subpixel_one) : v[i]->fx;
-            fy[i] = r.snapped_weights ? double(v[i]->y) / double(subpixel_one) : v[i]->fy;
-        }
+        const WeightTriangle weights = weight_triangle(r, run.vertices);
+        const std::array<double, 3>&fx = weights.fx, &fy = weights.fy;
+        double ex[3], ey[3];
         for (int i = 0; i < 3; ++i) {
             const int a = (i + 1) % 3, b = (i + 2) % 3;
             const std::int64_t dx = std::int64_t(v[b]->x) - v[a]->x, dy = std::int64_t(v[b]->y) - v[a]->y;
@@ -68,15 +66,7 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
             ex[i] = fx[b] - fx[a];
             ey[i] = fy[b] - fy[a];
         }
-        double farea2;
-        if (r.snapped_weights) {
-            const std::int64_t area2 = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
-                                       (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
-            farea2 = double(area2) / double(subpixel_one * subpixel_one);
-        } else {
-            farea2 = (fx[1] - fx[0]) * (fy[2] - fy[0]) - (fy[1] - fy[0]) * (fx[2] - fx[0]);
-        }
-        const VD inv = hn::Set(dd, 1.0 / farea2);
+        const VD inv = hn::Set(dd, 1.0 / weights.area2);
         const std::int32_t id = std::int32_t(run.list[n]);
         for (int y = y0; y <= y1; ++y) {
             VI e0 = hn::Add(hn::Set(di, row[0]), e_start[0]);

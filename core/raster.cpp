@@ -30,19 +30,19 @@ ClipPlanes make_clip_planes(int width, int height) {
 
 ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vertices) {
     ScreenTriangle t;
+    const WeightTriangle w = weight_triangle(r, vertices);
     for (std::size_t i = 0; i < 3; ++i) {
         const ScreenVertex& v = vertices[r.vertices[i]];
         t.x[i] = v.x;
         t.y[i] = v.y;
-        t.fx[i] = r.snapped_weights ? double(v.x) / double(subpixel_one) : v.fx;
-        t.fy[i] = r.snapped_weights ? double(v.y) / double(subpixel_one) : v.fy;
         t.z[i] = v.z;
         t.inv_w[i] = v.inv_w;
     }
+    t.fx = w.fx;
+    t.fy = w.fy;
+    t.farea2 = w.area2;
     t.attributes = r.vertices;
     t.area2 = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
-    t.farea2 = r.snapped_weights ? double(t.area2) / double(subpixel_one * subpixel_one)
-                                 : (t.fx[1] - t.fx[0]) * (t.fy[2] - t.fy[0]) - (t.fy[1] - t.fy[0]) * (t.fx[2] - t.fx[0]);
     t.draw = r.draw;
     t.face = r.face;
     t.front_facing = r.front_facing;

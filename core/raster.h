@@ -212,6 +212,31 @@ inline bool setup_record(const std::array<const ScreenVertex*, 3>& vertices, con
     return out.min_x <= out.max_x && out.min_y <= out.max_y;
 }
 
+/// The positions a record's interpolation weights come from (see ScreenTriangle::fx),
+/// and twice the area they span (> 0): what screen_weights divides by.
+struct WeightTriangle {
+    std::array<double, 3> fx, fy;
+    double area2 = 0.0;
+};
+inline WeightTriangle weight_triangle(const TriangleRecord& r, const ScreenVertex* vertices) {
+    WeightTriangle w;
+    std::int32_t x[3], y[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+        const ScreenVertex& v = vertices[r.vertices[i]];
+        x[i] = v.x, y[i] = v.y;
+        w.fx[i] = r.snapped_weights ? double(v.x) / double(subpixel_one) : v.fx;
+        w.fy[i] = r.snapped_weights ? double(v.y) / double(subpixel_one) : v.fy;
+    }
+    if (r.snapped_weights) {
+        const std::int64_t area2 =
+            (std::int64_t(x[1]) - x[0]) * (std::int64_t(y[2]) - y[0]) - (std::int64_t(y[1]) - y[0]) * (std::int64_t(x[2]) - x[0]);
+        w.area2 = double(area2) / double(subpixel_one * subpixel_one);
+    } else {
+        w.area2 = (w.fx[1] - w.fx[0]) * (w.fy[2] - w.fy[0]) - (w.fy[1] - w.fy[0]) * (w.fx[2] - w.fx[0]);
+    }
+    return w;
+}
+
 /// The record with its vertices' data, as coverage and shading read it.
 ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vertices);
 

@@ -313,26 +313,23 @@ private:
             // Each vertex was projected in the vertex stage; a vertex in a clipped
             // polygon is inside every plane, so only its projectability is left to check.
             TriangleRecord record;
-            auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-                if ((code_of(a) | code_of(b) | code_of(c)) & outcode_unprojectable) return false;
-                if (!setup_record({screen_of(a), screen_of(b), screen_of(c)}, {a, b, c}, plan_.width, plan_.height, cull, s.draw, face,
-                                  record, sample_extent_)) {
-                    return false;
-                }
+            const auto set_up = [&](const ScreenVertex* a, const ScreenVertex* b, const ScreenVertex* c, std::uint32_t ia, std::uint32_t ib,
+                                    std::uint32_t ic) {
+                if (!setup_record({a, b, c}, {ia, ib, ic}, plan_.width, plan_.height, cull, s.draw, face, record, sample_extent_)) return false;
                 triangles.push_back(record);
                 if (blending_) keys.push_back(key);  // only the transparent order reads them
                 return true;
+            };
+            // A clipped polygon's triangle: its vertices may be new ones of this span.
+            auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+                if ((code_of(a) | code_of(b) | code_of(c)) & outcode_unprojectable) return false;
+                return set_up(screen_of(a), screen_of(b), screen_of(c), a, b, c);
             };
             const std::uint8_t c0 = outcodes_[i0], c1 = outcodes_[i1], c2 = outcodes_[i2];
             bool drawn = false;
             if ((c0 | c1 | c2) == 0) {  // the common case, without emit's checks of clipped vertices
                 const ScreenVertex* screen = frame_.screen.data();
-                drawn = setup_record({screen + i0, screen + i1, screen + i2}, {i0, i1, i2}, plan_.width, plan_.height, cull, s.draw, face, record,
-                                     sample_extent_);
-                if (drawn) {
-                    triangles.push_back(record);
-                    if (blending_) keys.push_back(key);
-                }
+                drawn = set_up(screen + i0, screen + i1, screen + i2, i0, i1, i2);
             } else if ((c0 & c1 & c2 & ~outcode_unprojectable) == 0) {  // else wholly outside one plane: nothing to clip
                 ++clip_count;
                 const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(vertex(i0)), i0}, ClipVertex{clip_position(vertex(i1)), i1},

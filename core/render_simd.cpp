@@ -60,11 +60,8 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
     const TriangleRecord& t = frame.triangles[std::size_t(owner)];
     const ScreenVertex* v[3] = {&frame.screen[t.vertices[0]], &frame.screen[t.vertices[1]], &frame.screen[t.vertices[2]]};
-    double fx[3], fy[3];
-    for (int i = 0; i < 3; ++i) {
-        fx[i] = t.snapped_weights ? double(v[i]->x) / double(subpixel_one) : v[i]->fx;
-        fy[i] = t.snapped_weights ? double(v[i]->y) / double(subpixel_one) : v[i]->fy;
-    }
+    const WeightTriangle weights = weight_triangle(t, frame.screen.data());
+    const std::array<double, 3>&fx = weights.fx, &fy = weights.fy;
     double a[3], b[3], c[3];
     glm::vec3 world[3], normal[3];
     const bool flip = !t.front_facing && frame.draws[t.draw].two_sided;
@@ -153,25 +150,22 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
     }
     for (std::int32_t t : work.seen) work.slot_of_triangle[std::size_t(t)] = -1;
     work.seen.clear();
-    const glm::vec4 background = plan.background;
-    if (count == 0) {
-        for (int dy = 0; dy < height; ++dy) std::fill_n(&image.at(tile.x0, tile.y0 + dy), width, background);
-        return {};
-    }
     samples.count = count;
-    for (std::size_t k = count; k % simd_max_lanes != 0; ++k) {  // padding: copies of the last sample
-        samples.x[k] = samples.x[count - 1], samples.y[k] = samples.y[count - 1], samples.triangle[k] = samples.triangle[count - 1];
+    if (count > 0) {  // a tile with nothing seen goes straight to the resolve, which writes its background
+        for (std::size_t k = count; k % simd_max_lanes != 0; ++k) {  // padding: copies of the last sample
+            samples.x[k] = samples.x[count - 1], samples.y[k] = samples.y[count - 1], samples.triangle[k] = samples.triangle[count - 1];
+        }
+        const std::size_t padded = (count + simd_max_lanes - 1) / simd_max_lanes * simd_max_lanes;
+        work.r.resize(padded), work.g.resize(padded), work.b.resize(padded);
+        shade_samples(samples, work.triangles, work.materials, simd_lighting(plan), work.r.data(), work.g.data(), work.b.data());
     }
-    const std::size_t padded = (count + simd_max_lanes - 1) / simd_max_lanes * simd_max_lanes;
-    work.r.resize(padded), work.g.resize(padded), work.b.resize(padded);
-    shade_samples(samples, work.triangles, work.materials, simd_lighting(plan), work.r.data(), work.g.data(), work.b.data());
 
     const auto resolve_start = std::chrono::steady_clock::now();
     const TileBounds bounds{tile.x0, tile.y0, tile.x1, tile.y1};
     if (tile.samples == 1) {
-        resolve_one_sample(tile.owner, work.r.data(), work.g.data(), work.b.data(), bounds, background, image);
+        resolve_one_sample(tile.owner, work.r.data(), work.g.data(), work.b.data(), bounds, plan.background, image);
     } else {
-        resolve_samples(work.pixel_of.data(), work.r.data(), work.g.data(), work.b.data(), count, tile.samples, bounds, background,
+        resolve_samples(work.pixel_of.data(), work.r.data(), work.g.data(), work.b.data(), count, tile.samples, bounds, plan.background,
                         work.resolve, image);
     }
     return {std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - resolve_start).count()};
