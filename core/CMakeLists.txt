@@ -6,6 +6,7 @@ add_library(shade_core STATIC
   compare.cpp
   config.cpp
   coverage_simd.cpp  # compiled once per SIMD target, as shade_simd.cpp
+  exr_file.cpp  # EXR through OpenEXR
   gltf_integers.cpp
   image_io.cpp
   output_files.cpp
@@ -13,7 +14,9 @@ add_library(shade_core STATIC
   materials.cpp
   meshes.cpp
   metrics.cpp
+  oiio_bridge.cpp  # loads libshade_oiio.so on first use
   plan.cpp
+  png_file.cpp  # PNG through libpng
   raster.cpp
   render.cpp
   render_kernels.cpp  # the pixel kernels, one instantiation per feature set
@@ -35,7 +38,18 @@ target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
   SHADE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/configs/ocio/config.ocio")
 target_link_libraries(shade_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenImageIO::OpenImageIO PkgConfig::OpenColorIO)
+  PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenEXR::OpenEXR PNG::PNG PkgConfig::OpenColorIO
+          ${FARMHASH_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
+target_include_directories(shade_core SYSTEM PRIVATE ${FARMHASH_INCLUDE_DIR})
+
+# OpenImageIO as a module beside the executables, opened on first use (core/oiio_bridge.h):
+# linked into them it would cost every run ~0.3 s of dynamic loading.
+add_library(shade_oiio MODULE oiio_module.cpp)
+target_include_directories(shade_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(shade_oiio PRIVATE shade_warnings OpenImageIO::OpenImageIO)
+set_target_properties(shade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                      CXX_VISIBILITY_PRESET hidden)
+add_dependencies(shade_core shade_oiio)
 # The SIMD coverage loop promises depths bit-identical to the scalar loop's: no
 # multiply-add fusing there (GCC fuses by default outside ISO C, and the AVX2 and
 # AVX-512 targets have FMA).

@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/oiio_bridge.h"
 
 namespace shade {
 namespace {
@@ -33,14 +31,9 @@ glm::vec3 diverging(float d, float scale) {
 /// Draws `text` into the top label bar of a display-code image cell through
 /// OpenImageIO's text renderer. Returns false when no font could be used.
 bool draw_label(Image& cell, const std::string& text) {
-    OIIO::ImageBuf bar(OIIO::ImageSpec(cell.width, label_height, 3, OIIO::TypeDesc::FLOAT));
-    const float dark[3] = {0.08f, 0.08f, 0.08f};
-    OIIO::ImageBufAlgo::fill(bar, dark);
-    const float white[3] = {1.0f, 1.0f, 1.0f};
     const std::string font = std::filesystem::exists(label_font) ? label_font : "";
-    const bool ok = OIIO::ImageBufAlgo::render_text(bar, 6, label_height - 9, text, 14, font, white);
-    std::vector<float> pixels(std::size_t(cell.width) * label_height * 3);
-    bar.get_pixels(OIIO::ROI(0, cell.width, 0, label_height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, pixels.data());
+    std::vector<float> pixels;
+    const bool ok = oiio::api().render_text(cell.width, label_height, 6, label_height - 9, text, 14, font, pixels).empty();
     for (int y = 0; y < label_height; ++y) {
         for (int x = 0; x < cell.width; ++x) {
             const float* p = &pixels[(std::size_t(y) * std::size_t(cell.width) + std::size_t(x)) * 3];

@@ -4,75 +4,67 @@
 #include <cmath>
 #include <cstring>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include "core/error.h"
+#include "core/exr_file.h"
+#include "core/oiio_bridge.h"
+#include "core/png_file.h"
 
 namespace shade {
 namespace {
 
 constexpr const char* stage = "output";
 
-/// Encodes `pixels` (in `data_format`; OpenImageIO converts to the spec's format)
-/// into the bytes of the file `target` names, then writes them under a temporary name.
-PendingFile write_with_oiio(const std::filesystem::path& target, OIIO::ImageSpec spec, OIIO::TypeDesc data_format,
-                            const void* pixels) {
-    auto out = OIIO::ImageOutput::create(target.string());
-    if (!out) throw RuntimeFailure(stage, target.string() + ": no image format writes this extension: " + OIIO::geterror());
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput memory(bytes);
-    OIIO::Filesystem::IOProxy* proxy = &memory;
-    spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-    if (!out->open(target.string(), spec) || !out->write_image(data_format, pixels) || !out->close()) {
-        throw RuntimeFailure(stage, target.string() + ": " + out->geterror());
-    }
-    out->geterror();  // TIFF notes a missing Exif block even on success
-    return PendingFile(target, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+bool is_png(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".png";
+}
+
+bool is_exr(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".exr";
 }
 
 }  // namespace
 
 PendingFile write_exr(const std::filesystem::path& path, const Image& image, const std::vector<ExrLayer>& layers,
                       const std::map<std::string, std::string>& metadata, const ExrOptions& options, ExrReport* report) {
-    std::size_t channels = 4;
-    for (const ExrLayer& l : layers) channels += l.channels.size();
-    OIIO::ImageSpec spec(image.width, image.height, int(channels), options.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"R", "G", "B", "A"};
-    for (const ExrLayer& l : layers) {
-        for (const std::string& c : l.channels) spec.channelnames.push_back(l.name + "." + c);
-    }
-    spec.alpha_channel = 3;
-    spec.attribute("compression", options.compression);
-    spec.attribute("oiio:ColorSpace", "lin_rec709");
-    // OIIO stamps the write time as capDate when DateTime is unset: an empty one keeps
-    // the bytes a function of the inputs alone (same inputs, same file).
-    spec.attribute("DateTime", "");
-    for (const auto& [key, value] : metadata) spec.attribute(key, value);
     const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
-    std::vector<float> data(pixels * channels);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        float* out = &data[i * channels];
-        for (int c = 0; c < 4; ++c) out[c] = image.pixels[i][c];
-        std::size_t k = 4;
-        for (const ExrLayer& l : layers) {
-            for (std::size_t c = 0; c < l.channels.size(); ++c) out[k++] = l.values[i * l.channels.size() + c];
-        }
+    std::vector<ExrChannel> channels;
+    const float* rgba = &image.pixels[0][0];
+    for (int c = 0; c < 4; ++c) channels.push_back({std::string(1, "RGBA"[c]), rgba + c, 4});
+    for (const ExrLayer& l : layers) {
+        for (std::size_t c = 0; c < l.channels.size(); ++c) channels.push_back({l.name + "." + l.channels[c], l.values.data() + c, l.channels.size()});
     }
+    // Half holds at most 65504: finite values beyond it are clamped rather than let
+    // the conversion turn them into inf, and counted. Only then is a copy made.
+    std::vector<std::vector<float>> clamped_copies;
     if (options.half) {
-        // Half holds at most 65504: clamp finite values beyond it rather than let the
-        // conversion turn them into inf, and say how many there were.
         constexpr float half_max = 65504.0f;
         std::size_t clamped = 0;
-        for (float& v : data) {
-            if (std::isfinite(v) && std::abs(v) > half_max) {
-                v = std::copysign(half_max, v);
-                ++clamped;
+        for (ExrChannel& c : channels) {
+            std::vector<float>& copy = clamped_copies.emplace_back(pixels);
+            for (std::size_t i = 0; i < pixels; ++i) {
+                float v = c.base[i * c.stride];
+                if (std::isfinite(v) && std::abs(v) > half_max) {
+                    v = std::copysign(half_max, v);
+                    ++clamped;
+                }
+                copy[i] = v;
             }
+            c.base = copy.data();
+            c.stride = 1;
         }
         if (report) report->clamped_to_half = clamped;
     }
-    return write_with_oiio(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+    // OpenImageIO wrote an empty capDate (from the empty DateTime that kept the write
+    // time out of the file); kept, so a file's bytes are what they were.
+    std::map<std::string, std::string> attributes = metadata;
+    attributes.emplace("capDate", "");
+    const std::string bytes = encode_exr(path.string(), image.width, image.height, channels, attributes,
+                                         {options.half, options.compression, options.threads});
+    return PendingFile(path, bytes);
 }
 
 bool is_jpeg(const std::filesystem::path& path) {
@@ -113,98 +105,86 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
         if (channels == 4) out[3] = alpha[i];
     }
     const std::vector<std::uint16_t> q = quantise(codes, image.width, channels, bits, options.dither);
-    OIIO::ImageSpec spec(image.width, image.height, channels, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
-    if (channels == 4) {
-        spec.alpha_channel = 3;
-        // The colour is already straight (divided by alpha above): without this, OIIO's
-        // PNG and TIFF writers take it for premultiplied and divide it by alpha again.
-        spec.attribute("oiio:UnassociatedAlpha", 1);
+    const bool gamma = pipeline.settings().transform.kind == TransformKind::gamma;
+    const float display_gamma = gamma ? float(pipeline.settings().transform.model.gamma) : 0.0f;
+    if (is_png(path)) {
+        // sRGB's chunks where OpenImageIO wrote them: a colour space named sRGB, any case.
+        std::string name = pipeline.output_colorspace();
+        std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        const PngTags tags{pipeline.output_colorspace(), name == "srgb", display_gamma, metadata};
+        return PendingFile(path, encode_png(path.string(), image.width, image.height, channels, bits, q, tags, options.png_compression));
     }
-    spec.attribute("oiio:ColorSpace", pipeline.output_colorspace());
-    for (const auto& [key, value] : metadata) spec.attribute(key, value);
-    if (pipeline.settings().transform.kind == TransformKind::gamma) {
-        spec.attribute("oiio:Gamma", float(pipeline.settings().transform.model.gamma));
-    }
-    if (bits == 16) return write_with_oiio(path, spec, OIIO::TypeDesc::UINT16, q.data());
-    const std::vector<std::uint8_t> bytes(q.begin(), q.end());
-    return write_with_oiio(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+    oiio::EncodeRequest request{path.string(), image.width, image.height, channels, bits, q.data(), pipeline.output_colorspace(), display_gamma, metadata};
+    std::string bytes;
+    if (const std::string error = oiio::api().encode(request, bytes); !error.empty()) throw RuntimeFailure(stage, path.string() + ": " + error);
+    return PendingFile(path, bytes);
 }
 
 Image read_image(const std::filesystem::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) throw InputError("input", path.string() + ": " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    Image image(spec.width, spec.height, glm::vec4(0, 0, 0, 1));
-    std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data())) {
-        throw InputError("input", path.string() + ": " + in->geterror());
+    if (is_exr(path) || has_exr_signature(path)) {
+        const ExrPixels exr = read_exr(path);
+        Image image(exr.width, exr.height, glm::vec4(0, 0, 0, 1));
+        auto channel = [&](const char* name) { auto it = exr.channels.find(name); return it == exr.channels.end() ? nullptr : &it->second; };
+        const std::vector<float>* grey = channel("Y");
+        const std::vector<float>* rgba[4] = {channel("R"), channel("G"), channel("B"), channel("A")};
+        for (int c = 0; c < 3; ++c) {
+            if (!rgba[c]) rgba[c] = grey;
+        }
+        if (!rgba[0] && !rgba[1] && !rgba[2]) throw InputError("input", path.string() + ": the EXR has no R, G, B or Y channel");
+        for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+            for (int c = 0; c < 4; ++c) {
+                if (rgba[c]) image.pixels[i][c] = (*rgba[c])[i];
+            }
+        }
+        return image;
     }
-    const int n = spec.nchannels;
+    oiio::Pixels pixels;
+    if (const std::string error = oiio::api().read_float(path.string(), pixels); !error.empty()) throw InputError("input", path.string() + ": " + error);
+    Image image(pixels.width, pixels.height, glm::vec4(0, 0, 0, 1));
+    const int n = pixels.channels;
     for (std::size_t i = 0; i < image.pixels.size(); ++i) {
         glm::vec4& p = image.pixels[i];
-        for (int c = 0; c < std::min(n, 4); ++c) p[c] = data[i * std::size_t(n) + std::size_t(c)];
+        for (int c = 0; c < std::min(n, 4); ++c) p[c] = pixels.values[i * std::size_t(n) + std::size_t(c)];
         if (n == 1) p = glm::vec4(p.r, p.r, p.r, 1.0f);
     }
     return image;
 }
 
 DisplayFile read_display(const std::filesystem::path& path) {
-    // The codes as stored: OIIO would otherwise premultiply a PNG's colour by its alpha.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in) throw InputError("input", path.string() + ": " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
     DisplayFile f;
-    f.width = spec.width;
-    f.height = spec.height;
-    f.channels = spec.nchannels;
-    f.bits = spec.format == OIIO::TypeDesc::UINT16 ? 16 : 8;
-    f.colorspace = spec.get_string_attribute("oiio:ColorSpace");
-    f.codes.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT16, f.codes.data())) {
-        throw InputError("input", path.string() + ": " + in->geterror());
+    if (has_png_signature(path)) {
+        PngCodes png = read_png(path);
+        f = {png.width, png.height, png.channels, png.bits, std::move(png.codes), png.colorspace};
+        return f;
     }
-    if (f.bits == 8) {
-        for (auto& c : f.codes) c = std::uint16_t(c / 257);  // OIIO widened 8 to 16 bits as c·257
-    }
+    oiio::Pixels pixels;
+    if (const std::string error = oiio::api().read_codes(path.string(), pixels); !error.empty()) throw InputError("input", path.string() + ": " + error);
+    f = {pixels.width, pixels.height, pixels.channels, pixels.bits == 16 ? 16 : 8, std::move(pixels.codes), pixels.colorspace};
     return f;
 }
 
-std::optional<std::pair<int, int>> encoded_image_size(const unsigned char* bytes, std::size_t size) {
-    const char* format = nullptr;
-    if (size >= 8 && std::memcmp(bytes, "\x89PNG\r\n\x1a\n", 8) == 0) format = "png";
-    else if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) format = "jpeg";
-    if (!format) return std::nullopt;
-    OIIO::Filesystem::IOMemReader memory(const_cast<unsigned char*>(bytes), size);
-    OIIO::Filesystem::IOProxy* proxy = &memory;
-    OIIO::ImageSpec config;
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-    auto in = OIIO::ImageInput::create(format, false, &config);
-    OIIO::ImageSpec spec;
-    if (!in || !in->open(std::string("memory.") + format, spec, config)) {
-        OIIO::geterror();
-        return std::nullopt;
-    }
-    return std::make_pair(spec.width, spec.height);
+std::optional<std::map<std::string, std::string>> recorded_attributes(const std::filesystem::path& path) {
+    if (has_exr_signature(path)) return exr_attributes(path);
+    if (has_png_signature(path)) return png_text_chunks(path);
+    return std::nullopt;
 }
 
 bool image_reads_whole(const std::filesystem::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) {
-        OIIO::geterror();
+    try {
+        if (has_exr_signature(path)) {
+            read_exr(path);
+            return true;
+        }
+        if (has_png_signature(path)) {
+            read_png(path);
+            return true;
+        }
+    } catch (const std::exception&) {
         return false;
     }
-    const OIIO::ImageSpec& spec = in->spec();
-    std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
-    const bool ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data());
-    const std::string error = in->geterror();  // libjpeg reports a truncated file only here
-    return ok && error.empty();
+    return oiio::api().reads_whole(path.string());
 }
 
-bool can_write_image(const std::filesystem::path& path) {
-    auto out = OIIO::ImageOutput::create(path.string());
-    return bool(out);
-}
+bool can_write_image(const std::filesystem::path& path) { return is_png(path) || is_exr(path) || oiio::api().can_write(path.string()); }
 
 }  // namespace shade

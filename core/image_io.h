@@ -1,5 +1,7 @@
-// Images through OpenImageIO. Writers encode in memory (so no codec's error path
-// ever meets a full disk) and hand the bytes to a PendingFile (core/output_files.h):
+// Images: EXR through OpenEXR (core/exr_file.h), PNG through libpng
+// (core/png_file.h), every other format through OpenImageIO, loaded on first use
+// (core/oiio_bridge.h). Writers encode in memory (so no codec's error path ever
+// meets a full disk) and hand the bytes to a PendingFile (core/output_files.h):
 // nothing appears under the target's name until the caller commits.
 #pragma once
 
@@ -13,6 +15,7 @@
 #include "core/colour.h"
 #include "core/image.h"
 #include "core/output_files.h"
+#include "core/png_file.h"
 
 namespace shade {
 
@@ -26,6 +29,7 @@ struct ExrLayer {
 struct ExrOptions {
     bool half = false;
     std::string compression = "zip";
+    int threads = 0;  ///< OpenEXR's compression threads; 0: one per hardware thread
 };
 
 /// What writing an EXR did that the user should know.
@@ -45,6 +49,7 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
 struct DisplayOptions {
     int bits = 8;        ///< 8 or 16 (JPEG: 8 only)
     bool dither = true;  ///< triangular dither before quantisation
+    int png_compression = default_png_compression;  ///< zlib level 1-9 (PNG only)
 };
 
 /// Display image (format from the extension: .png, .jpg, .tif, ...) through the
@@ -61,7 +66,7 @@ bool is_jpeg(const std::filesystem::path& path);
 /// would end the process). Throws InputError("arguments", ...) naming the file.
 void check_display_size(const std::filesystem::path& path, int width, int height);
 
-/// Reads any image OpenImageIO reads as float RGBA, as stored (tests and `convert`).
+/// Reads an EXR, or any image OpenImageIO reads, as float RGBA, as stored (tests and `convert`).
 Image read_image(const std::filesystem::path& path);
 
 /// A display image as written: 8- or 16-bit codes, channels per pixel, and its tags.
@@ -72,14 +77,14 @@ struct DisplayFile {
 };
 DisplayFile read_display(const std::filesystem::path& path);
 
-/// Width and height from the header of an encoded PNG or JPEG in memory, without
-/// decoding it; none for other formats or an unreadable header.
-std::optional<std::pair<int, int>> encoded_image_size(const unsigned char* bytes, std::size_t size);
+/// The text attributes an EXR or PNG carries (what a render recorded: see
+/// core/job.h), or none for another format or a file that cannot be read.
+std::optional<std::map<std::string, std::string>> recorded_attributes(const std::filesystem::path& path);
 
 /// Whether the file decodes to its last pixel (a truncated or damaged output does not).
 bool image_reads_whole(const std::filesystem::path& path);
 
-/// Whether OpenImageIO can write a file with this name's extension.
+/// Whether shade can write a display image with this name's extension.
 bool can_write_image(const std::filesystem::path& path);
 
 }  // namespace shade

@@ -9,8 +9,7 @@
 #include <sstream>
 #include <type_traits>
 
-#include <OpenImageIO/hash.h>
-#include <OpenImageIO/imageio.h>
+#include <farmhash.h>
 
 #include "core/chart.h"
 #include "core/error.h"
@@ -245,7 +244,7 @@ std::optional<std::uint64_t> file_fingerprint(const std::filesystem::path& path)
     std::ostringstream bytes;
     bytes << in.rdbuf();
     const std::string s = bytes.str();
-    return OIIO::farmhash::Fingerprint64(s.data(), s.size());
+    return util::Fingerprint64(s.data(), s.size());
 }
 
 std::string hex(std::uint64_t v) {
@@ -256,19 +255,19 @@ std::string hex(std::uint64_t v) {
 
 /// The inputs hash and input list an output records (empty when it records none).
 std::pair<std::string, std::vector<std::string>> recorded_inputs_of(const std::filesystem::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) {
-        OIIO::geterror();  // clear OIIO's message: a missing or unreadable output is just not up to date
-        return {};
-    }
-    const std::string hash = in->spec().get_string_attribute("shade:inputs_hash");
+    const auto attributes = recorded_attributes(path);
+    if (!attributes) return {};  // a missing or unreadable output is just not up to date
+    auto value = [&](const char* key, const char* otherwise) {
+        const auto it = attributes->find(key);
+        return it == attributes->end() ? std::string(otherwise) : it->second;
+    };
     std::vector<std::string> files;
     try {
-        files = nlohmann::json::parse(in->spec().get_string_attribute("shade:inputs", "[]")).get<std::vector<std::string>>();
+        files = nlohmann::json::parse(value("shade:inputs", "[]")).get<std::vector<std::string>>();
     } catch (const std::exception&) {
         return {};
     }
-    return {hash, files};
+    return {value("shade:inputs_hash", ""), files};
 }
 
 }  // namespace
@@ -276,7 +275,7 @@ std::pair<std::string, std::vector<std::string>> recorded_inputs_of(const std::f
 std::string job_inputs_hash(const Config& config, const std::vector<Scene::SourceFile>& files) {
     std::string record = std::string("shade ") + SHADE_VERSION + "\nconfig " + pixel_config_json(config).dump() + "\n";
     for (const Scene::SourceFile& f : files) record += "file " + f.path + " " + hex(f.fingerprint) + "\n";
-    return hex(OIIO::farmhash::Fingerprint64(record.data(), record.size()));
+    return hex(util::Fingerprint64(record.data(), record.size()));
 }
 
 bool outputs_up_to_date(const RenderJob& job, const Config& config) {

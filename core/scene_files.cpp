@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include <OpenImageIO/hash.h>
+#include <farmhash.h>
 
 namespace shade {
 
@@ -33,7 +33,7 @@ bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std
         if (err) *err += "cannot read '" + path + "'\n";
         return false;
     }
-    sandbox->read.push_back({rel.generic_string(), OIIO::farmhash::Fingerprint64(reinterpret_cast<const char*>(out->data()), out->size())});
+    sandbox->read.push_back({rel.generic_string(), util::Fingerprint64(reinterpret_cast<const char*>(out->data()), out->size())});
     return true;
 }
 

@@ -14,11 +14,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <stb/stb_image.h>  // stb_image decodes for tinygltf; its header check is used before decoding
 #include <tiny_gltf.h>
 
 #include "core/error.h"
 #include "core/gltf_integers.h"
-#include "core/image_io.h"
 #include "core/scene.h"
 #include "core/scene_files.h"
 
@@ -314,9 +314,11 @@ private:
         if (encoded.image.empty()) fail(where, name + " has no data");
         // Refused by its header before a decoder is asked for gigabytes (the decoder
         // would only say "unknown image format").
-        if (const auto size = encoded_image_size(encoded.image.data(), encoded.image.size());
-            size && (size->first > max_texture_side || size->second > max_texture_side)) {
-            fail(where, name + " is " + std::to_string(size->first) + "×" + std::to_string(size->second) + " pixels; shade reads textures up to " +
+        int header_width = 0, header_height = 0, header_channels = 0;
+        if (encoded.image.size() <= std::size_t(std::numeric_limits<int>::max()) &&
+            stbi_info_from_memory(encoded.image.data(), int(encoded.image.size()), &header_width, &header_height, &header_channels) &&
+            (header_width > max_texture_side || header_height > max_texture_side)) {
+            fail(where, name + " is " + std::to_string(header_width) + "×" + std::to_string(header_height) + " pixels; shade reads textures up to " +
                             std::to_string(max_texture_side) + " on a side");
         }
         tinygltf::Image out;

@@ -104,6 +104,26 @@ TEST(ImageIo, SixteenBitPngAndTiff) {
     EXPECT_EQ(read_display(dir / "r.jpg").channels, 3);
 }
 
+TEST(ImageIo, TiffOfManyRowsReadsBackWhole) {
+    // OpenImageIO's TIFF writer, given an in-memory proxy, left out the directory
+    // (no ImageLength): only one-row images read back. Every row is checked here.
+    test::TempDir dir;
+    Image image(97, 61);
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) image.at(x, y) = glm::vec4(float(x) / 96.0f, float(y) / 60.0f, 0.5f, 1.0f);
+    }
+    DisplaySettings s;
+    s.transform.parse("none");
+    commit(write_display(dir / "m.tif", image, DisplayPipeline(s), {16, false}));
+    ASSERT_TRUE(image_reads_whole(dir / "m.tif"));
+    const DisplayFile f = read_display(dir / "m.tif");
+    ASSERT_EQ(f.width, 97);
+    ASSERT_EQ(f.height, 61);
+    EXPECT_EQ(f.codes[(std::size_t(60) * 97 + 96) * 4 + 0], 65535);
+    EXPECT_EQ(f.codes[(std::size_t(60) * 97 + 96) * 4 + 1], 65535);
+    EXPECT_EQ(f.codes[(std::size_t(30) * 97 + 0) * 4 + 1], std::uint16_t(std::lround(0.5 * 65535.0)));
+}
+
 TEST(ImageIo, PremultipliedPixelsAreStraightInDisplayFiles) {
     test::TempDir dir;
     Image image(1, 1, glm::vec4(0.25f, 0.25f, 0.25f, 0.5f));  // premultiplied 0.5 grey at half coverage
