@@ -3,6 +3,7 @@
 #include <malloc.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -58,7 +59,7 @@ void print_info_text(const nlohmann::json& info) {
 
 /// The display and EXR options shared by render, convert and chart, as given.
 struct OutputFlags {
-    std::string hdr, display, transform, tonemap, compression, ocio_config, ocio_source;
+    std::string hdr, display, transform, tonemap, compression, png_compression, ocio_config, ocio_source;
     std::vector<std::string> aovs;
     float exposure = 0.0f;
     int bits = 8;
@@ -74,6 +75,8 @@ void add_display_flags(CLI::App* cmd, OutputFlags& f) {
     cmd->add_option("--bits", f.bits, "Display image bits per channel: 8 (default) or 16")->check(CLI::IsMember({8, 16}));
     cmd->add_flag("--dither", f.dither, "Dither before quantising (default for 8 bits)");
     cmd->add_flag("--no-dither", f.no_dither, "Do not dither (default for 16 bits)");
+    cmd->add_option("--png-compression", f.png_compression,
+                    "PNG: fast (default: run-length zlib, ~10x faster on dithered images) or a zlib level 1-9 (smaller, slower)");
     cmd->add_option("--ocio-config", f.ocio_config, "OpenColorIO config for ocio: transforms (default $OCIO, else configs/ocio/config.ocio)");
     cmd->add_option("--ocio-source", f.ocio_source, "Colour space of the linear pixels in the OCIO config (default scene_linear)");
 }
@@ -91,6 +94,7 @@ shade::Overrides overrides_from(const CLI::App* cmd, const OutputFlags& f) {
     if (!f.transform.empty()) o.transform = f.transform;
     if (!f.tonemap.empty()) o.tonemap = f.tonemap;
     if (!f.compression.empty()) o.compression = f.compression;
+    if (!f.png_compression.empty()) o.png_compression = f.png_compression;
     if (!f.ocio_config.empty()) o.ocio_config = f.ocio_config;
     if (!f.ocio_source.empty()) o.ocio_source = f.ocio_source;
     if (cmd->count("--exposure")) o.exposure = f.exposure;
@@ -161,7 +165,28 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
 
 }  // namespace
 
+/// The CPU time the process spent before main: the dynamic loader mapping and
+/// relocating the libraries, and their static constructors (one thread, CPU-bound).
+double startup_cpu_ms() {
+    timespec cpu{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+    return double(cpu.tv_sec) * 1e3 + double(cpu.tv_nsec) * 1e-6;
+}
+
+/// --stats json's time items from the process's start: the job's stages (core/job.cpp)
+/// are preceded by start-up and argument parsing, and `job` becomes the whole process.
+void add_process_times(nlohmann::json& stats, double startup_ms, std::chrono::steady_clock::time_point main_entered,
+                       std::chrono::steady_clock::time_point job_started) {
+    using ms = std::chrono::duration<double, std::milli>;
+    nlohmann::json& t = stats["time_ms"];
+    t["startup"] = startup_ms;
+    t["arguments"] = ms(job_started - main_entered).count();
+    t["job"] = startup_ms + ms(std::chrono::steady_clock::now() - main_entered).count();
+}
+
 int main(int argc, char** argv) {
+    const double startup_ms = startup_cpu_ms();
+    const auto main_entered = std::chrono::steady_clock::now();
     shade_cli::end_cleanly_on_signals();
     // A frame allocates its vertex, triangle and tile arrays afresh (tens of MB for a
     // million triangles). glibc would map each from the kernel and unmap it on free, so
@@ -299,7 +324,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*info) {
-            const nlohmann::json description = shade::describe_scene(shade::load_gltf(info_scene));
+            const nlohmann::json description = shade::describe_scene(shade::load_gltf(info_scene, {true}));  // no image decoded
             if (info_json) std::cout << description.dump(2) << "\n";
             else print_info_text(description);
             return exit_ok;
@@ -372,12 +397,16 @@ int main(int argc, char** argv) {
         shade_cli::Progress progress(bar ? shade_cli::Progress::Mode::bar : shade_cli::Progress::Mode::quiet, 1,
                                      std::chrono::milliseconds(1000));
         progress.started(job.scene.filename().string(), tiles);
-        const shade::JobResult result = shade::run_render_job(job);
+        const auto job_started = std::chrono::steady_clock::now();
+        shade::JobResult result = shade::run_render_job(job);
         progress.stop();
         if (!quiet) {
             for (const std::string& w : result.warnings) std::cerr << "shade: warning: " << w << "\n";
         }
-        if (stats_format == "json") std::cout << result.stats.dump(2) << "\n";
+        if (stats_format == "json") {
+            add_process_times(result.stats, startup_ms, main_entered, job_started);
+            std::cout << result.stats.dump(2) << "\n";
+        }
         return exit_ok;
     } catch (const shade::InputError& e) {
         print_error(e.stage(), e.what());

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 
@@ -195,6 +197,25 @@ std::string DisplayPipeline::output_colorspace() const {
     }
 }
 
+namespace {
+
+/// values[i] = encode(values[i]), reusing the last result while the input repeats
+/// (bit for bit: a NaN never equals itself, so it is always encoded anew).
+template <typename Encode>
+void encode_runs(float* values, std::size_t n, Encode encode) {
+    float last_in = std::numeric_limits<float>::quiet_NaN(), last_out = 0.0f;
+    for (std::size_t i = 0; i < n; ++i) {
+        const float v = values[i];
+        if (!(v == last_in && std::signbit(v) == std::signbit(last_in))) {
+            last_in = v;
+            last_out = encode(v);
+        }
+        values[i] = last_out;
+    }
+}
+
+}  // namespace
+
 void DisplayPipeline::apply(float* rgb, std::size_t count) const {
     const float scale = std::exp2(settings_.exposure);
     const std::size_t n = count * 3;
@@ -206,11 +227,12 @@ void DisplayPipeline::apply(float* rgb, std::size_t count) const {
     switch (t.kind) {
         case TransformKind::none: break;
         case TransformKind::srgb:
-            // In double, so the codes are correctly rounded when quantised.
-            for (std::size_t i = 0; i < n; ++i) rgb[i] = float(srgb_encode(double(std::clamp(rgb[i], 0.0f, 1.0f))));
+            // In double, so the codes are correctly rounded when quantised. The last
+            // value is remembered: a background or a flat area is one pow per run.
+            encode_runs(rgb, n, [](float v) { return float(srgb_encode(double(std::clamp(v, 0.0f, 1.0f)))); });
             break;
         case TransformKind::gamma:
-            for (std::size_t i = 0; i < n; ++i) rgb[i] = float(t.model.code(double(rgb[i])));
+            encode_runs(rgb, n, [&](float v) { return float(t.model.code(double(v))); });
             break;
         case TransformKind::ocio: {
             OCIO::PackedImageDesc image(rgb, long(count), 1, 3);
@@ -223,10 +245,17 @@ void DisplayPipeline::apply(float* rgb, std::size_t count) const {
 
 std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, int channels, int bits, bool dither,
                                     int dithered_channels) {
-    const double top = bits == 16 ? 65535.0 : 255.0;
     std::vector<std::uint16_t> out(codes.size());
-    for (std::size_t i = 0; i < codes.size(); ++i) {
-        double v = double(codes[i]) * top;
+    quantise_range(codes.data(), 0, codes.size(), width, channels, bits, dither, dithered_channels, out.data());
+    return out;
+}
+
+void quantise_range(const float* codes, std::size_t first, std::size_t count, int width, int channels, int bits, bool dither,
+                    int dithered_channels, std::uint16_t* out) {
+    const double top = bits == 16 ? 65535.0 : 255.0;
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t i = first + k;
+        double v = double(codes[k]) * top;
         if (dither && int(i % std::size_t(channels)) < dithered_channels) {
             // Triangular noise in (−1, 1) codes from two uniform values hashed from the
             // pixel position: deterministic, so identical inputs give identical bytes.
@@ -242,9 +271,8 @@ std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, 
             const double u1 = double(h & 0xFFFFFFFFULL) / 4294967296.0, u2 = double(h >> 32) / 4294967296.0;
             v += u1 + u2 - 1.0;
         }
-        out[i] = std::uint16_t(std::clamp(std::floor(v + 0.5), 0.0, top));
+        out[k] = std::uint16_t(std::clamp(std::floor(v + 0.5), 0.0, top));
     }
-    return out;
 }
 
 }  // namespace shade

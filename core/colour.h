@@ -98,5 +98,9 @@ private:
 /// (x, y, channel), so the same image always gives the same bytes.
 std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, int channels, int bits, bool dither,
                                     int dithered_channels = 3);
+/// The same for `count` values that start at value `first` of the image, into `out`:
+/// a band of rows quantised alone gives the codes the whole image would.
+void quantise_range(const float* codes, std::size_t first, std::size_t count, int width, int channels, int bits, bool dither,
+                    int dithered_channels, std::uint16_t* out);
 
 }  // namespace shade

@@ -475,7 +475,7 @@ void read_fog(const ConfigNode& n, Config& c) {
 
 void read_output(const ConfigNode& n, Config& c) {
     Fields f(n, {"hdr", "display", "transform", "exposure", "tonemap", "half", "compression", "aovs", "bits", "dither",
-                 "ocio_config", "ocio_source"});
+                 "png_compression", "ocio_config", "ocio_source"});
     OutputSettings& o = c.output;
     if (auto* v = f["hdr"]) o.hdr = read_string(*v);
     if (auto* v = f["display"]) o.display = read_string(*v);
@@ -507,6 +507,9 @@ void read_output(const ConfigNode& n, Config& c) {
         if (o.bits != 8 && o.bits != 16) fail_at(*v, "expected 8 or 16, got " + v->text);
     }
     if (auto* v = f["dither"]) o.dither = read_bool(*v);
+    if (auto* v = f["png_compression"]; v && !parse_png_compression(v->text, o.png_compression)) {
+        fail_at(*v, "expected a PNG compression (fast, or a zlib level 1 to 9), got '" + v->text + "'");
+    }
     if (auto* v = f["ocio_config"]) o.colour.ocio_config = read_string(*v);
     if (auto* v = f["ocio_source"]) o.colour.ocio_source = read_string(*v);
 }
@@ -635,6 +638,7 @@ nlohmann::json config_to_json(const Config& c) {
                    {"aovs", o.aovs},
                    {"bits", o.bits},
                    {"dither", o.dithered()},
+                   {"png_compression", png_compression_name(o.png_compression)},
                    {"ocio_source", o.colour.ocio_source}};
     if (o.hdr) output["hdr"] = o.hdr->string();
     if (o.display) output["display"] = o.display->string();
@@ -986,6 +990,20 @@ std::string aov_name_list() {
     for (const char* a : aov_names) list += list.empty() ? a : std::string(", ") + a;
     return list;
 }
+
+bool parse_png_compression(const std::string& text, int& out) {
+    if (text == "fast") {
+        out = 0;
+        return true;
+    }
+    if (text.size() == 1 && text[0] >= '1' && text[0] <= '9') {
+        out = text[0] - '0';
+        return true;
+    }
+    return false;
+}
+
+std::string png_compression_name(int compression) { return compression == 0 ? "fast" : std::to_string(compression); }
 
 bool valid_exr_compression(const std::string& name) {
     for (const char* c : {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "b44a", "dwaa", "dwab"}) {

@@ -59,12 +59,17 @@ struct OutputSettings {
     std::vector<std::string> aovs;      ///< extra EXR layers, from aov_names
     int bits = 8;                       ///< display image: 8 or 16 bits per channel
     std::optional<bool> dither;         ///< default: on for 8 bits, off for 16
+    int png_compression = 0;            ///< PNG: 0 "fast" (Sub filter, run-length zlib), else zlib level 1-9
     bool dithered() const { return dither.value_or(bits == 8); }
 };
 
 /// Whether `name` is one of aov_names, and those names as "a, b, c" for messages.
 bool valid_aov_name(const std::string& name);
 std::string aov_name_list();
+
+/// Reads a PNG compression ("fast" or a zlib level "1" to "9") into 0 or the level.
+bool parse_png_compression(const std::string& text, int& out);
+std::string png_compression_name(int compression);
 
 /// The compressions an EXR can be written with.
 bool valid_exr_compression(const std::string& name);

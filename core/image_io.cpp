@@ -7,7 +7,9 @@
 #include "core/error.h"
 #include "core/exr_file.h"
 #include "core/oiio_bridge.h"
+#include "core/parallel.h"
 #include "core/png_file.h"
+#include "core/uninitialized.h"
 
 namespace shade {
 namespace {
@@ -83,28 +85,37 @@ void check_display_size(const std::filesystem::path& path, int width, int height
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
                           const DisplayOptions& options, const std::map<std::string, std::string>& metadata) {
     check_display_size(path, image.width, image.height);
-    const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
-    std::vector<float> rgb(pixels * 3);
-    std::vector<float> alpha(pixels);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        const glm::vec4& p = image.pixels[i];
-        const float a = std::isnan(p.a) ? 0.0f : std::clamp(p.a, 0.0f, 1.0f);
-        // Display files hold straight (unassociated) colour.
-        const float inv = a > 0.0f ? 1.0f / a : 0.0f;
-        for (int c = 0; c < 3; ++c) rgb[3 * i + std::size_t(c)] = a > 0.0f ? p[c] * inv : 0.0f;
-        alpha[i] = a;
-    }
-    pipeline.apply(rgb.data(), pixels);
     const bool jpeg = is_jpeg(path);
     const int bits = jpeg ? 8 : options.bits;
     const int channels = jpeg ? 3 : 4;  // JPEG has no alpha
-    std::vector<float> codes(pixels * std::size_t(channels));
-    for (std::size_t i = 0; i < pixels; ++i) {
-        float* out = &codes[i * std::size_t(channels)];
-        for (int c = 0; c < 3; ++c) out[c] = rgb[3 * i + std::size_t(c)];
-        if (channels == 4) out[3] = alpha[i];
-    }
-    const std::vector<std::uint16_t> q = quantise(codes, image.width, channels, bits, options.dither);
+    const std::size_t width = std::size_t(image.width);
+    UninitializedVector<std::uint16_t> q(width * std::size_t(image.height) * std::size_t(channels));  // written whole below
+    // Bands of rows on every thread, each through the whole chain (straight colour,
+    // display transform, quantisation) while it is in cache: each value depends on
+    // its pixel alone, so the codes are those of one pass over the image.
+    constexpr std::size_t band_rows = 16;
+    const std::size_t bands = (std::size_t(image.height) + band_rows - 1) / band_rows;
+    parallel_for(bands, options.threads, [&](std::size_t band) {
+        const std::size_t y0 = band * band_rows, y1 = std::min(y0 + band_rows, std::size_t(image.height));
+        const std::size_t pixels = (y1 - y0) * width, first = y0 * width;
+        std::vector<float> rgb(pixels * 3), alpha(pixels), codes(pixels * std::size_t(channels));
+        for (std::size_t i = 0; i < pixels; ++i) {
+            const glm::vec4& p = image.pixels[first + i];
+            const float a = std::isnan(p.a) ? 0.0f : std::clamp(p.a, 0.0f, 1.0f);
+            // Display files hold straight (unassociated) colour.
+            const float inv = a > 0.0f ? 1.0f / a : 0.0f;
+            for (int c = 0; c < 3; ++c) rgb[3 * i + std::size_t(c)] = a > 0.0f ? p[c] * inv : 0.0f;
+            alpha[i] = a;
+        }
+        pipeline.apply(rgb.data(), pixels);
+        for (std::size_t i = 0; i < pixels; ++i) {
+            float* out = &codes[i * std::size_t(channels)];
+            for (int c = 0; c < 3; ++c) out[c] = rgb[3 * i + std::size_t(c)];
+            if (channels == 4) out[3] = alpha[i];
+        }
+        quantise_range(codes.data(), first * std::size_t(channels), codes.size(), image.width, channels, bits, options.dither, 3,
+                       q.data() + first * std::size_t(channels));
+    });
     const bool gamma = pipeline.settings().transform.kind == TransformKind::gamma;
     const float display_gamma = gamma ? float(pipeline.settings().transform.model.gamma) : 0.0f;
     if (is_png(path)) {
@@ -112,7 +123,7 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
         std::string name = pipeline.output_colorspace();
         std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
         const PngTags tags{pipeline.output_colorspace(), name == "srgb", display_gamma, metadata};
-        return PendingFile(path, encode_png(path.string(), image.width, image.height, channels, bits, q, tags, options.png_compression));
+        return PendingFile(path, encode_png(path.string(), image.width, image.height, channels, bits, q.data(), tags, options.png_compression));
     }
     oiio::EncodeRequest request{path.string(), image.width, image.height, channels, bits, q.data(), pipeline.output_colorspace(), display_gamma, metadata};
     std::string bytes;

@@ -49,7 +49,8 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
 struct DisplayOptions {
     int bits = 8;        ///< 8 or 16 (JPEG: 8 only)
     bool dither = true;  ///< triangular dither before quantisation
-    int png_compression = default_png_compression;  ///< zlib level 1-9 (PNG only)
+    int png_compression = default_png_compression;  ///< png_fast or a zlib level 1-9 (PNG only)
+    int threads = 1;  ///< for the display transform and quantisation
 };
 
 /// Display image (format from the extension: .png, .jpg, .tif, ...) through the

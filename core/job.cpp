@@ -7,6 +7,8 @@
 #include <unistd.h>
 #include <fstream>
 #include <sstream>
+#include <functional>
+#include <thread>
 #include <type_traits>
 
 #include <farmhash.h>
@@ -119,6 +121,9 @@ void apply_output_overrides(const Overrides& o, OutputSettings& out) {
     }
     if (o.half) out.half = *o.half;
     if (o.dither) out.dither = *o.dither;
+    if (o.png_compression && !parse_png_compression(*o.png_compression, out.png_compression)) {
+        throw InputError("arguments", "--png-compression: expected fast or a zlib level 1 to 9, got '" + *o.png_compression + "'");
+    }
     if (o.bits) {
         if (*o.bits != 8 && *o.bits != 16) throw InputError("arguments", "--bits: expected 8 or 16, got " + std::to_string(*o.bits));
         out.bits = *o.bits;
@@ -204,7 +209,7 @@ void convert_image(const std::filesystem::path& input, const std::filesystem::pa
     check_outputs(check);
     const DisplayPipeline pipeline(settings.colour);
     const Image image = read_image(input);
-    commit(write_display(output, image, pipeline, {settings.bits, settings.dithered()}));
+    commit(write_display(output, image, pipeline, {settings.bits, settings.dithered(), settings.png_compression}));
 }
 
 std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings) {
@@ -218,7 +223,7 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
     const Image chart = make_gamma_chart(width, height, steps);
     std::vector<PendingFile> pending;
     if (settings.hdr) pending.push_back(write_exr(*settings.hdr, chart, {}, {{"shade:version", SHADE_VERSION}}, {settings.half, settings.compression}));
-    if (settings.display) pending.push_back(write_display(*settings.display, chart, pipeline, {settings.bits, settings.dithered()}));
+    if (settings.display) pending.push_back(write_display(*settings.display, chart, pipeline, {settings.bits, settings.dithered(), settings.png_compression}));
     commit_all(pending);
     std::vector<std::filesystem::path> written;
     for (const PendingFile& f : pending) written.push_back(f.target());
@@ -227,13 +232,15 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
 
 namespace {
 
-/// The effective config less what cannot change an output's bytes.
+/// The effective config less what cannot change an output's pixels (a PNG compressed
+/// otherwise decodes to the same codes).
 nlohmann::json pixel_config_json(const Config& config) {
     nlohmann::json j = config_to_json(config);
     j.erase("threads");
     j.erase("memory_limit_gib");
     j["output"].erase("hdr");
     j["output"].erase("display");
+    j["output"].erase("png_compression");  // the PNG's size and speed, not its codes
     return j;
 }
 
@@ -311,18 +318,85 @@ bool outputs_up_to_date(const RenderJob& job, const Config& config) {
     return true;
 }
 
-JobResult run_render_job(const RenderJob& job) { return run_render_job(job, resolve_config(job)); }
+namespace {
 
-JobResult run_render_job(const RenderJob& job, Config config) {
-    const auto start = std::chrono::steady_clock::now();
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point& mark) {
+    const Clock::time_point now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - mark).count();
+    mark = now;
+    return ms;
+}
+
+/// One output encoded and written under its temporary name, timed.
+struct OutputTask {
+    std::function<PendingFile()> write;
+    std::optional<PendingFile> file;
+    double ms = 0.0;
+    std::exception_ptr error;
+};
+
+/// The EXR and the display image are encoded at once, one thread each (their
+/// encoders are serial: zlib in libpng, and OpenEXR's pool is shared); the first
+/// failure is rethrown after both stopped, and no file is committed then.
+void write_concurrently(std::vector<OutputTask>& tasks) {
+    auto run = [](OutputTask& t) {
+        Clock::time_point mark = Clock::now();
+        try {
+            t.file.emplace(t.write());
+        } catch (...) {
+            t.error = std::current_exception();
+        }
+        t.ms = ms_since(mark);
+    };
+    std::vector<std::thread> threads;
+    for (std::size_t i = 1; i < tasks.size(); ++i) threads.emplace_back(run, std::ref(tasks[i]));
+    if (!tasks.empty()) run(tasks[0]);
+    for (std::thread& t : threads) t.join();
+    for (const OutputTask& t : tasks) {
+        if (t.error) std::rethrow_exception(t.error);
+    }
+}
+
+/// What a render that does not fit would need, and what needs most of it.
+std::string memory_refusal(const Scene& scene, const RenderPlan& plan, double need_gib, double limit_gib) {
+    constexpr double gib = double(1ull << 30);
+    const double textures_gib = double(texture_memory(scene, plan)) / gib;
+    char message[512];
+    std::snprintf(message, sizeof message, "%d×%d at %d samples per pixel would need about %.2f GiB; the limit is %.2f GiB "
+                  "(memory_limit_gib, --memory-limit)", plan.width, plan.height, plan.samples, need_gib, limit_gib);
+    std::string text = message;
+    if (textures_gib >= 0.01) {
+        const Scene::PendingTexture* largest = nullptr;
+        for (const Scene::PendingTexture& p : scene.pending_textures) {
+            if (plan.textures_read[std::size_t(p.texture)] && (!largest || decoded_texture_bytes(p) > decoded_texture_bytes(*largest))) largest = &p;
+        }
+        std::snprintf(message, sizeof message, "; textures take %.2f GiB of it (decoded to float RGBA with mip levels)", textures_gib);
+        text += message;
+        if (largest) {
+            const std::string image = largest->what.substr(largest->what.rfind(": ") + 2);
+            text += ", the largest " + image + " " + std::to_string(largest->width) + "×" + std::to_string(largest->height);
+        }
+    }
+    return text;
+}
+
+/// `start`: when the job began (before its config was resolved); `mark`: now.
+JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, Clock::time_point mark) {
+    nlohmann::json times;
+    const double config_ms = std::chrono::duration<double, std::milli>(mark - start).count();
     default_outputs(job.scene, config.output);
     check_outputs(config.output);
     if (config.output.display) check_display_size(*config.output.display, config.width, config.height);
 
     // Built before rendering so a bad OpenColorIO config, display or view fails first.
     const DisplayPipeline pipeline(config.output.colour);
+    times["config"] = config_ms + ms_since(mark);
 
-    Scene scene = load_gltf(job.scene);
+    // Images stay encoded until the plan says which the render samples.
+    Scene scene = load_gltf(job.scene, {true, config.threads});
+    times["scene_load"] = ms_since(mark);
     JobResult result;
     result.warnings = scene.warnings;
     const std::vector<std::string> overrides_warnings = apply_material_overrides(config, scene);
@@ -338,21 +412,17 @@ JobResult run_render_job(const RenderJob& job, Config config) {
     // Refused before anything big is allocated, with what it would need.
     const double limit_gib = config.memory_limit_gib > 0.0 ? config.memory_limit_gib : default_memory_limit_gib();
     const double need_gib = double(estimate_memory(scene, plan)) / double(1ull << 30);
-    if (need_gib > limit_gib) {
-        char message[256];
-        std::snprintf(message, sizeof message, "%d×%d at %d samples per pixel would need about %.2f GiB; the limit is %.2f GiB "
-                      "(memory_limit_gib, --memory-limit)", plan.width, plan.height, plan.samples, need_gib, limit_gib);
-        throw InputError("memory", message);
-    }
+    if (need_gib > limit_gib) throw InputError("memory", memory_refusal(scene, plan, need_gib, limit_gib));
+    times["plan"] = ms_since(mark);
+    decode_textures(scene, plan.textures_read, plan.threads);
+    times["image_decode"] = ms_since(mark);
     result.render = render(scene, plan);
+    times["render"] = ms_since(mark);
     if (const NonFiniteCount& bad = result.render.stats.non_finite; bad.total() > 0) {
         result.warnings.push_back(std::to_string(bad.total()) + " image values were not finite (" + std::to_string(bad.nan) + " NaN, " +
                                   std::to_string(bad.inf) + " ±Inf; an input beyond float's range): NaN written as 0, ±Inf as "
                                   "±3.4e38 (±65504 in a half EXR)");
     }
-    result.stats = stats_json(plan, result.render.stats);
-    result.stats["scene"] = job.scene.string();
-    result.stats["config"] = job.config ? job.config->string() : "built-in defaults";
 
     // Only what the inputs decide, so the same inputs give the same bytes (no times,
     // no thread count); the render time is in the stats and the batch log.
@@ -368,28 +438,62 @@ JobResult run_render_job(const RenderJob& job, Config config) {
         {"shade:colorspace", "lin_rec709 (scene-linear Rec.709 primaries, D65), premultiplied alpha"},
     };
     // Every file is written under a temporary name first; none appears unless all succeed.
-    std::vector<PendingFile> pending;
+    const int threads = std::max(1, plan.threads);
+    std::vector<OutputTask> tasks;
+    ExrReport report;
     if (config.output.hdr) {
-        ExrReport report;
-        pending.push_back(write_exr(*config.output.hdr, result.render.beauty, aov_layers(config.output, result.render), metadata,
-                                    {config.output.half, config.output.compression}, &report));
-        if (report.clamped_to_half > 0) {
-            result.warnings.push_back(config.output.hdr->string() + ": " + std::to_string(report.clamped_to_half) +
-                                      " values beyond half's range were clamped to ±65504");
-        }
+        tasks.emplace_back().write = [&] {
+            return write_exr(*config.output.hdr, result.render.beauty, aov_layers(config.output, result.render), metadata,
+                             {config.output.half, config.output.compression, threads}, &report);
+        };
     }
     if (config.output.display) {
-        pending.push_back(write_display(*config.output.display, result.render.beauty, pipeline,
-                                        {config.output.bits, config.output.dithered()},
-                                        {{"shade:inputs_hash", result.inputs_hash}, {"shade:inputs", inputs.dump()}}));
+        tasks.emplace_back().write = [&] {
+            return write_display(*config.output.display, result.render.beauty, pipeline,
+                                 {config.output.bits, config.output.dithered(), config.output.png_compression, threads},
+                                 {{"shade:inputs_hash", result.inputs_hash}, {"shade:inputs", inputs.dump()}});
+        };
+    }
+    write_concurrently(tasks);
+    if (report.clamped_to_half > 0) {
+        result.warnings.push_back(config.output.hdr->string() + ": " + std::to_string(report.clamped_to_half) +
+                                  " values beyond half's range were clamped to ±65504");
+    }
+    times["outputs"] = ms_since(mark);
+    std::vector<PendingFile> pending;
+    nlohmann::json file_times = nlohmann::json::object();
+    for (OutputTask& t : tasks) {
+        file_times[t.file->target().string()] = t.ms;
+        pending.push_back(std::move(*t.file));
     }
     commit_all(pending);
+    times["commit"] = ms_since(mark);
     for (const PendingFile& f : pending) result.written.push_back(f.target());
+
+    result.stats = stats_json(plan, result.render.stats);
+    result.stats["scene"] = job.scene.string();
+    result.stats["config"] = job.config ? job.config->string() : "built-in defaults";
     nlohmann::json outputs = nlohmann::json::array();
     for (const auto& p : result.written) outputs.push_back(p.string());
     result.stats["outputs"] = outputs;
-    result.stats["time_ms"]["job"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    result.stats["images"] = {{"decoded", scene.images.decoded}, {"skipped", scene.images.skipped}};
+    times["files"] = file_times;  // within outputs, concurrently
+    times["job"] = ms_since(start);  // the stages above (config to commit) are its items
+    for (const auto& [key, value] : times.items()) result.stats["time_ms"][key] = value;
     return result;
+}
+
+}  // namespace
+
+JobResult run_render_job(const RenderJob& job) {
+    const Clock::time_point start = Clock::now();
+    Config config = resolve_config(job);
+    return run_job(job, std::move(config), start, Clock::now());
+}
+
+JobResult run_render_job(const RenderJob& job, Config config) {
+    const Clock::time_point start = Clock::now();
+    return run_job(job, std::move(config), start, start);
 }
 
 }  // namespace shade

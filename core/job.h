@@ -29,7 +29,7 @@ struct Overrides {
     std::optional<ShadingMode> shading;
     std::optional<SpecularModel> specular;
     std::optional<std::filesystem::path> hdr, display;
-    std::optional<std::string> transform, tonemap, compression;
+    std::optional<std::string> transform, tonemap, compression, png_compression;
     std::optional<float> exposure;
     std::optional<bool> half, dither;
     std::optional<int> bits;
@@ -86,9 +86,9 @@ void convert_image(const std::filesystem::path& input, const std::filesystem::pa
 /// `shade chart`: the gamma test chart as a linear EXR and/or a display image.
 std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings);
 
-/// A fingerprint of everything that decides a job's output bytes: the tool version,
+/// A fingerprint of everything that decides a job's output pixels: the tool version,
 /// the effective config (less what cannot change a pixel: threads, the memory limit,
-/// the output paths) and the fingerprint of every file loading read (the scene file
+/// the PNG compression, the output paths) and the fingerprint of every file loading read (the scene file
 /// among them, see Scene::files_read). 16 hex digits (farmhash Fingerprint64).
 std::string job_inputs_hash(const Config& config, const std::vector<Scene::SourceFile>& files);
 

@@ -205,6 +205,7 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     bool material_specular = false;
     plan.ignored = scene.ignored;
     std::vector<bool> maps_checked(scene.materials.size(), false);
+    plan.textures_read.assign(scene.textures.size(), false);
     auto visit_material = [&](int index) {
         const Material m = index >= 0 ? scene.materials[std::size_t(index)] : Material{};
         if (index >= 0 && !maps_checked[std::size_t(index)]) {
@@ -217,6 +218,17 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         }
         material_specular |= glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f)));
         f.textures |= m.base_color_texture >= 0;
+        // What the kernel samples: the base colour always, the other maps where
+        // plan_maps let the material use them (never under gl_compat).
+        auto reads = [&](int texture) {
+            if (texture >= 0 && std::size_t(texture) < plan.textures_read.size()) plan.textures_read[std::size_t(texture)] = true;
+        };
+        reads(m.base_color_texture);
+        if (m.gltf && !config.gl_compat && m.needs_maps()) {
+            for (int s = 0; s < map_slot_count; ++s) {
+                if (m.has_map(MapSlot(s))) reads(m.gltf->map(MapSlot(s)).texture);
+            }
+        }
         f.emission |= glm::any(glm::greaterThan(m.emission, glm::vec3(0.0f)));
         f.two_sided |= m.double_sided;
         f.alpha_mask |= m.alpha_mode == AlphaMode::mask;

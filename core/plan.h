@@ -61,6 +61,8 @@ struct RenderPlan {
     LightingParams<float> params;
     LightingParams<double> params_d;
     Features features;
+    /// Per Scene::textures: whether the kernel samples it (the job decodes only these).
+    std::vector<bool> textures_read;
     int threads = 1;
     RenderProgress* progress = nullptr;  ///< when set, counts the tiles shaded
     double light_scale = 1.0;   ///< applied to the file's photometric lights

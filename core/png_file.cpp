@@ -6,6 +6,7 @@
 #include <memory>
 
 #include <png.h>
+#include <zlib.h>
 
 #include "core/error.h"
 
@@ -26,18 +27,16 @@ void append(png_structp png, png_bytep data, png_size_t length) {
 }
 void no_flush(png_structp) {}
 
-/// The rows as libpng takes them: big-endian for 16 bits.
-std::vector<png_byte> packed_rows(const std::vector<std::uint16_t>& codes, int bits) {
-    std::vector<png_byte> out(codes.size() * (bits == 16 ? 2 : 1));
+/// A row as libpng takes it: big-endian for 16 bits.
+void pack_row(const std::uint16_t* codes, std::size_t count, int bits, png_byte* out) {
     if (bits == 16) {
-        for (std::size_t i = 0; i < codes.size(); ++i) {
+        for (std::size_t i = 0; i < count; ++i) {
             out[2 * i] = png_byte(codes[i] >> 8);
             out[2 * i + 1] = png_byte(codes[i] & 0xFF);
         }
     } else {
-        for (std::size_t i = 0; i < codes.size(); ++i) out[i] = png_byte(codes[i]);
+        for (std::size_t i = 0; i < count; ++i) out[i] = png_byte(codes[i]);
     }
-    return out;
 }
 
 struct ReadStruct {
@@ -77,24 +76,47 @@ bool open_png(ReadStruct& r, const std::filesystem::path& path) {
 
 }  // namespace
 
-std::string encode_png(const std::string& name, int width, int height, int channels, int bits,
-                       const std::vector<std::uint16_t>& codes, const PngTags& tags, int compression_level) {
-    if ((channels != 3 && channels != 4) || (bits != 8 && bits != 16) || codes.size() != std::size_t(width) * std::size_t(height) * std::size_t(channels)) {
+/// The libpng calls of encode_png, behind one setjmp with no container grown in
+/// this frame (libpng's errors longjmp back to it); false on an error.
+static bool write_png(png_structp png, png_infop info, int width, int height, int channels, int bits, const std::uint16_t* codes,
+                      const PngTags& tags, int compression, png_text* text, int text_count, png_byte* row) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    if (compression == png_fast) {
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+        png_set_compression_strategy(png, Z_RLE);
+        png_set_compression_level(png, 1);
+    } else {
+        png_set_compression_level(png, compression);
+    }
+    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bits, channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    if (tags.srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
+    else if (tags.gamma > 0.0f) png_set_gAMA(png, info, 1.0 / double(tags.gamma));
+    png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);  // as OpenImageIO wrote it: the same chunks as before
+    if (text_count > 0) png_set_text(png, info, text, text_count);
+    png_write_info(png, info);
+    const std::size_t row_values = std::size_t(width) * std::size_t(channels);
+    for (int y = 0; y < height; ++y) {
+        pack_row(codes + std::size_t(y) * row_values, row_values, bits, row);
+        png_write_row(png, row);
+    }
+    png_write_end(png, info);
+    return true;
+}
+
+std::string encode_png(const std::string& name, int width, int height, int channels, int bits, const std::uint16_t* codes,
+                       const PngTags& tags, int compression) {
+    if ((channels != 3 && channels != 4) || (bits != 8 && bits != 16) || width < 1 || height < 1) {
         throw RuntimeFailure("output", name + ": PNG needs 3 or 4 channels of 8 or 16 bits");
     }
-    const std::vector<png_byte> rows = packed_rows(codes, bits);
+    std::vector<png_byte> row(std::size_t(width) * std::size_t(channels) * std::size_t(bits / 8));
     std::string out, error;
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, on_error, on_warning);
-    png_infop info = png ? png_create_info_struct(png) : nullptr;
-    if (!info) {
-        png_destroy_write_struct(&png, nullptr);
-        throw RuntimeFailure("output", name + ": libpng could not start");
-    }
+    out.reserve(row.size() * std::size_t(height) / 2);  // dithered renders compress to about half
     // Kept alive until png_write_info has copied them.
-    std::vector<png_text> text;
     std::vector<std::pair<std::string, std::string>> strings;
     if (!tags.colorspace.empty()) strings.emplace_back("oiio:ColorSpace", tags.colorspace);
     for (const auto& kv : tags.text) strings.push_back(kv);
+    std::vector<png_text> text;
     for (auto& [key, value] : strings) {
         png_text t{};
         t.compression = PNG_TEXT_COMPRESSION_NONE;
@@ -103,24 +125,16 @@ std::string encode_png(const std::string& name, int width, int height, int chann
         t.text_length = value.size();
         text.push_back(t);
     }
-    // Nothing below may grow a container: libpng's errors longjmp back to here.
-    if (setjmp(png_jmpbuf(png))) {
-        png_destroy_write_struct(&png, &info);
-        throw RuntimeFailure("output", name + ": " + (error.empty() ? "libpng failed" : error));
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, on_error, on_warning);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!info) {
+        png_destroy_write_struct(&png, nullptr);
+        throw RuntimeFailure("output", name + ": libpng could not start");
     }
     png_set_write_fn(png, &out, append, no_flush);
-    png_set_compression_level(png, compression_level);
-    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bits, channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    if (tags.srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
-    else if (tags.gamma > 0.0f) png_set_gAMA(png, info, 1.0 / double(tags.gamma));
-    png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);  // as OpenImageIO wrote it: the same bytes as before
-    if (!text.empty()) png_set_text(png, info, text.data(), int(text.size()));
-    png_write_info(png, info);
-    const std::size_t stride = std::size_t(width) * std::size_t(channels) * std::size_t(bits / 8);
-    for (int y = 0; y < height; ++y) png_write_row(png, rows.data() + std::size_t(y) * stride);
-    png_write_end(png, info);
+    const bool ok = write_png(png, info, width, height, channels, bits, codes, tags, compression, text.data(), int(text.size()), row.data());
     png_destroy_write_struct(&png, &info);
+    if (!ok) throw RuntimeFailure("output", name + ": " + (error.empty() ? "libpng failed" : error));
     return out;
 }
 

@@ -21,15 +21,20 @@ struct PngTags {
     std::map<std::string, std::string> text;
 };
 
-/// zlib's level for PNG data: 1 (fast) to 9 (small). The default is measured in
-/// scripts/process_bench.sh: dithered renders are noise to zlib, and above this
-/// level the time grows faster than the file shrinks.
-inline constexpr int default_png_compression = 6;
+/// How hard zlib works on PNG data: `png_fast` (the default), or a zlib level 1-9.
+/// Measured on a dithered 1920×1080 render (8 bits, the default output; noise to
+/// zlib's matcher): zlib level 6 with libpng's adaptive filters took 758 ms for
+/// 1.83 MB; the Sub filter with run-length matching (Z_RLE) 80 ms for 1.76 MB. On an
+/// undithered render with flat areas, Z_RLE's file is ~1.4× level 6's (33 vs 24 kB)
+/// at half the time: a level buys the smaller file (output.png_compression).
+inline constexpr int png_fast = 0;
+inline constexpr int default_png_compression = png_fast;
 
 /// The bytes of a PNG of 3 (RGB) or 4 (RGBA, straight alpha) channels of 8 or 16
-/// bits from `codes` (channels per pixel, row by row). Throws RuntimeFailure naming `name`.
-std::string encode_png(const std::string& name, int width, int height, int channels, int bits,
-                       const std::vector<std::uint16_t>& codes, const PngTags& tags, int compression_level);
+/// bits from `codes` (channels per pixel, row by row), compressed as `compression`
+/// says (png_fast or a zlib level). Throws RuntimeFailure naming `name`.
+std::string encode_png(const std::string& name, int width, int height, int channels, int bits, const std::uint16_t* codes,
+                       const PngTags& tags, int compression);
 
 struct PngCodes {
     int width = 0, height = 0, channels = 0, bits = 0;

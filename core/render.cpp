@@ -546,6 +546,17 @@ private:
 
 }  // namespace
 
+std::uint64_t texture_memory(const Scene& scene, const RenderPlan& plan) {
+    std::uint64_t bytes = 0;
+    for (const Texture& t : scene.textures) {
+        for (const MipLevel& l : t.levels) bytes += l.texels.size() * sizeof(glm::vec4);
+    }
+    for (const Scene::PendingTexture& p : scene.pending_textures) {
+        if (std::size_t(p.texture) < plan.textures_read.size() && plan.textures_read[std::size_t(p.texture)]) bytes += decoded_texture_bytes(p);
+    }
+    return bytes;
+}
+
 std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     const std::uint64_t pixels = std::uint64_t(plan.width) * std::uint64_t(plan.height);
     std::uint64_t vertices = 0, triangles = 0;
@@ -561,7 +572,7 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     bytes += triangles * (sizeof(TriangleRecord) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
     bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) * (sizeof(double) + sizeof(std::int32_t));
     bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions
-    return bytes;
+    return bytes + texture_memory(scene, plan);
 }
 
 RenderResult render(const Scene& scene, const RenderPlan& plan) {

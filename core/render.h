@@ -57,9 +57,12 @@ struct RenderResult {
 };
 
 /// What rendering the plan would allocate at its peak, in bytes (framebuffer, AOVs,
-/// vertex and triangle arrays, per-thread tile buffers, and the output conversions),
+/// vertex and triangle arrays, per-thread tile buffers, textures with their mip
+/// chains (pending ones from their headers), and the output conversions),
 /// estimated before anything is allocated.
 std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan);
+/// The textures' share of it: those decoded, and the pending ones the plan reads.
+std::uint64_t texture_memory(const Scene& scene, const RenderPlan& plan);
 
 /// Renders the scene as the plan says. Throws RuntimeFailure on allocation failure.
 RenderResult render(const Scene& scene, const RenderPlan& plan);

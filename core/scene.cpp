@@ -173,8 +173,15 @@ nlohmann::json describe_scene(const Scene& scene) {
     json ignored = json::array();
     for (const Scene::Ignored& i : scene.ignored) ignored.push_back({{"feature", i.feature}, {"where", i.where}});
     json textures = json::array();
-    for (const Texture& t : scene.textures) {
-        textures.push_back({{"name", t.name}, {"width", t.levels[0].width}, {"height", t.levels[0].height}, {"mip_levels", t.levels.size()}});
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        const Texture& t = scene.textures[i];
+        int width = t.levels.empty() ? 0 : t.levels[0].width, height = t.levels.empty() ? 0 : t.levels[0].height;
+        for (const Scene::PendingTexture& p : scene.pending_textures) {
+            if (p.texture == int(i)) width = p.width, height = p.height;  // its header's size: not decoded
+        }
+        int mip_levels = 1;  // what the chain of halvings down to 1×1 will hold
+        for (int w = width, h = height; w > 1 || h > 1; w = std::max(1, w / 2), h = std::max(1, h / 2)) ++mip_levels;
+        textures.push_back({{"name", t.name}, {"width", width}, {"height", height}, {"mip_levels", mip_levels}});
     }
     json cameras = json::array();
     for (const Camera& c : scene.cameras) {

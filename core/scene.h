@@ -120,6 +120,23 @@ struct Scene {
     };
     std::vector<SourceFile> files_read;
 
+    /// A texture whose image is kept encoded until the plan says a render reads it
+    /// (decode_textures); its Texture has a name and sampler but no levels until then.
+    struct PendingTexture {
+        int texture = -1;           ///< index into textures
+        int image = -1;             ///< index into encoded_images
+        bool srgb = false;          ///< a colour slot's: decoded from sRGB
+        int width = 0, height = 0;  ///< from the image's header (0 when it has none)
+        std::string what;           ///< "<file>: <slot>: images[i] ('name')", for messages
+    };
+    std::vector<PendingTexture> pending_textures;
+    std::vector<std::vector<unsigned char>> encoded_images;  ///< by glTF image index
+    struct ImageCounts {
+        int decoded = 0, skipped = 0;  ///< images decoded, and those no render slot reads
+        double decode_ms = 0.0;        ///< decoding and mip chains, on every thread
+    };
+    ImageCounts images;
+
     std::size_t instanced_triangle_count() const;
     std::size_t instanced_vertex_count() const;
 };
@@ -147,9 +164,24 @@ void make_flat_normals(Primitive& primitive);
 /// add nothing; a vertex left without a tangent gets one perpendicular to its normal.
 void generate_tangents(Primitive& primitive, int uv_set);
 
+struct LoadOptions {
+    /// Leave images encoded (Scene::pending_textures): the job decodes, after the
+    /// plan, only those its render reads, and counts them in the memory estimate first.
+    bool defer_textures = false;
+    int threads = 0;  ///< for decoding; 0: one per hardware thread
+};
+
 /// Loads a .gltf or .glb file through tinygltf. Throws InputError naming the file
 /// and the offending element on anything malformed or unsupported.
-Scene load_gltf(const std::filesystem::path& path);
+Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options = {});
+
+/// Decodes the pending textures whose `needed[texture]` is true (every one when
+/// `needed` is empty), images in parallel on `threads`, each image once; the others
+/// stay undecoded and are counted as skipped. Throws InputError naming the image.
+void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads);
+
+/// The bytes a pending texture takes once decoded (every mip level, float RGBA).
+std::uint64_t decoded_texture_bytes(const Scene::PendingTexture& pending);
 
 /// World-space bounds of every instanced primitive.
 Bounds compute_world_bounds(const Scene& scene);

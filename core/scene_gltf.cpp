@@ -2,7 +2,10 @@
 // includes tiny_gltf.h (a heavy header); Debian ships tinygltf's implementation
 // compiled in libtinygltf.so, so no TINYGLTF_IMPLEMENTATION here.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <set>
+#include <thread>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -19,6 +22,7 @@
 
 #include "core/error.h"
 #include "core/gltf_integers.h"
+#include "core/parallel.h"
 #include "core/scene.h"
 #include "core/scene_files.h"
 
@@ -49,13 +53,13 @@ bool material_extension_modelled(const std::string& ext) {
 
 class Loader {
 public:
-    Loader(const std::filesystem::path& path, const tinygltf::Model& model, Scene& scene)
+    Loader(const std::filesystem::path& path, tinygltf::Model& model, Scene& scene)
         : path_(path), model_(model), scene_(scene) {}
 
     void load() {
         check_required_extensions();
-        decoded_.resize(model_.images.size());
-        load_materials();  // decodes the images their slots use, and only those
+        scene_.encoded_images.resize(model_.images.size());
+        load_materials();  // the images their slots use, kept encoded (Scene::pending_textures)
         load_meshes();
         load_lights();
         load_nodes();
@@ -302,39 +306,31 @@ private:
         return out;
     }
 
-    /// Images are kept encoded at parse time (keep_encoded) and decoded here, the
-    /// first time a slot the render reads needs them: an image no slot uses is never
-    /// decoded, and one that cannot be decoded fails only the slot that needs it.
-    const tinygltf::Image& decoded_image(const std::string& where, int index) {
+    /// Images are kept encoded at parse time (keep_encoded) and decoded after the
+    /// plan, only those a slot the render reads needs (decode_textures). Here an
+    /// image's header is checked, and its bytes move to the scene.
+    Scene::PendingTexture pending_image(const std::string& where, int index) {
         if (index < 0 || std::size_t(index) >= model_.images.size()) fail(where, "source image " + std::to_string(index) + " does not exist");
-        auto& slot = decoded_[std::size_t(index)];
-        if (slot) return *slot;
-        const tinygltf::Image& encoded = model_.images[std::size_t(index)];
+        tinygltf::Image& encoded = model_.images[std::size_t(index)];
         const std::string name = "images[" + std::to_string(index) + "]" + (encoded.uri.empty() || encoded.uri.size() > 64 ? "" : " ('" + encoded.uri + "')");
-        if (encoded.image.empty()) fail(where, name + " has no data");
+        std::vector<unsigned char>& bytes = scene_.encoded_images[std::size_t(index)];
+        if (bytes.empty()) bytes = std::move(encoded.image);
+        if (bytes.empty()) fail(where, name + " has no data");
+        Scene::PendingTexture pending;
+        pending.image = index;
+        pending.what = path_.string() + ": " + where + ": " + name;
         // Refused by its header before a decoder is asked for gigabytes (the decoder
         // would only say "unknown image format").
-        int header_width = 0, header_height = 0, header_channels = 0;
-        if (encoded.image.size() <= std::size_t(std::numeric_limits<int>::max()) &&
-            stbi_info_from_memory(encoded.image.data(), int(encoded.image.size()), &header_width, &header_height, &header_channels) &&
-            (header_width > max_texture_side || header_height > max_texture_side)) {
-            fail(where, name + " is " + std::to_string(header_width) + "×" + std::to_string(header_height) + " pixels; shade reads textures up to " +
-                            std::to_string(max_texture_side) + " on a side");
-        }
-        tinygltf::Image out;
-        out.name = encoded.name;
-        std::string err, warn;
-        // No options: tinygltf then expands every image to RGBA (8 or 16 bits).
-        if (encoded.image.size() > std::size_t(std::numeric_limits<int>::max()) ||
-            !tinygltf::LoadImageData(&out, index, &err, &warn, 0, 0, encoded.image.data(), int(encoded.image.size()), nullptr)) {
+        int channels = 0;
+        if (bytes.size() > std::size_t(std::numeric_limits<int>::max()) ||
+            !stbi_info_from_memory(bytes.data(), int(bytes.size()), &pending.width, &pending.height, &channels)) {
             fail(where, name + " could not be decoded (shade reads PNG, JPEG, BMP, GIF, TGA, PSD, HDR and PNM images)");
         }
-        const std::size_t bytes = std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.component) * std::size_t(out.bits / 8);
-        if (out.component < 1 || out.component > 4 || (out.bits != 8 && out.bits != 16) || out.image.size() < bytes) {
-            fail(where, name + ": decoded image data is shorter than its size says");
+        if (pending.width > max_texture_side || pending.height > max_texture_side) {
+            fail(where, name + " is " + std::to_string(pending.width) + "×" + std::to_string(pending.height) + " pixels; shade reads textures up to " +
+                            std::to_string(max_texture_side) + " on a side");
         }
-        slot = std::move(out);
-        return *slot;
+        return pending;
     }
 
     /// The texture of glTF texture `index` for a slot: decoded from sRGB for colour
@@ -351,7 +347,8 @@ private:
             ignore(source + " texture source", where + " (textures[" + std::to_string(index) + "])", "the slot is left empty");
             return texture_cache_[key] = -1;
         }
-        const tinygltf::Image& img = decoded_image(where, tex.source);
+        Scene::PendingTexture pending = pending_image(where, tex.source);
+        pending.srgb = srgb;
         Sampler sampler;
         if (tex.sampler >= 0 && std::size_t(tex.sampler) < model_.samplers.size()) {
             sampler = to_sampler(model_.samplers[std::size_t(tex.sampler)]);
@@ -359,8 +356,12 @@ private:
         const tinygltf::Image& encoded = model_.images[std::size_t(tex.source)];
         std::string name = !encoded.name.empty() ? encoded.name : !encoded.uri.empty() ? encoded.uri : "image " + std::to_string(tex.source);
         if (name.size() > 64) name = "image " + std::to_string(tex.source);  // data URIs
-        scene_.textures.push_back(Texture::from_pixels(name + (srgb ? "" : " (linear)"), img.width, img.height, img.image.data(),
-                                                       img.component, img.bits, srgb, sampler));
+        Texture texture;
+        texture.name = name + (srgb ? "" : " (linear)");
+        texture.sampler = sampler;
+        pending.texture = int(scene_.textures.size());
+        scene_.textures.push_back(std::move(texture));
+        scene_.pending_textures.push_back(std::move(pending));
         return texture_cache_[key] = int(scene_.textures.size() - 1);
     }
 
@@ -809,15 +810,14 @@ private:
     }
 
     const std::filesystem::path& path_;
-    const tinygltf::Model& model_;
+    tinygltf::Model& model_;  ///< its images' bytes move to the scene
     Scene& scene_;
-    std::vector<std::optional<tinygltf::Image>> decoded_;  ///< per image, once a slot needs it
     std::map<std::pair<int, bool>, int> texture_cache_;    ///< (glTF texture, sRGB) → Scene::textures
     std::vector<Light> gltf_lights_;
 };
 
-/// tinygltf's image callback: keeps the encoded bytes; the loader decodes an image
-/// only when a slot it reads needs it (Loader::decoded_image).
+/// tinygltf's image callback: keeps the encoded bytes; an image is decoded only when
+/// a slot the render reads needs it (decode_textures).
 bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
     image->image.assign(bytes, bytes + std::max(size, 0));
     image->as_is = true;
@@ -839,9 +839,69 @@ std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary)
     return std::string_view(text + 20, u32(12));
 }
 
+/// One image decoded as tinygltf decodes it (stb_image, expanded to RGBA, 8 or 16
+/// bits), or an InputError naming it.
+tinygltf::Image decode_image(const std::vector<unsigned char>& bytes, const std::string& what) {
+    tinygltf::Image out;
+    std::string err, warn;
+    // No options: tinygltf then expands every image to RGBA (8 or 16 bits).
+    if (bytes.size() > std::size_t(std::numeric_limits<int>::max()) ||
+        !tinygltf::LoadImageData(&out, 0, &err, &warn, 0, 0, bytes.data(), int(bytes.size()), nullptr)) {
+        throw InputError(stage, what + " could not be decoded (shade reads PNG, JPEG, BMP, GIF, TGA, PSD, HDR and PNM images)");
+    }
+    const std::size_t size = std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.component) * std::size_t(out.bits / 8);
+    if (out.component < 1 || out.component > 4 || (out.bits != 8 && out.bits != 16) || out.image.size() < size) {
+        throw InputError(stage, what + ": decoded image data is shorter than its size says");
+    }
+    return out;
+}
+
 }  // namespace
 
-Scene load_gltf(const std::filesystem::path& path) {
+std::uint64_t decoded_texture_bytes(const Scene::PendingTexture& pending) {
+    // The mip chain adds a third; the decoded codes (RGBA, up to 16 bits) live while it is built.
+    const std::uint64_t texels = std::uint64_t(pending.width) * std::uint64_t(pending.height);
+    return texels * sizeof(glm::vec4) * 4 / 3 + texels * 8;
+}
+
+void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads) {
+    const auto start = std::chrono::steady_clock::now();
+    // Each image once, however many textures (sRGB and linear, other samplers) read it.
+    std::map<int, std::vector<std::size_t>> by_image;
+    std::vector<Scene::PendingTexture> still_pending;
+    for (std::size_t i = 0; i < scene.pending_textures.size(); ++i) {
+        const Scene::PendingTexture& p = scene.pending_textures[i];
+        if (needed.empty() || (std::size_t(p.texture) < needed.size() && needed[std::size_t(p.texture)])) by_image[p.image].push_back(i);
+        else still_pending.push_back(p);
+    }
+    std::vector<std::pair<int, std::vector<std::size_t>>> work(by_image.begin(), by_image.end());
+    if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    parallel_for(work.size(), threads, [&](std::size_t w) {
+        const auto& [image, textures] = work[w];
+        const Scene::PendingTexture& first = scene.pending_textures[textures.front()];
+        const tinygltf::Image decoded = decode_image(scene.encoded_images[std::size_t(image)], first.what);
+        for (std::size_t i : textures) {
+            const Scene::PendingTexture& p = scene.pending_textures[i];
+            Texture& t = scene.textures[std::size_t(p.texture)];
+            t = Texture::from_pixels(std::move(t.name), decoded.width, decoded.height, decoded.image.data(), decoded.component,
+                                     decoded.bits, p.srgb, t.sampler);
+        }
+    });
+    scene.images.decoded += int(work.size());
+    std::set<int> skipped_images;
+    for (const Scene::PendingTexture& p : still_pending) skipped_images.insert(p.image);
+    scene.images.skipped = int(skipped_images.size());
+    scene.pending_textures = std::move(still_pending);
+    // Images every texture has been built from are not needed again.
+    std::set<int> kept;
+    for (const Scene::PendingTexture& p : scene.pending_textures) kept.insert(p.image);
+    for (std::size_t i = 0; i < scene.encoded_images.size(); ++i) {
+        if (!kept.count(int(i))) std::vector<unsigned char>().swap(scene.encoded_images[i]);
+    }
+    scene.images.decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         throw InputError(stage, path.string() + ": no such file");
@@ -893,6 +953,7 @@ Scene load_gltf(const std::filesystem::path& path) {
     scene.files_read = sandbox.read;
     try {
         Loader(path, model, scene).load();
+        if (!options.defer_textures) decode_textures(scene, {}, options.threads);
     } catch (const std::out_of_range& e) {
         // Every index is checked where it is read; this is the backstop for one that was not.
         throw InputError(stage, path.string() + ": an index in the file points past the end of its array (" + e.what() + ")");

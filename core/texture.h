@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/uninitialized.h"
+
 namespace shade {
 
 enum class Wrap { repeat, clamp_to_edge, mirrored_repeat };
@@ -25,7 +27,7 @@ struct Sampler {
 
 struct MipLevel {
     int width = 0, height = 0;
-    std::vector<glm::vec4> texels;  ///< linear RGBA, row 0 at the top (v = 0)
+    UninitializedVector<glm::vec4> texels;  ///< linear RGBA, row 0 at the top (v = 0); written whole when built
 };
 
 struct Texture {

@@ -5,6 +5,8 @@
 // make_unique_for_overwrite covers arrays, not vectors).
 #pragma once
 
+#include <sys/mman.h>
+
 #include <cstddef>
 #include <memory>
 #include <new>
@@ -27,11 +29,23 @@ struct DefaultInitAllocator : std::allocator<T> {
     template <typename U>
     DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
 
+    /// Arrays of this size or more sit on 2 MiB pages where the kernel allows
+    /// (transparent huge pages in "madvise" mode, Debian's default): their first
+    /// touch then faults once per 2 MiB instead of once per 4 KiB. Measured on the
+    /// 425 MB of DamagedHelmet's textures, the faults were most of building them.
+    static constexpr std::size_t huge_page = std::size_t(2) << 20;
+
     T* allocate(std::size_t n) {
         if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
-        return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(alignment)));
+        const std::size_t bytes = n * sizeof(T);
+        if (bytes < 2 * huge_page) return static_cast<T*>(::operator new(bytes, std::align_val_t(alignment)));
+        void* p = ::operator new(bytes, std::align_val_t(huge_page));
+        madvise(p, (bytes + huge_page - 1) & ~(huge_page - 1), MADV_HUGEPAGE);  // a hint: failure changes nothing
+        return static_cast<T*>(p);
     }
-    void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(alignment)); }
+    void deallocate(T* p, std::size_t n) noexcept {
+        ::operator delete(p, std::align_val_t(n * sizeof(T) < 2 * huge_page ? alignment : huge_page));
+    }
 
     template <typename U>
     void construct(U* p) noexcept(noexcept(::new (static_cast<void*>(p)) U)) {
