@@ -94,7 +94,7 @@ shade::Overrides overrides_from(const CLI::App* cmd, const OutputFlags& f) {
     if (!f.transform.empty()) o.transform = f.transform;
     if (!f.tonemap.empty()) o.tonemap = f.tonemap;
     if (!f.compression.empty()) o.compression = f.compression;
-    if (!f.png_compression.empty()) o.png_compression = f.png_compression;
+    if (cmd->count("--png-compression")) o.png_compression = f.png_compression;
     if (!f.ocio_config.empty()) o.ocio_config = f.ocio_config;
     if (!f.ocio_source.empty()) o.ocio_source = f.ocio_source;
     if (cmd->count("--exposure")) o.exposure = f.exposure;

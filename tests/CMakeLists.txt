@@ -16,6 +16,7 @@ add_executable(shade_tests
   gltf_samples_test.cpp
   hostile_test.cpp
   image_io_test.cpp
+  job_test.cpp
   materials_test.cpp
   meshes_test.cpp
   metrics_test.cpp

@@ -184,3 +184,46 @@ TEST(ImageIo, NoTemporaryFileIsLeftWhenWritingFails) {
 
 }  // namespace
 }  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(ImageIo, PngCompressionChangesTheSizeAndTimeNotTheCodes) {
+    test::TempDir dir;
+    Image image(257, 129);
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) image.at(x, y) = glm::vec4(float(x) / 256.0f, float(y % 7) / 6.0f, 0.25f, 1.0f);
+    }
+    DisplaySettings s;
+    s.transform.parse("srgb");
+    const DisplayPipeline pipeline(s);
+    std::vector<DisplayFile> files;
+    for (int compression : {png_fast, 1, 6, 9}) {
+        const std::string name = "c" + std::to_string(compression) + ".png";
+        commit(write_display(dir / name, image, pipeline, {8, true, compression}));
+        files.push_back(read_display(dir / name));
+        EXPECT_EQ(files.back().codes, files.front().codes) << name;
+        EXPECT_EQ(files.back().colorspace, "sRGB") << name;
+    }
+    EXPECT_LT(std::filesystem::file_size(dir / "c9.png"), std::filesystem::file_size(dir / "c1.png"));
+}
+
+TEST(ImageIo, PngCompressionIsFastOrALevelFromOneToNine) {
+    test::TempDir dir;
+    const std::string scene = test::quote(box);
+    for (const char* bad : {"0", "10", "best", ""}) {
+        const auto r = test::run(test::shade_command("render -q " + scene + " --width 8 --height 8 --display " + test::quote(dir / "a.png") +
+                                                     " --png-compression '" + bad + "'"));
+        EXPECT_EQ(r.exit_code, 2) << bad;
+        EXPECT_NE(r.output.find("--png-compression: expected fast or a zlib level 1 to 9"), std::string::npos) << r.output;
+    }
+    const auto config = dir.write("c.yaml", "output: {png_compression: 12}\n");
+    const auto r = test::run(test::shade_command("render -q " + scene + " -c " + test::quote(config) + " --display " + test::quote(dir / "a.png")));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("expected a PNG compression (fast, or a zlib level 1 to 9), got '12'"), std::string::npos) << r.output;
+    const auto ok = dir.write("ok.yaml", "output: {png_compression: 9}\nimage: {width: 8, height: 8}\n");
+    EXPECT_EQ(test::run(test::shade_command("render -q " + scene + " -c " + test::quote(ok) + " --display " + test::quote(dir / "b.png"))).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace shade
