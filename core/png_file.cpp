@@ -86,6 +86,9 @@ static bool write_png(png_structp png, png_infop info, int width, int height, in
         png_set_compression_strategy(png, Z_RLE);
         png_set_compression_level(png, 1);
     } else {
+        // libpng would pick Z_FILTERED for filtered rows; OpenImageIO asked for the
+        // default strategy, so level 6 writes the bytes shade wrote through it.
+        png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
         png_set_compression_level(png, compression);
     }
     png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bits, channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,

@@ -4,15 +4,16 @@
 # the same run: `cat` of its input files (reading them) and oiiotool writing the
 # same EXR and PNG from the same pixels (OpenImageIO's start-up and encoders).
 # Medians of hyperfine runs (RUNS, default 10, after 2 warm-ups); a benchmark, not a test.
-# Usage: bash scripts/process_bench.sh [--markdown]   (RUNS=20 for steadier medians)
+# Usage: bash scripts/process_bench.sh [--markdown]   (RUNS=20 for steadier medians;
+#        SHADE=PATH times another build, e.g. an earlier commit's, on the same cases)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh shade >/dev/null
+[[ -n ${SHADE:-} ]] || bash scripts/build.sh shade >/dev/null
 runs=${RUNS:-10}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-shade=build/bin/shade
+shade=${SHADE:-build/bin/shade}
 box=examples/models/Box/glTF/Box.gltf
 duck=examples/models/Duck/glTF-Binary/Duck.glb
 helmet=examples/models/DamagedHelmet/glTF
