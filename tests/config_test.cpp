@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/png_file.h"
 #include "tests/test_util.h"
 
 namespace shade {
@@ -239,6 +240,23 @@ TEST(Config, EffectiveConfigRoundTripsThroughJson) {
     EXPECT_EQ(config_to_json(back), j);
     const Config reference = load_config(test::source_dir() / "configs" / "reference.yaml");
     EXPECT_EQ(config_to_json(parse_config(config_to_json(reference).dump(), "r.json")), config_to_json(reference));
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(Config, PngCompressionIsFastOrAZlibLevel) {
+    EXPECT_EQ(parse_config("", "c.yaml").output.png_compression, png_fast);
+    EXPECT_EQ(parse_config("output: {png_compression: fast}\n", "c.yaml").output.png_compression, png_fast);
+    EXPECT_EQ(parse_config("output: {png_compression: 9}\n", "c.yaml").output.png_compression, 9);
+    EXPECT_EQ(parse_config(R"({"output": {"png_compression": 1}})", "c.json").output.png_compression, 1);
+    EXPECT_EQ(error_of("output:\n  png_compression: 0\n"),
+              "c.yaml:2:20: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got '0'");
+    EXPECT_EQ(error_of("output: {png_compression: best}\n"),
+              "c.yaml:1:27: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got 'best'");
 }
 
 }  // namespace
