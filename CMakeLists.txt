@@ -31,7 +31,8 @@ if(SHADE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SHADE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # libFuzzer's coverage instrumentation goes where the fuzzers' inputs go (core/ and
+  # the targets: see core/CMakeLists.txt, tests/fuzz/), not into the test suite's files.
 endif()
 
 find_package(glm REQUIRED)

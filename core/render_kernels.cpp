@@ -479,7 +479,15 @@ PixelKernel variant() {
     if (Inputs & input_vertex_color) name += "_vcol";
     if (Inputs & input_maps) name += "_maps";
     if (Fog) name += "_fog";
+#ifdef SHADE_FEW_KERNEL_VARIANTS
+    // The sanitized build (core/CMakeLists.txt): the specular model and viewer read at
+    // run time, the path `generic` takes, which the release suite pins bit-identical to
+    // every specialisation (`Render.SpecialisedKernelsEqualTheGenericOne`). Every input, fog and mode
+    // path is still its own instantiation: 24 instead of 120, a fifth of the compile.
+    return {&Kernel<float, Mode, dynamic, dynamic, Inputs, Fog>::shade_tile, name};
+#else
     return {&Kernel<float, Mode, Model, Local, Inputs, Fog>::shade_tile, name};
+#endif
 }
 
 /// Per-pixel lighting: every specular model × viewer × inputs. Without specular the

@@ -7,8 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ ! -f build-san/CMakeCache.txt ]]; then
-  # SHADE_FUZZ: -O1 with ASan + UBSan, and libFuzzer's coverage instrumentation (which
-  # the tests carry without harm); sanitizer builds are for finding errors.
+  # SHADE_FUZZ: -O1 with ASan + UBSan, and libFuzzer's coverage instrumentation in core/
+  # and the fuzz targets (the suite links that core); sanitizer builds are for finding errors.
   # The build type's own flags are replaced: -O2 -g would only be overridden (-O1) or
   # cost compile time (full debug information).
   CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-DNDEBUG" \

@@ -3,5 +3,6 @@
 foreach(target fuzz_gltf fuzz_config)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE shade_core)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
