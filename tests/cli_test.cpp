@@ -165,3 +165,29 @@ TEST(Cli, InfoJsonReportsCounts) {
 
 }  // namespace
 }  // namespace shade::test
+
+namespace shade {
+namespace {
+
+TEST(Cli, TheExecutableLinksNoOpenImageIOAndLoadsItsModuleOnlyWhenAsked) {
+    // OpenImageIO's ~260 libraries cost every run ~0.3 s in the dynamic loader: it
+    // lives in libshade_oiio.so, opened for TIFF, JPEG and other formats only.
+    const auto ldd = test::run("ldd " + test::quote(test::executable_dir() / "shade"));
+    ASSERT_EQ(ldd.exit_code, 0) << ldd.output;
+    EXPECT_EQ(ldd.output.find("libOpenImageIO"), std::string::npos) << ldd.output;
+    EXPECT_TRUE(std::filesystem::exists(test::executable_dir() / "libshade_oiio.so"));
+    test::TempDir dir;
+    const std::string box = test::quote(test::models_dir() / "Box" / "glTF" / "Box.gltf");
+    // LD_DEBUG=files lists every object the loader opens, dlopen's among them.
+    auto opened = [&](const std::string& outputs) {
+        return test::run("LD_DEBUG=files " + test::shade_command("render -q " + box + " --width 16 --height 16 " + outputs) + " 2>&1");
+    };
+    const auto exr_png = opened("-o " + test::quote(dir / "a.exr") + " --display " + test::quote(dir / "a.png"));
+    EXPECT_EQ(exr_png.output.find("libshade_oiio.so"), std::string::npos) << "an EXR and a PNG loaded OpenImageIO";
+    const auto tiff = opened("--display " + test::quote(dir / "a.tif"));
+    EXPECT_NE(tiff.output.find("libshade_oiio.so"), std::string::npos);
+    EXPECT_TRUE(image_reads_whole(dir / "a.tif"));
+}
+
+}  // namespace
+}  // namespace shade
