@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/job.h"
 #include "core/scene.h"
+#include "core/settings.h"
 #include "core/trade.h"
 
 namespace {
@@ -57,6 +58,19 @@ void print_info_text(const nlohmann::json& info) {
     }
 }
 
+/// "a (what a does), b (what b does) or c (...)": a setting's table as help text.
+template <typename Table>
+std::string described(const Table& table) {
+    std::string out;
+    std::size_t i = 0;
+    for (const auto& c : table) {
+        out += i == 0 ? "" : i + 1 == std::size(table) ? " or " : ", ";
+        out += std::string(c.name) + " (" + std::string(c.meaning) + ")";
+        ++i;
+    }
+    return out;
+}
+
 /// The display and EXR options shared by render, convert and chart, as given.
 struct OutputFlags {
     std::string hdr, display, transform, tonemap, compression, png_compression, ocio_config, ocio_source;
@@ -71,7 +85,8 @@ void add_display_flags(CLI::App* cmd, OutputFlags& f) {
                     "Display transform: srgb (default), none, gamma:G, gamma:A,E,G (the display model I = A(V+E)^G), "
                     "ocio:DISPLAY/VIEW or ocio:COLORSPACE");
     cmd->add_option("--exposure", f.exposure, "Exposure in stops, applied to linear light before the transform");
-    cmd->add_option("--tonemap", f.tonemap, "none (default), reinhard or filmic")->check(CLI::IsMember({"none", "reinhard", "filmic"}));
+    cmd->add_option("--tonemap", f.tonemap, shade::names_of<shade::ToneMap>() + " (default none)")
+        ->check(CLI::IsMember(shade::names(shade::tone_maps)));
     cmd->add_option("--bits", f.bits, "Display image bits per channel: 8 (default) or 16")->check(CLI::IsMember({8, 16}));
     cmd->add_flag("--dither", f.dither, "Dither before quantising (default for 8 bits)");
     cmd->add_flag("--no-dither", f.no_dither, "Do not dither (default for 16 bits)");
@@ -83,7 +98,7 @@ void add_display_flags(CLI::App* cmd, OutputFlags& f) {
 
 void add_exr_flags(CLI::App* cmd, OutputFlags& f) {
     cmd->add_flag("--half", f.half, "Write the EXR as half floats (values beyond 65504 are clamped, with a warning)");
-    cmd->add_option("--compression", f.compression, "EXR compression: zip (default), zips, piz, rle, pxr24, b44, dwaa, dwab, none");
+    cmd->add_option("--compression", f.compression, "EXR compression: " + shade::name_list(shade::exr_compressions) + " (default zip)");
 }
 
 /// The given flags as overrides of a config's output section.
@@ -220,14 +235,14 @@ int main(int argc, char** argv) {
     render->add_option("--width", width, "Image width in pixels (overrides image.width)");
     render->add_option("--height", height, "Image height in pixels (overrides image.height)");
     render->add_option("--samples", samples, "Samples per pixel: 1, 4, 9, 16, ... 256 (overrides image.samples)");
-    render->add_option("--shading", shading, "flat, gouraud or phong (overrides shading.mode)");
-    render->add_option("--specular", specular, "phong, blinn, blinn-matched, blinn-normalized or none (overrides shading.specular)");
-    render->add_option("--precision", precision, "float or double: the scalar the lighting is evaluated in")
-        ->check(CLI::IsMember({"float", "double"}));
-    render->add_option("--kernel", kernel, "auto (SIMD where the scene allows, else scalar specialised to it), scalar (the reference) or generic")
-        ->check(CLI::IsMember({"auto", "scalar", "generic"}));
-    render->add_option("--sort", sort, "Transparency order: none, object, triangle (default) or exact (overrides transparency.sort)");
-    render->add_option("--blend", blend, "Transparency blend: over (default), premultiplied, additive or multiply");
+    // Choices and help from the settings' tables (core/settings.h).
+    render->add_option("--shading", shading, shade::names_of<shade::ShadingMode>() + " (overrides shading.mode)");
+    render->add_option("--specular", specular, shade::names_of<shade::SpecularModel>() + " (overrides shading.specular)");
+    render->add_option("--precision", precision, shade::names_of<shade::Precision>() + ": the scalar the lighting is evaluated in")
+        ->check(CLI::IsMember(shade::names(shade::precisions)));
+    render->add_option("--kernel", kernel, described(shade::kernel_choices))->check(CLI::IsMember(shade::names(shade::kernel_choices)));
+    render->add_option("--sort", sort, "Transparency order: " + shade::names_of<shade::TransparencySort>() + " (default triangle; overrides transparency.sort)");
+    render->add_option("--blend", blend, "Transparency blend: " + shade::names_of<shade::BlendMode>() + " (default over)");
     render->add_option("--threads", threads, "Worker threads; 0 = one per hardware thread");
     render->add_option("--memory-limit", memory_limit, "Refuse a render needing more than this many GiB (default: 3/4 of the memory)");
     render->add_option("--stats", stats_format, "Print render statistics to stdout: json")->check(CLI::IsMember({"json"}));

@@ -107,23 +107,6 @@ float tone_map(ToneMap curve, float x) {
     return x;
 }
 
-const char* to_string(ToneMap curve) {
-    switch (curve) {
-        case ToneMap::none: return "none";
-        case ToneMap::reinhard: return "reinhard";
-        case ToneMap::filmic: return "filmic";
-    }
-    return "?";
-}
-
-bool parse_tone_map(const std::string& text, ToneMap& out) {
-    if (text == "none") out = ToneMap::none;
-    else if (text == "reinhard") out = ToneMap::reinhard;
-    else if (text == "filmic") out = ToneMap::filmic;
-    else return false;
-    return true;
-}
-
 std::filesystem::path default_ocio_config() {
     if (const char* env = std::getenv("OCIO"); env && *env) return env;
     return SHADE_OCIO_CONFIG;

@@ -1,4 +1,5 @@
 #include "core/config.h"
+#include "core/settings.h"
 
 #include <algorithm>
 #include <charconv>
@@ -226,6 +227,14 @@ glm::vec3 read_direction(const ConfigNode& n) {
     return unit;
 }
 
+/// A setting with a table in core/settings.h.
+template <typename Enum>
+Enum read_choice(const ConfigNode& n) {
+    const std::string s = read_string(n);
+    if (const auto value = from_name<Enum>(s)) return *value;
+    fail_at(n, "expected one of " + names_of<Enum>(",") + ", got '" + s + "'");
+}
+
 template <typename Enum>
 Enum read_enum(const ConfigNode& n, std::initializer_list<std::pair<const char*, Enum>> options) {
     const std::string s = read_string(n);
@@ -326,21 +335,17 @@ void read_camera(const ConfigNode& n, Config& c) {
 }
 
 ShadingMode read_shading_mode(const ConfigNode& n) {
-    return read_enum<ShadingMode>(n, {{"flat", ShadingMode::flat}, {"gouraud", ShadingMode::gouraud}, {"phong", ShadingMode::phong}});
+    return read_choice<ShadingMode>(n);
 }
 
 void read_shading(const ConfigNode& n, Config& c) {
     Fields f(n, {"mode", "specular", "local_viewer", "two_sided", "flat", "precision", "kernel"});
     if (auto* v = f["mode"]) c.shading = read_shading_mode(*v);
-    if (auto* v = f["flat"]) c.flat_source = read_enum<FlatSource>(*v, {{"face", FlatSource::face}, {"provoking", FlatSource::provoking}});
-    if (auto* v = f["precision"]) c.precision = read_enum<Precision>(*v, {{"float", Precision::single}, {"double", Precision::double_}});
-    if (auto* v = f["kernel"]) c.kernel = read_enum<KernelChoice>(*v, {{"auto", KernelChoice::automatic}, {"scalar", KernelChoice::scalar}, {"generic", KernelChoice::generic}});
+    if (auto* v = f["flat"]) c.flat_source = read_choice<FlatSource>(*v);
+    if (auto* v = f["precision"]) c.precision = read_choice<Precision>(*v);
+    if (auto* v = f["kernel"]) c.kernel = read_choice<KernelChoice>(*v);
     if (auto* v = f["specular"]) {
-        c.specular = read_enum<SpecularModel>(*v, {{"phong", SpecularModel::phong},
-                                                   {"blinn", SpecularModel::blinn},
-                                                   {"blinn-matched", SpecularModel::blinn_matched},
-                                                   {"blinn-normalized", SpecularModel::blinn_normalized},
-                                                   {"none", SpecularModel::none}});
+        c.specular = read_choice<SpecularModel>(*v);
     }
     if (auto* v = f["local_viewer"]) c.local_viewer = read_bool(*v);
     if (auto* v = f["two_sided"]) c.two_sided = read_bool(*v);
@@ -451,15 +456,14 @@ void read_fog(const ConfigNode& n, Config& c) {
     FogSettings& fog = c.fog;
     fog.mode = FogMode::exp;  // GL's default mode once fog is on
     if (auto* v = f["mode"]) {
-        fog.mode = read_enum<FogMode>(*v, {{"none", FogMode::none}, {"linear", FogMode::linear}, {"exp", FogMode::exp},
-                                           {"exp2", FogMode::exp2}, {"height", FogMode::height}});
+        fog.mode = read_choice<FogMode>(*v);
     }
     if (auto* v = f["color"]) fog.color = read_colour(*v);
     if (auto* v = f["density"]) fog.density = float(read_number_in(*v, 0.0, float_max, "≥ 0"));
     if (auto* v = f["start"]) fog.start = float(read_number_in(*v, -float_max, float_max, "in float range"));
     if (auto* v = f["end"]) fog.end = float(read_number_in(*v, -float_max, float_max, "in float range"));
     if (auto* v = f["coordinate"]) {
-        fog.coordinate = read_enum<FogCoordinate>(*v, {{"eye_z", FogCoordinate::eye_z}, {"radial", FogCoordinate::radial}});
+        fog.coordinate = read_choice<FogCoordinate>(*v);
         if (fog.mode == FogMode::height) fail_at(*v, "height fog integrates along the view ray: it has no coordinate choice");
     }
     if (auto* v = f["falloff"]) {
@@ -486,12 +490,12 @@ void read_output(const ConfigNode& n, Config& c) {
         }
     }
     if (auto* v = f["exposure"]) o.colour.exposure = float(read_number_in(*v, -100.0, 100.0, "from -100 to 100 stops"));
-    if (auto* v = f["tonemap"]) o.colour.tone_map = read_enum<ToneMap>(*v, {{"none", ToneMap::none}, {"reinhard", ToneMap::reinhard}, {"filmic", ToneMap::filmic}});
+    if (auto* v = f["tonemap"]) o.colour.tone_map = read_choice<ToneMap>(*v);
     if (auto* v = f["half"]) o.half = read_bool(*v);
     if (auto* v = f["compression"]) {
         o.compression = read_string(*v);
         if (!valid_exr_compression(o.compression)) {
-            fail_at(*v, "expected an EXR compression (none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab), got '" + o.compression + "'");
+            fail_at(*v, "expected an EXR compression (" + name_list(exr_compressions, ",") + "), got '" + o.compression + "'");
         }
     }
     if (auto* v = f["aovs"]) {
@@ -536,8 +540,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
         for (const ConfigNode& item : v->items) c.lights.push_back(read_light(item));
     }
     if (auto* v = f["scene_lights"]) {
-        c.scene_lights = read_enum<SceneLights>(*v, {{"auto", SceneLights::automatic}, {"keep", SceneLights::keep},
-                                                     {"replace", SceneLights::replace}, {"add", SceneLights::add}});
+        c.scene_lights = read_choice<SceneLights>(*v);
         if (c.scene_lights == SceneLights::keep && !c.lights.empty()) {
             fail_at(*v, "scene_lights: keep uses only the file's lights, but the config lists lights too");
         }
@@ -550,12 +553,10 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     if (auto* v = f["transparency"]) {
         Fields t(*v, {"sort", "blend"});
         if (auto* x = t["sort"]) {
-            c.transparency_sort = read_enum<TransparencySort>(*x, {{"none", TransparencySort::none}, {"object", TransparencySort::object},
-                                                                   {"triangle", TransparencySort::triangle}, {"exact", TransparencySort::exact}});
+            c.transparency_sort = read_choice<TransparencySort>(*x);
         }
         if (auto* x = t["blend"]) {
-            c.blend = read_enum<BlendMode>(*x, {{"over", BlendMode::over}, {"premultiplied", BlendMode::premultiplied},
-                                                {"additive", BlendMode::additive}, {"multiply", BlendMode::multiply}});
+            c.blend = read_choice<BlendMode>(*x);
         }
     }
     if (auto* v = f["output"]) read_output(*v, c);
@@ -911,75 +912,14 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
 BatchFile load_batch(const std::filesystem::path& path) { return parse_batch(read_file(path, "batch file"), path); }
 
 ShadingMode parse_shading_mode(const std::string& text) {
-    if (text == "flat") return ShadingMode::flat;
-    if (text == "gouraud") return ShadingMode::gouraud;
-    if (text == "phong") return ShadingMode::phong;
-    throw InputError("arguments", "--shading: expected flat, gouraud or phong, got '" + text + "'");
+    if (const auto mode = from_name<ShadingMode>(text)) return *mode;
+    throw InputError("arguments", "--shading: expected " + names_of<ShadingMode>() + ", got '" + text + "'");
 }
 
 SpecularModel parse_specular_model(const std::string& text) {
-    if (text == "phong") return SpecularModel::phong;
-    if (text == "blinn") return SpecularModel::blinn;
-    if (text == "blinn-matched") return SpecularModel::blinn_matched;
-    if (text == "blinn-normalized") return SpecularModel::blinn_normalized;
-    if (text == "none") return SpecularModel::none;
-    throw InputError("arguments", "--specular: expected phong, blinn, blinn-matched, blinn-normalized or none, got '" + text + "'");
+    if (const auto model = from_name<SpecularModel>(text)) return *model;
+    throw InputError("arguments", "--specular: expected " + names_of<SpecularModel>() + ", got '" + text + "'");
 }
-
-const char* to_string(ShadingMode mode) {
-    switch (mode) {
-        case ShadingMode::flat: return "flat";
-        case ShadingMode::gouraud: return "gouraud";
-        case ShadingMode::phong: return "phong";
-    }
-    return "?";
-}
-
-const char* to_string(SpecularModel model) {
-    switch (model) {
-        case SpecularModel::phong: return "phong";
-        case SpecularModel::blinn: return "blinn";
-        case SpecularModel::blinn_matched: return "blinn-matched";
-        case SpecularModel::blinn_normalized: return "blinn-normalized";
-        case SpecularModel::none: return "none";
-    }
-    return "?";
-}
-
-const char* to_string(TransparencySort sort) {
-    switch (sort) {
-        case TransparencySort::none: return "none";
-        case TransparencySort::object: return "object";
-        case TransparencySort::triangle: return "triangle";
-        case TransparencySort::exact: return "exact";
-    }
-    return "?";
-}
-
-const char* to_string(BlendMode mode) {
-    switch (mode) {
-        case BlendMode::over: return "over";
-        case BlendMode::premultiplied: return "premultiplied";
-        case BlendMode::additive: return "additive";
-        case BlendMode::multiply: return "multiply";
-    }
-    return "?";
-}
-
-const char* to_string(FogMode mode) {
-    switch (mode) {
-        case FogMode::none: return "none";
-        case FogMode::linear: return "linear";
-        case FogMode::exp: return "exp";
-        case FogMode::exp2: return "exp2";
-        case FogMode::height: return "height";
-    }
-    return "?";
-}
-
-const char* to_string(FlatSource source) { return source == FlatSource::face ? "face" : "provoking"; }
-
-const char* to_string(Precision precision) { return precision == Precision::single ? "float" : "double"; }
 
 bool valid_aov_name(const std::string& name) {
     return std::find(std::begin(aov_names), std::end(aov_names), name) != std::end(aov_names);
@@ -1006,8 +946,8 @@ bool parse_png_compression(const std::string& text, int& out) {
 std::string png_compression_name(int compression) { return compression == 0 ? "fast" : std::to_string(compression); }
 
 bool valid_exr_compression(const std::string& name) {
-    for (const char* c : {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "b44a", "dwaa", "dwab"}) {
-        if (name == c) return true;
+    for (const auto& c : exr_compressions) {
+        if (name == c.name) return true;
     }
     return false;
 }
@@ -1017,16 +957,6 @@ bool valid_sample_count(int n) {
         if (k * k == n) return true;
     }
     return false;
-}
-
-const char* to_string(SceneLights mode) {
-    switch (mode) {
-        case SceneLights::automatic: return "auto";
-        case SceneLights::keep: return "keep";
-        case SceneLights::replace: return "replace";
-        case SceneLights::add: return "add";
-    }
-    return "?";
 }
 
 std::vector<std::string> apply_material_overrides(const Config& config, Scene& scene) {

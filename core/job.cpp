@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/plan.h"
+#include "core/settings.h"
 
 namespace shade {
 
@@ -63,34 +64,23 @@ void apply_variant_setting(Overrides& o, const std::string& key, const std::stri
         if (!(in >> v) || !in.eof()) throw InputError("arguments", key + "=" + value + ": expected a number");
         target = v;
     };
+    // A setting with a table (core/settings.h): its names, in the table's words.
+    auto choice = [&](auto& target) {
+        using Enum = typename std::remove_reference_t<decltype(target)>::value_type;
+        const auto parsed = from_name<Enum>(value);
+        if (!parsed) throw InputError("arguments", key + "=" + value + ": expected " + names_of<Enum>());
+        target = *parsed;
+    };
     if (key == "shading") o.shading = parse_shading_mode(value);
     else if (key == "specular") o.specular = parse_specular_model(value);
     else if (key == "samples") number(o.samples);
     else if (key == "exposure") number(o.exposure);
-    else if (key == "precision") {
-        if (value != "float" && value != "double") throw InputError("arguments", key + "=" + value + ": expected float or double");
-        o.precision = value == "double" ? Precision::double_ : Precision::single;
-    } else if (key == "kernel") {
-        if (value != "auto" && value != "scalar" && value != "generic") {
-            throw InputError("arguments", key + "=" + value + ": expected auto, scalar or generic");
-        }
-        o.kernel = value == "generic" ? KernelChoice::generic : value == "scalar" ? KernelChoice::scalar : KernelChoice::automatic;
-    } else if (key == "flat") {
-        if (value != "face" && value != "provoking") throw InputError("arguments", key + "=" + value + ": expected face or provoking");
-        o.flat = value == "face" ? FlatSource::face : FlatSource::provoking;
-    } else if (key == "sort") {
-        if (value == "none") o.sort = TransparencySort::none;
-        else if (value == "object") o.sort = TransparencySort::object;
-        else if (value == "triangle") o.sort = TransparencySort::triangle;
-        else if (value == "exact") o.sort = TransparencySort::exact;
-        else throw InputError("arguments", "--sort: expected none, object, triangle or exact, got '" + value + "'");
-    } else if (key == "blend") {
-        if (value == "over") o.blend = BlendMode::over;
-        else if (value == "premultiplied") o.blend = BlendMode::premultiplied;
-        else if (value == "additive") o.blend = BlendMode::additive;
-        else if (value == "multiply") o.blend = BlendMode::multiply;
-        else throw InputError("arguments", "--blend: expected over, premultiplied, additive or multiply, got '" + value + "'");
-    } else if (key == "transform") o.transform = value;
+    else if (key == "precision") choice(o.precision);
+    else if (key == "kernel") choice(o.kernel);
+    else if (key == "flat") choice(o.flat);
+    else if (key == "sort") choice(o.sort);
+    else if (key == "blend") choice(o.blend);
+    else if (key == "transform") o.transform = value;
     else if (key == "tonemap") o.tonemap = value;
     else {
         std::string known;
@@ -107,7 +97,7 @@ void apply_output_overrides(const Overrides& o, OutputSettings& out) {
                                           *o.transform + "'");
     }
     if (o.tonemap && !parse_tone_map(*o.tonemap, out.colour.tone_map)) {
-        throw InputError("arguments", "--tonemap: expected none, reinhard or filmic, got '" + *o.tonemap + "'");
+        throw InputError("arguments", "--tonemap: expected " + names_of<ToneMap>() + ", got '" + *o.tonemap + "'");
     }
     if (o.exposure) {
         if (!(std::abs(*o.exposure) <= 100.0f)) throw InputError("arguments", "--exposure: expected -100 to 100 stops");
@@ -115,7 +105,7 @@ void apply_output_overrides(const Overrides& o, OutputSettings& out) {
     }
     if (o.compression) {
         if (!valid_exr_compression(*o.compression)) {
-            throw InputError("arguments", "--compression: expected none, zip, zips, piz, rle, pxr24, b44, dwaa or dwab, got '" + *o.compression + "'");
+            throw InputError("arguments", "--compression: expected " + name_list(exr_compressions) + ", got '" + *o.compression + "'");
         }
         out.compression = *o.compression;
     }

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "core/fog.h"
+#include "core/settings.h"
 #include "core/frame.h"
 #include "core/shading.h"
 #include "core/surface_maps.h"
@@ -466,13 +467,12 @@ struct Kernel {
 
 // ---- the table of variants ---------------------------------------------------
 
-constexpr const char* model_names[] = {"phong", "blinn", "blinn_matched", "blinn_normalized", "nospec"};
-
 template <int Mode, int Model, int Local, int Inputs, bool Fog>
 PixelKernel variant() {
     std::string name = to_string(ShadingMode(Mode));
     if (Mode == int(ShadingMode::phong)) {
-        name += std::string("_") + model_names[Model];
+        name += '_';
+        name += kernel_token(SpecularModel(Model));
         if (Model != int(SpecularModel::none)) name += Local ? "_local" : "_infinite";
     }
     if (Inputs & input_texture) name += "_tex";

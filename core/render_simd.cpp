@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "core/settings.h"
 #include "core/raster.h"
 #include "core/resolve.h"
 #include "core/shade_simd.h"
@@ -182,9 +183,8 @@ std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     for (const Draw& d : frame.draws) {
         if (d.mode != ShadingMode::phong || d.texture || d.mapped || !d.primitive->colors.empty()) return std::nullopt;
     }
-    constexpr const char* model_names[] = {"phong", "blinn", "blinn_matched", "blinn_normalized", "nospec"};
     const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
-    std::string name = std::string("simd_phong_") + model_names[int(model)];
+    std::string name = "simd_phong_" + kernel_token(model);
     if (model != SpecularModel::none) name += plan.params.local_viewer ? "_local" : "_infinite";
     return PixelKernel{&shade_tile_simd, name, true};
 }

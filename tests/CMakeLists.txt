@@ -27,6 +27,7 @@ add_executable(shade_tests
   resolve_test.cpp
   scene_test.cpp
   shade_simd_test.cpp
+  settings_test.cpp
   shading_test.cpp
   tangents_test.cpp
   texture_test.cpp
