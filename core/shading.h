@@ -1,5 +1,5 @@
-// The lighting equation, in one place (../BRIEF "The lighting model", OpenGL 2.1
-// section 2.14.1):
+// The lighting equation, in one place: the classic model of the lecture, as OpenGL
+// 2.1 states it (section 2.14.1; docs/lighting.md gives each term and its sources):
 //
 //   colour = m_emission + a_global ⊗ m_ambient
 //          + Σ_k atten_k · spot_k · ( a_k ⊗ m_ambient
