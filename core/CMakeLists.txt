@@ -5,6 +5,7 @@ add_library(shade_core STATIC
   colour.cpp
   compare.cpp
   config.cpp
+  config_tree.cpp  # YAML/JSON into one tree with places; the typed reads every file schema uses
   coverage_simd.cpp  # compiled once per SIMD target, as shade_simd.cpp
   exr_file.cpp  # EXR through OpenEXR
   gltf_integers.cpp

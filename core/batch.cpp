@@ -7,10 +7,14 @@
 #include <optional>
 #include <thread>
 
+#include <glob.h>
+
+#include "core/config_tree.h"
 #include "core/error.h"
 #include "core/parallel.h"
 
 namespace shade {
+using namespace config_tree;
 
 Shard parse_shard(const std::string& text) {
     const auto slash = text.find('/');
@@ -164,4 +168,135 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
     return summary;
 }
 
+// ---- the batch file (its schema, read through core/config_tree.h) ----------------
+
+
+namespace {
+
+/// A `set:` mapping of variant settings, appended to `out` (later ones win).
+void read_settings(const ConfigNode& n, std::vector<std::pair<std::string, std::string>>& out) {
+    if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping of settings {shading: gouraud, ...}, got " + describe(n));
+    for (std::size_t i = 0; i < n.keys.size(); ++i) {
+        if (!is_variant_key(n.keys[i])) fail_at(key_node(n, i), "unknown setting '" + n.keys[i] + "'; expected one of " + variant_key_list());
+        const ConfigNode& value = n.values[i];
+        if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
+        out.emplace_back(n.keys[i], value.text);
+    }
+}
+
+std::vector<std::string> read_string_list(const ConfigNode& n) {
+    std::vector<std::string> out;
+    if (n.kind == ConfigNode::Kind::scalar) return {read_string(n)};
+    if (n.kind != ConfigNode::Kind::sequence || n.items.empty()) fail_at(n, "expected a list of paths or globs, got " + describe(n));
+    for (const ConfigNode& item : n.items) out.push_back(read_string(item));
+    return out;
+}
+
+/// The files a pattern names, sorted; a pattern without wildcards names itself.
+/// POSIX glob(3) rather than a hand-written matcher.
+std::vector<std::filesystem::path> expand_glob(const ConfigNode& at, const std::filesystem::path& base, const std::string& pattern) {
+    const std::filesystem::path full = base / pattern;
+    if (pattern.find_first_of("*?[") == std::string::npos) return {full.lexically_normal()};
+    glob_t g{};
+    const int rc = glob(full.c_str(), 0, nullptr, &g);
+    std::vector<std::filesystem::path> out;
+    if (rc == 0) {
+        for (std::size_t i = 0; i < g.gl_pathc; ++i) out.emplace_back(std::filesystem::path(g.gl_pathv[i]).lexically_normal());
+    }
+    globfree(&g);
+    if (out.empty()) fail_at(at, "'" + pattern + "' matches no file");
+    return out;
+}
+
+}  // namespace
+
+BatchFile parse_batch(const std::string& text, const std::filesystem::path& name) {
+    const ConfigNode root = parse_tree(text, name);
+    if (root.kind != ConfigNode::Kind::map) fail_at(root, "expected a mapping with 'jobs' and/or 'product'");
+    Fields f(root, {"jobs", "product", "set", "output_dir"});
+    const std::filesystem::path base = name.parent_path();
+    std::filesystem::path output_dir = base / "out";
+    if (auto* v = f["output_dir"]) output_dir = base / read_string(*v);
+    std::vector<std::pair<std::string, std::string>> common;
+    if (auto* v = f["set"]) read_settings(*v, common);
+    if (!f["jobs"] && !f["product"]) fail_at(root, "expected 'jobs' (a list) and/or 'product' ({scenes, configs})");
+
+    BatchFile out;
+    auto path_at = [&](const ConfigNode& n) { return (base / read_string(n)).lexically_normal(); };  // relative to the file
+    // A job's name unless the file gives one, and its outputs unless it names any.
+    auto default_name = [](const BatchJobSpec& job) {
+        return job.scene.stem().string() + (job.config ? "-" + job.config->stem().string() : std::string());
+    };
+    auto default_outputs = [&](BatchJobSpec& job) {
+        job.hdr = (output_dir / (job.name + ".exr")).lexically_normal();
+        job.display = (output_dir / (job.name + ".png")).lexically_normal();
+    };
+    auto add = [&](BatchJobSpec job, const ConfigNode& at) {
+        for (const BatchJobSpec& other : out.jobs) {
+            if (other.name == job.name) fail_at(at, "two jobs are named '" + job.name + "' (the other at " + other.where + ")");
+        }
+        job.where = at.where;
+        out.jobs.push_back(std::move(job));
+    };
+    if (auto* list = f["jobs"]) {
+        if (list->kind != ConfigNode::Kind::sequence) fail_at(*list, "expected a list of jobs {scene: ..., config: ...}, got " + describe(*list));
+        for (const ConfigNode& item : list->items) {
+            if (item.kind != ConfigNode::Kind::map) fail_at(item, "expected a job {scene: ..., config: ...}, got " + describe(item));
+            Fields j(item, {"name", "scene", "config", "set", "hdr", "display"});
+            BatchJobSpec job;
+            const ConfigNode* scene = j["scene"];
+            if (!scene) fail_at(item, "a job needs a scene");
+            job.scene = path_at(*scene);
+            if (auto* v = j["config"]) job.config = path_at(*v);
+            job.name = j["name"] ? read_string(*j["name"]) : default_name(job);
+            job.settings = common;
+            if (auto* v = j["set"]) read_settings(*v, job.settings);
+            const bool named = j["hdr"] || j["display"];
+            if (auto* v = j["hdr"]) job.hdr = path_at(*v);
+            if (auto* v = j["display"]) job.display = path_at(*v);
+            if (!named) default_outputs(job);
+            add(std::move(job), item);
+        }
+    }
+    if (auto* product = f["product"]) {
+        Fields p(*product, {"scenes", "configs", "set"});
+        if (!p["scenes"]) fail_at(*product, "a product needs scenes: [paths or globs]");
+        auto files_of = [&](const ConfigNode& list) {  // every pattern's files, in order
+            std::vector<std::filesystem::path> files;
+            for (const std::string& pattern : read_string_list(list)) {
+                for (auto& path : expand_glob(list, base, pattern)) files.push_back(path);
+            }
+            return files;
+        };
+        const std::vector<std::filesystem::path> scenes = files_of(*p["scenes"]);
+        const std::vector<std::filesystem::path> configs = p["configs"] ? files_of(*p["configs"]) : std::vector<std::filesystem::path>{};
+        std::vector<std::pair<std::string, std::string>> settings = common;
+        if (auto* v = p["set"]) read_settings(*v, settings);
+        for (const auto& scene : scenes) {
+            const std::size_t n = std::max<std::size_t>(configs.size(), 1);
+            for (std::size_t c = 0; c < n; ++c) {
+                BatchJobSpec job;
+                job.scene = scene;
+                if (!configs.empty()) job.config = configs[c];
+                job.name = default_name(job);
+                job.settings = settings;
+                default_outputs(job);
+                add(std::move(job), *product);
+            }
+        }
+    }
+    for (std::size_t i = 0; i < out.jobs.size(); ++i) {
+        for (std::size_t k = 0; k < i; ++k) {
+            for (const auto& a : {out.jobs[i].hdr, out.jobs[i].display}) {
+                if (!a.empty() && (a == out.jobs[k].hdr || a == out.jobs[k].display)) {
+                    throw InputError("config", out.jobs[i].where + ": jobs '" + out.jobs[k].name + "' and '" + out.jobs[i].name +
+                                                "' both write " + a.string());
+                }
+            }
+        }
+    }
+    return out;
+}
+
+BatchFile load_batch(const std::filesystem::path& path) { return parse_batch(read_file(path, "batch file"), path); }
 }  // namespace shade

@@ -17,6 +17,27 @@
 
 namespace shade {
 
+/// One job of a batch file: a scene, a config (or the defaults), settings as a
+/// compare variant's (key = value), and outputs (default: <output_dir>/<name>.exr
+/// and .png). Paths are resolved against the batch file's folder.
+struct BatchJobSpec {
+    std::string name;
+    std::filesystem::path scene;
+    std::optional<std::filesystem::path> config;
+    std::vector<std::pair<std::string, std::string>> settings;
+    std::filesystem::path hdr, display;  ///< empty: not written
+    std::string where;                    ///< "jobs.yaml:12:5", for messages
+};
+
+/// A batch file: `jobs:` (a list) and/or `product:` ({scenes: [globs], configs:
+/// [globs]}: every scene with every config), with `set:` and `output_dir:` for all.
+/// Throws InputError naming the file and the place.
+struct BatchFile {
+    std::vector<BatchJobSpec> jobs;
+};
+BatchFile load_batch(const std::filesystem::path& path);
+BatchFile parse_batch(const std::string& text, const std::filesystem::path& name);
+
 /// Shard `index` of `count` (0 ≤ index < count): the jobs whose position in the
 /// file is ≡ index (mod count). So `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`
 /// with `--array=0-(N-1)`, or GNU parallel's `--shard {}/N ::: 0 … N-1`, covers each job once.

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/config_tree.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/oiio_bridge.h"
 
 namespace shade {
+using namespace config_tree;
 namespace {
 
 constexpr int label_height = 28;
@@ -196,5 +198,50 @@ CompareResult run_compare(const CompareJob& job) {
     for (const PendingFile& f : pending) result.written.push_back(f.target());
     return result;
 }
+
+// ---- the variants file (its schema, read through core/config_tree.h) ----------------
+
+
+VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name) {
+    const ConfigNode root = parse_tree(text, name);
+    Fields f(root, {"variants", "baseline"});
+    VariantsFile out;
+    const ConfigNode* list = f["variants"];
+    if (!list || list->kind != ConfigNode::Kind::sequence || list->items.empty()) {
+        fail_at(list ? *list : root, "expected 'variants': a list of {name, setting: value, ...}");
+    }
+    for (const ConfigNode& item : list->items) {
+        if (item.kind != ConfigNode::Kind::map) fail_at(item, "expected a mapping {name: ..., shading: ..., ...}, got " + describe(item));
+        VariantSpec v;
+        for (std::size_t i = 0; i < item.keys.size(); ++i) {
+            const std::string& key = item.keys[i];
+            const ConfigNode& value = item.values[i];
+            if (key == "name") {
+                v.name = read_string(value);
+                continue;
+            }
+            if (!is_variant_key(key)) fail_at(key_node(item, i), "unknown key '" + key + "'; expected name or a setting: " + variant_key_list());
+            if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
+            v.settings.emplace_back(key, value.text);
+        }
+        if (v.name.empty()) {
+            for (const auto& [k, val] : v.settings) v.name += (v.name.empty() ? "" : ",") + k + "=" + val;
+        }
+        if (v.name.empty()) fail_at(item, "a variant needs a name or at least one setting");
+        for (const VariantSpec& other : out.variants) {
+            if (other.name == v.name) fail_at(item, "two variants are named '" + v.name + "'");
+        }
+        out.variants.push_back(std::move(v));
+    }
+    if (auto* b = f["baseline"]) {
+        out.baseline = read_string(*b);
+        bool found = false;
+        for (const VariantSpec& v : out.variants) found |= v.name == out.baseline;
+        if (!found) fail_at(*b, "no variant is named '" + out.baseline + "'");
+    }
+    return out;
+}
+
+VariantsFile load_variants(const std::filesystem::path& path) { return parse_variants(read_file(path, "variants file"), path); }
 
 }  // namespace shade

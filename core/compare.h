@@ -17,6 +17,21 @@
 
 namespace shade {
 
+/// One variant of a comparison: a name and settings as key = value text.
+struct VariantSpec {
+    std::string name;
+    std::vector<std::pair<std::string, std::string>> settings;
+};
+
+/// A variants file: `variants: [{name: ..., shading: flat, ...}, ...]` and an
+/// optional `baseline: NAME`. Throws InputError naming the file and the place.
+struct VariantsFile {
+    std::vector<VariantSpec> variants;
+    std::string baseline;
+};
+VariantsFile load_variants(const std::filesystem::path& path);
+VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name);
+
 struct CompareJob {
     std::filesystem::path scene;
     std::optional<std::filesystem::path> config;

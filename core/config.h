@@ -132,42 +132,11 @@ Config parse_config(const std::string& text, const std::filesystem::path& name);
 /// The settings a `shade compare` variant may change (each also a render flag).
 inline constexpr const char* variant_keys[] = {"shading", "specular", "samples", "precision", "kernel", "flat",
                                                "sort",    "blend",    "transform", "exposure", "tonemap"};
+/// Whether `key` is one of variant_keys, and those keys as "a, b, c" for messages.
+bool is_variant_key(const std::string& key);
+std::string variant_key_list();
 
-/// One variant of a comparison: a name and settings as key = value text.
-struct VariantSpec {
-    std::string name;
-    std::vector<std::pair<std::string, std::string>> settings;
-};
 
-/// A variants file: `variants: [{name: ..., shading: flat, ...}, ...]` and an
-/// optional `baseline: NAME`. Throws InputError naming the file and the place.
-struct VariantsFile {
-    std::vector<VariantSpec> variants;
-    std::string baseline;
-};
-VariantsFile load_variants(const std::filesystem::path& path);
-VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name);
-
-/// One job of a batch file: a scene, a config (or the defaults), settings as a
-/// compare variant's (key = value), and outputs (default: <output_dir>/<name>.exr
-/// and .png). Paths are resolved against the batch file's folder.
-struct BatchJobSpec {
-    std::string name;
-    std::filesystem::path scene;
-    std::optional<std::filesystem::path> config;
-    std::vector<std::pair<std::string, std::string>> settings;
-    std::filesystem::path hdr, display;  ///< empty: not written
-    std::string where;                    ///< "jobs.yaml:12:5", for messages
-};
-
-/// A batch file: `jobs:` (a list) and/or `product:` ({scenes: [globs], configs:
-/// [globs]}: every scene with every config), with `set:` and `output_dir:` for all.
-/// Throws InputError naming the file and the place.
-struct BatchFile {
-    std::vector<BatchJobSpec> jobs;
-};
-BatchFile load_batch(const std::filesystem::path& path);
-BatchFile parse_batch(const std::string& text, const std::filesystem::path& name);
 
 ShadingMode parse_shading_mode(const std::string& text);      ///< throws InputError
 SpecularModel parse_specular_model(const std::string& text);  ///< throws InputError

@@ -1,0 +1,134 @@
+// The config files' common ground: YAML and JSON read into one tree whose nodes
+// remember their place (file:line:col, or a JSON pointer), and the typed reads and
+// key checks of every schema decoder (the lighting config in core/config.cpp, the
+// variants file in core/compare.cpp, the batch file in core/batch.cpp), so every
+// error names the place and what was expected. Internal to core/.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <initializer_list>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/settings.h"
+
+namespace shade::config_tree {
+
+// YAML and JSON are read into the same tree, each node carrying its place in the
+// file (YAML line:column, or a JSON pointer), so a schema is checked once.
+enum class ScalarType { plain, string, number, boolean };
+
+struct ConfigNode {
+    enum class Kind { null, scalar, sequence, map } kind = Kind::null;
+    std::string text;  ///< scalars
+    ScalarType scalar_type = ScalarType::plain;
+    std::vector<ConfigNode> items;
+    // Keys and values of a mapping side by side (a vector of pairs with the node
+    // type still incomplete is not portable).
+    std::vector<std::string> keys;
+    std::vector<ConfigNode> values;
+    std::vector<std::string> key_where;  ///< where each member's key stands
+    std::string where;  ///< "file:line:col" or "file: at /json/pointer"
+    std::string path;   ///< "lights[1].attenuation"
+};
+
+/// Throws InputError("config", "<where>: <path>: <what>").
+[[noreturn]] void fail_at(const ConfigNode& n, const std::string& what);
+
+/// A scalar as a message may quote it (control characters as '?', long text cut).
+std::string printable(const std::string& text);
+/// A node as a message describes it: "nothing", "a list of 3", "a mapping", its text.
+std::string describe(const ConfigNode& n);
+std::string child_path(const std::string& parent, const std::string& key);
+/// Where the i-th key of a mapping stands, for a message about the key itself.
+ConfigNode key_node(const ConfigNode& map, std::size_t i);
+
+/// YAML or JSON text (by `name`'s extension) as a tree. Throws InputError.
+ConfigNode parse_tree(const std::string& text, const std::filesystem::path& name);
+/// A file's text; `what` names it in the error ("config file", "batch file").
+std::string read_file(const std::filesystem::path& path, const char* what);
+
+double read_number(const ConfigNode& n);
+double read_number_in(const ConfigNode& n, double lo, double hi, const std::string& range);
+int read_int_in(const ConfigNode& n, int lo, int hi);
+bool read_bool(const ConfigNode& n);
+std::string read_string(const ConfigNode& n);
+
+template <int N>
+glm::vec<N, float> read_vec(const ConfigNode& n, double lo, double hi, const std::string& range) {
+    if (n.kind != ConfigNode::Kind::sequence) fail_at(n, "expected a list of " + std::to_string(N) + " numbers, got " + describe(n));
+    if (n.items.size() != std::size_t(N)) {
+        fail_at(n, "expected a list of " + std::to_string(N) + " numbers, got " + std::to_string(n.items.size()));
+    }
+    glm::vec<N, float> v;
+    for (int i = 0; i < N; ++i) v[i] = float(read_number_in(n.items[std::size_t(i)], lo, hi, range));
+    return v;
+}
+
+inline constexpr double float_max = double(std::numeric_limits<float>::max());
+
+glm::vec3 read_colour(const ConfigNode& n);
+glm::vec3 read_point(const ConfigNode& n);
+glm::vec3 read_direction(const ConfigNode& n);
+
+/// A setting with a table in core/settings.h.
+template <typename Enum>
+Enum read_choice(const ConfigNode& n) {
+    const std::string s = read_string(n);
+    if (const auto value = from_name<Enum>(s)) return *value;
+    fail_at(n, "expected one of " + names_of<Enum>(",") + ", got '" + s + "'");
+}
+
+template <typename Enum>
+Enum read_enum(const ConfigNode& n, std::initializer_list<std::pair<const char*, Enum>> options) {
+    const std::string s = read_string(n);
+    std::string names;
+    for (const auto& [name, value] : options) {
+        if (s == name) return value;
+        names += names.empty() ? name : std::string(", ") + name;
+    }
+    fail_at(n, "expected one of " + names + ", got '" + s + "'");
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+/// A mapping whose keys must all be known: an unknown key is an error that lists
+/// the known ones (and the nearest, for a typo).
+class Fields {
+public:
+    Fields(const ConfigNode& n, std::initializer_list<const char*> known) : node_(n) {
+        if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping, got " + describe(n));
+        for (std::size_t i = 0; i < n.keys.size(); ++i) {
+            const std::string& key = n.keys[i];
+            bool found = false;
+            for (const char* k : known) found = found || key == k;
+            if (found) continue;
+            std::string list, nearest;
+            std::size_t best = 3;
+            for (const char* k : known) {
+                list += list.empty() ? k : std::string(", ") + k;
+                const std::size_t d = edit_distance(key, k);
+                if (d < best) best = d, nearest = k;
+            }
+            fail_at(key_node(n, i), "unknown key '" + key + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+                            "; expected one of " + list);
+        }
+    }
+    const ConfigNode* operator[](const char* key) const {
+        for (std::size_t i = 0; i < node_.keys.size(); ++i) {
+            if (node_.keys[i] == key && node_.values[i].kind != ConfigNode::Kind::null) return &node_.values[i];
+        }
+        return nullptr;
+    }
+    const ConfigNode& node() const { return node_; }
+
+private:
+    const ConfigNode& node_;
+};
+
+}  // namespace shade::config_tree
