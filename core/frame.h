@@ -13,12 +13,13 @@
 #include "core/image.h"
 #include "core/plan.h"
 #include "core/raster.h"
-#include "core/render.h"
 #include "core/scene.h"
 #include "core/shading.h"
 #include "core/uninitialized.h"
 
 namespace shade {
+
+struct AovImages;  // core/render.h: a tile shader writes them when the plan asks
 
 /// What one vertex carries to the pixels. Trivial (no initialisers), so the frame's
 /// array is allocated unwritten: the vertex stage writes every field (uv 0, colour 1

@@ -7,8 +7,9 @@
 #include <type_traits>
 
 #include "core/fog.h"
-#include "core/settings.h"
 #include "core/frame.h"
+#include "core/render.h"
+#include "core/settings.h"
 #include "core/shading.h"
 #include "core/surface_maps.h"
 

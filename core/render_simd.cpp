@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "core/frame.h"
-#include "core/settings.h"
 #include "core/raster.h"
 #include "core/resolve.h"
+#include "core/settings.h"
 #include "core/shade_simd.h"
 
 namespace shade {
