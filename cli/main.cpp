@@ -101,25 +101,44 @@ void add_exr_flags(CLI::App* cmd, OutputFlags& f) {
     cmd->add_option("--compression", f.compression, "EXR compression: " + shade::name_list(shade::exr_compressions) + " (default zip)");
 }
 
-/// The given flags as overrides of a config's output section.
-shade::Overrides overrides_from(const CLI::App* cmd, const OutputFlags& f) {
-    shade::Overrides o;
-    if (!f.hdr.empty()) o.hdr = f.hdr;
-    if (!f.display.empty()) o.display = f.display;
-    if (!f.transform.empty()) o.transform = f.transform;
-    if (!f.tonemap.empty()) o.tonemap = f.tonemap;
-    if (!f.compression.empty()) o.compression = f.compression;
-    if (cmd->count("--png-compression")) o.png_compression = f.png_compression;
-    if (!f.ocio_config.empty()) o.ocio_config = f.ocio_config;
-    if (!f.ocio_source.empty()) o.ocio_source = f.ocio_source;
-    if (cmd->count("--exposure")) o.exposure = f.exposure;
-    if (cmd->count("--bits")) o.bits = f.bits;
-    if (f.half) o.half = true;
+/// A number as a setting's text, exactly (the decoder reads it back).
+std::string number_text(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return text;
+}
+
+/// Each flag given, as the config setting it stands for, with the flag as its origin:
+/// the config's own decoder reads them, so a bad value is reported as the file's would
+/// be, naming the flag. Only the CLI knows the flags' spellings.
+void add_setting(std::vector<shade::Setting>& out, const CLI::App* cmd, const char* flag, const char* key, const std::string& value) {
+    // Not every subcommand has every flag (compare has no --compression).
+    if (const CLI::Option* option = cmd->get_option_no_throw(flag); option && option->count() > 0) out.push_back({key, value, flag});
+}
+
+std::vector<shade::Setting> output_settings_from(const CLI::App* cmd, const OutputFlags& f) {
+    std::vector<shade::Setting> s;
+    // -o is the output folder of `compare`: the paths count only where they were read.
+    if (!f.hdr.empty()) s.push_back({"output.hdr", f.hdr, "-o"});
+    if (!f.display.empty()) s.push_back({"output.display", f.display, "--display"});
+    add_setting(s, cmd, "--transform", "output.transform", f.transform);
+    add_setting(s, cmd, "--tonemap", "output.tonemap", f.tonemap);
+    add_setting(s, cmd, "--compression", "output.compression", f.compression);
+    add_setting(s, cmd, "--png-compression", "output.png_compression", f.png_compression);
+    add_setting(s, cmd, "--ocio-config", "output.ocio_config", f.ocio_config);
+    add_setting(s, cmd, "--ocio-source", "output.ocio_source", f.ocio_source);
+    add_setting(s, cmd, "--exposure", "output.exposure", number_text(f.exposure));
+    add_setting(s, cmd, "--bits", "output.bits", std::to_string(f.bits));
+    if (f.half) s.push_back({"output.half", "true", "--half"});
     if (f.dither && f.no_dither) throw shade::InputError("arguments", "--dither and --no-dither contradict each other");
-    if (f.dither) o.dither = true;
-    if (f.no_dither) o.dither = false;
-    if (!f.aovs.empty()) o.aovs = f.aovs;
-    return o;
+    if (f.dither) s.push_back({"output.dither", "true", "--dither"});
+    if (f.no_dither) s.push_back({"output.dither", "false", "--no-dither"});
+    if (!f.aovs.empty()) {
+        std::string list;
+        for (const std::string& a : f.aovs) list += (list.empty() ? "" : ",") + a;
+        s.push_back({"output.aovs", list, "--aov"});
+    }
+    return s;
 }
 
 /// `shade batch`: the log on stdout (or --log), progress on stderr; exit 0 when no job
@@ -128,7 +147,7 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
                       bool resume, bool quiet, bool list) {
     const shade::BatchFile batch = shade::load_batch(file);
     shade::BatchOptions options;
-    options.shard = shade::parse_shard(shard_text);
+    options.shard = shade::parse_shard(shard_text, "--shard");
     options.resume = resume;
     options.threads = threads;
     options.parallel_jobs = jobs;
@@ -345,18 +364,18 @@ int main(int argc, char** argv) {
             return exit_ok;
         }
         if (*convert) {
-            shade::OutputSettings settings;
-            shade::apply_output_overrides(overrides_from(convert, convert_flags), settings);
+            const shade::OutputSettings settings = shade::output_settings(output_settings_from(convert, convert_flags));
             shade::convert_image(convert_in, convert_out, settings);
             return exit_ok;
         }
         if (*compare) {
             if (!compare_config.empty()) compare_job.config = compare_config;
             compare_job.out_dir = compare_out;
-            compare_job.base = overrides_from(compare, compare_flags);
-            if (compare->count("--width")) compare_job.base.width = compare_width;
-            if (compare->count("--height")) compare_job.base.height = compare_height;
-            if (compare->count("--samples")) compare_job.base.samples = compare_samples;
+            compare_job.base = output_settings_from(compare, compare_flags);
+            add_setting(compare_job.base, compare, "--width", "image.width", std::to_string(compare_width));
+            add_setting(compare_job.base, compare, "--height", "image.height", std::to_string(compare_height));
+            add_setting(compare_job.base, compare, "--samples", "image.samples", std::to_string(compare_samples));
+            compare_job.vary_origin = "--vary";
             if (!compare_variants.empty() && !vary.empty()) throw shade::InputError("arguments", "give --vary or --variants, not both");
             if (!compare_variants.empty()) compare_job.variants = shade::load_variants(compare_variants);
             for (const std::string& v : vary) {
@@ -384,8 +403,7 @@ int main(int argc, char** argv) {
         if (*batch) return run_batch_command(batch_file, batch_shard, batch_log, batch_threads, batch_jobs, batch_resume, batch_quiet,
                                              batch_list);
         if (*chart) {
-            shade::OutputSettings settings;
-            shade::apply_output_overrides(overrides_from(chart, chart_flags), settings);
+            shade::OutputSettings settings = shade::output_settings(output_settings_from(chart, chart_flags));
             if (!settings.hdr && !settings.display) settings.display = "out/gamma-chart.png";
             for (const auto& p : shade::write_gamma_chart(chart_width, chart_height, chart_steps, settings)) {
                 std::cerr << "shade: wrote " << p.string() << "\n";
@@ -393,18 +411,19 @@ int main(int argc, char** argv) {
             return exit_ok;
         }
         if (!config_path.empty()) job.config = config_path;
-        shade::Overrides& o = job.overrides;
-        o = overrides_from(render, render_out);
-        if (render->count("--width")) o.width = width;
-        if (render->count("--height")) o.height = height;
-        if (render->count("--threads")) o.threads = threads;
-        if (render->count("--samples")) o.samples = samples;
-        if (render->count("--memory-limit")) o.memory_limit_gib = memory_limit;
-        // Read as a compare variant's settings are: one parser for each name.
-        for (const auto& [key, value] : {std::pair<const char*, const std::string&>{"precision", precision}, {"kernel", kernel},
-                                         {"shading", shading}, {"sort", sort}, {"blend", blend}, {"specular", specular}}) {
-            if (!value.empty()) shade::apply_variant_setting(o, key, value);
-        }
+        std::vector<shade::Setting>& s = job.settings;
+        s = output_settings_from(render, render_out);
+        add_setting(s, render, "--width", "image.width", std::to_string(width));
+        add_setting(s, render, "--height", "image.height", std::to_string(height));
+        add_setting(s, render, "--samples", "image.samples", std::to_string(samples));
+        add_setting(s, render, "--threads", "threads", std::to_string(threads));
+        add_setting(s, render, "--memory-limit", "memory_limit_gib", number_text(memory_limit));
+        add_setting(s, render, "--shading", "shading.mode", shading);
+        add_setting(s, render, "--specular", "shading.specular", specular);
+        add_setting(s, render, "--precision", "shading.precision", precision);
+        add_setting(s, render, "--kernel", "shading.kernel", kernel);
+        add_setting(s, render, "--sort", "transparency.sort", sort);
+        add_setting(s, render, "--blend", "transparency.blend", blend);
         // A bar on stderr for renders that last (a terminal only; --quiet: none).
         const auto tiles = std::make_shared<shade::RenderProgress>();
         job.progress = tiles.get();

@@ -16,7 +16,7 @@
 namespace shade {
 using namespace config_tree;
 
-Shard parse_shard(const std::string& text) {
+Shard parse_shard(const std::string& text, const std::string& origin) {
     const auto slash = text.find('/');
     Shard s;
     auto number = [&](std::string_view part, int& out) {
@@ -26,7 +26,7 @@ Shard parse_shard(const std::string& text) {
     const std::string_view all(text);
     if (slash == std::string::npos || !number(all.substr(0, slash), s.index) || !number(all.substr(slash + 1), s.count) ||
         s.count < 1 || s.index < 0 || s.index >= s.count) {
-        throw InputError("arguments", "--shard: expected I/N with 0 ≤ I < N (e.g. 0/4), got '" + text + "'");
+        throw InputError("arguments", origin + ": expected I/N with 0 ≤ I < N (e.g. 0/4), got '" + text + "'");
     }
     return s;
 }
@@ -41,9 +41,9 @@ RenderJob make_render_job(const BatchJobSpec& spec) {
     RenderJob job;
     job.scene = spec.scene;
     job.config = spec.config;
-    for (const auto& [key, value] : spec.settings) apply_variant_setting(job.overrides, key, value);
-    if (!spec.hdr.empty()) job.overrides.hdr = spec.hdr;
-    if (!spec.display.empty()) job.overrides.display = spec.display;
+    job.settings = spec.settings;
+    if (!spec.hdr.empty()) job.settings.push_back({"output.hdr", spec.hdr.string(), spec.where});
+    if (!spec.display.empty()) job.settings.push_back({"output.display", spec.display.string(), spec.where});
     return job;
 }
 
@@ -174,13 +174,13 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
 namespace {
 
 /// A `set:` mapping of variant settings, appended to `out` (later ones win).
-void read_settings(const ConfigNode& n, std::vector<std::pair<std::string, std::string>>& out) {
+void read_settings(const ConfigNode& n, std::vector<Setting>& out) {
     if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping of settings {shading: gouraud, ...}, got " + describe(n));
     for (std::size_t i = 0; i < n.keys.size(); ++i) {
         if (!is_variant_key(n.keys[i])) fail_at(key_node(n, i), "unknown setting '" + n.keys[i] + "'; expected one of " + variant_key_list());
         const ConfigNode& value = n.values[i];
         if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
-        out.emplace_back(n.keys[i], value.text);
+        out.push_back(variant_setting(n.keys[i], value.text, value.where));
     }
 }
 
@@ -217,7 +217,7 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
     const std::filesystem::path base = name.parent_path();
     std::filesystem::path output_dir = base / "out";
     if (auto* v = f["output_dir"]) output_dir = base / read_string(*v);
-    std::vector<std::pair<std::string, std::string>> common;
+    std::vector<Setting> common;
     if (auto* v = f["set"]) read_settings(*v, common);
     if (!f["jobs"] && !f["product"]) fail_at(root, "expected 'jobs' (a list) and/or 'product' ({scenes, configs})");
 
@@ -270,7 +270,7 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
         };
         const std::vector<std::filesystem::path> scenes = files_of(*p["scenes"]);
         const std::vector<std::filesystem::path> configs = p["configs"] ? files_of(*p["configs"]) : std::vector<std::filesystem::path>{};
-        std::vector<std::pair<std::string, std::string>> settings = common;
+        std::vector<Setting> settings = common;
         if (auto* v = p["set"]) read_settings(*v, settings);
         for (const auto& scene : scenes) {
             const std::size_t n = std::max<std::size_t>(configs.size(), 1);

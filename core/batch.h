@@ -24,7 +24,7 @@ struct BatchJobSpec {
     std::string name;
     std::filesystem::path scene;
     std::optional<std::filesystem::path> config;
-    std::vector<std::pair<std::string, std::string>> settings;
+    std::vector<Setting> settings;       ///< `set:` entries (the batch's, then the job's), at their places
     std::filesystem::path hdr, display;  ///< empty: not written
     std::string where;                    ///< "jobs.yaml:12:5", for messages
 };
@@ -44,8 +44,8 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
 struct Shard {
     int index = 0, count = 1;
 };
-/// Parses "I/N". Throws InputError.
-Shard parse_shard(const std::string& text);
+/// Parses "I/N". Throws InputError naming `origin` (where the text was given).
+Shard parse_shard(const std::string& text, const std::string& origin);
 std::vector<std::size_t> shard_jobs(std::size_t job_count, const Shard& shard);
 
 /// The render job a batch job runs (its settings applied as overrides).

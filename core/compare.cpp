@@ -63,12 +63,13 @@ std::vector<VariantSpec> expand_variants(const CompareJob& job) {
     if (job.variants) return job.variants->variants;
     std::vector<VariantSpec> out(1);
     for (const auto& [key, values] : job.vary) {
-        if (values.empty()) throw InputError("arguments", "--vary " + key + "=: no values");
+        if (values.empty()) throw InputError("arguments", job.vary_origin + " " + key + "=: no values");
         std::vector<VariantSpec> next;
         for (const VariantSpec& v : out) {
             for (const std::string& value : values) {
                 VariantSpec w = v;
                 w.settings.emplace_back(key, value);
+                w.where = job.vary_origin;
                 w.name += (w.name.empty() ? "" : ",") + key + "=" + value;
                 next.push_back(std::move(w));
             }
@@ -84,32 +85,34 @@ CompareResult run_compare(const CompareJob& job) {
     const std::vector<VariantSpec> specs = expand_variants(job);
     // Everything is checked before the first render: settings, the baseline, the config.
     std::vector<RenderJob> jobs;
+    std::vector<Config> configs;
     for (const VariantSpec& spec : specs) {
         RenderJob r;
         r.scene = job.scene;
         r.config = job.config;
-        r.overrides = job.base;
-        for (const auto& [key, value] : spec.settings) apply_variant_setting(r.overrides, key, value);
-        r.overrides.display.reset();
-        r.overrides.hdr = job.out_dir / (file_stem(spec.name) + ".exr");
-        resolve_config(r);
+        r.settings = job.base;
+        for (const auto& [key, value] : spec.settings) r.settings.push_back(variant_setting(key, value, spec.where));
+        Config config = resolve_config(r);
+        config.output.display.reset();  // each variant's EXR; the sheet is the display image
+        config.output.hdr = job.out_dir / (file_stem(spec.name) + ".exr");
         jobs.push_back(std::move(r));
+        configs.push_back(std::move(config));
     }
     const std::string baseline = !job.baseline.empty() ? job.baseline : job.variants ? job.variants->baseline : "";
     if (!baseline.empty()) {
         auto it = std::find_if(specs.begin(), specs.end(), [&](const VariantSpec& v) { return v.name == baseline; });
-        if (it == specs.end()) throw InputError("arguments", "--baseline: no variant is named '" + baseline + "'");
+        if (it == specs.end()) throw InputError("arguments", "the baseline: no variant is named '" + baseline + "'");
         result.baseline = std::size_t(it - specs.begin());
     }
     RenderJob base_job;
     base_job.config = job.config;
-    base_job.overrides = job.base;
+    base_job.settings = job.base;
     const Config base_config = resolve_config(base_job);
     const DisplayPipeline pipeline(base_config.output.colour);
 
     std::vector<Image> images;
     for (std::size_t i = 0; i < specs.size(); ++i) {
-        JobResult r = run_render_job(jobs[i]);
+        JobResult r = run_render_job(jobs[i], configs[i]);
         VariantOutcome v;
         v.spec = specs[i];
         v.stem = file_stem(specs[i].name);
@@ -213,6 +216,7 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
     for (const ConfigNode& item : list->items) {
         if (item.kind != ConfigNode::Kind::map) fail_at(item, "expected a mapping {name: ..., shading: ..., ...}, got " + describe(item));
         VariantSpec v;
+        v.where = item.where;
         for (std::size_t i = 0; i < item.keys.size(); ++i) {
             const std::string& key = item.keys[i];
             const ConfigNode& value = item.values[i];

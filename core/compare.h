@@ -20,7 +20,8 @@ namespace shade {
 /// One variant of a comparison: a name and settings as key = value text.
 struct VariantSpec {
     std::string name;
-    std::vector<std::pair<std::string, std::string>> settings;
+    std::vector<std::pair<std::string, std::string>> settings;  ///< variant key = value, as given
+    std::string where;  ///< where they were given (the variants file's place, or the vary origin)
 };
 
 /// A variants file: `variants: [{name: ..., shading: flat, ...}, ...]` and an
@@ -35,10 +36,11 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
 struct CompareJob {
     std::filesystem::path scene;
     std::optional<std::filesystem::path> config;
-    Overrides base;  ///< applied to every variant before its own settings
+    std::vector<Setting> base;  ///< laid over the config for every variant, before its own settings
     /// Settings to vary, in order: the variants are their cartesian product, the first
     /// key outermost. Ignored when `variants` is given.
     std::vector<std::pair<std::string, std::vector<std::string>>> vary;
+    std::string vary_origin = "the varied settings";  ///< what errors in `vary` name (the CLI: its flag)
     std::optional<VariantsFile> variants;
     std::string baseline;  ///< a variant's name; empty: the first variant
     std::filesystem::path out_dir = "out/compare";

@@ -385,25 +385,86 @@ Config parse_config(const std::string& text, const std::filesystem::path& name) 
 
 Config load_config(const std::filesystem::path& path) { return parse_config(read_file(path, "config file"), path); }
 
+namespace {
 
-ShadingMode parse_shading_mode(const std::string& text) {
-    if (const auto mode = from_name<ShadingMode>(text)) return *mode;
-    throw InputError("arguments", "--shading: expected " + names_of<ShadingMode>() + ", got '" + text + "'");
+/// Keys whose value is a list (given as "a,b,c").
+bool is_list_key(const std::string& key) { return key == "output.aovs"; }
+
+/// Puts `s` into the tree at its key, creating the mappings on the way and replacing
+/// what the file said there: a node like the file's own, placed at the setting's origin.
+/// Where the file has something other than a mapping on the way, the file's node
+/// stays, and the decoder reports the file's mistake.
+void lay_over(ConfigNode& root, const Setting& s) {
+    if (root.kind == ConfigNode::Kind::null) root.kind = ConfigNode::Kind::map;
+    ConfigNode* node = &root;
+    std::string path;
+    for (std::size_t start = 0;;) {
+        if (node->kind != ConfigNode::Kind::map) return;
+        const std::size_t dot = s.key.find('.', start);
+        const std::string part = s.key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        path = child_path(path, part);
+        std::size_t i = 0;
+        while (i < node->keys.size() && node->keys[i] != part) ++i;
+        if (i == node->keys.size()) {
+            node->keys.push_back(part);
+            node->values.emplace_back();
+            node->key_where.push_back(s.origin);
+        }
+        ConfigNode& child = node->values[i];
+        if (dot == std::string::npos || child.kind == ConfigNode::Kind::null) {
+            child = ConfigNode{};
+            child.where = s.origin;
+            child.path = path;
+        }
+        if (dot == std::string::npos) {
+            if (is_list_key(s.key)) {
+                child.kind = ConfigNode::Kind::sequence;
+                for (std::size_t a = 0, n = 0; a <= s.value.size() && !s.value.empty(); ++n) {
+                    const std::size_t comma = std::min(s.value.find(',', a), s.value.size());
+                    ConfigNode item;
+                    item.kind = ConfigNode::Kind::scalar;
+                    item.text = s.value.substr(a, comma - a);
+                    item.where = s.origin;
+                    item.path = path + "[" + std::to_string(n) + "]";
+                    child.items.push_back(std::move(item));
+                    a = comma + 1;
+                }
+            } else {
+                child.kind = ConfigNode::Kind::scalar;
+                child.text = s.value;
+            }
+            return;
+        }
+        if (child.kind == ConfigNode::Kind::null) child.kind = ConfigNode::Kind::map;
+        node = &child;
+        start = dot + 1;
+    }
 }
 
-SpecularModel parse_specular_model(const std::string& text) {
-    if (const auto model = from_name<SpecularModel>(text)) return *model;
-    throw InputError("arguments", "--specular: expected " + names_of<SpecularModel>() + ", got '" + text + "'");
+}  // namespace
+
+Config load_config(const std::optional<std::filesystem::path>& file, const std::vector<Setting>& settings) {
+    ConfigNode root = file ? parse_tree(read_file(*file, "config file"), *file) : ConfigNode{};
+    for (const Setting& s : settings) lay_over(root, s);
+    return decode(root, file.value_or(std::filesystem::path()));
 }
+
 
 bool is_variant_key(const std::string& key) {
-    return std::find_if(std::begin(variant_keys), std::end(variant_keys), [&](const char* k) { return key == k; }) != std::end(variant_keys);
+    return std::find_if(std::begin(variant_keys), std::end(variant_keys), [&](const auto& k) { return key == k.first; }) != std::end(variant_keys);
 }
 
 std::string variant_key_list() {
     std::string list;
-    for (const char* k : variant_keys) list += list.empty() ? k : std::string(", ") + k;
+    for (const auto& k : variant_keys) list += list.empty() ? k.first : std::string(", ") + k.first;
     return list;
+}
+
+Setting variant_setting(const std::string& name, const std::string& value, const std::string& origin) {
+    for (const auto& [short_name, key] : variant_keys) {
+        if (name == short_name) return {key, value, origin};
+    }
+    throw InputError("config", origin + ": '" + name + "' cannot be varied; expected one of " + variant_key_list());
 }
 
 bool valid_aov_name(const std::string& name) {

@@ -129,17 +129,33 @@ Config load_config(const std::filesystem::path& path);
 /// Parses config text; `name` (whose extension picks YAML or JSON) is used in messages.
 Config parse_config(const std::string& text, const std::filesystem::path& name);
 
-/// The settings a `shade compare` variant may change (each also a render flag).
-inline constexpr const char* variant_keys[] = {"shading", "specular", "samples", "precision", "kernel", "flat",
-                                               "sort",    "blend",    "transform", "exposure", "tonemap"};
+/// A setting given beside a config file: a key of the config's schema ("shading.mode",
+/// "image.width", "output.aovs"), its value as text (a list's items joined by commas),
+/// and where it was given, which its errors name ("--shading", "jobs.yaml:9:7").
+struct Setting {
+    std::string key, value, origin;
+};
+
+/// The config file (none: the built-in defaults) with `settings` laid over it, later
+/// ones winning: each becomes a node of the file's tree, at its origin, and the one
+/// decoder reads them all, so a bad value gets the file's message at its own place.
+/// Throws InputError.
+Config load_config(const std::optional<std::filesystem::path>& file, const std::vector<Setting>& settings);
+
+/// The short names a `shade compare` variant and a batch `set:` use, and the config
+/// key each stands for (each is also a render flag, whose spelling only the CLI knows).
+inline constexpr std::pair<const char*, const char*> variant_keys[] = {
+    {"shading", "shading.mode"},     {"specular", "shading.specular"},  {"samples", "image.samples"},
+    {"precision", "shading.precision"}, {"kernel", "shading.kernel"},   {"flat", "shading.flat"},
+    {"sort", "transparency.sort"},   {"blend", "transparency.blend"},   {"transform", "output.transform"},
+    {"exposure", "output.exposure"}, {"tonemap", "output.tonemap"},
+};
 /// Whether `key` is one of variant_keys, and those keys as "a, b, c" for messages.
 bool is_variant_key(const std::string& key);
 std::string variant_key_list();
-
-
-
-ShadingMode parse_shading_mode(const std::string& text);      ///< throws InputError
-SpecularModel parse_specular_model(const std::string& text);  ///< throws InputError
+/// A variant's setting as a config setting. Throws InputError naming `origin` for a
+/// name that is not a variant key.
+Setting variant_setting(const std::string& name, const std::string& value, const std::string& origin);
 const char* to_string(SceneLights mode);
 
 /// Whether n is an accepted samples-per-pixel count (1, 4, 9, ..., 256).

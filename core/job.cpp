@@ -21,113 +21,9 @@
 
 namespace shade {
 
-Config resolve_config(const RenderJob& job) {
-    Config config = job.config ? load_config(*job.config) : Config{};
-    const Overrides& o = job.overrides;
-    if (o.width) {
-        if (*o.width < 1 || *o.width > 65536) throw InputError("arguments", "--width: expected 1 to 65536, got " + std::to_string(*o.width));
-        config.width = *o.width;
-    }
-    if (o.height) {
-        if (*o.height < 1 || *o.height > 65536) throw InputError("arguments", "--height: expected 1 to 65536, got " + std::to_string(*o.height));
-        config.height = *o.height;
-    }
-    if (o.threads) {
-        if (*o.threads < 0 || *o.threads > 1024) throw InputError("arguments", "--threads: expected 0 to 1024, got " + std::to_string(*o.threads));
-        config.threads = *o.threads;
-    }
-    if (o.samples) {
-        if (!valid_sample_count(*o.samples)) {
-            throw InputError("arguments", "--samples: expected a square number (1, 4, 9, 16, ..., 256), got " + std::to_string(*o.samples));
-        }
-        config.samples = *o.samples;
-    }
-    if (o.precision) config.precision = *o.precision;
-    if (o.kernel) config.kernel = *o.kernel;
-    if (o.shading) config.shading = *o.shading;
-    if (o.flat) config.flat_source = *o.flat;
-    if (o.memory_limit_gib) {
-        if (!(*o.memory_limit_gib >= 0.0)) throw InputError("arguments", "--memory-limit: expected GiB ≥ 0");
-        config.memory_limit_gib = *o.memory_limit_gib;
-    }
-    if (o.sort) config.transparency_sort = *o.sort;
-    if (o.blend) config.blend = *o.blend;
-    if (o.specular) config.specular = *o.specular;
-    apply_output_overrides(o, config.output);
-    return config;
-}
+Config resolve_config(const RenderJob& job) { return load_config(job.config, job.settings); }
 
-void apply_variant_setting(Overrides& o, const std::string& key, const std::string& value) {
-    auto number = [&](auto& target) {
-        std::istringstream in(value);
-        typename std::remove_reference_t<decltype(target)>::value_type v{};
-        if (!(in >> v) || !in.eof()) throw InputError("arguments", key + "=" + value + ": expected a number");
-        target = v;
-    };
-    // A setting with a table (core/settings.h): its names, in the table's words.
-    auto choice = [&](auto& target) {
-        using Enum = typename std::remove_reference_t<decltype(target)>::value_type;
-        const auto parsed = from_name<Enum>(value);
-        if (!parsed) throw InputError("arguments", key + "=" + value + ": expected " + names_of<Enum>());
-        target = *parsed;
-    };
-    if (key == "shading") o.shading = parse_shading_mode(value);
-    else if (key == "specular") o.specular = parse_specular_model(value);
-    else if (key == "samples") number(o.samples);
-    else if (key == "exposure") number(o.exposure);
-    else if (key == "precision") choice(o.precision);
-    else if (key == "kernel") choice(o.kernel);
-    else if (key == "flat") choice(o.flat);
-    else if (key == "sort") choice(o.sort);
-    else if (key == "blend") choice(o.blend);
-    else if (key == "transform") o.transform = value;
-    else if (key == "tonemap") o.tonemap = value;
-    else {
-        std::string known;
-        for (const char* k : variant_keys) known += known.empty() ? k : std::string(", ") + k;
-        throw InputError("arguments", "'" + key + "' cannot be varied; expected one of " + known);
-    }
-}
-
-void apply_output_overrides(const Overrides& o, OutputSettings& out) {
-    if (o.hdr) out.hdr = *o.hdr;
-    if (o.display) out.display = *o.display;
-    if (o.transform && !out.colour.transform.parse(*o.transform)) {
-        throw InputError("arguments", "--transform: expected none, srgb, gamma:G, gamma:A,E,G, ocio:DISPLAY/VIEW or ocio:COLORSPACE, got '" +
-                                          *o.transform + "'");
-    }
-    if (o.tonemap && !parse_tone_map(*o.tonemap, out.colour.tone_map)) {
-        throw InputError("arguments", "--tonemap: expected " + names_of<ToneMap>() + ", got '" + *o.tonemap + "'");
-    }
-    if (o.exposure) {
-        if (!(std::abs(*o.exposure) <= 100.0f)) throw InputError("arguments", "--exposure: expected -100 to 100 stops");
-        out.colour.exposure = *o.exposure;
-    }
-    if (o.compression) {
-        if (!valid_exr_compression(*o.compression)) {
-            throw InputError("arguments", "--compression: expected " + name_list(exr_compressions) + ", got '" + *o.compression + "'");
-        }
-        out.compression = *o.compression;
-    }
-    if (o.half) out.half = *o.half;
-    if (o.dither) out.dither = *o.dither;
-    if (o.png_compression && !parse_png_compression(*o.png_compression, out.png_compression)) {
-        throw InputError("arguments", "--png-compression: expected fast or a zlib level 1 to 9, got '" + *o.png_compression + "'");
-    }
-    if (o.bits) {
-        if (*o.bits != 8 && *o.bits != 16) throw InputError("arguments", "--bits: expected 8 or 16, got " + std::to_string(*o.bits));
-        out.bits = *o.bits;
-    }
-    if (o.aovs) {
-        out.aovs.clear();
-        for (const std::string& name : *o.aovs) {
-            if (!valid_aov_name(name)) throw InputError("arguments", "--aov: expected one of " + aov_name_list() + ", got '" + name + "'");
-            if (std::find(out.aovs.begin(), out.aovs.end(), name) == out.aovs.end()) out.aovs.push_back(name);
-        }
-    }
-    if (o.ocio_config) out.colour.ocio_config = *o.ocio_config;
-    if (o.ocio_source) out.colour.ocio_source = *o.ocio_source;
-}
+OutputSettings output_settings(const std::vector<Setting>& settings) { return load_config(std::nullopt, settings).output; }
 
 void default_outputs(const std::filesystem::path& scene, OutputSettings& output) {
     if (output.hdr || output.display) return;
@@ -206,7 +102,7 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
     if (width < 2 || width > 65536 || height < 4 || height > 65536) {
         throw InputError("arguments", "chart: expected a size from 2×4 to 65536×65536");
     }
-    if (steps < 2 || steps > 4096) throw InputError("arguments", "chart: --steps: expected 2 to 4096");
+    if (steps < 2 || steps > 4096) throw InputError("arguments", "chart: steps: expected 2 to 4096, got " + std::to_string(steps));
     check_outputs(settings);
     if (settings.display) check_display_size(*settings.display, width, height);
     const DisplayPipeline pipeline(settings.colour);
@@ -355,7 +251,7 @@ std::string memory_refusal(const Scene& scene, const RenderPlan& plan, double ne
     const double textures_gib = double(texture_memory(scene, plan)) / gib;
     char message[512];
     std::snprintf(message, sizeof message, "%d×%d at %d samples per pixel would need about %.2f GiB; the limit is %.2f GiB "
-                  "(memory_limit_gib, --memory-limit)", plan.width, plan.height, plan.samples, need_gib, limit_gib);
+                  "(memory_limit_gib)", plan.width, plan.height, plan.samples, need_gib, limit_gib);
     std::string text = message;
     if (textures_gib >= 0.01) {
         const Scene::PendingTexture* largest = nullptr;

@@ -17,31 +17,11 @@
 
 namespace shade {
 
-/// Values given on the command line; each overrides the config's.
-struct Overrides {
-    std::optional<int> width, height, threads, samples;
-    std::optional<Precision> precision;
-    std::optional<KernelChoice> kernel;
-    std::optional<TransparencySort> sort;
-    std::optional<BlendMode> blend;
-    std::optional<FlatSource> flat;
-    std::optional<double> memory_limit_gib;
-    std::optional<ShadingMode> shading;
-    std::optional<SpecularModel> specular;
-    std::optional<std::filesystem::path> hdr, display;
-    std::optional<std::string> transform, tonemap, compression, png_compression;
-    std::optional<float> exposure;
-    std::optional<bool> half, dither;
-    std::optional<int> bits;
-    std::optional<std::vector<std::string>> aovs;
-    std::optional<std::filesystem::path> ocio_config;
-    std::optional<std::string> ocio_source;
-};
-
 struct RenderJob {
     std::filesystem::path scene;
     std::optional<std::filesystem::path> config;  ///< none: the built-in defaults
-    Overrides overrides;
+    /// Laid over the config (flags, a variant's or a batch job's settings), in order.
+    std::vector<Setting> settings;
     RenderProgress* progress = nullptr;  ///< when set, counts the tiles shaded
 };
 
@@ -53,20 +33,15 @@ struct JobResult {
     RenderResult render;
 };
 
-/// The config a job renders with: the file (or defaults), then the overrides.
-/// Throws InputError on a bad config or override.
+/// The config a job renders with: the file (or defaults) with the job's settings laid
+/// over it (load_config). Throws InputError on a bad config or setting.
 Config resolve_config(const RenderJob& job);
 
-/// Sets one `variant_keys` setting from its text: how the render flag of that name
-/// and a compare variant are read. Throws InputError naming the setting for a bad
-/// key or value.
-void apply_variant_setting(Overrides& overrides, const std::string& key, const std::string& value);
+/// The output section that `settings` (output.* keys) make of the defaults: what
+/// `convert` and `chart` write with. Throws InputError naming a bad setting's origin.
+OutputSettings output_settings(const std::vector<Setting>& settings);
 
-/// Applies the output and colour overrides (paths, transform, exposure, ...).
-/// Throws InputError for a bad value.
-void apply_output_overrides(const Overrides& overrides, OutputSettings& output);
-
-/// Where outputs go when neither the config nor the overrides name any:
+/// Where outputs go when neither the config nor the settings name any:
 /// out/<scene stem>.exr and out/<scene stem>.png.
 void default_outputs(const std::filesystem::path& scene, OutputSettings& output);
 

@@ -31,11 +31,11 @@ TEST(Batch, ShardsCoverEveryJobExactlyOnce) {
 }
 
 TEST(Batch, ShardTextIsCheckedWithOneMessage) {
-    EXPECT_EQ(parse_shard("2/7").index, 2);
-    EXPECT_EQ(parse_shard("2/7").count, 7);
+    EXPECT_EQ(parse_shard("2/7", "--shard").index, 2);
+    EXPECT_EQ(parse_shard("2/7", "--shard").count, 7);
     for (const char* bad : {"3/3", "a/b", "-1/2", "1/0", "1", "1/2/3", ""}) {
         try {
-            parse_shard(bad);
+            parse_shard(bad, "--shard");
             ADD_FAILURE() << bad;
         } catch (const InputError& e) {
             EXPECT_EQ(std::string(e.what()), std::string("--shard: expected I/N with 0 ≤ I < N (e.g. 0/4), got '") + bad + "'");

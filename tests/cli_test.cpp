@@ -63,7 +63,9 @@ TEST(Cli, BadArgumentExitsTwo) {
     TempDir dir;
     const auto r = run(shade_command("render " + quote(box) + " --shading smooth -o " + quote(dir / "a.exr")));
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_EQ(r.output, "shade: error: arguments: --shading: expected flat, gouraud or phong, got 'smooth'\n");
+    // A flag is read by the config's own decoder: the message names the flag, the key
+    // and the valid values, as a config file's would name its line.
+    EXPECT_EQ(r.output, "shade: error: config: --shading: shading.mode: expected one of flat, gouraud, phong, got 'smooth'\n");
     EXPECT_TRUE(dir.empty_except(""));
 }
 

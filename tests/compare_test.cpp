@@ -14,8 +14,7 @@ namespace {
 CompareJob box_job(const test::TempDir& dir) {
     CompareJob job;
     job.scene = test::models_dir() / "Box" / "glTF" / "Box.gltf";
-    job.base.width = 64;
-    job.base.height = 48;
+    job.base = {{"image.width", "64", "test"}, {"image.height", "48", "test"}};
     job.out_dir = dir / "cmp";
     return job;
 }

@@ -151,11 +151,10 @@ std::vector<std::string> render_box_to_exrs(const test::TempDir& dir, const std:
     RenderJob job;
     job.scene = test::models_dir() / "Box" / "glTF" / "Box.gltf";
     job.config = dir.write("c.yaml", config_yaml);
-    job.overrides.hdr = dir / "float.exr";
-    job.overrides.display = dir / "display.png";
+    job.settings = {{"output.hdr", (dir / "float.exr").string(), "test"}, {"output.display", (dir / "display.png").string(), "test"}};
     std::vector<std::string> warnings = run_render_job(job).warnings;
-    job.overrides.hdr = dir / "half.exr";
-    job.overrides.half = true;
+    job.settings.push_back({"output.hdr", (dir / "half.exr").string(), "test"});
+    job.settings.push_back({"output.half", "true", "test"});
     for (const std::string& w : run_render_job(job).warnings) warnings.push_back(w);
     return warnings;
 }

@@ -215,7 +215,10 @@ TEST(ImageIo, PngCompressionIsFastOrALevelFromOneToNine) {
         const auto r = test::run(test::shade_command("render -q " + scene + " --width 8 --height 8 --display " + test::quote(dir / "a.png") +
                                                      " --png-compression '" + bad + "'"));
         EXPECT_EQ(r.exit_code, 2) << bad;
-        EXPECT_NE(r.output.find("--png-compression: expected fast or a zlib level 1 to 9"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("--png-compression: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got '" +
+                                std::string(bad) + "'"),
+                  std::string::npos)
+            << r.output;
     }
     const auto config = dir.write("c.yaml", "output: {png_compression: 12}\n");
     const auto r = test::run(test::shade_command("render -q " + scene + " -c " + test::quote(config) + " --display " + test::quote(dir / "a.png")));

@@ -64,7 +64,7 @@ RenderJob job_of(const std::filesystem::path& scene, const TempDir& dir, const s
     RenderJob job;
     job.scene = scene;
     job.config = dir.write("c.yaml", config_yaml);
-    job.overrides.hdr = dir / "out.exr";
+    job.settings.push_back({"output.hdr", (dir / "out.exr").string(), "test"});
     return job;
 }
 
@@ -91,7 +91,7 @@ TEST(Job, MemoryLimitCountsTexturesFromTheirHeadersBeforeDecoding) {
     dir.write("unused.png", flat_png(1, 0));
     const auto scene = textured_scene(dir, {});
     RenderJob job = job_of(scene, dir, "image: {width: 64, height: 64}\n");
-    job.overrides.memory_limit_gib = 1.0;
+    job.settings.push_back({"memory_limit_gib", "1", "--memory-limit"});
     try {
         run_render_job(job);
         FAIL() << "a render needing 7 GiB of texture passed a 1 GiB limit";

@@ -7,11 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <regex>
 #include <set>
 
 #include "core/error.h"
 #include "core/exr_file.h"
-#include "core/job.h"
+#include "core/config.h"
 #include "tests/test_util.h"
 
 namespace shade {
@@ -84,23 +85,22 @@ TEST(Settings, EveryExrCompressionNamedIsOneOpenExrWrites) {
     }
 }
 
-/// The config a setting gives: from a config file's key, and from a variant (the
-/// path of flags and batch `set:` entries too: apply_variant_setting).
+/// Every name of a table means the same from a config file, a variant (the path
+/// of `compare` and batch `set:`) and a flag (a Setting at its flag's origin).
 template <typename Enum, typename Field>
 void expect_same_meaning(const std::string& config_key, const std::string& section, const std::string& variant_key, Field field) {
     for (const auto& c : choices(Enum{})) {
         const std::string name(c.name);
         const Config from_file = parse_config(section + ": {" + config_key + ": " + name + "}\n", "c.yaml");
-        RenderJob job;
-        apply_variant_setting(job.overrides, variant_key, name);
+        const Config from_variant = load_config(std::nullopt, {variant_setting(variant_key, name, "variants.yaml:3:9")});
+        const Config from_flag = load_config(std::nullopt, {{section + "." + config_key, name, "--flag"}});
         EXPECT_EQ(field(from_file), c.value) << config_key << " " << name;
-        EXPECT_TRUE(job.overrides.shading || job.overrides.specular || job.overrides.precision || job.overrides.kernel ||
-                    job.overrides.flat || job.overrides.sort || job.overrides.blend)
-            << variant_key << "=" << name << " set nothing";
+        EXPECT_EQ(field(from_variant), c.value) << variant_key << "=" << name;
+        EXPECT_EQ(field(from_flag), c.value) << config_key << " " << name;
     }
 }
 
-TEST(Settings, AConfigsNameIsAcceptedAsAVariantWithTheSameMeaning) {
+TEST(Settings, AConfigsNameIsAcceptedAsAVariantAndAFlagWithTheSameMeaning) {
     expect_same_meaning<ShadingMode>("mode", "shading", "shading", [](const Config& c) { return c.shading; });
     expect_same_meaning<SpecularModel>("specular", "shading", "specular", [](const Config& c) { return c.specular; });
     expect_same_meaning<Precision>("precision", "shading", "precision", [](const Config& c) { return c.precision; });
@@ -108,21 +108,60 @@ TEST(Settings, AConfigsNameIsAcceptedAsAVariantWithTheSameMeaning) {
     expect_same_meaning<FlatSource>("flat", "shading", "flat", [](const Config& c) { return c.flat_source; });
     expect_same_meaning<TransparencySort>("sort", "transparency", "sort", [](const Config& c) { return c.transparency_sort; });
     expect_same_meaning<BlendMode>("blend", "transparency", "blend", [](const Config& c) { return c.blend; });
-    // The overrides, once resolved, are the config's values.
-    for (const auto& c : blend_modes) {
-        RenderJob job;
-        apply_variant_setting(job.overrides, "blend", std::string(c.name));
-        EXPECT_EQ(*job.overrides.blend, c.value);
+    expect_same_meaning<ToneMap>("tonemap", "output", "tonemap", [](const Config& c) { return c.output.colour.tone_map; });
+}
+
+TEST(Settings, ABadValueNamesItsOriginAndTheTablesNames) {
+    // The same message wherever the value was given: a file, a flag, a variant, a batch `set:`.
+    auto error_of = [](const std::optional<std::filesystem::path>& file, const std::vector<Setting>& settings) {
+        try {
+            load_config(file, settings);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string expected = "transparency.sort: expected one of none, object, triangle, exact, got 'backwards'";
+    test::TempDir dir;
+    const auto file = dir.write("c.yaml", "transparency:\n  sort: backwards\n");
+    EXPECT_EQ(error_of(file, {}), file.string() + ":2:9: " + expected);
+    EXPECT_EQ(error_of(std::nullopt, {{"transparency.sort", "backwards", "--sort"}}), "--sort: " + expected);
+    EXPECT_EQ(error_of(std::nullopt, {variant_setting("sort", "backwards", "variants.yaml:4:12")}), "variants.yaml:4:12: " + expected);
+    EXPECT_EQ(error_of(std::nullopt, {variant_setting("sort", "backwards", "jobs.yaml:9:7")}), "jobs.yaml:9:7: " + expected);
+    // A setting over a file replaces the file's value at that key, and only there.
+    const auto good = dir.write("g.yaml", "transparency: {sort: none, blend: additive}\n");
+    const Config c = load_config(good, {variant_setting("sort", "exact", "--vary")});
+    EXPECT_EQ(c.transparency_sort, TransparencySort::exact);
+    EXPECT_EQ(c.blend, BlendMode::additive);
+    try {
+        variant_setting("colour", "red", "variants.yaml:2:3");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("variants.yaml:2:3: 'colour' cannot be varied; expected one of shading, specular"), std::string::npos)
+            << e.what();
     }
 }
 
-TEST(Settings, ABadVariantValueListsTheTablesNames) {
-    RenderJob job;
-    try {
-        apply_variant_setting(job.overrides, "sort", "backwards");
-        FAIL();
-    } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()), "sort=backwards: expected none, object, triangle or exact");
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(Settings, NoStringInCoreNamesACommandLineFlag) {
+    // Core reports the origin it was given (a flag, a file's line); only the CLI knows
+    // the flags' spellings. Every string literal of core/ is checked for "--name".
+    const std::regex literal(R"re("(?:[^"\\]|\\.)*")re"), flag(R"(--[a-z])");
+    for (const auto& entry : std::filesystem::directory_iterator(test::source_dir() / "core")) {
+        std::ifstream in(entry.path());
+        int number = 0;
+        for (std::string line; std::getline(in, line);) {
+            ++number;
+            const std::string code = line.substr(0, line.find("//"));
+            for (auto m = std::sregex_iterator(code.begin(), code.end(), literal); m != std::sregex_iterator(); ++m) {
+                EXPECT_FALSE(std::regex_search(m->str(), flag)) << entry.path().filename().string() << ":" << number << ": " << m->str();
+            }
+        }
     }
 }
 
