@@ -2,7 +2,15 @@
 // leaves no output file behind.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <vector>
+
 #include "core/image_io.h"
+#include "core/settings.h"
 #include "tests/test_util.h"
 
 namespace shade::test {
@@ -189,6 +197,95 @@ TEST(Cli, TheExecutableLinksNoOpenImageIOAndLoadsItsModuleOnlyWhenAsked) {
     const auto tiff = opened("--display " + test::quote(dir / "a.tif"));
     EXPECT_NE(tiff.output.find("libshade_oiio.so"), std::string::npos);
     EXPECT_TRUE(image_reads_whole(dir / "a.tif"));
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+/// The README's usage block (the first ```sh block after "## Use"), a line per command
+/// (continuation lines joined), and the paragraph after it.
+std::map<std::string, std::string> readme_usage(std::string& after) {
+    std::ifstream in(test::source_dir() / "README.md");
+    std::stringstream all;
+    all << in.rdbuf();
+    const std::string text = all.str();
+    const std::size_t use = text.find("## Use");
+    const std::size_t start = text.find("```sh\n", use) + 6, end = text.find("```", start);
+    std::map<std::string, std::string> usage;
+    std::string current;
+    std::istringstream lines(text.substr(start, end - start));
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("shade ", 0) == 0) current = line.substr(6, line.find(' ', 6) - 6);
+        usage[current] += " " + line;
+    }
+    after = text.substr(end, text.find("\n\n", end) - end);
+    return usage;
+}
+
+std::set<std::string> flags_in(const std::string& text) {
+    std::set<std::string> out;
+    const std::regex flag(R"((^|[\s\[|(`,/])(--?[a-z][a-z-]*))");
+    for (auto m = std::sregex_iterator(text.begin(), text.end(), flag); m != std::sregex_iterator(); ++m) out.insert((*m)[2]);
+    return out;
+}
+
+TEST(Cli, TheReadmesUsageNamesEveryFlagThereIsAndOnlyThose) {
+    std::string after;
+    const auto usage = readme_usage(after);
+    for (const char* command : {"render", "info", "convert", "chart", "compare", "trade", "batch"}) {
+        ASSERT_TRUE(usage.count(command)) << command << " is not in the README's usage block";
+        const auto help = test::run(test::shade_command(std::string(command) + " --help"));
+        ASSERT_EQ(help.exit_code, 0);
+        std::set<std::string> documented = flags_in(usage.at(command));
+        if (std::string(command) == "render") {
+            for (const std::string& f : flags_in(after)) documented.insert(f);
+        }
+        // Each option of the help, with its aliases ("-c,--config"): the names before its description.
+        std::vector<std::set<std::string>> options;
+        std::set<std::string> real;
+        std::istringstream lines(help.output);
+        for (std::string line; std::getline(lines, line);) {
+            const std::size_t begin = line.find_first_not_of(' ');
+            if (begin == std::string::npos || line[begin] != '-') continue;
+            const std::set<std::string> names = flags_in(line.substr(0, line.find("  ", begin)));
+            options.push_back(names);
+            real.insert(names.begin(), names.end());
+        }
+        for (const std::string& f : documented) EXPECT_TRUE(real.count(f)) << "README: shade " << command << " " << f << " does not exist";
+        if (std::string(command) == "render" || std::string(command) == "batch" || std::string(command) == "info") {
+            for (const std::set<std::string>& names : options) {
+                if (names.count("--help")) continue;
+                bool named = false;
+                for (const std::string& n : names) named |= documented.count(n) > 0;
+                EXPECT_TRUE(named) << "shade " << command << " " << *names.rbegin() << " is missing from the README's usage";
+            }
+        }
+    }
+    // Where the usage shows a setting's choices, they are its table's names.
+    const std::string& render = usage.at("render");
+    auto shown = [&](const std::string& flag) {
+        const std::regex choices(flag + R"( ([a-z-]+(?:\|[a-z-]+)+))");
+        std::smatch m;
+        EXPECT_TRUE(std::regex_search(render, m, choices)) << flag;
+        std::set<std::string> out;
+        std::istringstream names(m[1].str());
+        for (std::string n; std::getline(names, n, '|');) out.insert(n);
+        return out;
+    };
+    auto table = [](const auto& t) {
+        std::set<std::string> out;
+        for (const auto& c : t) out.emplace(c.name);
+        return out;
+    };
+    EXPECT_EQ(shown("--shading"), table(shading_modes));
+    EXPECT_EQ(shown("--specular"), table(specular_models));
+    EXPECT_EQ(shown("--precision"), table(precisions));
+    EXPECT_EQ(shown("--kernel"), table(kernel_choices));
+    EXPECT_EQ(shown("--sort"), table(transparency_sorts));
+    EXPECT_EQ(shown("--blend"), table(blend_modes));
 }
 
 }  // namespace
