@@ -26,8 +26,7 @@ template <typename W>
 LightingTerms<float> interpolate_terms(const W& w, const LightingTerms<float>& a, const LightingTerms<float>& b,
                                        const LightingTerms<float>& c) {
     const float x = float(w.x), y = float(w.y), z = float(w.z);
-    return {x * a.emission + y * b.emission + z * c.emission, x * a.ambient + y * b.ambient + z * c.ambient,
-            x * a.diffuse + y * b.diffuse + z * c.diffuse, x * a.specular + y * b.specular + z * c.specular};
+    return x * a + y * b + z * c;
 }
 
 }  // namespace
@@ -128,19 +127,13 @@ struct SampleColour {
 /// Every part times k (a number, or a colour for the multiply blend).
 template <typename K>
 void scale(SampleColour& c, const K& k) {
-    c.terms.emission *= k;
-    c.terms.ambient *= k;
-    c.terms.diffuse *= k;
-    c.terms.specular *= k;
+    c.terms *= k;
     c.fog *= k;
     c.background *= k;
 }
 
 void add_scaled(SampleColour& c, const Sample& s, float k) {
-    c.terms.emission += k * s.terms.emission;
-    c.terms.ambient += k * s.terms.ambient;
-    c.terms.diffuse += k * s.terms.diffuse;
-    c.terms.specular += k * s.terms.specular;
+    c.terms += k * s.terms;
     c.fog += k * s.fog;
 }
 
@@ -174,10 +167,7 @@ void blend(SampleColour& dst, const Sample& src, BlendMode mode) {
 
 /// f·terms + (1 − f)·c_fog, keeping the split.
 void apply_fog(Sample& s, float f, const glm::vec3& fog_colour) {
-    s.terms.emission *= f;
-    s.terms.ambient *= f;
-    s.terms.diffuse *= f;
-    s.terms.specular *= f;
+    s.terms *= f;
     s.fog = (1.0f - f) * fog_colour;
     s.fog_factor = f;
 }
@@ -435,10 +425,7 @@ struct Kernel {
                             if constexpr (Aovs) depth = std::min(depth, glass.depth);
                         }
                     }
-                    sum.terms.emission += c.terms.emission;
-                    sum.terms.ambient += c.terms.ambient;
-                    sum.terms.diffuse += c.terms.diffuse;
-                    sum.terms.specular += c.terms.specular;
+                    sum.terms += c.terms;
                     sum.fog += c.fog;
                     sum.background += c.background;
                     sum.alpha += c.alpha;

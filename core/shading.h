@@ -33,6 +33,27 @@ template <typename T>
 struct LightingTerms {
     Vec3<T> emission{0}, ambient{0}, diffuse{0}, specular{0};
     Vec3<T> sum() const { return emission + ambient + diffuse + specular; }
+
+    // Term by term, each as its own vector expression: the arithmetic of each term
+    // is what it would be written out, so images are the same bit for bit.
+    LightingTerms& operator+=(const LightingTerms& o) {
+        emission += o.emission;
+        ambient += o.ambient;
+        diffuse += o.diffuse;
+        specular += o.specular;
+        return *this;
+    }
+    /// Times a number, or a colour channel by channel.
+    template <typename K>
+    LightingTerms& operator*=(const K& k) {
+        emission *= k;
+        ambient *= k;
+        diffuse *= k;
+        specular *= k;
+        return *this;
+    }
+    friend LightingTerms operator*(T k, const LightingTerms& t) { return {k * t.emission, k * t.ambient, k * t.diffuse, k * t.specular}; }
+    friend LightingTerms operator+(LightingTerms a, const LightingTerms& b) { return a += b; }
 };
 
 /// The material at one surface point, after vertex colour and texture have
