@@ -234,14 +234,11 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         f.alpha_mask |= m.alpha_mode == AlphaMode::mask;
         f.transparency |= m.alpha_mode == AlphaMode::blend;
     };
-    for (const Instance& inst : scene.instances) {
-        for (int p : scene.meshes[std::size_t(inst.mesh)].primitives) {
-            const Primitive& prim = scene.primitives[std::size_t(p)];
-            visit_material(prim.material);
-            f.vertex_colors |= !prim.colors.empty();
-            check_uv_sets(prim, scene, plan);
-        }
-    }
+    scene.for_each_draw([&](const Instance&, const Primitive& prim) {
+        visit_material(prim.material);
+        f.vertex_colors |= !prim.colors.empty();
+        check_uv_sets(prim, scene, plan);
+    });
     f.specular = light_specular && material_specular && config.specular != SpecularModel::none;
     f.two_sided |= config.two_sided;
     f.local_viewer = local_viewer;

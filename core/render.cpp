@@ -107,33 +107,31 @@ public:
 
 private:
     void make_draws() {
-        for (const Instance& inst : scene_.instances) {
-            for (int p : scene_.meshes[std::size_t(inst.mesh)].primitives) {
-                Draw d;
-                d.primitive = &scene_.primitives[std::size_t(p)];
-                d.material = d.primitive->material >= 0 ? scene_.materials[std::size_t(d.primitive->material)] : Material{};
-                d.mode = d.material.shading.value_or(plan_.shading);
-                if (plan_.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
-                const auto& base_uv = d.material.base_color_texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
-                if (d.material.base_color_texture >= 0 && !base_uv.empty()) {
-                    d.texture = &scene_.textures[std::size_t(d.material.base_color_texture)];
-                }
-                // gl_compat: fixed-function GL has the base texture only (the plan warns).
-                if (!plan_.gl_compat && d.material.needs_maps()) set_maps(d);
-                // glTF: double-sided materials are not culled and are lit on both sides.
-                d.two_sided = plan_.two_sided || d.material.double_sided;
-                d.world_from_object = inst.world_from_object;
-                const glm::mat3 m3(inst.world_from_object);
-                d.mirrored = glm::determinant(m3) < 0.0f;
-                d.normal_matrix = glm::transpose(glm::inverse(m3));
-                d.first_vertex = std::uint32_t(frame_.varyings.size());
-                frame_.varyings.resize(frame_.varyings.size() + d.primitive->positions.size());
-                frame_.screen.resize(frame_.varyings.size());
-                outcodes_.resize(frame_.varyings.size());
-                vertex_lit_ |= lit_per_vertex(d);
-                frame_.draws.push_back(d);
+        scene_.for_each_draw([&](const Instance& inst, const Primitive& prim) {
+            Draw d;
+            d.primitive = &prim;
+            d.material = d.primitive->material >= 0 ? scene_.materials[std::size_t(d.primitive->material)] : Material{};
+            d.mode = d.material.shading.value_or(plan_.shading);
+            if (plan_.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
+            const auto& base_uv = d.material.base_color_texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
+            if (d.material.base_color_texture >= 0 && !base_uv.empty()) {
+                d.texture = &scene_.textures[std::size_t(d.material.base_color_texture)];
             }
-        }
+            // gl_compat: fixed-function GL has the base texture only (the plan warns).
+            if (!plan_.gl_compat && d.material.needs_maps()) set_maps(d);
+            // glTF: double-sided materials are not culled and are lit on both sides.
+            d.two_sided = plan_.two_sided || d.material.double_sided;
+            d.world_from_object = inst.world_from_object;
+            const glm::mat3 m3(inst.world_from_object);
+            d.mirrored = glm::determinant(m3) < 0.0f;
+            d.normal_matrix = glm::transpose(glm::inverse(m3));
+            d.first_vertex = std::uint32_t(frame_.varyings.size());
+            frame_.varyings.resize(frame_.varyings.size() + d.primitive->positions.size());
+            frame_.screen.resize(frame_.varyings.size());
+            outcodes_.resize(frame_.varyings.size());
+            vertex_lit_ |= lit_per_vertex(d);
+            frame_.draws.push_back(d);
+        });
         if (vertex_lit_) frame_.lights.resize(frame_.varyings.size());
         if (mapped_) frame_.maps.resize(frame_.varyings.size());
     }
@@ -559,13 +557,7 @@ std::uint64_t texture_memory(const Scene& scene, const RenderPlan& plan) {
 
 std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     const std::uint64_t pixels = std::uint64_t(plan.width) * std::uint64_t(plan.height);
-    std::uint64_t vertices = 0, triangles = 0;
-    for (const Instance& inst : scene.instances) {
-        for (int p : scene.meshes[std::size_t(inst.mesh)].primitives) {
-            vertices += scene.primitives[std::size_t(p)].positions.size();
-            triangles += scene.primitives[std::size_t(p)].triangle_count();
-        }
-    }
+    const std::uint64_t vertices = scene.instanced_vertex_count(), triangles = scene.instanced_triangle_count();
     std::uint64_t bytes = pixels * sizeof(glm::vec4);                         // the framebuffer
     if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
     bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(ScreenVertex) + 1) * 3 / 2;  // vertices (lit or not), and clipping's new ones

@@ -18,17 +18,13 @@ const char* to_string(LightType type) {
 
 std::size_t Scene::instanced_triangle_count() const {
     std::size_t n = 0;
-    for (const Instance& inst : instances) {
-        for (int p : meshes[std::size_t(inst.mesh)].primitives) n += primitives[std::size_t(p)].triangle_count();
-    }
+    for_each_draw([&](const Instance&, const Primitive& p) { n += p.triangle_count(); });
     return n;
 }
 
 std::size_t Scene::instanced_vertex_count() const {
     std::size_t n = 0;
-    for (const Instance& inst : instances) {
-        for (int p : meshes[std::size_t(inst.mesh)].primitives) n += primitives[std::size_t(p)].positions.size();
-    }
+    for_each_draw([&](const Instance&, const Primitive& p) { n += p.positions.size(); });
     return n;
 }
 
@@ -59,13 +55,9 @@ std::size_t repair_normals(Primitive& p) {
 
 Bounds compute_world_bounds(const Scene& scene) {
     Bounds b;
-    for (const Instance& inst : scene.instances) {
-        for (int p : scene.meshes[std::size_t(inst.mesh)].primitives) {
-            for (const glm::vec3& v : scene.primitives[std::size_t(p)].positions) {
-                b.extend(glm::vec3(inst.world_from_object * glm::vec4(v, 1.0f)));
-            }
-        }
-    }
+    scene.for_each_draw([&](const Instance& inst, const Primitive& p) {
+        for (const glm::vec3& v : p.positions) b.extend(glm::vec3(inst.world_from_object * glm::vec4(v, 1.0f)));
+    });
     return b;
 }
 

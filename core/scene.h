@@ -137,6 +137,15 @@ struct Scene {
     };
     ImageCounts images;
 
+    /// Calls draw(instance, primitive) for every primitive of every instance, in the
+    /// order the renderer draws them.
+    template <typename Draw>
+    void for_each_draw(Draw&& draw) const {
+        for (const Instance& inst : instances) {
+            for (int p : meshes[std::size_t(inst.mesh)].primitives) draw(inst, primitives[std::size_t(p)]);
+        }
+    }
+
     std::size_t instanced_triangle_count() const;
     std::size_t instanced_vertex_count() const;
 };
