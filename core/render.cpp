@@ -56,11 +56,6 @@ LightingTerms<float> gl_vertex_colour(const LightingTerms<float>& lit) {
     return out;
 }
 
-glm::vec3 safe_normalize(const glm::vec3& v) {
-    const float len = glm::length(v);
-    return len > 0.0f && std::isfinite(len) ? v / len : glm::vec3(0.0f);
-}
-
 class Renderer {
 public:
     Renderer(const Scene& scene, const RenderPlan& plan) : scene_(scene), plan_(plan) {

@@ -60,12 +60,6 @@ constexpr int dynamic = -1;
 /// occlusion, emissive, transforms, ...: a frame with any mapped draw).
 constexpr int input_texture = 1, input_vertex_color = 2, input_maps = 4;
 
-template <typename T>
-Vec3<T> safe_normalize(const Vec3<T>& v) {
-    const T len = glm::length(v);
-    return len > T(0) && std::isfinite(len) ? v / len : Vec3<T>(0);
-}
-
 template <typename T, typename W, typename A>
 A interpolate(const W& w, const A& a, const A& b, const A& c) {
     return A(T(w.x) * a + T(w.y) * b + T(w.z) * c);

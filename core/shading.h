@@ -27,6 +27,14 @@ namespace shade {
 template <typename T>
 using Vec3 = glm::vec<3, T, glm::defaultp>;
 
+/// v / |v|, or zero for a vector with no direction (zero length, NaN or Inf):
+/// a point with no normal is lit by emission and ambient only.
+template <typename T>
+Vec3<T> safe_normalize(const Vec3<T>& v) {
+    const T len = glm::length(v);
+    return len > T(0) && std::isfinite(len) ? v / len : Vec3<T>(0);
+}
+
 /// The equation's four terms kept apart: their sum is the colour, and each is an
 /// image of its own (ambient, diffuse, specular, emission AOVs).
 template <typename T>
