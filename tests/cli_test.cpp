@@ -276,9 +276,8 @@ TEST(Cli, TheReadmesUsageNamesEveryFlagThereIsAndOnlyThose) {
         return out;
     };
     auto table = [](const auto& t) {
-        std::set<std::string> out;
-        for (const auto& c : t) out.emplace(c.name);
-        return out;
+        const std::vector<std::string> n = names(t);
+        return std::set<std::string>(n.begin(), n.end());
     };
     EXPECT_EQ(shown("--shading"), table(shading_modes));
     EXPECT_EQ(shown("--specular"), table(specular_models));

@@ -50,9 +50,8 @@ TEST(Settings, EveryNameMeansOneValueAndBack) {
 
 template <typename Table>
 std::set<std::string> name_set(const Table& table) {
-    std::set<std::string> out;
-    for (const auto& c : table) out.emplace(c.name);
-    return out;
+    const std::vector<std::string> n = names(table);
+    return {n.begin(), n.end()};
 }
 
 TEST(Settings, TheSchemaListsExactlyTheTablesNames) {
