@@ -39,13 +39,6 @@ std::optional<Imf::Compression> compression_named(const std::string& name) {
     return std::nullopt;
 }
 
-std::string compression_name(Imf::Compression value) {
-    for (const NamedCompression& c : compressions) {
-        if (value == c.value) return c.name;
-    }
-    return "unknown";
-}
-
 /// An OpenEXR output stream into memory: the file is encoded whole before any byte
 /// reaches the disk (see PendingFile), so no codec error path meets a full disk.
 class MemoryStream final : public Imf::OStream {
@@ -125,16 +118,9 @@ ExrPixels read_exr(const std::filesystem::path& path) {
         ExrPixels out;
         out.width = window.max.x - window.min.x + 1;
         out.height = window.max.y - window.min.y + 1;
-        out.compression = compression_name(header.compression());
-        for (auto a = header.begin(); a != header.end(); ++a) {
-            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&a.attribute())) out.attributes[a.name()] = s->value();
-        }
         const std::size_t pixels = std::size_t(out.width) * std::size_t(out.height);
         Imf::FrameBuffer frame;
-        bool first = true;
         for (auto c = header.channels().begin(); c != header.channels().end(); ++c) {
-            if (first) out.half = c.channel().type == Imf::HALF;
-            first = false;
             std::vector<float>& values = out.channels[c.name()];
             values.assign(pixels, 0.0f);
             // The slice's origin is the data window's: OpenEXR addresses base + x·xs + y·ys.

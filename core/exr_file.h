@@ -38,9 +38,6 @@ bool is_exr_compression(const std::string& name);
 struct ExrPixels {
     int width = 0, height = 0;
     std::map<std::string, std::vector<float>> channels;
-    std::map<std::string, std::string> attributes;  ///< the string attributes of the header
-    std::string compression;
-    bool half = false;  ///< whether the first channel is stored as half
 };
 
 /// Reads an EXR whole. Throws InputError("input", ...) naming the file.

@@ -16,17 +16,13 @@ namespace {
 
 constexpr const char* stage = "output";
 
-bool is_png(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == ".png";
+std::string lowercase(std::string text) {
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return text;
 }
 
-bool is_exr(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == ".exr";
-}
+bool is_png(const std::filesystem::path& path) { return lowercase(path.extension().string()) == ".png"; }
+bool is_exr(const std::filesystem::path& path) { return lowercase(path.extension().string()) == ".exr"; }
 
 }  // namespace
 
@@ -120,9 +116,7 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
     const float display_gamma = gamma ? float(pipeline.settings().transform.model.gamma) : 0.0f;
     if (is_png(path)) {
         // sRGB's chunks where OpenImageIO wrote them: a colour space named sRGB, any case.
-        std::string name = pipeline.output_colorspace();
-        std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        const PngTags tags{pipeline.output_colorspace(), name == "srgb", display_gamma, metadata};
+        const PngTags tags{pipeline.output_colorspace(), lowercase(pipeline.output_colorspace()) == "srgb", display_gamma, metadata};
         return PendingFile(path, encode_png(path.string(), image.width, image.height, channels, bits, q.data(), tags, options.png_compression));
     }
     oiio::EncodeRequest request{path.string(), image.width, image.height, channels, bits, q.data(), pipeline.output_colorspace(), display_gamma, metadata};

@@ -888,15 +888,14 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
         }
     });
     scene.images.decoded += int(work.size());
-    std::set<int> skipped_images;
-    for (const Scene::PendingTexture& p : still_pending) skipped_images.insert(p.image);
-    scene.images.skipped = int(skipped_images.size());
+    // The images still pending are the skipped ones; every other has been built from
+    // and is not needed again.
+    std::set<int> skipped;
+    for (const Scene::PendingTexture& p : still_pending) skipped.insert(p.image);
+    scene.images.skipped = int(skipped.size());
     scene.pending_textures = std::move(still_pending);
-    // Images every texture has been built from are not needed again.
-    std::set<int> kept;
-    for (const Scene::PendingTexture& p : scene.pending_textures) kept.insert(p.image);
     for (std::size_t i = 0; i < scene.encoded_images.size(); ++i) {
-        if (!kept.count(int(i))) std::vector<unsigned char>().swap(scene.encoded_images[i]);
+        if (!skipped.count(int(i))) std::vector<unsigned char>().swap(scene.encoded_images[i]);
     }
     scene.images.decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
