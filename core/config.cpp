@@ -36,7 +36,7 @@ void read_camera(const ConfigNode& n, Config& c) {
     if (auto* v = f["near"]) cam.znear = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
     if (auto* v = f["far"]) cam.zfar = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
     if (auto* v = f["projection"]) {
-        cam.projection = read_enum<Projection>(*v, {{"perspective", Projection::perspective}, {"orthographic", Projection::orthographic}});
+        cam.projection = read_choice<Projection>(*v);
     }
     if (auto* v = f["ortho_height"]) cam.ortho_height = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
     if (auto* v = f["gltf_camera"]) cam.gltf_camera = read_string(*v);
@@ -75,7 +75,7 @@ Light read_light(const ConfigNode& n) {
     Light l;
     const ConfigNode* type = f["type"];
     if (!type) fail_at(n, "missing key 'type' (directional, point or spot)");
-    l.type = read_enum<LightType>(*type, {{"directional", LightType::directional}, {"point", LightType::point}, {"spot", LightType::spot}});
+    l.type = read_choice<LightType>(*type);
     l.name = f["name"] ? read_string(*f["name"]) : std::string(to_string(l.type)) + " light";
     if (l.positional()) {
         if (!f["position"]) fail_at(n, std::string("a ") + to_string(l.type) + " light needs 'position'");
@@ -106,7 +106,7 @@ Light read_light(const ConfigNode& n) {
 
     if (auto* v = f["falloff"]) {
         if (!l.positional()) fail_at(*v, "a directional light has no falloff");
-        l.falloff = read_enum<Falloff>(*v, {{"polynomial", Falloff::polynomial}, {"inverse_square", Falloff::inverse_square}});
+        l.falloff = read_choice<Falloff>(*v);
     }
     if (auto* v = f["attenuation"]) {
         if (!l.positional()) fail_at(*v, "a directional light is not attenuated");

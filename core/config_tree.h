@@ -84,17 +84,6 @@ Enum read_choice(const ConfigNode& n) {
     fail_at(n, "expected one of " + names_of<Enum>(",") + ", got '" + s + "'");
 }
 
-template <typename Enum>
-Enum read_enum(const ConfigNode& n, std::initializer_list<std::pair<const char*, Enum>> options) {
-    const std::string s = read_string(n);
-    std::string names;
-    for (const auto& [name, value] : options) {
-        if (s == name) return value;
-        names += names.empty() ? name : std::string(", ") + name;
-    }
-    fail_at(n, "expected one of " + names + ", got '" + s + "'");
-}
-
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
 /// A mapping whose keys must all be known: an unknown key is an error that lists

@@ -7,15 +7,6 @@
 
 namespace shade {
 
-const char* to_string(LightType type) {
-    switch (type) {
-        case LightType::directional: return "directional";
-        case LightType::point: return "point";
-        case LightType::spot: return "spot";
-    }
-    return "?";
-}
-
 std::size_t Scene::instanced_triangle_count() const {
     std::size_t n = 0;
     for_each_draw([&](const Instance&, const Primitive& p) { n += p.triangle_count(); });

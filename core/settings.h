@@ -81,6 +81,20 @@ inline constexpr Choice<SceneLights> scene_light_modes[] = {
     {"add", SceneLights::add, "both"},
 };
 
+inline constexpr Choice<Projection> projections[] = {
+    {"perspective", Projection::perspective, "a pinhole camera (fov_y)"},
+    {"orthographic", Projection::orthographic, "parallel rays (ortho_height)"},
+};
+inline constexpr Choice<LightType> light_types[] = {
+    {"directional", LightType::directional, "parallel light from a direction"},
+    {"point", LightType::point, "light from a position, every way"},
+    {"spot", LightType::spot, "light from a position, in a cone"},
+};
+inline constexpr Choice<Falloff> falloffs[] = {
+    {"polynomial", Falloff::polynomial, "GL's 1/(constant + linear·d + quadratic·d²)"},
+    {"inverse_square", Falloff::inverse_square, "physical 1/d², windowed by range as glTF recommends"},
+};
+
 // The table of each enum, found by overload.
 constexpr std::span<const Choice<ShadingMode>> choices(ShadingMode) { return shading_modes; }
 constexpr std::span<const Choice<SpecularModel>> choices(SpecularModel) { return specular_models; }
@@ -93,6 +107,9 @@ constexpr std::span<const Choice<FogMode>> choices(FogMode) { return fog_modes; 
 constexpr std::span<const Choice<FogCoordinate>> choices(FogCoordinate) { return fog_coordinates; }
 constexpr std::span<const Choice<ToneMap>> choices(ToneMap) { return tone_maps; }
 constexpr std::span<const Choice<SceneLights>> choices(SceneLights) { return scene_light_modes; }
+constexpr std::span<const Choice<Projection>> choices(Projection) { return projections; }
+constexpr std::span<const Choice<LightType>> choices(LightType) { return light_types; }
+constexpr std::span<const Choice<Falloff>> choices(Falloff) { return falloffs; }
 
 /// The EXR compressions (OpenEXR's names; core/exr_file.cpp maps them).
 inline constexpr Choice<const char*> exr_compressions[] = {

@@ -42,6 +42,9 @@ TEST(Settings, EveryNameMeansOneValueAndBack) {
     expect_round_trip<FogCoordinate>();
     expect_round_trip<ToneMap>();
     expect_round_trip<SceneLights>();
+    expect_round_trip<Projection>();
+    expect_round_trip<LightType>();
+    expect_round_trip<Falloff>();
     EXPECT_EQ(names_of<ShadingMode>(), "flat, gouraud or phong");
     EXPECT_EQ(names_of<ShadingMode>(","), "flat, gouraud, phong");
     EXPECT_EQ(kernel_token(SpecularModel::blinn_matched), "blinn_matched");
@@ -69,6 +72,9 @@ TEST(Settings, TheSchemaListsExactlyTheTablesNames) {
     EXPECT_EQ(listed("/properties/shading/properties/precision/enum"), name_set(precisions));
     EXPECT_EQ(listed("/properties/shading/properties/kernel/enum"), name_set(kernel_choices));
     EXPECT_EQ(listed("/properties/scene_lights/enum"), name_set(scene_light_modes));
+    EXPECT_EQ(listed("/properties/camera/properties/projection/enum"), name_set(projections));
+    EXPECT_EQ(listed("/$defs/light/properties/type/enum"), name_set(light_types));
+    EXPECT_EQ(listed("/$defs/light/properties/falloff/enum"), name_set(falloffs));
     EXPECT_EQ(listed("/properties/fog/properties/mode/enum"), name_set(fog_modes));
     EXPECT_EQ(listed("/properties/fog/properties/coordinate/enum"), name_set(fog_coordinates));
     EXPECT_EQ(listed("/properties/transparency/properties/sort/enum"), name_set(transparency_sorts));
