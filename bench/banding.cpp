@@ -73,17 +73,22 @@ Result measure(const std::string& transform, bool dither, double max_intensity, 
 int main(int argc, char** argv) {
     const double max_intensity = argc > 1 ? std::atof(argv[1]) : 0.05;
     const int width = 1024, height = 64;
-    std::printf("Dark ramp: linear intensity 0 to %g over %d columns, %d rows, quantised to 8 bits.\n\n", max_intensity, width, height);
-    std::printf("| transform | dither | mean error (codes) | max error (codes) | error of the %d-row mean (codes) | codes used | visible bands |\n", height);
+    std::printf("Dark ramp: linear intensity 0 to %g over %d columns, %d rows, quantised to 8 bits.\n\n", max_intensity,
+                width, height);
+    std::printf(
+        "| transform | dither | mean error (codes) | max error (codes) | error of the %d-row mean (codes) | codes used "
+        "| visible bands |\n",
+        height);
     std::printf("|---|---|---:|---:|---:|---:|---:|\n");
     for (const char* transform : {"gamma:2.2", "srgb"}) {
         for (bool dither : {false, true}) {
             const Result r = measure(transform, dither, max_intensity, width, height);
-            std::printf("| %s | %s | %.3f | %.3f | %.3f | %d | %d |\n", transform, dither ? "on" : "off", r.mean_error, r.max_error,
-                        r.seen_error, r.codes, r.bands);
+            std::printf("| %s | %s | %.3f | %.3f | %.3f | %d | %d |\n", transform, dither ? "on" : "off", r.mean_error,
+                        r.max_error, r.seen_error, r.codes, r.bands);
         }
     }
-    std::printf("\nError: |quantised code − unquantised code|. Bands: 1 + the band edges, where between neighbouring\n"
-                "columns the mean code over all rows steps by half a code more than the unquantised ramp does.\n");
+    std::printf(
+        "\nError: |quantised code − unquantised code|. Bands: 1 + the band edges, where between neighbouring\n"
+        "columns the mean code over all rows steps by half a code more than the unquantised ramp does.\n");
     return 0;
 }

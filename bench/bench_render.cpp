@@ -23,7 +23,9 @@ namespace {
 
 using namespace shade;
 
-Scene sphere_scene(int segments, int rings, const Material& material) { return scene_of(make_uv_sphere(segments, rings, 1.0f), material); }
+Scene sphere_scene(int segments, int rings, const Material& material) {
+    return scene_of(make_uv_sphere(segments, rings, 1.0f), material);
+}
 
 Material shiny() {
     Material m;
@@ -70,7 +72,14 @@ void BM_FrameBlinnPhong(benchmark::State& state) {
     }
     state.SetLabel(kernel + ", " + std::to_string(mesh_100k().instanced_triangle_count()) + " triangles");
 }
-BENCHMARK(BM_FrameBlinnPhong)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->MinWarmUpTime(0.5)->MinTime(2.0);
+BENCHMARK(BM_FrameBlinnPhong)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(0.5)
+    ->MinTime(2.0);
 
 void BM_DiffuseOnly(benchmark::State& state) {
     static const Scene scene = [] {
@@ -90,7 +99,14 @@ void BM_DiffuseOnly(benchmark::State& state) {
     }
     state.SetLabel(kernel);
 }
-BENCHMARK(BM_DiffuseOnly)->Arg(0)->Arg(1)->ArgName("generic")->Unit(benchmark::kMillisecond)->UseRealTime()->MinWarmUpTime(0.5)->MinTime(2.0);
+BENCHMARK(BM_DiffuseOnly)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("generic")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(0.5)
+    ->MinTime(2.0);
 
 /// Prints the usual table, keeping each run's time for the ratios at the end.
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -120,9 +136,10 @@ int main(int argc, char** argv) {
     benchmark::RunSpecifiedBenchmarks(&reporter);
     const double t1 = reporter.time("BM_FrameBlinnPhong/threads:1"), t2 = reporter.time("BM_FrameBlinnPhong/threads:2");
     const double fast = reporter.time("BM_DiffuseOnly/generic:0"), generic = reporter.time("BM_DiffuseOnly/generic:1");
-    std::printf("\n1920x1080, %zu triangles, per-pixel Blinn-Phong, 2 lights:\n", mesh_100k().instanced_triangle_count());
-    std::printf("  frame time 1 thread   %8.1f ms\n  frame time 2 threads  %8.1f ms\n  thread speed-up       %8.2fx\n", t1, t2,
-                t2 > 0 ? t1 / t2 : 0.0);
+    std::printf("\n1920x1080, %zu triangles, per-pixel Blinn-Phong, 2 lights:\n",
+                mesh_100k().instanced_triangle_count());
+    std::printf("  frame time 1 thread   %8.1f ms\n  frame time 2 threads  %8.1f ms\n  thread speed-up       %8.2fx\n",
+                t1, t2, t2 > 0 ? t1 / t2 : 0.0);
     std::printf("diffuse-only scene, 1 thread:\n  specialised / generic frame time  %.3f (generic is %.2fx slower)\n",
                 generic > 0 ? fast / generic : 0.0, fast > 0 ? generic / fast : 0.0);
 
@@ -149,11 +166,14 @@ int main(int argc, char** argv) {
             if (scaling) one_thread = bench::median(ms1), two_threads = bench::median(ms2);
         }
     }
-    std::printf("\nissue 15's frames (1920x1080, per-pixel Blinn-Phong, 2 threads), stages of the median of %d frames "
-                "(coverage, shading and resolve: CPU time over both threads / 2):\n\n%s%s",
-                frames, bench::stage_header, rows.c_str());
-    std::printf("\n1,001,112 triangles, 4 lights: 1 thread %.1f ms, 2 threads %.1f ms, speed-up %.2fx (medians of %d alternating frames)\n",
-                one_thread, two_threads, two_threads > 0 ? one_thread / two_threads : 0.0, frames);
+    std::printf(
+        "\nissue 15's frames (1920x1080, per-pixel Blinn-Phong, 2 threads), stages of the median of %d frames "
+        "(coverage, shading and resolve: CPU time over both threads / 2):\n\n%s%s",
+        frames, bench::stage_header, rows.c_str());
+    std::printf(
+        "\n1,001,112 triangles, 4 lights: 1 thread %.1f ms, 2 threads %.1f ms, speed-up %.2fx (medians of %d "
+        "alternating frames)\n",
+        one_thread, two_threads, two_threads > 0 ? one_thread / two_threads : 0.0, frames);
     benchmark::Shutdown();
     return 0;
 }

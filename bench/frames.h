@@ -19,8 +19,10 @@ inline constexpr const char* one_light = "lights: [{type: directional, direction
 inline constexpr const char* four_lights =
     "lights:\n"
     "  - {type: directional, direction: [-1, -0.5, -1], diffuse: [0.6, 0.6, 0.6]}\n"
-    "  - {type: point, position: [2, 1, 2], diffuse: [0.3, 0.4, 0.9], attenuation: {constant: 1, linear: 0.1, quadratic: 0}}\n"
-    "  - {type: point, position: [-2, 0.5, 1.5], diffuse: [0.8, 0.4, 0.2], attenuation: {constant: 1, linear: 0, quadratic: 0.1}}\n"
+    "  - {type: point, position: [2, 1, 2], diffuse: [0.3, 0.4, 0.9], attenuation: {constant: 1, linear: 0.1, "
+    "quadratic: 0}}\n"
+    "  - {type: point, position: [-2, 0.5, 1.5], diffuse: [0.8, 0.4, 0.2], attenuation: {constant: 1, linear: 0, "
+    "quadratic: 0.1}}\n"
     "  - {type: spot, position: [0, 3, 1], direction: [0, -1, -0.3], spot: {exponent: 10, cutoff: 35}}\n";
 
 /// The sphere of the table: 224 segments and rings give 99,904 triangles, 708 give 1,001,112.
@@ -53,17 +55,21 @@ inline double median(std::vector<double> v) {
 /// coverage, shading and resolve CPU time over all threads ÷ threads; other what the
 /// split misses (threads starting, the frame's arrays).
 inline const char* stage_header =
-    "| triangles | lights | vertex ms | set-up ms | binning ms | coverage ms | shade ms | resolve ms | other ms | frame ms |\n"
+    "| triangles | lights | vertex ms | set-up ms | binning ms | coverage ms | shade ms | resolve ms | other ms | "
+    "frame ms |\n"
     "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 
 inline std::string stage_row(std::vector<RenderStats> frames, int threads, std::size_t lights) {
-    std::sort(frames.begin(), frames.end(), [](const RenderStats& x, const RenderStats& y) { return x.total_ms < y.total_ms; });
+    std::sort(frames.begin(), frames.end(),
+              [](const RenderStats& x, const RenderStats& y) { return x.total_ms < y.total_ms; });
     const RenderStats& s = frames[frames.size() / 2];
-    const double coverage = s.raster_ms / threads, resolve = s.resolve_ms / threads, shading = s.shade_ms / threads - resolve;
+    const double coverage = s.raster_ms / threads, resolve = s.resolve_ms / threads,
+                 shading = s.shade_ms / threads - resolve;
     char row[256];
     std::snprintf(row, sizeof row, "| %llu | %zu | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
-                  static_cast<unsigned long long>(s.triangles_in), lights, s.vertex_ms, s.setup_ms, s.binning_ms, coverage, shading,
-                  resolve, s.total_ms - s.vertex_ms - s.setup_ms - s.binning_ms - coverage - shading - resolve, s.total_ms);
+                  static_cast<unsigned long long>(s.triangles_in), lights, s.vertex_ms, s.setup_ms, s.binning_ms,
+                  coverage, shading, resolve,
+                  s.total_ms - s.vertex_ms - s.setup_ms - s.binning_ms - coverage - shading - resolve, s.total_ms);
     return row;
 }
 

@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
         Image image;
     };
     std::vector<Row> rows;
-    for (TransparencySort sort : {TransparencySort::exact, TransparencySort::none, TransparencySort::object, TransparencySort::triangle}) {
+    for (TransparencySort sort :
+         {TransparencySort::exact, TransparencySort::none, TransparencySort::object, TransparencySort::triangle}) {
         config.transparency_sort = sort;
         const RenderPlan plan = make_plan(scene, config);
         std::vector<double> times;
@@ -59,19 +60,23 @@ int main(int argc, char** argv) {
         for (int r = 0; r < repetitions; ++r) {
             const auto start = std::chrono::steady_clock::now();
             RenderResult result = render(scene, plan);
-            times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+            times.push_back(
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
             image = std::move(result.beauty);
         }
         std::sort(times.begin(), times.end());
         rows.push_back({sort, times[times.size() / 2], std::move(image)});
     }
-    std::printf("%s, %dx%d, %d samples per pixel, 2 threads, median of %d frames:\n\n", path.c_str(), config.width, config.height,
-                config.samples, repetitions);
-    std::printf("| sort | frame time (ms) | time / exact | RMSE vs exact (linear) | max abs error |\n|---|---:|---:|---:|---:|\n");
+    std::printf("%s, %dx%d, %d samples per pixel, 2 threads, median of %d frames:\n\n", path.c_str(), config.width,
+                config.height, config.samples, repetitions);
+    std::printf(
+        "| sort | frame time (ms) | time / exact | RMSE vs exact (linear) | max abs error "
+        "|\n|---|---:|---:|---:|---:|\n");
     for (const Row& row : rows) {
         double max_error = 0.0;
         const double e = rmse(row.image, rows[0].image, &max_error);
-        std::printf("| %s | %.1f | %.2f | %.5f | %.4f |\n", to_string(row.sort), row.ms, row.ms / rows[0].ms, e, max_error);
+        std::printf("| %s | %.1f | %.2f | %.5f | %.4f |\n", to_string(row.sort), row.ms, row.ms / rows[0].ms, e,
+                    max_error);
     }
     return 0;
 }

@@ -28,9 +28,13 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     setenv("LP_NUM_THREADS", "2", 0);  // before the first context: llvmpipe reads it once
-    std::printf("shade vs Mesa llvmpipe, 1920x1080, per-pixel Blinn-Phong, 2 threads each (LP_NUM_THREADS=%s), median of %d frames\n\n",
-                std::getenv("LP_NUM_THREADS"), frames);
-    std::printf("| triangles | lights | shade ms | llvmpipe ms | llvmpipe / shade | shade --kernel scalar ms | SIMD gain | PSNR shade vs Mesa (8-bit sRGB) |\n");
+    std::printf(
+        "shade vs Mesa llvmpipe, 1920x1080, per-pixel Blinn-Phong, 2 threads each (LP_NUM_THREADS=%s), median of %d "
+        "frames\n\n",
+        std::getenv("LP_NUM_THREADS"), frames);
+    std::printf(
+        "| triangles | lights | shade ms | llvmpipe ms | llvmpipe / shade | shade --kernel scalar ms | SIMD gain | "
+        "PSNR shade vs Mesa (8-bit sRGB) |\n");
     std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 
     std::string stage_rows;
@@ -56,16 +60,20 @@ int main(int argc, char** argv) {
             const DisplayPipeline display{DisplaySettings{}};
             const double psnr_db = psnr(to_display(ours, display), to_display(mesa.image(), display));
             const double a = median(ours_ms), b = median(mesa_ms), c = median(scalar_ms);
-            std::printf("| %zu | %zu | %.1f | %.1f | %.2f | %.1f | %.2f | %.1f dB |\n", scene.instanced_triangle_count(), plan.lights.size(), a, b,
-                        b / a, c, c / a, psnr_db);
+            std::printf("| %zu | %zu | %.1f | %.1f | %.2f | %.1f | %.2f | %.1f dB |\n",
+                        scene.instanced_triangle_count(), plan.lights.size(), a, b, b / a, c, c / a, psnr_db);
             stage_rows += stage_row(stages, plan.threads, plan.lights.size());
             std::fflush(stdout);
         }
     }
-    std::printf("\nllvmpipe / shade > 1: shade is faster by that factor. SIMD gain: the scalar kernel's frame time / the SIMD one's (%s).\n",
-                simd_target().c_str());
-    std::printf("\nshade's stages (median frame; coverage, shading and resolve are CPU time over all threads ÷ threads):\n\n%s%s"
-                "\nother: threads starting, the frame's arrays, and what the CPU-time split misses.\n",
-                stage_header, stage_rows.c_str());
+    std::printf(
+        "\nllvmpipe / shade > 1: shade is faster by that factor. SIMD gain: the scalar kernel's frame time / the SIMD "
+        "one's (%s).\n",
+        simd_target().c_str());
+    std::printf(
+        "\nshade's stages (median frame; coverage, shading and resolve are CPU time over all threads ÷ "
+        "threads):\n\n%s%s"
+        "\nother: threads starting, the frame's arrays, and what the CPU-time split misses.\n",
+        stage_header, stage_rows.c_str());
     return 0;
 }

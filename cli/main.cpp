@@ -3,8 +3,8 @@
 #include <malloc.h>
 
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -45,16 +45,20 @@ void print_info_text(const nlohmann::json& info) {
     std::cout << "  materials (" << info["materials"].size() << "):";
     for (const auto& m : info["materials"]) std::cout << " '" << m["name"].get<std::string>() << "'";
     std::cout << "\n  textures (" << info["textures"].size() << "):";
-    for (const auto& t : info["textures"]) std::cout << " " << t["name"].get<std::string>() << " " << t["width"] << "x" << t["height"];
+    for (const auto& t : info["textures"])
+        std::cout << " " << t["name"].get<std::string>() << " " << t["width"] << "x" << t["height"];
     std::cout << "\n  cameras (" << info["cameras"].size() << "):";
-    for (const auto& c : info["cameras"]) std::cout << " '" << c["name"].get<std::string>() << "' " << c["type"].get<std::string>();
+    for (const auto& c : info["cameras"])
+        std::cout << " '" << c["name"].get<std::string>() << "' " << c["type"].get<std::string>();
     std::cout << "\n  lights (" << info["lights"].size() << "):";
-    for (const auto& l : info["lights"]) std::cout << " '" << l["name"].get<std::string>() << "' " << l["type"].get<std::string>();
+    for (const auto& l : info["lights"])
+        std::cout << " '" << l["name"].get<std::string>() << "' " << l["type"].get<std::string>();
     std::cout << "\n";
     if (info["world_bounds"].is_null()) {
         std::cout << "  world bounds: empty\n";
     } else {
-        std::cout << "  world bounds: min " << info["world_bounds"]["min"].dump() << " max " << info["world_bounds"]["max"].dump() << "\n";
+        std::cout << "  world bounds: min " << info["world_bounds"]["min"].dump() << " max "
+                  << info["world_bounds"]["max"].dump() << "\n";
     }
 }
 
@@ -87,18 +91,23 @@ void add_display_flags(CLI::App* cmd, OutputFlags& f) {
     cmd->add_option("--exposure", f.exposure, "Exposure in stops, applied to linear light before the transform");
     cmd->add_option("--tonemap", f.tonemap, shade::names_of<shade::ToneMap>() + " (default none)")
         ->check(CLI::IsMember(shade::names(shade::tone_maps)));
-    cmd->add_option("--bits", f.bits, "Display image bits per channel: 8 (default) or 16")->check(CLI::IsMember({8, 16}));
+    cmd->add_option("--bits", f.bits, "Display image bits per channel: 8 (default) or 16")
+        ->check(CLI::IsMember({8, 16}));
     cmd->add_flag("--dither", f.dither, "Dither before quantising (default for 8 bits)");
     cmd->add_flag("--no-dither", f.no_dither, "Do not dither (default for 16 bits)");
-    cmd->add_option("--png-compression", f.png_compression,
-                    "PNG: fast (default: run-length zlib, ~10x faster on dithered images) or a zlib level 1-9 (smaller, slower)");
-    cmd->add_option("--ocio-config", f.ocio_config, "OpenColorIO config for ocio: transforms (default $OCIO, else configs/ocio/config.ocio)");
-    cmd->add_option("--ocio-source", f.ocio_source, "Colour space of the linear pixels in the OCIO config (default scene_linear)");
+    cmd->add_option(
+        "--png-compression", f.png_compression,
+        "PNG: fast (default: run-length zlib, ~10x faster on dithered images) or a zlib level 1-9 (smaller, slower)");
+    cmd->add_option("--ocio-config", f.ocio_config,
+                    "OpenColorIO config for ocio: transforms (default $OCIO, else configs/ocio/config.ocio)");
+    cmd->add_option("--ocio-source", f.ocio_source,
+                    "Colour space of the linear pixels in the OCIO config (default scene_linear)");
 }
 
 void add_exr_flags(CLI::App* cmd, OutputFlags& f) {
     cmd->add_flag("--half", f.half, "Write the EXR as half floats (values beyond 65504 are clamped, with a warning)");
-    cmd->add_option("--compression", f.compression, "EXR compression: " + shade::name_list(shade::exr_compressions) + " (default zip)");
+    cmd->add_option("--compression", f.compression,
+                    "EXR compression: " + shade::name_list(shade::exr_compressions) + " (default zip)");
 }
 
 /// A number as a setting's text, exactly (the decoder reads it back).
@@ -111,9 +120,11 @@ std::string number_text(double v) {
 /// Each flag given, as the config setting it stands for, with the flag as its origin:
 /// the config's own decoder reads them, so a bad value is reported as the file's would
 /// be, naming the flag. Only the CLI knows the flags' spellings.
-void add_setting(std::vector<shade::Setting>& out, const CLI::App* cmd, const char* flag, const char* key, const std::string& value) {
+void add_setting(std::vector<shade::Setting>& out, const CLI::App* cmd, const char* flag, const char* key,
+                 const std::string& value) {
     // Not every subcommand has every flag (compare has no --compression).
-    if (const CLI::Option* option = cmd->get_option_no_throw(flag); option && option->count() > 0) out.push_back({key, value, flag});
+    if (const CLI::Option* option = cmd->get_option_no_throw(flag); option && option->count() > 0)
+        out.push_back({key, value, flag});
 }
 
 std::vector<shade::Setting> output_settings_from(const CLI::App* cmd, const OutputFlags& f) {
@@ -143,8 +154,8 @@ std::vector<shade::Setting> output_settings_from(const CLI::App* cmd, const Outp
 
 /// `shade batch`: the log on stdout (or --log), progress on stderr; exit 0 when no job
 /// failed, 1 when any did, 2 when the batch file or the arguments are bad.
-int run_batch_command(const std::string& file, const std::string& shard_text, const std::string& log_path, int threads, int jobs,
-                      bool resume, bool quiet, bool list) {
+int run_batch_command(const std::string& file, const std::string& shard_text, const std::string& log_path, int threads,
+                      int jobs, bool resume, bool quiet, bool list) {
     const shade::BatchFile batch = shade::load_batch(file);
     shade::BatchOptions options;
     options.shard = shade::parse_shard(shard_text, "--shard");
@@ -156,7 +167,8 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
     if (list) {
         for (std::size_t i : mine) {
             const shade::BatchJobSpec& j = batch.jobs[i];
-            std::cout << i << "\t" << j.name << "\t" << j.scene.string() << "\t" << (j.config ? j.config->string() : "-") << "\n";
+            std::cout << i << "\t" << j.name << "\t" << j.scene.string() << "\t"
+                      << (j.config ? j.config->string() : "-") << "\n";
         }
         return exit_ok;
     }
@@ -167,7 +179,9 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
     std::string log_failure;
     shade_cli::Progress progress(shade_cli::Progress::choose(quiet), mine.size());
     shade::BatchObserver observer;
-    observer.started = [&](const shade::BatchJobSpec& j, std::shared_ptr<shade::RenderProgress> tiles) { progress.started(j.name, std::move(tiles)); };
+    observer.started = [&](const shade::BatchJobSpec& j, std::shared_ptr<shade::RenderProgress> tiles) {
+        progress.started(j.name, std::move(tiles));
+    };
     observer.finished = [&](const shade::JobRecord& r) {
         const std::string line = r.to_json().dump();
         if (log) {
@@ -187,11 +201,13 @@ int run_batch_command(const std::string& file, const std::string& shard_text, co
         if (auto failure = log->close(); failure && log_failure.empty()) log_failure = *failure;
     }
     if (!quiet) {
-        std::fprintf(stderr, "shade: batch: %zu done, %zu up to date, %zu failed (shard %d/%d, %zu of %zu jobs)\n", summary.done,
-                     summary.skipped, summary.failed, options.shard.index, options.shard.count, mine.size(), batch.jobs.size());
+        std::fprintf(stderr, "shade: batch: %zu done, %zu up to date, %zu failed (shard %d/%d, %zu of %zu jobs)\n",
+                     summary.done, summary.skipped, summary.failed, options.shard.index, options.shard.count,
+                     mine.size(), batch.jobs.size());
     }
     if (!log_failure.empty()) {
-        print_error("output", log_failure + " (the log holds whole lines only; the jobs' outputs are as reported above)");
+        print_error("output",
+                    log_failure + " (the log holds whole lines only; the jobs' outputs are as reported above)");
         return exit_failure;
     }
     return summary.failed > 0 ? exit_failure : exit_ok;
@@ -228,9 +244,10 @@ int main(int argc, char** argv) {
     // next frame reuses pages already mapped (as llvmpipe keeps its scene buffers).
     mallopt(M_MMAP_THRESHOLD, 1 << 30);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    CLI::App app{"shade: offline shading of glTF 2.0 scenes with the classic lighting model\n"
-                 "(ambient, diffuse, specular, emission; Phong and Blinn-Phong; flat, Gouraud and Phong shading),\n"
-                 "in linear float, to HDR OpenEXR and a display image."};
+    CLI::App app{
+        "shade: offline shading of glTF 2.0 scenes with the classic lighting model\n"
+        "(ambient, diffuse, specular, emission; Phong and Blinn-Phong; flat, Gouraud and Phong shading),\n"
+        "in linear float, to HDR OpenEXR and a display image."};
     app.set_version_flag("--version", SHADE_VERSION);
     app.require_subcommand(1);
 
@@ -243,49 +260,73 @@ int main(int argc, char** argv) {
     OutputFlags render_out;
     CLI::App* render = app.add_subcommand("render", "Render a scene to an EXR and a display image");
     render->add_option("scene", job.scene, "glTF 2.0 scene (.gltf or .glb)")->required();
-    render->add_option("-c,--config", config_path, "Lighting config (.yaml, .yml or .json); built-in defaults when absent");
-    render->add_option("-o,--output", render_out.hdr, "HDR output (.exr); default out/<scene>.exr when no output is named");
-    render->add_option("--display", render_out.display, "Display output (.png, .jpg, .tif); default out/<scene>.png when no output is named");
+    render->add_option("-c,--config", config_path,
+                       "Lighting config (.yaml, .yml or .json); built-in defaults when absent");
+    render->add_option("-o,--output", render_out.hdr,
+                       "HDR output (.exr); default out/<scene>.exr when no output is named");
+    render->add_option("--display", render_out.display,
+                       "Display output (.png, .jpg, .tif); default out/<scene>.png when no output is named");
     add_display_flags(render, render_out);
     add_exr_flags(render, render_out);
-    render->add_option("--aov", render_out.aovs, "EXR layers besides beauty: ambient, diffuse, specular, emission, fog, fog_factor, alpha (coverage), "
-                                          "depth (+inf where no surface), normal")
+    render
+        ->add_option(
+            "--aov", render_out.aovs,
+            "EXR layers besides beauty: ambient, diffuse, specular, emission, fog, fog_factor, alpha (coverage), "
+            "depth (+inf where no surface), normal")
         ->delimiter(',');
     render->add_option("--width", width, "Image width in pixels (overrides image.width)");
     render->add_option("--height", height, "Image height in pixels (overrides image.height)");
     render->add_option("--samples", samples, "Samples per pixel: 1, 4, 9, 16, ... 256 (overrides image.samples)");
     // Choices and help from the settings' tables (core/settings.h).
     render->add_option("--shading", shading, shade::names_of<shade::ShadingMode>() + " (overrides shading.mode)");
-    render->add_option("--specular", specular, shade::names_of<shade::SpecularModel>() + " (overrides shading.specular)");
-    render->add_option("--precision", precision, shade::names_of<shade::Precision>() + ": the scalar the lighting is evaluated in")
+    render->add_option("--specular", specular,
+                       shade::names_of<shade::SpecularModel>() + " (overrides shading.specular)");
+    render
+        ->add_option("--precision", precision,
+                     shade::names_of<shade::Precision>() + ": the scalar the lighting is evaluated in")
         ->check(CLI::IsMember(shade::names(shade::precisions)));
-    render->add_option("--kernel", kernel, described(shade::kernel_choices))->check(CLI::IsMember(shade::names(shade::kernel_choices)));
-    render->add_option("--sort", sort, "Transparency order: " + shade::names_of<shade::TransparencySort>() + " (default triangle; overrides transparency.sort)");
-    render->add_option("--blend", blend, "Transparency blend: " + shade::names_of<shade::BlendMode>() + " (default over)");
+    render->add_option("--kernel", kernel, described(shade::kernel_choices))
+        ->check(CLI::IsMember(shade::names(shade::kernel_choices)));
+    render->add_option("--sort", sort,
+                       "Transparency order: " + shade::names_of<shade::TransparencySort>() +
+                           " (default triangle; overrides transparency.sort)");
+    render->add_option("--blend", blend,
+                       "Transparency blend: " + shade::names_of<shade::BlendMode>() + " (default over)");
     render->add_option("--threads", threads, "Worker threads; 0 = one per hardware thread");
-    render->add_option("--memory-limit", memory_limit, "Refuse a render needing more than this many GiB (default: 3/4 of the memory)");
-    render->add_option("--stats", stats_format, "Print render statistics to stdout: json")->check(CLI::IsMember({"json"}));
+    render->add_option("--memory-limit", memory_limit,
+                       "Refuse a render needing more than this many GiB (default: 3/4 of the memory)");
+    render->add_option("--stats", stats_format, "Print render statistics to stdout: json")
+        ->check(CLI::IsMember({"json"}));
     render->add_flag("-q,--quiet", quiet, "Print no warnings and no progress bar");
 
     // shade batch
     std::string batch_file, batch_shard = "0/1", batch_log;
     int batch_threads = 0, batch_jobs = 0;
     bool batch_resume = false, batch_quiet = false, batch_list = false;
-    CLI::App* batch = app.add_subcommand("batch", "Render the jobs of a batch file (a list, or scenes x configs), all cores busy");
-    batch->add_option("jobs", batch_file, "Batch file (.yaml, .yml or .json): jobs: [...] and/or product: {scenes, configs}")->required();
-    batch->add_option("--shard", batch_shard, "Run shard I of N (0 <= I < N): the jobs at positions I, I+N, I+2N, ... "
-                                              "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
-    batch->add_flag("--resume", batch_resume, "Skip jobs whose outputs record the hash of their inputs as they are now");
+    CLI::App* batch =
+        app.add_subcommand("batch", "Render the jobs of a batch file (a list, or scenes x configs), all cores busy");
+    batch
+        ->add_option("jobs", batch_file,
+                     "Batch file (.yaml, .yml or .json): jobs: [...] and/or product: {scenes, configs}")
+        ->required();
+    batch->add_option("--shard", batch_shard,
+                      "Run shard I of N (0 <= I < N): the jobs at positions I, I+N, I+2N, ... "
+                      "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+    batch->add_flag("--resume", batch_resume,
+                    "Skip jobs whose outputs record the hash of their inputs as they are now");
     batch->add_option("--log", batch_log, "Write the JSON-lines log (one line per job) to this file instead of stdout");
     batch->add_option("--threads", batch_threads, "Worker threads in all; 0 = one per hardware thread");
-    batch->add_option("--jobs", batch_jobs, "Jobs at once; 0 (default) = one per thread (a job over 3.4e7 samples runs alone on all threads)");
+    batch->add_option(
+        "--jobs", batch_jobs,
+        "Jobs at once; 0 (default) = one per thread (a job over 3.4e7 samples runs alone on all threads)");
     batch->add_flag("--list", batch_list, "Print the shard's jobs (index, name, scene, config) and render nothing");
     batch->add_flag("-q,--quiet", batch_quiet, "No progress on stderr");
 
     // shade info
     std::string info_scene;
     bool info_json = false;
-    CLI::App* info = app.add_subcommand("info", "Describe a scene: nodes, meshes, counts, materials, cameras, lights, bounds");
+    CLI::App* info =
+        app.add_subcommand("info", "Describe a scene: nodes, meshes, counts, materials, cameras, lights, bounds");
     info->add_option("scene", info_scene, "glTF 2.0 scene (.gltf or .glb)")->required();
     info->add_flag("--json", info_json, "Print JSON instead of text");
 
@@ -300,9 +341,11 @@ int main(int argc, char** argv) {
     // shade chart
     OutputFlags chart_flags;
     int chart_width = 1024, chart_height = 256, chart_steps = 11;
-    CLI::App* chart = app.add_subcommand("chart", "Write the lecture's gamma test chart (linear vs perceptually even ramps)");
+    CLI::App* chart =
+        app.add_subcommand("chart", "Write the lecture's gamma test chart (linear vs perceptually even ramps)");
     chart->add_option("-o,--output", chart_flags.hdr, "Linear chart (.exr)");
-    chart->add_option("--display", chart_flags.display, "Display chart (.png, ...); default out/gamma-chart.png when no output is named");
+    chart->add_option("--display", chart_flags.display,
+                      "Display chart (.png, ...); default out/gamma-chart.png when no output is named");
     chart->add_option("--width", chart_width, "Width in pixels (default 1024)");
     chart->add_option("--height", chart_height, "Height in pixels (default 256)");
     chart->add_option("--steps", chart_steps, "Steps of the stepped ramps (default 11: 0, 0.1, ..., 1)");
@@ -314,14 +357,19 @@ int main(int argc, char** argv) {
     std::vector<std::string> vary;
     OutputFlags compare_flags;
     int compare_width = 0, compare_height = 0, compare_samples = 1;
-    CLI::App* compare = app.add_subcommand("compare", "Render variants of a scene side by side, measured against a baseline");
+    CLI::App* compare =
+        app.add_subcommand("compare", "Render variants of a scene side by side, measured against a baseline");
     compare->add_option("scene", compare_job.scene, "glTF 2.0 scene (.gltf or .glb)")->required();
     compare->add_option("-c,--config", compare_config, "Lighting config shared by all variants");
-    compare->add_option("--vary", vary, "KEY=V1,V2,...: vary a setting (repeatable; the variants are the cartesian product). Keys: "
-                                        "shading, specular, samples, precision, kernel, flat, sort, blend, transform, exposure, tonemap");
+    compare->add_option(
+        "--vary", vary,
+        "KEY=V1,V2,...: vary a setting (repeatable; the variants are the cartesian product). Keys: "
+        "shading, specular, samples, precision, kernel, flat, sort, blend, transform, exposure, tonemap");
     compare->add_option("--variants", compare_variants, "YAML/JSON file listing named variants instead of --vary");
-    compare->add_option("--baseline", compare_job.baseline, "The variant the others are measured against (default: the first)");
-    compare->add_option("-o,--output", compare_out, "Folder for the EXRs, sheet.png, diff-*.png, table.md and table.json (default out/compare)");
+    compare->add_option("--baseline", compare_job.baseline,
+                        "The variant the others are measured against (default: the first)");
+    compare->add_option("-o,--output", compare_out,
+                        "Folder for the EXRs, sheet.png, diff-*.png, table.md and table.json (default out/compare)");
     compare->add_option("--width", compare_width, "Image width in pixels");
     compare->add_option("--height", compare_height, "Image height in pixels");
     compare->add_option("--samples", compare_samples, "Samples per pixel for every variant (a variant may vary it)");
@@ -330,13 +378,16 @@ int main(int argc, char** argv) {
     // shade trade
     shade::TradeStudy study;
     std::string trade_out = "out/trade";
-    CLI::App* trade = app.add_subcommand("trade", "Measure the speed/accuracy trade of every knob against a float64 reference");
+    CLI::App* trade =
+        app.add_subcommand("trade", "Measure the speed/accuracy trade of every knob against a float64 reference");
     trade->add_option("model", study.model, "A glTF model for a shading-mode study at its own density (optional)");
     trade->add_option("-o,--output", trade_out, "Folder for trade.csv and trade.json (default out/trade)");
     trade->add_option("--width", study.width, "Image width (default 320)");
     trade->add_option("--height", study.height, "Image height (default 240)");
-    trade->add_option("--samples", study.samples, "Samples per pixel of every point outside the samples study (default 16)");
-    trade->add_option("--reference-samples", study.reference_samples, "Samples per pixel of the reference (default 64)");
+    trade->add_option("--samples", study.samples,
+                      "Samples per pixel of every point outside the samples study (default 16)");
+    trade->add_option("--reference-samples", study.reference_samples,
+                      "Samples per pixel of the reference (default 64)");
     trade->add_option("--repeats", study.repeats, "Renders per point; the median time is kept (default 3)");
     trade->add_option("--threads", study.threads, "Worker threads; 0 = one per hardware thread");
 
@@ -349,8 +400,8 @@ int main(int argc, char** argv) {
         std::string message = e.what();
         const std::string conversion = "Could not convert: ";
         if (const auto eq = message.find(" = "); message.rfind(conversion, 0) == 0 && eq != std::string::npos) {
-            message = message.substr(conversion.size(), eq - conversion.size()) + ": cannot read '" + message.substr(eq + 3) +
-                      "' (not a number, or out of range)";
+            message = message.substr(conversion.size(), eq - conversion.size()) + ": cannot read '" +
+                      message.substr(eq + 3) + "' (not a number, or out of range)";
         }
         print_error("arguments", message + " (see --help)");
         return exit_bad_input;
@@ -358,9 +409,12 @@ int main(int argc, char** argv) {
 
     try {
         if (*info) {
-            const nlohmann::json description = shade::describe_scene(shade::load_gltf(info_scene, {true}));  // no image decoded
-            if (info_json) std::cout << description.dump(2) << "\n";
-            else print_info_text(description);
+            const nlohmann::json description =
+                shade::describe_scene(shade::load_gltf(info_scene, {true}));  // no image decoded
+            if (info_json)
+                std::cout << description.dump(2) << "\n";
+            else
+                print_info_text(description);
             return exit_ok;
         }
         if (*convert) {
@@ -376,14 +430,17 @@ int main(int argc, char** argv) {
             add_setting(compare_job.base, compare, "--height", "image.height", std::to_string(compare_height));
             add_setting(compare_job.base, compare, "--samples", "image.samples", std::to_string(compare_samples));
             compare_job.vary_origin = "--vary";
-            if (!compare_variants.empty() && !vary.empty()) throw shade::InputError("arguments", "give --vary or --variants, not both");
+            if (!compare_variants.empty() && !vary.empty())
+                throw shade::InputError("arguments", "give --vary or --variants, not both");
             if (!compare_variants.empty()) compare_job.variants = shade::load_variants(compare_variants);
             for (const std::string& v : vary) {
                 const auto eq = v.find('=');
-                if (eq == std::string::npos || eq == 0) throw shade::InputError("arguments", "--vary " + v + ": expected KEY=V1,V2,...");
+                if (eq == std::string::npos || eq == 0)
+                    throw shade::InputError("arguments", "--vary " + v + ": expected KEY=V1,V2,...");
                 std::vector<std::string> values;
                 std::size_t start = eq + 1;
-                for (std::size_t comma; (comma = v.find(',', start)) != std::string::npos; start = comma + 1) values.push_back(v.substr(start, comma - start));
+                for (std::size_t comma; (comma = v.find(',', start)) != std::string::npos; start = comma + 1)
+                    values.push_back(v.substr(start, comma - start));
                 values.push_back(v.substr(start));
                 compare_job.vary.emplace_back(v.substr(0, eq), values);
             }
@@ -396,12 +453,14 @@ int main(int argc, char** argv) {
             const shade::TradeResult r = shade::run_trade_study(study);
             shade::write_text_file(std::filesystem::path(trade_out) / "trade.csv", r.csv());
             shade::write_text_file(std::filesystem::path(trade_out) / "trade.json", r.json().dump(2) + "\n");
-            std::printf("reference: %.1f ms; %zu points written to %s/trade.{csv,json}\n", r.reference_ms, r.points.size(), trade_out.c_str());
+            std::printf("reference: %.1f ms; %zu points written to %s/trade.{csv,json}\n", r.reference_ms,
+                        r.points.size(), trade_out.c_str());
             std::printf("\n%s", r.summary().c_str());
             return exit_ok;
         }
-        if (*batch) return run_batch_command(batch_file, batch_shard, batch_log, batch_threads, batch_jobs, batch_resume, batch_quiet,
-                                             batch_list);
+        if (*batch)
+            return run_batch_command(batch_file, batch_shard, batch_log, batch_threads, batch_jobs, batch_resume,
+                                     batch_quiet, batch_list);
         if (*chart) {
             shade::OutputSettings settings = shade::output_settings(output_settings_from(chart, chart_flags));
             if (!settings.hdr && !settings.display) settings.display = "out/gamma-chart.png";

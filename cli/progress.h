@@ -82,7 +82,8 @@ private:
             tiles_total = tiles_->tiles_total.load();
             if (tiles_total > 0) tile_fraction = double(tiles_done) / double(tiles_total);
         }
-        const double fraction = jobs_ > 0 ? (double(done_) + (done_ < jobs_ ? tile_fraction : 0.0)) / double(jobs_) : 1.0;
+        const double fraction =
+            jobs_ > 0 ? (double(done_) + (done_ < jobs_ ? tile_fraction : 0.0)) / double(jobs_) : 1.0;
         const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
         constexpr int width = 30;
         const int filled = int(fraction * width);
@@ -93,8 +94,8 @@ private:
             const int left = int(elapsed / fraction * (1.0 - fraction) + 0.5);
             std::snprintf(eta, sizeof eta, "%d:%02d", left / 60, left % 60);
         }
-        std::fprintf(stderr, "\r\033[K[%s] %zu/%zu jobs  tiles %zu/%zu  %s  left %s", bar.c_str(), done_, jobs_, tiles_done, tiles_total,
-                     current_.c_str(), eta);
+        std::fprintf(stderr, "\r\033[K[%s] %zu/%zu jobs  tiles %zu/%zu  %s  left %s", bar.c_str(), done_, jobs_,
+                     tiles_done, tiles_total, current_.c_str(), eta);
         std::fflush(stderr);
     }
 

@@ -24,8 +24,8 @@ Shard parse_shard(const std::string& text, const std::string& origin) {
         return r.ec == std::errc() && r.ptr == part.data() + part.size();
     };
     const std::string_view all(text);
-    if (slash == std::string::npos || !number(all.substr(0, slash), s.index) || !number(all.substr(slash + 1), s.count) ||
-        s.count < 1 || s.index < 0 || s.index >= s.count) {
+    if (slash == std::string::npos || !number(all.substr(0, slash), s.index) ||
+        !number(all.substr(slash + 1), s.count) || s.count < 1 || s.index < 0 || s.index >= s.count) {
         throw InputError("arguments", origin + ": expected I/N with 0 ≤ I < N (e.g. 0/4), got '" + text + "'");
     }
     return s;
@@ -133,11 +133,13 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
     // Huge jobs one at a time on every thread; the rest side by side.
     std::vector<PreparedJob*> big, small;
     for (PreparedJob& p : prepared) {
-        const bool side_by_side_ok = options.parallel_jobs == 0 ? job_samples(p) <= huge_job_samples : options.parallel_jobs > 1;
+        const bool side_by_side_ok =
+            options.parallel_jobs == 0 ? job_samples(p) <= huge_job_samples : options.parallel_jobs > 1;
         (side_by_side_ok ? small : big).push_back(&p);
     }
     // Fewer jobs than threads: the spare threads go to the jobs' tiles.
-    const int side_by_side = std::max(1, std::min<int>(options.parallel_jobs > 0 ? options.parallel_jobs : threads, int(small.size())));
+    const int side_by_side =
+        std::max(1, std::min<int>(options.parallel_jobs > 0 ? options.parallel_jobs : threads, int(small.size())));
 
     std::vector<JobRecord> records(batch.jobs.size());
     std::mutex report;
@@ -170,14 +172,15 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
 
 // ---- the batch file (its schema, read through core/config_tree.h) ----------------
 
-
 namespace {
 
 /// A `set:` mapping of variant settings, appended to `out` (later ones win).
 void read_settings(const ConfigNode& n, std::vector<Setting>& out) {
-    if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping of settings {shading: gouraud, ...}, got " + describe(n));
+    if (n.kind != ConfigNode::Kind::map)
+        fail_at(n, "expected a mapping of settings {shading: gouraud, ...}, got " + describe(n));
     for (std::size_t i = 0; i < n.keys.size(); ++i) {
-        if (!is_variant_key(n.keys[i])) fail_at(key_node(n, i), "unknown setting '" + n.keys[i] + "'; expected one of " + variant_key_list());
+        if (!is_variant_key(n.keys[i]))
+            fail_at(key_node(n, i), "unknown setting '" + n.keys[i] + "'; expected one of " + variant_key_list());
         const ConfigNode& value = n.values[i];
         if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
         out.push_back(variant_setting(n.keys[i], value.text, value.where));
@@ -187,21 +190,24 @@ void read_settings(const ConfigNode& n, std::vector<Setting>& out) {
 std::vector<std::string> read_string_list(const ConfigNode& n) {
     std::vector<std::string> out;
     if (n.kind == ConfigNode::Kind::scalar) return {read_string(n)};
-    if (n.kind != ConfigNode::Kind::sequence || n.items.empty()) fail_at(n, "expected a list of paths or globs, got " + describe(n));
+    if (n.kind != ConfigNode::Kind::sequence || n.items.empty())
+        fail_at(n, "expected a list of paths or globs, got " + describe(n));
     for (const ConfigNode& item : n.items) out.push_back(read_string(item));
     return out;
 }
 
 /// The files a pattern names, sorted; a pattern without wildcards names itself.
 /// POSIX glob(3) rather than a hand-written matcher.
-std::vector<std::filesystem::path> expand_glob(const ConfigNode& at, const std::filesystem::path& base, const std::string& pattern) {
+std::vector<std::filesystem::path> expand_glob(const ConfigNode& at, const std::filesystem::path& base,
+                                               const std::string& pattern) {
     const std::filesystem::path full = base / pattern;
     if (pattern.find_first_of("*?[") == std::string::npos) return {full.lexically_normal()};
     glob_t g{};
     const int rc = glob(full.c_str(), 0, nullptr, &g);
     std::vector<std::filesystem::path> out;
     if (rc == 0) {
-        for (std::size_t i = 0; i < g.gl_pathc; ++i) out.emplace_back(std::filesystem::path(g.gl_pathv[i]).lexically_normal());
+        for (std::size_t i = 0; i < g.gl_pathc; ++i)
+            out.emplace_back(std::filesystem::path(g.gl_pathv[i]).lexically_normal());
     }
     globfree(&g);
     if (out.empty()) fail_at(at, "'" + pattern + "' matches no file");
@@ -222,7 +228,9 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
     if (!f["jobs"] && !f["product"]) fail_at(root, "expected 'jobs' (a list) and/or 'product' ({scenes, configs})");
 
     BatchFile out;
-    auto path_at = [&](const ConfigNode& n) { return (base / read_string(n)).lexically_normal(); };  // relative to the file
+    auto path_at = [&](const ConfigNode& n) {
+        return (base / read_string(n)).lexically_normal();
+    };  // relative to the file
     // A job's name unless the file gives one, and its outputs unless it names any.
     auto default_name = [](const BatchJobSpec& job) {
         return job.scene.stem().string() + (job.config ? "-" + job.config->stem().string() : std::string());
@@ -233,15 +241,18 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
     };
     auto add = [&](BatchJobSpec job, const ConfigNode& at) {
         for (const BatchJobSpec& other : out.jobs) {
-            if (other.name == job.name) fail_at(at, "two jobs are named '" + job.name + "' (the other at " + other.where + ")");
+            if (other.name == job.name)
+                fail_at(at, "two jobs are named '" + job.name + "' (the other at " + other.where + ")");
         }
         job.where = at.where;
         out.jobs.push_back(std::move(job));
     };
     if (auto* list = f["jobs"]) {
-        if (list->kind != ConfigNode::Kind::sequence) fail_at(*list, "expected a list of jobs {scene: ..., config: ...}, got " + describe(*list));
+        if (list->kind != ConfigNode::Kind::sequence)
+            fail_at(*list, "expected a list of jobs {scene: ..., config: ...}, got " + describe(*list));
         for (const ConfigNode& item : list->items) {
-            if (item.kind != ConfigNode::Kind::map) fail_at(item, "expected a job {scene: ..., config: ...}, got " + describe(item));
+            if (item.kind != ConfigNode::Kind::map)
+                fail_at(item, "expected a job {scene: ..., config: ...}, got " + describe(item));
             Fields j(item, {"name", "scene", "config", "set", "hdr", "display"});
             BatchJobSpec job;
             const ConfigNode* scene = j["scene"];
@@ -269,7 +280,8 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
             return files;
         };
         const std::vector<std::filesystem::path> scenes = files_of(*p["scenes"]);
-        const std::vector<std::filesystem::path> configs = p["configs"] ? files_of(*p["configs"]) : std::vector<std::filesystem::path>{};
+        const std::vector<std::filesystem::path> configs =
+            p["configs"] ? files_of(*p["configs"]) : std::vector<std::filesystem::path>{};
         std::vector<Setting> settings = common;
         if (auto* v = p["set"]) read_settings(*v, settings);
         for (const auto& scene : scenes) {
@@ -289,8 +301,8 @@ BatchFile parse_batch(const std::string& text, const std::filesystem::path& name
         for (std::size_t k = 0; k < i; ++k) {
             for (const auto& a : {out.jobs[i].hdr, out.jobs[i].display}) {
                 if (!a.empty() && (a == out.jobs[k].hdr || a == out.jobs[k].display)) {
-                    throw InputError("config", out.jobs[i].where + ": jobs '" + out.jobs[k].name + "' and '" + out.jobs[i].name +
-                                                "' both write " + a.string());
+                    throw InputError("config", out.jobs[i].where + ": jobs '" + out.jobs[k].name + "' and '" +
+                                                   out.jobs[i].name + "' both write " + a.string());
                 }
             }
         }

@@ -26,7 +26,7 @@ struct BatchJobSpec {
     std::optional<std::filesystem::path> config;
     std::vector<Setting> settings;       ///< `set:` entries (the batch's, then the job's), at their places
     std::filesystem::path hdr, display;  ///< empty: not written
-    std::string where;                    ///< "jobs.yaml:12:5", for messages
+    std::string where;                   ///< "jobs.yaml:12:5", for messages
 };
 
 /// A batch file: `jobs:` (a list) and/or `product:` ({scenes: [globs], configs:

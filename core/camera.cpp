@@ -62,7 +62,8 @@ ViewSetup resolve_camera(const Scene& scene, const CameraSettings& settings, flo
             std::string names;
             for (const Camera& c : scene.cameras) names += (names.empty() ? "'" : ", '") + c.name + "'";
             throw InputError("config", "camera.gltf_camera: no camera named '" + *settings.gltf_camera + "' in " +
-                                           scene.path.string() + (names.empty() ? " (it has none)" : " (it has " + names + ")"));
+                                           scene.path.string() +
+                                           (names.empty() ? " (it has none)" : " (it has " + names + ")"));
         }
     } else if (!settings.eye && !settings.frame_scene && !scene.cameras.empty()) {
         gltf = &scene.cameras.front();
@@ -106,7 +107,8 @@ ViewSetup resolve_camera(const Scene& scene, const CameraSettings& settings, flo
     v.yfov = yfov;
     const double a = aspect, n = v.znear;
     if (v.projection == Projection::perspective) {
-        v.clip_from_view = v.zfar == 0.0f ? glm::infinitePerspective(double(yfov), a, n) : glm::perspective(double(yfov), a, n, double(v.zfar));
+        v.clip_from_view = v.zfar == 0.0f ? glm::infinitePerspective(double(yfov), a, n)
+                                          : glm::perspective(double(yfov), a, n, double(v.zfar));
     } else {
         const double far = v.zfar > 0.0f ? v.zfar : fit_far, h = ortho_height;
         v.clip_from_view = glm::ortho(-h * a, h * a, -h, h, n, far);

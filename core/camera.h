@@ -18,8 +18,8 @@ struct ViewSetup {
     // push surfaces near the far plane through it.
     glm::dmat4 view_from_world{1.0};
     glm::dmat4 clip_from_view{1.0};
-    glm::dmat4 clip_from_world{1.0};  ///< clip_from_view · view_from_world
-    glm::vec3 eye{0.0f};              ///< camera position in the world
+    glm::dmat4 clip_from_world{1.0};       ///< clip_from_view · view_from_world
+    glm::vec3 eye{0.0f};                   ///< camera position in the world
     glm::vec3 forward{0.0f, 0.0f, -1.0f};  ///< unit viewing direction in the world
     float znear = 0.1f, zfar = 100.0f;     ///< zfar 0: infinite
     float yfov = 0.0f;                     ///< perspective, radians

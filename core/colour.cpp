@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include <OpenColorIO/OpenColorIO.h>
 
@@ -82,11 +82,14 @@ bool DisplayTransform::parse(const std::string& text) {
 
 std::string DisplayTransform::name() const {
     switch (kind) {
-        case TransformKind::none: return "none";
-        case TransformKind::srgb: return "srgb";
+        case TransformKind::none:
+            return "none";
+        case TransformKind::srgb:
+            return "srgb";
         case TransformKind::gamma:
             if (model.a == 1.0 && model.epsilon == 0.0) return "gamma:" + format_number(model.gamma);
-            return "gamma:" + format_number(model.a) + "," + format_number(model.epsilon) + "," + format_number(model.gamma);
+            return "gamma:" + format_number(model.a) + "," + format_number(model.epsilon) + "," +
+                   format_number(model.gamma);
         case TransformKind::ocio:
             return ocio_colorspace.empty() ? "ocio:" + ocio_display + "/" + ocio_view : "ocio:" + ocio_colorspace;
     }
@@ -95,8 +98,10 @@ std::string DisplayTransform::name() const {
 
 float tone_map(ToneMap curve, float x) {
     switch (curve) {
-        case ToneMap::none: return x;
-        case ToneMap::reinhard: return x > 0.0f ? x / (1.0f + x) : 0.0f;
+        case ToneMap::none:
+            return x;
+        case ToneMap::reinhard:
+            return x > 0.0f ? x / (1.0f + x) : 0.0f;
         case ToneMap::filmic: {
             if (!(x > 0.0f)) return 0.0f;
             if (std::isinf(x)) return 1.0f;
@@ -133,7 +138,8 @@ DisplayPipeline::DisplayPipeline(const DisplaySettings& settings) : settings_(se
         return out;
     };
     if (!config->getColorSpace(settings.ocio_source.c_str())) {
-        throw InputError(stage, path.string() + ": no colour space or role '" + settings.ocio_source + "' (the source)");
+        throw InputError(stage,
+                         path.string() + ": no colour space or role '" + settings.ocio_source + "' (the source)");
     }
     ocio_ = std::make_unique<Ocio>();
     try {
@@ -141,7 +147,8 @@ DisplayPipeline::DisplayPipeline(const DisplaySettings& settings) : settings_(se
         if (!t.ocio_colorspace.empty()) {
             if (!config->getColorSpace(t.ocio_colorspace.c_str())) {
                 throw InputError(stage, path.string() + ": no colour space '" + t.ocio_colorspace + "'; it has " +
-                                            list_of(config->getNumColorSpaces(), [&](int i) { return config->getColorSpaceNameByIndex(i); }));
+                                            list_of(config->getNumColorSpaces(),
+                                                    [&](int i) { return config->getColorSpaceNameByIndex(i); }));
             }
             processor = config->getProcessor(settings.ocio_source.c_str(), t.ocio_colorspace.c_str());
             ocio_->output_colorspace = t.ocio_colorspace;
@@ -149,17 +156,22 @@ DisplayPipeline::DisplayPipeline(const DisplaySettings& settings) : settings_(se
             bool display_found = false;
             for (int i = 0; i < config->getNumDisplays(); ++i) display_found |= t.ocio_display == config->getDisplay(i);
             if (!display_found) {
-                throw InputError(stage, path.string() + ": no display '" + t.ocio_display + "'; it has " +
-                                            list_of(config->getNumDisplays(), [&](int i) { return config->getDisplay(i); }));
+                throw InputError(stage,
+                                 path.string() + ": no display '" + t.ocio_display + "'; it has " +
+                                     list_of(config->getNumDisplays(), [&](int i) { return config->getDisplay(i); }));
             }
             const char* display = t.ocio_display.c_str();
             bool view_found = false;
-            for (int i = 0; i < config->getNumViews(display); ++i) view_found |= t.ocio_view == config->getView(display, i);
+            for (int i = 0; i < config->getNumViews(display); ++i)
+                view_found |= t.ocio_view == config->getView(display, i);
             if (!view_found) {
-                throw InputError(stage, path.string() + ": display '" + t.ocio_display + "' has no view '" + t.ocio_view +
-                                            "'; it has " + list_of(config->getNumViews(display), [&](int i) { return config->getView(display, i); }));
+                throw InputError(
+                    stage,
+                    path.string() + ": display '" + t.ocio_display + "' has no view '" + t.ocio_view + "'; it has " +
+                        list_of(config->getNumViews(display), [&](int i) { return config->getView(display, i); }));
             }
-            processor = config->getProcessor(settings.ocio_source.c_str(), display, t.ocio_view.c_str(), OCIO::TRANSFORM_DIR_FORWARD);
+            processor = config->getProcessor(settings.ocio_source.c_str(), display, t.ocio_view.c_str(),
+                                             OCIO::TRANSFORM_DIR_FORWARD);
             const char* cs = config->getDisplayViewColorSpaceName(display, t.ocio_view.c_str());
             ocio_->output_colorspace = cs ? cs : t.ocio_display;
         }
@@ -174,9 +186,12 @@ DisplayPipeline::DisplayPipeline(DisplayPipeline&&) noexcept = default;
 
 std::string DisplayPipeline::output_colorspace() const {
     switch (settings_.transform.kind) {
-        case TransformKind::srgb: return "sRGB";
-        case TransformKind::ocio: return ocio_->output_colorspace;
-        default: return settings_.transform.name();
+        case TransformKind::srgb:
+            return "sRGB";
+        case TransformKind::ocio:
+            return ocio_->output_colorspace;
+        default:
+            return settings_.transform.name();
     }
 }
 
@@ -208,7 +223,8 @@ void DisplayPipeline::apply(float* rgb, std::size_t count) const {
     }
     const DisplayTransform& t = settings_.transform;
     switch (t.kind) {
-        case TransformKind::none: break;
+        case TransformKind::none:
+            break;
         case TransformKind::srgb:
             // In double, so the codes are correctly rounded when quantised. The last
             // value is remembered: a background or a flat area is one pow per run.
@@ -233,8 +249,8 @@ std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, 
     return out;
 }
 
-void quantise_range(const float* codes, std::size_t first, std::size_t count, int width, int channels, int bits, bool dither,
-                    int dithered_channels, std::uint16_t* out) {
+void quantise_range(const float* codes, std::size_t first, std::size_t count, int width, int channels, int bits,
+                    bool dither, int dithered_channels, std::uint16_t* out) {
     const double top = bits == 16 ? 65535.0 : 255.0;
     for (std::size_t k = 0; k < count; ++k) {
         const std::size_t i = first + k;
@@ -243,7 +259,8 @@ void quantise_range(const float* codes, std::size_t first, std::size_t count, in
             // Triangular noise in (−1, 1) codes from two uniform values hashed from the
             // pixel position: deterministic, so identical inputs give identical bytes.
             const std::size_t pixel = i / std::size_t(channels);
-            const std::uint32_t x = std::uint32_t(pixel % std::size_t(width)), y = std::uint32_t(pixel / std::size_t(width));
+            const std::uint32_t x = std::uint32_t(pixel % std::size_t(width)),
+                                y = std::uint32_t(pixel / std::size_t(width));
             std::uint64_t h = (std::uint64_t(x) * 0x9E3779B97F4A7C15ULL) ^ (std::uint64_t(y) * 0xC2B2AE3D27D4EB4FULL) ^
                               (std::uint64_t(i % std::size_t(channels)) * 0x165667B19E3779F9ULL);
             h ^= h >> 33;

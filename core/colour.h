@@ -62,7 +62,7 @@ struct DisplaySettings {
     DisplayTransform transform;
     float exposure = 0.0f;  ///< stops, applied to linear light before everything else
     ToneMap tone_map = ToneMap::none;
-    std::filesystem::path ocio_config;  ///< empty: $OCIO, else the config shipped in configs/ocio
+    std::filesystem::path ocio_config;         ///< empty: $OCIO, else the config shipped in configs/ocio
     std::string ocio_source = "scene_linear";  ///< the colour space (or role) of the rendered pixels
 };
 
@@ -100,7 +100,7 @@ std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, 
                                     int dithered_channels = 3);
 /// The same for `count` values that start at value `first` of the image, into `out`:
 /// a band of rows quantised alone gives the codes the whole image would.
-void quantise_range(const float* codes, std::size_t first, std::size_t count, int width, int channels, int bits, bool dither,
-                    int dithered_channels, std::uint16_t* out);
+void quantise_range(const float* codes, std::size_t first, std::size_t count, int width, int channels, int bits,
+                    bool dither, int dithered_channels, std::uint16_t* out);
 
 }  // namespace shade

@@ -35,7 +35,8 @@ glm::vec3 diverging(float d, float scale) {
 bool draw_label(Image& cell, const std::string& text) {
     const std::string font = std::filesystem::exists(label_font) ? label_font : "";
     std::vector<float> pixels;
-    const bool ok = oiio::api().render_text(cell.width, label_height, 6, label_height - 9, text, 14, font, pixels).empty();
+    const bool ok =
+        oiio::api().render_text(cell.width, label_height, 6, label_height - 9, text, 14, font, pixels).empty();
     for (int y = 0; y < label_height; ++y) {
         for (int x = 0; x < cell.width; ++x) {
             const float* p = &pixels[(std::size_t(y) * std::size_t(cell.width) + std::size_t(x)) * 3];
@@ -53,8 +54,12 @@ std::string format(double v, const char* spec = "%.6g") {
 }
 
 nlohmann::json error_json(const ImageError& e) {
-    return {{"rmse", e.rmse}, {"psnr_db", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)}, {"max_abs", e.max_abs},
-            {"mean_abs", e.mean_abs}, {"over_1_255", e.over_threshold}, {"ssim", e.ssim}};
+    return {{"rmse", e.rmse},
+            {"psnr_db", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
+            {"max_abs", e.max_abs},
+            {"mean_abs", e.mean_abs},
+            {"over_1_255", e.over_threshold},
+            {"ssim", e.ssim}};
 }
 
 }  // namespace
@@ -122,7 +127,8 @@ CompareResult run_compare(const CompareJob& job) {
         images.push_back(std::move(r.render.beauty));
         result.variants.push_back(std::move(v));
         if (images.back().width != images.front().width || images.back().height != images.front().height) {
-            throw InputError("arguments", "variant '" + specs[i].name + "' renders at a different size; variants must share one");
+            throw InputError("arguments",
+                             "variant '" + specs[i].name + "' renders at a different size; variants must share one");
         }
     }
 
@@ -149,12 +155,15 @@ CompareResult run_compare(const CompareJob& job) {
     std::vector<PendingFile> pending;
     for (std::size_t i = 0; i < images.size(); ++i) {
         Image heat(reference.width, reference.height);
-        for (std::size_t p = 0; p < heat.pixels.size(); ++p) heat.pixels[p] = glm::vec4(diverging(differences[i][p], scale), 1.0f);
-        pending.push_back(write_display(job.out_dir / ("diff-" + result.variants[i].stem + ".png"), heat, identity, {8, false}));
+        for (std::size_t p = 0; p < heat.pixels.size(); ++p)
+            heat.pixels[p] = glm::vec4(diverging(differences[i][p], scale), 1.0f);
+        pending.push_back(
+            write_display(job.out_dir / ("diff-" + result.variants[i].stem + ".png"), heat, identity, {8, false}));
     }
 
     // The contact sheet: a grid of the displayed variants, each under its label.
-    result.columns = job.variants || job.vary.empty() ? int(std::ceil(std::sqrt(double(images.size())))) : int(job.vary.back().second.size());
+    result.columns = job.variants || job.vary.empty() ? int(std::ceil(std::sqrt(double(images.size()))))
+                                                      : int(job.vary.back().second.size());
     const int rows = int((images.size() + std::size_t(result.columns) - 1) / std::size_t(result.columns));
     const int cell_w = reference.width, cell_h = reference.height + label_height;
     Image sheet(result.columns * cell_w, rows * cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
@@ -168,7 +177,8 @@ CompareResult run_compare(const CompareJob& job) {
                 cell.at(x, y + label_height) = p;
             }
         }
-        const int ox = int(i % std::size_t(result.columns)) * cell_w, oy = int(i / std::size_t(result.columns)) * cell_h;
+        const int ox = int(i % std::size_t(result.columns)) * cell_w,
+                  oy = int(i / std::size_t(result.columns)) * cell_h;
         for (int y = 0; y < cell_h; ++y) {
             for (int x = 0; x < cell_w; ++x) sheet.at(ox + x, oy + y) = cell.at(x, y);
         }
@@ -177,20 +187,27 @@ CompareResult run_compare(const CompareJob& job) {
 
     // The table.
     nlohmann::json table = nlohmann::json::array();
-    std::string md = "| variant | kernel | time (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) |\n"
-                     "|---|---|---:|---:|---:|---:|---:|---:|\n";
+    std::string md =
+        "| variant | kernel | time (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|\n";
     const double base_ms = result.variants[result.baseline].ms;
     for (std::size_t i = 0; i < result.variants.size(); ++i) {
         const VariantOutcome& v = result.variants[i];
         nlohmann::json settings = nlohmann::json::object();
         for (const auto& [k, value] : v.spec.settings) settings[k] = value;
-        table.push_back({{"variant", v.spec.name}, {"settings", settings}, {"baseline", i == result.baseline}, {"kernel", v.kernel},
-                         {"exr", (job.out_dir / (v.stem + ".exr")).string()}, {"time_ms", v.ms},
-                         {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0}, {"linear", error_json(v.linear)},
+        table.push_back({{"variant", v.spec.name},
+                         {"settings", settings},
+                         {"baseline", i == result.baseline},
+                         {"kernel", v.kernel},
+                         {"exr", (job.out_dir / (v.stem + ".exr")).string()},
+                         {"time_ms", v.ms},
+                         {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0},
+                         {"linear", error_json(v.linear)},
                          {"display", error_json(v.display)}});
-        md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " + format(v.ms, "%.1f") + " | " +
-              format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " + format(v.linear.rmse, "%.3g") + " | " +
-              format(v.linear.psnr, "%.1f") + " | " + format(v.linear.max_abs, "%.3g") + " | " + format(v.display.ssim, "%.4f") + " |\n";
+        md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " +
+              format(v.ms, "%.1f") + " | " + format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " +
+              format(v.linear.rmse, "%.3g") + " | " + format(v.linear.psnr, "%.1f") + " | " +
+              format(v.linear.max_abs, "%.3g") + " | " + format(v.display.ssim, "%.4f") + " |\n";
     }
     result.table = table;
     result.markdown = md;
@@ -204,7 +221,6 @@ CompareResult run_compare(const CompareJob& job) {
 
 // ---- the variants file (its schema, read through core/config_tree.h) ----------------
 
-
 VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name) {
     const ConfigNode root = parse_tree(text, name);
     Fields f(root, {"variants", "baseline"});
@@ -214,7 +230,8 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
         fail_at(list ? *list : root, "expected 'variants': a list of {name, setting: value, ...}");
     }
     for (const ConfigNode& item : list->items) {
-        if (item.kind != ConfigNode::Kind::map) fail_at(item, "expected a mapping {name: ..., shading: ..., ...}, got " + describe(item));
+        if (item.kind != ConfigNode::Kind::map)
+            fail_at(item, "expected a mapping {name: ..., shading: ..., ...}, got " + describe(item));
         VariantSpec v;
         v.where = item.where;
         for (std::size_t i = 0; i < item.keys.size(); ++i) {
@@ -224,7 +241,9 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
                 v.name = read_string(value);
                 continue;
             }
-            if (!is_variant_key(key)) fail_at(key_node(item, i), "unknown key '" + key + "'; expected name or a setting: " + variant_key_list());
+            if (!is_variant_key(key))
+                fail_at(key_node(item, i),
+                        "unknown key '" + key + "'; expected name or a setting: " + variant_key_list());
             if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
             v.settings.emplace_back(key, value.text);
         }
@@ -246,6 +265,8 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
     return out;
 }
 
-VariantsFile load_variants(const std::filesystem::path& path) { return parse_variants(read_file(path, "variants file"), path); }
+VariantsFile load_variants(const std::filesystem::path& path) {
+    return parse_variants(read_file(path, "variants file"), path);
+}
 
 }  // namespace shade

@@ -50,7 +50,7 @@ struct VariantOutcome {
     VariantSpec spec;
     std::string stem;  ///< file name stem of its outputs
     std::string kernel;
-    double ms = 0.0;   ///< render time
+    double ms = 0.0;  ///< render time
     ImageError linear, display;
 };
 

@@ -22,12 +22,14 @@ void read_image(const ConfigNode& n, Config& c) {
     if (auto* v = f["background"]) c.background = read_vec<4>(*v, 0.0, float_max, "≥ 0");
     if (auto* v = f["samples"]) {
         c.samples = read_int_in(*v, 1, 256);
-        if (!valid_sample_count(c.samples)) fail_at(*v, "expected a square number of samples (1, 4, 9, 16, ..., 256), got " + v->text);
+        if (!valid_sample_count(c.samples))
+            fail_at(*v, "expected a square number of samples (1, 4, 9, 16, ..., 256), got " + v->text);
     }
 }
 
 void read_camera(const ConfigNode& n, Config& c) {
-    Fields f(n, {"eye", "target", "up", "fov_y", "near", "far", "projection", "ortho_height", "gltf_camera", "frame_scene"});
+    Fields f(
+        n, {"eye", "target", "up", "fov_y", "near", "far", "projection", "ortho_height", "gltf_camera", "frame_scene"});
     CameraSettings& cam = c.camera;
     if (auto* v = f["eye"]) cam.eye = read_point(*v);
     if (auto* v = f["target"]) cam.target = read_point(*v);
@@ -41,7 +43,8 @@ void read_camera(const ConfigNode& n, Config& c) {
     if (auto* v = f["ortho_height"]) cam.ortho_height = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
     if (auto* v = f["gltf_camera"]) cam.gltf_camera = read_string(*v);
     if (auto* v = f["frame_scene"]) cam.frame_scene = read_bool(*v);
-    if (cam.frame_scene && (cam.eye || cam.gltf_camera)) fail_at(n, "frame_scene: true ignores glTF cameras and needs no eye/target");
+    if (cam.frame_scene && (cam.eye || cam.gltf_camera))
+        fail_at(n, "frame_scene: true ignores glTF cameras and needs no eye/target");
     if (cam.znear && cam.zfar && !(*cam.zfar > *cam.znear)) fail_at(*f["far"], "far must be greater than near");
     if (cam.eye.has_value() != cam.target.has_value()) {
         fail_at(n, "eye and target must be given together");
@@ -52,9 +55,7 @@ void read_camera(const ConfigNode& n, Config& c) {
     if (cam.gltf_camera && cam.eye) fail_at(n, "give either gltf_camera or eye/target, not both");
 }
 
-ShadingMode read_shading_mode(const ConfigNode& n) {
-    return read_choice<ShadingMode>(n);
-}
+ShadingMode read_shading_mode(const ConfigNode& n) { return read_choice<ShadingMode>(n); }
 
 void read_shading(const ConfigNode& n, Config& c) {
     Fields f(n, {"mode", "specular", "local_viewer", "two_sided", "flat", "precision", "kernel"});
@@ -135,8 +136,10 @@ Light read_light(const ConfigNode& n) {
         if (gl && smooth) fail_at(*v, "give either exponent/cutoff (GL) or inner_cone/outer_cone (glTF), not both");
         if (smooth) {
             l.spot_shape = SpotShape::smooth_cone;
-            const float inner = s["inner_cone"] ? float(read_number_in(*s["inner_cone"], 0.0, 90.0, "in [0, 90] degrees")) : 0.0f;
-            const float outer = s["outer_cone"] ? float(read_number_in(*s["outer_cone"], 0.0, 90.0, "in [0, 90] degrees")) : 45.0f;
+            const float inner =
+                s["inner_cone"] ? float(read_number_in(*s["inner_cone"], 0.0, 90.0, "in [0, 90] degrees")) : 0.0f;
+            const float outer =
+                s["outer_cone"] ? float(read_number_in(*s["outer_cone"], 0.0, 90.0, "in [0, 90] degrees")) : 45.0f;
             if (!(inner < outer)) fail_at(*v, "inner_cone must be smaller than outer_cone");
             l.inner_cone = glm::radians(inner);
             l.outer_cone = glm::radians(outer);
@@ -182,7 +185,8 @@ void read_fog(const ConfigNode& n, Config& c) {
     if (auto* v = f["end"]) fog.end = float(read_number_in(*v, -float_max, float_max, "in float range"));
     if (auto* v = f["coordinate"]) {
         fog.coordinate = read_choice<FogCoordinate>(*v);
-        if (fog.mode == FogMode::height) fail_at(*v, "height fog integrates along the view ray: it has no coordinate choice");
+        if (fog.mode == FogMode::height)
+            fail_at(*v, "height fog integrates along the view ray: it has no coordinate choice");
     }
     if (auto* v = f["falloff"]) {
         if (fog.mode != FogMode::height) fail_at(*v, "falloff belongs to height fog (mode: height)");
@@ -204,7 +208,10 @@ void read_output(const ConfigNode& n, Config& c) {
     if (auto* v = f["transform"]) {
         const std::string s = read_string(*v);
         if (!o.colour.transform.parse(s)) {
-            fail_at(*v, "expected a display transform (none, srgb, gamma:G, gamma:A,E,G, ocio:DISPLAY/VIEW or ocio:COLORSPACE), got '" + s + "'");
+            fail_at(*v,
+                    "expected a display transform (none, srgb, gamma:G, gamma:A,E,G, ocio:DISPLAY/VIEW or "
+                    "ocio:COLORSPACE), got '" +
+                        s + "'");
         }
     }
     if (auto* v = f["exposure"]) o.colour.exposure = float(read_number_in(*v, -100.0, 100.0, "from -100 to 100 stops"));
@@ -213,14 +220,16 @@ void read_output(const ConfigNode& n, Config& c) {
     if (auto* v = f["compression"]) {
         o.compression = read_string(*v);
         if (!valid_exr_compression(o.compression)) {
-            fail_at(*v, "expected an EXR compression (" + name_list(exr_compressions, ",") + "), got '" + o.compression + "'");
+            fail_at(*v, "expected an EXR compression (" + name_list(exr_compressions, ",") + "), got '" +
+                            o.compression + "'");
         }
     }
     if (auto* v = f["aovs"]) {
         if (v->kind != ConfigNode::Kind::sequence) fail_at(*v, "expected a list of AOV names, got " + describe(*v));
         for (const ConfigNode& item : v->items) {
             const std::string name = read_string(item);
-            if (!valid_aov_name(name)) fail_at(item, "expected an AOV name (" + aov_name_list() + "), got '" + name + "'");
+            if (!valid_aov_name(name))
+                fail_at(item, "expected an AOV name (" + aov_name_list() + "), got '" + name + "'");
             if (std::find(o.aovs.begin(), o.aovs.end(), name) == o.aovs.end()) o.aovs.push_back(name);
         }
     }
@@ -240,8 +249,8 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     Config c;
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
-    Fields f(root, {"gl_compat", "image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog", "transparency",
-                    "output", "threads", "memory_limit_gib", "light_scale"});
+    Fields f(root, {"gl_compat", "image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog",
+                    "transparency", "output", "threads", "memory_limit_gib", "light_scale"});
     // Read first: it changes the defaults of the settings below (GL's infinite viewer
     // and provoking-vertex flat shading), which the config may still set explicitly.
     if (auto* v = f["gl_compat"]) c.gl_compat = read_bool(*v);
@@ -264,7 +273,8 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
         }
     }
     if (auto* v = f["materials"]) {
-        if (v->kind != ConfigNode::Kind::map) fail_at(*v, "expected a mapping from material name to overrides, got " + describe(*v));
+        if (v->kind != ConfigNode::Kind::map)
+            fail_at(*v, "expected a mapping from material name to overrides, got " + describe(*v));
         for (std::size_t i = 0; i < v->keys.size(); ++i) c.materials[v->keys[i]] = read_material(v->values[i]);
     }
     if (auto* v = f["fog"]) read_fog(*v, c);
@@ -280,7 +290,8 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     if (auto* v = f["output"]) read_output(*v, c);
     if (auto* v = f["threads"]) c.threads = read_int_in(*v, 0, 1024);
     if (auto* v = f["light_scale"]) c.light_scale = read_number_in(*v, 0.0, 1e12, "≥ 0");
-    if (auto* v = f["memory_limit_gib"]) c.memory_limit_gib = read_number_in(*v, 0.0, 1e6, "≥ 0 (0: 3/4 of the physical memory)");
+    if (auto* v = f["memory_limit_gib"])
+        c.memory_limit_gib = read_number_in(*v, 0.0, 1e6, "≥ 0 (0: 3/4 of the physical memory)");
     return c;
 }
 
@@ -288,8 +299,11 @@ nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 nlohmann::json vec_json(const glm::vec4& v) { return {v.x, v.y, v.z, v.w}; }
 
 nlohmann::json light_json(const Light& l) {
-    nlohmann::json j = {{"type", to_string(l.type)}, {"name", l.name}, {"ambient", vec_json(l.ambient)},
-                        {"diffuse", vec_json(l.diffuse)}, {"specular", vec_json(l.specular)}};
+    nlohmann::json j = {{"type", to_string(l.type)},
+                        {"name", l.name},
+                        {"ambient", vec_json(l.ambient)},
+                        {"diffuse", vec_json(l.diffuse)},
+                        {"specular", vec_json(l.specular)}};
     if (l.positional()) {
         j["position"] = vec_json(l.position);
         j["falloff"] = l.falloff == Falloff::polynomial ? "polynomial" : "inverse_square";
@@ -321,7 +335,8 @@ nlohmann::json config_to_json(const Config& c) {
     if (c.camera.fov_y_deg) camera["fov_y"] = *c.camera.fov_y_deg;
     if (c.camera.znear) camera["near"] = *c.camera.znear;
     if (c.camera.zfar) camera["far"] = *c.camera.zfar;
-    if (c.camera.projection) camera["projection"] = *c.camera.projection == Projection::perspective ? "perspective" : "orthographic";
+    if (c.camera.projection)
+        camera["projection"] = *c.camera.projection == Projection::perspective ? "perspective" : "orthographic";
     if (c.camera.ortho_height) camera["ortho_height"] = *c.camera.ortho_height;
     if (c.camera.gltf_camera) camera["gltf_camera"] = *c.camera.gltf_camera;
     if (c.camera.frame_scene) camera["frame_scene"] = true;
@@ -340,8 +355,12 @@ nlohmann::json config_to_json(const Config& c) {
         if (m.shading) o["shading"] = to_string(*m.shading);
         materials[name] = o;
     }
-    json fog = {{"mode", to_string(c.fog.mode)}, {"color", vec_json(c.fog.color)}, {"density", c.fog.density},
-                {"start", c.fog.start}, {"end", c.fog.end}, {"background", c.fog.background}};
+    json fog = {{"mode", to_string(c.fog.mode)},
+                {"color", vec_json(c.fog.color)},
+                {"density", c.fog.density},
+                {"start", c.fog.start},
+                {"end", c.fog.end},
+                {"background", c.fog.background}};
     if (c.fog.mode == FogMode::height) {
         fog["falloff"] = c.fog.falloff;
         fog["base"] = c.fog.base;
@@ -362,26 +381,36 @@ nlohmann::json config_to_json(const Config& c) {
     if (o.hdr) output["hdr"] = o.hdr->string();
     if (o.display) output["display"] = o.display->string();
     if (!o.colour.ocio_config.empty()) output["ocio_config"] = o.colour.ocio_config.string();
-    return {{"gl_compat", c.gl_compat},
-            {"image", {{"width", c.width}, {"height", c.height}, {"background", vec_json(c.background)}, {"samples", c.samples}}},
-            {"camera", camera},
-            {"shading", {{"mode", to_string(c.shading)}, {"specular", to_string(c.specular)}, {"local_viewer", c.local_viewer},
-                         {"two_sided", c.two_sided}, {"flat", to_string(c.flat_source)}, {"precision", to_string(c.precision)},
-                         {"kernel", c.kernel == KernelChoice::generic ? "generic" : c.kernel == KernelChoice::scalar ? "scalar" : "auto"}}},
-            {"ambient", vec_json(c.global_ambient)},
-            {"lights", lights},
-            {"scene_lights", to_string(c.scene_lights)},
-            {"light_scale", c.light_scale},
-            {"materials", materials},
-            {"fog", fog},
-            {"transparency", {{"sort", to_string(c.transparency_sort)}, {"blend", to_string(c.blend)}}},
-            {"output", output},
-            {"threads", c.threads},
-            {"memory_limit_gib", c.memory_limit_gib}};
+    return {
+        {"gl_compat", c.gl_compat},
+        {"image",
+         {{"width", c.width}, {"height", c.height}, {"background", vec_json(c.background)}, {"samples", c.samples}}},
+        {"camera", camera},
+        {"shading",
+         {{"mode", to_string(c.shading)},
+          {"specular", to_string(c.specular)},
+          {"local_viewer", c.local_viewer},
+          {"two_sided", c.two_sided},
+          {"flat", to_string(c.flat_source)},
+          {"precision", to_string(c.precision)},
+          {"kernel", c.kernel == KernelChoice::generic  ? "generic"
+                     : c.kernel == KernelChoice::scalar ? "scalar"
+                                                        : "auto"}}},
+        {"ambient", vec_json(c.global_ambient)},
+        {"lights", lights},
+        {"scene_lights", to_string(c.scene_lights)},
+        {"light_scale", c.light_scale},
+        {"materials", materials},
+        {"fog", fog},
+        {"transparency", {{"sort", to_string(c.transparency_sort)}, {"blend", to_string(c.blend)}}},
+        {"output", output},
+        {"threads", c.threads},
+        {"memory_limit_gib", c.memory_limit_gib}};
 }
 
-
-Config parse_config(const std::string& text, const std::filesystem::path& name) { return decode(parse_tree(text, name), name); }
+Config parse_config(const std::string& text, const std::filesystem::path& name) {
+    return decode(parse_tree(text, name), name);
+}
 
 Config load_config(const std::filesystem::path& path) { return parse_config(read_file(path, "config file"), path); }
 
@@ -449,9 +478,9 @@ Config load_config(const std::optional<std::filesystem::path>& file, const std::
     return decode(root, file.value_or(std::filesystem::path()));
 }
 
-
 bool is_variant_key(const std::string& key) {
-    return std::find_if(std::begin(variant_keys), std::end(variant_keys), [&](const auto& k) { return key == k.first; }) != std::end(variant_keys);
+    return std::find_if(std::begin(variant_keys), std::end(variant_keys),
+                        [&](const auto& k) { return key == k.first; }) != std::end(variant_keys);
 }
 
 std::string variant_key_list() {

@@ -21,7 +21,6 @@
 
 namespace shade {
 
-
 /// What happens to the glTF file's own KHR_lights_punctual lights.
 enum class SceneLights {
     automatic,  ///< config lights replace them when the config has any, else they are used
@@ -34,7 +33,7 @@ struct CameraSettings {
     std::optional<glm::vec3> eye, target, up;
     std::optional<float> fov_y_deg, znear, zfar;
     std::optional<Projection> projection;
-    std::optional<float> ortho_height;  ///< half height of the view volume
+    std::optional<float> ortho_height;       ///< half height of the view volume
     std::optional<std::string> gltf_camera;  ///< use the glTF camera with this name
     bool frame_scene = false;                ///< ignore glTF cameras: frame the scene's bounds
 };
@@ -47,19 +46,19 @@ struct MaterialOverride {
 };
 
 /// The AOV layers an EXR can carry besides the beauty image.
-inline constexpr const char* aov_names[] = {"ambient", "diffuse", "specular", "emission", "fog", "fog_factor",
-                                            "alpha", "depth", "normal"};
+inline constexpr const char* aov_names[] = {"ambient",    "diffuse", "specular", "emission", "fog",
+                                            "fog_factor", "alpha",   "depth",    "normal"};
 
 struct OutputSettings {
     std::optional<std::filesystem::path> hdr;      ///< EXR
     std::optional<std::filesystem::path> display;  ///< PNG, JPEG, TIFF (by extension)
     DisplaySettings colour;                        ///< exposure, tone map, display transform
-    bool half = false;                  ///< EXR pixels as half floats (values over 65504 clamped)
-    std::string compression = "zip";    ///< EXR: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab
-    std::vector<std::string> aovs;      ///< extra EXR layers, from aov_names
-    int bits = 8;                       ///< display image: 8 or 16 bits per channel
-    std::optional<bool> dither;         ///< default: on for 8 bits, off for 16
-    int png_compression = 0;            ///< PNG: 0 "fast" (Sub filter, run-length zlib), else zlib level 1-9
+    bool half = false;                             ///< EXR pixels as half floats (values over 65504 clamped)
+    std::string compression = "zip";               ///< EXR: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab
+    std::vector<std::string> aovs;                 ///< extra EXR layers, from aov_names
+    int bits = 8;                                  ///< display image: 8 or 16 bits per channel
+    std::optional<bool> dither;                    ///< default: on for 8 bits, off for 16
+    int png_compression = 0;                       ///< PNG: 0 "fast" (Sub filter, run-length zlib), else zlib level 1-9
     bool dithered() const { return dither.value_or(bits == 8); }
 };
 
@@ -115,7 +114,7 @@ struct Config {
     BlendMode blend = BlendMode::over;
 
     OutputSettings output;
-    int threads = 0;  ///< 0: one per hardware thread
+    int threads = 0;                ///< 0: one per hardware thread
     double memory_limit_gib = 0.0;  ///< a render needing more is refused; 0: 3/4 of the physical memory
 };
 
@@ -145,10 +144,10 @@ Config load_config(const std::optional<std::filesystem::path>& file, const std::
 /// The short names a `shade compare` variant and a batch `set:` use, and the config
 /// key each stands for (each is also a render flag, whose spelling only the CLI knows).
 inline constexpr std::pair<const char*, const char*> variant_keys[] = {
-    {"shading", "shading.mode"},     {"specular", "shading.specular"},  {"samples", "image.samples"},
-    {"precision", "shading.precision"}, {"kernel", "shading.kernel"},   {"flat", "shading.flat"},
-    {"sort", "transparency.sort"},   {"blend", "transparency.blend"},   {"transform", "output.transform"},
-    {"exposure", "output.exposure"}, {"tonemap", "output.tonemap"},
+    {"shading", "shading.mode"},        {"specular", "shading.specular"}, {"samples", "image.samples"},
+    {"precision", "shading.precision"}, {"kernel", "shading.kernel"},     {"flat", "shading.flat"},
+    {"sort", "transparency.sort"},      {"blend", "transparency.blend"},  {"transform", "output.transform"},
+    {"exposure", "output.exposure"},    {"tonemap", "output.tonemap"},
 };
 /// Whether `key` is one of variant_keys, and those keys as "a, b, c" for messages.
 bool is_variant_key(const std::string& key);

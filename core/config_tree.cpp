@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 
@@ -17,9 +17,6 @@ namespace {
 constexpr const char* stage = "config";
 
 }  // namespace
-
-
-
 
 [[noreturn]] void fail_at(const ConfigNode& n, const std::string& what) {
     std::string message = n.where + ": ";
@@ -43,9 +40,12 @@ std::string printable(const std::string& text) {
 
 std::string describe(const ConfigNode& n) {
     switch (n.kind) {
-        case ConfigNode::Kind::null: return "nothing";
-        case ConfigNode::Kind::sequence: return "a list of " + std::to_string(n.items.size());
-        case ConfigNode::Kind::map: return "a mapping";
+        case ConfigNode::Kind::null:
+            return "nothing";
+        case ConfigNode::Kind::sequence:
+            return "a list of " + std::to_string(n.items.size());
+        case ConfigNode::Kind::map:
+            return "a mapping";
         case ConfigNode::Kind::scalar:
             return n.scalar_type == ScalarType::string ? "\"" + printable(n.text) + "\"" : printable(n.text);
     }
@@ -78,7 +78,9 @@ ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::st
     if (depth > max_depth) fail_at(n, "nested deeper than " + std::to_string(max_depth) + " levels");
     switch (y.Type()) {
         case YAML::NodeType::Null:
-        case YAML::NodeType::Undefined: n.kind = ConfigNode::Kind::null; break;
+        case YAML::NodeType::Undefined:
+            n.kind = ConfigNode::Kind::null;
+            break;
         case YAML::NodeType::Scalar:
             n.kind = ConfigNode::Kind::scalar;
             n.text = y.Scalar();
@@ -109,8 +111,8 @@ ConfigNode from_yaml(const YAML::Node& y, const std::string& file, const std::st
     return n;
 }
 
-ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std::string& pointer, const std::string& path,
-                     int depth = 0) {
+ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std::string& pointer,
+                     const std::string& path, int depth = 0) {
     ConfigNode n;
     n.path = path;
     n.where = file + ": at " + (pointer.empty() ? "/" : pointer);
@@ -127,7 +129,8 @@ ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std
     } else if (j.is_array()) {
         n.kind = ConfigNode::Kind::sequence;
         for (std::size_t i = 0; i < j.size(); ++i) {
-            n.items.push_back(from_json(j[i], file, pointer + "/" + std::to_string(i), path + "[" + std::to_string(i) + "]", depth + 1));
+            n.items.push_back(from_json(j[i], file, pointer + "/" + std::to_string(i),
+                                        path + "[" + std::to_string(i) + "]", depth + 1));
         }
     } else {
         n.kind = ConfigNode::Kind::scalar;
@@ -150,7 +153,8 @@ ConfigNode from_json(const nlohmann::json& j, const std::string& file, const std
 // ---- typed reads ----------------------------------------------------------------
 
 double read_number(const ConfigNode& n) {
-    if (n.kind == ConfigNode::Kind::scalar && (n.scalar_type == ScalarType::plain || n.scalar_type == ScalarType::number)) {
+    if (n.kind == ConfigNode::Kind::scalar &&
+        (n.scalar_type == ScalarType::plain || n.scalar_type == ScalarType::number)) {
         double v = 0.0;
         const char* first = n.text.data();
         const char* last = first + n.text.size();
@@ -169,13 +173,15 @@ double read_number_in(const ConfigNode& n, double lo, double hi, const std::stri
 int read_int_in(const ConfigNode& n, int lo, int hi) {
     const double v = read_number(n);
     if (v != std::floor(v) || v < lo || v > hi) {
-        fail_at(n, "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + n.text);
+        fail_at(n,
+                "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + n.text);
     }
     return int(v);
 }
 
 bool read_bool(const ConfigNode& n) {
-    if (n.kind == ConfigNode::Kind::scalar && n.scalar_type != ScalarType::string && n.scalar_type != ScalarType::number) {
+    if (n.kind == ConfigNode::Kind::scalar && n.scalar_type != ScalarType::string &&
+        n.scalar_type != ScalarType::number) {
         if (n.text == "true") return true;
         if (n.text == "false") return false;
     }
@@ -183,13 +189,12 @@ bool read_bool(const ConfigNode& n) {
 }
 
 std::string read_string(const ConfigNode& n) {
-    if (n.kind == ConfigNode::Kind::scalar && (n.scalar_type == ScalarType::plain || n.scalar_type == ScalarType::string)) {
+    if (n.kind == ConfigNode::Kind::scalar &&
+        (n.scalar_type == ScalarType::plain || n.scalar_type == ScalarType::string)) {
         return n.text;
     }
     fail_at(n, "expected a string, got " + describe(n));
 }
-
-
 
 glm::vec3 read_colour(const ConfigNode& n) { return read_vec<3>(n, 0.0, float_max, "≥ 0"); }
 glm::vec3 read_point(const ConfigNode& n) { return read_vec<3>(n, -float_max, float_max, "in float range"); }
@@ -200,8 +205,6 @@ glm::vec3 read_direction(const ConfigNode& n) {
     if (!(len > 0.0) || !(glm::length(unit) > 0.5f)) fail_at(n, "expected a non-zero direction vector");
     return unit;
 }
-
-
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
@@ -217,7 +220,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     }
     return row[b.size()];
 }
-
 
 ConfigNode parse_tree(const std::string& text, const std::filesystem::path& name) {
     const std::string file = name.string();
@@ -256,8 +258,8 @@ ConfigNode parse_tree(const std::string& text, const std::filesystem::path& name
         try {
             y = YAML::Load(text);
         } catch (const YAML::Exception& e) {
-            throw InputError(stage, file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                                        ": invalid YAML: " + e.msg);
+            throw InputError(stage, file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                        std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
         }
         root = from_yaml(y, file, "");
         root.where = file;

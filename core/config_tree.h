@@ -33,8 +33,8 @@ struct ConfigNode {
     std::vector<std::string> keys;
     std::vector<ConfigNode> values;
     std::vector<std::string> key_where;  ///< where each member's key stands
-    std::string where;  ///< "file:line:col" or "file: at /json/pointer"
-    std::string path;   ///< "lights[1].attenuation"
+    std::string where;                   ///< "file:line:col" or "file: at /json/pointer"
+    std::string path;                    ///< "lights[1].attenuation"
 };
 
 /// Throws InputError("config", "<where>: <path>: <what>").
@@ -61,7 +61,8 @@ std::string read_string(const ConfigNode& n);
 
 template <int N>
 glm::vec<N, float> read_vec(const ConfigNode& n, double lo, double hi, const std::string& range) {
-    if (n.kind != ConfigNode::Kind::sequence) fail_at(n, "expected a list of " + std::to_string(N) + " numbers, got " + describe(n));
+    if (n.kind != ConfigNode::Kind::sequence)
+        fail_at(n, "expected a list of " + std::to_string(N) + " numbers, got " + describe(n));
     if (n.items.size() != std::size_t(N)) {
         fail_at(n, "expected a list of " + std::to_string(N) + " numbers, got " + std::to_string(n.items.size()));
     }
@@ -104,8 +105,9 @@ public:
                 const std::size_t d = edit_distance(key, k);
                 if (d < best) best = d, nearest = k;
             }
-            fail_at(key_node(n, i), "unknown key '" + key + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
-                            "; expected one of " + list);
+            fail_at(key_node(n, i), "unknown key '" + key + "'" +
+                                        (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+                                        "; expected one of " + list);
         }
     }
     const ConfigNode* operator[](const char* key) const {

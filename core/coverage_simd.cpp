@@ -36,14 +36,16 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
             const TriangleRecord& ahead = run.triangles[run.list[n + prefetch_distance]];
             for (std::uint32_t i : ahead.vertices) {
                 hwy::Prefetch(&run.vertices[i]);
-                if (run.attributes) hwy::Prefetch(static_cast<const char*>(run.attributes) + std::size_t(i) * run.attribute_stride);
+                if (run.attributes)
+                    hwy::Prefetch(static_cast<const char*>(run.attributes) + std::size_t(i) * run.attribute_stride);
             }
         }
         const TriangleRecord& r = run.triangles[run.list[n]];
         const int x0 = std::max(r.min_x, tile.x0), x1 = std::min(r.max_x, tile.x1);
         const int y0 = std::max(r.min_y, tile.y0), y1 = std::min(r.max_y, tile.y1);
         if (x0 > x1 || y0 > y1) continue;
-        const ScreenVertex* v[3] = {&run.vertices[r.vertices[0]], &run.vertices[r.vertices[1]], &run.vertices[r.vertices[2]]};
+        const ScreenVertex* v[3] = {&run.vertices[r.vertices[0]], &run.vertices[r.vertices[1]],
+                                    &run.vertices[r.vertices[2]]};
         // The edge functions as cover_tile sets them up, at the pixel centre (x0, y0).
         std::int64_t row[3], step_y[3];
         VI step_vector[3], e_start[3];
@@ -74,7 +76,8 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
             VI e2 = hn::Add(hn::Set(di, row[2]), e_start[2]);
             const VD sy = hn::Set(dd, double(y) + 0.5);
             for (int x = x0; x <= x1; x += int(lanes)) {
-                const auto inside = hn::And(hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, std::int64_t(-1))), hn::FirstN(di, std::size_t(x1 - x + 1)));
+                const auto inside = hn::And(hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, std::int64_t(-1))),
+                                            hn::FirstN(di, std::size_t(x1 - x + 1)));
                 if (!hn::AllFalse(di, inside)) {
                     covered += hn::CountTrue(di, inside);
                     const VD sx = hn::Add(hn::Set(dd, double(x) + 0.5), lane_x);
@@ -85,8 +88,9 @@ std::uint64_t CoverOpaque(const OpaqueRun& run, const DepthTile& tile) {
                                              hn::Mul(hn::Set(dd, ey[i]), hn::Sub(sx, hn::Set(dd, fx[a]))));
                         w[i] = hn::Mul(e, inv);
                     }
-                    const VD z = hn::Add(hn::Add(hn::Mul(w[0], hn::Set(dd, v[0]->z)), hn::Mul(w[1], hn::Set(dd, v[1]->z))),
-                                         hn::Mul(w[2], hn::Set(dd, v[2]->z)));
+                    const VD z =
+                        hn::Add(hn::Add(hn::Mul(w[0], hn::Set(dd, v[0]->z)), hn::Mul(w[1], hn::Set(dd, v[1]->z))),
+                                hn::Mul(w[2], hn::Set(dd, v[2]->z)));
                     const std::size_t k = std::size_t((y - tile.y0) * tile_size + (x - tile.x0));
                     const auto nearer = hn::And(hn::RebindMask(dd, inside), hn::Lt(z, hn::LoadU(dd, tile.depth + k)));
                     if (!hn::AllFalse(dd, nearer)) {
@@ -114,7 +118,9 @@ namespace shade {
 
 HWY_EXPORT(CoverOpaque);
 
-std::uint64_t cover_opaque_simd(const OpaqueRun& run, const DepthTile& tile) { return HWY_DYNAMIC_DISPATCH(CoverOpaque)(run, tile); }
+std::uint64_t cover_opaque_simd(const OpaqueRun& run, const DepthTile& tile) {
+    return HWY_DYNAMIC_DISPATCH(CoverOpaque)(run, tile);
+}
 
 }  // namespace shade
 #endif  // HWY_ONCE

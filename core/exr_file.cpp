@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
@@ -14,7 +15,6 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
-#include <Imath/half.h>
 
 #include "core/error.h"
 
@@ -26,9 +26,9 @@ struct NamedCompression {
     Imf::Compression value;
 };
 constexpr NamedCompression compressions[] = {
-    {"none", Imf::NO_COMPRESSION}, {"rle", Imf::RLE_COMPRESSION},     {"zips", Imf::ZIPS_COMPRESSION},
-    {"zip", Imf::ZIP_COMPRESSION}, {"piz", Imf::PIZ_COMPRESSION},     {"pxr24", Imf::PXR24_COMPRESSION},
-    {"b44", Imf::B44_COMPRESSION}, {"b44a", Imf::B44A_COMPRESSION},   {"dwaa", Imf::DWAA_COMPRESSION},
+    {"none", Imf::NO_COMPRESSION},   {"rle", Imf::RLE_COMPRESSION},   {"zips", Imf::ZIPS_COMPRESSION},
+    {"zip", Imf::ZIP_COMPRESSION},   {"piz", Imf::PIZ_COMPRESSION},   {"pxr24", Imf::PXR24_COMPRESSION},
+    {"b44", Imf::B44_COMPRESSION},   {"b44a", Imf::B44A_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION},
     {"dwab", Imf::DWAB_COMPRESSION},
 };
 
@@ -76,7 +76,8 @@ bool is_exr_compression(const std::string& name) { return compression_named(name
 std::string encode_exr(const std::string& name, int width, int height, const std::vector<ExrChannel>& channels,
                        const std::map<std::string, std::string>& attributes, const ExrEncoding& encoding) {
     const auto compression = compression_named(encoding.compression);
-    if (!compression) throw RuntimeFailure("output", name + ": no EXR compression is called '" + encoding.compression + "'");
+    if (!compression)
+        throw RuntimeFailure("output", name + ": no EXR compression is called '" + encoding.compression + "'");
     try {
         Imf::Header header(width, height);
         header.compression() = *compression;
@@ -92,11 +93,13 @@ std::string encode_exr(const std::string& name, int width, int height, const std
             if (encoding.half) {
                 std::vector<Imath::half>& h = halves.emplace_back(pixels);
                 for (std::size_t i = 0; i < pixels; ++i) h[i] = Imath::half(c.base[i * c.stride]);
-                frame.insert(c.name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(h.data()), sizeof(Imath::half), sizeof(Imath::half) * std::size_t(width)));
+                frame.insert(c.name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(h.data()), sizeof(Imath::half),
+                                                sizeof(Imath::half) * std::size_t(width)));
                 continue;
             }
             char* base = reinterpret_cast<char*>(const_cast<float*>(c.base));
-            frame.insert(c.name, Imf::Slice(Imf::FLOAT, base, sizeof(float) * c.stride, sizeof(float) * c.stride * std::size_t(width)));
+            frame.insert(c.name, Imf::Slice(Imf::FLOAT, base, sizeof(float) * c.stride,
+                                            sizeof(float) * c.stride * std::size_t(width)));
         }
         MemoryStream stream(name);
         {
@@ -125,8 +128,10 @@ ExrPixels read_exr(const std::filesystem::path& path) {
             values.assign(pixels, 0.0f);
             // The slice's origin is the data window's: OpenEXR addresses base + x·xs + y·ys.
             char* origin = reinterpret_cast<char*>(values.data()) -
-                           (std::ptrdiff_t(window.min.x) + std::ptrdiff_t(window.min.y) * out.width) * std::ptrdiff_t(sizeof(float));
-            frame.insert(c.name(), Imf::Slice(Imf::FLOAT, origin, sizeof(float), sizeof(float) * std::size_t(out.width)));
+                           (std::ptrdiff_t(window.min.x) + std::ptrdiff_t(window.min.y) * out.width) *
+                               std::ptrdiff_t(sizeof(float));
+            frame.insert(c.name(),
+                         Imf::Slice(Imf::FLOAT, origin, sizeof(float), sizeof(float) * std::size_t(out.width)));
         }
         file.setFrameBuffer(frame);
         file.readPixels(window.min.y, window.max.y);

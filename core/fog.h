@@ -21,8 +21,8 @@ struct FogSettings {
     float density = 1.0f;            ///< exp, exp2; height: ρ0, the density at `base`
     float start = 0.0f, end = 1.0f;  ///< linear
     FogCoordinate coordinate = FogCoordinate::eye_z;
-    float falloff = 0.0f;  ///< height: k in ρ(y) = ρ0·e^(−k(y − base))
-    float base = 0.0f;     ///< height: y0
+    float falloff = 0.0f;     ///< height: k in ρ(y) = ρ0·e^(−k(y − base))
+    float base = 0.0f;        ///< height: y0
     bool background = false;  ///< fog the background too (as seen at infinite distance)
 };
 
@@ -30,18 +30,21 @@ struct FogSettings {
 /// Linear with start == end follows Mesa: the scale 1/(end − start) becomes 1.
 inline double fog_factor(const FogSettings& fog, double c) {
     switch (fog.mode) {
-        case FogMode::none: return 1.0;
+        case FogMode::none:
+            return 1.0;
         case FogMode::linear: {
             const double span = double(fog.end) - double(fog.start);
             const double scale = span != 0.0 ? 1.0 / span : 1.0;
             return std::clamp((double(fog.end) - c) * scale, 0.0, 1.0);
         }
-        case FogMode::exp: return std::clamp(std::exp(-double(fog.density) * c), 0.0, 1.0);
+        case FogMode::exp:
+            return std::clamp(std::exp(-double(fog.density) * c), 0.0, 1.0);
         case FogMode::exp2: {
             const double x = double(fog.density) * c;
             return std::clamp(std::exp(-x * x), 0.0, 1.0);
         }
-        case FogMode::height: return 1.0;  // see height_fog_factor
+        case FogMode::height:
+            return 1.0;  // see height_fog_factor
     }
     return 1.0;
 }
@@ -66,7 +69,8 @@ inline double height_fog_optical_depth(const FogSettings& fog, const glm::dvec3&
 
 /// τ along a ray from the eye to infinity in unit direction `dir`: finite only when
 /// the density falls along the ray (k·dir.y > 0); otherwise infinite.
-inline double height_fog_optical_depth_to_infinity(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& dir) {
+inline double height_fog_optical_depth_to_infinity(const FogSettings& fog, const glm::dvec3& eye,
+                                                   const glm::dvec3& dir) {
     const double k = fog.falloff;
     if (fog.density == 0.0f) return 0.0;
     if (!(k * dir.y > 0.0)) return std::numeric_limits<double>::infinity();
@@ -75,12 +79,14 @@ inline double height_fog_optical_depth_to_infinity(const FogSettings& fog, const
 
 /// The fog distance c of a point: |z_e| (Mesa's default, GL_EYE_PLANE_ABSOLUTE_NV) or
 /// the radial distance (forward: the unit viewing direction).
-inline double fog_coordinate(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& forward, const glm::dvec3& point) {
+inline double fog_coordinate(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& forward,
+                             const glm::dvec3& point) {
     return fog.coordinate == FogCoordinate::eye_z ? std::abs(glm::dot(point - eye, forward)) : glm::length(point - eye);
 }
 
 /// f at a surface point seen from the eye.
-inline double surface_fog_factor(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& forward, const glm::dvec3& point) {
+inline double surface_fog_factor(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& forward,
+                                 const glm::dvec3& point) {
     if (fog.mode == FogMode::none) return 1.0;
     if (fog.mode == FogMode::height) return std::exp(-height_fog_optical_depth(fog, eye, point));
     return fog_factor(fog, fog_coordinate(fog, eye, forward, point));
@@ -89,11 +95,15 @@ inline double surface_fog_factor(const FogSettings& fog, const glm::dvec3& eye, 
 /// f for the background seen along `dir`: the fog at infinite distance.
 inline double background_fog_factor(const FogSettings& fog, const glm::dvec3& eye, const glm::dvec3& dir) {
     switch (fog.mode) {
-        case FogMode::none: return 1.0;
-        case FogMode::height: return std::exp(-height_fog_optical_depth_to_infinity(fog, eye, dir));
+        case FogMode::none:
+            return 1.0;
+        case FogMode::height:
+            return std::exp(-height_fog_optical_depth_to_infinity(fog, eye, dir));
         case FogMode::exp:
-        case FogMode::exp2: return fog.density > 0.0f ? 0.0 : 1.0;
-        case FogMode::linear: return fog_factor(fog, std::numeric_limits<double>::max());
+        case FogMode::exp2:
+            return fog.density > 0.0f ? 0.0 : 1.0;
+        case FogMode::linear:
+            return fog_factor(fog, std::numeric_limits<double>::max());
     }
     return 1.0;
 }

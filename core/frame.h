@@ -58,15 +58,15 @@ struct Draw {
     const Primitive* primitive = nullptr;
     Material material;
     ShadingMode mode = ShadingMode::phong;  ///< the frame's, or the material's override
-    const Texture* texture = nullptr;  ///< the classic path's base-colour texture
+    const Texture* texture = nullptr;       ///< the classic path's base-colour texture
     /// Evaluated per point through Material::at (maps, transforms, metals): frame.maps
     /// holds its vertices' uv sets and tangents. Vertex-lit modes light its vertices
     /// with a unit material and apply the material per pixel.
     bool mapped = false;
     std::array<const Texture*, map_slot_count> maps{};  ///< per MapSlot; null: empty (white)
-    bool normal_mapped = false;  ///< the normal map perturbs the per-pixel normal
-    bool two_sided = false;  ///< back faces lit with the negated normal
-    bool mirrored = false;   ///< negative determinant: the winding flips
+    bool normal_mapped = false;                         ///< the normal map perturbs the per-pixel normal
+    bool two_sided = false;                             ///< back faces lit with the negated normal
+    bool mirrored = false;                              ///< negative determinant: the winding flips
     glm::mat4 world_from_object{1.0f};
     glm::mat3 normal_matrix{1.0f};
     std::uint32_t first_vertex = 0;
@@ -82,8 +82,8 @@ struct Frame {
     glm::dmat4 world_from_clip{1.0};  ///< for the background's view rays
     std::vector<Draw> draws;
     UninitializedVector<Varyings> varyings;  ///< written whole by the vertex stage
-    std::vector<VertexLight> lights;  ///< one per varyings entry when a draw is lit per vertex, else empty
-    std::vector<MapVaryings> maps;    ///< one per varyings entry when a draw is mapped, else empty
+    std::vector<VertexLight> lights;         ///< one per varyings entry when a draw is lit per vertex, else empty
+    std::vector<MapVaryings> maps;           ///< one per varyings entry when a draw is mapped, else empty
     /// Per varyings entry: the vertex projected once (valid where it was inside every
     /// clip plane), which the triangles index.
     UninitializedVector<ScreenVertex> screen;

@@ -10,8 +10,8 @@
 namespace shade {
 namespace {
 
-constexpr std::int64_t int_max = 2147483647;    // tinygltf's ids and sparse counts are int
-constexpr std::int64_t size_max = 1LL << 53;    // offsets, lengths and counts: size_t, read via double
+constexpr std::int64_t int_max = 2147483647;  // tinygltf's ids and sparse counts are int
+constexpr std::int64_t size_max = 1LL << 53;  // offsets, lengths and counts: size_t, read via double
 
 struct IntegerField {
     const char* path;  ///< '.'-separated; "name[]" is every element of an array, "*" every member of an object
@@ -77,13 +77,17 @@ std::vector<std::string_view> split(std::string_view path) {
     }
 }
 
-[[noreturn]] void refuse(const std::string& file, const std::string& where, const IntegerField& field, const nlohmann::json& value) {
-    const std::string got = value.is_string() ? "a string" : value.is_number() || value.is_boolean() ? value.dump() : value.type_name();
+[[noreturn]] void refuse(const std::string& file, const std::string& where, const IntegerField& field,
+                         const nlohmann::json& value) {
+    const std::string got = value.is_string()                         ? "a string"
+                            : value.is_number() || value.is_boolean() ? value.dump()
+                                                                      : value.type_name();
     throw InputError("scene", file + ": " + where + ": expected an integer from " + std::to_string(field.min) + " to " +
                                   std::to_string(field.max) + ", got " + got);
 }
 
-void check_value(const nlohmann::json& value, const std::string& where, const IntegerField& field, const std::string& file) {
+void check_value(const nlohmann::json& value, const std::string& where, const IntegerField& field,
+                 const std::string& file) {
     if (value.is_number_unsigned()) {
         if (value.get<std::uint64_t>() > std::uint64_t(field.max)) refuse(file, where, field, value);
         if (std::int64_t(value.get<std::uint64_t>()) < field.min) refuse(file, where, field, value);
@@ -103,8 +107,8 @@ void check_value(const nlohmann::json& value, const std::string& where, const In
 }
 
 /// Visits what `parts[i..]` names below `node` (named `where`).
-void visit(const nlohmann::json& node, const std::vector<std::string_view>& parts, std::size_t i, const std::string& where,
-           const IntegerField& field, const std::string& file) {
+void visit(const nlohmann::json& node, const std::vector<std::string_view>& parts, std::size_t i,
+           const std::string& where, const IntegerField& field, const std::string& file) {
     if (i == parts.size()) {
         check_value(node, where, field, file);
         return;
@@ -134,7 +138,8 @@ void visit(const nlohmann::json& node, const std::vector<std::string_view>& part
         return;
     }
     if (!it->is_array()) return;
-    for (std::size_t k = 0; k < it->size(); ++k) visit((*it)[k], parts, i + 1, here + "[" + std::to_string(k) + "]", field, file);
+    for (std::size_t k = 0; k < it->size(); ++k)
+        visit((*it)[k], parts, i + 1, here + "[" + std::to_string(k) + "]", field, file);
 }
 
 }  // namespace

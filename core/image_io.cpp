@@ -27,13 +27,15 @@ bool is_exr(const std::filesystem::path& path) { return lowercase(path.extension
 }  // namespace
 
 PendingFile write_exr(const std::filesystem::path& path, const Image& image, const std::vector<ExrLayer>& layers,
-                      const std::map<std::string, std::string>& metadata, const ExrOptions& options, ExrReport* report) {
+                      const std::map<std::string, std::string>& metadata, const ExrOptions& options,
+                      ExrReport* report) {
     const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
     std::vector<ExrChannel> channels;
     const float* rgba = &image.pixels[0][0];
     for (int c = 0; c < 4; ++c) channels.push_back({std::string(1, "RGBA"[c]), rgba + c, 4});
     for (const ExrLayer& l : layers) {
-        for (std::size_t c = 0; c < l.channels.size(); ++c) channels.push_back({l.name + "." + l.channels[c], l.values.data() + c, l.channels.size()});
+        for (std::size_t c = 0; c < l.channels.size(); ++c)
+            channels.push_back({l.name + "." + l.channels[c], l.values.data() + c, l.channels.size()});
     }
     // Half holds at most 65504: finite values beyond it are clamped rather than let
     // the conversion turn them into inf, and counted. Only then is a copy made.
@@ -73,8 +75,9 @@ bool is_jpeg(const std::filesystem::path& path) {
 void check_display_size(const std::filesystem::path& path, int width, int height) {
     constexpr int jpeg_max_side = 65500;
     if (is_jpeg(path) && (width > jpeg_max_side || height > jpeg_max_side)) {
-        throw InputError("arguments", path.string() + ": JPEG holds at most " + std::to_string(jpeg_max_side) + " pixels on a side, not " +
-                                          std::to_string(width) + "×" + std::to_string(height) + "; use .png or .tif");
+        throw InputError("arguments", path.string() + ": JPEG holds at most " + std::to_string(jpeg_max_side) +
+                                          " pixels on a side, not " + std::to_string(width) + "×" +
+                                          std::to_string(height) + "; use .png or .tif");
     }
 }
 
@@ -85,7 +88,8 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
     const int bits = jpeg ? 8 : options.bits;
     const int channels = jpeg ? 3 : 4;  // JPEG has no alpha
     const std::size_t width = std::size_t(image.width);
-    UninitializedVector<std::uint16_t> q(width * std::size_t(image.height) * std::size_t(channels));  // written whole below
+    UninitializedVector<std::uint16_t> q(width * std::size_t(image.height) *
+                                         std::size_t(channels));  // written whole below
     // Bands of rows on every thread, each through the whole chain (straight colour,
     // display transform, quantisation) while it is in cache: each value depends on
     // its pixel alone, so the codes are those of one pass over the image.
@@ -109,19 +113,24 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
             for (int c = 0; c < 3; ++c) out[c] = rgb[3 * i + std::size_t(c)];
             if (channels == 4) out[3] = alpha[i];
         }
-        quantise_range(codes.data(), first * std::size_t(channels), codes.size(), image.width, channels, bits, options.dither, 3,
-                       q.data() + first * std::size_t(channels));
+        quantise_range(codes.data(), first * std::size_t(channels), codes.size(), image.width, channels, bits,
+                       options.dither, 3, q.data() + first * std::size_t(channels));
     });
     const bool gamma = pipeline.settings().transform.kind == TransformKind::gamma;
     const float display_gamma = gamma ? float(pipeline.settings().transform.model.gamma) : 0.0f;
     if (is_png(path)) {
         // sRGB's chunks where OpenImageIO wrote them: a colour space named sRGB, any case.
-        const PngTags tags{pipeline.output_colorspace(), lowercase(pipeline.output_colorspace()) == "srgb", display_gamma, metadata};
-        return PendingFile(path, encode_png(path.string(), image.width, image.height, channels, bits, q.data(), tags, options.png_compression));
+        const PngTags tags{pipeline.output_colorspace(), lowercase(pipeline.output_colorspace()) == "srgb",
+                           display_gamma, metadata};
+        return PendingFile(path, encode_png(path.string(), image.width, image.height, channels, bits, q.data(), tags,
+                                            options.png_compression));
     }
-    oiio::EncodeRequest request{path.string(), image.width, image.height, channels, bits, q.data(), pipeline.output_colorspace(), display_gamma, metadata};
+    oiio::EncodeRequest request{
+        path.string(), image.width, image.height, channels, bits, q.data(), pipeline.output_colorspace(),
+        display_gamma, metadata};
     std::string bytes;
-    if (const std::string error = oiio::api().encode(request, bytes); !error.empty()) throw RuntimeFailure(stage, path.string() + ": " + error);
+    if (const std::string error = oiio::api().encode(request, bytes); !error.empty())
+        throw RuntimeFailure(stage, path.string() + ": " + error);
     return PendingFile(path, bytes);
 }
 
@@ -129,13 +138,17 @@ Image read_image(const std::filesystem::path& path) {
     if (is_exr(path) || has_exr_signature(path)) {
         const ExrPixels exr = read_exr(path);
         Image image(exr.width, exr.height, glm::vec4(0, 0, 0, 1));
-        auto channel = [&](const char* name) { auto it = exr.channels.find(name); return it == exr.channels.end() ? nullptr : &it->second; };
+        auto channel = [&](const char* name) {
+            auto it = exr.channels.find(name);
+            return it == exr.channels.end() ? nullptr : &it->second;
+        };
         const std::vector<float>* grey = channel("Y");
         const std::vector<float>* rgba[4] = {channel("R"), channel("G"), channel("B"), channel("A")};
         for (int c = 0; c < 3; ++c) {
             if (!rgba[c]) rgba[c] = grey;
         }
-        if (!rgba[0] && !rgba[1] && !rgba[2]) throw InputError("input", path.string() + ": the EXR has no R, G, B or Y channel");
+        if (!rgba[0] && !rgba[1] && !rgba[2])
+            throw InputError("input", path.string() + ": the EXR has no R, G, B or Y channel");
         for (std::size_t i = 0; i < image.pixels.size(); ++i) {
             for (int c = 0; c < 4; ++c) {
                 if (rgba[c]) image.pixels[i][c] = (*rgba[c])[i];
@@ -144,7 +157,8 @@ Image read_image(const std::filesystem::path& path) {
         return image;
     }
     oiio::Pixels pixels;
-    if (const std::string error = oiio::api().read_float(path.string(), pixels); !error.empty()) throw InputError("input", path.string() + ": " + error);
+    if (const std::string error = oiio::api().read_float(path.string(), pixels); !error.empty())
+        throw InputError("input", path.string() + ": " + error);
     Image image(pixels.width, pixels.height, glm::vec4(0, 0, 0, 1));
     const int n = pixels.channels;
     for (std::size_t i = 0; i < image.pixels.size(); ++i) {
@@ -163,8 +177,10 @@ DisplayFile read_display(const std::filesystem::path& path) {
         return f;
     }
     oiio::Pixels pixels;
-    if (const std::string error = oiio::api().read_codes(path.string(), pixels); !error.empty()) throw InputError("input", path.string() + ": " + error);
-    f = {pixels.width, pixels.height, pixels.channels, pixels.bits == 16 ? 16 : 8, std::move(pixels.codes), pixels.colorspace};
+    if (const std::string error = oiio::api().read_codes(path.string(), pixels); !error.empty())
+        throw InputError("input", path.string() + ": " + error);
+    f = {pixels.width,     pixels.height, pixels.channels, pixels.bits == 16 ? 16 : 8, std::move(pixels.codes),
+         pixels.colorspace};
     return f;
 }
 
@@ -190,6 +206,8 @@ bool image_reads_whole(const std::filesystem::path& path) {
     return oiio::api().reads_whole(path.string());
 }
 
-bool can_write_image(const std::filesystem::path& path) { return is_png(path) || is_exr(path) || oiio::api().can_write(path.string()); }
+bool can_write_image(const std::filesystem::path& path) {
+    return is_png(path) || is_exr(path) || oiio::api().can_write(path.string());
+}
 
 }  // namespace shade

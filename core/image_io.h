@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/colour.h"
@@ -21,9 +21,9 @@ namespace shade {
 
 /// Extra channels of an EXR: `channels` values per pixel named `<layer>.<name>`.
 struct ExrLayer {
-    std::string name;                    ///< e.g. "diffuse"
-    std::vector<std::string> channels;   ///< e.g. {"R", "G", "B"}
-    std::vector<float> values;           ///< interleaved, channels.size() per pixel
+    std::string name;                   ///< e.g. "diffuse"
+    std::vector<std::string> channels;  ///< e.g. {"R", "G", "B"}
+    std::vector<float> values;          ///< interleaved, channels.size() per pixel
 };
 
 struct ExrOptions {
@@ -47,10 +47,10 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
                       ExrReport* report = nullptr);
 
 struct DisplayOptions {
-    int bits = 8;        ///< 8 or 16 (JPEG: 8 only)
-    bool dither = true;  ///< triangular dither before quantisation
+    int bits = 8;                                   ///< 8 or 16 (JPEG: 8 only)
+    bool dither = true;                             ///< triangular dither before quantisation
     int png_compression = default_png_compression;  ///< png_fast or a zlib level 1-9 (PNG only)
-    int threads = 1;  ///< for the display transform and quantisation
+    int threads = 1;                                ///< for the display transform and quantisation
 };
 
 /// Display image (format from the extension: .png, .jpg, .tif, ...) through the

@@ -1,13 +1,13 @@
 #include "core/job.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 #include <fstream>
-#include <sstream>
 #include <functional>
+#include <sstream>
 #include <thread>
 #include <type_traits>
 
@@ -23,7 +23,9 @@ namespace shade {
 
 Config resolve_config(const RenderJob& job) { return load_config(job.config, job.settings); }
 
-OutputSettings output_settings(const std::vector<Setting>& settings) { return load_config(std::nullopt, settings).output; }
+OutputSettings output_settings(const std::vector<Setting>& settings) {
+    return load_config(std::nullopt, settings).output;
+}
 
 void default_outputs(const std::filesystem::path& scene, OutputSettings& output) {
     if (output.hdr || output.display) return;
@@ -43,7 +45,8 @@ void check_outputs(const OutputSettings& output) {
         throw InputError("arguments", output.hdr->string() + ": the HDR output must be an .exr file");
     }
     if (output.display && (output.display->extension() == ".exr" || !can_write_image(*output.display))) {
-        throw InputError("arguments", output.display->string() + ": expected a display image name (.png, .jpg, .tif, ...)");
+        throw InputError("arguments",
+                         output.display->string() + ": expected a display image name (.png, .jpg, .tif, ...)");
     }
     if (output.hdr && output.display && *output.hdr == *output.display) {
         throw InputError("arguments", output.hdr->string() + ": the HDR and display outputs are the same file");
@@ -69,12 +72,18 @@ std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResul
         return l;
     };
     for (const std::string& name : output.aovs) {
-        if (name == "ambient") layers.push_back(rgb(name, a.ambient));
-        else if (name == "diffuse") layers.push_back(rgb(name, a.diffuse));
-        else if (name == "specular") layers.push_back(rgb(name, a.specular));
-        else if (name == "emission") layers.push_back(rgb(name, a.emission));
-        else if (name == "fog") layers.push_back(rgb(name, a.fog));
-        else if (name == "fog_factor") layers.push_back({name, {"Y"}, a.fog_factor});
+        if (name == "ambient")
+            layers.push_back(rgb(name, a.ambient));
+        else if (name == "diffuse")
+            layers.push_back(rgb(name, a.diffuse));
+        else if (name == "specular")
+            layers.push_back(rgb(name, a.specular));
+        else if (name == "emission")
+            layers.push_back(rgb(name, a.emission));
+        else if (name == "fog")
+            layers.push_back(rgb(name, a.fog));
+        else if (name == "fog_factor")
+            layers.push_back({name, {"Y"}, a.fog_factor});
         else if (name == "normal") {
             ExrLayer l = rgb(name, a.normal);
             l.channels = {"X", "Y", "Z"};
@@ -88,7 +97,8 @@ std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResul
     return layers;
 }
 
-void convert_image(const std::filesystem::path& input, const std::filesystem::path& output, const OutputSettings& settings) {
+void convert_image(const std::filesystem::path& input, const std::filesystem::path& output,
+                   const OutputSettings& settings) {
     OutputSettings check = settings;
     check.display = output;
     check.hdr.reset();
@@ -102,14 +112,19 @@ std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int 
     if (width < 2 || width > 65536 || height < 4 || height > 65536) {
         throw InputError("arguments", "chart: expected a size from 2×4 to 65536×65536");
     }
-    if (steps < 2 || steps > 4096) throw InputError("arguments", "chart: steps: expected 2 to 4096, got " + std::to_string(steps));
+    if (steps < 2 || steps > 4096)
+        throw InputError("arguments", "chart: steps: expected 2 to 4096, got " + std::to_string(steps));
     check_outputs(settings);
     if (settings.display) check_display_size(*settings.display, width, height);
     const DisplayPipeline pipeline(settings.colour);
     const Image chart = make_gamma_chart(width, height, steps);
     std::vector<PendingFile> pending;
-    if (settings.hdr) pending.push_back(write_exr(*settings.hdr, chart, {}, {{"shade:version", SHADE_VERSION}}, {settings.half, settings.compression}));
-    if (settings.display) pending.push_back(write_display(*settings.display, chart, pipeline, {settings.bits, settings.dithered(), settings.png_compression}));
+    if (settings.hdr)
+        pending.push_back(write_exr(*settings.hdr, chart, {}, {{"shade:version", SHADE_VERSION}},
+                                    {settings.half, settings.compression}));
+    if (settings.display)
+        pending.push_back(write_display(*settings.display, chart, pipeline,
+                                        {settings.bits, settings.dithered(), settings.png_compression}));
     commit_all(pending);
     std::vector<std::filesystem::path> written;
     for (const PendingFile& f : pending) written.push_back(f.target());
@@ -250,19 +265,25 @@ std::string memory_refusal(const Scene& scene, const RenderPlan& plan, double ne
     constexpr double gib = double(1ull << 30);
     const double textures_gib = double(texture_memory(scene, plan)) / gib;
     char message[512];
-    std::snprintf(message, sizeof message, "%d×%d at %d samples per pixel would need about %.2f GiB; the limit is %.2f GiB "
-                  "(memory_limit_gib)", plan.width, plan.height, plan.samples, need_gib, limit_gib);
+    std::snprintf(message, sizeof message,
+                  "%d×%d at %d samples per pixel would need about %.2f GiB; the limit is %.2f GiB "
+                  "(memory_limit_gib)",
+                  plan.width, plan.height, plan.samples, need_gib, limit_gib);
     std::string text = message;
     if (textures_gib >= 0.01) {
         const Scene::PendingTexture* largest = nullptr;
         for (const Scene::PendingTexture& p : scene.pending_textures) {
-            if (plan.textures_read[std::size_t(p.texture)] && (!largest || decoded_texture_bytes(p) > decoded_texture_bytes(*largest))) largest = &p;
+            if (plan.textures_read[std::size_t(p.texture)] &&
+                (!largest || decoded_texture_bytes(p) > decoded_texture_bytes(*largest)))
+                largest = &p;
         }
-        std::snprintf(message, sizeof message, "; textures take %.2f GiB of it (decoded to float RGBA with mip levels)", textures_gib);
+        std::snprintf(message, sizeof message, "; textures take %.2f GiB of it (decoded to float RGBA with mip levels)",
+                      textures_gib);
         text += message;
         if (largest) {
             const std::string image = largest->what.substr(largest->what.rfind(": ") + 2);
-            text += ", the largest " + image + " " + std::to_string(largest->width) + "×" + std::to_string(largest->height);
+            text +=
+                ", the largest " + image + " " + std::to_string(largest->width) + "×" + std::to_string(largest->height);
         }
     }
     return text;
@@ -305,8 +326,9 @@ JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, 
     result.render = render(scene, plan);
     times["render"] = ms_since(mark);
     if (const NonFiniteCount& bad = result.render.stats.non_finite; bad.total() > 0) {
-        result.warnings.push_back(std::to_string(bad.total()) + " image values were not finite (" + std::to_string(bad.nan) + " NaN, " +
-                                  std::to_string(bad.inf) + " ±Inf; an input beyond float's range): NaN written as 0, ±Inf as "
+        result.warnings.push_back(std::to_string(bad.total()) + " image values were not finite (" +
+                                  std::to_string(bad.nan) + " NaN, " + std::to_string(bad.inf) +
+                                  " ±Inf; an input beyond float's range): NaN written as 0, ±Inf as "
                                   "±3.4e38 (±65504 in a half EXR)");
     }
 
@@ -329,8 +351,8 @@ JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, 
     ExrReport report;
     if (config.output.hdr) {
         tasks.emplace_back().write = [&] {
-            return write_exr(*config.output.hdr, result.render.beauty, aov_layers(config.output, result.render), metadata,
-                             {config.output.half, config.output.compression, threads}, &report);
+            return write_exr(*config.output.hdr, result.render.beauty, aov_layers(config.output, result.render),
+                             metadata, {config.output.half, config.output.compression, threads}, &report);
         };
     }
     if (config.output.display) {
@@ -363,7 +385,7 @@ JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, 
     for (const auto& p : result.written) outputs.push_back(p.string());
     result.stats["outputs"] = outputs;
     result.stats["images"] = {{"decoded", scene.images.decoded}, {"skipped", scene.images.skipped}};
-    times["files"] = file_times;  // within outputs, concurrently
+    times["files"] = file_times;     // within outputs, concurrently
     times["job"] = ms_since(start);  // the stages above (config to commit) are its items
     for (const auto& [key, value] : times.items()) result.stats["time_ms"][key] = value;
     return result;

@@ -56,7 +56,8 @@ std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResul
 
 /// `shade convert`: an existing image (EXR) through a display pipeline to a display
 /// file, so colour experiments need no re-render. Throws InputError / RuntimeFailure.
-void convert_image(const std::filesystem::path& input, const std::filesystem::path& output, const OutputSettings& settings);
+void convert_image(const std::filesystem::path& input, const std::filesystem::path& output,
+                   const OutputSettings& settings);
 
 /// `shade chart`: the gamma test chart as a linear EXR and/or a display image.
 std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings);

@@ -7,14 +7,22 @@ namespace shade {
 
 const char* to_string(MapSlot slot) {
     switch (slot) {
-        case MapSlot::base_color: return "base_color";
-        case MapSlot::metallic_roughness: return "metallic_roughness";
-        case MapSlot::normal: return "normal";
-        case MapSlot::occlusion: return "occlusion";
-        case MapSlot::emissive: return "emissive";
-        case MapSlot::specular_glossiness: return "specular_glossiness";
-        case MapSlot::specular: return "specular";
-        case MapSlot::specular_color: return "specular_color";
+        case MapSlot::base_color:
+            return "base_color";
+        case MapSlot::metallic_roughness:
+            return "metallic_roughness";
+        case MapSlot::normal:
+            return "normal";
+        case MapSlot::occlusion:
+            return "occlusion";
+        case MapSlot::emissive:
+            return "emissive";
+        case MapSlot::specular_glossiness:
+            return "specular_glossiness";
+        case MapSlot::specular:
+            return "specular";
+        case MapSlot::specular_color:
+            return "specular_color";
     }
     return "?";
 }
@@ -73,7 +81,8 @@ ClassicMaterial classic_from_gltf(const GltfMaterialInputs& in, const MapTexels&
             const glm::vec4 mr = t[MapSlot::metallic_roughness];
             const float metallic = std::clamp(in.metallic * mr.b, 0.0f, 1.0f);
             const float roughness = std::clamp(in.roughness * mr.g, 0.0f, 1.0f);
-            const glm::vec3 f0 = glm::min(glm::vec3(0.04f) * in.specular_color * glm::vec3(t[MapSlot::specular_color]), glm::vec3(1.0f)) *
+            const glm::vec3 f0 = glm::min(glm::vec3(0.04f) * in.specular_color * glm::vec3(t[MapSlot::specular_color]),
+                                          glm::vec3(1.0f)) *
                                  (in.specular_weight * t[MapSlot::specular].a);
             const float alpha = roughness * roughness;
             m.specular = glm::mix(f0, rgb, metallic) * (1.0f - alpha);
@@ -122,15 +131,19 @@ bool Material::needs_maps() const {
     // The base texture alone: GL's colour material (texel ⊗ ambient and diffuse) is
     // the mapping exactly when the texel enters nothing else.
     switch (gltf->workflow) {
-        case Workflow::unlit: return !fixed.emission;
-        case Workflow::specular_glossiness: return true;  // the texel enters diffuse's α·s share and ambient's specular too
+        case Workflow::unlit:
+            return !fixed.emission;
+        case Workflow::specular_glossiness:
+            return true;  // the texel enters diffuse's α·s share and ambient's specular too
         case Workflow::metallic_roughness:
-        default: return gltf->metallic > 0.0f && !fixed.specular;
+        default:
+            return gltf->metallic > 0.0f && !fixed.specular;
     }
 }
 
 ClassicMaterial Material::at(const MapTexels& texels) const {
-    ClassicMaterial m = gltf ? classic_from_gltf(*gltf, texels) : ClassicMaterial{ambient, diffuse, specular, emission, shininess, alpha};
+    ClassicMaterial m = gltf ? classic_from_gltf(*gltf, texels)
+                             : ClassicMaterial{ambient, diffuse, specular, emission, shininess, alpha};
     // Parameters the config fixed: ambient and diffuse still carry the base texel,
     // as GL's colour material does on the classic path.
     const glm::vec4 base = texels[MapSlot::base_color];

@@ -20,14 +20,14 @@ enum class AlphaMode { opaque, mask, blend };
 /// The glTF texture slots a material can fill. Colour slots hold sRGB-encoded
 /// texels, the rest linear data (glTF 2.0, 3.9.6 and the extensions).
 enum class MapSlot {
-    base_color,          ///< RGBA sRGB (spec-gloss: diffuseTexture)
-    metallic_roughness,  ///< linear: G roughness, B metallic
-    normal,              ///< linear: tangent-space normal, (2·t − 1)·(scale, scale, 1)
-    occlusion,           ///< linear: R, blended by strength
-    emissive,            ///< RGB sRGB
-    specular_glossiness, ///< RGB sRGB specular colour, A linear glossiness
-    specular,            ///< KHR_materials_specular specularTexture: A linear
-    specular_color,      ///< KHR_materials_specular specularColorTexture: RGB sRGB
+    base_color,           ///< RGBA sRGB (spec-gloss: diffuseTexture)
+    metallic_roughness,   ///< linear: G roughness, B metallic
+    normal,               ///< linear: tangent-space normal, (2·t − 1)·(scale, scale, 1)
+    occlusion,            ///< linear: R, blended by strength
+    emissive,             ///< RGB sRGB
+    specular_glossiness,  ///< RGB sRGB specular colour, A linear glossiness
+    specular,             ///< KHR_materials_specular specularTexture: A linear
+    specular_color,       ///< KHR_materials_specular specularColorTexture: RGB sRGB
 };
 inline constexpr int map_slot_count = 8;
 const char* to_string(MapSlot slot);
@@ -57,7 +57,7 @@ struct GltfMaterialInputs {
     Workflow workflow = Workflow::metallic_roughness;
     glm::vec4 base_color{1.0f};  ///< baseColorFactor (spec-gloss: diffuseFactor)
     float metallic = 1.0f;
-    float roughness = 1.0f;       ///< spec-gloss: 1 − glossinessFactor
+    float roughness = 1.0f;          ///< spec-gloss: 1 − glossinessFactor
     glm::vec3 specular_color{1.0f};  ///< KHR_materials_specular specularColorFactor; spec-gloss: specularFactor
     float specular_weight = 1.0f;    ///< KHR_materials_specular specularFactor
     glm::vec3 emissive{0.0f};        ///< emissiveFactor · emissive strength

@@ -12,7 +12,8 @@ Primitive make_uv_sphere(int segments, int rings, float radius) {
         const double theta = std::numbers::pi * r / rings;
         for (int s = 0; s <= segments; ++s) {
             const double phi = 2 * std::numbers::pi * s / segments;
-            const glm::vec3 n(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(-std::sin(theta) * std::sin(phi)));
+            const glm::vec3 n(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
+                              float(-std::sin(theta) * std::sin(phi)));
             p.positions.push_back(n * radius);
             p.normals.push_back(n);
         }

@@ -9,8 +9,9 @@ namespace {
 
 void check_sizes(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height) {
-        throw std::invalid_argument("images of different sizes: " + std::to_string(a.width) + "×" + std::to_string(a.height) + " and " +
-                                    std::to_string(b.width) + "×" + std::to_string(b.height));
+        throw std::invalid_argument("images of different sizes: " + std::to_string(a.width) + "×" +
+                                    std::to_string(a.height) + " and " + std::to_string(b.width) + "×" +
+                                    std::to_string(b.height));
     }
 }
 

@@ -11,11 +11,11 @@ namespace shade {
 
 struct ImageError {
     double rmse = 0.0;
-    double psnr = 0.0;        ///< dB against a peak of 1; +inf for identical images
+    double psnr = 0.0;  ///< dB against a peak of 1; +inf for identical images
     double max_abs = 0.0;
     double mean_abs = 0.0;
     double over_threshold = 0.0;  ///< fraction of RGB values whose error exceeds the threshold
-    double ssim = 1.0;        ///< mean SSIM of the luma (Rec.709 weights), see compare_images
+    double ssim = 1.0;            ///< mean SSIM of the luma (Rec.709 weights), see compare_images
 };
 
 /// Compares `test` with `reference` (same size; throws std::invalid_argument if not).

@@ -26,8 +26,11 @@ const Api* load() {
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     // dlerror() names the file itself: "<path>: cannot open shared object file: ...".
     if (!handle) {
-        throw RuntimeFailure("image", std::string("cannot load OpenImageIO's module (TIFF, JPEG and other formats; keep it beside the executable): ") +
-                                          dlerror());
+        throw RuntimeFailure(
+            "image",
+            std::string(
+                "cannot load OpenImageIO's module (TIFF, JPEG and other formats; keep it beside the executable): ") +
+                dlerror());
     }
     auto entry = reinterpret_cast<const Api* (*)()>(dlsym(handle, "shade_oiio_api"));
     if (!entry) throw RuntimeFailure("image", path.string() + ": not shade's OpenImageIO module (no shade_oiio_api)");

@@ -29,8 +29,8 @@ struct EncodeRequest {
 
 struct Pixels {
     int width = 0, height = 0, channels = 0, bits = 0;  ///< bits: 8 or 16 as stored, 32 for float
-    std::vector<float> values;          ///< read_float
-    std::vector<std::uint16_t> codes;   ///< read_codes
+    std::vector<float> values;                          ///< read_float
+    std::vector<std::uint16_t> codes;                   ///< read_codes
     std::string colorspace;
 };
 

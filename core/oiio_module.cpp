@@ -76,7 +76,8 @@ std::string encode(const EncodeRequest& r, std::string& bytes) {
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     const bool tiff = ext == ".tif" || ext == ".tiff";
     ScratchFile scratch;
-    if (tiff && !scratch.ok()) return "cannot make an in-memory file to encode into: " + std::string(std::strerror(errno));
+    if (tiff && !scratch.ok())
+        return "cannot make an in-memory file to encode into: " + std::string(std::strerror(errno));
     std::vector<unsigned char> encoded;
     OIIO::Filesystem::IOVecOutput memory(encoded);
     OIIO::Filesystem::IOProxy* proxy = &memory;
@@ -166,7 +167,8 @@ std::string render_text(int width, int height, int x, int y, const std::string& 
     return ok ? std::string() : "cannot draw";
 }
 
-constexpr shade::oiio::Api table{shade::oiio::api_version, encode, read_float, read_codes, reads_whole, can_write, render_text};
+constexpr shade::oiio::Api table{
+    shade::oiio::api_version, encode, read_float, read_codes, reads_whole, can_write, render_text};
 
 }  // namespace
 

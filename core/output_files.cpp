@@ -80,8 +80,10 @@ int create_registered(const std::filesystem::path& temp, std::string& failure) {
         return -1;
     }
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0) failure = "cannot create " + temp.filename().string() + ": " + errno_text(errno);
-    else r.live.insert(temp.string());
+    if (fd < 0)
+        failure = "cannot create " + temp.filename().string() + ": " + errno_text(errno);
+    else
+        r.live.insert(temp.string());
     return fd;
 }
 
@@ -96,7 +98,8 @@ void ensure_parent(const std::filesystem::path& path) {
     if (parent.empty()) return;
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);
-    if (ec) throw RuntimeFailure(stage, path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
+    if (ec)
+        throw RuntimeFailure(stage, path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
 }
 
 /// Writes all of `bytes` to `fd`, however many write() calls it takes: 0, or the errno
@@ -146,7 +149,8 @@ bool is_stale(const std::filesystem::path& target, const std::string& file_name,
         file_name.compare(file_name.size() - ext.size(), ext.size(), ext) != 0) {
         return false;
     }
-    const std::string_view middle = std::string_view(file_name).substr(prefix.size(), file_name.size() - prefix.size() - ext.size());
+    const std::string_view middle =
+        std::string_view(file_name).substr(prefix.size(), file_name.size() - prefix.size() - ext.size());
     std::error_code ec;
     const auto age = std::filesystem::file_time_type::clock::now() - std::filesystem::last_write_time(path, ec);
     if (ec) return false;
@@ -207,7 +211,8 @@ void commit_all(std::vector<PendingFile>& files) {
     for (const PendingFile& f : files) {
         if (!f.owned_) throw RuntimeFailure(stage, f.target_.string() + ": committed twice (a bug)");
         std::error_code ec;
-        if (std::filesystem::is_directory(f.target_, ec)) throw RuntimeFailure(stage, f.target_.string() + ": is a folder");
+        if (std::filesystem::is_directory(f.target_, ec))
+            throw RuntimeFailure(stage, f.target_.string() + ": is a folder");
         if (!targets.insert(std::filesystem::absolute(f.target_).lexically_normal()).second) {
             throw RuntimeFailure(stage, f.target_.string() + ": named as two outputs");
         }
@@ -235,12 +240,15 @@ void commit_all(std::vector<PendingFile>& files) {
         if (::rename(f.temp_.c_str(), f.target_.c_str()) != 0) {
             const int error = errno;
             for (std::size_t j = 0; j < i; ++j) {
-                if (steps[j].had_backup) ::rename(steps[j].backup.c_str(), files[j].target_.c_str());
-                else ::unlink(files[j].target_.c_str());
+                if (steps[j].had_backup)
+                    ::rename(steps[j].backup.c_str(), files[j].target_.c_str());
+                else
+                    ::unlink(files[j].target_.c_str());
             }
             if (steps[i].had_backup) ::unlink(steps[i].backup.c_str());
             drop_backups(i);
-            throw RuntimeFailure(stage, f.target_.string() + ": cannot move the finished file into place: " + errno_text(error) +
+            throw RuntimeFailure(stage, f.target_.string() +
+                                            ": cannot move the finished file into place: " + errno_text(error) +
                                             (i > 0 ? " (the outputs moved before it were put back)" : ""));
         }
     }
@@ -279,7 +287,8 @@ std::size_t remove_stale_temporaries(const std::filesystem::path& target) {
 namespace {
 
 std::size_t remove_stale_locked(const std::filesystem::path& target) {
-    const std::filesystem::path folder = target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
+    const std::filesystem::path folder =
+        target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
     std::error_code ec;
     std::size_t removed = 0;
     for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
@@ -290,8 +299,6 @@ std::size_t remove_stale_locked(const std::filesystem::path& target) {
 }
 
 }  // namespace
-
-
 
 LineFile::LineFile(const std::filesystem::path& path) : path_(path) {
     ensure_parent(path);

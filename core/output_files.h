@@ -61,7 +61,6 @@ void remove_temporary_files();
 /// were removed; commit_all calls it for each target it moved into place.
 std::size_t remove_stale_temporaries(const std::filesystem::path& target);
 
-
 /// A file written as it goes, one whole line per write(), so that after a kill it
 /// holds every line written so far and nothing else (a batch's log).
 class LineFile {

@@ -28,13 +28,16 @@ Light headlight(const ViewSetup& view) {
 Light to_gl_light(Light l, std::vector<std::string>& warnings) {
     const std::string name = "light '" + l.name + "'";
     if (l.falloff == Falloff::inverse_square) {
-        if (l.range > 0.0f) warnings.push_back("gl_compat: " + name + ": range " + std::to_string(l.range) + " dropped (GL has no range window)");
+        if (l.range > 0.0f)
+            warnings.push_back("gl_compat: " + name + ": range " + std::to_string(l.range) +
+                               " dropped (GL has no range window)");
         l.falloff = Falloff::polynomial;
         l.constant = l.linear = 0.0f;
         l.quadratic = 1.0f;
     }
     if (l.type == LightType::spot && l.spot_shape == SpotShape::smooth_cone) {
-        warnings.push_back("gl_compat: " + name + ": the smooth cone becomes GL's cut-off at the outer cone, exponent 0");
+        warnings.push_back("gl_compat: " + name +
+                           ": the smooth cone becomes GL's cut-off at the outer cone, exponent 0");
         l.spot_shape = SpotShape::gl_exponent;
         l.spot_cutoff_deg = glm::degrees(l.outer_cone);
         l.spot_exponent = 0.0f;
@@ -48,19 +51,23 @@ Light to_gl_light(Light l, std::vector<std::string>& warnings) {
 
 /// The choices fixed-function GL cannot make, refused rather than approximated.
 void check_gl_compat(const Scene& scene, const Config& config) {
-    const std::string where = (config.source.empty() ? std::string("config") : config.source.string()) + ": gl_compat: ";
+    const std::string where =
+        (config.source.empty() ? std::string("config") : config.source.string()) + ": gl_compat: ";
     if (config.fog.mode == FogMode::height) {
         throw InputError("config", where + "height fog is no OpenGL fog mode (use linear, exp or exp2)");
     }
     if (config.specular == SpecularModel::blinn_normalized) {
-        throw InputError("config", where + "specular blinn-normalized is not OpenGL's (use blinn, blinn-matched, phong or none)");
+        throw InputError("config",
+                         where + "specular blinn-normalized is not OpenGL's (use blinn, blinn-matched, phong or none)");
     }
     if (config.specular == SpecularModel::phong) {
         bool vertex_lit = config.shading != ShadingMode::phong;
-        for (const Material& m : scene.materials) vertex_lit |= m.shading.value_or(ShadingMode::phong) != ShadingMode::phong;
+        for (const Material& m : scene.materials)
+            vertex_lit |= m.shading.value_or(ShadingMode::phong) != ShadingMode::phong;
         if (vertex_lit) {
-            throw InputError("config", where + "fixed-function GL lights flat and Gouraud shading with Blinn-Phong; "
-                             "specular phong needs shading mode phong (per pixel)");
+            throw InputError("config", where +
+                                           "fixed-function GL lights flat and Gouraud shading with Blinn-Phong; "
+                                           "specular phong needs shading mode phong (per pixel)");
         }
     }
 }
@@ -82,7 +89,8 @@ void plan_maps(const Material& m, const Config& config, RenderPlan& plan) {
     if (config.gl_compat) {
         for (int s = 0; s < map_slot_count; ++s) {
             if (MapSlot(s) != MapSlot::base_color && m.has_map(MapSlot(s))) {
-                ignore(plan, std::string(to_string(MapSlot(s))) + " map", where, "gl_compat: fixed-function GL 2.1 has the base-colour texture only");
+                ignore(plan, std::string(to_string(MapSlot(s))) + " map", where,
+                       "gl_compat: fixed-function GL 2.1 has the base-colour texture only");
             }
         }
         if (m.has_map(MapSlot::base_color) && m.gltf->map(MapSlot::base_color).transformed) {
@@ -94,10 +102,13 @@ void plan_maps(const Material& m, const Config& config, RenderPlan& plan) {
     for (int s = 0; s < map_slot_count; ++s) plan.features.maps[std::size_t(s)] |= m.has_map(MapSlot(s));
     const ShadingMode mode = m.shading.value_or(config.shading);
     if (mode != ShadingMode::phong) {
-        const std::string why = std::string("shading ") + to_string(mode) + " lights vertices; per-pixel (phong) shading uses it";
-        if (m.has_map(MapSlot::normal)) ignore(plan, "normal map", where, why + " (shaded with the interpolated normal)");
+        const std::string why =
+            std::string("shading ") + to_string(mode) + " lights vertices; per-pixel (phong) shading uses it";
+        if (m.has_map(MapSlot::normal))
+            ignore(plan, "normal map", where, why + " (shaded with the interpolated normal)");
         if (m.has_map(MapSlot::metallic_roughness) || m.has_map(MapSlot::specular_glossiness)) {
-            ignore(plan, "per-point exponent of the roughness map", where, why + " (the vertices take the factors' exponent; colours still vary per pixel)");
+            ignore(plan, "per-point exponent of the roughness map", where,
+                   why + " (the vertices take the factors' exponent; colours still vary per pixel)");
         }
     }
 }
@@ -112,7 +123,8 @@ void check_uv_sets(const Primitive& prim, const Scene& scene, RenderPlan& plan) 
         if (!slot.used()) continue;
         const auto& uv = slot.texcoord == 1 ? prim.texcoords1 : prim.texcoords;
         if (uv.empty()) {
-            ignore(plan, std::string(to_string(MapSlot(s))) + " map", "primitive '" + prim.name + "' (material '" + m.name + "')",
+            ignore(plan, std::string(to_string(MapSlot(s))) + " map",
+                   "primitive '" + prim.name + "' (material '" + m.name + "')",
                    "it reads TEXCOORD_" + std::to_string(slot.texcoord) + ", which the primitive lacks");
         }
     }
@@ -214,14 +226,16 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         }
         if (config.gl_compat && m.shininess > gl_max_exponent) {
             const std::string warning = "gl_compat: material '" + m.name + "': shininess clamped to GL's 128";
-            if (std::find(plan.warnings.begin(), plan.warnings.end(), warning) == plan.warnings.end()) plan.warnings.push_back(warning);
+            if (std::find(plan.warnings.begin(), plan.warnings.end(), warning) == plan.warnings.end())
+                plan.warnings.push_back(warning);
         }
         material_specular |= glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f)));
         f.textures |= m.base_color_texture >= 0;
         // What the kernel samples: the base colour always, the other maps where
         // plan_maps let the material use them (never under gl_compat).
         auto reads = [&](int texture) {
-            if (texture >= 0 && std::size_t(texture) < plan.textures_read.size()) plan.textures_read[std::size_t(texture)] = true;
+            if (texture >= 0 && std::size_t(texture) < plan.textures_read.size())
+                plan.textures_read[std::size_t(texture)] = true;
         };
         reads(m.base_color_texture);
         if (m.gltf && !config.gl_compat && m.needs_maps()) {
@@ -251,12 +265,18 @@ nlohmann::json features_json(const Features& f) {
     for (int s = 0; s < map_slot_count; ++s) {
         if (f.maps[std::size_t(s)]) maps.push_back(to_string(MapSlot(s)));
     }
-    return {{"directional_lights", f.directional_lights}, {"point_lights", f.point_lights},
-            {"spot_lights", f.spot_lights},               {"specular", f.specular},
-            {"textures", f.textures},                     {"vertex_colors", f.vertex_colors},
-            {"emission", f.emission},                     {"two_sided", f.two_sided},
-            {"local_viewer", f.local_viewer},             {"fog", f.fog},
-            {"alpha_mask", f.alpha_mask},                 {"transparency", f.transparency},
+    return {{"directional_lights", f.directional_lights},
+            {"point_lights", f.point_lights},
+            {"spot_lights", f.spot_lights},
+            {"specular", f.specular},
+            {"textures", f.textures},
+            {"vertex_colors", f.vertex_colors},
+            {"emission", f.emission},
+            {"two_sided", f.two_sided},
+            {"local_viewer", f.local_viewer},
+            {"fog", f.fog},
+            {"alpha_mask", f.alpha_mask},
+            {"transparency", f.transparency},
             {"maps", maps}};
 }
 

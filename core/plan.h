@@ -26,11 +26,11 @@ struct Features {
     bool textures = false;       ///< some drawn primitive samples a base-colour texture
     bool vertex_colors = false;  ///< some drawn primitive has COLOR_0
     bool emission = false;
-    bool two_sided = false;      ///< two-sided lighting (config, or a double-sided material)
+    bool two_sided = false;  ///< two-sided lighting (config, or a double-sided material)
     bool local_viewer = false;
     bool fog = false;
-    bool alpha_mask = false;    ///< some drawn material is alphaMode MASK
-    bool transparency = false;  ///< some drawn material is alphaMode BLEND
+    bool alpha_mask = false;                  ///< some drawn material is alphaMode MASK
+    bool transparency = false;                ///< some drawn material is alphaMode BLEND
     std::array<bool, map_slot_count> maps{};  ///< per MapSlot: some drawn material samples it per point
 };
 
@@ -55,7 +55,7 @@ struct RenderPlan {
     TransparencySort transparency_sort = TransparencySort::triangle;
     BlendMode blend = BlendMode::over;
     std::vector<Light> lights;
-    std::string light_source;  ///< where the lights came from
+    std::string light_source;   ///< where the lights came from
     LightSet<float> lights_f;   ///< the lights grouped by type, for float shading
     LightSet<double> lights_d;  ///< and for the float64 reference
     LightingParams<float> params;
@@ -65,7 +65,7 @@ struct RenderPlan {
     std::vector<bool> textures_read;
     int threads = 1;
     RenderProgress* progress = nullptr;  ///< when set, counts the tiles shaded
-    double light_scale = 1.0;   ///< applied to the file's photometric lights
+    double light_scale = 1.0;            ///< applied to the file's photometric lights
     std::vector<std::string> warnings;
     /// What the scene uses and this render leaves out (the scene's own list, then
     /// the plan's: normal maps in per-vertex modes, maps under gl_compat, ...).

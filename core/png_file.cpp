@@ -54,7 +54,9 @@ std::map<std::string, std::string> text_of(png_structp png, png_infop info) {
     std::map<std::string, std::string> out;
     png_textp text = nullptr;
     const int n = png_get_text(png, info, &text, nullptr);
-    for (int i = 0; i < n; ++i) out[text[i].key] = std::string(text[i].text, text[i].text_length ? text[i].text_length : std::strlen(text[i].text));
+    for (int i = 0; i < n; ++i)
+        out[text[i].key] =
+            std::string(text[i].text, text[i].text_length ? text[i].text_length : std::strlen(text[i].text));
     return out;
 }
 
@@ -78,8 +80,9 @@ bool open_png(ReadStruct& r, const std::filesystem::path& path) {
 
 /// The libpng calls of encode_png, behind one setjmp with no container grown in
 /// this frame (libpng's errors longjmp back to it); false on an error.
-static bool write_png(png_structp png, png_infop info, int width, int height, int channels, int bits, const std::uint16_t* codes,
-                      const PngTags& tags, int compression, png_text* text, int text_count, png_byte* row) {
+static bool write_png(png_structp png, png_infop info, int width, int height, int channels, int bits,
+                      const std::uint16_t* codes, const PngTags& tags, int compression, png_text* text, int text_count,
+                      png_byte* row) {
     if (setjmp(png_jmpbuf(png))) return false;
     if (compression == png_fast) {
         png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
@@ -91,10 +94,13 @@ static bool write_png(png_structp png, png_infop info, int width, int height, in
         png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
         png_set_compression_level(png, compression);
     }
-    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bits, channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    if (tags.srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
-    else if (tags.gamma > 0.0f) png_set_gAMA(png, info, 1.0 / double(tags.gamma));
+    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bits,
+                 channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    if (tags.srgb)
+        png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
+    else if (tags.gamma > 0.0f)
+        png_set_gAMA(png, info, 1.0 / double(tags.gamma));
     png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);  // as OpenImageIO wrote it: the same chunks as before
     if (text_count > 0) png_set_text(png, info, text, text_count);
     png_write_info(png, info);
@@ -107,8 +113,8 @@ static bool write_png(png_structp png, png_infop info, int width, int height, in
     return true;
 }
 
-std::string encode_png(const std::string& name, int width, int height, int channels, int bits, const std::uint16_t* codes,
-                       const PngTags& tags, int compression) {
+std::string encode_png(const std::string& name, int width, int height, int channels, int bits,
+                       const std::uint16_t* codes, const PngTags& tags, int compression) {
     if ((channels != 3 && channels != 4) || (bits != 8 && bits != 16) || width < 1 || height < 1) {
         throw RuntimeFailure("output", name + ": PNG needs 3 or 4 channels of 8 or 16 bits");
     }
@@ -135,7 +141,8 @@ std::string encode_png(const std::string& name, int width, int height, int chann
         throw RuntimeFailure("output", name + ": libpng could not start");
     }
     png_set_write_fn(png, &out, append, no_flush);
-    const bool ok = write_png(png, info, width, height, channels, bits, codes, tags, compression, text.data(), int(text.size()), row.data());
+    const bool ok = write_png(png, info, width, height, channels, bits, codes, tags, compression, text.data(),
+                              int(text.size()), row.data());
     png_destroy_write_struct(&png, &info);
     if (!ok) throw RuntimeFailure("output", name + ": " + (error.empty() ? "libpng failed" : error));
     return out;
@@ -172,8 +179,10 @@ PngCodes read_png(const std::filesystem::path& path) {
     if (!read_rows(r, out.height, stride, rows.data())) throw InputError("input", path.string() + ": " + r.error);
     out.text = text_of(r.png, r.info);
     int intent = 0;
-    if (auto cs = out.text.find("oiio:ColorSpace"); cs != out.text.end()) out.colorspace = cs->second;
-    else if (png_get_sRGB(r.png, r.info, &intent)) out.colorspace = "sRGB";
+    if (auto cs = out.text.find("oiio:ColorSpace"); cs != out.text.end())
+        out.colorspace = cs->second;
+    else if (png_get_sRGB(r.png, r.info, &intent))
+        out.colorspace = "sRGB";
     const std::size_t values = std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.channels);
     out.codes.resize(values);
     for (std::size_t i = 0; i < values; ++i) {

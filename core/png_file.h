@@ -33,8 +33,8 @@ inline constexpr int default_png_compression = png_fast;
 /// The bytes of a PNG of 3 (RGB) or 4 (RGBA, straight alpha) channels of 8 or 16
 /// bits from `codes` (channels per pixel, row by row), compressed as `compression`
 /// says (png_fast or a zlib level). Throws RuntimeFailure naming `name`.
-std::string encode_png(const std::string& name, int width, int height, int channels, int bits, const std::uint16_t* codes,
-                       const PngTags& tags, int compression);
+std::string encode_png(const std::string& name, int width, int height, int channels, int bits,
+                       const std::uint16_t* codes, const PngTags& tags, int compression);
 
 struct PngCodes {
     int width = 0, height = 0, channels = 0, bits = 0;

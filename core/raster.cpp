@@ -6,10 +6,7 @@
 #include "core/parallel.h"
 
 namespace shade {
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 ClipPlanes make_clip_planes(int width, int height) {
     ClipPlanes p;
@@ -50,8 +47,8 @@ ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vert
     return t;
 }
 
-bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
-                    CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out) {
+bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height, CullMode cull,
+                    std::uint32_t draw, std::uint32_t face, ScreenTriangle& out) {
     std::array<ScreenVertex, 3> v;
     if (!project_vertex(a.clip, width, height, v[0]) || !project_vertex(b.clip, width, height, v[1]) ||
         !project_vertex(c.clip, width, height, v[2])) {
@@ -60,7 +57,8 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     TriangleRecord r{};
     if (!setup_record({&v[0], &v[1], &v[2]}, {0, 1, 2}, width, height, cull, draw, face, r)) return false;
     out = expand_triangle(r, v.data());
-    for (std::uint32_t& i : out.attributes) i = std::array<std::uint32_t, 3>{a.attributes, b.attributes, c.attributes}[i];
+    for (std::uint32_t& i : out.attributes)
+        i = std::array<std::uint32_t, 3>{a.attributes, b.attributes, c.attributes}[i];
     return true;
 }
 
@@ -79,7 +77,8 @@ TileBins bin_triangles(std::span<const TriangleRecord> triangles, int width, int
             const TriangleRecord& t = triangles[i];
             for (int ty = t.min_y / tile_size; ty <= t.max_y / tile_size; ++ty) {
                 for (int tx = t.min_x / tile_size; tx <= t.max_x / tile_size; ++tx) {
-                    partial[r][std::size_t(ty) * std::size_t(bins.tiles_x) + std::size_t(tx)].push_back(std::uint32_t(i));
+                    partial[r][std::size_t(ty) * std::size_t(bins.tiles_x) + std::size_t(tx)].push_back(
+                        std::uint32_t(i));
                 }
             }
         }
@@ -120,7 +119,8 @@ std::vector<glm::i64vec2> sample_pattern(int samples) {
     while (k * k < samples) ++k;
     for (int j = 0; j < k; ++j) {
         for (int i = 0; i < k; ++i) {
-            out.emplace_back(std::llround((i + 0.5) / k * double(subpixel_one)), std::llround((j + 0.5) / k * double(subpixel_one)));
+            out.emplace_back(std::llround((i + 0.5) / k * double(subpixel_one)),
+                             std::llround((j + 0.5) / k * double(subpixel_one)));
         }
     }
     return out;

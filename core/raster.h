@@ -23,7 +23,7 @@ inline constexpr int tile_size = 64;
 
 /// A clip-space vertex with the index of its attributes in the caller's array.
 struct ClipVertex {
-    glm::dvec4 clip;  ///< in double: depth and the near plane keep their precision at near/far ratios of 1e-7
+    glm::dvec4 clip;           ///< in double: depth and the near plane keep their precision at near/far ratios of 1e-7
     std::uint32_t attributes;  ///< caller's varyings index
 };
 
@@ -75,9 +75,9 @@ std::vector<ClipVertex> clip_triangle(const std::array<ClipVertex, 3>& tri, cons
 /// inside every clip plane (outcode 0).
 /// Trivial (no initialisers): the frame's array of them is allocated unwritten.
 struct ScreenVertex {
-    double fx, fy;    ///< in pixels, y down, unsnapped: interpolation weights come from these
-    double z;         ///< window depth in [0, 1], in double (see ClipVertex)
-    double inv_w;     ///< 1/w_clip, for perspective correction
+    double fx, fy;      ///< in pixels, y down, unsnapped: interpolation weights come from these
+    double z;           ///< window depth in [0, 1], in double (see ClipVertex)
+    double inv_w;       ///< 1/w_clip, for perspective correction
     std::int32_t x, y;  ///< snapped, fixed point with subpixel_bits fraction (|x| ≤ 2^25)
 };
 
@@ -102,12 +102,14 @@ inline std::uint8_t outcode(const glm::dvec4& clip, const ClipPlanes& planes) {
         // finite input (only a zero's sign can differ, and the test is ≥ 0).
         const double gw_x = planes.guard_x * clip.w, gw_y = planes.guard_y * clip.w;
         const auto outside = [](double d, int bit) { return d >= 0.0 ? 0 : 1 << bit; };
-        return std::uint8_t(outside(clip.z + clip.w, 0) | outside(clip.w - clip.z, 1) | outside(gw_x - clip.x, 2) | outside(gw_x + clip.x, 3) |
-                            outside(gw_y - clip.y, 4) | outside(gw_y + clip.y, 5) | (clip.w > 0.0 ? 0 : outcode_unprojectable));
+        return std::uint8_t(outside(clip.z + clip.w, 0) | outside(clip.w - clip.z, 1) | outside(gw_x - clip.x, 2) |
+                            outside(gw_x + clip.x, 3) | outside(gw_y - clip.y, 4) | outside(gw_y + clip.y, 5) |
+                            (clip.w > 0.0 ? 0 : outcode_unprojectable));
     }
     std::uint8_t code = 0;
     for (int p = 0; p < planes.count; ++p) {
-        if (!(glm::dot(planes.planes[std::size_t(p)], clip) >= 0.0)) code |= std::uint8_t(1u << p);  // NaN counts as outside
+        if (!(glm::dot(planes.planes[std::size_t(p)], clip) >= 0.0))
+            code |= std::uint8_t(1u << p);  // NaN counts as outside
     }
     if (!std::isfinite(clip.x + clip.y + clip.z + clip.w) || !(clip.w > 0.0)) code |= outcode_unprojectable;
     return code;
@@ -133,8 +135,8 @@ inline bool project_vertex(const glm::dvec4& p, int width, int height, ScreenVer
 /// Trivial (no initialisers), as ScreenVertex: setup_record writes every field.
 struct TriangleRecord {
     std::array<std::uint32_t, 3> vertices;
-    std::uint32_t draw;  ///< the caller's draw (material, primitive) index
-    std::uint32_t face;  ///< the caller's index of the source triangle
+    std::uint32_t draw;                       ///< the caller's draw (material, primitive) index
+    std::uint32_t face;                       ///< the caller's index of the source triangle
     std::int32_t min_x, min_y, max_x, max_y;  ///< inclusive pixel bounds, clamped to the image
     bool front_facing;
     bool snapped_weights;  ///< interpolate on the snapped positions (see ScreenTriangle::fx)
@@ -150,9 +152,9 @@ struct ScreenTriangle {
     /// snapping turned a sliver the other way (or made it non-degenerate), these are
     /// the snapped positions instead.
     std::array<double, 3> fx, fy;
-    double farea2 = 0.0;  ///< twice the area on (fx, fy), > 0
-    std::array<double, 3> z;           ///< window depth in [0, 1], in double (see ClipVertex)
-    std::array<double, 3> inv_w;       ///< 1/w_clip, for perspective correction
+    double farea2 = 0.0;          ///< twice the area on (fx, fy), > 0
+    std::array<double, 3> z;      ///< window depth in [0, 1], in double (see ClipVertex)
+    std::array<double, 3> inv_w;  ///< 1/w_clip, for perspective correction
     std::array<std::uint32_t, 3> attributes;
     std::int64_t area2 = 0;  ///< twice the signed area, > 0
     std::uint32_t draw = 0;  ///< the caller's draw (material, primitive) index
@@ -175,8 +177,9 @@ struct SampleExtent {
 /// clip plane). Returns false when it covers no sample (zero area, culled, off the
 /// image, or between samples). Front faces are counter-clockwise in normalized
 /// device coordinates, as in glTF and GL. Inline: set-up calls it once per triangle.
-inline bool setup_record(const std::array<const ScreenVertex*, 3>& vertices, const std::array<std::uint32_t, 3>& indices, int width,
-                         int height, CullMode cull, std::uint32_t draw, std::uint32_t face, TriangleRecord& out,
+inline bool setup_record(const std::array<const ScreenVertex*, 3>& vertices,
+                         const std::array<std::uint32_t, 3>& indices, int width, int height, CullMode cull,
+                         std::uint32_t draw, std::uint32_t face, TriangleRecord& out,
                          const SampleExtent& samples = {}) {
     std::array<const ScreenVertex*, 3> v = vertices;
     const std::int64_t area2 = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
@@ -228,8 +231,8 @@ inline WeightTriangle weight_triangle(const TriangleRecord& r, const ScreenVerte
         w.fy[i] = r.snapped_weights ? double(v.y) / double(subpixel_one) : v.fy;
     }
     if (r.snapped_weights) {
-        const std::int64_t area2 =
-            (std::int64_t(x[1]) - x[0]) * (std::int64_t(y[2]) - y[0]) - (std::int64_t(y[1]) - y[0]) * (std::int64_t(x[2]) - x[0]);
+        const std::int64_t area2 = (std::int64_t(x[1]) - x[0]) * (std::int64_t(y[2]) - y[0]) -
+                                   (std::int64_t(y[1]) - y[0]) * (std::int64_t(x[2]) - x[0]);
         w.area2 = double(area2) / double(subpixel_one * subpixel_one);
     } else {
         w.area2 = (w.fx[1] - w.fx[0]) * (w.fy[2] - w.fy[0]) - (w.fy[1] - w.fy[0]) * (w.fx[2] - w.fx[0]);
@@ -242,8 +245,8 @@ ScreenTriangle expand_triangle(const TriangleRecord& r, const ScreenVertex* vert
 
 /// Projects, snaps and culls one clipped triangle: project_vertex, setup_record and
 /// expand_triangle in one (the reference the frame's split path must match).
-bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height,
-                    CullMode cull, std::uint32_t draw, std::uint32_t face, ScreenTriangle& out);
+bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int width, int height, CullMode cull,
+                    std::uint32_t draw, std::uint32_t face, ScreenTriangle& out);
 
 /// Triangle lists per 64×64 tile, in submission order (blending needs it kept).
 struct TileBins {

@@ -66,8 +66,10 @@ public:
         // Where the pattern's samples lie in a pixel: triangles are bounded by them.
         sample_extent_ = {subpixel_one, -1, subpixel_one, -1};
         for (const glm::i64vec2& o : sample_pattern(plan.samples)) {
-            sample_extent_.x_lo = std::min(sample_extent_.x_lo, std::int32_t(o.x)), sample_extent_.x_hi = std::max(sample_extent_.x_hi, std::int32_t(o.x));
-            sample_extent_.y_lo = std::min(sample_extent_.y_lo, std::int32_t(o.y)), sample_extent_.y_hi = std::max(sample_extent_.y_hi, std::int32_t(o.y));
+            sample_extent_.x_lo = std::min(sample_extent_.x_lo, std::int32_t(o.x)),
+            sample_extent_.x_hi = std::max(sample_extent_.x_hi, std::int32_t(o.x));
+            sample_extent_.y_lo = std::min(sample_extent_.y_lo, std::int32_t(o.y)),
+            sample_extent_.y_hi = std::max(sample_extent_.y_hi, std::int32_t(o.y));
         }
     }
 
@@ -82,7 +84,8 @@ public:
         result.stats.vertex_ms = ms_since(t);
 
         t = Clock::now();
-        blending_ = std::any_of(frame_.draws.begin(), frame_.draws.end(), [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; });
+        blending_ = std::any_of(frame_.draws.begin(), frame_.draws.end(),
+                                [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; });
         compute_draw_depths();
         setup_triangles(result.stats);
         result.stats.setup_ms = ms_since(t);
@@ -108,7 +111,8 @@ private:
             d.material = d.primitive->material >= 0 ? scene_.materials[std::size_t(d.primitive->material)] : Material{};
             d.mode = d.material.shading.value_or(plan_.shading);
             if (plan_.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
-            const auto& base_uv = d.material.base_color_texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
+            const auto& base_uv =
+                d.material.base_color_texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
             if (d.material.base_color_texture >= 0 && !base_uv.empty()) {
                 d.texture = &scene_.textures[std::size_t(d.material.base_color_texture)];
             }
@@ -141,15 +145,19 @@ private:
             if (slot.used() && !uv.empty()) d.maps[std::size_t(s)] = &scene_.textures[std::size_t(slot.texture)];
         }
         d.mapped = true;
-        d.normal_mapped = d.maps[std::size_t(MapSlot::normal)] && d.mode == ShadingMode::phong && !d.primitive->tangents.empty();
+        d.normal_mapped =
+            d.maps[std::size_t(MapSlot::normal)] && d.mode == ShadingMode::phong && !d.primitive->tangents.empty();
         mapped_ = true;
     }
 
-    glm::dvec4 clip_position(const Varyings& v) const { return clip_from_world_ * glm::dvec4(glm::dvec3(v.world), 1.0); }
+    glm::dvec4 clip_position(const Varyings& v) const {
+        return clip_from_world_ * glm::dvec4(glm::dvec3(v.world), 1.0);
+    }
 
     /// Gouraud, and GL's flat shading (the provoking vertex's lighting), light vertices.
     bool lit_per_vertex(const Draw& d) const {
-        return d.mode == ShadingMode::gouraud || (d.mode == ShadingMode::flat && plan_.flat_source == FlatSource::provoking);
+        return d.mode == ShadingMode::gouraud ||
+               (d.mode == ShadingMode::flat && plan_.flat_source == FlatSource::provoking);
     }
 
     LightingTerms<float> light(const glm::vec3& p, const glm::vec3& n, const SurfaceMaterial<float>& m) const {
@@ -203,7 +211,8 @@ private:
                     if (d.normal_mapped) {
                         // A mirroring transform flips the bitangent (b = w·n × t).
                         const glm::vec4 t = prim.tangents[i];
-                        m.tangent = glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)), (d.mirrored ? -t.w : t.w));
+                        m.tangent = glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)),
+                                              (d.mirrored ? -t.w : t.w));
                     }
                 }
                 // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
@@ -214,7 +223,8 @@ private:
                                             : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
                 }
                 if (!lit) continue;
-                const SurfaceMaterial<float> m = d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
+                const SurfaceMaterial<float> m =
+                    d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
                 VertexLight& l = frame_.lights[d.first_vertex + i];
                 l.front = vertex_light(v.world, v.normal, m);
                 if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
@@ -224,7 +234,8 @@ private:
 
     /// Flat shading's colour of one source triangle: lit once at its centroid with
     /// its face normal, or (GL) the lighting of its provoking vertex, the last one.
-    Face make_face(const Draw& d, const Varyings& a, const Varyings& b, const Varyings& provoking, const VertexLight* provoking_light) const {
+    Face make_face(const Draw& d, const Varyings& a, const Varyings& b, const Varyings& provoking,
+                   const VertexLight* provoking_light) const {
         Face f;
         if (plan_.flat_source == FlatSource::provoking) {
             f.lit = provoking_light->front;
@@ -236,7 +247,8 @@ private:
         if (d.mirrored) normal = -normal;
         const glm::vec4 colour = (a.color + b.color + c.color) / 3.0f;
         const glm::vec3 centroid = (a.world + b.world + c.world) / 3.0f;
-        const SurfaceMaterial<float> m = d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(colour));
+        const SurfaceMaterial<float> m =
+            d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(colour));
         f.lit = vertex_light(centroid, normal, m);
         if (d.two_sided) f.lit_back = vertex_light(centroid, -normal, m);
         return f;
@@ -253,8 +265,8 @@ private:
         std::vector<float> keys;
         std::vector<Varyings> clipped;
         std::vector<ScreenVertex> clipped_screen;  ///< each clipped vertex projected (when projectable)
-        std::vector<VertexLight> clipped_lights;  ///< when the frame lights vertices
-        std::vector<MapVaryings> clipped_maps;    ///< when the frame has mapped draws
+        std::vector<VertexLight> clipped_lights;   ///< when the frame lights vertices
+        std::vector<MapVaryings> clipped_maps;     ///< when the frame has mapped draws
         std::vector<Face> faces;
 
         std::uint64_t in = 0, culled = 0, clip_count = 0;
@@ -277,12 +289,18 @@ private:
         std::vector<VertexLight> clipped_lights;
         std::vector<MapVaryings> clipped_maps;
         std::vector<Face> faces;
-        const auto vertex = [&](std::uint32_t i) -> const Varyings& { return i < base ? frame_.varyings[i] : clipped[i - base]; };
+        const auto vertex = [&](std::uint32_t i) -> const Varyings& {
+            return i < base ? frame_.varyings[i] : clipped[i - base];
+        };
         const auto vertex_light_of = [&](std::uint32_t i) -> const VertexLight& {
             return i < base ? frame_.lights[i] : clipped_lights[i - base];
         };
-        const auto map_varyings_of = [&](std::uint32_t i) -> const MapVaryings& { return i < base ? frame_.maps[i] : clipped_maps[i - base]; };
-        const auto screen_of = [&](std::uint32_t i) -> const ScreenVertex* { return i < base ? &frame_.screen[i] : &clipped_screen[i - base]; };
+        const auto map_varyings_of = [&](std::uint32_t i) -> const MapVaryings& {
+            return i < base ? frame_.maps[i] : clipped_maps[i - base];
+        };
+        const auto screen_of = [&](std::uint32_t i) -> const ScreenVertex* {
+            return i < base ? &frame_.screen[i] : &clipped_screen[i - base];
+        };
         const auto code_of = [&](std::uint32_t i) { return i < base ? outcodes_[i] : clipped_codes[i - base]; };
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
@@ -291,7 +309,8 @@ private:
             std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
             const auto face = std::uint32_t(faces.size());
             if (d.mode == ShadingMode::flat) {
-                faces.push_back(make_face(d, vertex(i0), vertex(i1), vertex(i2), vertex_lit_ ? &vertex_light_of(i2) : nullptr));
+                faces.push_back(
+                    make_face(d, vertex(i0), vertex(i1), vertex(i2), vertex_lit_ ? &vertex_light_of(i2) : nullptr));
             }
             if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
             // Transparent triangles are blended back to front: by their centroid's view
@@ -300,15 +319,18 @@ private:
             float key = 0.0f;
             if (d.material.alpha_mode == AlphaMode::blend) {
                 const glm::vec3 centroid = (vertex(i0).world + vertex(i1).world + vertex(i2).world) / 3.0f;
-                key = plan_.transparency_sort == TransparencySort::object ? draw_depth_[s.draw]
-                                                                           : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
+                key = plan_.transparency_sort == TransparencySort::object
+                          ? draw_depth_[s.draw]
+                          : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
             }
             // Each vertex was projected in the vertex stage; a vertex in a clipped
             // polygon is inside every plane, so only its projectability is left to check.
             TriangleRecord record;
-            const auto set_up = [&](const ScreenVertex* a, const ScreenVertex* b, const ScreenVertex* c, std::uint32_t ia, std::uint32_t ib,
-                                    std::uint32_t ic) {
-                if (!setup_record({a, b, c}, {ia, ib, ic}, plan_.width, plan_.height, cull, s.draw, face, record, sample_extent_)) return false;
+            const auto set_up = [&](const ScreenVertex* a, const ScreenVertex* b, const ScreenVertex* c,
+                                    std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) {
+                if (!setup_record({a, b, c}, {ia, ib, ic}, plan_.width, plan_.height, cull, s.draw, face, record,
+                                  sample_extent_))
+                    return false;
                 triangles.push_back(record);
                 if (blending_) keys.push_back(key);  // only the transparent order reads them
                 return true;
@@ -323,21 +345,30 @@ private:
             if ((c0 | c1 | c2) == 0) {  // the common case, without emit's checks of clipped vertices
                 const ScreenVertex* screen = frame_.screen.data();
                 drawn = set_up(screen + i0, screen + i1, screen + i2, i0, i1, i2);
-            } else if ((c0 & c1 & c2 & ~outcode_unprojectable) == 0) {  // else wholly outside one plane: nothing to clip
+            } else if ((c0 & c1 & c2 & ~outcode_unprojectable) ==
+                       0) {  // else wholly outside one plane: nothing to clip
                 ++clip_count;
-                const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(vertex(i0)), i0}, ClipVertex{clip_position(vertex(i1)), i1},
+                const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(vertex(i0)), i0},
+                                                    ClipVertex{clip_position(vertex(i1)), i1},
                                                     ClipVertex{clip_position(vertex(i2)), i2}};
                 poly = clip_triangle(tri, planes_, [&](const ClipVertex& a, const ClipVertex& b, double k) {
                     clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
-                    if (vertex_lit_) clipped_lights.push_back(lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
-                    if (mapped_) clipped_maps.push_back(lerp(map_varyings_of(a.attributes), map_varyings_of(b.attributes), float(k)));
+                    if (vertex_lit_)
+                        clipped_lights.push_back(
+                            lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
+                    if (mapped_)
+                        clipped_maps.push_back(
+                            lerp(map_varyings_of(a.attributes), map_varyings_of(b.attributes), float(k)));
                     const glm::dvec4 clip = glm::mix(a.clip, b.clip, k);
                     clipped_screen.emplace_back();
-                    clipped_codes.push_back(project_vertex(clip, plan_.width, plan_.height, clipped_screen.back()) ? 0 : outcode_unprojectable);
+                    clipped_codes.push_back(project_vertex(clip, plan_.width, plan_.height, clipped_screen.back())
+                                                ? 0
+                                                : outcode_unprojectable);
                     return ClipVertex{clip, base + std::uint32_t(clipped.size() - 1)};
                 });
                 // The polygon's fan.
-                for (std::size_t k = 1; k + 1 < poly.size(); ++k) drawn |= emit(poly[0].attributes, poly[k].attributes, poly[k + 1].attributes);
+                for (std::size_t k = 1; k + 1 < poly.size(); ++k)
+                    drawn |= emit(poly[0].attributes, poly[k].attributes, poly[k + 1].attributes);
             }
             if (!drawn) ++culled;
         }
@@ -427,7 +458,8 @@ private:
         for (std::size_t di = 0; di < frame_.draws.size(); ++di) {
             const Draw& d = frame_.draws[di];
             Bounds b;
-            for (std::size_t i = 0; i < d.primitive->positions.size(); ++i) b.extend(frame_.varyings[d.first_vertex + i].world);
+            for (std::size_t i = 0; i < d.primitive->positions.size(); ++i)
+                b.extend(frame_.varyings[d.first_vertex + i].world);
             draw_depth_[di] = b.empty() ? 0.0f : glm::dot(b.center() - plan_.view.eye, plan_.view.forward);
         }
     }
@@ -443,11 +475,16 @@ private:
         }
         std::vector<std::uint32_t> order(frame_.triangles.size());
         for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-        auto transparent = [&](std::uint32_t i) { return frame_.draws[frame_.triangles[i].draw].material.alpha_mode == AlphaMode::blend; };
-        const auto split = std::stable_partition(order.begin(), order.end(), [&](std::uint32_t i) { return !transparent(i); });
+        auto transparent = [&](std::uint32_t i) {
+            return frame_.draws[frame_.triangles[i].draw].material.alpha_mode == AlphaMode::blend;
+        };
+        const auto split =
+            std::stable_partition(order.begin(), order.end(), [&](std::uint32_t i) { return !transparent(i); });
         first_transparent_ = std::uint32_t(split - order.begin());
-        if (plan_.transparency_sort == TransparencySort::object || plan_.transparency_sort == TransparencySort::triangle) {
-            std::stable_sort(split, order.end(), [&](std::uint32_t a, std::uint32_t b) { return sort_keys_[a] > sort_keys_[b]; });
+        if (plan_.transparency_sort == TransparencySort::object ||
+            plan_.transparency_sort == TransparencySort::triangle) {
+            std::stable_sort(split, order.end(),
+                             [&](std::uint32_t a, std::uint32_t b) { return sort_keys_[a] > sort_keys_[b]; });
         }
         UninitializedVector<TriangleRecord> sorted;
         sorted.reserve(order.size());
@@ -473,7 +510,7 @@ private:
         // third more CPU time with two threads than with one). About eight runs per
         // thread, at most a row, keep the load balanced.
         const std::size_t run = std::clamp<std::size_t>(tile_count / (std::size_t(std::max(plan_.threads, 1)) * 8), 1,
-                                                         std::size_t(bins.tiles_x));
+                                                        std::size_t(bins.tiles_x));
         parallel_for((tile_count + run - 1) / run, plan_.threads, [&](std::size_t run_index) {
             for (std::size_t tile = run_index * run; tile < std::min(tile_count, (run_index + 1) * run); ++tile) {
                 const int tx = int(tile % std::size_t(bins.tiles_x)), ty = int(tile / std::size_t(bins.tiles_x));
@@ -486,11 +523,13 @@ private:
                 vis.sample_offsets = offsets.data();
                 thread_local TileBuffers buffers;
                 auto t0 = Clock::now();
-                if (!kernel.writes_every_pixel) {  // the kernel writes covered pixels only: the rest hold the background
-                    for (int y = vis.y0; y <= vis.y1; ++y) std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
+                if (!kernel
+                         .writes_every_pixel) {  // the kernel writes covered pixels only: the rest hold the background
+                    for (int y = vis.y0; y <= vis.y1; ++y)
+                        std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
                 }
-                const std::uint64_t covered =
-                    tile_visibility(frame_, {&bins.triangles[tile], first_transparent_}, has_transparency_, plan_.transparency_sort, vis, buffers);
+                const std::uint64_t covered = tile_visibility(frame_, {&bins.triangles[tile], first_transparent_},
+                                                              has_transparency_, plan_.transparency_sort, vis, buffers);
                 auto t1 = Clock::now();
                 resolve_ms[tile] = kernel.shade(frame_, vis, image, result.aovs.get()).resolve_ms;
                 // Nothing non-finite leaves the renderer unannounced: each tile is checked
@@ -527,7 +566,8 @@ private:
     glm::dmat4 clip_from_world_{1.0};
     ClipPlanes planes_;
     SampleExtent sample_extent_;
-    UninitializedVector<std::uint8_t> outcodes_;  ///< per source vertex (see outcode), written whole by the vertex stage
+    UninitializedVector<std::uint8_t>
+        outcodes_;                   ///< per source vertex (see outcode), written whole by the vertex stage
     std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
     std::uint32_t first_transparent_ = 0;
@@ -545,7 +585,8 @@ std::uint64_t texture_memory(const Scene& scene, const RenderPlan& plan) {
         for (const MipLevel& l : t.levels) bytes += l.texels.size() * sizeof(glm::vec4);
     }
     for (const Scene::PendingTexture& p : scene.pending_textures) {
-        if (std::size_t(p.texture) < plan.textures_read.size() && plan.textures_read[std::size_t(p.texture)]) bytes += decoded_texture_bytes(p);
+        if (std::size_t(p.texture) < plan.textures_read.size() && plan.textures_read[std::size_t(p.texture)])
+            bytes += decoded_texture_bytes(p);
     }
     return bytes;
 }
@@ -553,11 +594,13 @@ std::uint64_t texture_memory(const Scene& scene, const RenderPlan& plan) {
 std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     const std::uint64_t pixels = std::uint64_t(plan.width) * std::uint64_t(plan.height);
     const std::uint64_t vertices = scene.instanced_vertex_count(), triangles = scene.instanced_triangle_count();
-    std::uint64_t bytes = pixels * sizeof(glm::vec4);                         // the framebuffer
+    std::uint64_t bytes = pixels * sizeof(glm::vec4);  // the framebuffer
     if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
-    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(ScreenVertex) + 1) * 3 / 2;  // vertices (lit or not), and clipping's new ones
+    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(ScreenVertex) + 1) * 3 /
+             2;  // vertices (lit or not), and clipping's new ones
     bytes += triangles * (sizeof(TriangleRecord) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
-    bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) * (sizeof(double) + sizeof(std::int32_t));
+    bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) *
+             (sizeof(double) + sizeof(std::int32_t));
     bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions
     return bytes + texture_memory(scene, plan);
 }
@@ -570,8 +613,8 @@ RenderResult render(const Scene& scene, const RenderPlan& plan) {
         }();
         return result;
     } catch (const std::bad_alloc&) {
-        throw RuntimeFailure("render", "out of memory rendering " + std::to_string(plan.width) + "×" +
-                                           std::to_string(plan.height));
+        throw RuntimeFailure(
+            "render", "out of memory rendering " + std::to_string(plan.width) + "×" + std::to_string(plan.height));
     }
 }
 

@@ -4,9 +4,9 @@
 
 #include <cstdint>
 #include <limits>
-#include <vector>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -18,13 +18,13 @@
 namespace shade {
 
 struct RenderStats {
-    std::uint64_t triangles_in = 0;         ///< instanced triangles submitted
-    std::uint64_t triangles_culled = 0;     ///< back-facing, zero-area, clipped away or off screen
-    std::uint64_t triangles_clipped = 0;    ///< crossed a clip plane and were cut
-    std::uint64_t triangles_rasterised = 0; ///< screen triangles after clipping
-    std::uint64_t fragments = 0;            ///< samples covered (before the depth test)
-    std::uint64_t samples_shaded = 0;       ///< visible samples, each shaded once
-    NonFiniteCount non_finite;              ///< values replaced in the images (see core/non_finite.h)
+    std::uint64_t triangles_in = 0;          ///< instanced triangles submitted
+    std::uint64_t triangles_culled = 0;      ///< back-facing, zero-area, clipped away or off screen
+    std::uint64_t triangles_clipped = 0;     ///< crossed a clip plane and were cut
+    std::uint64_t triangles_rasterised = 0;  ///< screen triangles after clipping
+    std::uint64_t fragments = 0;             ///< samples covered (before the depth test)
+    std::uint64_t samples_shaded = 0;        ///< visible samples, each shaded once
+    NonFiniteCount non_finite;               ///< values replaced in the images (see core/non_finite.h)
     double vertex_ms = 0, setup_ms = 0, binning_ms = 0, raster_ms = 0, shade_ms = 0, total_ms = 0;
     double resolve_ms = 0;  ///< CPU time of the resolve, within shade_ms (0 where the kernel resolves as it shades)
     std::string kernel;
@@ -38,20 +38,25 @@ struct RenderStats {
 /// the background per channel, coverage counts the glass's alpha only).
 struct AovImages {
     Image ambient, diffuse, specular, emission;  ///< after fog: f times the unfogged term
-    Image fog;                   ///< what fog adds: (1 − f)·c_fog (the background's too, when it is fogged)
+    Image fog;                      ///< what fog adds: (1 − f)·c_fog (the background's too, when it is fogged)
     std::vector<float> fog_factor;  ///< f of the covered samples, averaged (1: no fog)
-    Image normal;                ///< world-space shading normal, averaged over covered samples
-    std::vector<float> depth;    ///< eye-space depth of the nearest covered sample (inf: none)
-    std::vector<float> coverage; ///< how much of the background surfaces hide: covered samples, glass by its alpha
+    Image normal;                   ///< world-space shading normal, averaged over covered samples
+    std::vector<float> depth;       ///< eye-space depth of the nearest covered sample (inf: none)
+    std::vector<float> coverage;    ///< how much of the background surfaces hide: covered samples, glass by its alpha
     explicit AovImages(int w = 0, int h = 0)
-        : ambient(w, h), diffuse(w, h), specular(w, h), emission(w, h), fog(w, h),
-          fog_factor(std::size_t(w) * std::size_t(h), 1.0f), normal(w, h),
+        : ambient(w, h),
+          diffuse(w, h),
+          specular(w, h),
+          emission(w, h),
+          fog(w, h),
+          fog_factor(std::size_t(w) * std::size_t(h), 1.0f),
+          normal(w, h),
           depth(std::size_t(w) * std::size_t(h), std::numeric_limits<float>::infinity()),
           coverage(std::size_t(w) * std::size_t(h), 0.0f) {}
 };
 
 struct RenderResult {
-    Image beauty;  ///< premultiplied linear RGBA
+    Image beauty;                     ///< premultiplied linear RGBA
     std::shared_ptr<AovImages> aovs;  ///< when the plan asked for them
     RenderStats stats;
 };

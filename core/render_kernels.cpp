@@ -41,7 +41,9 @@ Varyings lerp(const Varyings& a, const Varyings& b, float t) {
     return r;
 }
 
-VertexLight lerp(const VertexLight& a, const VertexLight& b, float t) { return {mix(a.front, b.front, t), mix(a.back, b.back, t)}; }
+VertexLight lerp(const VertexLight& a, const VertexLight& b, float t) {
+    return {mix(a.front, b.front, t), mix(a.back, b.back, t)};
+}
 
 MapVaryings lerp(const MapVaryings& a, const MapVaryings& b, float t) {
     MapVaryings r;
@@ -67,7 +69,8 @@ A interpolate(const W& w, const A& a, const A& b, const A& c) {
 
 /// A mapped draw's two uv sets at a sample, with their screen-space derivatives (the
 /// uv one pixel right and one down, on the triangle's plane) that choose the mip level.
-void map_uvs_at(const Frame& frame, const ScreenTriangle& t, const glm::vec3& w, double px, double py, UvAtPoint (&sets)[2]) {
+void map_uvs_at(const Frame& frame, const ScreenTriangle& t, const glm::vec3& w, double px, double py,
+                UvAtPoint (&sets)[2]) {
     const MapVaryings& a = frame.maps[t.attributes[0]];
     const MapVaryings& b = frame.maps[t.attributes[1]];
     const MapVaryings& c = frame.maps[t.attributes[2]];
@@ -82,13 +85,17 @@ void map_uvs_at(const Frame& frame, const ScreenTriangle& t, const glm::vec3& w,
 
 template <typename T>
 const LightSet<T>& lights_of(const RenderPlan& plan) {
-    if constexpr (std::is_same_v<T, float>) return plan.lights_f;
-    else return plan.lights_d;
+    if constexpr (std::is_same_v<T, float>)
+        return plan.lights_f;
+    else
+        return plan.lights_d;
 }
 template <typename T>
 const LightingParams<T>& params_of(const RenderPlan& plan) {
-    if constexpr (std::is_same_v<T, float>) return plan.params;
-    else return plan.params_d;
+    if constexpr (std::is_same_v<T, float>)
+        return plan.params;
+    else
+        return plan.params_d;
 }
 
 /// What one sample contributes: the four terms (fogged), what fog adds, and for
@@ -148,7 +155,9 @@ void blend(SampleColour& dst, const Sample& src, BlendMode mode) {
             scale(dst, 1.0f - a);
             add_scaled(dst, src, 1.0f);
             break;
-        case BlendMode::additive: add_scaled(dst, src, a); break;
+        case BlendMode::additive:
+            add_scaled(dst, src, a);
+            break;
         case BlendMode::multiply: {
             scale(dst, (1.0f - a) + a * (src.terms.sum() + src.fog));
             break;
@@ -195,28 +204,35 @@ Sample& finish(const RenderPlan& plan, Sample& s) {
 template <typename T, int Mode, int Model, int Local, int Inputs, bool Fog, bool Aovs = false, bool Blend = false>
 struct Kernel {
     static constexpr bool static_lighting = Model != dynamic && Local != dynamic;
-    using Options = std::conditional_t<static_lighting, StaticLighting<SpecularModel(Model < 0 ? 0 : Model), Local == 1>,
-                                       DynamicLighting>;
+    using Options =
+        std::conditional_t<static_lighting, StaticLighting<SpecularModel(Model < 0 ? 0 : Model), Local == 1>,
+                           DynamicLighting>;
 
     static ShadingMode mode(const Draw& d) { return Mode == dynamic ? d.mode : ShadingMode(Mode); }
     static bool textured(const Draw& d) {
-        if constexpr (Inputs == dynamic) return d.texture != nullptr;
-        else return (Inputs & input_texture) && d.texture != nullptr;
+        if constexpr (Inputs == dynamic)
+            return d.texture != nullptr;
+        else
+            return (Inputs & input_texture) && d.texture != nullptr;
     }
     static bool vertex_colored(const Draw& d) {
-        if constexpr (Inputs == dynamic) return !d.primitive->colors.empty();
-        else return (Inputs & input_vertex_color) && !d.primitive->colors.empty();
+        if constexpr (Inputs == dynamic)
+            return !d.primitive->colors.empty();
+        else
+            return (Inputs & input_vertex_color) && !d.primitive->colors.empty();
     }
 
     static bool mapped(const Draw& d) {
-        if constexpr (Inputs == dynamic) return d.mapped;
-        else return (Inputs & input_maps) && d.mapped;
+        if constexpr (Inputs == dynamic)
+            return d.mapped;
+        else
+            return (Inputs & input_maps) && d.mapped;
     }
 
     /// A mapped draw's material at the sample: every slot sampled, then the mapping
     /// (Material::at), with vertex colours modulating ambient and diffuse.
-    static ClassicMaterial mapped_material(const Frame& frame, const Draw& d, const ScreenTriangle& t, const glm::vec3& w,
-                                           double px, double py, MapTexels& texels) {
+    static ClassicMaterial mapped_material(const Frame& frame, const Draw& d, const ScreenTriangle& t,
+                                           const glm::vec3& w, double px, double py, MapTexels& texels) {
         UvAtPoint sets[2];
         map_uvs_at(frame, t, w, px, py, sets);
         texels = sample_maps(d, sets);
@@ -233,7 +249,8 @@ struct Kernel {
         return m;
     }
 
-    static Sample shade_sample(const Frame& frame, const Options& options, const ScreenTriangle& t, double px, double py) {
+    static Sample shade_sample(const Frame& frame, const Options& options, const ScreenTriangle& t, double px,
+                               double py) {
         const RenderPlan& plan = *frame.plan;
         const Draw& d = frame.draws[t.draw];
         const Varyings& a = frame.varyings[t.attributes[0]];
@@ -260,8 +277,10 @@ struct Kernel {
             const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
             // The uv one pixel right and one down, on the triangle's plane, give the
             // screen-space derivatives that choose the mip level.
-            const glm::vec2 uv_x = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
-            const glm::vec2 uv_y = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
+            const glm::vec2 uv_x =
+                interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
+            const glm::vec2 uv_y =
+                interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
             texel4 = d.texture->sample(uv, uv_x - uv, uv_y - uv);
         }
         const glm::vec3 texel(texel4);
@@ -292,21 +311,23 @@ struct Kernel {
             }
         };
         switch (mode(d)) {
-            case ShadingMode::gouraud:
-            {
+            case ShadingMode::gouraud: {
                 const VertexLight& la = frame.lights[t.attributes[0]];
                 const VertexLight& lb = frame.lights[t.attributes[1]];
                 const VertexLight& lc = frame.lights[t.attributes[2]];
-                out.terms = back ? interpolate_terms(w, la.back, lb.back, lc.back) : interpolate_terms(w, la.front, lb.front, lc.front);
+                out.terms = back ? interpolate_terms(w, la.back, lb.back, lc.back)
+                                 : interpolate_terms(w, la.front, lb.front, lc.front);
             }
                 apply_material(out);
-                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
+                if (Fog && plan.fog.mode != FogMode::none)
+                    apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
                 return finish(plan, out);
             case ShadingMode::flat: {
                 const Face& f = frame.faces[t.face];
                 out.terms = back ? f.lit_back : f.lit;
                 apply_material(out);
-                if (Fog && plan.fog.mode != FogMode::none) apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
+                if (Fog && plan.fog.mode != FogMode::none)
+                    apply_fog(out, vertex_fog_factor(plan, w, a, b, c), plan.fog.color);
                 return finish(plan, out);
             }
             case ShadingMode::phong:
@@ -317,7 +338,8 @@ struct Kernel {
                 if (is_mapped) {
                     if (d.normal_mapped) {
                         const glm::vec4 tangent = interpolate<float>(glm::vec3(w), frame.maps[t.attributes[0]].tangent,
-                                                                     frame.maps[t.attributes[1]].tangent, frame.maps[t.attributes[2]].tangent);
+                                                                     frame.maps[t.attributes[1]].tangent,
+                                                                     frame.maps[t.attributes[2]].tangent);
                         n = perturb_normal(n, tangent, texels[MapSlot::normal], d.material.gltf->normal_scale);
                         if constexpr (Aovs) out.normal = back ? -glm::vec3(n) : glm::vec3(n);
                     }
@@ -336,10 +358,13 @@ struct Kernel {
                     m.shininess = T(d.material.shininess);
                 }
                 if (back) n = -n;
-                const LightingTerms<T> terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
-                out.terms = {glm::vec3(terms.emission), glm::vec3(terms.ambient), glm::vec3(terms.diffuse), glm::vec3(terms.specular)};
+                const LightingTerms<T> terms =
+                    evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
+                out.terms = {glm::vec3(terms.emission), glm::vec3(terms.ambient), glm::vec3(terms.diffuse),
+                             glm::vec3(terms.specular)};
                 if (Fog && plan.fog.mode != FogMode::none) {
-                    const double f = surface_fog_factor(plan.fog, glm::dvec3(plan.view.eye), glm::dvec3(plan.view.forward), glm::dvec3(p));
+                    const double f = surface_fog_factor(plan.fog, glm::dvec3(plan.view.eye),
+                                                        glm::dvec3(plan.view.forward), glm::dvec3(p));
                     apply_fog(out, float(f), plan.fog.color);
                 }
                 return finish(plan, out);
@@ -362,14 +387,18 @@ struct Kernel {
                 if constexpr (!Aovs && !Fog && !Blend) {
                     if (tile.samples == 1) {
                         if (owner[0] >= 0) {
-                            image.at(x, y) = glm::vec4(shade_sample(frame, options, cache.get(frame, std::size_t(owner[0])), x + 0.5, y + 0.5).terms.sum(), 1.0f);
+                            image.at(x, y) = glm::vec4(
+                                shade_sample(frame, options, cache.get(frame, std::size_t(owner[0])), x + 0.5, y + 0.5)
+                                    .terms.sum(),
+                                1.0f);
                         }
                         continue;
                     }
                 }
                 bool anything = false;
                 for (int s = 0; s < tile.samples && !anything; ++s) {
-                    anything = owner[s] >= 0 || (blending && tile.fragment_start[first + std::size_t(s) + 1] > tile.fragment_start[first + std::size_t(s)]);
+                    anything = owner[s] >= 0 || (blending && tile.fragment_start[first + std::size_t(s) + 1] >
+                                                                 tile.fragment_start[first + std::size_t(s)]);
                 }
                 if (!anything && !(Fog && plan.fog.background)) continue;  // the image already holds the background
 
@@ -395,7 +424,8 @@ struct Kernel {
                     const double sy = y + double(tile.sample_offsets[s].y) / double(subpixel_one);
                     SampleColour c;
                     if (owner[s] >= 0) {
-                        const Sample sample = shade_sample(frame, options, cache.get(frame, std::size_t(owner[s])), sx, sy);
+                        const Sample sample =
+                            shade_sample(frame, options, cache.get(frame, std::size_t(owner[s])), sx, sy);
                         c.terms = sample.terms;
                         c.fog = sample.fog;
                         c.alpha = 1.0f;
@@ -414,7 +444,8 @@ struct Kernel {
                     if (blending) {
                         const std::size_t k = first + std::size_t(s);
                         for (std::uint32_t i = tile.fragment_start[k]; i < tile.fragment_start[k + 1]; ++i) {
-                            const Sample glass = shade_sample(frame, options, frame.triangle(tile.fragments[i].triangle), sx, sy);
+                            const Sample glass =
+                                shade_sample(frame, options, frame.triangle(tile.fragments[i].triangle), sx, sy);
                             blend(c, glass, plan.blend);
                             if constexpr (Aovs) depth = std::min(depth, glass.depth);
                         }
@@ -478,12 +509,17 @@ template <int Inputs, bool Fog>
 PixelKernel phong_variant(SpecularModel model, bool local) {
     constexpr int P = int(ShadingMode::phong);
     switch (model) {
-        case SpecularModel::phong: return local ? variant<P, 0, 1, Inputs, Fog>() : variant<P, 0, 0, Inputs, Fog>();
-        case SpecularModel::blinn: return local ? variant<P, 1, 1, Inputs, Fog>() : variant<P, 1, 0, Inputs, Fog>();
-        case SpecularModel::blinn_matched: return local ? variant<P, 2, 1, Inputs, Fog>() : variant<P, 2, 0, Inputs, Fog>();
-        case SpecularModel::blinn_normalized: return local ? variant<P, 3, 1, Inputs, Fog>() : variant<P, 3, 0, Inputs, Fog>();
+        case SpecularModel::phong:
+            return local ? variant<P, 0, 1, Inputs, Fog>() : variant<P, 0, 0, Inputs, Fog>();
+        case SpecularModel::blinn:
+            return local ? variant<P, 1, 1, Inputs, Fog>() : variant<P, 1, 0, Inputs, Fog>();
+        case SpecularModel::blinn_matched:
+            return local ? variant<P, 2, 1, Inputs, Fog>() : variant<P, 2, 0, Inputs, Fog>();
+        case SpecularModel::blinn_normalized:
+            return local ? variant<P, 3, 1, Inputs, Fog>() : variant<P, 3, 0, Inputs, Fog>();
         case SpecularModel::none:
-        default: return variant<P, 4, 0, Inputs, Fog>();
+        default:
+            return variant<P, 4, 0, Inputs, Fog>();
     }
 }
 
@@ -529,8 +565,10 @@ float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, doub
     float alpha = d.material.alpha;
     if (d.texture) {
         const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
-        const glm::vec2 uv_x = interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
-        const glm::vec2 uv_y = interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
+        const glm::vec2 uv_x =
+            interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
+        const glm::vec2 uv_y =
+            interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
         alpha *= d.texture->sample(uv, uv_x - uv, uv_y - uv).a;
     }
     if (!d.primitive->colors.empty()) alpha *= interpolate<float>(w, a.color.a, b.color.a, c.color.a);
@@ -541,13 +579,16 @@ PixelKernel select_kernel(const Frame& frame, bool aovs) {
     if (auto simd = simd_kernel(frame, aovs)) return *simd;
     const RenderPlan& plan = *frame.plan;
     if (plan.precision == Precision::double_) {
-        if (aovs) return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile, "generic_double_aov"};
+        if (aovs)
+            return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile,
+                    "generic_double_aov"};
         return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, "generic_double"};
     }
     // AOVs (a diagnostic output) and transparency (blending per sample) run the
     // generic kernel rather than doubling the number of specialised variants.
     if (aovs) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile, "generic_aov"};
-    if (plan.features.transparency) return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, "generic_blend"};
+    if (plan.features.transparency)
+        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, "generic_blend"};
     bool uniform = true, textured = false, vertex_colored = false, mapped = false;
     for (const Draw& d : frame.draws) {
         uniform &= d.mode == frame.draws.front().mode;
@@ -556,27 +597,36 @@ PixelKernel select_kernel(const Frame& frame, bool aovs) {
         mapped |= d.mapped;
     }
     if (plan.kernel == KernelChoice::generic || !uniform) {
-        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile, uniform ? "generic" : "generic_mixed_modes"};
+        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true>::shade_tile,
+                uniform ? "generic" : "generic_mixed_modes"};
     }
     const ShadingMode mode = frame.draws.empty() ? plan.shading : frame.draws.front().mode;
     const bool fog = plan.fog.mode != FogMode::none;
     switch (mode) {
-        case ShadingMode::flat: return vertex_lit_variant<int(ShadingMode::flat)>(textured, mapped, fog);
-        case ShadingMode::gouraud: return vertex_lit_variant<int(ShadingMode::gouraud)>(textured, mapped, fog);
+        case ShadingMode::flat:
+            return vertex_lit_variant<int(ShadingMode::flat)>(textured, mapped, fog);
+        case ShadingMode::gouraud:
+            return vertex_lit_variant<int(ShadingMode::gouraud)>(textured, mapped, fog);
         case ShadingMode::phong:
         default: {
             const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
             const bool local = plan.params.local_viewer;
             // A frame with maps also runs its classic draws' textures in the same kernel.
-            const int inputs = (textured || mapped ? input_texture : 0) | (vertex_colored ? input_vertex_color : 0) | (mapped ? input_maps : 0);
+            const int inputs = (textured || mapped ? input_texture : 0) | (vertex_colored ? input_vertex_color : 0) |
+                               (mapped ? input_maps : 0);
             switch (inputs) {
-                case input_texture | input_maps: return phong_variant<input_texture | input_maps>(model, local, fog);
+                case input_texture | input_maps:
+                    return phong_variant<input_texture | input_maps>(model, local, fog);
                 case input_texture | input_vertex_color | input_maps:
                     return phong_variant<input_texture | input_vertex_color | input_maps>(model, local, fog);
-                case 0: return phong_variant<0>(model, local, fog);
-                case input_texture: return phong_variant<input_texture>(model, local, fog);
-                case input_vertex_color: return phong_variant<input_vertex_color>(model, local, fog);
-                default: return phong_variant<input_texture | input_vertex_color>(model, local, fog);
+                case 0:
+                    return phong_variant<0>(model, local, fog);
+                case input_texture:
+                    return phong_variant<input_texture>(model, local, fog);
+                case input_vertex_color:
+                    return phong_variant<input_vertex_color>(model, local, fog);
+                default:
+                    return phong_variant<input_texture | input_vertex_color>(model, local, fog);
             }
         }
     }

@@ -43,7 +43,7 @@ struct TileWork {
     SimdTriangles triangles;
     SimdMaterials materials;
     std::vector<std::pair<std::uint32_t, std::int32_t>> material_of_draw;  ///< the tile's draws
-    std::vector<std::uint16_t> pixel_of;  ///< the tile pixel each point belongs to
+    std::vector<std::uint16_t> pixel_of;                                   ///< the tile pixel each point belongs to
     std::vector<float> r, g, b;
     /// The tile's slot of each frame triangle (-1: not yet in the tile), reset after
     /// each tile for the triangles it saw: each triangle is set up once per tile.
@@ -60,7 +60,8 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 /// Read from the record and its vertices (what expand_triangle would give).
 std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
     const TriangleRecord& t = frame.triangles[std::size_t(owner)];
-    const ScreenVertex* v[3] = {&frame.screen[t.vertices[0]], &frame.screen[t.vertices[1]], &frame.screen[t.vertices[2]]};
+    const ScreenVertex* v[3] = {&frame.screen[t.vertices[0]], &frame.screen[t.vertices[1]],
+                                &frame.screen[t.vertices[2]]};
     const WeightTriangle weights = weight_triangle(t, frame.screen.data());
     const std::array<double, 3>&fx = weights.fx, &fy = weights.fy;
     double a[3], b[3], c[3];
@@ -107,7 +108,8 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
         offset_x[s] = tile.samples == 1 ? 0.5f : float(double(tile.sample_offsets[s].x) / double(subpixel_one));
         offset_y[s] = tile.samples == 1 ? 0.5f : float(double(tile.sample_offsets[s].y) / double(subpixel_one));
     }
-    if (work.slot_of_triangle.size() != frame.triangles.size()) work.slot_of_triangle.assign(frame.triangles.size(), -1);
+    if (work.slot_of_triangle.size() != frame.triangles.size())
+        work.slot_of_triangle.assign(frame.triangles.size(), -1);
     std::size_t count = 0;
     std::int32_t last_owner = -1, last_slot = -1;  // neighbouring samples mostly see one triangle
     // Plain pointers: `work` is thread_local, and through it every store would
@@ -154,11 +156,13 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
     samples.count = count;
     if (count > 0) {  // a tile with nothing seen goes straight to the resolve, which writes its background
         for (std::size_t k = count; k % simd_max_lanes != 0; ++k) {  // padding: copies of the last sample
-            samples.x[k] = samples.x[count - 1], samples.y[k] = samples.y[count - 1], samples.triangle[k] = samples.triangle[count - 1];
+            samples.x[k] = samples.x[count - 1], samples.y[k] = samples.y[count - 1],
+            samples.triangle[k] = samples.triangle[count - 1];
         }
         const std::size_t padded = (count + simd_max_lanes - 1) / simd_max_lanes * simd_max_lanes;
         work.r.resize(padded), work.g.resize(padded), work.b.resize(padded);
-        shade_samples(samples, work.triangles, work.materials, simd_lighting(plan), work.r.data(), work.g.data(), work.b.data());
+        shade_samples(samples, work.triangles, work.materials, simd_lighting(plan), work.r.data(), work.g.data(),
+                      work.b.data());
     }
 
     const auto resolve_start = std::chrono::steady_clock::now();
@@ -166,8 +170,8 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
     if (tile.samples == 1) {
         resolve_one_sample(tile.owner, work.r.data(), work.g.data(), work.b.data(), bounds, plan.background, image);
     } else {
-        resolve_samples(work.pixel_of.data(), work.r.data(), work.g.data(), work.b.data(), count, tile.samples, bounds, plan.background,
-                        work.resolve, image);
+        resolve_samples(work.pixel_of.data(), work.r.data(), work.g.data(), work.b.data(), count, tile.samples, bounds,
+                        plan.background, work.resolve, image);
     }
     return {std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - resolve_start).count()};
 }
@@ -176,8 +180,8 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
 
 std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     const RenderPlan& plan = *frame.plan;
-    if (plan.kernel != KernelChoice::automatic || plan.precision != Precision::single || aovs || plan.features.transparency ||
-        plan.fog.mode != FogMode::none) {
+    if (plan.kernel != KernelChoice::automatic || plan.precision != Precision::single || aovs ||
+        plan.features.transparency || plan.fog.mode != FogMode::none) {
         return std::nullopt;
     }
     for (const Draw& d : frame.draws) {

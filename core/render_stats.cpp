@@ -9,8 +9,10 @@ namespace shade {
 nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
     nlohmann::json lights = nlohmann::json::array();
     for (const Light& l : plan.lights) {
-        nlohmann::json light = {{"name", l.name}, {"type", to_string(l.type)}, {"diffuse", {l.diffuse.r, l.diffuse.g, l.diffuse.b}}};
-        if (l.photometric) light["units"] = l.type == LightType::directional ? "lux × light_scale" : "candela × light_scale";
+        nlohmann::json light = {
+            {"name", l.name}, {"type", to_string(l.type)}, {"diffuse", {l.diffuse.r, l.diffuse.g, l.diffuse.b}}};
+        if (l.photometric)
+            light["units"] = l.type == LightType::directional ? "lux × light_scale" : "candela × light_scale";
         lights.push_back(light);
     }
     nlohmann::json ignored = nlohmann::json::array();
@@ -30,14 +32,23 @@ nlohmann::json stats_json(const RenderPlan& plan, const RenderStats& s) {
         {"kernel", s.kernel},
         {"simd_target", s.simd_target.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.simd_target)},
         {"threads", plan.threads},
-        {"triangles", {{"in", s.triangles_in}, {"culled", s.triangles_culled}, {"clipped", s.triangles_clipped},
-                       {"rasterised", s.triangles_rasterised}}},
+        {"triangles",
+         {{"in", s.triangles_in},
+          {"culled", s.triangles_culled},
+          {"clipped", s.triangles_clipped},
+          {"rasterised", s.triangles_rasterised}}},
         {"fragments", s.fragments},
         {"samples_shaded", s.samples_shaded},
         {"non_finite_replaced", {{"nan", s.non_finite.nan}, {"inf", s.non_finite.inf}}},
         // raster and shade are summed over threads (CPU time); total is wall time.
-        {"time_ms", {{"vertex", s.vertex_ms}, {"setup", s.setup_ms}, {"binning", s.binning_ms}, {"raster_cpu", s.raster_ms},
-                     {"shade_cpu", s.shade_ms}, {"resolve_cpu", s.resolve_ms}, {"total", s.total_ms}}},
+        {"time_ms",
+         {{"vertex", s.vertex_ms},
+          {"setup", s.setup_ms},
+          {"binning", s.binning_ms},
+          {"raster_cpu", s.raster_ms},
+          {"shade_cpu", s.shade_ms},
+          {"resolve_cpu", s.resolve_ms},
+          {"total", s.total_ms}}},
     };
 }
 

@@ -4,8 +4,8 @@
 
 namespace shade {
 
-void resolve_one_sample(const std::int32_t* owner, const float* r, const float* g, const float* b, const TileBounds& tile,
-                        const glm::vec4& background, Image& image) {
+void resolve_one_sample(const std::int32_t* owner, const float* r, const float* g, const float* b,
+                        const TileBounds& tile, const glm::vec4& background, Image& image) {
     const int width = tile.x1 - tile.x0 + 1;
     std::size_t k = 0;
     for (int y = tile.y0; y <= tile.y1; ++y) {
@@ -22,8 +22,9 @@ void resolve_one_sample(const std::int32_t* owner, const float* r, const float* 
     }
 }
 
-void resolve_samples(const std::uint16_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count, int samples,
-                     const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers, Image& image) {
+void resolve_samples(const std::uint16_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
+                     int samples, const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers,
+                     Image& image) {
     buffers.sum.assign(std::size_t(tile_size * tile_size), glm::vec3(0.0f));
     buffers.covered.assign(std::size_t(tile_size * tile_size), 0);
     for (std::size_t k = 0; k < count; ++k) {

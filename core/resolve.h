@@ -22,8 +22,8 @@ struct TileBounds {
 
 /// One sample per pixel: `owner` has a row of tile_size entries per pixel row
 /// (≥ 0: seen), and r, g, b one colour per seen sample in row order.
-void resolve_one_sample(const std::int32_t* owner, const float* r, const float* g, const float* b, const TileBounds& tile,
-                        const glm::vec4& background, Image& image);
+void resolve_one_sample(const std::int32_t* owner, const float* r, const float* g, const float* b,
+                        const TileBounds& tile, const glm::vec4& background, Image& image);
 
 /// What resolve_samples keeps between tiles (per thread).
 struct ResolveBuffers {
@@ -35,7 +35,8 @@ struct ResolveBuffers {
 /// pixel_of[k] (y·tile_size + x). A pixel is the mean of its samples, the background
 /// standing in for those not covered (its alpha too: the covered share plus the
 /// background's alpha times the rest).
-void resolve_samples(const std::uint16_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count, int samples,
-                     const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers, Image& image);
+void resolve_samples(const std::uint16_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
+                     int samples, const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers,
+                     Image& image);
 
 }  // namespace shade

@@ -30,7 +30,8 @@ std::size_t repair_normals(Primitive& p) {
     // Area-weighted face normals: the cross product's length is twice the area.
     std::vector<glm::dvec3> sum(p.positions.size(), glm::dvec3(0.0));
     for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
-        const glm::dvec3 a(p.positions[p.indices[t]]), b(p.positions[p.indices[t + 1]]), c(p.positions[p.indices[t + 2]]);
+        const glm::dvec3 a(p.positions[p.indices[t]]), b(p.positions[p.indices[t + 1]]),
+            c(p.positions[p.indices[t + 2]]);
         const glm::dvec3 face = glm::cross(b - a, c - a);
         if (!std::isfinite(face.x + face.y + face.z)) continue;
         for (int k = 0; k < 3; ++k) sum[p.indices[t + std::size_t(k)]] += face;
@@ -58,9 +59,12 @@ nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 
 const char* alpha_mode_name(AlphaMode m) {
     switch (m) {
-        case AlphaMode::opaque: return "OPAQUE";
-        case AlphaMode::mask: return "MASK";
-        case AlphaMode::blend: return "BLEND";
+        case AlphaMode::opaque:
+            return "OPAQUE";
+        case AlphaMode::mask:
+            return "MASK";
+        case AlphaMode::blend:
+            return "BLEND";
     }
     return "?";
 }
@@ -78,8 +82,10 @@ std::vector<std::uint32_t> to_triangle_list(int mode, std::vector<std::uint32_t>
     for (std::size_t i = 0; i + 2 < idx.size(); ++i) {
         if (mode == gltf_triangle_strip) {
             // Odd triangles swap their first two vertices to keep the winding.
-            if (i % 2 == 0) out.insert(out.end(), {idx[i], idx[i + 1], idx[i + 2]});
-            else out.insert(out.end(), {idx[i + 1], idx[i], idx[i + 2]});
+            if (i % 2 == 0)
+                out.insert(out.end(), {idx[i], idx[i + 1], idx[i + 2]});
+            else
+                out.insert(out.end(), {idx[i + 1], idx[i], idx[i + 2]});
         } else {  // fan: (i+1, i+2, 0) as the glTF spec orders it
             out.insert(out.end(), {idx[i + 1], idx[i + 2], idx[0]});
         }
@@ -125,9 +131,12 @@ nlohmann::json describe_scene(const Scene& scene) {
             vertices += prim.positions.size();
             prims.push_back({{"triangles", prim.triangle_count()},
                              {"vertices", prim.positions.size()},
-                             {"material", prim.material >= 0 ? json(scene.materials[std::size_t(prim.material)].name) : json(nullptr)},
+                             {"material", prim.material >= 0 ? json(scene.materials[std::size_t(prim.material)].name)
+                                                             : json(nullptr)},
                              {"normals", prim.normals_generated ? "generated (flat)" : "from file"},
-                             {"tangents", prim.tangents.empty() ? "none" : prim.tangents_generated ? "generated (MikkTSpace rule)" : "from file"},
+                             {"tangents", prim.tangents.empty()     ? "none"
+                                          : prim.tangents_generated ? "generated (MikkTSpace rule)"
+                                                                    : "from file"},
                              {"texcoords1", !prim.texcoords1.empty()},
                              {"texcoords", !prim.texcoords.empty()},
                              {"colors", !prim.colors.empty()}});
@@ -143,15 +152,24 @@ nlohmann::json describe_scene(const Scene& scene) {
             for (int k = 0; k < map_slot_count; ++k) {
                 const TextureSlot& slot = m.gltf->maps[std::size_t(k)];
                 if (!slot.used()) continue;
-                maps[to_string(MapSlot(k))] = {{"texture", slot.texture}, {"texcoord", slot.texcoord}, {"transformed", slot.transformed}};
+                maps[to_string(MapSlot(k))] = {
+                    {"texture", slot.texture}, {"texcoord", slot.texcoord}, {"transformed", slot.transformed}};
             }
         }
-        materials.push_back({{"name", m.name}, {"ambient", vec_json(m.ambient)}, {"diffuse", vec_json(m.diffuse)},
-                             {"specular", vec_json(m.specular)}, {"emission", vec_json(m.emission)},
-                             {"shininess", m.shininess}, {"alpha", m.alpha}, {"alpha_mode", alpha_mode_name(m.alpha_mode)},
-                             {"alpha_cutoff", m.alpha_cutoff}, {"double_sided", m.double_sided},
-                             {"base_color_texture", m.base_color_texture >= 0 ? json(m.base_color_texture) : json(nullptr)},
-                             {"maps", maps}, {"per_point", m.needs_maps()}});
+        materials.push_back(
+            {{"name", m.name},
+             {"ambient", vec_json(m.ambient)},
+             {"diffuse", vec_json(m.diffuse)},
+             {"specular", vec_json(m.specular)},
+             {"emission", vec_json(m.emission)},
+             {"shininess", m.shininess},
+             {"alpha", m.alpha},
+             {"alpha_mode", alpha_mode_name(m.alpha_mode)},
+             {"alpha_cutoff", m.alpha_cutoff},
+             {"double_sided", m.double_sided},
+             {"base_color_texture", m.base_color_texture >= 0 ? json(m.base_color_texture) : json(nullptr)},
+             {"maps", maps},
+             {"per_point", m.needs_maps()}});
     }
     json ignored = json::array();
     for (const Scene::Ignored& i : scene.ignored) ignored.push_back({{"feature", i.feature}, {"where", i.where}});
@@ -168,7 +186,10 @@ nlohmann::json describe_scene(const Scene& scene) {
     }
     json cameras = json::array();
     for (const Camera& c : scene.cameras) {
-        json cam = {{"name", c.name}, {"position", vec_json(glm::vec3(c.world_from_camera[3]))}, {"znear", c.znear}, {"zfar", c.zfar}};
+        json cam = {{"name", c.name},
+                    {"position", vec_json(glm::vec3(c.world_from_camera[3]))},
+                    {"znear", c.znear},
+                    {"zfar", c.zfar}};
         if (c.projection == Projection::perspective) {
             cam["type"] = "perspective";
             cam["yfov_deg"] = glm::degrees(c.yfov);
@@ -181,7 +202,10 @@ nlohmann::json describe_scene(const Scene& scene) {
     }
     json lights = json::array();
     for (const Light& l : scene.lights) {
-        json light = {{"name", l.name}, {"type", to_string(l.type)}, {"color_intensity", vec_json(l.diffuse)}, {"range", l.range}};
+        json light = {{"name", l.name},
+                      {"type", to_string(l.type)},
+                      {"color_intensity", vec_json(l.diffuse)},
+                      {"range", l.range}};
         if (l.positional()) light["position"] = vec_json(l.position);
         if (l.type != LightType::point) light["direction"] = vec_json(l.direction);
         if (l.type == LightType::spot) {
@@ -199,8 +223,9 @@ nlohmann::json describe_scene(const Scene& scene) {
         if (!n.children.empty()) node["children"] = n.children;
         nodes.push_back(node);
     }
-    json bounds = scene.world_bounds.empty() ? json(nullptr)
-                                             : json{{"min", vec_json(scene.world_bounds.min)}, {"max", vec_json(scene.world_bounds.max)}};
+    json bounds = scene.world_bounds.empty()
+                      ? json(nullptr)
+                      : json{{"min", vec_json(scene.world_bounds.min)}, {"max", vec_json(scene.world_bounds.max)}};
     return {{"file", scene.path.string()},
             {"scene", scene.scene_index},
             {"scenes", scene.scene_count},

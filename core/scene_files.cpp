@@ -24,7 +24,9 @@ bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std
     }
     const std::uintmax_t size = std::filesystem::file_size(file, ec);
     if (ec || size > max_external_file_bytes) {
-        if (err) *err += "'" + path + "' is larger than shade reads (" + std::to_string(max_external_file_bytes >> 30) + " GiB)\n";
+        if (err)
+            *err += "'" + path + "' is larger than shade reads (" + std::to_string(max_external_file_bytes >> 30) +
+                    " GiB)\n";
         return false;
     }
     std::ifstream in(file, std::ios::binary);
@@ -33,7 +35,8 @@ bool sandboxed_read(std::vector<unsigned char>* out, std::string* err, const std
         if (err) *err += "cannot read '" + path + "'\n";
         return false;
     }
-    sandbox->read.push_back({rel.generic_string(), util::Fingerprint64(reinterpret_cast<const char*>(out->data()), out->size())});
+    sandbox->read.push_back(
+        {rel.generic_string(), util::Fingerprint64(reinterpret_cast<const char*>(out->data()), out->size())});
     return true;
 }
 

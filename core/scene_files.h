@@ -20,7 +20,7 @@ inline constexpr std::uintmax_t max_external_file_bytes = std::uintmax_t(4) << 3
 /// below it: a URI like ../../etc/passwd is refused, not read.
 struct SceneSandbox {
     std::filesystem::path root;
-    std::string refused;  ///< the first URI refused, for the message
+    std::string refused;                  ///< the first URI refused, for the message
     std::vector<Scene::SourceFile> read;  ///< what was read, relative to root
 };
 

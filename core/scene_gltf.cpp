@@ -4,21 +4,21 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <set>
-#include <thread>
 #include <cstring>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string_view>
+#include <thread>
 
+#include <stb/stb_image.h>  // stb_image decodes for tinygltf; its header check is used before decoding
+#include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
-#include <stb/stb_image.h>  // stb_image decodes for tinygltf; its header check is used before decoding
-#include <tiny_gltf.h>
 
 #include "core/error.h"
 #include "core/gltf_integers.h"
@@ -38,13 +38,18 @@ constexpr std::size_t max_elements_without_data = std::size_t(1) << 26;
 constexpr int max_texture_side = 16384;
 
 /// Every extension the loader models; anything else the file uses is reported.
-constexpr const char* modelled_extensions[] = {
-    "KHR_lights_punctual",      "KHR_materials_emissive_strength", "KHR_materials_unlit",
-    "KHR_texture_transform",    "KHR_mesh_quantization",           "EXT_mesh_gpu_instancing",
-    "KHR_materials_pbrSpecularGlossiness", "KHR_materials_specular"};
+constexpr const char* modelled_extensions[] = {"KHR_lights_punctual",
+                                               "KHR_materials_emissive_strength",
+                                               "KHR_materials_unlit",
+                                               "KHR_texture_transform",
+                                               "KHR_mesh_quantization",
+                                               "EXT_mesh_gpu_instancing",
+                                               "KHR_materials_pbrSpecularGlossiness",
+                                               "KHR_materials_specular"};
 
 bool modelled(const std::string& ext) {
-    return std::find(std::begin(modelled_extensions), std::end(modelled_extensions), ext) != std::end(modelled_extensions);
+    return std::find(std::begin(modelled_extensions), std::end(modelled_extensions), ext) !=
+           std::end(modelled_extensions);
 }
 bool material_extension_modelled(const std::string& ext) {
     return ext == "KHR_materials_emissive_strength" || ext == "KHR_materials_unlit" ||
@@ -79,7 +84,8 @@ private:
             if (i.feature == feature && i.where == where) return;
         }
         scene_.ignored.push_back({feature, where});
-        scene_.warnings.push_back(path_.string() + ": " + where + ": " + feature + " is not modelled (" + consequence + ")");
+        scene_.warnings.push_back(path_.string() + ": " + where + ": " + feature + " is not modelled (" + consequence +
+                                  ")");
     }
 
     void check_required_extensions() const {
@@ -98,11 +104,13 @@ private:
     void report_unmodelled() const {
         for (const std::string& ext : model_.extensionsUsed) {
             if (modelled(ext)) continue;
-            const bool named = std::any_of(scene_.ignored.begin(), scene_.ignored.end(), [&](const Scene::Ignored& i) { return i.feature == ext; });
+            const bool named = std::any_of(scene_.ignored.begin(), scene_.ignored.end(),
+                                           [&](const Scene::Ignored& i) { return i.feature == ext; });
             if (!named) ignore(ext, "extensionsUsed", "nothing of it is drawn");
         }
         if (!model_.animations.empty()) {
-            ignore("animation", "animations (" + std::to_string(model_.animations.size()) + ")", "the scene is drawn as its nodes place it");
+            ignore("animation", "animations (" + std::to_string(model_.animations.size()) + ")",
+                   "the scene is drawn as its nodes place it");
         }
     }
 
@@ -136,13 +144,15 @@ private:
                 std::memcpy(&v, p, 4);
                 return normalized ? float(double(v) / 4294967295.0) : float(v);
             }
-            default: return 0.0f;
+            default:
+                return 0.0f;
         }
     }
 
     static std::uint32_t component_to_index(const unsigned char* p, int component_type) {
         switch (component_type) {
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                return *p;
             case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
                 std::uint16_t v;
                 std::memcpy(&v, p, 2);
@@ -153,7 +163,8 @@ private:
                 std::memcpy(&v, p, 4);
                 return v;
             }
-            default: return 0;
+            default:
+                return 0;
         }
     }
 
@@ -219,9 +230,11 @@ private:
         // Nothing is allocated before the counts are checked against the data.
         View view;
         if (acc.bufferView >= 0) {
-            view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, element_size, stride_of(where, acc.bufferView));
+            view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, element_size,
+                                stride_of(where, acc.bufferView));
         } else if (acc.count > max_elements_without_data) {
-            fail(where, "accessor " + std::to_string(index) + " has " + std::to_string(acc.count) + " elements and no data");
+            fail(where,
+                 "accessor " + std::to_string(index) + " has " + std::to_string(acc.count) + " elements and no data");
         }
         std::vector<float> out(acc.count * std::size_t(want), 0.0f);
         if (acc.bufferView >= 0) {
@@ -236,12 +249,14 @@ private:
             const auto count = std::size_t(std::max(acc.sparse.count, 0));
             const int index_size = tinygltf::GetComponentSizeInBytes(std::uint32_t(acc.sparse.indices.componentType));
             if (index_size <= 0) fail(where, "sparse indices have an invalid componentType");
-            const View idx = checked_view(where + " sparse indices", acc.sparse.indices.bufferView,
-                                          std::size_t(acc.sparse.indices.byteOffset), count, std::size_t(index_size), 0);
+            const View idx =
+                checked_view(where + " sparse indices", acc.sparse.indices.bufferView,
+                             std::size_t(acc.sparse.indices.byteOffset), count, std::size_t(index_size), 0);
             const View val = checked_view(where + " sparse values", acc.sparse.values.bufferView,
                                           std::size_t(acc.sparse.values.byteOffset), count, element_size, 0);
             for (std::size_t s = 0; s < count; ++s) {
-                const std::uint32_t target = component_to_index(idx.base + s * idx.stride, acc.sparse.indices.componentType);
+                const std::uint32_t target =
+                    component_to_index(idx.base + s * idx.stride, acc.sparse.indices.componentType);
                 if (target >= acc.count) {
                     fail(where, "sparse index " + std::to_string(target) + " is out of range (count " +
                                     std::to_string(acc.count) + ")");
@@ -257,10 +272,9 @@ private:
 
     std::vector<std::uint32_t> read_indices(const std::string& where, int index) const {
         const tinygltf::Accessor& acc = accessor(where, index);
-        if (acc.type != TINYGLTF_TYPE_SCALAR ||
-            (acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-             acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-             acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
+        if (acc.type != TINYGLTF_TYPE_SCALAR || (acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                                 acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                                 acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
             fail(where, "indices accessor " + std::to_string(index) + " must be an unsigned SCALAR");
         }
         // Sparse index data is read through the float path: indices up to 2^24
@@ -271,12 +285,15 @@ private:
         }
         const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(acc.componentType));
         if (acc.bufferView < 0) {
-            if (acc.count > max_elements_without_data) fail(where, "indices accessor " + std::to_string(index) + " has no data");
+            if (acc.count > max_elements_without_data)
+                fail(where, "indices accessor " + std::to_string(index) + " has no data");
             return std::vector<std::uint32_t>(acc.count);
         }
-        const View view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, std::size_t(size), stride_of(where, acc.bufferView));
+        const View view = checked_view(where, acc.bufferView, acc.byteOffset, acc.count, std::size_t(size),
+                                       stride_of(where, acc.bufferView));
         std::vector<std::uint32_t> out(acc.count);
-        for (std::size_t i = 0; i < acc.count; ++i) out[i] = component_to_index(view.base + i * view.stride, acc.componentType);
+        for (std::size_t i = 0; i < acc.count; ++i)
+            out[i] = component_to_index(view.base + i * view.stride, acc.componentType);
         return out;
     }
 
@@ -284,9 +301,12 @@ private:
 
     static Wrap to_wrap(int mode) {
         switch (mode) {
-            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::clamp_to_edge;
-            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::mirrored_repeat;
-            default: return Wrap::repeat;
+            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+                return Wrap::clamp_to_edge;
+            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+                return Wrap::mirrored_repeat;
+            default:
+                return Wrap::repeat;
         }
     }
 
@@ -296,12 +316,30 @@ private:
         out.wrap_t = to_wrap(s.wrapT);
         out.mag = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ? Filter::nearest : Filter::linear;
         switch (s.minFilter) {
-            case TINYGLTF_TEXTURE_FILTER_NEAREST: out.min = Filter::nearest; out.mipmaps = false; break;
-            case TINYGLTF_TEXTURE_FILTER_LINEAR: out.min = Filter::linear; out.mipmaps = false; break;
-            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST: out.min = Filter::nearest; out.mip = Filter::nearest; break;
-            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST: out.min = Filter::linear; out.mip = Filter::nearest; break;
-            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR: out.min = Filter::nearest; out.mip = Filter::linear; break;
-            default: out.min = Filter::linear; out.mip = Filter::linear; break;  // trilinear when unspecified
+            case TINYGLTF_TEXTURE_FILTER_NEAREST:
+                out.min = Filter::nearest;
+                out.mipmaps = false;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR:
+                out.min = Filter::linear;
+                out.mipmaps = false;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+                out.min = Filter::nearest;
+                out.mip = Filter::nearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+                out.min = Filter::linear;
+                out.mip = Filter::nearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+                out.min = Filter::nearest;
+                out.mip = Filter::linear;
+                break;
+            default:
+                out.min = Filter::linear;
+                out.mip = Filter::linear;
+                break;  // trilinear when unspecified
         }
         return out;
     }
@@ -310,9 +348,11 @@ private:
     /// plan, only those a slot the render reads needs (decode_textures). Here an
     /// image's header is checked, and its bytes move to the scene.
     Scene::PendingTexture pending_image(const std::string& where, int index) {
-        if (index < 0 || std::size_t(index) >= model_.images.size()) fail(where, "source image " + std::to_string(index) + " does not exist");
+        if (index < 0 || std::size_t(index) >= model_.images.size())
+            fail(where, "source image " + std::to_string(index) + " does not exist");
         tinygltf::Image& encoded = model_.images[std::size_t(index)];
-        const std::string name = "images[" + std::to_string(index) + "]" + (encoded.uri.empty() || encoded.uri.size() > 64 ? "" : " ('" + encoded.uri + "')");
+        const std::string name = "images[" + std::to_string(index) + "]" +
+                                 (encoded.uri.empty() || encoded.uri.size() > 64 ? "" : " ('" + encoded.uri + "')");
         std::vector<unsigned char>& bytes = scene_.encoded_images[std::size_t(index)];
         if (bytes.empty()) bytes = std::move(encoded.image);
         if (bytes.empty()) fail(where, name + " has no data");
@@ -327,8 +367,8 @@ private:
             fail(where, name + " could not be decoded (shade reads PNG, JPEG, BMP, GIF, TGA, PSD, HDR and PNM images)");
         }
         if (pending.width > max_texture_side || pending.height > max_texture_side) {
-            fail(where, name + " is " + std::to_string(pending.width) + "×" + std::to_string(pending.height) + " pixels; shade reads textures up to " +
-                            std::to_string(max_texture_side) + " on a side");
+            fail(where, name + " is " + std::to_string(pending.width) + "×" + std::to_string(pending.height) +
+                            " pixels; shade reads textures up to " + std::to_string(max_texture_side) + " on a side");
         }
         return pending;
     }
@@ -336,7 +376,8 @@ private:
     /// The texture of glTF texture `index` for a slot: decoded from sRGB for colour
     /// slots, as stored for data slots. -1 when the texture has no core image.
     int texture_for(const std::string& where, int index, MapSlot map) {
-        if (index < 0 || std::size_t(index) >= model_.textures.size()) fail(where, "texture " + std::to_string(index) + " does not exist");
+        if (index < 0 || std::size_t(index) >= model_.textures.size())
+            fail(where, "texture " + std::to_string(index) + " does not exist");
         const bool srgb = slot_is_srgb(map);
         const auto key = std::make_pair(index, srgb);
         if (auto it = texture_cache_.find(key); it != texture_cache_.end()) return it->second;
@@ -344,7 +385,8 @@ private:
         if (tex.source < 0) {
             std::string source = "an extension's image";
             for (const auto& [name, value] : tex.extensions) source = name;
-            ignore(source + " texture source", where + " (textures[" + std::to_string(index) + "])", "the slot is left empty");
+            ignore(source + " texture source", where + " (textures[" + std::to_string(index) + "])",
+                   "the slot is left empty");
             return texture_cache_[key] = -1;
         }
         Scene::PendingTexture pending = pending_image(where, tex.source);
@@ -354,7 +396,9 @@ private:
             sampler = to_sampler(model_.samplers[std::size_t(tex.sampler)]);
         }
         const tinygltf::Image& encoded = model_.images[std::size_t(tex.source)];
-        std::string name = !encoded.name.empty() ? encoded.name : !encoded.uri.empty() ? encoded.uri : "image " + std::to_string(tex.source);
+        std::string name = !encoded.name.empty()  ? encoded.name
+                           : !encoded.uri.empty() ? encoded.uri
+                                                  : "image " + std::to_string(tex.source);
         if (name.size() > 64) name = "image " + std::to_string(tex.source);  // data URIs
         Texture texture;
         texture.name = name + (srgb ? "" : " (linear)");
@@ -382,12 +426,14 @@ private:
         if (!object.IsObject() || !object.Has(key)) return fallback;
         const tinygltf::Value& v = object.Get(key);
         if (!v.IsArray() || int(v.ArrayLen()) != count) return fallback;
-        for (int i = 0; i < count; ++i) fallback[i] = v.Get(i).IsNumber() ? float(v.Get(i).GetNumberAsDouble()) : fallback[i];
+        for (int i = 0; i < count; ++i)
+            fallback[i] = v.Get(i).IsNumber() ? float(v.Get(i).GetNumberAsDouble()) : fallback[i];
         return fallback;
     }
 
     /// A textureInfo: its texture for the slot, TEXCOORD_n and KHR_texture_transform.
-    TextureSlot read_slot(const std::string& where, int index, int texcoord, const tinygltf::ExtensionMap& extensions, MapSlot map) {
+    TextureSlot read_slot(const std::string& where, int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                          MapSlot map) {
         TextureSlot slot;
         if (index < 0) return slot;
         if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
@@ -399,7 +445,8 @@ private:
             if (t.Has("texCoord") && t.Get("texCoord").IsInt()) texcoord = t.Get("texCoord").GetNumberAsInt();
         }
         if (texcoord != 0 && texcoord != 1) {
-            ignore("TEXCOORD_" + std::to_string(texcoord), where, "shade reads TEXCOORD_0 and TEXCOORD_1; the slot is left empty");
+            ignore("TEXCOORD_" + std::to_string(texcoord), where,
+                   "shade reads TEXCOORD_0 and TEXCOORD_1; the slot is left empty");
             return slot;
         }
         slot.texcoord = texcoord;
@@ -415,7 +462,8 @@ private:
             const tinygltf::Value& e = info.Get("extensions");
             for (const std::string& key : e.Keys()) extensions[key] = e.Get(key);
         }
-        const int texcoord = info.Has("texCoord") && info.Get("texCoord").IsInt() ? info.Get("texCoord").GetNumberAsInt() : 0;
+        const int texcoord =
+            info.Has("texCoord") && info.Get("texCoord").IsInt() ? info.Get("texCoord").GetNumberAsInt() : 0;
         return read_slot(where, info.Get("index").GetNumberAsInt(), texcoord, extensions, map);
     }
 
@@ -429,12 +477,14 @@ private:
         in.normal_scale = float(gm.normalTexture.scale);
         in.occlusion_strength = float(gm.occlusionTexture.strength);
         auto slot_where = [&](const char* name) { return where + " " + name; };
-        in.map(MapSlot::normal) = read_slot(slot_where("normalTexture"), gm.normalTexture.index, gm.normalTexture.texCoord,
-                                            gm.normalTexture.extensions, MapSlot::normal);
-        in.map(MapSlot::occlusion) = read_slot(slot_where("occlusionTexture"), gm.occlusionTexture.index, gm.occlusionTexture.texCoord,
-                                               gm.occlusionTexture.extensions, MapSlot::occlusion);
-        in.map(MapSlot::emissive) = read_slot(slot_where("emissiveTexture"), gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
-                                              gm.emissiveTexture.extensions, MapSlot::emissive);
+        in.map(MapSlot::normal) = read_slot(slot_where("normalTexture"), gm.normalTexture.index,
+                                            gm.normalTexture.texCoord, gm.normalTexture.extensions, MapSlot::normal);
+        in.map(MapSlot::occlusion) =
+            read_slot(slot_where("occlusionTexture"), gm.occlusionTexture.index, gm.occlusionTexture.texCoord,
+                      gm.occlusionTexture.extensions, MapSlot::occlusion);
+        in.map(MapSlot::emissive) =
+            read_slot(slot_where("emissiveTexture"), gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
+                      gm.emissiveTexture.extensions, MapSlot::emissive);
         if (auto it = gm.extensions.find("KHR_materials_emissive_strength"); it != gm.extensions.end()) {
             in.emissive *= number_or(it->second, "emissiveStrength", 1.0f);
         }
@@ -446,25 +496,33 @@ private:
             in.specular_color = glm::vec3(numbers_or(sg, "specularFactor", glm::vec4(1.0f), 3));
             in.roughness = 1.0f - number_or(sg, "glossinessFactor", 1.0f);
             in.metallic = 0.0f;
-            if (sg.Has("diffuseTexture")) in.map(MapSlot::base_color) = read_slot(slot_where("diffuseTexture"), sg.Get("diffuseTexture"), MapSlot::base_color);
+            if (sg.Has("diffuseTexture"))
+                in.map(MapSlot::base_color) =
+                    read_slot(slot_where("diffuseTexture"), sg.Get("diffuseTexture"), MapSlot::base_color);
             if (sg.Has("specularGlossinessTexture")) {
                 in.map(MapSlot::specular_glossiness) =
-                    read_slot(slot_where("specularGlossinessTexture"), sg.Get("specularGlossinessTexture"), MapSlot::specular_glossiness);
+                    read_slot(slot_where("specularGlossinessTexture"), sg.Get("specularGlossinessTexture"),
+                              MapSlot::specular_glossiness);
             }
             return in;
         }
-        in.map(MapSlot::base_color) = read_slot(slot_where("baseColorTexture"), pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                                                pbr.baseColorTexture.extensions, MapSlot::base_color);
+        in.map(MapSlot::base_color) =
+            read_slot(slot_where("baseColorTexture"), pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                      pbr.baseColorTexture.extensions, MapSlot::base_color);
         in.map(MapSlot::metallic_roughness) =
-            read_slot(slot_where("metallicRoughnessTexture"), pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                      pbr.metallicRoughnessTexture.extensions, MapSlot::metallic_roughness);
+            read_slot(slot_where("metallicRoughnessTexture"), pbr.metallicRoughnessTexture.index,
+                      pbr.metallicRoughnessTexture.texCoord, pbr.metallicRoughnessTexture.extensions,
+                      MapSlot::metallic_roughness);
         if (auto it = gm.extensions.find("KHR_materials_specular"); it != gm.extensions.end()) {
             const tinygltf::Value& s = it->second;
             in.specular_weight = number_or(s, "specularFactor", 1.0f);
             in.specular_color = glm::vec3(numbers_or(s, "specularColorFactor", glm::vec4(1.0f), 3));
-            if (s.Has("specularTexture")) in.map(MapSlot::specular) = read_slot(slot_where("specularTexture"), s.Get("specularTexture"), MapSlot::specular);
+            if (s.Has("specularTexture"))
+                in.map(MapSlot::specular) =
+                    read_slot(slot_where("specularTexture"), s.Get("specularTexture"), MapSlot::specular);
             if (s.Has("specularColorTexture")) {
-                in.map(MapSlot::specular_color) = read_slot(slot_where("specularColorTexture"), s.Get("specularColorTexture"), MapSlot::specular_color);
+                in.map(MapSlot::specular_color) = read_slot(slot_where("specularColorTexture"),
+                                                            s.Get("specularColorTexture"), MapSlot::specular_color);
             }
         }
         if (gm.extensions.count("KHR_materials_unlit")) in.workflow = Workflow::unlit;
@@ -482,7 +540,7 @@ private:
             const GltfMaterialInputs in = material_inputs(gm, where);
             Material m = material_from_gltf(in);
             m.name = name;
-            m.alpha_mode = gm.alphaMode == "BLEND" ? AlphaMode::blend
+            m.alpha_mode = gm.alphaMode == "BLEND"  ? AlphaMode::blend
                            : gm.alphaMode == "MASK" ? AlphaMode::mask
                                                     : AlphaMode::opaque;
             m.alpha_cutoff = float(gm.alphaCutoff);
@@ -498,17 +556,22 @@ private:
 
     static const char* mode_name(int mode) {
         switch (mode) {
-            case TINYGLTF_MODE_POINTS: return "POINTS";
-            case TINYGLTF_MODE_LINE: return "LINES";
-            case TINYGLTF_MODE_LINE_LOOP: return "LINE_LOOP";
-            case TINYGLTF_MODE_LINE_STRIP: return "LINE_STRIP";
-            default: return "an unknown mode";
+            case TINYGLTF_MODE_POINTS:
+                return "POINTS";
+            case TINYGLTF_MODE_LINE:
+                return "LINES";
+            case TINYGLTF_MODE_LINE_LOOP:
+                return "LINE_LOOP";
+            case TINYGLTF_MODE_LINE_STRIP:
+                return "LINE_STRIP";
+            default:
+                return "an unknown mode";
         }
     }
 
     /// An attribute of `count` elements of `components` floats, or empty when absent.
-    std::vector<float> attribute(const std::string& where, const std::map<std::string, int>& attributes, const std::string& name,
-                                 int components, std::size_t count) const {
+    std::vector<float> attribute(const std::string& where, const std::map<std::string, int>& attributes,
+                                 const std::string& name, int components, std::size_t count) const {
         auto it = attributes.find(name);
         if (it == attributes.end()) return {};
         std::vector<float> v = read_floats(where + " " + name, it->second, components);
@@ -528,7 +591,8 @@ private:
 
     /// Morph targets at the given weights: position, normal and tangent displacements
     /// added, weighted (glTF 2.0, 3.7.2.2).
-    void apply_morph_targets(const std::string& where, const tinygltf::Primitive& gp, const std::vector<double>& weights, Primitive& p) const {
+    void apply_morph_targets(const std::string& where, const tinygltf::Primitive& gp,
+                             const std::vector<double>& weights, Primitive& p) const {
         if (gp.targets.empty()) return;
         const std::size_t n = p.positions.size();
         for (std::size_t t = 0; t < gp.targets.size() && t < weights.size(); ++t) {
@@ -536,14 +600,17 @@ private:
             if (w == 0.0f) continue;
             const std::string at = where + " targets[" + std::to_string(t) + "]";
             const std::vector<float> dp = attribute(at, gp.targets[t], "POSITION", 3, n);
-            for (std::size_t i = 0; i < dp.size() / 3; ++i) p.positions[i] += w * glm::vec3(dp[3 * i], dp[3 * i + 1], dp[3 * i + 2]);
+            for (std::size_t i = 0; i < dp.size() / 3; ++i)
+                p.positions[i] += w * glm::vec3(dp[3 * i], dp[3 * i + 1], dp[3 * i + 2]);
             const std::vector<float> dn = attribute(at, gp.targets[t], "NORMAL", 3, n);
             if (!p.normals.empty()) {
-                for (std::size_t i = 0; i < dn.size() / 3; ++i) p.normals[i] += w * glm::vec3(dn[3 * i], dn[3 * i + 1], dn[3 * i + 2]);
+                for (std::size_t i = 0; i < dn.size() / 3; ++i)
+                    p.normals[i] += w * glm::vec3(dn[3 * i], dn[3 * i + 1], dn[3 * i + 2]);
             }
             const std::vector<float> dt = attribute(at, gp.targets[t], "TANGENT", 3, n);
             if (!p.tangents.empty()) {
-                for (std::size_t i = 0; i < dt.size() / 3; ++i) p.tangents[i] += glm::vec4(w * glm::vec3(dt[3 * i], dt[3 * i + 1], dt[3 * i + 2]), 0.0f);
+                for (std::size_t i = 0; i < dt.size() / 3; ++i)
+                    p.tangents[i] += glm::vec4(w * glm::vec3(dt[3 * i], dt[3 * i + 1], dt[3 * i + 2]), 0.0f);
             }
         }
         // Blended normals and tangents are no longer unit.
@@ -562,7 +629,8 @@ private:
         Primitive p;
         p.name = name;
         p.material = gp.material;
-        if (p.material >= int(scene_.materials.size())) fail(where, "material " + std::to_string(p.material) + " does not exist");
+        if (p.material >= int(scene_.materials.size()))
+            fail(where, "material " + std::to_string(p.material) + " does not exist");
 
         if (!gp.attributes.count("POSITION")) fail(where, "has no POSITION attribute");
         p.positions = as_vectors<glm::vec3>(read_floats(where + " POSITION", gp.attributes.at("POSITION"), 3));
@@ -587,7 +655,8 @@ private:
         if (gp.indices >= 0) {
             idx = read_indices(where + " indices", gp.indices);
             for (std::uint32_t i : idx) {
-                if (i >= n) fail(where, "index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
+                if (i >= n)
+                    fail(where, "index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
             }
         } else {
             idx.resize(n);
@@ -620,8 +689,10 @@ private:
         mesh.name = gm.name.empty() ? "mesh " + std::to_string(m) : gm.name;
         for (std::size_t k = 0; k < gm.primitives.size(); ++k) {
             const tinygltf::Primitive& gp = gm.primitives[k];
-            const std::string where = "meshes[" + std::to_string(m) + "] ('" + mesh.name + "') primitive " + std::to_string(k);
-            if (gp.mode != TINYGLTF_MODE_TRIANGLES && gp.mode != TINYGLTF_MODE_TRIANGLE_STRIP && gp.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+            const std::string where =
+                "meshes[" + std::to_string(m) + "] ('" + mesh.name + "') primitive " + std::to_string(k);
+            if (gp.mode != TINYGLTF_MODE_TRIANGLES && gp.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+                gp.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
                 ignore(std::string(mode_name(gp.mode)) + " primitive", where, "skipped: shade renders triangles");
                 continue;
             }
@@ -629,7 +700,8 @@ private:
                 // A compression extension the file does not require comes with uncompressed
                 // data, which is what is drawn.
                 const bool compression = ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression";
-                ignore(ext, where, compression ? "the uncompressed attributes are drawn" : "the primitive is drawn without it");
+                ignore(ext, where,
+                       compression ? "the uncompressed attributes are drawn" : "the primitive is drawn without it");
             }
             Primitive p = load_primitive(gp, where, mesh.name + "/" + std::to_string(k), weights);
             mesh.primitives.push_back(int(scene_.primitives.size()));
@@ -639,7 +711,8 @@ private:
     }
 
     void load_meshes() {
-        for (std::size_t m = 0; m < model_.meshes.size(); ++m) scene_.meshes.push_back(build_mesh(m, model_.meshes[m].weights));
+        for (std::size_t m = 0; m < model_.meshes.size(); ++m)
+            scene_.meshes.push_back(build_mesh(m, model_.meshes[m].weights));
     }
 
     // ---- lights, nodes, the default scene ----------------------------------
@@ -649,10 +722,14 @@ private:
             const tinygltf::Light& gl = model_.lights[i];
             Light l;
             l.name = gl.name.empty() ? "light " + std::to_string(i) : gl.name;
-            if (gl.type == "directional") l.type = LightType::directional;
-            else if (gl.type == "point") l.type = LightType::point;
-            else if (gl.type == "spot") l.type = LightType::spot;
-            else fail("KHR_lights_punctual.lights[" + std::to_string(i) + "]", "unknown light type '" + gl.type + "'");
+            if (gl.type == "directional")
+                l.type = LightType::directional;
+            else if (gl.type == "point")
+                l.type = LightType::point;
+            else if (gl.type == "spot")
+                l.type = LightType::spot;
+            else
+                fail("KHR_lights_punctual.lights[" + std::to_string(i) + "]", "unknown light type '" + gl.type + "'");
             const glm::vec3 colour = vec3_or(gl.color, glm::vec3(1.0f)) * float(gl.intensity);
             l.ambient = glm::vec3(0.0f);
             l.diffuse = l.specular = colour;
@@ -677,12 +754,15 @@ private:
             node.name = gn.name.empty() ? "node " + std::to_string(i) : gn.name;
             node.mesh = gn.mesh;
             node.camera = gn.camera;
-            if (gn.mesh >= int(model_.meshes.size())) fail(where, "mesh " + std::to_string(gn.mesh) + " does not exist");
-            if (gn.camera >= int(model_.cameras.size())) fail(where, "camera " + std::to_string(gn.camera) + " does not exist");
+            if (gn.mesh >= int(model_.meshes.size()))
+                fail(where, "mesh " + std::to_string(gn.mesh) + " does not exist");
+            if (gn.camera >= int(model_.cameras.size()))
+                fail(where, "camera " + std::to_string(gn.camera) + " does not exist");
             if (auto it = gn.extensions.find("KHR_lights_punctual"); it != gn.extensions.end()) {
                 const tinygltf::Value& light = it->second.Get("light");
                 if (light.IsInt()) node.light = light.GetNumberAsInt();
-                if (node.light >= int(gltf_lights_.size())) fail(where, "light " + std::to_string(node.light) + " does not exist");
+                if (node.light >= int(gltf_lights_.size()))
+                    fail(where, "light " + std::to_string(node.light) + " does not exist");
             }
             for (int child : gn.children) {
                 if (child < 0 || std::size_t(child) >= model_.nodes.size()) {
@@ -718,7 +798,9 @@ private:
             if (!index.IsInt()) fail(where, std::string(name) + ": expected an accessor index");
             std::vector<float> v = read_floats(where + " " + name, index.GetNumberAsInt(), components);
             const std::size_t n = v.size() / std::size_t(components);
-            if (counted && n != count) fail(where, std::string(name) + " has " + std::to_string(n) + " instances, another attribute " + std::to_string(count));
+            if (counted && n != count)
+                fail(where, std::string(name) + " has " + std::to_string(n) + " instances, another attribute " +
+                                std::to_string(count));
             count = n;
             counted = true;
             return v;
@@ -728,7 +810,8 @@ private:
         for (std::size_t i = 0; i < count; ++i) {
             glm::dmat4 m(1.0);
             if (!t.empty()) m = glm::translate(m, glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]));
-            if (!r.empty()) m *= glm::mat4_cast(glm::normalize(glm::dquat(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2])));
+            if (!r.empty())
+                m *= glm::mat4_cast(glm::normalize(glm::dquat(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2])));
             if (!s.empty()) m = glm::scale(m, glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
             out[i] = glm::mat4(m);
         }
@@ -759,19 +842,24 @@ private:
         } else {
             // No scene: every node that is nobody's child is a root.
             std::vector<bool> is_child(model_.nodes.size(), false);
-            for (const auto& n : model_.nodes) for (int c : n.children) is_child[std::size_t(c)] = true;
-            for (std::size_t i = 0; i < model_.nodes.size(); ++i) if (!is_child[i]) roots.push_back(int(i));
+            for (const auto& n : model_.nodes)
+                for (int c : n.children) is_child[std::size_t(c)] = true;
+            for (std::size_t i = 0; i < model_.nodes.size(); ++i)
+                if (!is_child[i]) roots.push_back(int(i));
         }
         std::vector<int> state(model_.nodes.size(), 0);  // 0 unseen, 1 on the path, 2 done
         std::function<void(int, const glm::mat4&)> visit = [&](int index, const glm::mat4& parent) {
-            if (index < 0 || std::size_t(index) >= model_.nodes.size()) fail("scenes", "node " + std::to_string(index) + " does not exist");
-            if (state[std::size_t(index)] == 1) fail("nodes[" + std::to_string(index) + "]", "the node graph has a cycle through this node");
+            if (index < 0 || std::size_t(index) >= model_.nodes.size())
+                fail("scenes", "node " + std::to_string(index) + " does not exist");
+            if (state[std::size_t(index)] == 1)
+                fail("nodes[" + std::to_string(index) + "]", "the node graph has a cycle through this node");
             state[std::size_t(index)] = 1;
             const tinygltf::Node& gn = model_.nodes[std::size_t(index)];
             const Node& node = scene_.nodes[std::size_t(index)];
             const glm::mat4 world = parent * local_transform(gn);
             if (node.mesh >= 0 && node.instances.empty()) scene_.instances.push_back({node.mesh, index, world});
-            for (const glm::mat4& instance : node.instances) scene_.instances.push_back({node.mesh, index, world * instance});
+            for (const glm::mat4& instance : node.instances)
+                scene_.instances.push_back({node.mesh, index, world * instance});
             if (node.camera >= 0) place_camera(node.camera, world);
             if (node.light >= 0) place_light(node.light, world);
             for (int c : gn.children) visit(c, world);
@@ -812,13 +900,14 @@ private:
     const std::filesystem::path& path_;
     tinygltf::Model& model_;  ///< its images' bytes move to the scene
     Scene& scene_;
-    std::map<std::pair<int, bool>, int> texture_cache_;    ///< (glTF texture, sRGB) → Scene::textures
+    std::map<std::pair<int, bool>, int> texture_cache_;  ///< (glTF texture, sRGB) → Scene::textures
     std::vector<Light> gltf_lights_;
 };
 
 /// tinygltf's image callback: keeps the encoded bytes; an image is decoded only when
 /// a slot the render reads needs it (decode_textures).
-bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
+bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                  int size, void*) {
     image->image.assign(bytes, bytes + std::max(size, 0));
     image->as_is = true;
     return true;
@@ -835,7 +924,8 @@ std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary)
         return v;
     };
     constexpr std::uint32_t json_chunk = 0x4E4F534A;  // "JSON", little-endian
-    if (bytes.size() < 20 || std::memcmp(text, "glTF", 4) != 0 || u32(16) != json_chunk || u32(12) > bytes.size() - 20) return {};
+    if (bytes.size() < 20 || std::memcmp(text, "glTF", 4) != 0 || u32(16) != json_chunk || u32(12) > bytes.size() - 20)
+        return {};
     return std::string_view(text + 20, u32(12));
 }
 
@@ -847,9 +937,11 @@ tinygltf::Image decode_image(const std::vector<unsigned char>& bytes, const std:
     // No options: tinygltf then expands every image to RGBA (8 or 16 bits).
     if (bytes.size() > std::size_t(std::numeric_limits<int>::max()) ||
         !tinygltf::LoadImageData(&out, 0, &err, &warn, 0, 0, bytes.data(), int(bytes.size()), nullptr)) {
-        throw InputError(stage, what + " could not be decoded (shade reads PNG, JPEG, BMP, GIF, TGA, PSD, HDR and PNM images)");
+        throw InputError(
+            stage, what + " could not be decoded (shade reads PNG, JPEG, BMP, GIF, TGA, PSD, HDR and PNM images)");
     }
-    const std::size_t size = std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.component) * std::size_t(out.bits / 8);
+    const std::size_t size =
+        std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.component) * std::size_t(out.bits / 8);
     if (out.component < 1 || out.component > 4 || (out.bits != 8 && out.bits != 16) || out.image.size() < size) {
         throw InputError(stage, what + ": decoded image data is shorter than its size says");
     }
@@ -871,8 +963,10 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
     std::vector<Scene::PendingTexture> still_pending;
     for (std::size_t i = 0; i < scene.pending_textures.size(); ++i) {
         const Scene::PendingTexture& p = scene.pending_textures[i];
-        if (needed.empty() || (std::size_t(p.texture) < needed.size() && needed[std::size_t(p.texture)])) by_image[p.image].push_back(i);
-        else still_pending.push_back(p);
+        if (needed.empty() || (std::size_t(p.texture) < needed.size() && needed[std::size_t(p.texture)]))
+            by_image[p.image].push_back(i);
+        else
+            still_pending.push_back(p);
     }
     std::vector<std::pair<int, std::vector<std::size_t>>> work(by_image.begin(), by_image.end());
     if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -883,8 +977,8 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
         for (std::size_t i : textures) {
             const Scene::PendingTexture& p = scene.pending_textures[i];
             Texture& t = scene.textures[std::size_t(p.texture)];
-            t = Texture::from_pixels(std::move(t.name), decoded.width, decoded.height, decoded.image.data(), decoded.component,
-                                     decoded.bits, p.srgb, t.sampler);
+            t = Texture::from_pixels(std::move(t.name), decoded.width, decoded.height, decoded.image.data(),
+                                     decoded.component, decoded.bits, p.srgb, t.sampler);
         }
     });
     scene.images.decoded += int(work.size());
@@ -897,7 +991,8 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
     for (std::size_t i = 0; i < scene.encoded_images.size(); ++i) {
         if (!skipped.count(int(i))) std::vector<unsigned char>().swap(scene.encoded_images[i]);
     }
-    scene.images.decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    scene.images.decode_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
@@ -908,18 +1003,22 @@ Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
     tinygltf::TinyGLTF gltf;
     SceneSandbox sandbox;
     sandbox.root = std::filesystem::weakly_canonical(std::filesystem::absolute(path)).parent_path();
-    gltf.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &sandboxed_read, &tinygltf::WriteWholeFile, &sandbox});
+    gltf.SetFsCallbacks(
+        {&tinygltf::FileExists, &tinygltf::ExpandFilePath, &sandboxed_read, &tinygltf::WriteWholeFile, &sandbox});
     gltf.SetImageLoader(&keep_encoded, nullptr);
     tinygltf::Model model;
     std::string err, warn;
     const std::string ext = path.extension().string();
     const bool binary = ext == ".glb" || ext == ".GLB";
-    if (!binary && ext != ".gltf" && ext != ".GLTF") throw InputError(stage, path.string() + ": expected a .gltf or .glb file");
+    if (!binary && ext != ".gltf" && ext != ".GLTF")
+        throw InputError(stage, path.string() + ": expected a .gltf or .glb file");
     // Read here (fingerprinted like every file the scene reads) so that the integer
     // fields can be checked before tinygltf narrows them.
     std::vector<unsigned char> bytes;
-    if (!sandboxed_read(&bytes, &err, path.string(), &sandbox)) throw InputError(stage, path.string() + ": " + one_line(err));
-    if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw InputError(stage, path.string() + ": larger than 4 GiB");
+    if (!sandboxed_read(&bytes, &err, path.string(), &sandbox))
+        throw InputError(stage, path.string() + ": " + one_line(err));
+    if (bytes.size() > std::numeric_limits<unsigned int>::max())
+        throw InputError(stage, path.string() + ": larger than 4 GiB");
     if (const std::string_view json = json_text(bytes, binary); !json.empty()) {
         const nlohmann::json tree = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
         if (!tree.is_discarded()) check_gltf_integers(tree, path.string());  // invalid JSON: tinygltf says where
@@ -928,7 +1027,8 @@ Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
     bool ok = false;
     try {
         ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir)
-                    : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()), unsigned(bytes.size()), base_dir);
+                    : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                               unsigned(bytes.size()), base_dir);
     } catch (const std::bad_alloc&) {
         throw InputError(stage, path.string() + ": the file asks for more memory than there is");
     } catch (const std::exception& e) {
@@ -936,7 +1036,8 @@ Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
         throw InputError(stage, path.string() + ": malformed glTF (" + e.what() + ")");
     }
     if (!sandbox.refused.empty()) {
-        throw InputError(stage, path.string() + ": refused to read '" + sandbox.refused + "': URIs must stay inside the scene's folder");
+        throw InputError(stage, path.string() + ": refused to read '" + sandbox.refused +
+                                    "': URIs must stay inside the scene's folder");
     }
     if (!ok) {
         std::string message = err.empty() ? "tinygltf could not parse the file" : err;
@@ -955,7 +1056,8 @@ Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
         if (!options.defer_textures) decode_textures(scene, {}, options.threads);
     } catch (const std::out_of_range& e) {
         // Every index is checked where it is read; this is the backstop for one that was not.
-        throw InputError(stage, path.string() + ": an index in the file points past the end of its array (" + e.what() + ")");
+        throw InputError(stage,
+                         path.string() + ": an index in the file points past the end of its array (" + e.what() + ")");
     } catch (const std::bad_alloc&) {
         throw InputError(stage, path.string() + ": the file asks for more memory than there is");
     }

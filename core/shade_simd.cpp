@@ -26,7 +26,9 @@ struct Vec3V {
     V x, y, z;
 };
 
-HWY_INLINE V dot(const Vec3V& a, const Vec3V& b) { return hn::MulAdd(a.x, b.x, hn::MulAdd(a.y, b.y, hn::Mul(a.z, b.z))); }
+HWY_INLINE V dot(const Vec3V& a, const Vec3V& b) {
+    return hn::MulAdd(a.x, b.x, hn::MulAdd(a.y, b.y, hn::Mul(a.z, b.z)));
+}
 
 /// a/|a|, and `fallback` where |a| = 0 (as the scalar code's tests).
 HWY_INLINE Vec3V normalize_or(D d, const Vec3V& a, const Vec3V& fallback, V* length = nullptr) {
@@ -34,7 +36,8 @@ HWY_INLINE Vec3V normalize_or(D d, const Vec3V& a, const Vec3V& fallback, V* len
     if (length) *length = len;
     const auto nonzero = hn::Gt(len, hn::Zero(d));
     const V inv = hn::Div(hn::Set(d, 1.0f), hn::IfThenElse(nonzero, len, hn::Set(d, 1.0f)));
-    return {hn::IfThenElse(nonzero, hn::Mul(a.x, inv), fallback.x), hn::IfThenElse(nonzero, hn::Mul(a.y, inv), fallback.y),
+    return {hn::IfThenElse(nonzero, hn::Mul(a.x, inv), fallback.x),
+            hn::IfThenElse(nonzero, hn::Mul(a.y, inv), fallback.y),
             hn::IfThenElse(nonzero, hn::Mul(a.z, inv), fallback.z)};
 }
 
@@ -48,7 +51,8 @@ HWY_INLINE V power(D d, V x, V e) {
 
 /// spot_factor of core/shading.h: GL's exponent inside the cut-off, or glTF's smooth cone.
 HWY_INLINE V spot_factor(D d, const SimdLight& light, const Vec3V& l) {
-    const Vec3V axis{hn::Set(d, light.spot_direction.x), hn::Set(d, light.spot_direction.y), hn::Set(d, light.spot_direction.z)};
+    const Vec3V axis{hn::Set(d, light.spot_direction.x), hn::Set(d, light.spot_direction.y),
+                     hn::Set(d, light.spot_direction.z)};
     const V c = hn::Neg(dot(l, axis));
     if (light.spot_shape == SpotShape::gl_exponent) {
         const auto inside = hn::Ge(c, hn::Set(d, light.cos_cutoff));
@@ -56,7 +60,8 @@ HWY_INLINE V spot_factor(D d, const SimdLight& light, const Vec3V& l) {
         return hn::IfThenElseZero(inside, power(d, hn::Max(c, hn::Zero(d)), hn::Set(d, light.spot_exponent)));
     }
     const float scale = 1.0f / std::max(1e-3f, light.cos_inner - light.cos_outer);
-    const V t = hn::Min(hn::Max(hn::Mul(hn::Sub(c, hn::Set(d, light.cos_outer)), hn::Set(d, scale)), hn::Zero(d)), hn::Set(d, 1.0f));
+    const V t = hn::Min(hn::Max(hn::Mul(hn::Sub(c, hn::Set(d, light.cos_outer)), hn::Set(d, scale)), hn::Zero(d)),
+                        hn::Set(d, 1.0f));
     return hn::Mul(t, t);
 }
 
@@ -64,8 +69,8 @@ struct Accumulated {
     V ambient[3], diffuse[3], specular[3];
 };
 
-void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n, const Vec3V& v, V exponent,
-               V normalization, Accumulated& acc) {
+void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n,
+               const Vec3V& v, V exponent, V normalization, Accumulated& acc) {
     Vec3V l{hn::Set(d, light.to_light.x), hn::Set(d, light.to_light.y), hn::Set(d, light.to_light.z)};
     V scale = hn::Set(d, 1.0f);
     const bool directional = light.type == LightType::directional;
@@ -104,7 +109,8 @@ void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const 
         const Vec3V r{hn::MulSub(two_ndl, n.x, l.x), hn::MulSub(two_ndl, n.y, l.y), hn::MulSub(two_ndl, n.z, l.z)};
         x = dot(r, v);
     } else if (directional && !lighting.local_viewer) {
-        x = dot(n, Vec3V{hn::Set(d, light.fixed_half.x), hn::Set(d, light.fixed_half.y), hn::Set(d, light.fixed_half.z)});
+        x = dot(n,
+                Vec3V{hn::Set(d, light.fixed_half.x), hn::Set(d, light.fixed_half.y), hn::Set(d, light.fixed_half.z)});
     } else {
         const Vec3V sum{hn::Add(l.x, v.x), hn::Add(l.y, v.y), hn::Add(l.z, v.z)};
         const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
@@ -115,11 +121,13 @@ void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const 
 }
 
 /// The equation for one group of lanes: the colour of each point, stored at out[c] + i.
-HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::RebindToSigned<D>> index, const SimdMaterials& materials,
-                            const SimdLighting& lighting, float* const out[3], std::size_t i) {
+HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::RebindToSigned<D>> index,
+                            const SimdMaterials& materials, const SimdLighting& lighting, float* const out[3],
+                            std::size_t i) {
     const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
     const Vec3V n = normalize_or(d, n_in, zero);
-    Vec3V v{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y), hn::Set(d, lighting.view_direction.z)};
+    Vec3V v{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y),
+            hn::Set(d, lighting.view_direction.z)};
     if (lighting.specular != SpecularModel::none && lighting.local_viewer) {
         const Vec3V to_eye{hn::Sub(hn::Set(d, lighting.eye.x), p.x), hn::Sub(hn::Set(d, lighting.eye.y), p.y),
                            hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
@@ -135,7 +143,8 @@ HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::
     V exponent = shininess, normalization = hn::Set(d, 1.0f);
     if (lighting.specular == SpecularModel::blinn_matched) exponent = hn::Mul(shininess, hn::Set(d, 4.0f));
     if (lighting.specular == SpecularModel::blinn_normalized) {
-        normalization = hn::Mul(hn::Add(shininess, hn::Set(d, 8.0f)), hn::Set(d, float(1.0 / (8.0 * 3.14159265358979323846))));
+        normalization =
+            hn::Mul(hn::Add(shininess, hn::Set(d, 8.0f)), hn::Set(d, float(1.0 / (8.0 * 3.14159265358979323846))));
     }
     Accumulated acc;
     for (int c = 0; c < 3; ++c) acc.ambient[c] = acc.diffuse[c] = acc.specular[c] = hn::Zero(d);
@@ -153,8 +162,8 @@ HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::
     }
 }
 
-void ShadePoints(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* out_r, float* out_g,
-                 float* out_b) {
+void ShadePoints(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* out_r,
+                 float* out_g, float* out_b) {
     const D d;
     const hn::RebindToSigned<D> di;
     float* const out[3] = {out_r, out_g, out_b};
@@ -165,8 +174,8 @@ void ShadePoints(const SimdPoints& points, const SimdMaterials& materials, const
     }
 }
 
-void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,
-                  float* out_r, float* out_g, float* out_b) {
+void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials,
+                  const SimdLighting& lighting, float* out_r, float* out_g, float* out_b) {
     const D d;
     const hn::RebindToSigned<D> di;
     float* const out[3] = {out_r, out_g, out_b};
@@ -188,7 +197,8 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
             };
             for (int k = 0; k < 3; ++k) {
                 take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
-                for (int j = 0; j < 3; ++j) take(world[k][j], triangles.world[k][j]), take(normal[k][j], triangles.normal[k][j]);
+                for (int j = 0; j < 3; ++j)
+                    take(world[k][j], triangles.world[k][j]), take(normal[k][j], triangles.normal[k][j]);
             }
             remaining = hn::AndNot(mine, remaining);
         }
@@ -238,7 +248,8 @@ bool AnyNonFinite(const float* values, std::size_t count) {
     // An exponent of all ones is Inf or NaN: (bits & exponent) + one exponent step
     // carries into the sign bit exactly then.
     for (; i + hn::Lanes(d) <= count; i += hn::Lanes(d)) {
-        any = hn::Or(any, hn::Add(hn::And(hn::BitCast(du, hn::LoadU(d, values + i)), exponent), hn::Set(du, 0x00800000u)));
+        any = hn::Or(any,
+                     hn::Add(hn::And(hn::BitCast(du, hn::LoadU(d, values + i)), exponent), hn::Set(du, 0x00800000u)));
     }
     bool tail = false;
     for (; i < count; ++i) tail |= !std::isfinite(values[i]);
@@ -247,7 +258,8 @@ bool AnyNonFinite(const float* values, std::size_t count) {
 
 void PowArrays(const float* x, const float* e, float* out, std::size_t count) {
     const D d;
-    for (std::size_t i = 0; i < count; i += hn::Lanes(d)) hn::StoreU(power(d, hn::LoadU(d, x + i), hn::LoadU(d, e + i)), d, out + i);
+    for (std::size_t i = 0; i < count; i += hn::Lanes(d))
+        hn::StoreU(power(d, hn::LoadU(d, x + i), hn::LoadU(d, e + i)), d, out + i);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -267,9 +279,13 @@ std::size_t collect_visible(const std::int32_t* owners, int width, float y, floa
     return HWY_DYNAMIC_DISPATCH(CollectVisible)(owners, width, y, xs, ys, ids);
 }
 
-bool any_non_finite(const float* values, std::size_t count) { return HWY_DYNAMIC_DISPATCH(AnyNonFinite)(values, count); }
+bool any_non_finite(const float* values, std::size_t count) {
+    return HWY_DYNAMIC_DISPATCH(AnyNonFinite)(values, count);
+}
 
-void simd_pow(const float* x, const float* e, float* out, std::size_t count) { HWY_DYNAMIC_DISPATCH(PowArrays)(x, e, out, count); }
+void simd_pow(const float* x, const float* e, float* out, std::size_t count) {
+    HWY_DYNAMIC_DISPATCH(PowArrays)(x, e, out, count);
+}
 
 std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plane_b)[3], const double (&plane_c)[3],
                                  const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
@@ -284,7 +300,8 @@ std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plan
     // The planes are scaled so that the largest |c| is 1: q's common factor cancels in
     // the weights, and float keeps its range whatever 1/w was.
     double scale = 0.0;
-    for (int k = 0; k < 3; ++k) scale = std::max({scale, std::abs(plane_a[k]), std::abs(plane_b[k]), std::abs(plane_c[k])});
+    for (int k = 0; k < 3; ++k)
+        scale = std::max({scale, std::abs(plane_a[k]), std::abs(plane_b[k]), std::abs(plane_c[k])});
     const double inv = scale > 0.0 ? 1.0 / scale : 1.0;
     const std::size_t i = count++;
     for (int k = 0; k < 3; ++k) {
@@ -295,8 +312,8 @@ std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plan
     return std::int32_t(i);
 }
 
-void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,
-                   float* r, float* g, float* b) {
+void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials,
+                   const SimdLighting& lighting, float* r, float* g, float* b) {
     HWY_DYNAMIC_DISPATCH(ShadeSamples)(samples, triangles, materials, lighting, r, g, b);
 }
 
@@ -322,7 +339,8 @@ void SimdMaterials::clear() {
     shininess.clear();
 }
 
-std::int32_t SimdMaterials::push(const glm::vec3& a, const glm::vec3& d, const glm::vec3& s, const glm::vec3& e, float shine) {
+std::int32_t SimdMaterials::push(const glm::vec3& a, const glm::vec3& d, const glm::vec3& s, const glm::vec3& e,
+                                 float shine) {
     for (int c = 0; c < 3; ++c) {
         ambient[c].push_back(a[c]);
         diffuse[c].push_back(d[c]);
@@ -333,12 +351,13 @@ std::int32_t SimdMaterials::push(const glm::vec3& a, const glm::vec3& d, const g
     return std::int32_t(shininess.size() - 1);
 }
 
-void shade_points(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g, float* b) {
+void shade_points(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r,
+                  float* g, float* b) {
     HWY_DYNAMIC_DISPATCH(ShadePoints)(points, materials, lighting, r, g, b);
 }
 
-void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g,
-                         float* b) {
+void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting,
+                         float* r, float* g, float* b) {
     LightingParams<float> params;
     params.global_ambient = lighting.global_ambient;
     params.specular = lighting.specular;
@@ -347,7 +366,10 @@ void shade_points_scalar(const SimdPoints& points, const SimdMaterials& material
     params.view_direction = lighting.view_direction;
     LightSet<float> set;
     for (const SimdLight& l : lighting.lights) {
-        (l.type == LightType::directional ? set.directional : l.type == LightType::point ? set.point : set.spot).push_back(l);
+        (l.type == LightType::directional ? set.directional
+         : l.type == LightType::point     ? set.point
+                                          : set.spot)
+            .push_back(l);
     }
     for (std::size_t i = 0; i < points.count; ++i) {
         const std::size_t k = std::size_t(points.material[i]);

@@ -35,7 +35,10 @@ struct SimdPoints {
     std::vector<float> px, py, pz, nx, ny, nz;
     std::vector<std::int32_t> material;  ///< index into SimdMaterials
 
-    void clear() { count = 0; px.clear(), py.clear(), pz.clear(), nx.clear(), ny.clear(), nz.clear(), material.clear(); }
+    void clear() {
+        count = 0;
+        px.clear(), py.clear(), pz.clear(), nx.clear(), ny.clear(), nz.clear(), material.clear();
+    }
     void push(const glm::vec3& p, const glm::vec3& n, std::int32_t m);
     /// Pads to a multiple of simd_max_lanes with copies of the last point.
     void pad();
@@ -68,8 +71,8 @@ struct SimdMaterials {
     std::vector<float> ambient[3], diffuse[3], specular[3], emission[3], shininess;
     std::size_t size() const { return shininess.size(); }
     void clear();
-    std::int32_t push(const glm::vec3& ambient, const glm::vec3& diffuse, const glm::vec3& specular, const glm::vec3& emission,
-                      float shininess);
+    std::int32_t push(const glm::vec3& ambient, const glm::vec3& diffuse, const glm::vec3& specular,
+                      const glm::vec3& emission, float shininess);
 };
 
 /// A light as the scalar equation takes it (directional, point or spot; cosines and
@@ -86,11 +89,12 @@ struct SimdLighting {
 
 /// The colour at each point (emission + ambient + Σ lights), written to r, g, b
 /// (each at least points.px.size() floats).
-void shade_points(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g, float* b);
+void shade_points(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r,
+                  float* g, float* b);
 
 /// Interpolates each sample's position and normal on its triangle, then shade_points.
-void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials, const SimdLighting& lighting,
-                   float* r, float* g, float* b);
+void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials,
+                   const SimdLighting& lighting, float* r, float* g, float* b);
 
 /// The visible samples of one row of a tile at one sample per pixel: for each
 /// owners[x] ≥ 0 (x < width), in order, its owner to ids, x + 0.5 to xs and y to ys.
@@ -100,8 +104,8 @@ void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, c
 std::size_t collect_visible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids);
 
 /// shade_points with the scalar reference of core/shading.h, point by point (tests).
-void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting, float* r, float* g,
-                         float* b);
+void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting,
+                         float* r, float* g, float* b);
 
 /// The SIMD kernels' x^e (x in [0, 1], e ≥ 0, 0^0 = 1) on arrays padded to a multiple
 /// of simd_max_lanes: exp(e·ln x) with Highway's Exp and Log. Its error against the

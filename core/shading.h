@@ -60,7 +60,9 @@ struct LightingTerms {
         specular *= k;
         return *this;
     }
-    friend LightingTerms operator*(T k, const LightingTerms& t) { return {k * t.emission, k * t.ambient, k * t.diffuse, k * t.specular}; }
+    friend LightingTerms operator*(T k, const LightingTerms& t) {
+        return {k * t.emission, k * t.ambient, k * t.diffuse, k * t.specular};
+    }
     friend LightingTerms operator+(LightingTerms a, const LightingTerms& b) { return a += b; }
 };
 
@@ -84,7 +86,7 @@ struct PreparedLight {
     T constant = 1, linear = 0, quadratic = 0, range = 0;
     SpotShape spot_shape = SpotShape::gl_exponent;
     T spot_exponent = 0;
-    T cos_cutoff = -1;   ///< GL: −1 stands for a cut-off of 180 (no cone)
+    T cos_cutoff = -1;  ///< GL: −1 stands for a cut-off of 180 (no cone)
     bool has_cone = false;
     T cos_inner = 1, cos_outer = 0;
     /// Infinite viewer and directional light: h is the same for the whole frame.
@@ -175,7 +177,8 @@ template <typename T>
 T specular_term(SpecularModel model, const Vec3<T>& n, const Vec3<T>& l, const Vec3<T>& v, T n_dot_l, T shininess,
                 const Vec3<T>* fixed_half) {
     switch (model) {
-        case SpecularModel::none: return T(0);
+        case SpecularModel::none:
+            return T(0);
         case SpecularModel::phong: {
             const Vec3<T> r = T(2) * n_dot_l * n - l;
             return specular_power(glm::dot(r, v), shininess);
@@ -195,7 +198,7 @@ T specular_term(SpecularModel model, const Vec3<T>& n, const Vec3<T>& l, const V
             const T n_dot_h = glm::dot(n, h);
             if (model == SpecularModel::blinn) return specular_power(n_dot_h, shininess);
             if (model == SpecularModel::blinn_matched) return specular_power(n_dot_h, T(4) * shininess);
-            return (shininess + T(8)) / (T(8) * std::numbers::pi_v<T>) * specular_power(n_dot_h, shininess);
+            return (shininess + T(8)) / (T(8) * std::numbers::pi_v<T>)*specular_power(n_dot_h, shininess);
         }
     }
     return T(0);
@@ -213,7 +216,9 @@ template <typename T>
 LightSet<T> make_light_set(const std::vector<Light>& lights, const Vec3<T>& infinite_view_direction) {
     LightSet<T> set;
     for (const Light& l : lights) {
-        auto& group = l.type == LightType::directional ? set.directional : l.type == LightType::point ? set.point : set.spot;
+        auto& group = l.type == LightType::directional ? set.directional
+                      : l.type == LightType::point     ? set.point
+                                                       : set.spot;
         group.push_back(prepare_light<T>(l, infinite_view_direction));
     }
     return set;
@@ -225,7 +230,7 @@ struct LightingParams {
     Vec3<T> global_ambient{0.2};
     SpecularModel specular = SpecularModel::blinn;
     bool local_viewer = true;
-    Vec3<T> eye{0};                  ///< local viewer: v = normalize(eye − p)
+    Vec3<T> eye{0};                   ///< local viewer: v = normalize(eye − p)
     Vec3<T> view_direction{0, 0, 1};  ///< infinite viewer: v, toward the eye
 };
 

@@ -35,7 +35,8 @@ inline MapTexels sample_maps(const Draw& d, const UvAtPoint (&sets)[2], int only
         }
         const glm::mat3& m = slot.uv_transform;
         const glm::mat2 linear(m);
-        texels.texel[std::size_t(s)] = texture->sample(glm::vec2(m * glm::vec3(p.uv, 1.0f)), linear * p.dx, linear * p.dy);
+        texels.texel[std::size_t(s)] =
+            texture->sample(glm::vec2(m * glm::vec3(p.uv, 1.0f)), linear * p.dx, linear * p.dy);
     }
     return texels;
 }
@@ -52,7 +53,8 @@ Vec3<T> perturb_normal(const Vec3<T>& n, const glm::vec4& tangent, const glm::ve
     if (!(len_t > T(1e-12)) || !std::isfinite(len_t)) return n;
     t /= len_t;
     const Vec3<T> b = T(tangent.w < 0.0f ? -1 : 1) * glm::cross(n, t);
-    const Vec3<T> local((T(2) * T(texel.x) - T(1)) * T(scale), (T(2) * T(texel.y) - T(1)) * T(scale), T(2) * T(texel.z) - T(1));
+    const Vec3<T> local((T(2) * T(texel.x) - T(1)) * T(scale), (T(2) * T(texel.y) - T(1)) * T(scale),
+                        T(2) * T(texel.z) - T(1));
     const Vec3<T> p = local.x * t + local.y * b + local.z * n;
     const T len = glm::length(p);
     return len > T(0) && std::isfinite(len) ? p / len : n;

@@ -10,7 +10,8 @@ namespace {
 
 int wrap_index(int i, int n, Wrap wrap) {
     switch (wrap) {
-        case Wrap::clamp_to_edge: return std::clamp(i, 0, n - 1);
+        case Wrap::clamp_to_edge:
+            return std::clamp(i, 0, n - 1);
         case Wrap::mirrored_repeat: {
             const int period = 2 * n;
             int m = i % period;
@@ -50,8 +51,7 @@ MipLevel downsample(const MipLevel& src) {
 
 }  // namespace
 
-Texture Texture::from_srgb8(std::string name, int width, int height, const std::uint8_t* rgba,
-                            Sampler sampler) {
+Texture Texture::from_srgb8(std::string name, int width, int height, const std::uint8_t* rgba, Sampler sampler) {
     return from_pixels(std::move(name), width, height, rgba, 4, 8, true, sampler);
 }
 

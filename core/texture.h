@@ -36,8 +36,7 @@ struct Texture {
     std::vector<MipLevel> levels;  ///< level 0 is the full image
 
     /// Builds a texture from 8-bit sRGB-encoded RGBA (alpha is linear, as glTF says).
-    static Texture from_srgb8(std::string name, int width, int height,
-                              const std::uint8_t* rgba, Sampler sampler);
+    static Texture from_srgb8(std::string name, int width, int height, const std::uint8_t* rgba, Sampler sampler);
 
     /// Builds a texture from decoded image data: `channels` (1–4: grey, grey + alpha,
     /// RGB, RGBA) of 8 or 16 bits, little-endian. `srgb` decodes the colour channels

@@ -107,8 +107,8 @@ TradeResult run_trade_study(const TradeStudy& s) {
     const Rendered reference = render_timed(fine_sphere, reference_config, 1);
     result.reference_ms = reference.ms;
 
-    auto add = [&](const std::string& study, const std::string& label, const std::string& mesh, double value, const Rendered& r,
-                   const Image& against) {
+    auto add = [&](const std::string& study, const std::string& label, const std::string& mesh, double value,
+                   const Rendered& r, const Image& against) {
         TradePoint p;
         p.study = study;
         p.label = label;
@@ -123,7 +123,8 @@ TradeResult run_trade_study(const TradeStudy& s) {
     for (const char* kind : {"sphere", "torus"}) {
         const bool sphere = std::string(kind) == "sphere";
         auto make = [&](int segments) {
-            return sphere ? make_uv_sphere(segments, segments / 2, 1.0f) : make_torus(segments, segments / 2, 0.75f, 0.35f);
+            return sphere ? make_uv_sphere(segments, segments / 2, 1.0f)
+                          : make_torus(segments, segments / 2, 0.75f, 0.35f);
         };
         const Image* against = &reference.image;
         Rendered torus_reference;
@@ -137,8 +138,8 @@ TradeResult run_trade_study(const TradeStudy& s) {
                 Config c = base;
                 c.samples = s.samples;
                 c.shading = mode;
-                add(std::string("mesh_") + kind, std::string(to_string(mode)) + " " + mesh_name(kind, segments), mesh_name(kind, segments),
-                    segments, render_timed(scene, c, s.repeats), *against);
+                add(std::string("mesh_") + kind, std::string(to_string(mode)) + " " + mesh_name(kind, segments),
+                    mesh_name(kind, segments), segments, render_timed(scene, c, s.repeats), *against);
             }
         }
     }
@@ -158,7 +159,8 @@ TradeResult run_trade_study(const TradeStudy& s) {
             Config v = c;
             v.samples = s.samples;
             v.shading = mode;
-            add("model", std::string(to_string(mode)) + " " + name, name, 0, render_timed(model, v, s.repeats), model_reference.image);
+            add("model", std::string(to_string(mode)) + " " + name, name, 0, render_timed(model, v, s.repeats),
+                model_reference.image);
         }
     }
 
@@ -194,8 +196,8 @@ TradeResult run_trade_study(const TradeStudy& s) {
         Config c = base;
         c.samples = s.reference_samples;
         c.specular = model;
-        add("specular", to_string(model), mesh_name("sphere", s.reference_segments), 0, render_timed(fine_sphere, c, s.repeats),
-            reference.image);
+        add("specular", to_string(model), mesh_name("sphere", s.reference_segments), 0,
+            render_timed(fine_sphere, c, s.repeats), reference.image);
     }
 
     // Which Blinn exponent e' = k·e matches Phong's highlight best? One sample per pixel
@@ -237,18 +239,31 @@ TradeResult run_trade_study(const TradeStudy& s) {
 nlohmann::json TradeResult::json() const {
     nlohmann::json points_json = nlohmann::json::array();
     for (const TradePoint& p : points) {
-        points_json.push_back({{"study", p.study}, {"label", p.label}, {"mesh", p.mesh}, {"value", p.value}, {"time_ms", p.ms},
-                               {"rmse", p.error.rmse}, {"psnr_db", std::isinf(p.error.psnr) ? nlohmann::json("inf") : nlohmann::json(p.error.psnr)},
-                               {"max_abs", p.error.max_abs}, {"mean_abs", p.error.mean_abs}, {"ssim", p.error.ssim}, {"pareto", p.pareto}});
+        points_json.push_back(
+            {{"study", p.study},
+             {"label", p.label},
+             {"mesh", p.mesh},
+             {"value", p.value},
+             {"time_ms", p.ms},
+             {"rmse", p.error.rmse},
+             {"psnr_db", std::isinf(p.error.psnr) ? nlohmann::json("inf") : nlohmann::json(p.error.psnr)},
+             {"max_abs", p.error.max_abs},
+             {"mean_abs", p.error.mean_abs},
+             {"ssim", p.error.ssim},
+             {"pareto", p.pareto}});
     }
-    return {{"reference", {{"precision", "double"}, {"shading", "phong"}, {"specular", "phong"}, {"time_ms", reference_ms}}},
-            {"points", points_json},
-            {"blinn_exponent_fit", {{"best_factor", best_blinn_factor}, {"best_rmse", best_blinn_rmse}, {"factor_4_rmse", matched_blinn_rmse}}}};
+    return {
+        {"reference",
+         {{"precision", "double"}, {"shading", "phong"}, {"specular", "phong"}, {"time_ms", reference_ms}}},
+        {"points", points_json},
+        {"blinn_exponent_fit",
+         {{"best_factor", best_blinn_factor}, {"best_rmse", best_blinn_rmse}, {"factor_4_rmse", matched_blinn_rmse}}}};
 }
 
 std::string TradeResult::summary() const {
-    std::string out = "| sphere mesh | Gouraud RMSE | Phong RMSE | Gouraud PSNR (dB) | Phong PSNR (dB) | time Gouraud / Phong |\n"
-                      "|---|---:|---:|---:|---:|---:|\n";
+    std::string out =
+        "| sphere mesh | Gouraud RMSE | Phong RMSE | Gouraud PSNR (dB) | Phong PSNR (dB) | time Gouraud / Phong |\n"
+        "|---|---:|---:|---:|---:|---:|\n";
     auto find = [&](const std::string& label) -> const TradePoint* {
         for (const TradePoint& p : points) {
             if (p.study == "mesh_sphere" && p.label == label) return &p;
@@ -261,21 +276,26 @@ std::string TradeResult::summary() const {
         const TradePoint* g = find("gouraud " + p.mesh);
         if (!g) continue;
         const int segments = int(p.value);
-        std::snprintf(line, sizeof line, "| %d×%d (%d triangles) | %.4f | %.4f | %.1f | %.1f | %.2f |\n", segments, segments / 2,
-                      2 * segments * (segments / 2 - 1), g->error.rmse, p.error.rmse, g->error.psnr, p.error.psnr, g->ms / p.ms);
+        std::snprintf(line, sizeof line, "| %d×%d (%d triangles) | %.4f | %.4f | %.1f | %.1f | %.2f |\n", segments,
+                      segments / 2, 2 * segments * (segments / 2 - 1), g->error.rmse, p.error.rmse, g->error.psnr,
+                      p.error.psnr, g->ms / p.ms);
         out += line;
     }
     std::snprintf(line, sizeof line,
-                  "\nBlinn against Phong's highlight (shininess e): best fit e' = %.2f·e, RMSE %.3g; the lecture's e' = 4e: RMSE %.3g "
+                  "\nBlinn against Phong's highlight (shininess e): best fit e' = %.2f·e, RMSE %.3g; the lecture's e' "
+                  "= 4e: RMSE %.3g "
                   "(%.2f× the best fit's).\n",
-                  best_blinn_factor, best_blinn_rmse, matched_blinn_rmse, best_blinn_rmse > 0 ? matched_blinn_rmse / best_blinn_rmse : 0.0);
+                  best_blinn_factor, best_blinn_rmse, matched_blinn_rmse,
+                  best_blinn_rmse > 0 ? matched_blinn_rmse / best_blinn_rmse : 0.0);
     out += line;
     const TradePoint *exact = nullptr, *fast = nullptr;
     for (const TradePoint& p : points) {
         if (p.study == "pow") (p.label.rfind("exact", 0) == 0 ? exact : fast) = &p;
     }
     if (exact && fast) {
-        std::snprintf(line, sizeof line, "Fast pow (SIMD kernel, exp(e·ln x)) against exact pow (scalar kernel): %.2f× the time, RMSE %.3g vs %.3g.\n",
+        std::snprintf(line, sizeof line,
+                      "Fast pow (SIMD kernel, exp(e·ln x)) against exact pow (scalar kernel): %.2f× the time, RMSE "
+                      "%.3g vs %.3g.\n",
                       exact->ms > 0 ? fast->ms / exact->ms : 0.0, fast->error.rmse, exact->error.rmse);
         out += line;
     }
@@ -286,9 +306,10 @@ std::string TradeResult::csv() const {
     std::string out = "study,label,mesh,value,time_ms,rmse,psnr_db,max_abs,mean_abs,ssim,pareto\n";
     char line[512];
     for (const TradePoint& p : points) {
-        std::snprintf(line, sizeof line, "%s,%s,%s,%g,%.4f,%.6g,%.4f,%.6g,%.6g,%.6f,%d\n", p.study.c_str(), p.label.c_str(), p.mesh.c_str(),
-                      p.value, p.ms, p.error.rmse, std::isinf(p.error.psnr) ? 999.0 : p.error.psnr, p.error.max_abs, p.error.mean_abs,
-                      p.error.ssim, int(p.pareto));
+        std::snprintf(line, sizeof line, "%s,%s,%s,%g,%.4f,%.6g,%.4f,%.6g,%.6g,%.6f,%d\n", p.study.c_str(),
+                      p.label.c_str(), p.mesh.c_str(), p.value, p.ms, p.error.rmse,
+                      std::isinf(p.error.psnr) ? 999.0 : p.error.psnr, p.error.max_abs, p.error.mean_abs, p.error.ssim,
+                      int(p.pareto));
         out += line;
     }
     return out;

@@ -18,13 +18,13 @@
 namespace shade {
 
 struct TradePoint {
-    std::string study;   ///< which knob: "mesh", "samples", "precision", "specular", "blinn_exponent"
-    std::string label;   ///< e.g. "gouraud 32x16"
-    std::string mesh;    ///< the mesh it was rendered with
-    double value = 0.0;  ///< the knob's value where it is a number (segments, samples, exponent factor)
-    double ms = 0.0;     ///< median render time
-    ImageError error;    ///< against the reference (linear light)
-    bool pareto = false; ///< on the Pareto front of (time, RMSE) among its study's points
+    std::string study;    ///< which knob: "mesh", "samples", "precision", "specular", "blinn_exponent"
+    std::string label;    ///< e.g. "gouraud 32x16"
+    std::string mesh;     ///< the mesh it was rendered with
+    double value = 0.0;   ///< the knob's value where it is a number (segments, samples, exponent factor)
+    double ms = 0.0;      ///< median render time
+    ImageError error;     ///< against the reference (linear light)
+    bool pareto = false;  ///< on the Pareto front of (time, RMSE) among its study's points
 };
 
 struct TradeStudy {
@@ -44,7 +44,7 @@ struct TradeStudy {
 struct TradeResult {
     std::vector<TradePoint> points;
     double reference_ms = 0.0;
-    double best_blinn_factor = 0.0;   ///< the e' = k·e that best matches Phong's highlight
+    double best_blinn_factor = 0.0;  ///< the e' = k·e that best matches Phong's highlight
     double best_blinn_rmse = 0.0;
     double matched_blinn_rmse = 0.0;  ///< at k = 4 (the lecture's rule)
     nlohmann::json json() const;

@@ -10,8 +10,8 @@
 #include <cstddef>
 #include <memory>
 #include <new>
-#include <vector>
 #include <utility>
+#include <vector>
 
 namespace shade {
 
@@ -53,7 +53,8 @@ struct DefaultInitAllocator : std::allocator<T> {
     }
     template <typename U, typename... Args>
     void construct(U* p, Args&&... args) {
-        std::allocator_traits<std::allocator<T>>::construct(static_cast<std::allocator<T>&>(*this), p, std::forward<Args>(args)...);
+        std::allocator_traits<std::allocator<T>>::construct(static_cast<std::allocator<T>&>(*this), p,
+                                                            std::forward<Args>(args)...);
     }
 };
 

@@ -41,19 +41,22 @@ void group_fragments(std::size_t samples, TransparencySort sort, TileBuffers& b)
     for (const auto& f : b.found) b.fragments[fill[f.first]++] = f.second;
     if (sort != TransparencySort::exact) return;
     for (std::size_t k = 0; k < samples; ++k) {
-        std::stable_sort(b.fragments.begin() + std::ptrdiff_t(b.starts[k]), b.fragments.begin() + std::ptrdiff_t(b.starts[k + 1]),
+        std::stable_sort(b.fragments.begin() + std::ptrdiff_t(b.starts[k]),
+                         b.fragments.begin() + std::ptrdiff_t(b.starts[k + 1]),
                          [](const Fragment& x, const Fragment& y) { return x.depth > y.depth; });
     }
 }
 
-std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles, bool transparency, TransparencySort sort,
-                              TileVisibility& vis, TileBuffers& b) {
+std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles, bool transparency,
+                              TransparencySort sort, TileVisibility& vis, TileBuffers& b) {
     const std::size_t n = std::size_t(tile_size * tile_size * vis.samples);
     b.depth.assign(n + coverage_padding, std::numeric_limits<double>::infinity());
     b.owner.assign(n + coverage_padding, -1);
     // One sample per pixel takes the SIMD loop, unless the scalar kernel was asked for.
     const bool simd = vis.samples == 1 && frame.plan->kernel != KernelChoice::scalar;
-    const auto is_masked = [&](std::uint32_t ti) { return frame.draws[frame.triangles[ti].draw].material.alpha_mode == AlphaMode::mask; };
+    const auto is_masked = [&](std::uint32_t ti) {
+        return frame.draws[frame.triangles[ti].draw].material.alpha_mode == AlphaMode::mask;
+    };
     std::uint64_t covered = 0;
     const std::vector<std::uint32_t>& list = *triangles.list;
     std::size_t next = 0;
@@ -62,8 +65,8 @@ std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles
         if (simd && !is_masked(list[next])) {
             std::size_t end = next + 1;
             while (end < list.size() && list[end] < triangles.first_transparent && !is_masked(list[end])) ++end;
-            covered += cover_opaque_simd({frame.triangles.data(), frame.screen.data(), list.data() + next, end - next, frame.varyings.data(),
-                                          sizeof(Varyings)},
+            covered += cover_opaque_simd({frame.triangles.data(), frame.screen.data(), list.data() + next, end - next,
+                                          frame.varyings.data(), sizeof(Varyings)},
                                          {vis.x0, vis.y0, vis.x1, vis.y1, b.depth.data(), b.owner.data()});
             next = end - 1;
             continue;

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config ccache clang libclang-rt-14-dev
+  build-essential cmake pkg-config ccache clang libclang-rt-14-dev clang-format git
   libopenimageio-dev openimageio-tools
   libopenexr-dev openexr
   libopencolorio-dev opencolorio-tools

@@ -52,6 +52,9 @@ foreach(shard RANGE ${last_shard})
                        ENVIRONMENT "GTEST_TOTAL_SHARDS=${SHADE_TEST_SHARDS};GTEST_SHARD_INDEX=${shard};SHADE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# The C++ sources as .clang-format lays them out (clang-format from scripts/setup.sh).
+add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh)
+
 # The JSON Schema of the config, checked against the bundled example configs.
 add_test(NAME config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py)
 

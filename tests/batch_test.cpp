@@ -38,7 +38,8 @@ TEST(Batch, ShardTextIsCheckedWithOneMessage) {
             parse_shard(bad, "--shard");
             ADD_FAILURE() << bad;
         } catch (const InputError& e) {
-            EXPECT_EQ(std::string(e.what()), std::string("--shard: expected I/N with 0 ≤ I < N (e.g. 0/4), got '") + bad + "'");
+            EXPECT_EQ(std::string(e.what()),
+                      std::string("--shard: expected I/N with 0 ≤ I < N (e.g. 0/4), got '") + bad + "'");
         }
     }
 }
@@ -58,7 +59,8 @@ TEST(Batch, BadBatchFilesNameThePlace) {
     EXPECT_EQ(batch_error("jobs: [{scene: a.gltf, name: x, hdr: o.exr}, {scene: b.gltf, name: y, hdr: o.exr}]\n"),
               "/tmp/jobs.yaml:1:46: jobs 'x' and 'y' both write /tmp/o.exr");
     EXPECT_EQ(batch_error("jobs: [{scene: a.gltf, set: {colour: red}}]\n"),
-              "/tmp/jobs.yaml:1:30: jobs[0].set.colour: unknown setting 'colour'; expected one of shading, specular, samples, "
+              "/tmp/jobs.yaml:1:30: jobs[0].set.colour: unknown setting 'colour'; expected one of shading, specular, "
+              "samples, "
               "precision, kernel, flat, sort, blend, transform, exposure, tonemap");
     EXPECT_EQ(batch_error("jobs: [{config: c.yaml}]\n"), "/tmp/jobs.yaml:1:8: jobs[0]: a job needs a scene");
     EXPECT_EQ(batch_error("product: {scenes: [nothing-here-*.gltf]}\n"),
@@ -81,12 +83,13 @@ struct Workspace {
         dir.write("big.yaml", "image: {width: 1280, height: 960}\n");
     }
     std::filesystem::path jobs(const std::string& extra = "") const {
-        return dir.write("jobs.yaml", "output_dir: out\n"
-                                      "jobs:\n"
-                                      "  - {scene: box/Box.gltf, config: a.yaml, name: box-a}\n"
-                                      "  - {scene: box/Box.gltf, config: b.yaml, name: box-b}\n"
-                                      "  - {scene: Duck.glb, config: a.yaml, name: duck-a, set: {shading: flat}}\n" +
-                                          extra);
+        return dir.write("jobs.yaml",
+                         "output_dir: out\n"
+                         "jobs:\n"
+                         "  - {scene: box/Box.gltf, config: a.yaml, name: box-a}\n"
+                         "  - {scene: box/Box.gltf, config: b.yaml, name: box-b}\n"
+                         "  - {scene: Duck.glb, config: a.yaml, name: duck-a, set: {shading: flat}}\n" +
+                             extra);
     }
     /// The JSON-lines log of a run, by job name.
     std::map<std::string, nlohmann::json> log(const std::string& output) const {
@@ -163,20 +166,24 @@ TEST(Batch, ResumeRendersOnlyWhatChanged) {
 TEST(Batch, ABrokenJobIsLoggedAndTheOthersRun) {
     Workspace w;
     w.dir.write("bad.yaml", "image: {width: -3}\n");
-    const auto jobs = w.jobs("  - {scene: missing.gltf, name: no-scene}\n  - {scene: Duck.glb, config: bad.yaml, name: bad-config}\n");
+    const auto jobs = w.jobs(
+        "  - {scene: missing.gltf, name: no-scene}\n  - {scene: Duck.glb, config: bad.yaml, name: bad-config}\n");
     const CommandResult r = run(shade_command("batch -q " + quote(jobs)));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     auto log = w.log(r.output);
     ASSERT_EQ(log.size(), 5u) << r.output;
     EXPECT_EQ(log["no-scene"]["status"], "failed");
-    EXPECT_NE(log["no-scene"]["error"].get<std::string>().find("job 'no-scene': " + (w.dir / "missing.gltf").string() + ": no such file"),
+    EXPECT_NE(log["no-scene"]["error"].get<std::string>().find("job 'no-scene': " + (w.dir / "missing.gltf").string() +
+                                                               ": no such file"),
               std::string::npos)
         << log["no-scene"];
     EXPECT_EQ(log["bad-config"]["status"], "failed");
-    EXPECT_NE(log["bad-config"]["error"].get<std::string>().find("bad.yaml:1:16: image.width"), std::string::npos) << log["bad-config"];
+    EXPECT_NE(log["bad-config"]["error"].get<std::string>().find("bad.yaml:1:16: image.width"), std::string::npos)
+        << log["bad-config"];
     for (const char* good : {"box-a", "box-b", "duck-a"}) {
         EXPECT_EQ(log[good]["status"], "done");
-        for (const auto& out : log[good]["outputs"]) EXPECT_TRUE(std::filesystem::exists(w.dir / out.get<std::string>())) << out;
+        for (const auto& out : log[good]["outputs"])
+            EXPECT_TRUE(std::filesystem::exists(w.dir / out.get<std::string>())) << out;
     }
     EXPECT_FALSE(std::filesystem::exists(w.dir / "out" / "bad-config.exr"));
 }
@@ -184,25 +191,32 @@ TEST(Batch, ABrokenJobIsLoggedAndTheOthersRun) {
 TEST(Batch, OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders) {
     Workspace w;
     const auto jobs = w.jobs("  - {scene: Duck.glb, config: big.yaml, name: duck-big}\n");
-    ASSERT_EQ(run(shade_command("batch -q --threads 1 --log " + quote(w.dir / "1.jsonl") + " " + quote(jobs))).exit_code, 0);
+    ASSERT_EQ(
+        run(shade_command("batch -q --threads 1 --log " + quote(w.dir / "1.jsonl") + " " + quote(jobs))).exit_code, 0);
     std::filesystem::rename(w.dir / "out", w.dir / "one-thread");
     // One job at a time on two threads (tiles in parallel), as huge jobs run.
-    ASSERT_EQ(run(shade_command("batch -q --threads 2 --jobs 1 --log " + quote(w.dir / "2.jsonl") + " " + quote(jobs))).exit_code, 0);
+    ASSERT_EQ(run(shade_command("batch -q --threads 2 --jobs 1 --log " + quote(w.dir / "2.jsonl") + " " + quote(jobs)))
+                  .exit_code,
+              0);
     std::filesystem::rename(w.dir / "out", w.dir / "two-threads");
     for (int i = 0; i < 3; ++i) {  // side by side, one thread each (the default for these sizes)
-        ASSERT_EQ(run(shade_command("batch -q --threads 2 --shard " + std::to_string(i) + "/3 " + quote(jobs))).exit_code, 0);
+        ASSERT_EQ(
+            run(shade_command("batch -q --threads 2 --shard " + std::to_string(i) + "/3 " + quote(jobs))).exit_code, 0);
     }
     std::filesystem::rename(w.dir / "out", w.dir / "shards");
     // The same jobs as single renders (paths as the batch file resolves them).
-    const std::string cfg_a = quote((w.dir / "a.yaml").lexically_normal()), cfg_b = quote((w.dir / "b.yaml").lexically_normal());
-    const std::string box = quote((w.dir / "box" / "Box.gltf").lexically_normal()), duck = quote((w.dir / "Duck.glb").lexically_normal());
+    const std::string cfg_a = quote((w.dir / "a.yaml").lexically_normal()),
+                      cfg_b = quote((w.dir / "b.yaml").lexically_normal());
+    const std::string box = quote((w.dir / "box" / "Box.gltf").lexically_normal()),
+                      duck = quote((w.dir / "Duck.glb").lexically_normal());
     const std::filesystem::path single = w.dir / "single";
     for (const std::string& args :
          {box + " -c " + cfg_a + " -o " + quote(single / "box-a.exr") + " --display " + quote(single / "box-a.png"),
           box + " -c " + cfg_b + " -o " + quote(single / "box-b.exr") + " --display " + quote(single / "box-b.png"),
-          duck + " -c " + cfg_a + " --shading flat -o " + quote(single / "duck-a.exr") + " --display " + quote(single / "duck-a.png"),
-          duck + " -c " + quote((w.dir / "big.yaml").lexically_normal()) + " -o " + quote(single / "duck-big.exr") + " --display " +
-              quote(single / "duck-big.png")}) {
+          duck + " -c " + cfg_a + " --shading flat -o " + quote(single / "duck-a.exr") + " --display " +
+              quote(single / "duck-a.png"),
+          duck + " -c " + quote((w.dir / "big.yaml").lexically_normal()) + " -o " + quote(single / "duck-big.exr") +
+              " --display " + quote(single / "duck-big.png")}) {
         const CommandResult r = run(shade_command("render -q " + args));
         ASSERT_EQ(r.exit_code, 0) << r.output;
     }
@@ -235,13 +249,15 @@ TEST(Batch, ShardsOfTheCommandCoverTheExampleOnce) {
     for (int n : {1, 2, 3, 7}) {
         std::multiset<std::string> seen;
         for (int i = 0; i < n; ++i) {
-            const CommandResult r = run(shade_command("batch --list --shard " + std::to_string(i) + "/" + std::to_string(n) + " " + file));
+            const CommandResult r =
+                run(shade_command("batch --list --shard " + std::to_string(i) + "/" + std::to_string(n) + " " + file));
             ASSERT_EQ(r.exit_code, 0) << r.output;
             std::istringstream lines(r.output);
             for (std::string line; std::getline(lines, line);) seen.insert(line.substr(0, line.find('\t')));
         }
         ASSERT_EQ(seen.size(), 44u) << n << " shards";
-        for (int j = 0; j < 44; ++j) EXPECT_EQ(seen.count(std::to_string(j)), 1u) << "job " << j << ", " << n << " shards";
+        for (int j = 0; j < 44; ++j)
+            EXPECT_EQ(seen.count(std::to_string(j)), 1u) << "job " << j << ", " << n << " shards";
     }
 }
 

@@ -58,7 +58,8 @@ TEST(Camera, GltfCameraLooksDownItsMinusZ) {
     Scene s = unit_cube_bounds();
     Camera cam;
     cam.name = "side";
-    cam.world_from_camera = glm::mat4(glm::vec4(0, 0, -1, 0), glm::vec4(0, 1, 0, 0), glm::vec4(1, 0, 0, 0), glm::vec4(5, 0, 0, 1));
+    cam.world_from_camera =
+        glm::mat4(glm::vec4(0, 0, -1, 0), glm::vec4(0, 1, 0, 0), glm::vec4(1, 0, 0, 0), glm::vec4(5, 0, 0, 1));
     s.cameras.push_back(cam);
     const ViewSetup v = resolve_camera(s, CameraSettings{}, 1.0f);
     EXPECT_EQ(v.source, "gltf camera 'side'");

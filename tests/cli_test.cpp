@@ -46,17 +46,21 @@ INSTANTIATE_TEST_SUITE_P(
     Cli, BadConfigTest,
     ::testing::Values(
         BadConfig{"UnknownKey", "c.yaml", "shading:\n  mode: phong\n  shininess: 3\n",
-                  ":3:3: shading.shininess: unknown key 'shininess'; expected one of mode, specular, local_viewer, two_sided, flat, precision, kernel"},
+                  ":3:3: shading.shininess: unknown key 'shininess'; expected one of mode, specular, local_viewer, "
+                  "two_sided, flat, precision, kernel"},
         BadConfig{"WrongType", "c.yaml", "image: {width: 640, height: tall}\n",
                   ":1:29: image.height: expected a finite number, got tall"},
         BadConfig{"WrongArrayLength", "c.yaml", "lights:\n  - {type: directional, direction: [0, -1]}\n",
                   ":2:36: lights[0].direction: expected a list of 3 numbers, got 2"},
-        BadConfig{"NegativeAttenuation", "c.yaml",
-                  "lights:\n  - type: point\n    position: [0, 2, 0]\n    attenuation: {constant: 1, quadratic: -0.1}\n",
-                  ":4:43: lights[0].attenuation.quadratic: expected a number ≥ 0, got -0.1"},
+        BadConfig{
+            "NegativeAttenuation", "c.yaml",
+            "lights:\n  - type: point\n    position: [0, 2, 0]\n    attenuation: {constant: 1, quadratic: -0.1}\n",
+            ":4:43: lights[0].attenuation.quadratic: expected a number ≥ 0, got -0.1"},
         BadConfig{"AttenuationSumZero", "c.yaml",
-                  "lights:\n  - type: point\n    position: [0, 2, 0]\n    attenuation: {constant: 0, linear: 0, quadratic: 0}\n",
-                  ":4:18: lights[0].attenuation: the attenuation coefficients sum to zero: 1/(c + l·d + q·d²) would be infinite"},
+                  "lights:\n  - type: point\n    position: [0, 2, 0]\n    attenuation: {constant: 0, linear: 0, "
+                  "quadratic: 0}\n",
+                  ":4:18: lights[0].attenuation: the attenuation coefficients sum to zero: 1/(c + l·d + q·d²) would be "
+                  "infinite"},
         BadConfig{"MissingFile", "absent.yaml", "<missing>",
                   ": cannot open the config file (no such file, or not readable)"},
         BadConfig{"UnreadableYaml", "c.yaml", "lights:\n  - {type: point, position: [0, 1, 0]\n",
@@ -64,7 +68,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"JsonWrongType", "c.json", R"({"shading": {"local_viewer": "yes"}})",
                   ": at /shading/local_viewer: shading.local_viewer: expected true or false, got \"yes\""},
         BadConfig{"UnreadableJson", "c.json", "{\"image\": {\"width\": 3,}}",
-                  ": invalid JSON: parse error at line 1, column 23: syntax error while parsing object key - unexpected '}'; expected string literal"}),
+                  ": invalid JSON: parse error at line 1, column 23: syntax error while parsing object key - "
+                  "unexpected '}'; expected string literal"}),
     [](const ::testing::TestParamInfo<BadConfig>& param_info) { return std::string(param_info.param.name); });
 
 TEST(Cli, BadArgumentExitsTwo) {
@@ -73,7 +78,8 @@ TEST(Cli, BadArgumentExitsTwo) {
     EXPECT_EQ(r.exit_code, 2);
     // A flag is read by the config's own decoder: the message names the flag, the key
     // and the valid values, as a config file's would name its line.
-    EXPECT_EQ(r.output, "shade: error: config: --shading: shading.mode: expected one of flat, gouraud, phong, got 'smooth'\n");
+    EXPECT_EQ(r.output,
+              "shade: error: config: --shading: shading.mode: expected one of flat, gouraud, phong, got 'smooth'\n");
     EXPECT_TRUE(dir.empty_except(""));
 }
 
@@ -85,8 +91,10 @@ TEST(Cli, UnknownFlagExitsTwo) {
 
 TEST(Cli, ArgumentParserErrorsAreOneLineInTheCommonFormat) {
     const std::pair<std::string, std::string> cases[] = {
-        {"render " + quote(box) + " --width 3000000000", "--width: cannot read '3000000000' (not a number, or out of range) (see --help)"},
-        {"render " + quote(box) + " --samples abc", "--samples: cannot read 'abc' (not a number, or out of range) (see --help)"},
+        {"render " + quote(box) + " --width 3000000000",
+         "--width: cannot read '3000000000' (not a number, or out of range) (see --help)"},
+        {"render " + quote(box) + " --samples abc",
+         "--samples: cannot read 'abc' (not a number, or out of range) (see --help)"},
         {"render " + quote(box) + " --bogus", "The following argument was not expected: --bogus (see --help)"},
         {"render", "scene is required (see --help)"},
         {"", "A subcommand is required (see --help)"},
@@ -101,7 +109,8 @@ TEST(Cli, ArgumentParserErrorsAreOneLineInTheCommonFormat) {
 TEST(Cli, AJpegWiderThanItsFormatIsRefusedBeforeRendering) {
     // libjpeg would print its own message and end the process.
     TempDir dir;
-    const auto r = run(shade_command("render " + quote(box) + " --width 65536 --height 4 --display " + quote(dir / "w.jpg")));
+    const auto r =
+        run(shade_command("render " + quote(box) + " --width 65536 --height 4 --display " + quote(dir / "w.jpg")));
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.output, "shade: error: arguments: " + (dir / "w.jpg").string() +
                             ": JPEG holds at most 65500 pixels on a side, not 65536×4; use .png or .tif\n");
@@ -140,10 +149,11 @@ TEST(Cli, RenderWritesBothOutputsAndStatsJson) {
 
 TEST(Cli, ConvertReproducesTheRendersDisplayImage) {
     TempDir dir;
-    const auto r = run(shade_command("render " + quote(box) + " --width 64 --height 48 -q --transform gamma:2.4 -o " + quote(dir / "a.exr") +
-                                     " --display " + quote(dir / "a.png")));
+    const auto r = run(shade_command("render " + quote(box) + " --width 64 --height 48 -q --transform gamma:2.4 -o " +
+                                     quote(dir / "a.exr") + " --display " + quote(dir / "a.png")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const auto c = run(shade_command("convert " + quote(dir / "a.exr") + " " + quote(dir / "b.png") + " --transform gamma:2.4"));
+    const auto c =
+        run(shade_command("convert " + quote(dir / "a.exr") + " " + quote(dir / "b.png") + " --transform gamma:2.4"));
     ASSERT_EQ(c.exit_code, 0) << c.output;
     // The same codes (render's file also records the inputs hash, which convert's cannot know).
     const DisplayFile a = read_display(dir / "a.png"), b = read_display(dir / "b.png");
@@ -153,7 +163,8 @@ TEST(Cli, ConvertReproducesTheRendersDisplayImage) {
 
 TEST(Cli, ConvertWithABadTransformExitsTwoAndWritesNothing) {
     TempDir dir;
-    const auto r = run(shade_command("convert " + quote(dir / "a.exr") + " " + quote(dir / "b.png") + " --transform ocio:sRGB/Nope"));
+    const auto r = run(
+        shade_command("convert " + quote(dir / "a.exr") + " " + quote(dir / "b.png") + " --transform ocio:sRGB/Nope"));
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.output.find("display 'sRGB' has no view 'Nope'"), std::string::npos) << r.output;
     EXPECT_TRUE(dir.empty_except(""));
@@ -161,7 +172,8 @@ TEST(Cli, ConvertWithABadTransformExitsTwoAndWritesNothing) {
 
 TEST(Cli, ChartWritesLinearAndDisplayCharts) {
     TempDir dir;
-    const auto r = run(shade_command("chart -o " + quote(dir / "c.exr") + " --display " + quote(dir / "c.png") + " --width 110 --height 40"));
+    const auto r = run(shade_command("chart -o " + quote(dir / "c.exr") + " --display " + quote(dir / "c.png") +
+                                     " --width 110 --height 40"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(std::filesystem::exists(dir / "c.exr"));
     EXPECT_TRUE(std::filesystem::exists(dir / "c.png"));
@@ -190,7 +202,8 @@ TEST(Cli, TheExecutableLinksNoOpenImageIOAndLoadsItsModuleOnlyWhenAsked) {
     const std::string box = test::quote(test::models_dir() / "Box" / "glTF" / "Box.gltf");
     // LD_DEBUG=files lists every object the loader opens, dlopen's among them.
     auto opened = [&](const std::string& outputs) {
-        return test::run("LD_DEBUG=files " + test::shade_command("render -q " + box + " --width 16 --height 16 " + outputs) + " 2>&1");
+        return test::run("LD_DEBUG=files " +
+                         test::shade_command("render -q " + box + " --width 16 --height 16 " + outputs) + " 2>&1");
     };
     const auto exr_png = opened("-o " + test::quote(dir / "a.exr") + " --display " + test::quote(dir / "a.png"));
     EXPECT_EQ(exr_png.output.find("libshade_oiio.so"), std::string::npos) << "an EXR and a PNG loaded OpenImageIO";
@@ -228,7 +241,8 @@ std::map<std::string, std::string> readme_usage(std::string& after) {
 std::set<std::string> flags_in(const std::string& text) {
     std::set<std::string> out;
     const std::regex flag(R"((^|[\s\[|(`,/])(--?[a-z][a-z-]*))");
-    for (auto m = std::sregex_iterator(text.begin(), text.end(), flag); m != std::sregex_iterator(); ++m) out.insert((*m)[2]);
+    for (auto m = std::sregex_iterator(text.begin(), text.end(), flag); m != std::sregex_iterator(); ++m)
+        out.insert((*m)[2]);
     return out;
 }
 
@@ -254,13 +268,15 @@ TEST(Cli, TheReadmesUsageNamesEveryFlagThereIsAndOnlyThose) {
             options.push_back(names);
             real.insert(names.begin(), names.end());
         }
-        for (const std::string& f : documented) EXPECT_TRUE(real.count(f)) << "README: shade " << command << " " << f << " does not exist";
+        for (const std::string& f : documented)
+            EXPECT_TRUE(real.count(f)) << "README: shade " << command << " " << f << " does not exist";
         if (std::string(command) == "render" || std::string(command) == "batch" || std::string(command) == "info") {
             for (const std::set<std::string>& names : options) {
                 if (names.count("--help")) continue;
                 bool named = false;
                 for (const std::string& n : names) named |= documented.count(n) > 0;
-                EXPECT_TRUE(named) << "shade " << command << " " << *names.rbegin() << " is missing from the README's usage";
+                EXPECT_TRUE(named) << "shade " << command << " " << *names.rbegin()
+                                   << " is missing from the README's usage";
             }
         }
     }

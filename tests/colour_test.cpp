@@ -24,7 +24,8 @@ DisplaySettings with_transform(const std::string& name) {
 
 std::vector<float> grey_ramp(int n) {
     std::vector<float> rgb(std::size_t(n) * 3);
-    for (int i = 0; i < n; ++i) rgb[3 * std::size_t(i)] = rgb[3 * std::size_t(i) + 1] = rgb[3 * std::size_t(i) + 2] = float(i) / float(n - 1);
+    for (int i = 0; i < n; ++i)
+        rgb[3 * std::size_t(i)] = rgb[3 * std::size_t(i) + 1] = rgb[3 * std::size_t(i) + 2] = float(i) / float(n - 1);
     return rgb;
 }
 
@@ -83,7 +84,8 @@ TEST(Colour, UnknownOcioNamesAreInputErrors) {
         DisplayPipeline p(with_transform("ocio:sRGB/Nope"));
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("display 'sRGB' has no view 'Nope'; it has 'Standard'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("display 'sRGB' has no view 'Nope'; it has 'Standard'"), std::string::npos)
+            << e.what();
     }
     EXPECT_THROW(DisplayPipeline(with_transform("ocio:Projector/Standard")), InputError);
     EXPECT_THROW(DisplayPipeline(with_transform("ocio:no_such_space")), InputError);
@@ -192,13 +194,14 @@ protected:
         Image ramp(n, 1);
         for (int i = 0; i < n; ++i) ramp.pixels[std::size_t(i)] = glm::vec4(glm::vec3(float(i) / float(n - 1)), 1.0f);
         commit(write_exr(dir / "ramp.exr", ramp, {}, {}, {}));
-        const auto ours = test::run(test::shade_command("convert " + test::quote(dir / "ramp.exr") + " " + test::quote(dir / "ours.png") +
-                                                        " --transform srgb --no-dither"));
+        const auto ours =
+            test::run(test::shade_command("convert " + test::quote(dir / "ramp.exr") + " " +
+                                          test::quote(dir / "ours.png") + " --transform srgb --no-dither"));
         ASSERT_EQ(ours.exit_code, 0) << ours.output;
     }
     DisplayFile oiiotool(const std::string& environment) {
-        const auto r = test::run(environment + " oiiotool " + test::quote(dir / "ramp.exr") + " --colorconvert linear sRGB -d uint8 -o " +
-                                 test::quote(dir / "theirs.png"));
+        const auto r = test::run(environment + " oiiotool " + test::quote(dir / "ramp.exr") +
+                                 " --colorconvert linear sRGB -d uint8 -o " + test::quote(dir / "theirs.png"));
         EXPECT_EQ(r.exit_code, 0) << r.output;
         return read_display(dir / "theirs.png");
     }

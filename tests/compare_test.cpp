@@ -81,8 +81,9 @@ TEST(Compare, BadSettingsFailBeforeAnyRender) {
 }
 
 TEST(Compare, VariantsFile) {
-    const VariantsFile f = parse_variants("variants:\n  - {name: fast, shading: gouraud}\n  - {name: best, shading: phong, samples: 4}\nbaseline: best\n",
-                                          "v.yaml");
+    const VariantsFile f = parse_variants(
+        "variants:\n  - {name: fast, shading: gouraud}\n  - {name: best, shading: phong, samples: 4}\nbaseline: best\n",
+        "v.yaml");
     ASSERT_EQ(f.variants.size(), 2u);
     EXPECT_EQ(f.variants[1].settings[1], (std::pair<std::string, std::string>{"samples", "4"}));
     EXPECT_EQ(f.baseline, "best");

@@ -121,7 +121,8 @@ TEST(Config, SpotCutoffRange) {
     EXPECT_NE(error_of("lights: [{type: spot, position: [0,1,0], direction: [0,-1,0], spot: {cutoff: 120}}]")
                   .find("expected a cut-off in [0, 90] degrees or exactly 180, got 120"),
               std::string::npos);
-    const Config c = parse_config("lights: [{type: spot, position: [0,1,0], direction: [0,-1,0], spot: {cutoff: 180}}]", "c.yaml");
+    const Config c =
+        parse_config("lights: [{type: spot, position: [0,1,0], direction: [0,-1,0], spot: {cutoff: 180}}]", "c.yaml");
     EXPECT_EQ(c.lights[0].spot_cutoff_deg, 180.0f);
 }
 
@@ -157,7 +158,8 @@ TEST(Config, MaterialOverridesApplyByNameAndWarnOtherwise) {
     Material m;
     m.name = "Red";
     scene.materials.push_back(m);
-    const Config c = parse_config("materials:\n  Red: {diffuse: [1, 0, 0], shininess: 12}\n  Blue: {diffuse: [0, 0, 1]}\n", "c.yaml");
+    const Config c = parse_config(
+        "materials:\n  Red: {diffuse: [1, 0, 0], shininess: 12}\n  Blue: {diffuse: [0, 0, 1]}\n", "c.yaml");
     const auto warnings = apply_material_overrides(c, scene);
     EXPECT_EQ(scene.materials[0].diffuse, glm::vec3(1, 0, 0));
     EXPECT_EQ(scene.materials[0].shininess, 12.0f);
@@ -175,7 +177,8 @@ TEST(Config, DirectionalLightHasNoFalloffOrRange) {
     EXPECT_NE(error_of("lights: [{type: directional, direction: [0,-1,0], falloff: inverse_square}]")
                   .find("a directional light has no falloff"),
               std::string::npos);
-    EXPECT_NE(error_of("lights: [{type: directional, direction: [0,-1,0], range: 3}]").find("a directional light has no range"),
+    EXPECT_NE(error_of("lights: [{type: directional, direction: [0,-1,0], range: 3}]")
+                  .find("a directional light has no range"),
               std::string::npos);
 }
 
@@ -192,17 +195,20 @@ TEST(Config, SpotCutoffDefaultsTo45WithOrWithoutSpotKey) {
 TEST(Config, HugeDirectionIsNormalisedInDouble) {
     const Config c = parse_config("lights: [{type: directional, direction: [3e38, 0, -3e38]}]", "c.yaml");
     EXPECT_NEAR(c.lights[0].direction.x, 0.70710677f, 1e-6f);
-    EXPECT_NE(error_of("lights: [{type: directional, direction: [0, 0, 0]}]").find("expected a non-zero direction vector"),
-              std::string::npos);
+    EXPECT_NE(
+        error_of("lights: [{type: directional, direction: [0, 0, 0]}]").find("expected a non-zero direction vector"),
+        std::string::npos);
 }
 
 TEST(Config, JsonDuplicateKeyIsAnError) {
-    EXPECT_EQ(error_of(R"({"threads": 2000, "threads": 1})", "c.json"), "c.json: key 'threads' appears twice in one object");
+    EXPECT_EQ(error_of(R"({"threads": 2000, "threads": 1})", "c.json"),
+              "c.json: key 'threads' appears twice in one object");
 }
 
 TEST(Config, FrameSceneExcludesEye) {
     EXPECT_TRUE(parse_config("camera: {frame_scene: true, fov_y: 30}", "c.yaml").camera.frame_scene);
-    EXPECT_NE(error_of("camera: {frame_scene: true, eye: [0,0,1], target: [0,0,0]}").find("frame_scene"), std::string::npos);
+    EXPECT_NE(error_of("camera: {frame_scene: true, eye: [0,0,1], target: [0,0,0]}").find("frame_scene"),
+              std::string::npos);
 }
 
 }  // namespace
@@ -213,16 +219,19 @@ namespace {
 
 TEST(Config, OutputSectionAsTheIssueNamesIt) {
     const Config c = parse_config(
-        "output: {hdr: a.exr, display: a.png, transform: srgb, exposure: 0, half: false, aovs: [ambient, diffuse, specular, emission]}\n",
+        "output: {hdr: a.exr, display: a.png, transform: srgb, exposure: 0, half: false, aovs: [ambient, diffuse, "
+        "specular, emission]}\n",
         "c.yaml");
     EXPECT_EQ(c.output.aovs, (std::vector<std::string>{"ambient", "diffuse", "specular", "emission"}));
     EXPECT_FALSE(c.output.half);
     EXPECT_TRUE(c.output.dithered());  // 8 bits: dithered by default
-    const Config d = parse_config("output: {transform: 'ocio:sRGB/ACES 1.0 SDR-video', bits: 16, tonemap: filmic, compression: dwaa}", "c.yaml");
+    const Config d = parse_config(
+        "output: {transform: 'ocio:sRGB/ACES 1.0 SDR-video', bits: 16, tonemap: filmic, compression: dwaa}", "c.yaml");
     EXPECT_EQ(d.output.colour.transform.ocio_view, "ACES 1.0 SDR-video");
     EXPECT_FALSE(d.output.dithered());
     EXPECT_EQ(d.output.colour.tone_map, ToneMap::filmic);
-    EXPECT_EQ(parse_config("output: {transform: 'gamma:1,0.05,2.4'}", "c.yaml").output.colour.transform.model.epsilon, 0.05);
+    EXPECT_EQ(parse_config("output: {transform: 'gamma:1,0.05,2.4'}", "c.yaml").output.colour.transform.model.epsilon,
+              0.05);
 }
 
 TEST(Config, BadOutputValues) {
@@ -253,10 +262,12 @@ TEST(Config, PngCompressionIsFastOrAZlibLevel) {
     EXPECT_EQ(parse_config("output: {png_compression: fast}\n", "c.yaml").output.png_compression, png_fast);
     EXPECT_EQ(parse_config("output: {png_compression: 9}\n", "c.yaml").output.png_compression, 9);
     EXPECT_EQ(parse_config(R"({"output": {"png_compression": 1}})", "c.json").output.png_compression, 1);
-    EXPECT_EQ(error_of("output:\n  png_compression: 0\n"),
-              "c.yaml:2:20: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got '0'");
-    EXPECT_EQ(error_of("output: {png_compression: best}\n"),
-              "c.yaml:1:27: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got 'best'");
+    EXPECT_EQ(
+        error_of("output:\n  png_compression: 0\n"),
+        "c.yaml:2:20: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got '0'");
+    EXPECT_EQ(
+        error_of("output: {png_compression: best}\n"),
+        "c.yaml:1:27: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got 'best'");
 }
 
 }  // namespace

@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <string>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/colour.h"
 #include "core/config.h"
@@ -32,7 +32,8 @@ Primitive grid(float half, int n) {
     p.name = "grid/0";
     for (int j = 0; j <= n; ++j) {
         for (int i = 0; i <= n; ++i) {
-            p.positions.emplace_back(-half + 2 * half * float(i) / float(n), 0.0f, -half + 2 * half * float(j) / float(n));
+            p.positions.emplace_back(-half + 2 * half * float(i) / float(n), 0.0f,
+                                     -half + 2 * half * float(j) / float(n));
             p.normals.emplace_back(0.0f, 1.0f, 0.0f);
         }
     }
@@ -102,20 +103,23 @@ Scene make_scene(SceneKind kind) {
     Primitive floor = grid(3.0f, 12);
     if (kind == SceneKind::textured_ground) {
         // Four repeats: magnified near the camera, minified (mip-mapped) far away.
-        for (const glm::vec3& p : floor.positions) floor.texcoords.emplace_back((p.x + 3.0f) / 1.5f, (p.z + 3.0f) / 1.5f);
+        for (const glm::vec3& p : floor.positions)
+            floor.texcoords.emplace_back((p.x + 3.0f) / 1.5f, (p.z + 3.0f) / 1.5f);
         ground.base_color_texture = int(scene.textures.size());
         scene.textures.push_back(checker());
     }
     add(scene, std::move(floor), ground, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -1.0f, 0.0f)));
     if (kind == SceneKind::glass_panes) {
         for (int i = 0; i < 2; ++i) {
-            Material glass = material(i == 0 ? "glass near" : "glass far", i == 0 ? glm::vec3(0.2f, 0.4f, 0.9f) : glm::vec3(0.9f, 0.8f, 0.2f),
-                                      glm::vec3(0.5f), 20.0f);
+            Material glass =
+                material(i == 0 ? "glass near" : "glass far",
+                         i == 0 ? glm::vec3(0.2f, 0.4f, 0.9f) : glm::vec3(0.9f, 0.8f, 0.2f), glm::vec3(0.5f), 20.0f);
             glass.alpha_mode = AlphaMode::blend;
             glass.alpha = i == 0 ? 0.45f : 0.6f;
             glass.double_sided = true;
             // Upright panes facing the camera (+z), the far one behind, both in front of the sphere.
-            glm::mat4 world = glm::translate(glm::mat4(1.0f), glm::vec3(i == 0 ? -0.5f : 0.4f, 0.2f, i == 0 ? 2.0f : 1.4f));
+            glm::mat4 world =
+                glm::translate(glm::mat4(1.0f), glm::vec3(i == 0 ? -0.5f : 0.4f, 0.2f, i == 0 ? 2.0f : 1.4f));
             world = glm::rotate(world, glm::radians(90.0f), glm::vec3(1.0f, 0.0f, 0.0f));
             add(scene, grid(0.9f, 2), glass, world);
         }
@@ -146,13 +150,17 @@ constexpr const char* spot =
 constexpr const char* four =
     "lights:\n"
     "  - {type: directional, direction: [-0.4, -1, -0.6], diffuse: [0.5, 0.5, 0.6], specular: [0.5, 0.5, 0.5]}\n"
-    "  - {type: point, position: [2, 1.5, 2], diffuse: [0.9, 0.6, 0.3], attenuation: {constant: 1, linear: 0.2, quadratic: 0.05}}\n"
+    "  - {type: point, position: [2, 1.5, 2], diffuse: [0.9, 0.6, 0.3], attenuation: {constant: 1, linear: 0.2, "
+    "quadratic: 0.05}}\n"
     "  - {type: spot, position: [-1.5, 3, 1], direction: [0.4, -1, -0.3], spot: {exponent: 6, cutoff: 40}}\n"
     "  - {type: point, position: [-2, 0.5, -1], diffuse: [0.2, 0.4, 0.9], ambient: [0.05, 0.05, 0.05]}\n";
-constexpr const char* below_camera = "camera: {eye: [0.3, -3.5, 4.0], target: [0, -1, 0], fov_y: 45, near: 0.5, far: 30}\n";
-constexpr const char* below_light = "lights: [{type: directional, direction: [0.3, 1, -0.4]}, {type: directional, direction: [-0.2, -1, -0.5]}]\n";
+constexpr const char* below_camera =
+    "camera: {eye: [0.3, -3.5, 4.0], target: [0, -1, 0], fov_y: 45, near: 0.5, far: 30}\n";
+constexpr const char* below_light =
+    "lights: [{type: directional, direction: [0.3, 1, -0.4]}, {type: directional, direction: [-0.2, -1, -0.5]}]\n";
 
-constexpr const char* front_camera = "camera: {eye: [0.5, 1.6, 5.0], target: [0, -0.2, 0], fov_y: 45, near: 0.5, far: 30}\n";
+constexpr const char* front_camera =
+    "camera: {eye: [0.5, 1.6, 5.0], target: [0, -0.2, 0], fov_y: 45, near: 0.5, far: 30}\n";
 
 /// The common part, the case's own, and the front camera unless the case has one.
 std::string config_text(const Case& c) {
@@ -172,17 +180,24 @@ const Case cases[] = {
     {"spot_phong", SceneKind::sphere_on_ground, "shading: {mode: phong}\n%p"},
     {"local_viewer_gouraud", SceneKind::sphere_on_ground, "shading: {mode: gouraud, local_viewer: true}\n%l"},
     {"local_viewer_phong", SceneKind::sphere_on_ground, "shading: {mode: phong, local_viewer: true}\n%l"},
-    {"phong_specular_phong", SceneKind::sphere_on_ground, "shading: {mode: phong, specular: phong, local_viewer: true}\n%s"},
+    {"phong_specular_phong", SceneKind::sphere_on_ground,
+     "shading: {mode: phong, specular: phong, local_viewer: true}\n%s"},
     {"four_lights_gouraud", SceneKind::sphere_on_ground, "shading: {mode: gouraud}\n%4"},
     {"four_lights_phong", SceneKind::sphere_on_ground, "shading: {mode: phong, local_viewer: true}\n%4"},
     {"two_sided_gouraud", SceneKind::two_sided_sheet, "shading: {mode: gouraud, two_sided: true}\n%b%B"},
     {"two_sided_phong", SceneKind::two_sided_sheet, "shading: {mode: phong, two_sided: true}\n%b%B"},
-    {"fog_linear_gouraud", SceneKind::sphere_on_ground, "shading: {mode: gouraud}\nfog: {mode: linear, start: 3, end: 9, color: [0.6, 0.65, 0.7]}\n%s"},
-    {"fog_linear_phong", SceneKind::sphere_on_ground, "shading: {mode: phong}\nfog: {mode: linear, start: 3, end: 9, color: [0.6, 0.65, 0.7]}\n%s"},
-    {"fog_exp_gouraud", SceneKind::sphere_on_ground, "shading: {mode: gouraud}\nfog: {mode: exp, density: 0.15, color: [0.6, 0.65, 0.7]}\n%l"},
-    {"fog_exp_phong", SceneKind::sphere_on_ground, "shading: {mode: phong}\nfog: {mode: exp, density: 0.15, color: [0.6, 0.65, 0.7]}\n%l"},
-    {"fog_exp2_flat", SceneKind::sphere_on_ground, "shading: {mode: flat}\nfog: {mode: exp2, density: 0.14, color: [0.6, 0.65, 0.7]}\n%s"},
-    {"fog_exp2_gouraud", SceneKind::sphere_on_ground, "shading: {mode: gouraud}\nfog: {mode: exp2, density: 0.14, color: [0.6, 0.65, 0.7]}\n%s"},
+    {"fog_linear_gouraud", SceneKind::sphere_on_ground,
+     "shading: {mode: gouraud}\nfog: {mode: linear, start: 3, end: 9, color: [0.6, 0.65, 0.7]}\n%s"},
+    {"fog_linear_phong", SceneKind::sphere_on_ground,
+     "shading: {mode: phong}\nfog: {mode: linear, start: 3, end: 9, color: [0.6, 0.65, 0.7]}\n%s"},
+    {"fog_exp_gouraud", SceneKind::sphere_on_ground,
+     "shading: {mode: gouraud}\nfog: {mode: exp, density: 0.15, color: [0.6, 0.65, 0.7]}\n%l"},
+    {"fog_exp_phong", SceneKind::sphere_on_ground,
+     "shading: {mode: phong}\nfog: {mode: exp, density: 0.15, color: [0.6, 0.65, 0.7]}\n%l"},
+    {"fog_exp2_flat", SceneKind::sphere_on_ground,
+     "shading: {mode: flat}\nfog: {mode: exp2, density: 0.14, color: [0.6, 0.65, 0.7]}\n%s"},
+    {"fog_exp2_gouraud", SceneKind::sphere_on_ground,
+     "shading: {mode: gouraud}\nfog: {mode: exp2, density: 0.14, color: [0.6, 0.65, 0.7]}\n%s"},
     {"fog_exp2_radial_phong", SceneKind::sphere_on_ground,
      "shading: {mode: phong}\nfog: {mode: exp2, density: 0.14, coordinate: radial, color: [0.6, 0.65, 0.7]}\n%s"},
     {"vertex_colours_flat", SceneKind::vertex_colours, "shading: {mode: flat}\n%4"},
@@ -191,9 +206,12 @@ const Case cases[] = {
     {"texture_flat", SceneKind::textured_ground, "shading: {mode: flat}\n%l"},
     {"texture_gouraud", SceneKind::textured_ground, "shading: {mode: gouraud}\n%l"},
     {"texture_phong", SceneKind::textured_ground, "shading: {mode: phong}\n%l"},
-    {"transparency_triangle_gouraud", SceneKind::glass_panes, "shading: {mode: gouraud}\ntransparency: {sort: triangle}\n%s"},
-    {"transparency_object_gouraud", SceneKind::glass_panes, "shading: {mode: gouraud}\ntransparency: {sort: object}\n%s"},
-    {"transparency_triangle_phong", SceneKind::glass_panes, "shading: {mode: phong}\ntransparency: {sort: triangle}\n%s"},
+    {"transparency_triangle_gouraud", SceneKind::glass_panes,
+     "shading: {mode: gouraud}\ntransparency: {sort: triangle}\n%s"},
+    {"transparency_object_gouraud", SceneKind::glass_panes,
+     "shading: {mode: gouraud}\ntransparency: {sort: object}\n%s"},
+    {"transparency_triangle_phong", SceneKind::glass_panes,
+     "shading: {mode: phong}\ntransparency: {sort: triangle}\n%s"},
     {"transparency_object_phong", SceneKind::glass_panes, "shading: {mode: phong}\ntransparency: {sort: object}\n%s"},
 };
 
@@ -206,13 +224,26 @@ std::string expand(const Case& c) {
             continue;
         }
         switch (text[++i]) {
-            case 's': out += sun; break;
-            case 'l': out += lamp; break;
-            case 'p': out += spot; break;
-            case '4': out += four; break;
-            case 'b': out += below_camera; break;
-            case 'B': out += below_light; break;
-            default: ADD_FAILURE() << "unknown placeholder in " << c.name;
+            case 's':
+                out += sun;
+                break;
+            case 'l':
+                out += lamp;
+                break;
+            case 'p':
+                out += spot;
+                break;
+            case '4':
+                out += four;
+                break;
+            case 'b':
+                out += below_camera;
+                break;
+            case 'B':
+                out += below_light;
+                break;
+            default:
+                ADD_FAILURE() << "unknown placeholder in " << c.name;
         }
     }
     return out;
@@ -279,9 +310,10 @@ TEST_P(Conformance, MatchesMesa) {
     RenderPlan own_plan = make_plan(scene, own);
     own_plan.threads = 2;
     const Agreement o = agreement(render(scene, own_plan).beauty, mesa);
-    std::printf("conformance %-30s PSNR %6.2f dB  pixels off > 2/255: %6.3f %%  max %2d codes"
-                "  | without gl_compat: %6.2f dB, %6.3f %%\n",
-                c.name, r.psnr, 100.0 * r.pixels_over_2, r.max_codes, o.psnr, 100.0 * o.pixels_over_2);
+    std::printf(
+        "conformance %-30s PSNR %6.2f dB  pixels off > 2/255: %6.3f %%  max %2d codes"
+        "  | without gl_compat: %6.2f dB, %6.3f %%\n",
+        c.name, r.psnr, 100.0 * r.pixels_over_2, r.max_codes, o.psnr, 100.0 * o.pixels_over_2);
     EXPECT_GE(r.psnr, 45.0);
     EXPECT_LT(r.pixels_over_2, 0.005);
 }
@@ -330,7 +362,8 @@ TEST(Conformance, NormalMappedSphereMatchesMesa) {
         "image: {width: 320, height: 240, background: [0.05, 0.05, 0.08, 1]}\nambient: [0.2, 0.2, 0.2]\n"
         "camera: {eye: [0.4, 0.8, 3.2], target: [0, 0, 0], fov_y: 45, near: 0.5, far: 30}\n"
         "shading: {mode: phong, specular: blinn, local_viewer: true}\n"
-        "lights: [{type: directional, direction: [-0.5, -0.6, -0.7], diffuse: [0.8, 0.8, 0.8], specular: [0.5, 0.5, 0.5]}]\n",
+        "lights: [{type: directional, direction: [-0.5, -0.6, -0.7], diffuse: [0.8, 0.8, 0.8], specular: [0.5, 0.5, "
+        "0.5]}]\n",
         "normal_map.yaml");
     RenderPlan plan = make_plan(scene, config);
     plan.threads = 2;
@@ -342,8 +375,9 @@ TEST(Conformance, NormalMappedSphereMatchesMesa) {
     Scene flat = scene;
     flat.materials[0].gltf.reset();
     const Agreement without = agreement(render(flat, plan).beauty, mesa);
-    std::printf("conformance %-30s PSNR %6.2f dB  pixels off > 2/255: %6.3f %%  max %2d codes  | without the map: %6.2f dB\n",
-                "normal_map_phong", a.psnr, 100.0 * a.pixels_over_2, a.max_codes, without.psnr);
+    std::printf(
+        "conformance %-30s PSNR %6.2f dB  pixels off > 2/255: %6.3f %%  max %2d codes  | without the map: %6.2f dB\n",
+        "normal_map_phong", a.psnr, 100.0 * a.pixels_over_2, a.max_codes, without.psnr);
     EXPECT_GE(a.psnr, 45.0);
     EXPECT_LT(without.psnr, 40.0);
 }

@@ -40,19 +40,24 @@ struct RandomFrame {
             const double scale = n % 3 == 0 ? 1.5 : n % 3 == 1 ? 40.0 : 300.0;
             const double cx = 40 + unit(rng) * 200, cy = 40 + unit(rng) * 200;
             std::array<std::uint32_t, 3> v;
-            for (std::uint32_t& i : v) i = vertex(cx + (unit(rng) - 0.5) * scale, cy + (unit(rng) - 0.5) * scale, unit(rng) * 2.0 - 1.0);
-            if (n % 7 == 0 && n > 0) v[0] = frame.triangles.back().vertices[0], v[1] = frame.triangles.back().vertices[1];  // a shared edge
+            for (std::uint32_t& i : v)
+                i = vertex(cx + (unit(rng) - 0.5) * scale, cy + (unit(rng) - 0.5) * scale, unit(rng) * 2.0 - 1.0);
+            if (n % 7 == 0 && n > 0)
+                v[0] = frame.triangles.back().vertices[0], v[1] = frame.triangles.back().vertices[1];  // a shared edge
             TriangleRecord r;
-            if (setup_record({&frame.screen[v[0]], &frame.screen[v[1]], &frame.screen[v[2]]}, v, size, size, CullMode::none, 0, 0, r)) {
+            if (setup_record({&frame.screen[v[0]], &frame.screen[v[1]], &frame.screen[v[2]]}, v, size, size,
+                             CullMode::none, 0, 0, r)) {
                 list.push_back(std::uint32_t(frame.triangles.size()));
                 frame.triangles.push_back(r);
             }
         }
-        frame.varyings.resize(frame.screen.size(), Varyings{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), glm::vec2(0.0f), glm::vec4(1.0f), 1.0f});
+        frame.varyings.resize(frame.screen.size(), Varyings{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f),
+                                                            glm::vec2(0.0f), glm::vec4(1.0f), 1.0f});
     }
 
     /// The owners and depths of tile (tx, ty) with the given kernel choice.
-    std::pair<std::vector<std::int32_t>, std::vector<double>> tile(int tx, int ty, KernelChoice kernel, std::uint64_t& covered) {
+    std::pair<std::vector<std::int32_t>, std::vector<double>> tile(int tx, int ty, KernelChoice kernel,
+                                                                   std::uint64_t& covered) {
         plan.kernel = kernel;
         static const std::vector<glm::i64vec2> centre = sample_pattern(1);
         TileVisibility vis;
@@ -61,7 +66,8 @@ struct RandomFrame {
         vis.samples = 1;
         vis.sample_offsets = centre.data();
         TileBuffers b;
-        covered = tile_visibility(frame, {&list, std::uint32_t(frame.triangles.size())}, false, TransparencySort::none, vis, b);
+        covered = tile_visibility(frame, {&list, std::uint32_t(frame.triangles.size())}, false, TransparencySort::none,
+                                  vis, b);
         const std::size_t n = std::size_t(tile_size * tile_size);
         return {std::vector<std::int32_t>(b.owner.begin(), b.owner.begin() + std::ptrdiff_t(n)),
                 std::vector<double>(b.depth.begin(), b.depth.begin() + std::ptrdiff_t(n))};

@@ -78,7 +78,8 @@ TEST(Extremes, ShininessFromZeroToAMillion) {
             EXPECT_GE(t.specular.x, 0.0);
         }
         // Phong: cos(0.01)^e, which underflows to exactly 0 for e = 1e6 (no NaN, no denormal trap).
-        EXPECT_NEAR(one_light(l, D3(0, 0, 1), e, SpecularModel::phong, eye).specular.x, e == 0 ? 1.0 : std::pow(std::cos(0.01), e), 1e-9);
+        EXPECT_NEAR(one_light(l, D3(0, 0, 1), e, SpecularModel::phong, eye).specular.x,
+                    e == 0 ? 1.0 : std::pow(std::cos(0.01), e), 1e-9);
     }
 }
 
@@ -151,7 +152,8 @@ std::vector<std::string> render_box_to_exrs(const test::TempDir& dir, const std:
     RenderJob job;
     job.scene = test::models_dir() / "Box" / "glTF" / "Box.gltf";
     job.config = dir.write("c.yaml", config_yaml);
-    job.settings = {{"output.hdr", (dir / "float.exr").string(), "test"}, {"output.display", (dir / "display.png").string(), "test"}};
+    job.settings = {{"output.hdr", (dir / "float.exr").string(), "test"},
+                    {"output.display", (dir / "display.png").string(), "test"}};
     std::vector<std::string> warnings = run_render_job(job).warnings;
     job.settings.push_back({"output.hdr", (dir / "half.exr").string(), "test"});
     job.settings.push_back({"output.half", "true", "test"});
@@ -167,10 +169,12 @@ TEST(Extremes, NoOutputHoldsNaNOrInfAndWhatWasReplacedIsWarned) {
         bool overflows;  ///< float overflows, so values are replaced (and warned about)
     } cases[] = {
         {"a light on a corner of the box, no constant term",
-         base + "lights: [{type: point, position: [0.5, 0.5, 0.5], color: [1, 1, 1], intensity: 1, attenuation: {constant: 0, quadratic: 1}}]\n",
+         base + "lights: [{type: point, position: [0.5, 0.5, 0.5], color: [1, 1, 1], intensity: 1, attenuation: "
+                "{constant: 0, quadratic: 1}}]\n",
          false},
         {"attenuation coefficients of 1e30",
-         base + "lights: [{type: point, position: [0.5, 2, 0.5], color: [1, 1, 1], intensity: 1, attenuation: {constant: 1e30, linear: 1e30, quadratic: 1e30}}]\n",
+         base + "lights: [{type: point, position: [0.5, 2, 0.5], color: [1, 1, 1], intensity: 1, attenuation: "
+                "{constant: 1e30, linear: 1e30, quadratic: 1e30}}]\n",
          false},
         {"intensities 1e30 and 1e-30",
          base + "lights: [{type: directional, direction: [-0.3, -1, -0.5], color: [1, 1, 1], intensity: 1e30},"
@@ -188,8 +192,9 @@ TEST(Extremes, NoOutputHoldsNaNOrInfAndWhatWasReplacedIsWarned) {
             const Image image = read_image(dir / file);
             EXPECT_TRUE(all_finite(image)) << c.what << ": " << file;
         }
-        const auto warned = std::count_if(warnings.begin(), warnings.end(),
-                                          [](const std::string& w) { return w.find("were not finite") != std::string::npos; });
+        const auto warned = std::count_if(warnings.begin(), warnings.end(), [](const std::string& w) {
+            return w.find("were not finite") != std::string::npos;
+        });
         EXPECT_EQ(warned, c.overflows ? 2 : 0) << c.what;
     }
 }
@@ -240,11 +245,11 @@ TEST(Extremes, BadNormalsAreRepairedFromTheFaces) {
 TEST(Extremes, DegenerateSliverAndNonFiniteTrianglesDrawNoNaN) {
     Primitive p;
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    p.positions = {{-1, -1, 0}, {1, -1, 0}, {1, -1, 0},     // repeated vertex: zero area
-                   {-1, 0, 0},  {0, 0, 0},  {1, 0, 0},      // collinear
-                   {-1, 0.5f, 0}, {1, 0.5f, 0}, {1, 0.500001f, 0},  // a sliver 1e-6 wide
-                   {0, 0, 0},   {nan, 0, 0}, {0, 1, 0},     // a NaN position
-                   {-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0, 0.5f, 0}};  // and one good triangle
+    p.positions = {{-1, -1, 0},       {1, -1, 0},       {1, -1, 0},         // repeated vertex: zero area
+                   {-1, 0, 0},        {0, 0, 0},        {1, 0, 0},          // collinear
+                   {-1, 0.5f, 0},     {1, 0.5f, 0},     {1, 0.500001f, 0},  // a sliver 1e-6 wide
+                   {0, 0, 0},         {nan, 0, 0},      {0, 1, 0},          // a NaN position
+                   {-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0, 0.5f, 0}};      // and one good triangle
     p.normals.assign(p.positions.size(), glm::vec3(0, 0, 1));
     for (std::uint32_t i = 0; i < p.positions.size(); ++i) p.indices.push_back(i);
     Material m = shiny(10.0f);
@@ -303,7 +308,8 @@ TEST(Extremes, NearFarRatioOfTenToTheMinusSevenStillResolvesDepth) {
         c.camera.zfar = 1e3f;
         c.global_ambient = glm::vec3(0.0f);
         const RenderResult r = render(scene, make_plan(scene, c));
-        EXPECT_EQ(glm::vec3(r.beauty.at(24, 18)), glm::vec3(1, 0, 0)) << "near quad submitted " << (near_first ? "first" : "second");
+        EXPECT_EQ(glm::vec3(r.beauty.at(24, 18)), glm::vec3(1, 0, 0))
+            << "near quad submitted " << (near_first ? "first" : "second");
     }
 }
 
@@ -322,7 +328,8 @@ TEST(Extremes, ScenesScaledByAMillionthOrAMillionRenderTheSame) {
         const Image scaled = render_at(scale);
         double worst = 0.0;
         for (std::size_t i = 0; i < unit.pixels.size(); ++i) {
-            for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, double(std::abs(unit.pixels[i][ch] - scaled.pixels[i][ch])));
+            for (int ch = 0; ch < 3; ++ch)
+                worst = std::max(worst, double(std::abs(unit.pixels[i][ch] - scaled.pixels[i][ch])));
         }
         EXPECT_LT(worst, 1e-4) << scale;
     }
@@ -384,7 +391,8 @@ TEST(Extremes, SixteenThousandSquaredImageRenders) {
 TEST(Extremes, HugeImageOverTheMemoryLimitIsRefusedSayingWhatItNeeds) {
     test::TempDir dir;
     const auto r = test::run(test::shade_command("render " + test::quote(test::models_dir() / "Box/glTF/Box.gltf") +
-                                                 " --width 16384 --height 16384 --memory-limit 1 -o " + test::quote(dir / "big.exr")));
+                                                 " --width 16384 --height 16384 --memory-limit 1 -o " +
+                                                 test::quote(dir / "big.exr")));
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.output.find("16384×16384 at 1 samples per pixel would need about"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("the limit is 1.00 GiB"), std::string::npos);
@@ -441,7 +449,8 @@ TEST(Extremes, RandomScenesStayFiniteAndWithinTheAnalyticBound) {
         c.global_ambient = colour(0.3f);
         c.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
         // The bound, per channel: e + a_g·m_a + Σ max(atten)·(a_k·m_a + d_k·m_d + max(spec)·s_k·m_s).
-        const float spec_max = c.specular == SpecularModel::blinn_normalized ? (m.shininess + 8.0f) / (8.0f * 3.14159265f) : 1.0f;
+        const float spec_max =
+            c.specular == SpecularModel::blinn_normalized ? (m.shininess + 8.0f) / (8.0f * 3.14159265f) : 1.0f;
         glm::vec3 bound = m.emission + c.global_ambient * m.ambient;
         const int lights = 1 + int(unit(rng) * 2.999f);
         for (int k = 0; k < lights; ++k) {

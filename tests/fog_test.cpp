@@ -73,8 +73,8 @@ TEST(Fog, HeightFogIntegralMatchesQuadrature) {
     f.falloff = 0.8f;
     f.base = 0.0f;
     const glm::dvec3 eye(0.0, 1.5, 5.0);
-    for (const glm::dvec3& p : {glm::dvec3(0, 0, 0), glm::dvec3(3, -2, -10), glm::dvec3(-4, 6, -3), glm::dvec3(1, 1.5, -20),
-                                glm::dvec3(0, 1.5 + 1e-9, -7)}) {
+    for (const glm::dvec3& p : {glm::dvec3(0, 0, 0), glm::dvec3(3, -2, -10), glm::dvec3(-4, 6, -3),
+                                glm::dvec3(1, 1.5, -20), glm::dvec3(0, 1.5 + 1e-9, -7)}) {
         const double exact = height_fog_optical_depth(f, eye, p);
         EXPECT_NEAR(exact, quadrature(f, eye, p), 1e-5) << p.x << "," << p.y << "," << p.z;
         EXPECT_NEAR(surface_fog_factor(f, eye, glm::dvec3(0, 0, -1), p), std::exp(-exact), 1e-12);
@@ -116,7 +116,8 @@ TEST(Fog, BackgroundIsFogAtInfinity) {
     f.falloff = 0.5f;
     // Looking up, the density falls off: τ = ρ0·e^(−k·y_eye)/(k·dir.y).
     const glm::dvec3 up = glm::normalize(glm::dvec3(0, 1, -1));
-    EXPECT_NEAR(background_fog_factor(f, glm::dvec3(0, 1, 0), up), std::exp(-0.3 * std::exp(-0.5) / (0.5 * up.y)), 1e-7);
+    EXPECT_NEAR(background_fog_factor(f, glm::dvec3(0, 1, 0), up), std::exp(-0.3 * std::exp(-0.5) / (0.5 * up.y)),
+                1e-7);
     EXPECT_EQ(background_fog_factor(f, glm::dvec3(0, 1, 0), glm::dvec3(0, 0, -1)), 0.0);  // horizontal: infinite fog
 }
 

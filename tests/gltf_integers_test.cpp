@@ -35,18 +35,27 @@ TEST(GltfIntegers, EachFieldIsCheckedWithItsPathAndRange) {
 }
 
 TEST(GltfIntegers, TextureReferencesAreFoundInsideExtensionsButNotInExtras) {
-    EXPECT_EQ(refusal(R"({"materials": [{"extensions": {"KHR_materials_pbrSpecularGlossiness": {"diffuseTexture": {"index": -3}}}}]})"),
-              "a.gltf: materials[0].extensions.KHR_materials_pbrSpecularGlossiness.diffuseTexture.index: expected an integer from 0 "
-              "to 2147483647, got -3");
-    EXPECT_EQ(refusal(R"({"materials": [{"normalTexture": {"index": 0, "extensions": {"KHR_texture_transform": {"texCoord": -1}}}}]})"),
-              "a.gltf: materials[0].normalTexture.extensions.KHR_texture_transform.texCoord: expected an integer from 0 to 2147483647, "
-              "got -1");
-    EXPECT_EQ(refusal(R"({"materials": [{"extras": {"index": -1}, "pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": 1}}}]})"),
-              "(accepted)");
+    EXPECT_EQ(
+        refusal(
+            R"({"materials": [{"extensions": {"KHR_materials_pbrSpecularGlossiness": {"diffuseTexture": {"index": -3}}}}]})"),
+        "a.gltf: materials[0].extensions.KHR_materials_pbrSpecularGlossiness.diffuseTexture.index: expected an integer "
+        "from 0 "
+        "to 2147483647, got -3");
+    EXPECT_EQ(
+        refusal(
+            R"({"materials": [{"normalTexture": {"index": 0, "extensions": {"KHR_texture_transform": {"texCoord": -1}}}}]})"),
+        "a.gltf: materials[0].normalTexture.extensions.KHR_texture_transform.texCoord: expected an integer from 0 to "
+        "2147483647, "
+        "got -1");
+    EXPECT_EQ(
+        refusal(
+            R"({"materials": [{"extras": {"index": -1}, "pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": 1}}}]})"),
+        "(accepted)");
 }
 
 TEST(GltfIntegers, IntegralFloatsAndTheLargestValuesAreAccepted) {
-    EXPECT_EQ(refusal(R"({"scene": 0.0, "accessors": [{"count": 9007199254740992, "sparse": {"count": 2147483647}}]})"), "(accepted)");
+    EXPECT_EQ(refusal(R"({"scene": 0.0, "accessors": [{"count": 9007199254740992, "sparse": {"count": 2147483647}}]})"),
+              "(accepted)");
     EXPECT_EQ(refusal(R"({"accessors": [{"count": 18446744073709551615}]})"),
               "a.gltf: accessors[0].count: expected an integer from 1 to 9007199254740992, got 18446744073709551615");
 }

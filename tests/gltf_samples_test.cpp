@@ -77,9 +77,12 @@ MappingCheck check_mapping(const Scene& scene, const RenderPlan& plan, const Ren
                 const std::uint32_t* v = &prim.indices[t];
                 // Texels per pixel along an edge: the neighbourhood that must be uniform
                 // covers what a pixel's footprint can reach.
-                auto screen = [&](std::uint32_t k) { return project(plan, glm::vec3(inst.world_from_object * glm::vec4(prim.positions[k], 1.0f))); };
+                auto screen = [&](std::uint32_t k) {
+                    return project(plan, glm::vec3(inst.world_from_object * glm::vec4(prim.positions[k], 1.0f)));
+                };
                 auto texel_pos = [&](std::uint32_t k) {
-                    return glm::vec2(s.uv_transform * glm::vec3(uvs[k], 1.0f)) * glm::vec2(float(level.width), float(level.height));
+                    return glm::vec2(s.uv_transform * glm::vec3(uvs[k], 1.0f)) *
+                           glm::vec2(float(level.width), float(level.height));
                 };
                 double ratio = 1.0;
                 for (int e = 0; e < 3; ++e) {
@@ -93,7 +96,8 @@ MappingCheck check_mapping(const Scene& scene, const RenderPlan& plan, const Ren
                 for (int i = 1; i < steps; ++i) {
                     for (int j = 1; i + j < steps; ++j) {
                         const float b1 = float(i) / float(steps), b2 = float(j) / float(steps), b0 = 1.0f - b1 - b2;
-                        const glm::vec3 p = b0 * prim.positions[v[0]] + b1 * prim.positions[v[1]] + b2 * prim.positions[v[2]];
+                        const glm::vec3 p =
+                            b0 * prim.positions[v[0]] + b1 * prim.positions[v[1]] + b2 * prim.positions[v[2]];
                         const glm::vec2 uv = b0 * uvs[v[0]] + b1 * uvs[v[1]] + b2 * uvs[v[2]];
                         const glm::vec2 st = glm::vec2(s.uv_transform * glm::vec3(uv, 1.0f));
                         const glm::vec3 world = glm::vec3(inst.world_from_object * glm::vec4(p, 1.0f));
@@ -101,13 +105,17 @@ MappingCheck check_mapping(const Scene& scene, const RenderPlan& plan, const Ren
                         if (at.x < 0 || at.y < 0 || at.x >= plan.width || at.y >= plan.height) continue;
                         // Hidden behind another surface (the depth AOV is the nearest)?
                         const float depth = glm::dot(world - plan.view.eye, plan.view.forward);
-                        const float seen = render.aovs->depth[std::size_t(int(at.y)) * std::size_t(plan.width) + std::size_t(int(at.x))];
+                        const float seen =
+                            render.aovs
+                                ->depth[std::size_t(int(at.y)) * std::size_t(plan.width) + std::size_t(int(at.x))];
                         if (std::abs(seen - depth) > 1e-3f * std::abs(depth) + 1e-4f) continue;
-                        const int tx = int(std::floor(st.x * float(level.width))), ty = int(std::floor(st.y * float(level.height)));
+                        const int tx = int(std::floor(st.x * float(level.width))),
+                                  ty = int(std::floor(st.y * float(level.height)));
                         const glm::vec4 centre = texel_at(tx, ty);
                         bool uniform = true;
                         for (int dy = -radius; dy <= radius && uniform; ++dy) {
-                            for (int dx = -radius; dx <= radius && uniform; ++dx) uniform = glm::length(texel_at(tx + dx, ty + dy) - centre) < 1e-4f;
+                            for (int dx = -radius; dx <= radius && uniform; ++dx)
+                                uniform = glm::length(texel_at(tx + dx, ty + dy) - centre) < 1e-4f;
                         }
                         if (!uniform) continue;
                         ++check.checked;
@@ -127,12 +135,14 @@ TEST(GltfSamples, TextureTransformTestCellsShowTheirTransformedTexture) {
     Scene scene = load_gltf(model("TextureTransformTest"));
     RenderPlan plan;
     const RenderResult image = render_with(scene, ambient_only, &plan, true);
-    const MappingCheck check = check_mapping(scene, plan, image, MapSlot::base_color,
-                                             [](const Material& m, const glm::vec4& t) { return glm::vec3(m.gltf->base_color) * glm::vec3(t); });
+    const MappingCheck check = check_mapping(
+        scene, plan, image, MapSlot::base_color,
+        [](const Material& m, const glm::vec4& t) { return glm::vec3(m.gltf->base_color) * glm::vec3(t); });
     EXPECT_GT(check.checked, 500u);
     EXPECT_GE(double(check.matched), 0.99 * double(check.checked)) << check.matched << " of " << check.checked;
     std::size_t transformed = 0;
-    for (const Material& m : scene.materials) transformed += m.has_map(MapSlot::base_color) && m.gltf->map(MapSlot::base_color).transformed;
+    for (const Material& m : scene.materials)
+        transformed += m.has_map(MapSlot::base_color) && m.gltf->map(MapSlot::base_color).transformed;
     EXPECT_EQ(transformed, 6u);
 }
 
@@ -149,12 +159,18 @@ TEST(GltfSamples, TextureTransformTestArrowsPointAtTheGreenMarkers) {
     scene.instances = cells;
     RenderPlan plan;
     // A white background: only the arrow is black.
-    const Image image = render_with(scene, "ambient: [1, 1, 1]\nscene_lights: replace\nimage: {width: 960, height: 720, background: [1, 1, 1, 1]}\n", &plan).beauty;
+    const Image image =
+        render_with(
+            scene,
+            "ambient: [1, 1, 1]\nscene_lights: replace\nimage: {width: 960, height: 720, background: [1, 1, 1, 1]}\n",
+            &plan)
+            .beauty;
     for (const Instance& m : markers) {
         const std::string& name = scene.nodes[std::size_t(m.node)].name;
         Bounds b;
         for (int p : scene.meshes[std::size_t(m.mesh)].primitives) {
-            for (const glm::vec3& v : scene.primitives[std::size_t(p)].positions) b.extend(glm::vec3(m.world_from_object * glm::vec4(v, 1.0f)));
+            for (const glm::vec3& v : scene.primitives[std::size_t(p)].positions)
+                b.extend(glm::vec3(m.world_from_object * glm::vec4(v, 1.0f)));
         }
         // The arrow's head touches its marker's corner: look for black within twice the
         // marker's half size around where it stood.
@@ -162,7 +178,8 @@ TEST(GltfSamples, TextureTransformTestArrowsPointAtTheGreenMarkers) {
         const double r = std::abs(project(plan, b.max).x - project(plan, b.min).x) / 2.0;
         int black = 0;
         for (int dy = -int(2 * r); dy <= int(2 * r); ++dy) {
-            for (int dx = -int(2 * r); dx <= int(2 * r); ++dx) black += luma(pixel(image, centre + glm::dvec2(dx, dy))) < 0.1f;
+            for (int dx = -int(2 * r); dx <= int(2 * r); ++dx)
+                black += luma(pixel(image, centre + glm::dvec2(dx, dy))) < 0.1f;
         }
         if (name.find("Correct") != std::string::npos) {
             EXPECT_GT(black, 5) << name << ": the arrow should point here";
@@ -181,14 +198,18 @@ TEST(GltfSamples, MultiUvTestReadsEachSlotsOwnUvSet) {
     EXPECT_EQ(m.gltf->map(MapSlot::base_color).texcoord, 0);
     // Emission alone (no light, no ambient): the pixel is the emissive texel at TEXCOORD_1.
     RenderPlan plan;
-    const RenderResult emissive = render_with(scene, "ambient: [0, 0, 0]\nscene_lights: replace\nimage: {width: 640, height: 480}\n", &plan, true);
-    const MappingCheck e = check_mapping(scene, plan, emissive, MapSlot::emissive, [](const Material&, const glm::vec4& t) { return glm::vec3(t); });
+    const RenderResult emissive = render_with(
+        scene, "ambient: [0, 0, 0]\nscene_lights: replace\nimage: {width: 640, height: 480}\n", &plan, true);
+    const MappingCheck e = check_mapping(scene, plan, emissive, MapSlot::emissive,
+                                         [](const Material&, const glm::vec4& t) { return glm::vec3(t); });
     EXPECT_GT(e.checked, 200u);
     EXPECT_GE(double(e.matched), 0.98 * double(e.checked)) << e.matched << " of " << e.checked;
     // Ambient alone, emission fixed to zero: the base texel at TEXCOORD_0 (a rough metal: ambient = base).
     Scene base_scene = load_gltf(model("MultiUVTest"));
-    const RenderResult base = render_with(base_scene, std::string(ambient_only) + "materials: {Material: {emission: [0, 0, 0]}}\n", &plan, true);
-    const MappingCheck b = check_mapping(base_scene, plan, base, MapSlot::base_color, [](const Material&, const glm::vec4& t) { return glm::vec3(t); });
+    const RenderResult base = render_with(
+        base_scene, std::string(ambient_only) + "materials: {Material: {emission: [0, 0, 0]}}\n", &plan, true);
+    const MappingCheck b = check_mapping(base_scene, plan, base, MapSlot::base_color,
+                                         [](const Material&, const glm::vec4& t) { return glm::vec3(t); });
     EXPECT_GT(b.checked, 200u);
     EXPECT_GE(double(b.matched), 0.98 * double(b.checked)) << b.matched << " of " << b.checked;
 }
@@ -198,7 +219,8 @@ TEST(GltfSamples, MultiUvTestReadsEachSlotsOwnUvSet) {
 /// The pixel at each named node's origin (its mesh's centre, facing the camera).
 glm::vec3 at_node(const Scene& scene, const RenderPlan& plan, const Image& image, const std::string& name) {
     for (const Instance& inst : scene.instances) {
-        if (scene.nodes[std::size_t(inst.node)].name == name) return pixel(image, project(plan, glm::vec3(inst.world_from_object[3])));
+        if (scene.nodes[std::size_t(inst.node)].name == name)
+            return pixel(image, project(plan, glm::vec3(inst.world_from_object[3])));
     }
     ADD_FAILURE() << "no node " << name;
     return glm::vec3(0.0f);
@@ -207,7 +229,9 @@ glm::vec3 at_node(const Scene& scene, const RenderPlan& plan, const Image& image
 TEST(GltfSamples, EmissiveStrengthTestCubesDoubleToTheRight) {
     Scene scene = load_gltf(model("EmissiveStrengthTest"));
     RenderPlan plan;
-    const Image image = render_with(scene, "ambient: [0, 0, 0]\nscene_lights: replace\nimage: {width: 960, height: 320}\n", &plan).beauty;
+    const Image image =
+        render_with(scene, "ambient: [0, 0, 0]\nscene_lights: replace\nimage: {width: 960, height: 320}\n", &plan)
+            .beauty;
     for (int strength : {1, 2, 4, 8, 16}) {
         const glm::vec3 c = at_node(scene, plan, image, "Cube" + std::to_string(strength));
         const glm::vec3 expected = glm::vec3(0.1f, 0.5f, 0.9f) * float(strength);
@@ -237,7 +261,9 @@ TEST(GltfSamples, TextureLinearInterpolationTestFiltersInLinearLight) {
     // (decoded, then filtered), as the left sphere's plain emissive factor of 0.5.
     Scene scene = load_gltf(model("TextureLinearInterpolationTest"));
     RenderPlan plan;
-    const Image image = render_with(scene, "ambient: [0, 0, 0]\nscene_lights: replace\nimage: {width: 800, height: 400}\n", &plan).beauty;
+    const Image image =
+        render_with(scene, "ambient: [0, 0, 0]\nscene_lights: replace\nimage: {width: 800, height: 400}\n", &plan)
+            .beauty;
     for (int material : {0, 1}) {
         const std::vector<glm::dvec2> at = centres_of_material(scene, plan, material);
         ASSERT_EQ(at.size(), 1u) << material;
@@ -272,14 +298,17 @@ TEST(GltfSamples, TextureEncodingTestDecodesColourSlotsAndKeepsDataLinear) {
         for (int column = 1; column < 4; ++column) {
             // 3 %: the spheres stand at different places under the headlight. Decoding the
             // metallic-roughness texel from sRGB would make the exponent 544 instead of 23.
-            EXPECT_NEAR(means[std::size_t(column)].g, means[0].g, 0.03f * std::max(0.1f, means[0].g)) << "row " << row << " column " << column
-                << ": " << means[0].g << " " << means[1].g << " " << means[2].g << " " << means[3].g;
+            EXPECT_NEAR(means[std::size_t(column)].g, means[0].g, 0.03f * std::max(0.1f, means[0].g))
+                << "row " << row << " column " << column << ": " << means[0].g << " " << means[1].g << " " << means[2].g
+                << " " << means[3].g;
         }
     }
-    EXPECT_NEAR(scene.textures[std::size_t(scene.materials[1].base_color_texture)].levels[0].texels[0].g, code136, 1e-6f);
+    EXPECT_NEAR(scene.textures[std::size_t(scene.materials[1].base_color_texture)].levels[0].texels[0].g, code136,
+                1e-6f);
     const Material& mr = scene.materials[9];
     ASSERT_TRUE(mr.has_map(MapSlot::metallic_roughness));
-    EXPECT_NEAR(scene.textures[std::size_t(mr.gltf->map(MapSlot::metallic_roughness).texture)].levels[0].texels[0].g, 136.0f / 255.0f, 1e-6f);
+    EXPECT_NEAR(scene.textures[std::size_t(mr.gltf->map(MapSlot::metallic_roughness).texture)].levels[0].texels[0].g,
+                136.0f / 255.0f, 1e-6f);
 }
 
 // ---- normal maps -----------------------------------------------------------------------
@@ -386,8 +415,10 @@ TEST(GltfSamples, MorphTargetsTakeTheMeshsAndTheNodesWeights) {
         std::ifstream in(file);
         const nlohmann::json expected = nlohmann::json::parse(in)["extras"]["expected_bounds"];
         for (int a = 0; a < 3; ++a) {
-            EXPECT_FLOAT_EQ(scene.world_bounds.min[a], expected["min"][std::size_t(a)].get<float>()) << name << " axis " << a;
-            EXPECT_FLOAT_EQ(scene.world_bounds.max[a], expected["max"][std::size_t(a)].get<float>()) << name << " axis " << a;
+            EXPECT_FLOAT_EQ(scene.world_bounds.min[a], expected["min"][std::size_t(a)].get<float>())
+                << name << " axis " << a;
+            EXPECT_FLOAT_EQ(scene.world_bounds.max[a], expected["max"][std::size_t(a)].get<float>())
+                << name << " axis " << a;
         }
     }
 }
@@ -396,7 +427,8 @@ TEST(GltfSamples, QuantisedAttributesRenderAsTheirFloatOriginal) {
     // KHR_mesh_quantization: normalised SHORT positions, BYTE normals, USHORT uvs. The
     // float file holds the same values dequantised, so the renders are identical.
     const std::filesystem::path dir = test::source_dir() / "examples" / "scenes";
-    const std::string yaml = "image: {width: 320, height: 240}\ncamera: {eye: [140, 160, 320], target: [10, 80, 0], fov_y: 40}\n";
+    const std::string yaml =
+        "image: {width: 320, height: 240}\ncamera: {eye: [140, 160, 320], target: [10, 80, 0], fov_y: 40}\n";
     Scene quantised = load_gltf(dir / "duck-quantized.gltf");
     Scene dequantised = load_gltf(dir / "duck-dequantized.gltf");
     EXPECT_TRUE(quantised.ignored.empty());
@@ -418,8 +450,8 @@ TEST(GltfSamples, MeshPrimitiveModesDrawsTheTrianglesAndNamesWhatItSkips) {
     const Scene scene = load_gltf(model("MeshPrimitiveModes"));
     std::size_t triangle_primitives = 0;
     for (const Mesh& m : scene.meshes) triangle_primitives += m.primitives.size();
-    EXPECT_EQ(triangle_primitives, 3u);  // TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN
-    ASSERT_EQ(scene.ignored.size(), 4u);   // POINTS, LINES, LINE_LOOP, LINE_STRIP
+    EXPECT_EQ(triangle_primitives, 3u);   // TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN
+    ASSERT_EQ(scene.ignored.size(), 4u);  // POINTS, LINES, LINE_LOOP, LINE_STRIP
     EXPECT_EQ(scene.ignored[0].feature, "POINTS primitive");
 }
 
@@ -428,10 +460,10 @@ TEST(GltfSamples, MeshPrimitiveModesDrawsTheTrianglesAndNamesWhatItSkips) {
 TEST(GltfSamples, AovsSumToTheBeautyWithEveryMap) {
     Scene scene = load_gltf(model("NormalTangentMirrorTest"));
     for (const char* shading : {"phong", "gouraud"}) {
-        const Config config = parse_config(std::string("image: {width: 320, height: 240, background: [0, 0, 0, 0]}\n") +
-                                               "shading: {mode: " + shading + "}\n" +
-                                               "lights: [{type: point, position: [2, 3, 4], color: [1, 1, 1], intensity: 20}]\n",
-                                           "aov.yaml");
+        const Config config = parse_config(
+            std::string("image: {width: 320, height: 240, background: [0, 0, 0, 0]}\n") + "shading: {mode: " + shading +
+                "}\n" + "lights: [{type: point, position: [2, 3, 4], color: [1, 1, 1], intensity: 20}]\n",
+            "aov.yaml");
         RenderPlan plan = make_plan(scene, config);
         plan.aovs = true;
         const RenderResult r = render(scene, plan);
@@ -440,8 +472,9 @@ TEST(GltfSamples, AovsSumToTheBeautyWithEveryMap) {
         EXPECT_EQ(r.stats.kernel, "generic_aov");
         double worst = 0.0, ambient = 0.0;
         for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i) {
-            const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) + glm::vec3(a.specular.pixels[i]) +
-                                  glm::vec3(a.emission.pixels[i]) + glm::vec3(a.fog.pixels[i]);
+            const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) +
+                                  glm::vec3(a.specular.pixels[i]) + glm::vec3(a.emission.pixels[i]) +
+                                  glm::vec3(a.fog.pixels[i]);
             for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
             ambient += a.ambient.pixels[i].g;
         }

@@ -23,7 +23,8 @@ TEST_P(HostileInput, OneLineErrorExitTwoNoOutput) {
     const bool is_config = input.extension() == ".yaml" || input.extension() == ".json";
     const std::string scene = is_config ? quote(models_dir() / "Box/glTF/Box.gltf") : quote(input);
     const std::string config = is_config ? " -c " + quote(input) : "";
-    const auto r = run(shade_command("render " + scene + config + " -o " + quote(dir / "x.exr") + " --display " + quote(dir / "x.png")));
+    const auto r = run(shade_command("render " + scene + config + " -o " + quote(dir / "x.exr") + " --display " +
+                                     quote(dir / "x.png")));
     EXPECT_EQ(r.exit_code, 2) << r.output;  // not 1 (internal), not a signal (crash)
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_EQ(r.output.rfind("shade: error: ", 0), 0u) << r.output;
@@ -36,48 +37,58 @@ TEST_P(HostileInput, OneLineErrorExitTwoNoOutput) {
 
 INSTANTIATE_TEST_SUITE_P(
     Hostile, HostileInput,
-    ::testing::Values(Hostile{"truncated.glb", "Invalid glTF binary"}, Hostile{"wrong-magic.glb", "Invalid magic"},
-                      Hostile{"bad-json.gltf", "invalid JSON: parse error at line 1, column 53"},
-                      Hostile{"accessor-offset-out-of-range.gltf", "do not fit in bufferView 0"},
-                      Hostile{"index-out-of-range.gltf", "index 999 is out of range (4 vertices)"},
-                      Hostile{"buffer-length-lies.gltf", "runs past the end of its buffer"},
-                      Hostile{"huge-count.gltf", "4000000000 elements of 12 bytes"},
-                      Hostile{"huge-count-without-data.gltf", "has 4000000000 elements and no data"},
-                      Hostile{"missing-external-file.gltf", "File not found : missing.bin"},
-                      Hostile{"uri-escapes-folder.gltf", "URIs must stay inside the scene's folder"},
-                      Hostile{"uri-is-a-folder.gltf", "is not a file"},  // found by fuzz_gltf
-                      Hostile{"fuzz-a028e52a.gltf", "is not a file"},    // fuzz_gltf: a URI with a NUL, naming the folder
-                      Hostile{"fuzz-ac9231da.glb", "Too short data size for glTF Binary"},  // fuzz_gltf: tinygltf threw out_of_range from a file
-                      Hostile{"malformed-data-uri.gltf", "Failed to decode 'uri'"},
-                      Hostile{"cyclic-nodes.gltf", "the node graph has a cycle"},
-                      Hostile{"bad-buffer-view.gltf", "bufferView 7 does not exist"},
-                      Hostile{"no-position.gltf", "has no POSITION attribute"},
-                      Hostile{"undecodable-texture.gltf", "materials[0] ('material 0') baseColorTexture: images[0] could not be decoded"},
-                      Hostile{"bad-material.gltf", "material 5 does not exist"},
-                      Hostile{"negative-index.gltf", "meshes[0].primitives[0].indices: expected an integer from 0 to 2147483647, got -5"},
-                      Hostile{"sparse-count.gltf", "accessors[0].sparse.count: expected an integer from 1 to 2147483647, got 2147483648"},
-                      Hostile{"huge-texture.gltf", "images[0] ('huge-texture.png') is 30000×30000 pixels; shade reads textures up to 16384 on a side"},
-                      Hostile{"wrong-yaml-types.yaml", ":1:16: image.width: expected a finite number"},
-                      Hostile{"not-a-mapping.yaml", "expected a mapping, got a list of 2"},
-                      Hostile{"binary-garbage.yaml", "expected a mapping"},
-                      Hostile{"deep-nesting.yaml", "invalid YAML"},  // yaml-cpp refuses deep nesting itself
-                      Hostile{"deep-nesting.json", "nested deeper than 64 levels"},
-                      Hostile{"fuzz-e138debc.json", "invalid JSON: number overflow"}),  // fuzz_config: nlohmann's out_of_range
+    ::testing::Values(
+        Hostile{"truncated.glb", "Invalid glTF binary"}, Hostile{"wrong-magic.glb", "Invalid magic"},
+        Hostile{"bad-json.gltf", "invalid JSON: parse error at line 1, column 53"},
+        Hostile{"accessor-offset-out-of-range.gltf", "do not fit in bufferView 0"},
+        Hostile{"index-out-of-range.gltf", "index 999 is out of range (4 vertices)"},
+        Hostile{"buffer-length-lies.gltf", "runs past the end of its buffer"},
+        Hostile{"huge-count.gltf", "4000000000 elements of 12 bytes"},
+        Hostile{"huge-count-without-data.gltf", "has 4000000000 elements and no data"},
+        Hostile{"missing-external-file.gltf", "File not found : missing.bin"},
+        Hostile{"uri-escapes-folder.gltf", "URIs must stay inside the scene's folder"},
+        Hostile{"uri-is-a-folder.gltf", "is not a file"},  // found by fuzz_gltf
+        Hostile{"fuzz-a028e52a.gltf", "is not a file"},    // fuzz_gltf: a URI with a NUL, naming the folder
+        Hostile{"fuzz-ac9231da.glb",
+                "Too short data size for glTF Binary"},  // fuzz_gltf: tinygltf threw out_of_range from a file
+        Hostile{"malformed-data-uri.gltf", "Failed to decode 'uri'"},
+        Hostile{"cyclic-nodes.gltf", "the node graph has a cycle"},
+        Hostile{"bad-buffer-view.gltf", "bufferView 7 does not exist"},
+        Hostile{"no-position.gltf", "has no POSITION attribute"},
+        Hostile{"undecodable-texture.gltf",
+                "materials[0] ('material 0') baseColorTexture: images[0] could not be decoded"},
+        Hostile{"bad-material.gltf", "material 5 does not exist"},
+        Hostile{"negative-index.gltf",
+                "meshes[0].primitives[0].indices: expected an integer from 0 to 2147483647, got -5"},
+        Hostile{"sparse-count.gltf",
+                "accessors[0].sparse.count: expected an integer from 1 to 2147483647, got 2147483648"},
+        Hostile{"huge-texture.gltf",
+                "images[0] ('huge-texture.png') is 30000×30000 pixels; shade reads textures up to 16384 on a side"},
+        Hostile{"wrong-yaml-types.yaml", ":1:16: image.width: expected a finite number"},
+        Hostile{"not-a-mapping.yaml", "expected a mapping, got a list of 2"},
+        Hostile{"binary-garbage.yaml", "expected a mapping"},
+        Hostile{"deep-nesting.yaml", "invalid YAML"},  // yaml-cpp refuses deep nesting itself
+        Hostile{"deep-nesting.json", "nested deeper than 64 levels"},
+        Hostile{"fuzz-e138debc.json", "invalid JSON: number overflow"}),  // fuzz_config: nlohmann's out_of_range
     [](const ::testing::TestParamInfo<Hostile>& param_info) {
         std::string name = param_info.param.file;
-        for (char& c : name) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+        for (char& c : name)
+            if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
         return name;
     });
 
 TEST(Hostile, AKilledRenderLeavesThePreviousOutputUntouched) {
     TempDir dir;
     const std::filesystem::path box = models_dir() / "Box/glTF/Box.gltf";
-    ASSERT_EQ(run(shade_command("render " + quote(box) + " --width 32 --height 32 -q -o " + quote(dir / "a.exr"))).exit_code, 0);
+    ASSERT_EQ(
+        run(shade_command("render " + quote(box) + " --width 32 --height 32 -q -o " + quote(dir / "a.exr"))).exit_code,
+        0);
     const auto before = std::filesystem::last_write_time(dir / "a.exr");
     const auto size = std::filesystem::file_size(dir / "a.exr");
     // A render slow enough to be killed in the middle: the output is only written at the end.
-    const auto r = run("timeout -s KILL 1 " + shade_command("render " + quote(box) + " --width 4096 --height 4096 --samples 64 -q -o " +
-                                                            quote(dir / "a.exr")));
+    const auto r = run("timeout -s KILL 1 " +
+                       shade_command("render " + quote(box) + " --width 4096 --height 4096 --samples 64 -q -o " +
+                                     quote(dir / "a.exr")));
     EXPECT_NE(r.exit_code, 0);
     EXPECT_EQ(std::filesystem::last_write_time(dir / "a.exr"), before);
     EXPECT_EQ(std::filesystem::file_size(dir / "a.exr"), size);

@@ -18,7 +18,8 @@ const std::filesystem::path box = test::models_dir() / "Box" / "glTF" / "Box.glt
 
 TEST(ImageIo, ExrFromARenderCarriesMetadataReadableByOiioAndExrheader) {
     test::TempDir dir;
-    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 64 --height 48 -q -o " + test::quote(dir / "a.exr")));
+    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 64 --height 48 -q -o " +
+                                                 test::quote(dir / "a.exr")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     auto in = OIIO::ImageInput::open((dir / "a.exr").string());
     ASSERT_TRUE(in);
@@ -63,8 +64,8 @@ TEST(ImageIo, HalfRenderOfAMillionWarnsWithTheCount) {
     const auto config = dir.write("bright.yaml",
                                   "image: {width: 16, height: 16, background: [0, 0, 0, 1]}\n"
                                   "materials: {Red: {emission: [1000000, 0, 0]}}\n");
-    const auto r = test::run(test::shade_command("render " + test::quote(box) + " -c " + test::quote(config) + " --half -o " +
-                                                 test::quote(dir / "b.exr")));
+    const auto r = test::run(test::shade_command("render " + test::quote(box) + " -c " + test::quote(config) +
+                                                 " --half -o " + test::quote(dir / "b.exr")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("values beyond half's range were clamped to ±65504"), std::string::npos) << r.output;
     const Image back = read_image(dir / "b.exr");
@@ -75,13 +76,15 @@ TEST(ImageIo, HalfRenderOfAMillionWarnsWithTheCount) {
 
 TEST(ImageIo, AovLayersAreNamedChannels) {
     test::TempDir dir;
-    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 32 --height 32 -q --aov diffuse,depth,normal -o " +
+    const auto r = test::run(test::shade_command("render " + test::quote(box) +
+                                                 " --width 32 --height 32 -q --aov diffuse,depth,normal -o " +
                                                  test::quote(dir / "a.exr")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     auto in = OIIO::ImageInput::open((dir / "a.exr").string());
     ASSERT_TRUE(in);
     std::vector<std::string> names(in->spec().channelnames.begin(), in->spec().channelnames.end());
-    for (const char* want : {"R", "G", "B", "A", "diffuse.R", "diffuse.G", "diffuse.B", "depth.Z", "normal.X", "normal.Y", "normal.Z"}) {
+    for (const char* want :
+         {"R", "G", "B", "A", "diffuse.R", "diffuse.G", "diffuse.B", "depth.Z", "normal.X", "normal.Y", "normal.Z"}) {
         EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
     }
 }
@@ -110,7 +113,8 @@ TEST(ImageIo, TiffOfManyRowsReadsBackWhole) {
     test::TempDir dir;
     Image image(97, 61);
     for (int y = 0; y < image.height; ++y) {
-        for (int x = 0; x < image.width; ++x) image.at(x, y) = glm::vec4(float(x) / 96.0f, float(y) / 60.0f, 0.5f, 1.0f);
+        for (int x = 0; x < image.width; ++x)
+            image.at(x, y) = glm::vec4(float(x) / 96.0f, float(y) / 60.0f, 0.5f, 1.0f);
     }
     DisplaySettings s;
     s.transform.parse("none");
@@ -141,8 +145,9 @@ TEST(ImageIo, TransparentRenderPngIsTheExrColourOverAlphaEncodedOnce) {
     test::TempDir dir;
     const std::filesystem::path duck = test::models_dir() / "Duck" / "glTF-Binary" / "Duck.glb";
     std::ofstream(dir / "c.yaml") << "image: {width: 160, height: 120, samples: 4, background: [0, 0, 0, 0]}\n";
-    const auto r = test::run(test::shade_command("render " + test::quote(duck) + " -c " + test::quote(dir / "c.yaml") + " -q --no-dither -o " +
-                                                 test::quote(dir / "d.exr") + " --display " + test::quote(dir / "d.png")));
+    const auto r = test::run(test::shade_command("render " + test::quote(duck) + " -c " + test::quote(dir / "c.yaml") +
+                                                 " -q --no-dither -o " + test::quote(dir / "d.exr") + " --display " +
+                                                 test::quote(dir / "d.png")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const Image exr = read_image(dir / "d.exr");
     const DisplayFile png = read_display(dir / "d.png");
@@ -166,7 +171,8 @@ TEST(ImageIo, TransparentRenderPngIsTheExrColourOverAlphaEncodedOnce) {
 TEST(ImageIo, OpaqueRenderPngAlphaIs255EverywhereWithDither) {
     // The default 8-bit dither touches colour only: coverage is no gradient to hide.
     test::TempDir dir;
-    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 96 --height 64 -q --display " + test::quote(dir / "b.png")));
+    const auto r = test::run(test::shade_command("render " + test::quote(box) +
+                                                 " --width 96 --height 64 -q --display " + test::quote(dir / "b.png")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const DisplayFile png = read_display(dir / "b.png");
     ASSERT_EQ(png.channels, 4);
@@ -192,7 +198,8 @@ TEST(ImageIo, PngCompressionChangesTheSizeAndTimeNotTheCodes) {
     test::TempDir dir;
     Image image(257, 129);
     for (int y = 0; y < image.height; ++y) {
-        for (int x = 0; x < image.width; ++x) image.at(x, y) = glm::vec4(float(x) / 256.0f, float(y % 7) / 6.0f, 0.25f, 1.0f);
+        for (int x = 0; x < image.width; ++x)
+            image.at(x, y) = glm::vec4(float(x) / 256.0f, float(y % 7) / 6.0f, 0.25f, 1.0f);
     }
     DisplaySettings s;
     s.transform.parse("srgb");
@@ -212,20 +219,26 @@ TEST(ImageIo, PngCompressionIsFastOrALevelFromOneToNine) {
     test::TempDir dir;
     const std::string scene = test::quote(box);
     for (const char* bad : {"0", "10", "best", ""}) {
-        const auto r = test::run(test::shade_command("render -q " + scene + " --width 8 --height 8 --display " + test::quote(dir / "a.png") +
-                                                     " --png-compression '" + bad + "'"));
+        const auto r = test::run(test::shade_command("render -q " + scene + " --width 8 --height 8 --display " +
+                                                     test::quote(dir / "a.png") + " --png-compression '" + bad + "'"));
         EXPECT_EQ(r.exit_code, 2) << bad;
-        EXPECT_NE(r.output.find("--png-compression: output.png_compression: expected a PNG compression (fast, or a zlib level 1 to 9), got '" +
+        EXPECT_NE(r.output.find("--png-compression: output.png_compression: expected a PNG compression (fast, or a "
+                                "zlib level 1 to 9), got '" +
                                 std::string(bad) + "'"),
                   std::string::npos)
             << r.output;
     }
     const auto config = dir.write("c.yaml", "output: {png_compression: 12}\n");
-    const auto r = test::run(test::shade_command("render -q " + scene + " -c " + test::quote(config) + " --display " + test::quote(dir / "a.png")));
+    const auto r = test::run(test::shade_command("render -q " + scene + " -c " + test::quote(config) + " --display " +
+                                                 test::quote(dir / "a.png")));
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.output.find("expected a PNG compression (fast, or a zlib level 1 to 9), got '12'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("expected a PNG compression (fast, or a zlib level 1 to 9), got '12'"), std::string::npos)
+        << r.output;
     const auto ok = dir.write("ok.yaml", "output: {png_compression: 9}\nimage: {width: 8, height: 8}\n");
-    EXPECT_EQ(test::run(test::shade_command("render -q " + scene + " -c " + test::quote(ok) + " --display " + test::quote(dir / "b.png"))).exit_code, 0);
+    EXPECT_EQ(test::run(test::shade_command("render -q " + scene + " -c " + test::quote(ok) + " --display " +
+                                            test::quote(dir / "b.png")))
+                  .exit_code,
+              0);
 }
 
 }  // namespace

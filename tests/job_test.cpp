@@ -31,8 +31,9 @@ std::string header_only_png(int side) {
         png[ihdr + 12 + std::size_t(i)] = char((side >> (24 - 8 * i)) & 0xFF);
     }
     const std::size_t idat = png.find("IDAT") - 4;
-    const std::size_t idat_length = std::size_t(std::uint8_t(png[idat])) << 24 | std::size_t(std::uint8_t(png[idat + 1])) << 16 |
-                                    std::size_t(std::uint8_t(png[idat + 2])) << 8 | std::size_t(std::uint8_t(png[idat + 3]));
+    const std::size_t idat_length =
+        std::size_t(std::uint8_t(png[idat])) << 24 | std::size_t(std::uint8_t(png[idat + 1])) << 16 |
+        std::size_t(std::uint8_t(png[idat + 2])) << 8 | std::size_t(std::uint8_t(png[idat + 3]));
     return png.erase(idat, 12 + idat_length);  // the CRC of IHDR is now wrong too: no decoder gets that far
 }
 
@@ -40,20 +41,24 @@ std::string header_only_png(int side) {
 /// base.png as base colour and `maps` (slot name -> image) as its other slots, and a
 /// second material, drawn by nothing, with unused.png as its base colour.
 std::filesystem::path textured_scene(const TempDir& dir, const std::map<std::string, std::string>& maps) {
-    const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0,  0, 0, 1, 0, 0, 1, 0, 0, 1,  0, 0, 1, 0, 0, 1};
+    const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
     dir.write("tri.bin", std::string(reinterpret_cast<const char*>(data), sizeof data));
-    std::string images = "{\"uri\": \"base.png\"}, {\"uri\": \"unused.png\"}", textures = "{\"source\": 0}, {\"source\": 1}", slots;
+    std::string images = "{\"uri\": \"base.png\"}, {\"uri\": \"unused.png\"}",
+                textures = "{\"source\": 0}, {\"source\": 1}", slots;
     int next = 2;
     for (const auto& [slot, image] : maps) {
         images += ", {\"uri\": \"" + image + "\"}";
         textures += ", {\"source\": " + std::to_string(next) + "}";
         slots += ", \"" + slot + "\": {\"index\": " + std::to_string(next++) + "}";
     }
-    return dir.write("tri.gltf", R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    return dir.write("tri.gltf",
+                     R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
       "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "material": 0}]}],
-      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}})" + slots + R"(},
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}})" +
+                         slots + R"(},
                     {"pbrMetallicRoughness": {"baseColorTexture": {"index": 1}}}],
-      "textures": [)" + textures + R"(], "images": [)" + images + R"(],
+      "textures": [)" + textures +
+                         R"(], "images": [)" + images + R"(],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
                     {"bufferView": 0, "byteOffset": 36, "componentType": 5126, "count": 3, "type": "VEC3"},
                     {"bufferView": 0, "byteOffset": 72, "componentType": 5126, "count": 3, "type": "VEC2"}],
@@ -110,12 +115,14 @@ TEST(Job, MemoryLimitCountsTexturesFromTheirHeadersBeforeDecoding) {
 TEST(Job, StatsItemiseTheWholeProcessAndTheItemsSumToIt) {
     TempDir dir;
     const auto r = run(shade_command("render -q --stats json " + quote(models_dir() / "Box" / "glTF" / "Box.gltf") +
-                                     " --width 320 --height 240 -o " + quote(dir / "a.exr") + " --display " + quote(dir / "a.png")));
+                                     " --width 320 --height 240 -o " + quote(dir / "a.exr") + " --display " +
+                                     quote(dir / "a.png")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto stats = nlohmann::json::parse(r.output);
     const auto& t = stats["time_ms"];
     double sum = 0.0;
-    for (const char* item : {"startup", "arguments", "config", "scene_load", "plan", "image_decode", "render", "outputs", "commit"}) {
+    for (const char* item :
+         {"startup", "arguments", "config", "scene_load", "plan", "image_decode", "render", "outputs", "commit"}) {
         ASSERT_TRUE(t.contains(item)) << item << " missing: " << t;
         EXPECT_GE(t[item].get<double>(), 0.0) << item;
         sum += t[item].get<double>();
@@ -124,7 +131,8 @@ TEST(Job, StatsItemiseTheWholeProcessAndTheItemsSumToIt) {
     // Each file written is an item of outputs (they are encoded at once).
     EXPECT_TRUE(t["files"].contains((dir / "a.exr").string())) << t;
     EXPECT_TRUE(t["files"].contains((dir / "a.png").string())) << t;
-    for (const char* stage : {"vertex", "setup", "binning", "raster_cpu", "shade_cpu", "resolve_cpu"}) EXPECT_TRUE(t.contains(stage)) << stage;
+    for (const char* stage : {"vertex", "setup", "binning", "raster_cpu", "shade_cpu", "resolve_cpu"})
+        EXPECT_TRUE(t.contains(stage)) << stage;
     EXPECT_EQ(stats["images"]["decoded"], 0);
 }
 

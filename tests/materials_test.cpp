@@ -77,8 +77,8 @@ TEST(Materials, SpecularGlossinessIsTheLecturesOwnMaterial) {
     GltfMaterialInputs in;
     in.workflow = Workflow::specular_glossiness;
     in.base_color = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);  // diffuseFactor
-    in.specular_color = glm::vec3(0.5f, 0.25f, 0.0f);    // specularFactor
-    in.roughness = 0.0f;                                 // glossiness 1
+    in.specular_color = glm::vec3(0.5f, 0.25f, 0.0f);   // specularFactor
+    in.roughness = 0.0f;                                // glossiness 1
     const ClassicMaterial m = classic_from_gltf(in, MapTexels{});
     EXPECT_EQ(m.specular, glm::vec3(0.5f, 0.25f, 0.0f));
     EXPECT_EQ(m.diffuse, glm::vec3(0.4f));  // × (1 − max(specular))

@@ -8,9 +8,11 @@ namespace {
 /// Every triangle's winding (counter-clockwise from outside) agrees with its vertex normals.
 void expect_outward(const Primitive& p) {
     for (std::size_t t = 0; t < p.indices.size(); t += 3) {
-        const glm::vec3 a = p.positions[p.indices[t]], b = p.positions[p.indices[t + 1]], c = p.positions[p.indices[t + 2]];
+        const glm::vec3 a = p.positions[p.indices[t]], b = p.positions[p.indices[t + 1]],
+                        c = p.positions[p.indices[t + 2]];
         const glm::vec3 face = glm::cross(b - a, c - a);
-        for (int k = 0; k < 3; ++k) ASSERT_GT(glm::dot(face, p.normals[p.indices[t + std::size_t(k)]]), 0.0f) << "triangle " << t / 3;
+        for (int k = 0; k < 3; ++k)
+            ASSERT_GT(glm::dot(face, p.normals[p.indices[t + std::size_t(k)]]), 0.0f) << "triangle " << t / 3;
     }
 }
 

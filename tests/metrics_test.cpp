@@ -54,9 +54,7 @@ TEST(Metrics, SsimDropsForStructureChange) {
     EXPECT_NEAR(ssim(a, a), 1.0, 1e-12);
 }
 
-TEST(Metrics, DifferentSizesAreRejected) {
-    EXPECT_THROW(rmse(grey(2, 2, 0), grey(3, 2, 0)), std::invalid_argument);
-}
+TEST(Metrics, DifferentSizesAreRejected) { EXPECT_THROW(rmse(grey(2, 2, 0), grey(3, 2, 0)), std::invalid_argument); }
 
 TEST(Metrics, DisplaySpaceAndSignedDifference) {
     DisplaySettings s;

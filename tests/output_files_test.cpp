@@ -104,7 +104,8 @@ TEST(PendingFile, ACommitRemovesTheTemporariesOfRunsThatAreGone) {
     const std::string mine_live = ".img.exr.tmp-" + std::string(host) + "-" + std::to_string(getppid()) + "-0.exr";
     const std::string other_host = ".img.exr.tmp-elsewhere-12-0.exr";
     const std::string legacy = ".img.exr.tmp123456.exr";
-    const std::string other_output = ".other.exr.tmp-" + std::string(host) + "-" + std::to_string(dead_pid()) + "-0.exr";
+    const std::string other_output =
+        ".other.exr.tmp-" + std::string(host) + "-" + std::to_string(dead_pid()) + "-0.exr";
     for (const std::string& name : {mine_dead, mine_live, other_host, legacy, other_output}) dir.write(name, "partial");
     // Killed more than an hour ago (an old version's name), and a day ago on another host.
     const auto old = std::filesystem::file_time_type::clock::now() - std::chrono::hours(25);
@@ -159,13 +160,16 @@ TEST_P(FullDisk, TheWriteFailsWithOneLineAndEarlierFilesStayAsTheyWere) {
     const FullDiskCase& c = GetParam();
     TempDir dir;
     if (c.command.rfind("convert", 0) == 0) {
-        ASSERT_EQ(run(shade_command("render -q " + duck() + " --width 256 --height 256 -o " + quote(dir / "in.exr"))).exit_code, 0);
+        ASSERT_EQ(run(shade_command("render -q " + duck() + " --width 256 --height 256 -o " + quote(dir / "in.exr")))
+                      .exit_code,
+                  0);
     }
     for (const std::string& name : c.outputs) dir.write(name, "earlier " + name);
     const CommandResult r = run_limited(c.limit, shade_command(expand(c.command, dir.path())));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_EQ(r.output, "shade: error: output: " + (dir / c.failing).string() + ": cannot write: File too large\n");
-    for (const std::string& name : c.outputs) EXPECT_TRUE(file_bytes(dir / name) == "earlier " + name) << name << " changed";
+    for (const std::string& name : c.outputs)
+        EXPECT_TRUE(file_bytes(dir / name) == "earlier " + name) << name << " changed";
     EXPECT_TRUE(temporaries_in(dir.path()).empty());
 }
 
@@ -177,28 +181,42 @@ INSTANTIATE_TEST_SUITE_P(
         FullDiskCase{"render -q " + duck() + " --width 256 --height 256 --display {dir}/a.tif", "a.tif", {"a.tif"}},
         FullDiskCase{"render -q " + duck() + " --width 256 --height 256 --display {dir}/a.jpg", "a.jpg", {"a.jpg"}},
         // The EXR (49 kB) fits; the PNG after it (63 kB) does not: neither earlier file changes.
-        FullDiskCase{"render -q " + duck() + " --width 256 --height 256 -o {dir}/a.exr --display {dir}/a.png", "a.png",
-                     {"a.exr", "a.png"}, 55000},
+        FullDiskCase{"render -q " + duck() + " --width 256 --height 256 -o {dir}/a.exr --display {dir}/a.png",
+                     "a.png",
+                     {"a.exr", "a.png"},
+                     55000},
         FullDiskCase{"convert {dir}/in.exr {dir}/c.png --transform gamma:2.2", "c.png", {"c.png"}},
         FullDiskCase{"convert {dir}/in.exr {dir}/c.jpg", "c.jpg", {"c.jpg"}},
         FullDiskCase{"convert {dir}/in.exr {dir}/c.tif --bits 16", "c.tif", {"c.tif"}},
         FullDiskCase{"chart --display {dir}/chart.tif", "chart.tif", {"chart.tif"}},
         FullDiskCase{"chart --display {dir}/chart.jpg", "chart.jpg", {"chart.jpg"}},
         FullDiskCase{"chart -o {dir}/chart.exr", "chart.exr", {"chart.exr"}},
-        FullDiskCase{"chart -o {dir}/chart.exr --display {dir}/chart.png", "chart.png", {"chart.exr", "chart.png"}, 100000}));
+        FullDiskCase{
+            "chart -o {dir}/chart.exr --display {dir}/chart.png", "chart.png", {"chart.exr", "chart.png"}, 100000}));
 
 TEST(FullDiskBatch, TheJobThatDoesNotFitFailsTheRestRunAndTheLogIsValid) {
     TempDir dir;
     dir.write("big.yaml", "image: {width: 256, height: 256}\n");
     dir.write("tiny.yaml", "image: {width: 8, height: 8}\n");
     const std::string scene = ", scene: " + duck() + ", ";
-    dir.write("jobs.yaml", "jobs:\n"
-                           "  - {name: big" + scene + "config: big.yaml, display: big.png}\n"
-                           "  - {name: tiny" + scene + "config: tiny.yaml, display: tiny.png}\n"
-                           "  - {name: jpeg" + scene + "config: big.yaml, display: big.jpg}\n"
-                           "  - {name: exr" + scene + "config: big.yaml, hdr: big.exr}\n"
-                           "  - {name: tiff" + scene + "config: big.yaml, display: big.tif}\n");
-    const CommandResult r = run_limited(4096, shade_command("batch -q --jobs 1 " + quote(dir / "jobs.yaml") + " --log " + quote(dir / "log.jsonl")));
+    dir.write("jobs.yaml",
+              "jobs:\n"
+              "  - {name: big" +
+                  scene +
+                  "config: big.yaml, display: big.png}\n"
+                  "  - {name: tiny" +
+                  scene +
+                  "config: tiny.yaml, display: tiny.png}\n"
+                  "  - {name: jpeg" +
+                  scene +
+                  "config: big.yaml, display: big.jpg}\n"
+                  "  - {name: exr" +
+                  scene +
+                  "config: big.yaml, hdr: big.exr}\n"
+                  "  - {name: tiff" +
+                  scene + "config: big.yaml, display: big.tif}\n");
+    const CommandResult r = run_limited(
+        4096, shade_command("batch -q --jobs 1 " + quote(dir / "jobs.yaml") + " --log " + quote(dir / "log.jsonl")));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     std::map<std::string, nlohmann::json> log;
     std::istringstream lines(file_bytes(dir / "log.jsonl"));
@@ -207,9 +225,11 @@ TEST(FullDiskBatch, TheJobThatDoesNotFitFailsTheRestRunAndTheLogIsValid) {
         log[j["name"]] = j;
     }
     ASSERT_EQ(log.size(), 5u);
-    for (const auto& [job, file] : {std::pair{"big", "big.png"}, {"jpeg", "big.jpg"}, {"exr", "big.exr"}, {"tiff", "big.tif"}}) {
+    for (const auto& [job, file] :
+         {std::pair{"big", "big.png"}, {"jpeg", "big.jpg"}, {"exr", "big.exr"}, {"tiff", "big.tif"}}) {
         EXPECT_EQ(log[job]["status"], "failed") << job;
-        EXPECT_NE(log[job]["error"].get<std::string>().find(std::string(file) + ": cannot write: File too large"), std::string::npos)
+        EXPECT_NE(log[job]["error"].get<std::string>().find(std::string(file) + ": cannot write: File too large"),
+                  std::string::npos)
             << log[job]["error"];
         EXPECT_FALSE(std::filesystem::exists(dir / file)) << file;
     }
@@ -222,8 +242,8 @@ TEST(Outputs, AFolderInTheWayOfTheDisplayLeavesTheEarlierExrAlone) {
     TempDir dir;
     dir.write("prev.exr", "earlier");
     std::filesystem::create_directories(dir / "dir.png");
-    const CommandResult r = run(shade_command("render -q " + duck() + " --width 32 --height 32 -o " + quote(dir / "prev.exr") +
-                                              " --display " + quote(dir / "dir.png")));
+    const CommandResult r = run(shade_command("render -q " + duck() + " --width 32 --height 32 -o " +
+                                              quote(dir / "prev.exr") + " --display " + quote(dir / "dir.png")));
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.output.find("dir.png"), std::string::npos) << r.output;
     EXPECT_EQ(file_bytes(dir / "prev.exr"), "earlier");
@@ -252,8 +272,9 @@ TEST(Signals, ATerminatedWriteLeavesNoTemporaryAndExitsWith128PlusTheSignal) {
         dir.write("a.exr", "earlier exr");
         dir.write("a.png", "earlier png");
         // The EXR's temporary file exists while the 2048² PNG after it is encoded.
-        const pid_t pid = spawn_shade({"render", "-q", models_dir() / "Duck" / "glTF-Binary" / "Duck.glb", "--width", "2048",
-                                       "--height", "2048", "-o", (dir / "a.exr").string(), "--display", (dir / "a.png").string()});
+        const pid_t pid =
+            spawn_shade({"render", "-q", models_dir() / "Duck" / "glTF-Binary" / "Duck.glb", "--width", "2048",
+                         "--height", "2048", "-o", (dir / "a.exr").string(), "--display", (dir / "a.png").string()});
         const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
         while (temporaries_in(dir.path()).empty() && std::chrono::steady_clock::now() < deadline) {
             std::this_thread::sleep_for(std::chrono::microseconds(500));
@@ -274,12 +295,14 @@ TEST(Signals, ATerminatedBatchLeavesAWholeLineForEveryJobItFinished) {
     TempDir dir;
     dir.write("c.yaml", "image: {width: 512, height: 512}\n");
     std::string jobs = "jobs:\n";
-    for (int i = 0; i < 12; ++i) jobs += "  - {name: j" + std::to_string(i) + ", scene: " + duck() + ", config: c.yaml}\n";
+    for (int i = 0; i < 12; ++i)
+        jobs += "  - {name: j" + std::to_string(i) + ", scene: " + duck() + ", config: c.yaml}\n";
     dir.write("jobs.yaml", "output_dir: out\n" + jobs);
-    const pid_t pid = spawn_shade({"batch", "-q", "--jobs", "1", "--threads", "1", (dir / "jobs.yaml").string(), "--log",
-                                   (dir / "log.jsonl").string()});
+    const pid_t pid = spawn_shade({"batch", "-q", "--jobs", "1", "--threads", "1", (dir / "jobs.yaml").string(),
+                                   "--log", (dir / "log.jsonl").string()});
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (file_bytes(dir / "log.jsonl").find('\n') == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    while (file_bytes(dir / "log.jsonl").find('\n') == std::string::npos &&
+           std::chrono::steady_clock::now() < deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     kill(pid, SIGTERM);

@@ -44,11 +44,13 @@ TEST(GlCompat, RefusesWhatFixedFunctionGlCannotDo) {
     const Scene scene = sphere_scene();
     EXPECT_EQ(plan_error(scene, "gl_compat: true\nfog: {mode: height, density: 0.1, falloff: 0.5}\n"),
               "gl.yaml: gl_compat: height fog is no OpenGL fog mode (use linear, exp or exp2)");
-    EXPECT_EQ(plan_error(scene, "gl_compat: true\nshading: {specular: blinn-normalized}\n"),
-              "gl.yaml: gl_compat: specular blinn-normalized is not OpenGL's (use blinn, blinn-matched, phong or none)");
-    EXPECT_EQ(plan_error(scene, "gl_compat: true\nshading: {mode: gouraud, specular: phong}\n"),
-              "gl.yaml: gl_compat: fixed-function GL lights flat and Gouraud shading with Blinn-Phong; specular phong needs "
-              "shading mode phong (per pixel)");
+    EXPECT_EQ(
+        plan_error(scene, "gl_compat: true\nshading: {specular: blinn-normalized}\n"),
+        "gl.yaml: gl_compat: specular blinn-normalized is not OpenGL's (use blinn, blinn-matched, phong or none)");
+    EXPECT_EQ(
+        plan_error(scene, "gl_compat: true\nshading: {mode: gouraud, specular: phong}\n"),
+        "gl.yaml: gl_compat: fixed-function GL lights flat and Gouraud shading with Blinn-Phong; specular phong needs "
+        "shading mode phong (per pixel)");
     EXPECT_EQ(plan_error(scene, "gl_compat: true\nshading: {mode: phong, specular: phong}\n"), "(no error)");
     // Without gl_compat all of these are ours to choose.
     EXPECT_EQ(plan_error(scene, "shading: {mode: gouraud, specular: phong}\n"), "(no error)");
@@ -94,12 +96,14 @@ float peak(const Image& image) {
 
 TEST(GlCompat, ClampsVertexAndFragmentColoursToOne) {
     const Scene scene = sphere_scene();
-    const std::string lights = "lights: [{type: directional, direction: [0, 0, -1], diffuse: [3, 3, 3]}]\n"
-                               "camera: {eye: [0, 0, 4], target: [0, 0, 0]}\nimage: {width: 64, height: 64}\n";
+    const std::string lights =
+        "lights: [{type: directional, direction: [0, 0, -1], diffuse: [3, 3, 3]}]\n"
+        "camera: {eye: [0, 0, 4], target: [0, 0, 0]}\nimage: {width: 64, height: 64}\n";
     for (const char* mode : {"flat", "gouraud", "phong"}) {
         const std::string shading = std::string("shading: {mode: ") + mode + "}\n";
         const Image own = render(scene, make_plan(scene, parse_config(shading + lights, "own.yaml"))).beauty;
-        const Image gl = render(scene, make_plan(scene, parse_config("gl_compat: true\n" + shading + lights, "gl.yaml"))).beauty;
+        const Image gl =
+            render(scene, make_plan(scene, parse_config("gl_compat: true\n" + shading + lights, "gl.yaml"))).beauty;
         EXPECT_GT(peak(own), 2.0f) << mode;
         EXPECT_FLOAT_EQ(peak(gl), 1.0f) << mode;
     }
@@ -110,8 +114,9 @@ TEST(GlCompat, GouraudFogInterpolatesTheCoordinateAsMesaDoes) {
     // interpolated factor, so inside the big triangles of a coarse sphere gl_compat's
     // fog is thicker; at the vertices the two agree.
     const Scene scene = scene_of(make_uv_sphere(6, 4, 1.0f), Material{});
-    const std::string rest = "shading: {mode: gouraud}\nfog: {mode: exp, density: 0.8, color: [1, 1, 1]}\n"
-                             "camera: {eye: [0, 0, 3], target: [0, 0, 0]}\nimage: {width: 64, height: 64}\n";
+    const std::string rest =
+        "shading: {mode: gouraud}\nfog: {mode: exp, density: 0.8, color: [1, 1, 1]}\n"
+        "camera: {eye: [0, 0, 3], target: [0, 0, 0]}\nimage: {width: 64, height: 64}\n";
     const Image own = render(scene, make_plan(scene, parse_config(rest, "own.yaml"))).beauty;
     const Image gl = render(scene, make_plan(scene, parse_config("gl_compat: true\n" + rest, "gl.yaml"))).beauty;
     double own_sum = 0.0, gl_sum = 0.0;

@@ -83,7 +83,8 @@ TEST(Raster, FanAroundAVertexCoversEachPixelOnce) {
         const double a0 = k * std::numbers::pi / 4, a1 = (k + 1) * std::numbers::pi / 4;
         ScreenTriangle t;
         if (setup_triangle(at_pixel(cx, cy, w, h, 0), at_pixel(cx + 15 * std::cos(a0), cy + 15 * std::sin(a0), w, h, 1),
-                           at_pixel(cx + 15 * std::cos(a1), cy + 15 * std::sin(a1), w, h, 2), w, h, CullMode::none, 0, 0, t)) {
+                           at_pixel(cx + 15 * std::cos(a1), cy + 15 * std::sin(a1), w, h, 2), w, h, CullMode::none, 0,
+                           0, t)) {
             tris.push_back(t);
         }
     }
@@ -108,11 +109,12 @@ TEST(Raster, BackFacesAreCulledOnRequest) {
 TEST(Raster, WeightsReproduceVertices) {
     const int w = 16, h = 16;
     ScreenTriangle t;
-    ASSERT_TRUE(setup_triangle(at_pixel(2.5, 14.5, w, h, 0), at_pixel(14.5, 14.5, w, h, 1), at_pixel(8.5, 2.5, w, h, 2), w, h,
-                               CullMode::none, 0, 0, t));
+    ASSERT_TRUE(setup_triangle(at_pixel(2.5, 14.5, w, h, 0), at_pixel(14.5, 14.5, w, h, 1), at_pixel(8.5, 2.5, w, h, 2),
+                               w, h, CullMode::none, 0, 0, t));
     // At a vertex the weight of that vertex is one.
     for (int i = 0; i < 3; ++i) {
-        const glm::dvec3 s = screen_weights(t, double(t.x[std::size_t(i)]) / subpixel_one, double(t.y[std::size_t(i)]) / subpixel_one);
+        const glm::dvec3 s =
+            screen_weights(t, double(t.x[std::size_t(i)]) / subpixel_one, double(t.y[std::size_t(i)]) / subpixel_one);
         EXPECT_NEAR(s[i], 1.0, 1e-12);
         EXPECT_NEAR(s.x + s.y + s.z, 1.0, 1e-12);
     }
@@ -136,7 +138,8 @@ TEST(Raster, PerspectiveWeightsFollowOneOverW) {
 TEST(Raster, ClippingAgainstNearPlaneKeepsTheVisiblePart) {
     const ClipPlanes planes = make_clip_planes(64, 64);
     // One vertex behind the eye (w < 0).
-    const std::array<ClipVertex, 3> tri{ClipVertex{glm::vec4(0, 0, 0.5f, 1), 0}, ClipVertex{glm::vec4(0.5f, 0, 0.5f, 1), 1},
+    const std::array<ClipVertex, 3> tri{ClipVertex{glm::vec4(0, 0, 0.5f, 1), 0},
+                                        ClipVertex{glm::vec4(0.5f, 0, 0.5f, 1), 1},
                                         ClipVertex{glm::vec4(0, 0.5f, -3, -2), 2}};
     std::uint32_t next = 3;
     const auto poly = clip_triangle(tri, planes, [&](const ClipVertex& p, const ClipVertex& q, float s) {
@@ -150,7 +153,8 @@ TEST(Raster, ClippingAgainstNearPlaneKeepsTheVisiblePart) {
 std::vector<TriangleRecord> bounds_of(const std::vector<ScreenTriangle>& tris) {
     std::vector<TriangleRecord> out(tris.size());
     for (std::size_t i = 0; i < tris.size(); ++i) {
-        out[i].min_x = tris[i].min_x, out[i].min_y = tris[i].min_y, out[i].max_x = tris[i].max_x, out[i].max_y = tris[i].max_y;
+        out[i].min_x = tris[i].min_x, out[i].min_y = tris[i].min_y, out[i].max_x = tris[i].max_x,
+        out[i].max_y = tris[i].max_y;
     }
     return out;
 }
@@ -158,8 +162,8 @@ std::vector<TriangleRecord> bounds_of(const std::vector<ScreenTriangle>& tris) {
 TEST(Raster, BinningKeepsSubmissionOrder) {
     std::vector<ScreenTriangle> tris(3);
     for (std::uint32_t i = 0; i < 3; ++i) {
-        ASSERT_TRUE(setup_triangle(at_pixel(1, 1, 200, 100, 0), at_pixel(190, 1, 200, 100, 1), at_pixel(1, 90, 200, 100, 2), 200, 100,
-                                   CullMode::none, i, i, tris[i]));
+        ASSERT_TRUE(setup_triangle(at_pixel(1, 1, 200, 100, 0), at_pixel(190, 1, 200, 100, 1),
+                                   at_pixel(1, 90, 200, 100, 2), 200, 100, CullMode::none, i, i, tris[i]));
     }
     const TileBins bins = bin_triangles(bounds_of(tris), 200, 100);
     EXPECT_EQ(bins.tiles_x, 4);
@@ -173,10 +177,12 @@ TEST(Raster, ParallelBinningGivesTheSameListsAsSerial) {
     for (std::uint32_t i = 0; i < tris.size(); ++i) {
         const int x = int(i * 37 % 180), y = int(i * 53 % 80), size = 1 + int(i % 90);
         ASSERT_TRUE(setup_triangle(at_pixel(x, y, 200, 100, 0), at_pixel(std::min(199, x + size), y, 200, 100, 1),
-                                   at_pixel(x, std::min(99, y + size / 2 + 1), 200, 100, 2), 200, 100, CullMode::none, i, i, tris[i]));
+                                   at_pixel(x, std::min(99, y + size / 2 + 1), 200, 100, 2), 200, 100, CullMode::none,
+                                   i, i, tris[i]));
     }
     const std::vector<TriangleRecord> records = bounds_of(tris);
-    const TileBins one = bin_triangles(records, 200, 100, 1), two = bin_triangles(records, 200, 100, 2), seven = bin_triangles(records, 200, 100, 7);
+    const TileBins one = bin_triangles(records, 200, 100, 1), two = bin_triangles(records, 200, 100, 2),
+                   seven = bin_triangles(records, 200, 100, 7);
     EXPECT_EQ(one.triangles, two.triangles);
     EXPECT_EQ(one.triangles, seven.triangles);
     for (const auto& list : one.triangles) EXPECT_TRUE(std::is_sorted(list.begin(), list.end()));
@@ -191,8 +197,10 @@ namespace {
 TEST(Raster, AtOneSampleATriangleBetweenPixelCentresIsDroppedAtSetUp) {
     // Inside pixel (10, 10), away from its centre (10.5, 10.5).
     std::array<ScreenVertex, 3> v;
-    for (const auto& [i, x, y] : {std::tuple{0, 10.05, 10.05}, std::tuple{1, 10.05, 10.3}, std::tuple{2, 10.3, 10.05}}) {
-        ASSERT_TRUE(project_vertex(glm::dvec4(x / 32.0 * 2.0 - 1.0, 1.0 - y / 32.0 * 2.0, 0.0, 1.0), 32, 32, v[std::size_t(i)]));
+    for (const auto& [i, x, y] :
+         {std::tuple{0, 10.05, 10.05}, std::tuple{1, 10.05, 10.3}, std::tuple{2, 10.3, 10.05}}) {
+        ASSERT_TRUE(project_vertex(glm::dvec4(x / 32.0 * 2.0 - 1.0, 1.0 - y / 32.0 * 2.0, 0.0, 1.0), 32, 32,
+                                   v[std::size_t(i)]));
     }
     TriangleRecord r{};
     EXPECT_TRUE(setup_record({&v[0], &v[1], &v[2]}, {0, 1, 2}, 32, 32, CullMode::none, 0, 0, r));  // any pattern: kept
@@ -222,9 +230,10 @@ TEST(Raster, TheStandardPlanesOutcodeIsTheGenericOne) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-2.0, 2.0);
     const double gx = fast.guard_x, gy = fast.guard_y;
-    const glm::dvec4 edges[] = {{0, 0, -1, 1}, {0, 0, 1, 1}, {gx, 0, 0, 1}, {-gx, 0, 0, 1}, {0, gy, 0, 1}, {0, -gy, 0, 1},
-                                {0, 0, 0, 0}, {0, 0, 0, -1}, {-0.0, -0.0, -0.0, 1}};
-    for (const glm::dvec4& c : edges) EXPECT_EQ(outcode(c, fast), outcode(c, generic)) << c.x << " " << c.y << " " << c.z << " " << c.w;
+    const glm::dvec4 edges[] = {{0, 0, -1, 1},  {0, 0, 1, 1}, {gx, 0, 0, 1}, {-gx, 0, 0, 1},       {0, gy, 0, 1},
+                                {0, -gy, 0, 1}, {0, 0, 0, 0}, {0, 0, 0, -1}, {-0.0, -0.0, -0.0, 1}};
+    for (const glm::dvec4& c : edges)
+        EXPECT_EQ(outcode(c, fast), outcode(c, generic)) << c.x << " " << c.y << " " << c.z << " " << c.w;
     for (int i = 0; i < 100000; ++i) {
         const double w = u(rng);
         const glm::dvec4 c(u(rng) * gx * 1.5, u(rng) * gy * 1.5, u(rng), w);

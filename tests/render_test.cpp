@@ -67,7 +67,8 @@ std::optional<Hit> trace(const Primitive& p, const D3& origin, const D3& dir) {
         if (u < 0 || v < 0 || u + v > 1 || dist <= 0 || dist >= best) continue;
         best = dist;
         const D3 w(1 - u - v, u, v);
-        const D3 n = w.x * D3(p.normals[p.indices[t]]) + w.y * D3(p.normals[p.indices[t + 1]]) + w.z * D3(p.normals[p.indices[t + 2]]);
+        const D3 n = w.x * D3(p.normals[p.indices[t]]) + w.y * D3(p.normals[p.indices[t + 1]]) +
+                     w.z * D3(p.normals[p.indices[t + 2]]);
         hit = Hit{origin + dist * dir, glm::normalize(n), t, w};
     }
     return hit;
@@ -91,7 +92,8 @@ D3 reference_colour(const D3& position, const D3& normal, const Material& m, con
             if (light.type == LightType::spot) {
                 const double cos_angle = glm::dot(-l, glm::normalize(D3(light.direction)));
                 const double cos_cutoff = std::cos(light.spot_cutoff_deg * std::numbers::pi / 180.0);
-                scale *= cos_angle >= cos_cutoff ? std::pow(std::max(cos_angle, 0.0), double(light.spot_exponent)) : 0.0;
+                scale *=
+                    cos_angle >= cos_cutoff ? std::pow(std::max(cos_angle, 0.0), double(light.spot_exponent)) : 0.0;
             }
         }
         const double n_dot_l = glm::dot(normal, l);
@@ -102,13 +104,20 @@ D3 reference_colour(const D3& position, const D3& normal, const Material& m, con
         const double e = m.shininess;
         const D3 h = glm::normalize(l + v);
         switch (config.specular) {
-            case SpecularModel::phong: spec = std::pow(std::max(glm::dot(2 * n_dot_l * normal - l, v), 0.0), e); break;
-            case SpecularModel::blinn: spec = std::pow(std::max(glm::dot(normal, h), 0.0), e); break;
-            case SpecularModel::blinn_matched: spec = std::pow(std::max(glm::dot(normal, h), 0.0), 4 * e); break;
+            case SpecularModel::phong:
+                spec = std::pow(std::max(glm::dot(2 * n_dot_l * normal - l, v), 0.0), e);
+                break;
+            case SpecularModel::blinn:
+                spec = std::pow(std::max(glm::dot(normal, h), 0.0), e);
+                break;
+            case SpecularModel::blinn_matched:
+                spec = std::pow(std::max(glm::dot(normal, h), 0.0), 4 * e);
+                break;
             case SpecularModel::blinn_normalized:
                 spec = (e + 8) / (8 * std::numbers::pi) * std::pow(std::max(glm::dot(normal, h), 0.0), e);
                 break;
-            case SpecularModel::none: break;
+            case SpecularModel::none:
+                break;
         }
         c += scale * spec * D3(light.specular) * D3(m.specular);
     }
@@ -239,50 +248,55 @@ TEST_P(RenderMode, MatchesClosedForm) {
     const RenderResult result = render(scene, plan);
     const Primitive& prim = scene.primitives[0];
     auto vertex = [&](const Hit& h, int k) { return prim.indices[h.triangle + std::size_t(k)]; };
-    const Comparison cmp = compare_pixels(scene, config, result, plan, [&](const Hit& h) {
-        switch (c.mode) {
-            case ShadingMode::phong: return reference_colour(h.position, h.normal, m, config);
-            case ShadingMode::gouraud: {
-                // The interpolation of the vertex colours, perspective-correct: the
-                // hit's barycentrics are the perspective-correct weights.
-                D3 sum(0.0);
-                for (int k = 0; k < 3; ++k) {
-                    const std::uint32_t i = vertex(h, k);
-                    sum += h.weights[k] * reference_colour(D3(prim.positions[i]), D3(prim.normals[i]), m, config);
+    const Comparison cmp = compare_pixels(
+        scene, config, result, plan,
+        [&](const Hit& h) {
+            switch (c.mode) {
+                case ShadingMode::phong:
+                    return reference_colour(h.position, h.normal, m, config);
+                case ShadingMode::gouraud: {
+                    // The interpolation of the vertex colours, perspective-correct: the
+                    // hit's barycentrics are the perspective-correct weights.
+                    D3 sum(0.0);
+                    for (int k = 0; k < 3; ++k) {
+                        const std::uint32_t i = vertex(h, k);
+                        sum += h.weights[k] * reference_colour(D3(prim.positions[i]), D3(prim.normals[i]), m, config);
+                    }
+                    return sum;
                 }
-                return sum;
+                case ShadingMode::flat:
+                default: {
+                    const D3 a(prim.positions[vertex(h, 0)]), b(prim.positions[vertex(h, 1)]),
+                        cc(prim.positions[vertex(h, 2)]);
+                    return reference_colour((a + b + cc) / 3.0, glm::normalize(glm::cross(b - a, cc - a)), m, config);
+                }
             }
-            case ShadingMode::flat:
-            default: {
-                const D3 a(prim.positions[vertex(h, 0)]), b(prim.positions[vertex(h, 1)]), cc(prim.positions[vertex(h, 2)]);
-                return reference_colour((a + b + cc) / 3.0, glm::normalize(glm::cross(b - a, cc - a)), m, config);
-            }
-        }
-    }, 1e-4);
+        },
+        1e-4);
     EXPECT_GE(cmp.checked, 100);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Render, RenderMode,
-    ::testing::Values(ModeCase{ShadingMode::phong, SpecularModel::blinn, true, false},
-                      ModeCase{ShadingMode::phong, SpecularModel::blinn, false, false},
-                      ModeCase{ShadingMode::phong, SpecularModel::phong, true, false},
-                      ModeCase{ShadingMode::phong, SpecularModel::blinn_matched, true, false},
-                      ModeCase{ShadingMode::phong, SpecularModel::blinn_normalized, true, false},
-                      ModeCase{ShadingMode::phong, SpecularModel::none, true, false},
-                      ModeCase{ShadingMode::phong, SpecularModel::blinn, true, true},
-                      ModeCase{ShadingMode::phong, SpecularModel::phong, true, true},
-                      ModeCase{ShadingMode::gouraud, SpecularModel::blinn, true, false},
-                      ModeCase{ShadingMode::gouraud, SpecularModel::phong, true, true},
-                      ModeCase{ShadingMode::flat, SpecularModel::blinn, true, false},
-                      ModeCase{ShadingMode::flat, SpecularModel::blinn, true, true}),
-    [](const ::testing::TestParamInfo<ModeCase>& param_info) {
-        std::ostringstream name;
-        PrintTo(param_info.param, &name);
-        std::string s = name.str();
-        for (char& ch : s) if (ch == '-') ch = '_';
-        return s;
-    });
+INSTANTIATE_TEST_SUITE_P(Render, RenderMode,
+                         ::testing::Values(ModeCase{ShadingMode::phong, SpecularModel::blinn, true, false},
+                                           ModeCase{ShadingMode::phong, SpecularModel::blinn, false, false},
+                                           ModeCase{ShadingMode::phong, SpecularModel::phong, true, false},
+                                           ModeCase{ShadingMode::phong, SpecularModel::blinn_matched, true, false},
+                                           ModeCase{ShadingMode::phong, SpecularModel::blinn_normalized, true, false},
+                                           ModeCase{ShadingMode::phong, SpecularModel::none, true, false},
+                                           ModeCase{ShadingMode::phong, SpecularModel::blinn, true, true},
+                                           ModeCase{ShadingMode::phong, SpecularModel::phong, true, true},
+                                           ModeCase{ShadingMode::gouraud, SpecularModel::blinn, true, false},
+                                           ModeCase{ShadingMode::gouraud, SpecularModel::phong, true, true},
+                                           ModeCase{ShadingMode::flat, SpecularModel::blinn, true, false},
+                                           ModeCase{ShadingMode::flat, SpecularModel::blinn, true, true}),
+                         [](const ::testing::TestParamInfo<ModeCase>& param_info) {
+                             std::ostringstream name;
+                             PrintTo(param_info.param, &name);
+                             std::string s = name.str();
+                             for (char& ch : s)
+                                 if (ch == '-') ch = '_';
+                             return s;
+                         });
 
 TEST(Render, FlatFromProvokingVertexIsTheLastVertexLit) {
     const Material m = test_material();
@@ -293,10 +307,13 @@ TEST(Render, FlatFromProvokingVertexIsTheLastVertexLit) {
     const RenderPlan plan = make_plan(scene, config);
     const RenderResult result = render(scene, plan);
     const Primitive& prim = scene.primitives[0];
-    const Comparison cmp = compare_pixels(scene, config, result, plan, [&](const Hit& h) {
-        const std::uint32_t last = prim.indices[h.triangle + 2];  // GL: vertex 3i + 2
-        return reference_colour(D3(prim.positions[last]), D3(prim.normals[last]), m, config);
-    }, 1e-4);
+    const Comparison cmp = compare_pixels(
+        scene, config, result, plan,
+        [&](const Hit& h) {
+            const std::uint32_t last = prim.indices[h.triangle + 2];  // GL: vertex 3i + 2
+            return reference_colour(D3(prim.positions[last]), D3(prim.normals[last]), m, config);
+        },
+        1e-4);
     EXPECT_GE(cmp.checked, 100);
 }
 
@@ -311,13 +328,14 @@ TEST(Render, DoublePrecisionAgreesWithFloat) {
     const RenderResult twice = render(scene, plan_d);
     EXPECT_EQ(twice.stats.kernel, "generic_double");
     // Double's pixels are the closed form to ~1e-7; float's differ from them by its rounding.
-    const Comparison cmp = compare_pixels(scene, config, twice, plan_d, [&](const Hit& h) {
-        return reference_colour(h.position, h.normal, m, config);
-    }, 1e-4);
+    const Comparison cmp = compare_pixels(
+        scene, config, twice, plan_d, [&](const Hit& h) { return reference_colour(h.position, h.normal, m, config); },
+        1e-4);
     EXPECT_GE(cmp.checked, 100);
     double max_diff = 0.0;
     for (std::size_t i = 0; i < single.beauty.pixels.size(); ++i) {
-        for (int c = 0; c < 3; ++c) max_diff = std::max(max_diff, double(std::abs(single.beauty.pixels[i][c] - twice.beauty.pixels[i][c])));
+        for (int c = 0; c < 3; ++c)
+            max_diff = std::max(max_diff, double(std::abs(single.beauty.pixels[i][c] - twice.beauty.pixels[i][c])));
     }
     EXPECT_LT(max_diff, 1e-5);
 }
@@ -373,12 +391,13 @@ TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryTarget) {
     Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
     for (std::int64_t target : simd_targets_available()) {
         use_simd_target(target);
-        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched, SpecularModel::blinn_normalized,
-                                    SpecularModel::none}) {
+        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched,
+                                    SpecularModel::blinn_normalized, SpecularModel::none}) {
             for (bool local : {true, false}) {
                 for (int samples : {1, 4}) {
                     for (bool gl : {false, true}) {
-                        if (gl && model == SpecularModel::blinn_normalized) continue;  // not OpenGL's: gl_compat refuses it
+                        if (gl && model == SpecularModel::blinn_normalized)
+                            continue;  // not OpenGL's: gl_compat refuses it
                         Config config = test_config({sun(), bulb(), spotlight()});
                         config.specular = model;
                         config.local_viewer = local;
@@ -395,11 +414,13 @@ TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryTarget) {
                         for (std::size_t i = 0; i < simd.beauty.pixels.size(); ++i) {
                             for (int c = 0; c < 4; ++c) {
                                 const double s = scalar.beauty.pixels[i][c];
-                                worst = std::max(worst, std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
+                                worst = std::max(worst,
+                                                 std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
                             }
                         }
                         EXPECT_LE(worst, simd_tolerance(m.shininess))
-                            << simd_target_name(target) << " " << simd.stats.kernel << " " << samples << " spp, gl " << gl;
+                            << simd_target_name(target) << " " << simd.stats.kernel << " " << samples << " spp, gl "
+                            << gl;
                     }
                 }
             }
@@ -418,11 +439,14 @@ TEST(Render, PerMaterialShadingModeMixesKernels) {
     const RenderResult r = render(scene, plan);
     EXPECT_EQ(r.stats.kernel, "flat");  // every draw is flat: still one specialised kernel
     const Primitive& prim = scene.primitives[0];
-    compare_pixels(scene, config, r, plan, [&](const Hit& h) {
-        const D3 a(prim.positions[prim.indices[h.triangle]]), b(prim.positions[prim.indices[h.triangle + 1]]),
-            c(prim.positions[prim.indices[h.triangle + 2]]);
-        return reference_colour((a + b + c) / 3.0, glm::normalize(glm::cross(b - a, c - a)), m, config);
-    }, 1e-4);
+    compare_pixels(
+        scene, config, r, plan,
+        [&](const Hit& h) {
+            const D3 a(prim.positions[prim.indices[h.triangle]]), b(prim.positions[prim.indices[h.triangle + 1]]),
+                c(prim.positions[prim.indices[h.triangle + 2]]);
+            return reference_colour((a + b + c) / 3.0, glm::normalize(glm::cross(b - a, c - a)), m, config);
+        },
+        1e-4);
 }
 
 TEST(Render, ImageIsIdenticalForOneTwoAndSevenThreads) {
@@ -489,7 +513,8 @@ TEST(Render, SupersamplingResolvesCoverageInLinearLight) {
         EXPECT_FLOAT_EQ(r.beauty.at(11, 1).r, 1.0f);
     }
     const RenderResult one = half_covered(1, 0.05f);
-    EXPECT_FLOAT_EQ(one.beauty.at(10, 1).r, 1.0f);  // the centre (10.5) is on the quad's left edge: drawn (top-left rule)
+    EXPECT_FLOAT_EQ(one.beauty.at(10, 1).r,
+                    1.0f);  // the centre (10.5) is on the quad's left edge: drawn (top-left rule)
 }
 
 TEST(Render, TiltedCheckerIsPerspectiveCorrect) {
@@ -528,13 +553,15 @@ TEST(Render, TiltedCheckerIsPerspectiveCorrect) {
     int checked = 0;
     for (int y = 0; y < config.height; y += 2) {
         for (int x = 0; x < config.width; x += 2) {
-            const glm::dvec4 near = world_from_clip * glm::dvec4((x + 0.5) / 80.0 - 1.0, 1.0 - (y + 0.5) / 60.0, -1.0, 1.0);
-            const glm::dvec4 far = world_from_clip * glm::dvec4((x + 0.5) / 80.0 - 1.0, 1.0 - (y + 0.5) / 60.0, 1.0, 1.0);
+            const glm::dvec4 near =
+                world_from_clip * glm::dvec4((x + 0.5) / 80.0 - 1.0, 1.0 - (y + 0.5) / 60.0, -1.0, 1.0);
+            const glm::dvec4 far =
+                world_from_clip * glm::dvec4((x + 0.5) / 80.0 - 1.0, 1.0 - (y + 0.5) / 60.0, 1.0, 1.0);
             const D3 o = D3(near) / near.w, d = glm::normalize(D3(far) / far.w - o);
             if (d.y >= 0) continue;
             const D3 hit = o - d * (o.y / d.y);
             if (std::abs(hit.x) > 2.0 || std::abs(hit.z) > 2.0) continue;
-            const double u = (hit.x + 2.0) / 4.0 * 8.0, v = (hit.z + 2.0) / 4.0 * 8.0;  // in texels
+            const double u = (hit.x + 2.0) / 4.0 * 8.0, v = (hit.z + 2.0) / 4.0 * 8.0;               // in texels
             if (std::abs(u - std::round(u)) < 0.02 || std::abs(v - std::round(v)) < 0.02) continue;  // texel borders
             const float want = (int(u) + int(v)) % 2 ? 1.0f : 0.0f;
             EXPECT_FLOAT_EQ(r.beauty.at(x, y).r, want) << x << "," << y;
@@ -565,15 +592,16 @@ TEST(Render, AovsSumToTheBeauty) {
                 const RenderResult r = render(scene, plan);
                 ASSERT_TRUE(r.aovs);
                 const AovImages& a = *r.aovs;
-                const std::string what = std::string(to_string(mode)) + " at " + std::to_string(samples) + " spp, background alpha " +
-                                         std::to_string(background.a);
+                const std::string what = std::string(to_string(mode)) + " at " + std::to_string(samples) +
+                                         " spp, background alpha " + std::to_string(background.a);
                 double worst = 0.0, diffuse_total = 0.0, specular_total = 0.0;
                 int edges = 0;
                 for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i) {
-                    const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) + glm::vec3(a.specular.pixels[i]) +
-                                          glm::vec3(a.emission.pixels[i]) + glm::vec3(a.fog.pixels[i]) +
-                                          (1.0f - a.coverage[i]) * glm::vec3(background);
-                    for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
+                    const glm::vec3 sum = glm::vec3(a.ambient.pixels[i]) + glm::vec3(a.diffuse.pixels[i]) +
+                                          glm::vec3(a.specular.pixels[i]) + glm::vec3(a.emission.pixels[i]) +
+                                          glm::vec3(a.fog.pixels[i]) + (1.0f - a.coverage[i]) * glm::vec3(background);
+                    for (int c = 0; c < 3; ++c)
+                        worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
                     if (background.a == 0.0f) {
                         EXPECT_FLOAT_EQ(a.coverage[i], r.beauty.pixels[i].a);
                     } else {
@@ -612,21 +640,25 @@ TEST(Render, FogBlendsTowardTheFogColourPerPixelAndPerVertex) {
             const RenderResult r = render(scene, plan);
             const glm::dvec3 eye(plan.view.eye), forward(plan.view.forward);
             const Primitive& prim = scene.primitives[0];
-            const Comparison cmp = compare_pixels(scene, config, r, plan, [&](const Hit& h) {
-                if (shading == ShadingMode::phong) {
-                    const double f = surface_fog_factor(config.fog, eye, forward, h.position);
-                    return f * reference_colour(h.position, h.normal, m, config) + (1 - f) * D3(config.fog.color);
-                }
-                // GL: colours and fog factors at the vertices, both interpolated.
-                D3 colour(0.0);
-                double f = 0.0;
-                for (int k = 0; k < 3; ++k) {
-                    const std::uint32_t i = prim.indices[h.triangle + std::size_t(k)];
-                    colour += h.weights[k] * reference_colour(D3(prim.positions[i]), D3(prim.normals[i]), m, config);
-                    f += h.weights[k] * surface_fog_factor(config.fog, eye, forward, D3(prim.positions[i]));
-                }
-                return f * colour + (1 - f) * D3(config.fog.color);
-            }, 1e-4);
+            const Comparison cmp = compare_pixels(
+                scene, config, r, plan,
+                [&](const Hit& h) {
+                    if (shading == ShadingMode::phong) {
+                        const double f = surface_fog_factor(config.fog, eye, forward, h.position);
+                        return f * reference_colour(h.position, h.normal, m, config) + (1 - f) * D3(config.fog.color);
+                    }
+                    // GL: colours and fog factors at the vertices, both interpolated.
+                    D3 colour(0.0);
+                    double f = 0.0;
+                    for (int k = 0; k < 3; ++k) {
+                        const std::uint32_t i = prim.indices[h.triangle + std::size_t(k)];
+                        colour +=
+                            h.weights[k] * reference_colour(D3(prim.positions[i]), D3(prim.normals[i]), m, config);
+                        f += h.weights[k] * surface_fog_factor(config.fog, eye, forward, D3(prim.positions[i]));
+                    }
+                    return f * colour + (1 - f) * D3(config.fog.color);
+                },
+                1e-4);
             EXPECT_GE(cmp.checked, 100) << to_string(mode);
             EXPECT_EQ(r.stats.kernel.find("_fog") != std::string::npos, true) << r.stats.kernel;
         }
@@ -653,7 +685,8 @@ TEST(Render, DepthAndNormalAovs) {
     const RenderResult r = render(scene, plan);
     const AovImages& a = *r.aovs;
     // The pixel at the centre looks at the sphere's point nearest the eye.
-    const std::size_t centre = std::size_t(config.height / 2) * std::size_t(config.width) + std::size_t(config.width / 2);
+    const std::size_t centre =
+        std::size_t(config.height / 2) * std::size_t(config.width) + std::size_t(config.width / 2);
     const double eye_distance = glm::length(glm::dvec3(*config.camera.eye));
     EXPECT_NEAR(a.depth[centre], eye_distance - 1.0, 2e-3);
     const glm::vec3 n(a.normal.pixels[centre]);

@@ -35,9 +35,10 @@ std::vector<std::size_t> triangles_per_primitive(const json& gltf) {
     for (const auto& mesh : gltf["meshes"]) {
         for (const auto& prim : mesh["primitives"]) {
             const int mode = prim.value("mode", 4);
-            const std::size_t count = prim.contains("indices")
-                                          ? gltf["accessors"][prim["indices"].get<int>()]["count"].get<std::size_t>()
-                                          : gltf["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"].get<std::size_t>();
+            const std::size_t count =
+                prim.contains("indices")
+                    ? gltf["accessors"][prim["indices"].get<int>()]["count"].get<std::size_t>()
+                    : gltf["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"].get<std::size_t>();
             out.push_back(mode == 4 ? count / 3 : count - 2);
         }
     }
@@ -81,7 +82,8 @@ INSTANTIATE_TEST_SUITE_P(Scene, BundledModel,
                                            Model{"TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb", 72}),
                          [](const ::testing::TestParamInfo<Model>& param_info) {
                              std::string name = std::filesystem::path(param_info.param.path).filename().string();
-                             for (char& c : name) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                              return name;
                          });
 
@@ -163,22 +165,28 @@ json quad_gltf(int mode, const std::vector<std::uint16_t>& indices) {
     bytes.append(reinterpret_cast<const char*>(pos), sizeof pos);
     bytes.append(reinterpret_cast<const char*>(indices.data()), indices.size() * 2);
     while (bytes.size() % 4) bytes.push_back('\0');
-    return {{"asset", {{"version", "2.0"}}},
-            {"scene", 0},
-            {"scenes", {{{"nodes", {0}}}}},
-            {"nodes", {{{"mesh", 0}}}},
-            {"meshes", {{{"name", "quad"}, {"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}, {"mode", mode}}}}}}},
-            {"buffers", {{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}}},
-            {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
-                             {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", indices.size() * 2}}}},
-            {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
-                            {"min", {0, 0, 0}}, {"max", {1, 1, 0}}},
-                           {{"bufferView", 1}, {"componentType", 5123}, {"count", indices.size()}, {"type", "SCALAR"}}}}};
+    return {
+        {"asset", {{"version", "2.0"}}},
+        {"scene", 0},
+        {"scenes", {{{"nodes", {0}}}}},
+        {"nodes", {{{"mesh", 0}}}},
+        {"meshes",
+         {{{"name", "quad"}, {"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}, {"mode", mode}}}}}}},
+        {"buffers", {{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}}},
+        {"bufferViews",
+         {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+          {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", indices.size() * 2}}}},
+        {"accessors",
+         {{{"bufferView", 0},
+           {"componentType", 5126},
+           {"count", 4},
+           {"type", "VEC3"},
+           {"min", {0, 0, 0}},
+           {"max", {1, 1, 0}}},
+          {{"bufferView", 1}, {"componentType", 5123}, {"count", indices.size()}, {"type", "SCALAR"}}}}};
 }
 
-Scene load_json(const test::TempDir& dir, const json& gltf) {
-    return load_gltf(dir.write("g.gltf", gltf.dump()));
-}
+Scene load_json(const test::TempDir& dir, const json& gltf) { return load_gltf(dir.write("g.gltf", gltf.dump())); }
 
 TEST(Scene, TriangleStripAndFanBecomeLists) {
     test::TempDir dir;
@@ -211,8 +219,10 @@ TEST(Scene, PointsAndLinesAreSkippedWithOneWarningEach) {
     ASSERT_EQ(scene.ignored.size(), 1u);
     EXPECT_EQ(scene.ignored[0].feature, "LINES primitive");
     ASSERT_EQ(scene.warnings.size(), 1u);
-    EXPECT_EQ(scene.warnings[0], (dir / "g.gltf").string() +
-                                     ": meshes[0] ('quad') primitive 0: LINES primitive is not modelled (skipped: shade renders triangles)");
+    EXPECT_EQ(
+        scene.warnings[0],
+        (dir / "g.gltf").string() +
+            ": meshes[0] ('quad') primitive 0: LINES primitive is not modelled (skipped: shade renders triangles)");
 }
 
 TEST(Scene, IndexOutOfRangeIsRejected) {
@@ -258,11 +268,15 @@ TEST(Scene, PunctualLightsArePlaced) {
     json g = quad_gltf(4, {0, 1, 2});
     g["extensionsUsed"] = {"KHR_lights_punctual"};
     g["extensions"] = {{"KHR_lights_punctual",
-                        {{"lights", {{{"type", "spot"}, {"color", {1, 0.5, 0.25}}, {"intensity", 4},
-                                      {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
-                                     {{"type", "directional"}}}}}}};
+                        {{"lights",
+                          {{{"type", "spot"},
+                            {"color", {1, 0.5, 0.25}},
+                            {"intensity", 4},
+                            {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
+                           {{"type", "directional"}}}}}}};
     g["nodes"] = {{{"mesh", 0}},
-                  {{"translation", {0, 3, 0}}, {"rotation", {-0.7071068, 0, 0, 0.7071068}},
+                  {{"translation", {0, 3, 0}},
+                   {"rotation", {-0.7071068, 0, 0, 0.7071068}},
                    {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}}};
     g["scenes"][0]["nodes"] = {0, 1};
     const Scene s = load_json(dir, g);

@@ -10,9 +10,9 @@
 #include <regex>
 #include <set>
 
+#include "core/config.h"
 #include "core/error.h"
 #include "core/exr_file.h"
-#include "core/config.h"
 #include "tests/test_util.h"
 
 namespace shade {
@@ -93,11 +93,13 @@ TEST(Settings, EveryExrCompressionNamedIsOneOpenExrWrites) {
 /// Every name of a table means the same from a config file, a variant (the path
 /// of `compare` and batch `set:`) and a flag (a Setting at its flag's origin).
 template <typename Enum, typename Field>
-void expect_same_meaning(const std::string& config_key, const std::string& section, const std::string& variant_key, Field field) {
+void expect_same_meaning(const std::string& config_key, const std::string& section, const std::string& variant_key,
+                         Field field) {
     for (const auto& c : choices(Enum{})) {
         const std::string name(c.name);
         const Config from_file = parse_config(section + ": {" + config_key + ": " + name + "}\n", "c.yaml");
-        const Config from_variant = load_config(std::nullopt, {variant_setting(variant_key, name, "variants.yaml:3:9")});
+        const Config from_variant =
+            load_config(std::nullopt, {variant_setting(variant_key, name, "variants.yaml:3:9")});
         const Config from_flag = load_config(std::nullopt, {{section + "." + config_key, name, "--flag"}});
         EXPECT_EQ(field(from_file), c.value) << config_key << " " << name;
         EXPECT_EQ(field(from_variant), c.value) << variant_key << "=" << name;
@@ -111,9 +113,11 @@ TEST(Settings, AConfigsNameIsAcceptedAsAVariantAndAFlagWithTheSameMeaning) {
     expect_same_meaning<Precision>("precision", "shading", "precision", [](const Config& c) { return c.precision; });
     expect_same_meaning<KernelChoice>("kernel", "shading", "kernel", [](const Config& c) { return c.kernel; });
     expect_same_meaning<FlatSource>("flat", "shading", "flat", [](const Config& c) { return c.flat_source; });
-    expect_same_meaning<TransparencySort>("sort", "transparency", "sort", [](const Config& c) { return c.transparency_sort; });
+    expect_same_meaning<TransparencySort>("sort", "transparency", "sort",
+                                          [](const Config& c) { return c.transparency_sort; });
     expect_same_meaning<BlendMode>("blend", "transparency", "blend", [](const Config& c) { return c.blend; });
-    expect_same_meaning<ToneMap>("tonemap", "output", "tonemap", [](const Config& c) { return c.output.colour.tone_map; });
+    expect_same_meaning<ToneMap>("tonemap", "output", "tonemap",
+                                 [](const Config& c) { return c.output.colour.tone_map; });
 }
 
 TEST(Settings, ABadValueNamesItsOriginAndTheTablesNames) {
@@ -131,8 +135,10 @@ TEST(Settings, ABadValueNamesItsOriginAndTheTablesNames) {
     const auto file = dir.write("c.yaml", "transparency:\n  sort: backwards\n");
     EXPECT_EQ(error_of(file, {}), file.string() + ":2:9: " + expected);
     EXPECT_EQ(error_of(std::nullopt, {{"transparency.sort", "backwards", "--sort"}}), "--sort: " + expected);
-    EXPECT_EQ(error_of(std::nullopt, {variant_setting("sort", "backwards", "variants.yaml:4:12")}), "variants.yaml:4:12: " + expected);
-    EXPECT_EQ(error_of(std::nullopt, {variant_setting("sort", "backwards", "jobs.yaml:9:7")}), "jobs.yaml:9:7: " + expected);
+    EXPECT_EQ(error_of(std::nullopt, {variant_setting("sort", "backwards", "variants.yaml:4:12")}),
+              "variants.yaml:4:12: " + expected);
+    EXPECT_EQ(error_of(std::nullopt, {variant_setting("sort", "backwards", "jobs.yaml:9:7")}),
+              "jobs.yaml:9:7: " + expected);
     // A setting over a file replaces the file's value at that key, and only there.
     const auto good = dir.write("g.yaml", "transparency: {sort: none, blend: additive}\n");
     const Config c = load_config(good, {variant_setting("sort", "exact", "--vary")});
@@ -142,7 +148,9 @@ TEST(Settings, ABadValueNamesItsOriginAndTheTablesNames) {
         variant_setting("colour", "red", "variants.yaml:2:3");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("variants.yaml:2:3: 'colour' cannot be varied; expected one of shading, specular"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find(
+                      "variants.yaml:2:3: 'colour' cannot be varied; expected one of shading, specular"),
+                  std::string::npos)
             << e.what();
     }
 }
@@ -164,7 +172,8 @@ TEST(Settings, NoStringInCoreNamesACommandLineFlag) {
             ++number;
             const std::string code = line.substr(0, line.find("//"));
             for (auto m = std::sregex_iterator(code.begin(), code.end(), literal); m != std::sregex_iterator(); ++m) {
-                EXPECT_FALSE(std::regex_search(m->str(), flag)) << entry.path().filename().string() << ":" << number << ": " << m->str();
+                EXPECT_FALSE(std::regex_search(m->str(), flag))
+                    << entry.path().filename().string() << ":" << number << ": " << m->str();
             }
         }
     }

@@ -86,9 +86,11 @@ TEST(ShadeSimd, EveryTargetAgreesWithTheScalarEquationWithinTheTolerance) {
                 double worst = 0.0;  // the error as a share of each point's tolerance
                 for (std::size_t i = 0; i < in.points.count; ++i) {
                     const double tolerance = simd_tolerance(in.materials.shininess[std::size_t(in.points.material[i])]);
-                    for (auto [simd, scalar] : {std::pair{r[i], rs[i]}, std::pair{g[i], gs[i]}, std::pair{b[i], bs[i]}}) {
+                    for (auto [simd, scalar] :
+                         {std::pair{r[i], rs[i]}, std::pair{g[i], gs[i]}, std::pair{b[i], bs[i]}}) {
                         ASSERT_TRUE(std::isfinite(simd)) << simd_target_name(target) << " point " << i;
-                        worst = std::max(worst, double(std::abs(simd - scalar)) / std::max(1.0, double(std::abs(scalar))) / tolerance);
+                        worst = std::max(worst, double(std::abs(simd - scalar)) /
+                                                    std::max(1.0, double(std::abs(scalar))) / tolerance);
                     }
                 }
                 EXPECT_LE(worst, 1.0) << simd_target_name(target) << " model " << int(model) << " local " << local;
@@ -118,7 +120,8 @@ TEST(ShadeSimd, FastPowIsWithinItsStatedErrorOverTheWholeRange) {
         simd_pow(x.data(), e.data(), out.data(), x.size());
         double worst = 0.0;
         for (std::size_t i = 0; i < x.size(); ++i) {
-            const double exact = e[i] == 0.0f ? 1.0 : std::pow(double(x[i]), double(e[i]));  // from the same float inputs
+            const double exact =
+                e[i] == 0.0f ? 1.0 : std::pow(double(x[i]), double(e[i]));  // from the same float inputs
             ASSERT_TRUE(std::isfinite(out[i]));
             if (exact >= 1e-30) {
                 worst = std::max(worst, std::abs(out[i] - exact) / exact);
@@ -156,8 +159,12 @@ namespace {
 TEST(NonFinite, EveryTargetFindsAnInfOrNaNAtAnyPlaceAndLengthAndNothingElse) {
     const float bad[] = {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
                          std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::quiet_NaN()};
-    const float fine[] = {0.0f, -0.0f, std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
-                          std::numeric_limits<float>::denorm_min(), 1.0f};
+    const float fine[] = {0.0f,
+                          -0.0f,
+                          std::numeric_limits<float>::max(),
+                          -std::numeric_limits<float>::max(),
+                          std::numeric_limits<float>::denorm_min(),
+                          1.0f};
     for (std::int64_t target : simd_targets_available()) {
         use_simd_target(target);
         for (std::size_t length = 0; length <= 40; ++length) {
@@ -168,12 +175,14 @@ TEST(NonFinite, EveryTargetFindsAnInfOrNaNAtAnyPlaceAndLengthAndNothingElse) {
                 for (float b : bad) {
                     const float keep = values[at];
                     values[at] = b;
-                    EXPECT_TRUE(any_non_finite(values.data(), length)) << simd_target_name(target) << " length " << length << " at " << at;
+                    EXPECT_TRUE(any_non_finite(values.data(), length))
+                        << simd_target_name(target) << " length " << length << " at " << at;
                     values[at] = keep;
                 }
             }
         }
-        std::vector<float> image = {1.0f, std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::infinity(), 2.0f};
+        std::vector<float> image = {1.0f, std::numeric_limits<float>::quiet_NaN(),
+                                    -std::numeric_limits<float>::infinity(), 2.0f};
         const NonFiniteCount n = replace_non_finite(image.data(), image.size());
         EXPECT_EQ(n.nan, 1u);
         EXPECT_EQ(n.inf, 1u);

@@ -34,11 +34,11 @@ TEST(Texture, NearestAndWrapModes) {
     Texture t = checker(s);
     EXPECT_EQ(t.sample_level({0.1f, 0.1f}, 0, Filter::nearest).r, 1.0f);
     EXPECT_EQ(t.sample_level({0.3f, 0.1f}, 0, Filter::nearest).r, 0.0f);
-    EXPECT_EQ(t.sample_level({1.1f, 0.1f}, 0, Filter::nearest).r, 1.0f);   // repeat
+    EXPECT_EQ(t.sample_level({1.1f, 0.1f}, 0, Filter::nearest).r, 1.0f);  // repeat
     t.sampler.wrap_s = Wrap::clamp_to_edge;
-    EXPECT_EQ(t.sample_level({1.3f, 0.1f}, 0, Filter::nearest).r, 0.0f);   // last column: x = 3, y = 0
+    EXPECT_EQ(t.sample_level({1.3f, 0.1f}, 0, Filter::nearest).r, 0.0f);  // last column: x = 3, y = 0
     t.sampler.wrap_s = Wrap::mirrored_repeat;
-    EXPECT_EQ(t.sample_level({1.1f, 0.1f}, 0, Filter::nearest).r, 0.0f);   // mirrored: x = 3
+    EXPECT_EQ(t.sample_level({1.1f, 0.1f}, 0, Filter::nearest).r, 0.0f);  // mirrored: x = 3
 }
 
 TEST(Texture, BilinearBetweenTexelCentres) {

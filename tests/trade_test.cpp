@@ -7,13 +7,14 @@ namespace {
 
 TEST(Trade, ParetoFrontIsPerStudy) {
     std::vector<TradePoint> points(4);
-    const std::string a = "a", b = "b";  // assigned from strings: GCC 12 misreports literal assignment here (-Wrestrict)
+    const std::string a = "a",
+                      b = "b";  // assigned from strings: GCC 12 misreports literal assignment here (-Wrestrict)
     for (int i = 0; i < 3; ++i) points[std::size_t(i)].study = a;
     points[3].study = b;
-    points[0].ms = 1, points[0].error.rmse = 0.5;   // fast, rough: on the front
-    points[1].ms = 2, points[1].error.rmse = 0.1;   // slower, better: on the front
-    points[2].ms = 3, points[2].error.rmse = 0.2;   // slower and worse than [1]: off
-    points[3].ms = 9, points[3].error.rmse = 0.9;   // alone in its study: on its front
+    points[0].ms = 1, points[0].error.rmse = 0.5;  // fast, rough: on the front
+    points[1].ms = 2, points[1].error.rmse = 0.1;  // slower, better: on the front
+    points[2].ms = 3, points[2].error.rmse = 0.2;  // slower and worse than [1]: off
+    points[3].ms = 9, points[3].error.rmse = 0.9;  // alone in its study: on its front
     mark_pareto_front(points);
     EXPECT_TRUE(points[0].pareto);
     EXPECT_TRUE(points[1].pareto);

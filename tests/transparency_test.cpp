@@ -103,7 +103,10 @@ struct QuadScene {
             Primitive p;
             const glm::vec2 c = centre[std::size_t(q)];
             const float z = -depth[std::size_t(q)];
-            p.positions = {{c.x - half, c.y - half, z}, {c.x + half, c.y - half, z}, {c.x + half, c.y + half, z}, {c.x - half, c.y + half, z}};
+            p.positions = {{c.x - half, c.y - half, z},
+                           {c.x + half, c.y - half, z},
+                           {c.x + half, c.y + half, z},
+                           {c.x - half, c.y + half, z}};
             p.normals.assign(4, glm::vec3(0, 0, 1));
             p.indices = {0, 1, 2, 0, 2, 3};
             p.material = int(scene.materials.size());
@@ -188,8 +191,8 @@ TEST(Transparency, TriangleSortGivesTheAnalyticOverCompositeForEverySubmissionOr
                 const glm::ivec2 px = pixel_of(p, 200);
                 const glm::vec4 got = r.beauty.at(px.x, px.y), want = s.analytic(p);
                 for (int c = 0; c < 4; ++c) {
-                    EXPECT_NEAR(got[c], want[c], 1e-6) << to_string(sort) << " order " << order[0] << order[1] << order[2] << " at "
-                                                       << p.x << "," << p.y;
+                    EXPECT_NEAR(got[c], want[c], 1e-6) << to_string(sort) << " order " << order[0] << order[1]
+                                                       << order[2] << " at " << p.x << "," << p.y;
                 }
             }
         }

@@ -26,7 +26,8 @@ struct QuadFrame {
         d.material = material;
         frame.draws.push_back(d);
         const auto first = std::uint32_t(frame.screen.size());
-        frame.varyings.resize(first + 4, Varyings{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), glm::vec2(0.0f), glm::vec4(1.0f), 1.0f});
+        frame.varyings.resize(
+            first + 4, Varyings{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), glm::vec2(0.0f), glm::vec4(1.0f), 1.0f});
         frame.screen.resize(first + 4);
         const double corners[4][2] = {{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}};
         for (std::uint32_t k = 0; k < 4; ++k) {
@@ -34,20 +35,24 @@ struct QuadFrame {
             EXPECT_TRUE(project_vertex(clip, size, size, frame.screen[first + k]));
         }
         const std::uint32_t draw = std::uint32_t(frame.draws.size() - 1);
-        for (const auto& [a, b, c] : {std::array{first, first + 1, first + 2}, std::array{first, first + 2, first + 3}}) {
+        for (const auto& [a, b, c] :
+             {std::array{first, first + 1, first + 2}, std::array{first, first + 2, first + 3}}) {
             TriangleRecord t;
-            EXPECT_TRUE(setup_record({&frame.screen[a], &frame.screen[b], &frame.screen[c]}, {a, b, c}, size, size, CullMode::none, draw, 0, t));
+            EXPECT_TRUE(setup_record({&frame.screen[a], &frame.screen[b], &frame.screen[c]}, {a, b, c}, size, size,
+                                     CullMode::none, draw, 0, t));
             list.push_back(std::uint32_t(frame.triangles.size()));
             frame.triangles.push_back(t);
         }
     }
-    TileVisibility visibility(TileBuffers& buffers, std::uint32_t first_transparent, TransparencySort sort = TransparencySort::triangle) {
+    TileVisibility visibility(TileBuffers& buffers, std::uint32_t first_transparent,
+                              TransparencySort sort = TransparencySort::triangle) {
         static const std::vector<glm::i64vec2> centre = sample_pattern(1);
         TileVisibility vis;
         vis.x1 = vis.y1 = size - 1;
         vis.samples = 1;
         vis.sample_offsets = centre.data();
-        tile_visibility(frame, {&list, first_transparent}, first_transparent < frame.triangles.size(), sort, vis, buffers);
+        tile_visibility(frame, {&list, first_transparent}, first_transparent < frame.triangles.size(), sort, vis,
+                        buffers);
         return vis;
     }
     static std::size_t at(int x, int y) { return std::size_t(y * 64 + x); }
@@ -57,9 +62,9 @@ Material opaque() { return Material{}; }
 
 TEST(Visibility, TheNearestSurfaceOwnsTheSampleAndTheFirstKeepsATie) {
     QuadFrame q;
-    q.add(0, 0, 32, 32, 0.5, opaque());    // triangles 0, 1: far
-    q.add(16, 16, 48, 48, -0.5, opaque()); // 2, 3: near, drawn second
-    q.add(40, 40, 64, 64, -0.5, opaque()); // 4, 5: the same depth as the near quad, drawn after it
+    q.add(0, 0, 32, 32, 0.5, opaque());     // triangles 0, 1: far
+    q.add(16, 16, 48, 48, -0.5, opaque());  // 2, 3: near, drawn second
+    q.add(40, 40, 64, 64, -0.5, opaque());  // 4, 5: the same depth as the near quad, drawn after it
     TileBuffers b;
     const TileVisibility vis = q.visibility(b, 6);
     EXPECT_TRUE(vis.owner[q.at(8, 8)] == 0 || vis.owner[q.at(8, 8)] == 1);
@@ -79,9 +84,9 @@ TEST(Visibility, MaskKeepsOnlySamplesThatPassTheAlphaTest) {
     faint.alpha_cutoff = 0.5f;
     Material solid = faint;
     solid.alpha = 0.7f;
-    q.add(0, 0, 32, 64, -0.5, faint);   // fails the test: it neither covers nor hides
-    q.add(0, 0, 64, 64, 0.5, opaque()); // behind it
-    q.add(32, 0, 64, 64, -0.5, solid);  // passes
+    q.add(0, 0, 32, 64, -0.5, faint);    // fails the test: it neither covers nor hides
+    q.add(0, 0, 64, 64, 0.5, opaque());  // behind it
+    q.add(32, 0, 64, 64, -0.5, solid);   // passes
     TileBuffers b;
     const TileVisibility vis = q.visibility(b, 6);
     EXPECT_GE(vis.owner[q.at(10, 10)], 2);
@@ -91,10 +96,10 @@ TEST(Visibility, MaskKeepsOnlySamplesThatPassTheAlphaTest) {
 
 TEST(Visibility, BlendFragmentsInFrontAreKeptInListOrderOrSortedFarToNear) {
     QuadFrame q;
-    q.add(0, 0, 64, 64, 0.0, opaque());    // 0, 1: the opaque surface
-    q.add(0, 0, 64, 64, -0.5, opaque());   // 2, 3: glass, near
-    q.add(0, 0, 64, 64, -0.2, opaque());   // 4, 5: glass, farther, drawn after
-    q.add(0, 0, 64, 64, 0.5, opaque());    // 6, 7: glass behind the opaque surface: dropped
+    q.add(0, 0, 64, 64, 0.0, opaque());   // 0, 1: the opaque surface
+    q.add(0, 0, 64, 64, -0.5, opaque());  // 2, 3: glass, near
+    q.add(0, 0, 64, 64, -0.2, opaque());  // 4, 5: glass, farther, drawn after
+    q.add(0, 0, 64, 64, 0.5, opaque());   // 6, 7: glass behind the opaque surface: dropped
     for (TransparencySort sort : {TransparencySort::triangle, TransparencySort::exact}) {
         TileBuffers b;
         const TileVisibility vis = q.visibility(b, 2, sort);

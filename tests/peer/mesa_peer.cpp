@@ -1,9 +1,9 @@
 #include "peer/mesa_peer.h"
 
 #define GL_GLEXT_PROTOTYPES
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <chrono>
@@ -138,14 +138,18 @@ void main() {
 }
 )";
 
-constexpr GLuint attribute_vertex = 0, attribute_normal = 1, attribute_color = 2, attribute_texcoord = 3, attribute_tangent = 4;
+constexpr GLuint attribute_vertex = 0, attribute_normal = 1, attribute_color = 2, attribute_texcoord = 3,
+                 attribute_tangent = 4;
 
 GLint gl_wrap(Wrap w) {
     switch (w) {
-        case Wrap::clamp_to_edge: return GL_CLAMP_TO_EDGE;
-        case Wrap::mirrored_repeat: return GL_MIRRORED_REPEAT;
+        case Wrap::clamp_to_edge:
+            return GL_CLAMP_TO_EDGE;
+        case Wrap::mirrored_repeat:
+            return GL_MIRRORED_REPEAT;
         case Wrap::repeat:
-        default: return GL_REPEAT;
+        default:
+            return GL_REPEAT;
     }
 }
 
@@ -166,8 +170,9 @@ GLuint upload_texture(const Texture& t) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, s.mag == Filter::nearest ? GL_NEAREST : GL_LINEAR);
     GLint min = s.min == Filter::nearest ? GL_NEAREST : GL_LINEAR;
     if (s.mipmaps) {
-        min = s.min == Filter::nearest ? (s.mip == Filter::nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST_MIPMAP_LINEAR)
-                                       : (s.mip == Filter::nearest ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+        min = s.min == Filter::nearest
+                  ? (s.mip == Filter::nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST_MIPMAP_LINEAR)
+                  : (s.mip == Filter::nearest ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
     }
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min);
     glBindTexture(GL_TEXTURE_2D, 0);
@@ -208,8 +213,8 @@ struct PeerDraw {
     Material material;
     ShadingMode mode = ShadingMode::phong;
     bool two_sided = false, mirrored = false;
-    bool colors = false;  ///< COLOR_0 in the buffer, after position and normal
-    GLuint texture = 0;   ///< the base-colour texture; its uv follow in the buffer
+    bool colors = false;    ///< COLOR_0 in the buffer, after position and normal
+    GLuint texture = 0;     ///< the base-colour texture; its uv follow in the buffer
     GLuint normal_map = 0;  ///< a glTF normal map (per-pixel shading): uv and TANGENT in the buffer
     float normal_scale = 1.0f;
     bool uvs() const { return texture || normal_map; }
@@ -264,8 +269,10 @@ struct MesaPeer::State {
         std::vector<float> spot_exp, spot_cos;
         for (std::size_t i = 0; i < p.lights.size(); ++i) {
             const Light& l = p.lights[i];
-            if (l.positional() && l.falloff != Falloff::polynomial) fail("light '" + l.name + "': glTF falloff (use gl_compat)");
-            if (l.type == LightType::spot && l.spot_shape != SpotShape::gl_exponent) fail("light '" + l.name + "': glTF cone (use gl_compat)");
+            if (l.positional() && l.falloff != Falloff::polynomial)
+                fail("light '" + l.name + "': glTF falloff (use gl_compat)");
+            if (l.type == LightType::spot && l.spot_shape != SpotShape::gl_exponent)
+                fail("light '" + l.name + "': glTF cone (use gl_compat)");
             const GLenum gl = GLenum(GL_LIGHT0 + i);
             glEnable(gl);
             set4(gl, GL_AMBIENT, l.ambient, 1.0f);
@@ -316,11 +323,19 @@ struct MesaPeer::State {
         const FogSettings& fog = plan->fog;
         int mode = 0;
         switch (fog.mode) {
-            case FogMode::none: break;
-            case FogMode::linear: mode = 1; break;
-            case FogMode::exp: mode = 2; break;
-            case FogMode::exp2: mode = 3; break;
-            case FogMode::height: fail("height fog is no GL fog mode");
+            case FogMode::none:
+                break;
+            case FogMode::linear:
+                mode = 1;
+                break;
+            case FogMode::exp:
+                mode = 2;
+                break;
+            case FogMode::exp2:
+                mode = 3;
+                break;
+            case FogMode::height:
+                fail("height fog is no GL fog mode");
         }
         if (fog.background) fail("GL does not fog the background");
         const float colour[4] = {fog.color.r, fog.color.g, fog.color.b, 1.0f};
@@ -330,7 +345,8 @@ struct MesaPeer::State {
         glFogf(GL_FOG_START, fog.start);
         glFogf(GL_FOG_END, fog.end);
         // GL_NV_fog_distance: |z_e| is Mesa's default; radial is the other choice.
-        glFogi(GL_FOG_DISTANCE_MODE_NV, fog.coordinate == FogCoordinate::radial ? GL_EYE_RADIAL_NV : GL_EYE_PLANE_ABSOLUTE_NV);
+        glFogi(GL_FOG_DISTANCE_MODE_NV,
+               fog.coordinate == FogCoordinate::radial ? GL_EYE_RADIAL_NV : GL_EYE_PLANE_ABSOLUTE_NV);
         glUseProgram(program);
         glUniform1i(uniform("fogMode"), mode);
         glUniform1i(uniform("fogRadial"), fog.coordinate == FogCoordinate::radial);
@@ -352,13 +368,16 @@ struct MesaPeer::State {
                 if (d.material.alpha_mode == AlphaMode::mask) fail(prim.name + ": alpha mask is not drawn");
                 if (p.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
                 d.mode = d.material.shading.value_or(p.shading);
-                if (d.mode == ShadingMode::flat && p.flat_source != FlatSource::provoking) fail("flat shading needs flat: provoking");
-                if (d.mode != ShadingMode::phong && p.params.specular == SpecularModel::phong) fail("fixed-function GL has no Phong specular");
+                if (d.mode == ShadingMode::flat && p.flat_source != FlatSource::provoking)
+                    fail("flat shading needs flat: provoking");
+                if (d.mode != ShadingMode::phong && p.params.specular == SpecularModel::phong)
+                    fail("fixed-function GL has no Phong specular");
                 d.two_sided = p.two_sided || d.material.double_sided;
                 d.world_from_object = glm::dmat4(inst.world_from_object);
                 d.mirrored = glm::determinant(glm::mat3(inst.world_from_object)) < 0.0f;
                 Bounds b;
-                for (const glm::vec3& v : prim.positions) b.extend(glm::vec3(inst.world_from_object * glm::vec4(v, 1.0f)));
+                for (const glm::vec3& v : prim.positions)
+                    b.extend(glm::vec3(inst.world_from_object * glm::vec4(v, 1.0f)));
                 d.depth = b.empty() ? 0.0f : glm::dot(b.center() - p.view.eye, p.view.forward);
 
                 d.colors = !prim.colors.empty();
@@ -367,13 +386,17 @@ struct MesaPeer::State {
                 if (d.material.needs_maps()) {
                     // Only the normal map is drawn: any other map would change the material per point.
                     for (int s = 0; s < map_slot_count; ++s) {
-                        if (MapSlot(s) != MapSlot::normal && MapSlot(s) != MapSlot::base_color && d.material.has_map(MapSlot(s))) {
+                        if (MapSlot(s) != MapSlot::normal && MapSlot(s) != MapSlot::base_color &&
+                            d.material.has_map(MapSlot(s))) {
                             fail(prim.name + ": the peer draws no " + to_string(MapSlot(s)) + " map");
                         }
                     }
                     const TextureSlot& slot = d.material.gltf->map(MapSlot::normal);
-                    if (d.mode != ShadingMode::phong || slot.transformed || slot.texcoord != 0 || prim.tangents.empty() || prim.texcoords.empty()) {
-                        fail(prim.name + ": the peer draws a normal map with Phong shading, TEXCOORD_0, no transform and TANGENT only");
+                    if (d.mode != ShadingMode::phong || slot.transformed || slot.texcoord != 0 ||
+                        prim.tangents.empty() || prim.texcoords.empty()) {
+                        fail(prim.name +
+                             ": the peer draws a normal map with Phong shading, TEXCOORD_0, no transform and TANGENT "
+                             "only");
                     }
                     d.normal_map = upload_texture(scene.textures[std::size_t(slot.texture)]);
                     d.normal_scale = d.material.gltf->normal_scale;
@@ -388,8 +411,9 @@ struct MesaPeer::State {
                 std::vector<float> interleaved;
                 interleaved.reserve(prim.positions.size() * 12);
                 for (std::size_t i = 0; i < prim.positions.size(); ++i) {
-                    interleaved.insert(interleaved.end(), {prim.positions[i].x, prim.positions[i].y, prim.positions[i].z,
-                                                           prim.normals[i].x, prim.normals[i].y, prim.normals[i].z});
+                    interleaved.insert(interleaved.end(),
+                                       {prim.positions[i].x, prim.positions[i].y, prim.positions[i].z,
+                                        prim.normals[i].x, prim.normals[i].y, prim.normals[i].z});
                     if (d.colors) {
                         glm::vec4 c = prim.colors[i];
                         if (fixed_function) c = glm::vec4(glm::vec3(c) * d.material.diffuse, c.a * d.material.alpha);
@@ -403,11 +427,12 @@ struct MesaPeer::State {
                 }
                 glGenBuffers(1, &d.vertices);
                 glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
-                glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
+                glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(interleaved.size() * sizeof(float)), interleaved.data(),
+                             GL_STATIC_DRAW);
                 glGenBuffers(1, &d.elements);
                 glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.elements);
-                glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(prim.indices.size() * sizeof(std::uint32_t)), prim.indices.data(),
-                             GL_STATIC_DRAW);
+                glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(prim.indices.size() * sizeof(std::uint32_t)),
+                             prim.indices.data(), GL_STATIC_DRAW);
                 d.index_count = GLsizei(prim.indices.size());
                 draws.push_back(d);
             }
@@ -416,7 +441,8 @@ struct MesaPeer::State {
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
 
         // Transparent triangles back to front, by the same keys as ours (a stable sort).
-        if (p.transparency_sort == TransparencySort::exact) fail("no A-buffer in GL: use sort none, object or triangle");
+        if (p.transparency_sort == TransparencySort::exact)
+            fail("no A-buffer in GL: use sort none, object or triangle");
         for (std::uint32_t di = 0; di < draws.size(); ++di) {
             const PeerDraw& d = draws[di];
             if (d.material.alpha_mode != AlphaMode::blend) continue;
@@ -426,13 +452,15 @@ struct MesaPeer::State {
                     return glm::vec3(m * glm::vec4(d.primitive->positions[d.primitive->indices[t + k]], 1.0f));
                 };
                 const glm::vec3 centroid = (world(0) + world(1) + world(2)) / 3.0f;
-                const float key = p.transparency_sort == TransparencySort::object ? d.depth
-                                                                                  : glm::dot(centroid - p.view.eye, p.view.forward);
+                const float key = p.transparency_sort == TransparencySort::object
+                                      ? d.depth
+                                      : glm::dot(centroid - p.view.eye, p.view.forward);
                 transparent.push_back({di, t, key});
             }
         }
         if (p.transparency_sort != TransparencySort::none) {
-            std::stable_sort(transparent.begin(), transparent.end(), [](const PeerTriangle& a, const PeerTriangle& b) { return a.key > b.key; });
+            std::stable_sort(transparent.begin(), transparent.end(),
+                             [](const PeerTriangle& a, const PeerTriangle& b) { return a.key > b.key; });
         }
     }
 
@@ -446,15 +474,18 @@ struct MesaPeer::State {
         const bool specular = p.params.specular != SpecularModel::none;
         const glm::vec3 spec = specular ? m.specular : glm::vec3(0.0f);
         const float shininess = m.shininess * exponent_scale;
-        if (d.mode != ShadingMode::phong && shininess > gl_max_exponent) fail("shininess over GL's 128 (use gl_compat)");
+        if (d.mode != ShadingMode::phong && shininess > gl_max_exponent)
+            fail("shininess over GL's 128 (use gl_compat)");
         material4(GL_AMBIENT, m.ambient, 1.0f);
         material4(GL_DIFFUSE, m.diffuse, m.alpha);
         material4(GL_SPECULAR, spec, 1.0f);
         material4(GL_EMISSION, m.emission, 1.0f);
         glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, std::min(shininess, gl_max_exponent));
         glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, d.two_sided ? GL_TRUE : GL_FALSE);
-        if (m.double_sided) glDisable(GL_CULL_FACE);
-        else glEnable(GL_CULL_FACE);
+        if (m.double_sided)
+            glDisable(GL_CULL_FACE);
+        else
+            glEnable(GL_CULL_FACE);
         glFrontFace(d.mirrored ? GL_CW : GL_CCW);
 
         glBindBuffer(GL_ARRAY_BUFFER, d.vertices);
@@ -553,12 +584,22 @@ struct MesaPeer::State {
 MesaPeer::MesaPeer(const Scene& scene, const RenderPlan& plan) : state_(std::make_unique<State>()) {
     State& s = *state_;
     s.plan = &plan;
-    const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
-                              OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              24,
+                              OSMESA_STENCIL_BITS,
+                              0,
+                              OSMESA_ACCUM_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_COMPAT_PROFILE,
+                              0};
     s.context = OSMesaCreateContextAttribs(attributes, nullptr);
     if (!s.context) fail("OSMesaCreateContextAttribs failed");
     s.framebuffer.assign(std::size_t(plan.width) * std::size_t(plan.height) * 4, 0.0f);
-    if (!OSMesaMakeCurrent(s.context, s.framebuffer.data(), GL_FLOAT, plan.width, plan.height)) fail("OSMesaMakeCurrent failed");
+    if (!OSMesaMakeCurrent(s.context, s.framebuffer.data(), GL_FLOAT, plan.width, plan.height))
+        fail("OSMesaMakeCurrent failed");
     OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as our images
     glViewport(0, 0, plan.width, plan.height);
 
@@ -628,7 +669,9 @@ double MesaPeer::draw() {
             const PeerTriangle& first = s.transparent[i];
             const PeerDraw& d = s.draws[first.draw];
             std::size_t j = i + 1;
-            while (j < s.transparent.size() && s.transparent[j].draw == first.draw && s.transparent[j].first == s.transparent[j - 1].first + 3) ++j;
+            while (j < s.transparent.size() && s.transparent[j].draw == first.draw &&
+                   s.transparent[j].first == s.transparent[j - 1].first + 3)
+                ++j;
             s.bind(d);
             glDrawElements(GL_TRIANGLES, GLsizei(3 * (j - i)), GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(std::size_t(first.first) * sizeof(std::uint32_t)));
@@ -646,7 +689,8 @@ Image MesaPeer::image() const {
     const State& s = *state_;
     Image out(s.plan->width, s.plan->height);
     for (std::size_t i = 0; i < out.pixels.size(); ++i) {
-        out.pixels[i] = glm::vec4(s.framebuffer[4 * i], s.framebuffer[4 * i + 1], s.framebuffer[4 * i + 2], s.framebuffer[4 * i + 3]);
+        out.pixels[i] = glm::vec4(s.framebuffer[4 * i], s.framebuffer[4 * i + 1], s.framebuffer[4 * i + 2],
+                                  s.framebuffer[4 * i + 3]);
     }
     return out;
 }
