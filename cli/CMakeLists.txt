@@ -2,3 +2,18 @@ add_executable(shade main.cpp)
 target_link_libraries(shade PRIVATE shade_core shade_warnings CLI11::CLI11)
 # Only the libraries a symbol is taken from become dependencies: each costs start-up.
 target_link_options(shade PRIVATE -Wl,--as-needed)
+
+# The config schema's lists of names, written from the settings' tables whenever they
+# change (a stamp in the build folder; the file is rewritten only when it differs).
+add_executable(shade_schema_sync schema_sync.cpp)
+target_link_libraries(shade_schema_sync PRIVATE shade_core shade_warnings)
+target_link_options(shade_schema_sync PRIVATE -Wl,--as-needed)
+set(shade_schema ${PROJECT_SOURCE_DIR}/configs/shade-config.schema.json)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp
+  COMMAND shade_schema_sync ${shade_schema}
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp
+  DEPENDS shade_schema_sync ${shade_schema}
+  COMMENT "Writing the config schema's lists of names from core/settings.h")
+add_custom_target(config_schema_lists DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp)
+add_dependencies(shade config_schema_lists)

@@ -269,10 +269,7 @@ int main(int argc, char** argv) {
     add_display_flags(render, render_out);
     add_exr_flags(render, render_out);
     render
-        ->add_option(
-            "--aov", render_out.aovs,
-            "EXR layers besides beauty: ambient, diffuse, specular, emission, fog, fog_factor, alpha (coverage), "
-            "depth (+inf where no surface), normal")
+        ->add_option("--aov", render_out.aovs, "EXR layers besides beauty: " + shade::name_list(shade::aov_names, ","))
         ->delimiter(',');
     render->add_option("--width", width, "Image width in pixels (overrides image.width)");
     render->add_option("--height", height, "Image height in pixels (overrides image.height)");

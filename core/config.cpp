@@ -228,8 +228,8 @@ void read_output(const ConfigNode& n, Config& c) {
         if (v->kind != ConfigNode::Kind::sequence) fail_at(*v, "expected a list of AOV names, got " + describe(*v));
         for (const ConfigNode& item : v->items) {
             const std::string name = read_string(item);
-            if (!valid_aov_name(name))
-                fail_at(item, "expected an AOV name (" + aov_name_list() + "), got '" + name + "'");
+            if (!is_name(aov_names, name))
+                fail_at(item, "expected an AOV name (" + name_list(aov_names, ",") + "), got '" + name + "'");
             if (std::find(o.aovs.begin(), o.aovs.end(), name) == o.aovs.end()) o.aovs.push_back(name);
         }
     }
@@ -496,16 +496,6 @@ Setting variant_setting(const std::string& name, const std::string& value, const
     throw InputError("config", origin + ": '" + name + "' cannot be varied; expected one of " + variant_key_list());
 }
 
-bool valid_aov_name(const std::string& name) {
-    return std::find(std::begin(aov_names), std::end(aov_names), name) != std::end(aov_names);
-}
-
-std::string aov_name_list() {
-    std::string list;
-    for (const char* a : aov_names) list += list.empty() ? a : std::string(", ") + a;
-    return list;
-}
-
 bool parse_png_compression(const std::string& text, int& out) {
     if (text == "fast") {
         out = 0;
@@ -520,12 +510,7 @@ bool parse_png_compression(const std::string& text, int& out) {
 
 std::string png_compression_name(int compression) { return compression == 0 ? "fast" : std::to_string(compression); }
 
-bool valid_exr_compression(const std::string& name) {
-    for (const auto& c : exr_compressions) {
-        if (name == c.name) return true;
-    }
-    return false;
-}
+bool valid_exr_compression(const std::string& name) { return is_name(exr_compressions, name); }
 
 bool valid_sample_count(int n) {
     for (int k = 1; k <= 16; ++k) {

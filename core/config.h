@@ -45,26 +45,18 @@ struct MaterialOverride {
     std::optional<ShadingMode> shading;
 };
 
-/// The AOV layers an EXR can carry besides the beauty image.
-inline constexpr const char* aov_names[] = {"ambient",    "diffuse", "specular", "emission", "fog",
-                                            "fog_factor", "alpha",   "depth",    "normal"};
-
 struct OutputSettings {
     std::optional<std::filesystem::path> hdr;      ///< EXR
     std::optional<std::filesystem::path> display;  ///< PNG, JPEG, TIFF (by extension)
     DisplaySettings colour;                        ///< exposure, tone map, display transform
     bool half = false;                             ///< EXR pixels as half floats (values over 65504 clamped)
     std::string compression = "zip";               ///< EXR: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab
-    std::vector<std::string> aovs;                 ///< extra EXR layers, from aov_names
+    std::vector<std::string> aovs;                 ///< extra EXR layers, from aov_names (core/settings.h)
     int bits = 8;                                  ///< display image: 8 or 16 bits per channel
     std::optional<bool> dither;                    ///< default: on for 8 bits, off for 16
     int png_compression = 0;                       ///< PNG: 0 "fast" (Sub filter, run-length zlib), else zlib level 1-9
     bool dithered() const { return dither.value_or(bits == 8); }
 };
-
-/// Whether `name` is one of aov_names, and those names as "a, b, c" for messages.
-bool valid_aov_name(const std::string& name);
-std::string aov_name_list();
 
 /// Reads a PNG compression ("fast" or a zlib level "1" to "9") into 0 or the level.
 bool parse_png_compression(const std::string& text, int& out);

@@ -125,6 +125,28 @@ inline constexpr Choice<const char*> exr_compressions[] = {
     {"none", "none", "uncompressed"},
 };
 
+/// The layers an EXR can carry besides the beauty image (core/job.cpp writes them).
+inline constexpr Choice<const char*> aov_names[] = {
+    {"ambient", "ambient", "the ambient term"},
+    {"diffuse", "diffuse", "the diffuse term"},
+    {"specular", "specular", "the specular term"},
+    {"emission", "emission", "the emission term"},
+    {"fog", "fog", "the fog's colour added (1 - f)·fog colour"},
+    {"fog_factor", "fog_factor", "f, the fraction of the surface's light that fog lets through"},
+    {"alpha", "alpha", "the coverage"},
+    {"depth", "depth", "eye-space distance along the view axis, +inf where no surface"},
+    {"normal", "normal", "the shading normal, world space"},
+};
+
+/// Whether `text` is a name of `table`.
+template <typename Table>
+bool is_name(const Table& table, std::string_view text) {
+    for (const auto& c : table) {
+        if (c.name == text) return true;
+    }
+    return false;
+}
+
 template <typename Enum>
 const char* name_of(Enum value) {
     for (const auto& c : choices(value)) {
@@ -172,6 +194,19 @@ std::vector<std::string> names(const Table& table) {
     for (const auto& c : table) out.emplace_back(c.name);
     return out;
 }
+
+/// An enumerated setting's list in configs/shade-config.schema.json (a JSON pointer to
+/// its "enum") with its table's names and meanings: the build writes the schema's lists
+/// from these (cli/schema_sync.cpp), so a table's new row is in the schema at once.
+struct SchemaEnum {
+    std::string pointer;
+    std::vector<std::string> names, meanings;
+};
+std::vector<SchemaEnum> schema_enums();
+/// `schema` (the text of configs/shade-config.schema.json) with every list of
+/// schema_enums() and its "enumDescriptions" written from the tables, as the file
+/// holds it. Throws InputError when a pointer has no list to replace.
+std::string schema_with_tables(const std::string& schema);
 
 /// A specular model's part of a kernel's name: its name with '_' for '-', "nospec" for none.
 std::string kernel_token(SpecularModel model);

@@ -58,8 +58,10 @@ std::set<std::string> name_set(const Table& table) {
 }
 
 TEST(Settings, TheSchemaListsExactlyTheTablesNames) {
-    std::ifstream in(test::source_dir() / "configs" / "shade-config.schema.json");
-    const nlohmann::json schema = nlohmann::json::parse(in);
+    // The build writes the lists (cli/schema_sync.cpp): the file is what it writes.
+    const std::string text = test::file_bytes(test::source_dir() / "configs" / "shade-config.schema.json");
+    EXPECT_EQ(schema_with_tables(text), text) << "the schema's lists are not the tables': build the target shade";
+    const auto schema = nlohmann::json::parse(text);
     auto listed = [&](const std::string& pointer) {
         std::set<std::string> out;
         for (const auto& v : schema.at(nlohmann::json::json_pointer(pointer))) out.insert(v.get<std::string>());
@@ -67,20 +69,13 @@ TEST(Settings, TheSchemaListsExactlyTheTablesNames) {
     };
     EXPECT_EQ(listed("/properties/shading/properties/mode/enum"), name_set(shading_modes));
     EXPECT_EQ(listed("/$defs/material/properties/shading/enum"), name_set(shading_modes));
-    EXPECT_EQ(listed("/properties/shading/properties/specular/enum"), name_set(specular_models));
-    EXPECT_EQ(listed("/properties/shading/properties/flat/enum"), name_set(flat_sources));
-    EXPECT_EQ(listed("/properties/shading/properties/precision/enum"), name_set(precisions));
-    EXPECT_EQ(listed("/properties/shading/properties/kernel/enum"), name_set(kernel_choices));
-    EXPECT_EQ(listed("/properties/scene_lights/enum"), name_set(scene_light_modes));
-    EXPECT_EQ(listed("/properties/camera/properties/projection/enum"), name_set(projections));
-    EXPECT_EQ(listed("/$defs/light/properties/type/enum"), name_set(light_types));
-    EXPECT_EQ(listed("/$defs/light/properties/falloff/enum"), name_set(falloffs));
-    EXPECT_EQ(listed("/properties/fog/properties/mode/enum"), name_set(fog_modes));
-    EXPECT_EQ(listed("/properties/fog/properties/coordinate/enum"), name_set(fog_coordinates));
-    EXPECT_EQ(listed("/properties/transparency/properties/sort/enum"), name_set(transparency_sorts));
-    EXPECT_EQ(listed("/properties/transparency/properties/blend/enum"), name_set(blend_modes));
     EXPECT_EQ(listed("/properties/output/properties/tonemap/enum"), name_set(tone_maps));
-    EXPECT_EQ(listed("/properties/output/properties/compression/enum"), name_set(exr_compressions));
+    EXPECT_EQ(listed("/properties/output/properties/aovs/items/enum"), name_set(aov_names));
+    // Every table the decoder reads has its list.
+    std::set<std::string> pointers;
+    for (const SchemaEnum& e : schema_enums()) pointers.insert(e.pointer);
+    EXPECT_EQ(pointers.size(), 17u);
+    EXPECT_THROW(schema_with_tables(R"({"properties": {}})"), InputError);
 }
 
 TEST(Settings, EveryExrCompressionNamedIsOneOpenExrWrites) {
