@@ -127,6 +127,22 @@ void add_setting(std::vector<shade::Setting>& out, const CLI::App* cmd, const ch
         out.push_back({key, value, flag});
 }
 
+/// `--set KEY=VALUE` entries as settings, after the other flags (so they win), in the
+/// order given; a short name or a key of the config file (checked now).
+void add_set_entries(std::vector<shade::Setting>& out, const std::vector<std::string>& entries) {
+    for (const std::string& entry : entries) {
+        const auto eq = entry.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw shade::InputError("arguments", "--set " + entry + ": expected KEY=VALUE (e.g. image.width=640)");
+        out.push_back(shade::variant_setting(entry.substr(0, eq), entry.substr(eq + 1), "--set"));
+    }
+}
+
+const char* const set_help =
+    "KEY=VALUE: a setting of the config file by its key (image.width=640, fog.mode=linear, "
+    "camera.eye=[0,1,4], lights=[{type: point, position: [0,2,0]}]) or a short name (shading=flat); "
+    "repeatable, applied after the other flags";
+
 std::vector<shade::Setting> output_settings_from(const CLI::App* cmd, const OutputFlags& f) {
     std::vector<shade::Setting> s;
     // -o is the output folder of `compare`: the paths count only where they were read.
@@ -254,9 +270,10 @@ int main(int argc, char** argv) {
     // shade render
     shade::RenderJob job;
     std::string config_path, shading, specular, stats_format, precision, kernel, sort, blend;
+    std::vector<std::string> render_set;
     int width = 0, height = 0, threads = 0, samples = 1;
     double memory_limit = 0.0;
-    bool quiet = false;
+    bool quiet = false, print_config = false;
     OutputFlags render_out;
     CLI::App* render = app.add_subcommand("render", "Render a scene to an EXR and a display image");
     render->add_option("scene", job.scene, "glTF 2.0 scene (.gltf or .glb)")->required();
@@ -294,6 +311,10 @@ int main(int argc, char** argv) {
                        "Refuse a render needing more than this many GiB (default: 3/4 of the memory)");
     render->add_option("--stats", stats_format, "Print render statistics to stdout: json")
         ->check(CLI::IsMember({"json"}));
+    render->add_option("--set", render_set, set_help);
+    render->add_flag("--print-config", print_config,
+                     "Print the config the render would use (the file with every flag laid over it, defaults "
+                     "included) as JSON, and exit without rendering");
     render->add_flag("-q,--quiet", quiet, "Print no warnings and no progress bar");
 
     // shade batch
@@ -351,17 +372,17 @@ int main(int argc, char** argv) {
     // shade compare
     shade::CompareJob compare_job;
     std::string compare_config, compare_variants, compare_out = "out/compare";
-    std::vector<std::string> vary;
+    std::vector<std::string> vary, compare_set;
     OutputFlags compare_flags;
     int compare_width = 0, compare_height = 0, compare_samples = 1;
     CLI::App* compare =
         app.add_subcommand("compare", "Render variants of a scene side by side, measured against a baseline");
     compare->add_option("scene", compare_job.scene, "glTF 2.0 scene (.gltf or .glb)")->required();
     compare->add_option("-c,--config", compare_config, "Lighting config shared by all variants");
-    compare->add_option(
-        "--vary", vary,
-        "KEY=V1,V2,...: vary a setting (repeatable; the variants are the cartesian product). Keys: "
-        "shading, specular, samples, precision, kernel, flat, sort, blend, transform, exposure, tonemap");
+    compare->add_option("--vary", vary,
+                        "KEY=V1,V2,...: vary a setting (repeatable; the variants are the cartesian product). Keys: " +
+                            shade::variant_key_list() +
+                            ", or any key of the config file (image.width, fog.density, ...)");
     compare->add_option("--variants", compare_variants, "YAML/JSON file listing named variants instead of --vary");
     compare->add_option("--baseline", compare_job.baseline,
                         "The variant the others are measured against (default: the first)");
@@ -370,6 +391,7 @@ int main(int argc, char** argv) {
     compare->add_option("--width", compare_width, "Image width in pixels");
     compare->add_option("--height", compare_height, "Image height in pixels");
     compare->add_option("--samples", compare_samples, "Samples per pixel for every variant (a variant may vary it)");
+    compare->add_option("--set", compare_set, std::string(set_help) + "; for every variant, before its own");
     add_display_flags(compare, compare_flags);
 
     // shade trade
@@ -426,6 +448,7 @@ int main(int argc, char** argv) {
             add_setting(compare_job.base, compare, "--width", "image.width", std::to_string(compare_width));
             add_setting(compare_job.base, compare, "--height", "image.height", std::to_string(compare_height));
             add_setting(compare_job.base, compare, "--samples", "image.samples", std::to_string(compare_samples));
+            add_set_entries(compare_job.base, compare_set);
             compare_job.vary_origin = "--vary";
             if (!compare_variants.empty() && !vary.empty())
                 throw shade::InputError("arguments", "give --vary or --variants, not both");
@@ -480,6 +503,11 @@ int main(int argc, char** argv) {
         add_setting(s, render, "--kernel", "shading.kernel", kernel);
         add_setting(s, render, "--sort", "transparency.sort", sort);
         add_setting(s, render, "--blend", "transparency.blend", blend);
+        add_set_entries(s, render_set);
+        if (print_config) {
+            std::cout << shade::config_to_json(shade::resolve_config(job)).dump(2) << "\n";
+            return exit_ok;
+        }
         // A bar on stderr for renders that last (a terminal only; --quiet: none).
         const auto tiles = std::make_shared<shade::RenderProgress>();
         job.progress = tiles.get();

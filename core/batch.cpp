@@ -174,16 +174,16 @@ BatchSummary run_batch(const BatchFile& batch, const BatchOptions& options, cons
 
 namespace {
 
-/// A `set:` mapping of variant settings, appended to `out` (later ones win).
+/// A `set:` mapping of settings (short names or config keys), appended to `out`
+/// (later ones win). A bad key is refused now; a value is read with the job's config.
 void read_settings(const ConfigNode& n, std::vector<Setting>& out) {
     if (n.kind != ConfigNode::Kind::map)
-        fail_at(n, "expected a mapping of settings {shading: gouraud, ...}, got " + describe(n));
+        fail_at(n, "expected a mapping of settings {shading: gouraud, image.width: 640, ...}, got " + describe(n));
     for (std::size_t i = 0; i < n.keys.size(); ++i) {
-        if (!is_variant_key(n.keys[i]))
-            fail_at(key_node(n, i), "unknown setting '" + n.keys[i] + "'; expected one of " + variant_key_list());
-        const ConfigNode& value = n.values[i];
-        if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
-        out.push_back(variant_setting(n.keys[i], value.text, value.where));
+        if (const std::string unknown = unknown_setting(n.keys[i]); !unknown.empty()) fail_at(key_node(n, i), unknown);
+        Setting s = variant_setting(n.keys[i], value_text(n.values[i]), key_node(n, i).where);
+        s.origin = n.values[i].where;
+        out.push_back(std::move(s));
     }
 }
 

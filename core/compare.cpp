@@ -73,7 +73,7 @@ std::vector<VariantSpec> expand_variants(const CompareJob& job) {
         for (const VariantSpec& v : out) {
             for (const std::string& value : values) {
                 VariantSpec w = v;
-                w.settings.emplace_back(key, value);
+                w.settings.push_back({key, value, job.vary_origin});
                 w.where = job.vary_origin;
                 w.name += (w.name.empty() ? "" : ",") + key + "=" + value;
                 next.push_back(std::move(w));
@@ -96,7 +96,7 @@ CompareResult run_compare(const CompareJob& job) {
         r.scene = job.scene;
         r.config = job.config;
         r.settings = job.base;
-        for (const auto& [key, value] : spec.settings) r.settings.push_back(variant_setting(key, value, spec.where));
+        for (const VariantValue& s : spec.settings) r.settings.push_back(variant_setting(s.name, s.value, s.where));
         Config config = resolve_config(r);
         config.output.display.reset();  // each variant's EXR; the sheet is the display image
         config.output.hdr = job.out_dir / (file_stem(spec.name) + ".exr");
@@ -194,7 +194,7 @@ CompareResult run_compare(const CompareJob& job) {
     for (std::size_t i = 0; i < result.variants.size(); ++i) {
         const VariantOutcome& v = result.variants[i];
         nlohmann::json settings = nlohmann::json::object();
-        for (const auto& [k, value] : v.spec.settings) settings[k] = value;
+        for (const VariantValue& s : v.spec.settings) settings[s.name] = s.value;
         table.push_back({{"variant", v.spec.name},
                          {"settings", settings},
                          {"baseline", i == result.baseline},
@@ -241,14 +241,13 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
                 v.name = read_string(value);
                 continue;
             }
-            if (!is_variant_key(key))
-                fail_at(key_node(item, i),
-                        "unknown key '" + key + "'; expected name or a setting: " + variant_key_list());
-            if (value.kind != ConfigNode::Kind::scalar) fail_at(value, "expected a value, got " + describe(value));
-            v.settings.emplace_back(key, value.text);
+            // The key is checked now; the value with the config it is laid over.
+            if (const std::string unknown = unknown_setting(key); !unknown.empty()) fail_at(key_node(item, i), unknown);
+            const Setting checked = variant_setting(key, value_text(value), key_node(item, i).where);
+            v.settings.push_back({key, checked.value, value.where});
         }
         if (v.name.empty()) {
-            for (const auto& [k, val] : v.settings) v.name += (v.name.empty() ? "" : ",") + k + "=" + val;
+            for (const VariantValue& s : v.settings) v.name += (v.name.empty() ? "" : ",") + s.name + "=" + s.value;
         }
         if (v.name.empty()) fail_at(item, "a variant needs a name or at least one setting");
         for (const VariantSpec& other : out.variants) {

@@ -17,11 +17,18 @@
 
 namespace shade {
 
-/// One variant of a comparison: a name and settings as key = value text.
+/// A variant's setting as given: a short name (core/config.h's variant_keys) or a
+/// config key, its value as text, and where it was given, which its errors name.
+struct VariantValue {
+    std::string name, value, where;
+    bool operator==(const VariantValue&) const = default;
+};
+
+/// One variant of a comparison: a name and its settings.
 struct VariantSpec {
     std::string name;
-    std::vector<std::pair<std::string, std::string>> settings;  ///< variant key = value, as given
-    std::string where;  ///< where they were given (the variants file's place, or the vary origin)
+    std::vector<VariantValue> settings;
+    std::string where;  ///< where the variant was given (the variants file's place, or the vary origin)
 };
 
 /// A variants file: `variants: [{name: ..., shading: flat, ...}, ...]` and an

@@ -245,12 +245,15 @@ void read_output(const ConfigNode& n, Config& c) {
     if (auto* v = f["ocio_source"]) o.colour.ocio_source = read_string(*v);
 }
 
+constexpr const char* config_keys[] = {"gl_compat", "image",        "camera",           "shading",    "ambient",
+                                       "lights",    "scene_lights", "materials",        "fog",        "transparency",
+                                       "output",    "threads",      "memory_limit_gib", "light_scale"};
+
 Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     Config c;
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
-    Fields f(root, {"gl_compat", "image", "camera", "shading", "ambient", "lights", "scene_lights", "materials", "fog",
-                    "transparency", "output", "threads", "memory_limit_gib", "light_scale"});
+    Fields f(root, config_keys);
     // Read first: it changes the defaults of the settings below (GL's infinite viewer
     // and provoking-vertex flat shading), which the config may still set explicitly.
     if (auto* v = f["gl_compat"]) c.gl_compat = read_bool(*v);
@@ -306,7 +309,7 @@ nlohmann::json light_json(const Light& l) {
                         {"specular", vec_json(l.specular)}};
     if (l.positional()) {
         j["position"] = vec_json(l.position);
-        j["falloff"] = l.falloff == Falloff::polynomial ? "polynomial" : "inverse_square";
+        j["falloff"] = name_of(l.falloff);
         if (l.falloff == Falloff::polynomial) {
             j["attenuation"] = {{"constant", l.constant}, {"linear", l.linear}, {"quadratic", l.quadratic}};
         } else {
@@ -335,8 +338,7 @@ nlohmann::json config_to_json(const Config& c) {
     if (c.camera.fov_y_deg) camera["fov_y"] = *c.camera.fov_y_deg;
     if (c.camera.znear) camera["near"] = *c.camera.znear;
     if (c.camera.zfar) camera["far"] = *c.camera.zfar;
-    if (c.camera.projection)
-        camera["projection"] = *c.camera.projection == Projection::perspective ? "perspective" : "orthographic";
+    if (c.camera.projection) camera["projection"] = name_of(*c.camera.projection);
     if (c.camera.ortho_height) camera["ortho_height"] = *c.camera.ortho_height;
     if (c.camera.gltf_camera) camera["gltf_camera"] = *c.camera.gltf_camera;
     if (c.camera.frame_scene) camera["frame_scene"] = true;
@@ -365,7 +367,7 @@ nlohmann::json config_to_json(const Config& c) {
         fog["falloff"] = c.fog.falloff;
         fog["base"] = c.fog.base;
     } else {
-        fog["coordinate"] = c.fog.coordinate == FogCoordinate::eye_z ? "eye_z" : "radial";
+        fog["coordinate"] = name_of(c.fog.coordinate);
     }
     const OutputSettings& o = c.output;
     json output = {{"transform", o.colour.transform.name()},
@@ -393,9 +395,7 @@ nlohmann::json config_to_json(const Config& c) {
           {"two_sided", c.two_sided},
           {"flat", to_string(c.flat_source)},
           {"precision", to_string(c.precision)},
-          {"kernel", c.kernel == KernelChoice::generic  ? "generic"
-                     : c.kernel == KernelChoice::scalar ? "scalar"
-                                                        : "auto"}}},
+          {"kernel", name_of(c.kernel)}}},
         {"ambient", vec_json(c.global_ambient)},
         {"lights", lights},
         {"scene_lights", to_string(c.scene_lights)},
@@ -446,7 +446,9 @@ void lay_over(ConfigNode& root, const Setting& s) {
             child.path = path;
         }
         if (dot == std::string::npos) {
-            if (is_list_key(s.key)) {
+            if (!s.value.empty() && (s.value[0] == '[' || s.value[0] == '{' || s.value[0] == '"')) {
+                child = parse_value(s.value, s.origin, path);
+            } else if (is_list_key(s.key)) {
                 child.kind = ConfigNode::Kind::sequence;
                 for (std::size_t a = 0, n = 0; a <= s.value.size() && !s.value.empty(); ++n) {
                     const std::size_t comma = std::min(s.value.find(',', a), s.value.size());
@@ -478,22 +480,45 @@ Config load_config(const std::optional<std::filesystem::path>& file, const std::
     return decode(root, file.value_or(std::filesystem::path()));
 }
 
-bool is_variant_key(const std::string& key) {
-    return std::find_if(std::begin(variant_keys), std::end(variant_keys),
-                        [&](const auto& k) { return key == k.first; }) != std::end(variant_keys);
-}
-
 std::string variant_key_list() {
     std::string list;
     for (const auto& k : variant_keys) list += list.empty() ? k.first : std::string(", ") + k.first;
     return list;
 }
 
+std::string unknown_setting(const std::string& name) {
+    for (const auto& k : variant_keys) {
+        if (name == k.first) return "";
+    }
+    const std::string top = name.substr(0, name.find('.'));
+    if (std::find(std::begin(config_keys), std::end(config_keys), top) != std::end(config_keys)) return "";
+    std::vector<const char*> known;
+    for (const auto& k : variant_keys) known.push_back(k.first);
+    known.insert(known.end(), std::begin(config_keys), std::end(config_keys));
+    const std::string nearest = nearest_name(top, known);
+    return "unknown setting '" + name + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+           "; expected one of " + variant_key_list() + " or a key of the config file (image.width, fog.mode, ...)";
+}
+
 Setting variant_setting(const std::string& name, const std::string& value, const std::string& origin) {
     for (const auto& [short_name, key] : variant_keys) {
         if (name == short_name) return {key, value, origin};
     }
-    throw InputError("config", origin + ": '" + name + "' cannot be varied; expected one of " + variant_key_list());
+    if (const std::string unknown = unknown_setting(name); !unknown.empty()) {
+        throw UnknownKeyError("config", origin + ": " + unknown);
+    }
+    // The key alone, now (a batch or variants file is refused at once for a bad key);
+    // its value may need the config file it is laid over, and is read with it.
+    Setting s{name, value, origin};
+    ConfigNode root;
+    lay_over(root, s);
+    try {
+        decode(root, {});
+    } catch (const UnknownKeyError&) {
+        throw;
+    } catch (const InputError&) {
+    }
+    return s;
 }
 
 bool parse_png_compression(const std::string& text, int& out) {

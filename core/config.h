@@ -121,8 +121,9 @@ Config load_config(const std::filesystem::path& path);
 Config parse_config(const std::string& text, const std::filesystem::path& name);
 
 /// A setting given beside a config file: a key of the config's schema ("shading.mode",
-/// "image.width", "output.aovs"), its value as text (a list's items joined by commas),
-/// and where it was given, which its errors name ("--shading", "jobs.yaml:9:7").
+/// "image.width", "lights"), its value as text (a scalar, or YAML flow text such as
+/// "[0, 1, 4]" or "[{type: point, position: [0, 2, 0]}]"; output.aovs also takes
+/// "a,b,c"), and where it was given, which its errors name ("--shading", "jobs.yaml:9:7").
 struct Setting {
     std::string key, value, origin;
 };
@@ -133,19 +134,23 @@ struct Setting {
 /// Throws InputError.
 Config load_config(const std::optional<std::filesystem::path>& file, const std::vector<Setting>& settings);
 
-/// The short names a `shade compare` variant and a batch `set:` use, and the config
-/// key each stands for (each is also a render flag, whose spelling only the CLI knows).
+/// The short names a `shade compare` variant, a batch `set:` and `--set` take beside
+/// every key of the config file, and the config key each stands for (each is also a
+/// render flag, whose spelling only the CLI knows).
 inline constexpr std::pair<const char*, const char*> variant_keys[] = {
     {"shading", "shading.mode"},        {"specular", "shading.specular"}, {"samples", "image.samples"},
     {"precision", "shading.precision"}, {"kernel", "shading.kernel"},     {"flat", "shading.flat"},
     {"sort", "transparency.sort"},      {"blend", "transparency.blend"},  {"transform", "output.transform"},
     {"exposure", "output.exposure"},    {"tonemap", "output.tonemap"},
 };
-/// Whether `key` is one of variant_keys, and those keys as "a, b, c" for messages.
-bool is_variant_key(const std::string& key);
+/// The short names as "a, b, c" for messages.
 std::string variant_key_list();
-/// A variant's setting as a config setting. Throws InputError naming `origin` for a
-/// name that is not a variant key.
+/// Why `name` is neither a short name nor a key of the config file's top level, or ""
+/// when it is one (for a reader that names the key's own place).
+std::string unknown_setting(const std::string& name);
+/// A setting by a short name or a config key ("shading", "image.width"). The key is
+/// checked now (an UnknownKeyError naming `origin`); the value when the setting is laid
+/// over its config file (load_config).
 Setting variant_setting(const std::string& name, const std::string& value, const std::string& origin);
 const char* to_string(SceneLights mode);
 

@@ -57,6 +57,31 @@ std::string child_path(const std::string& parent, const std::string& key) {
 }
 
 /// Where the i-th key of a mapping stands, for a message about the key itself.
+std::string nearest_name(const std::string& key, std::span<const char* const> known) {
+    std::string nearest;
+    std::size_t best = 3;
+    for (const char* k : known) {
+        const std::size_t d = edit_distance(key, k);
+        if (d < best) best = d, nearest = k;
+    }
+    return nearest;
+}
+
+Fields::Fields(const ConfigNode& n, std::span<const char* const> known) : node_(n) {
+    if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping, got " + describe(n));
+    for (std::size_t i = 0; i < n.keys.size(); ++i) {
+        const std::string& key = n.keys[i];
+        if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+        std::string list;
+        for (const char* k : known) list += list.empty() ? k : std::string(", ") + k;
+        const std::string nearest = nearest_name(key, known);
+        const ConfigNode at = key_node(n, i);
+        throw UnknownKeyError(stage, at.where + ": " + at.path + ": unknown key '" + key + "'" +
+                                         (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+                                         "; expected one of " + list);
+    }
+}
+
 ConfigNode key_node(const ConfigNode& map, std::size_t i) {
     ConfigNode at;
     at.where = map.key_where[i];
@@ -267,6 +292,53 @@ ConfigNode parse_tree(const std::string& text, const std::filesystem::path& name
         throw InputError(stage, file + ": expected a .yaml, .yml or .json config file");
     }
     return root;
+}
+
+namespace {
+
+void place_at(ConfigNode& n, const std::string& origin) {
+    n.where = origin;
+    for (std::string& w : n.key_where) w = origin;
+    for (ConfigNode& item : n.items) place_at(item, origin);
+    for (ConfigNode& value : n.values) place_at(value, origin);
+}
+
+}  // namespace
+
+ConfigNode parse_value(const std::string& text, const std::string& origin, const std::string& path) {
+    YAML::Node y;
+    try {
+        y = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+        throw InputError(stage, origin + ": " + path + ": expected a YAML value ([...] or {...}), got '" +
+                                    printable(text) + "': " + e.msg);
+    }
+    ConfigNode n = from_yaml(y, origin, path);
+    place_at(n, origin);
+    return n;
+}
+
+std::string flow_text(const ConfigNode& n) {
+    switch (n.kind) {
+        case ConfigNode::Kind::null:
+            return "null";
+        case ConfigNode::Kind::scalar:
+            // Quoted as JSON (a YAML flow scalar too) where the file quoted it.
+            return n.scalar_type == ScalarType::string ? nlohmann::json(n.text).dump() : n.text;
+        case ConfigNode::Kind::sequence: {
+            std::string out = "[";
+            for (const ConfigNode& item : n.items) out += (out.size() > 1 ? ", " : "") + flow_text(item);
+            return out + "]";
+        }
+        case ConfigNode::Kind::map: {
+            std::string out = "{";
+            for (std::size_t i = 0; i < n.keys.size(); ++i) {
+                out += (i > 0 ? ", " : "") + nlohmann::json(n.keys[i]).dump() + ": " + flow_text(n.values[i]);
+            }
+            return out + "}";
+        }
+    }
+    return "";
 }
 
 std::string read_file(const std::filesystem::path& path, const char* what) {

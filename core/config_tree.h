@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "core/error.h"
 #include "core/settings.h"
 
 namespace shade::config_tree {
@@ -40,6 +42,14 @@ struct ConfigNode {
 /// Throws InputError("config", "<where>: <path>: <what>").
 [[noreturn]] void fail_at(const ConfigNode& n, const std::string& what);
 
+/// A key the schema does not know. Apart from other errors because a setting's key
+/// can be checked alone, when its file is read, while its value may need the config
+/// file it is laid over (eye needs target).
+class UnknownKeyError : public InputError {
+public:
+    using InputError::InputError;
+};
+
 /// A scalar as a message may quote it (control characters as '?', long text cut).
 std::string printable(const std::string& text);
 /// A node as a message describes it: "nothing", "a list of 3", "a mapping", its text.
@@ -50,6 +60,20 @@ ConfigNode key_node(const ConfigNode& map, std::size_t i);
 
 /// YAML or JSON text (by `name`'s extension) as a tree. Throws InputError.
 ConfigNode parse_tree(const std::string& text, const std::filesystem::path& name);
+/// A setting's value given as YAML flow text ("[0, 1, 2]", "{type: point, ...}"), every
+/// node placed at `origin` (a flag, or the place of the entry that gave the text).
+ConfigNode parse_value(const std::string& text, const std::string& origin, const std::string& path);
+/// A node as YAML flow text that parse_value reads back to the same node (strings the
+/// file quoted stay quoted).
+std::string flow_text(const ConfigNode& n);
+/// A node's value as a Setting holds it: a plain scalar's text, anything else as flow
+/// text (a quoted scalar quoted, so "64" stays a string, as in a config file).
+inline std::string value_text(const ConfigNode& n) {
+    const bool plain = n.kind == ConfigNode::Kind::scalar && n.scalar_type != ScalarType::string &&
+                       (n.text.empty() || (n.text[0] != '[' && n.text[0] != '{' && n.text[0] != '"'));
+    return plain ? n.text : flow_text(n);
+}
+
 /// A file's text; `what` names it in the error ("config file", "batch file").
 std::string read_file(const std::filesystem::path& path, const char* what);
 
@@ -87,29 +111,16 @@ Enum read_choice(const ConfigNode& n) {
 
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
-/// A mapping whose keys must all be known: an unknown key is an error that lists
-/// the known ones (and the nearest, for a typo).
+/// The known name nearest to `key` by edit distance (at most 2 edits), or "".
+std::string nearest_name(const std::string& key, std::span<const char* const> known);
+
+/// A mapping whose keys must all be known: an unknown key is an UnknownKeyError that
+/// lists the known ones (and the nearest, for a typo).
 class Fields {
 public:
-    Fields(const ConfigNode& n, std::initializer_list<const char*> known) : node_(n) {
-        if (n.kind != ConfigNode::Kind::map) fail_at(n, "expected a mapping, got " + describe(n));
-        for (std::size_t i = 0; i < n.keys.size(); ++i) {
-            const std::string& key = n.keys[i];
-            bool found = false;
-            for (const char* k : known) found = found || key == k;
-            if (found) continue;
-            std::string list, nearest;
-            std::size_t best = 3;
-            for (const char* k : known) {
-                list += list.empty() ? k : std::string(", ") + k;
-                const std::size_t d = edit_distance(key, k);
-                if (d < best) best = d, nearest = k;
-            }
-            fail_at(key_node(n, i), "unknown key '" + key + "'" +
-                                        (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
-                                        "; expected one of " + list);
-        }
-    }
+    Fields(const ConfigNode& n, std::initializer_list<const char*> known)
+        : Fields(n, std::span<const char* const>(known.begin(), known.size())) {}
+    Fields(const ConfigNode& n, std::span<const char* const> known);
     const ConfigNode* operator[](const char* key) const {
         for (std::size_t i = 0; i < node_.keys.size(); ++i) {
             if (node_.keys[i] == key && node_.values[i].kind != ConfigNode::Kind::null) return &node_.values[i];

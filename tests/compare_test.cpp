@@ -85,7 +85,7 @@ TEST(Compare, VariantsFile) {
         "variants:\n  - {name: fast, shading: gouraud}\n  - {name: best, shading: phong, samples: 4}\nbaseline: best\n",
         "v.yaml");
     ASSERT_EQ(f.variants.size(), 2u);
-    EXPECT_EQ(f.variants[1].settings[1], (std::pair<std::string, std::string>{"samples", "4"}));
+    EXPECT_EQ(f.variants[1].settings[1], (VariantValue{"samples", "4", "v.yaml:3:43"}));
     EXPECT_EQ(f.baseline, "best");
     EXPECT_THROW(parse_variants("variants:\n  - {name: a, colour: red}\n", "v.yaml"), InputError);
     EXPECT_THROW(parse_variants("variants:\n  - {name: a}\nbaseline: b\n", "v.yaml"), InputError);

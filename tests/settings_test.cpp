@@ -7,9 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <set>
 
+#include "core/batch.h"
+#include "core/compare.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "core/exr_file.h"
@@ -143,11 +146,170 @@ TEST(Settings, ABadValueNamesItsOriginAndTheTablesNames) {
         variant_setting("colour", "red", "variants.yaml:2:3");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find(
-                      "variants.yaml:2:3: 'colour' cannot be varied; expected one of shading, specular"),
+        EXPECT_NE(std::string(e.what()).find("variants.yaml:2:3: unknown setting 'colour'; expected one of shading, "
+                                             "specular"),
                   std::string::npos)
             << e.what();
     }
+}
+
+TEST(Settings, ABadValueInABatchFileAVariantsFileAndAFlagNamesItsPlace) {
+    // Through the readers of each place, not a Setting made by hand.
+    const std::string expected = "transparency.sort: expected one of none, object, triangle, exact, got 'backwards'";
+    auto error_of = [](const std::vector<Setting>& settings) {
+        try {
+            load_config(std::nullopt, settings);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const BatchFile batch = parse_batch("jobs:\n  - {scene: a.gltf, set: {sort: backwards}}\n", "jobs.yaml");
+    EXPECT_EQ(error_of(batch.jobs.at(0).settings), "jobs.yaml:2:33: " + expected);
+    const VariantsFile variants = parse_variants("variants:\n  - {name: v, transparency.sort: backwards}\n", "v.yaml");
+    std::vector<Setting> from_variant;
+    for (const VariantValue& v : variants.variants.at(0).settings)
+        from_variant.push_back(variant_setting(v.name, v.value, v.where));
+    EXPECT_EQ(error_of(from_variant), "v.yaml:2:34: " + expected);
+    const auto flag = test::run(test::shade_command("render x.gltf --print-config --sort backwards"));
+    EXPECT_EQ(flag.exit_code, 2);
+    EXPECT_EQ(flag.output, "shade: error: config: --sort: " + expected + "\n");
+    // A key is refused when its file is read, with the place of the key.
+    try {
+        parse_batch("jobs:\n  - {scene: a.gltf, set: {image.widht: 3}}\n", "jobs.yaml");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "jobs.yaml:2:27: image.widht: unknown key 'widht' (did you mean 'width'?); "
+                  "expected one of width, height, background, samples");
+    }
+}
+
+// ---- every key of the config file, in every place a setting is given --------------
+
+using nlohmann::json;
+
+/// Values to try for a property of the schema: every name of a list, both booleans,
+/// the ends of a range (and a value past them), a list of the right length.
+std::vector<json> sample_values(const json& schema, const json& property) {
+    if (property.contains("$ref")) {
+        const std::string ref = property["$ref"];
+        return sample_values(schema, schema.at(json::json_pointer(ref.substr(1))));
+    }
+    std::vector<json> out;
+    for (const char* alternatives : {"oneOf", "anyOf"}) {
+        if (!property.contains(alternatives)) continue;
+        for (const json& alternative : property[alternatives]) {
+            for (const json& v : sample_values(schema, alternative)) out.push_back(v);
+        }
+    }
+    if (property.contains("enum")) {
+        for (const json& v : property["enum"]) out.push_back(v);
+        out.push_back(property["enum"][0].is_string() ? json("no-such-name") : json(-7));
+        return out;
+    }
+    const std::string type = property.value("type", "");
+    if (type == "boolean") out = {true, false, "maybe"};
+    if (type == "integer" || type == "number") {
+        const bool integer = type == "integer";
+        for (const char* bound : {"minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"}) {
+            if (property.contains(bound)) out.push_back(property[bound]);
+        }
+        if (property.contains("minimum")) out.push_back(property["minimum"].get<double>() - 1);
+        if (property.contains("maximum")) out.push_back(property["maximum"].get<double>() + 1);
+        out.push_back(integer ? json(3) : json(0.75));
+        out.push_back(integer ? json(2.5) : json(-2.5));
+        out.push_back("many");
+    }
+    if (type == "string") out = {"srgb", "gamma:2.2", "x.exr", 12};
+    if (type == "array" && property.contains("items")) {
+        const std::vector<json> items = sample_values(schema, property["items"]);
+        const std::size_t n = property.value("minItems", std::size_t(1));
+        for (const json& item :
+             std::vector<json>(items.begin(), items.begin() + std::min<std::size_t>(items.size(), 3))) {
+            out.push_back(json(std::vector<json>(n, item)));
+        }
+        out.push_back(json(std::vector<json>(n + 1, items.at(0))));
+    }
+    return out;
+}
+
+/// A value as a user types it, in a file or a flag: a string unquoted, anything else
+/// as JSON (YAML flow).
+std::string setting_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
+/// What a config means: its effective values, or its error without the place (the
+/// part before the first ": "), which differs by where the value was given.
+std::string meaning(const std::function<Config()>& load) {
+    try {
+        return config_to_json(load()).dump();
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        return "error: " + what.substr(what.find(": ") + 2);
+    }
+}
+
+std::string meaning_of_flag(const std::string& key, const json& value) {
+    const auto r = test::run(
+        test::shade_command("render x.gltf --print-config --set " + test::quote(key + "=" + setting_text(value))));
+    if (r.exit_code == 0) return json::parse(r.output).dump();
+    const std::string prefix = "shade: error: config: ";
+    if (r.output.rfind(prefix, 0) != 0 || r.output.back() != '\n') return "unexpected output: " + r.output;
+    const std::string what = r.output.substr(prefix.size(), r.output.size() - prefix.size() - 1);
+    return "error: " + what.substr(what.find(": ") + 2);
+}
+
+TEST(Settings, EveryKeyOfTheConfigFileMeansTheSameAsAFlagAVariantAndABatchSet) {
+    // Generated from the schema (whose lists the build writes from the tables): every
+    // key, every sample value, good and bad; the same effective config, or the same
+    // error, from a config file, --set, a variants file and a batch file's set:.
+    const json schema = json::parse(test::file_bytes(test::source_dir() / "configs" / "shade-config.schema.json"));
+    std::vector<std::pair<std::string, json>> keys;
+    for (const auto& [top, property] : schema["properties"].items()) {
+        if (property.value("type", "") == "object" && property.contains("properties")) {
+            for (const auto& [sub, p] : property["properties"].items()) keys.emplace_back(top + "." + sub, p);
+        } else {
+            keys.emplace_back(top, property);
+        }
+    }
+    int accepted = 0, refused = 0;
+    for (const auto& [key, property] : keys) {
+        // The lists of mappings, by example; the rest from the schema.
+        const std::vector<json> values =
+            key == "lights"      ? std::vector<json>{json::parse(R"([{"type": "point", "position": [0, 2, 0]}])"),
+                                                     json::parse(R"([{"type": "spot"}])"), "x"}
+            : key == "materials" ? std::vector<json>{json::parse(R"({"Mat": {"shininess": 10}})"),
+                                                     json::parse(R"({"Mat": {"shininess": -1}})"), json::array()}
+                                 : sample_values(schema, property);
+        ASSERT_FALSE(values.empty()) << key << ": no sample value from the schema";
+        const auto dot = key.find('.');
+        for (const json& value : values) {
+            SCOPED_TRACE(key + " = " + value.dump());
+            const std::string yaml = dot == std::string::npos ? key + ": " + setting_text(value) + "\n"
+                                                              : key.substr(0, dot) + ":\n  " + key.substr(dot + 1) +
+                                                                    ": " + setting_text(value) + "\n";
+            const std::string from_file = meaning([&] { return parse_config(yaml, "c.yaml"); });
+            EXPECT_EQ(from_file.find("unknown key"), std::string::npos)
+                << key << ": in the schema, not known to the decoder: " << from_file;
+            const VariantsFile variants =
+                parse_variants("variants:\n  - {name: v, " + key + ": " + setting_text(value) + "}\n", "v.yaml");
+            std::vector<Setting> from_variant;
+            for (const VariantValue& v : variants.variants.at(0).settings)
+                from_variant.push_back(variant_setting(v.name, v.value, v.where));
+            const BatchFile batch =
+                parse_batch("jobs:\n  - {scene: a.gltf, set: {" + key + ": " + setting_text(value) + "}}\n", "j.yaml");
+            EXPECT_EQ(meaning([&] { return load_config(std::nullopt, from_variant); }), from_file);
+            EXPECT_EQ(meaning([&] { return load_config(std::nullopt, batch.jobs.at(0).settings); }), from_file);
+            EXPECT_EQ(meaning_of_flag(key, value), from_file);
+            (from_file.rfind("error: ", 0) == 0 ? refused : accepted) += 1;
+        }
+    }
+    // Not vacuous: most samples are good values, and the bad ones are refused alike.
+    EXPECT_GT(keys.size(), 50u);
+    EXPECT_GT(accepted, 150);
+    EXPECT_GT(refused, 60);
+    std::printf("%zu keys, %d values accepted and %d refused alike in all four places\n", keys.size(), accepted,
+                refused);
 }
 
 }  // namespace
