@@ -107,14 +107,8 @@ Material material_from_metallic_roughness(const MetallicRoughness& mr) {
 }
 
 Material material_from_gltf(const GltfMaterialInputs& in) {
-    const ClassicMaterial c = classic_from_gltf(in, MapTexels{});
     Material m;
-    m.ambient = c.ambient;
-    m.diffuse = c.diffuse;
-    m.specular = c.specular;
-    m.emission = c.emission;
-    m.shininess = c.shininess;
-    m.alpha = c.alpha;
+    static_cast<ClassicMaterial&>(m) = classic_from_gltf(in, MapTexels{});
     m.gltf = in;
     return m;
 }

@@ -69,7 +69,8 @@ struct GltfMaterialInputs {
     TextureSlot& map(MapSlot s) { return maps[std::size_t(s)]; }
 };
 
-/// The lecture's parameters at one surface point (before lighting).
+/// The lecture's parameters at one surface point (before lighting), GL's defaults
+/// (OpenGL 2.1, table 6.11) unless set.
 struct ClassicMaterial {
     glm::vec3 ambient{0.2f}, diffuse{0.8f}, specular{0.0f}, emission{0.0f};
     float shininess = 0.0f;
@@ -136,16 +137,10 @@ struct FixedParameters {
     bool any() const { return ambient || diffuse || specular || emission || shininess || alpha; }
 };
 
-struct Material {
+/// The classic parameters (for a glTF material: the mapping of its factors, every map
+/// white; the maps vary them per point) and what the rasteriser needs besides.
+struct Material : ClassicMaterial {
     std::string name;
-    // GL's defaults (OpenGL 2.1, table 6.11). For a glTF material: the mapping of
-    // its factors (every map white); the maps vary them per point.
-    glm::vec3 ambient{0.2f};
-    glm::vec3 diffuse{0.8f};
-    glm::vec3 specular{0.0f};
-    glm::vec3 emission{0.0f};
-    float shininess = 0.0f;
-    float alpha = 1.0f;
 
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;

@@ -130,6 +130,19 @@ void check_uv_sets(const Primitive& prim, const Scene& scene, RenderPlan& plan) 
     }
 }
 
+/// The lighting's constants and lights in the scalar the kernels shade in (float, or
+/// double for the reference), from the same float inputs.
+template <typename T>
+void set_up_lighting(const Config& config, bool local_viewer, const RenderPlan& plan, LightingParams<T>& params,
+                     LightSet<T>& lights) {
+    params.global_ambient = Vec3<T>(config.global_ambient);
+    params.specular = config.specular;
+    params.local_viewer = local_viewer;
+    params.eye = Vec3<T>(plan.view.eye);
+    params.view_direction = Vec3<T>(-plan.view.forward);
+    lights = make_light_set<T>(plan.lights, params.view_direction);
+}
+
 }  // namespace
 
 RenderPlan make_plan(const Scene& scene, const Config& config) {
@@ -193,18 +206,8 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
 
     // An orthographic camera has its eye at infinity, so its viewer is infinite.
     const bool local_viewer = config.local_viewer && plan.view.projection == Projection::perspective;
-    plan.params.global_ambient = config.global_ambient;
-    plan.params.specular = config.specular;
-    plan.params.local_viewer = local_viewer;
-    plan.params.eye = plan.view.eye;
-    plan.params.view_direction = -plan.view.forward;
-    plan.lights_f = make_light_set<float>(plan.lights, plan.params.view_direction);
-    plan.params_d.global_ambient = glm::dvec3(plan.params.global_ambient);
-    plan.params_d.specular = plan.params.specular;
-    plan.params_d.local_viewer = plan.params.local_viewer;
-    plan.params_d.eye = glm::dvec3(plan.params.eye);
-    plan.params_d.view_direction = glm::dvec3(plan.params.view_direction);
-    plan.lights_d = make_light_set<double>(plan.lights, plan.params_d.view_direction);
+    set_up_lighting(config, local_viewer, plan, plan.params, plan.lights_f);
+    set_up_lighting(config, local_viewer, plan, plan.params_d, plan.lights_d);
 
     Features& f = plan.features;
     bool light_specular = false;

@@ -67,20 +67,23 @@ A interpolate(const W& w, const A& a, const A& b, const A& c) {
     return A(T(w.x) * a + T(w.y) * b + T(w.z) * c);
 }
 
-/// A mapped draw's two uv sets at a sample, with their screen-space derivatives (the
-/// uv one pixel right and one down, on the triangle's plane) that choose the mip level.
+/// A uv at a sample with its screen-space derivatives: the uv one pixel right and one
+/// down, on the triangle's plane, less the uv at the sample (they choose the mip level).
+UvAtPoint uv_at(const ScreenTriangle& t, const glm::vec3& w, double px, double py, const glm::vec2& a,
+                const glm::vec2& b, const glm::vec2& c) {
+    const glm::vec2 uv = interpolate<float>(w, a, b, c);
+    const glm::vec3 right = perspective_weights(t, screen_weights(t, px + 1.0, py));
+    const glm::vec3 down = perspective_weights(t, screen_weights(t, px, py + 1.0));
+    return {uv, interpolate<float>(right, a, b, c) - uv, interpolate<float>(down, a, b, c) - uv};
+}
+
+/// A mapped draw's two uv sets at a sample, with their derivatives.
 void map_uvs_at(const Frame& frame, const ScreenTriangle& t, const glm::vec3& w, double px, double py,
                 UvAtPoint (&sets)[2]) {
     const MapVaryings& a = frame.maps[t.attributes[0]];
     const MapVaryings& b = frame.maps[t.attributes[1]];
     const MapVaryings& c = frame.maps[t.attributes[2]];
-    const glm::vec3 wx = perspective_weights(t, screen_weights(t, px + 1.0, py));
-    const glm::vec3 wy = perspective_weights(t, screen_weights(t, px, py + 1.0));
-    for (int k = 0; k < 2; ++k) {
-        sets[k].uv = interpolate<float>(w, a.uv[k], b.uv[k], c.uv[k]);
-        sets[k].dx = interpolate<float>(wx, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
-        sets[k].dy = interpolate<float>(wy, a.uv[k], b.uv[k], c.uv[k]) - sets[k].uv;
-    }
+    for (int k = 0; k < 2; ++k) sets[k] = uv_at(t, w, px, py, a.uv[k], b.uv[k], c.uv[k]);
 }
 
 template <typename T>
@@ -274,14 +277,8 @@ struct Kernel {
         if (is_mapped) {
             mapped_at = mapped_material(frame, d, t, glm::vec3(w), px, py, texels);
         } else if (textured(d)) {
-            const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
-            // The uv one pixel right and one down, on the triangle's plane, give the
-            // screen-space derivatives that choose the mip level.
-            const glm::vec2 uv_x =
-                interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
-            const glm::vec2 uv_y =
-                interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
-            texel4 = d.texture->sample(uv, uv_x - uv, uv_y - uv);
+            const UvAtPoint p = uv_at(t, glm::vec3(w), px, py, a.uv, b.uv, c.uv);
+            texel4 = d.texture->sample(p.uv, p.dx, p.dy);
         }
         const glm::vec3 texel(texel4);
         if constexpr (Blend) {
@@ -564,12 +561,8 @@ float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, doub
     }
     float alpha = d.material.alpha;
     if (d.texture) {
-        const glm::vec2 uv = interpolate<float>(w, a.uv, b.uv, c.uv);
-        const glm::vec2 uv_x =
-            interpolate<float>(perspective_weights(t, screen_weights(t, px + 1.0, py)), a.uv, b.uv, c.uv);
-        const glm::vec2 uv_y =
-            interpolate<float>(perspective_weights(t, screen_weights(t, px, py + 1.0)), a.uv, b.uv, c.uv);
-        alpha *= d.texture->sample(uv, uv_x - uv, uv_y - uv).a;
+        const UvAtPoint p = uv_at(t, w, px, py, a.uv, b.uv, c.uv);
+        alpha *= d.texture->sample(p.uv, p.dx, p.dy).a;
     }
     if (!d.primitive->colors.empty()) alpha *= interpolate<float>(w, a.color.a, b.color.a, c.color.a);
     return alpha;
