@@ -16,11 +16,11 @@ inline std::string one_line(std::string text) {
     return text;
 }
 
-/// A problem with what the user gave us (scene, config, arguments): the message
-/// names the file, the place in it and what was expected.
-class InputError : public std::runtime_error {
+/// An error of one stage of the pipeline ("config", "scene", "output"), which the
+/// message is printed under.
+class StageError : public std::runtime_error {
 public:
-    InputError(std::string stage, const std::string& message)
+    StageError(std::string stage, const std::string& message)
         : std::runtime_error(one_line(message)), stage_(std::move(stage)) {}
     const std::string& stage() const { return stage_; }
 
@@ -28,15 +28,17 @@ private:
     std::string stage_;
 };
 
-/// A failure that is not the input's fault (I/O, out of memory, a bug).
-class RuntimeFailure : public std::runtime_error {
+/// A problem with what the user gave us (scene, config, arguments): the message
+/// names the file, the place in it and what was expected.
+class InputError : public StageError {
 public:
-    RuntimeFailure(std::string stage, const std::string& message)
-        : std::runtime_error(one_line(message)), stage_(std::move(stage)) {}
-    const std::string& stage() const { return stage_; }
+    using StageError::StageError;
+};
 
-private:
-    std::string stage_;
+/// A failure that is not the input's fault (I/O, out of memory, a bug).
+class RuntimeFailure : public StageError {
+public:
+    using StageError::StageError;
 };
 
 }  // namespace shade
