@@ -6,25 +6,12 @@
 namespace shade {
 
 const char* to_string(MapSlot slot) {
-    switch (slot) {
-        case MapSlot::base_color:
-            return "base_color";
-        case MapSlot::metallic_roughness:
-            return "metallic_roughness";
-        case MapSlot::normal:
-            return "normal";
-        case MapSlot::occlusion:
-            return "occlusion";
-        case MapSlot::emissive:
-            return "emissive";
-        case MapSlot::specular_glossiness:
-            return "specular_glossiness";
-        case MapSlot::specular:
-            return "specular";
-        case MapSlot::specular_color:
-            return "specular_color";
-    }
-    return "?";
+    // In the enum's order: the names the glTF file's maps go by in messages and stats.
+    static constexpr const char* names[map_slot_count] = {"base_color", "metallic_roughness", "normal",
+                                                          "occlusion",  "emissive",           "specular_glossiness",
+                                                          "specular",   "specular_color"};
+    static_assert(int(MapSlot::specular_color) + 1 == map_slot_count);
+    return names[std::size_t(slot)];
 }
 
 bool slot_is_srgb(MapSlot slot) {

@@ -58,15 +58,8 @@ namespace {
 nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 
 const char* alpha_mode_name(AlphaMode m) {
-    switch (m) {
-        case AlphaMode::opaque:
-            return "OPAQUE";
-        case AlphaMode::mask:
-            return "MASK";
-        case AlphaMode::blend:
-            return "BLEND";
-    }
-    return "?";
+    static constexpr const char* names[] = {"OPAQUE", "MASK", "BLEND"};  // glTF's, in the enum's order
+    return names[std::size_t(m)];
 }
 
 }  // namespace
