@@ -77,6 +77,21 @@ target_compile_options(shade_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 add_subdirectory(core)
 add_subdirectory(cli)
 
+# `import shade` (python/): pybind11 against Debian's /usr/bin/python3. Not in the
+# sanitized and fuzzing builds: an uninstrumented interpreter cannot load ASan code.
+option(SHADE_BUILD_PYTHON "Build the Python module" ON)
+if(SHADE_BUILD_PYTHON AND NOT SHADE_SANITIZE AND NOT SHADE_FUZZ)
+  set(PYBIND11_FINDPYTHON ON)
+  set(Python_EXECUTABLE /usr/bin/python3)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set_target_properties(shade_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    add_subdirectory(python)
+  else()
+    message(WARNING "pybind11-dev not found: the Python module is not built (run scripts/setup.sh)")
+  endif()
+endif()
+
 if(SHADE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -480,6 +480,12 @@ Config load_config(const std::optional<std::filesystem::path>& file, const std::
     return decode(root, file.value_or(std::filesystem::path()));
 }
 
+Config parse_config(const std::string& text, const std::filesystem::path& name, const std::vector<Setting>& settings) {
+    ConfigNode root = parse_tree(text, name);
+    for (const Setting& s : settings) lay_over(root, s);
+    return decode(root, name);
+}
+
 std::string variant_key_list() {
     std::string list;
     for (const auto& k : variant_keys) list += list.empty() ? k.first : std::string(", ") + k.first;

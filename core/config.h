@@ -134,6 +134,9 @@ struct Setting {
 /// Throws InputError.
 Config load_config(const std::optional<std::filesystem::path>& file, const std::vector<Setting>& settings);
 
+/// The same for config text (`name`, whose extension picks YAML or JSON, in messages).
+Config parse_config(const std::string& text, const std::filesystem::path& name, const std::vector<Setting>& settings);
+
 /// The short names a `shade compare` variant, a batch `set:` and `--set` take beside
 /// every key of the config file, and the config key each stands for (each is also a
 /// render flag, whose spelling only the CLI knows).

@@ -81,12 +81,8 @@ void check_display_size(const std::filesystem::path& path, int width, int height
     }
 }
 
-PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
-                          const DisplayOptions& options, const std::map<std::string, std::string>& metadata) {
-    check_display_size(path, image.width, image.height);
-    const bool jpeg = is_jpeg(path);
-    const int bits = jpeg ? 8 : options.bits;
-    const int channels = jpeg ? 3 : 4;  // JPEG has no alpha
+UninitializedVector<std::uint16_t> display_codes(const Image& image, const DisplayPipeline& pipeline, int channels,
+                                                 int bits, const DisplayOptions& options) {
     const std::size_t width = std::size_t(image.width);
     UninitializedVector<std::uint16_t> q(width * std::size_t(image.height) *
                                          std::size_t(channels));  // written whole below
@@ -116,6 +112,16 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
         quantise_range(codes.data(), first * std::size_t(channels), codes.size(), image.width, channels, bits,
                        options.dither, 3, q.data() + first * std::size_t(channels));
     });
+    return q;
+}
+
+PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
+                          const DisplayOptions& options, const std::map<std::string, std::string>& metadata) {
+    check_display_size(path, image.width, image.height);
+    const bool jpeg = is_jpeg(path);
+    const int bits = jpeg ? 8 : options.bits;
+    const int channels = jpeg ? 3 : 4;  // JPEG has no alpha
+    const UninitializedVector<std::uint16_t> q = display_codes(image, pipeline, channels, bits, options);
     const bool gamma = pipeline.settings().transform.kind == TransformKind::gamma;
     const float display_gamma = gamma ? float(pipeline.settings().transform.model.gamma) : 0.0f;
     if (is_png(path)) {

@@ -16,6 +16,7 @@
 #include "core/image.h"
 #include "core/output_files.h"
 #include "core/png_file.h"
+#include "core/uninitialized.h"
 
 namespace shade {
 
@@ -59,6 +60,11 @@ struct DisplayOptions {
 /// `metadata`: text attributes (PNG keeps them; TIFF and JPEG do not).
 PendingFile write_display(const std::filesystem::path& path, const Image& image, const DisplayPipeline& pipeline,
                           const DisplayOptions& options, const std::map<std::string, std::string>& metadata = {});
+
+/// The codes a display file of `channels` (3: RGB, 4: RGBA) and `bits` holds for the
+/// image: straight colour through the pipeline, quantised (options.dither, .threads).
+UninitializedVector<std::uint16_t> display_codes(const Image& image, const DisplayPipeline& pipeline, int channels,
+                                                 int bits, const DisplayOptions& options);
 
 /// Whether the name is a JPEG's (.jpg or .jpeg, either case): 8 bits, no alpha.
 bool is_jpeg(const std::filesystem::path& path);

@@ -290,6 +290,21 @@ std::string memory_refusal(const Scene& scene, const RenderPlan& plan, double ne
 }
 
 /// `start`: when the job began (before its config was resolved); `mark`: now.
+/// The scene's materials as they were loaded, put back when a render that applied
+/// its config's overrides ends (a loaded scene serves many renders).
+class MaterialsRestored {
+public:
+    explicit MaterialsRestored(Scene& scene) : scene_(scene), saved_(scene.materials) {}
+    ~MaterialsRestored() { scene_.materials = std::move(saved_); }
+    MaterialsRestored(const MaterialsRestored&) = delete;
+    MaterialsRestored& operator=(const MaterialsRestored&) = delete;
+
+private:
+    Scene& scene_;
+    std::vector<Material> saved_;
+};
+
+/// `start`: when the job began (before its config was resolved); `mark`: now.
 JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, Clock::time_point mark) {
     nlohmann::json times;
     const double config_ms = std::chrono::duration<double, std::milli>(mark - start).count();
@@ -304,88 +319,10 @@ JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, 
     // Images stay encoded until the plan says which the render samples.
     Scene scene = load_gltf(job.scene, {true, config.threads});
     times["scene_load"] = ms_since(mark);
-    JobResult result;
-    result.warnings = scene.warnings;
-    const std::vector<std::string> overrides_warnings = apply_material_overrides(config, scene);
-    result.warnings.insert(result.warnings.end(), overrides_warnings.begin(), overrides_warnings.end());
-    RenderPlan plan = make_plan(scene, config);
-    plan.aovs = !config.output.aovs.empty();
-    plan.progress = job.progress;
-    result.inputs_hash = job_inputs_hash(config, scene.files_read);
-    nlohmann::json inputs = nlohmann::json::array();
-    for (const Scene::SourceFile& f : scene.files_read) inputs.push_back(f.path);
-    result.warnings.insert(result.warnings.end(), plan.warnings.begin(), plan.warnings.end());
-
-    // Refused before anything big is allocated, with what it would need.
-    const double limit_gib = config.memory_limit_gib > 0.0 ? config.memory_limit_gib : default_memory_limit_gib();
-    const double need_gib = double(estimate_memory(scene, plan)) / double(1ull << 30);
-    if (need_gib > limit_gib) throw InputError("memory", memory_refusal(scene, plan, need_gib, limit_gib));
-    times["plan"] = ms_since(mark);
-    decode_textures(scene, plan.textures_read, plan.threads);
-    times["image_decode"] = ms_since(mark);
-    result.render = render(scene, plan);
-    times["render"] = ms_since(mark);
-    if (const NonFiniteCount& bad = result.render.stats.non_finite; bad.total() > 0) {
-        result.warnings.push_back(std::to_string(bad.total()) + " image values were not finite (" +
-                                  std::to_string(bad.nan) + " NaN, " + std::to_string(bad.inf) +
-                                  " ±Inf; an input beyond float's range): NaN written as 0, ±Inf as "
-                                  "±3.4e38 (±65504 in a half EXR)");
-    }
-
-    // Only what the inputs decide, so the same inputs give the same bytes (no times,
-    // no thread count); the render time is in the stats and the batch log.
-    const std::map<std::string, std::string> metadata = {
-        {"shade:version", SHADE_VERSION},
-        {"shade:scene", job.scene.lexically_normal().string()},
-        {"shade:config_file", config.source.empty() ? "built-in defaults" : config.source.lexically_normal().string()},
-        {"shade:config", pixel_config_json(config).dump()},
-        {"shade:inputs_hash", result.inputs_hash},
-        {"shade:inputs", inputs.dump()},
-        {"shade:kernel", result.render.stats.kernel},
-        {"shade:features", features_json(plan.features).dump()},
-        {"shade:colorspace", "lin_rec709 (scene-linear Rec.709 primaries, D65), premultiplied alpha"},
-    };
-    // Every file is written under a temporary name first; none appears unless all succeed.
-    const int threads = std::max(1, plan.threads);
-    std::vector<OutputTask> tasks;
-    ExrReport report;
-    if (config.output.hdr) {
-        tasks.emplace_back().write = [&] {
-            return write_exr(*config.output.hdr, result.render.beauty, aov_layers(config.output, result.render),
-                             metadata, {config.output.half, config.output.compression, threads}, &report);
-        };
-    }
-    if (config.output.display) {
-        tasks.emplace_back().write = [&] {
-            return write_display(*config.output.display, result.render.beauty, pipeline,
-                                 {config.output.bits, config.output.dithered(), config.output.png_compression, threads},
-                                 {{"shade:inputs_hash", result.inputs_hash}, {"shade:inputs", inputs.dump()}});
-        };
-    }
-    write_concurrently(tasks);
-    if (report.clamped_to_half > 0) {
-        result.warnings.push_back(config.output.hdr->string() + ": " + std::to_string(report.clamped_to_half) +
-                                  " values beyond half's range were clamped to ±65504");
-    }
-    times["outputs"] = ms_since(mark);
-    std::vector<PendingFile> pending;
-    nlohmann::json file_times = nlohmann::json::object();
-    for (OutputTask& t : tasks) {
-        file_times[t.file->target().string()] = t.ms;
-        pending.push_back(std::move(*t.file));
-    }
-    commit_all(pending);
-    times["commit"] = ms_since(mark);
-    for (const PendingFile& f : pending) result.written.push_back(f.target());
-
-    result.stats = stats_json(plan, result.render.stats);
-    result.stats["scene"] = job.scene.string();
+    JobResult result = render_loaded(job.scene, scene, config, job.progress, &times);
+    mark = Clock::now();
+    write_outputs(result, config, pipeline, &times);
     result.stats["config"] = job.config ? job.config->string() : "built-in defaults";
-    nlohmann::json outputs = nlohmann::json::array();
-    for (const auto& p : result.written) outputs.push_back(p.string());
-    result.stats["outputs"] = outputs;
-    result.stats["images"] = {{"decoded", scene.images.decoded}, {"skipped", scene.images.skipped}};
-    times["files"] = file_times;     // within outputs, concurrently
     times["job"] = ms_since(start);  // the stages above (config to commit) are its items
     for (const auto& [key, value] : times.items()) result.stats["time_ms"][key] = value;
     return result;
@@ -402,6 +339,105 @@ JobResult run_render_job(const RenderJob& job) {
 JobResult run_render_job(const RenderJob& job, Config config) {
     const Clock::time_point start = Clock::now();
     return run_job(job, std::move(config), start, start);
+}
+
+JobResult render_loaded(const std::filesystem::path& scene_path, Scene& scene, const Config& config,
+                        RenderProgress* progress, nlohmann::json* times) {
+    Clock::time_point mark = Clock::now();
+    nlohmann::json own_times;
+    nlohmann::json& t = times ? *times : own_times;
+    JobResult result;
+    result.warnings = scene.warnings;
+    const MaterialsRestored restored(scene);
+    const std::vector<std::string> overrides_warnings = apply_material_overrides(config, scene);
+    result.warnings.insert(result.warnings.end(), overrides_warnings.begin(), overrides_warnings.end());
+    RenderPlan plan = make_plan(scene, config);
+    plan.aovs = !config.output.aovs.empty();
+    plan.progress = progress;
+    result.inputs_hash = job_inputs_hash(config, scene.files_read);
+    nlohmann::json inputs = nlohmann::json::array();
+    for (const Scene::SourceFile& f : scene.files_read) inputs.push_back(f.path);
+    result.warnings.insert(result.warnings.end(), plan.warnings.begin(), plan.warnings.end());
+
+    // Refused before anything big is allocated, with what it would need.
+    const double limit_gib = config.memory_limit_gib > 0.0 ? config.memory_limit_gib : default_memory_limit_gib();
+    const double need_gib = double(estimate_memory(scene, plan)) / double(1ull << 30);
+    if (need_gib > limit_gib) throw InputError("memory", memory_refusal(scene, plan, need_gib, limit_gib));
+    t["plan"] = ms_since(mark);
+    decode_textures(scene, plan.textures_read, plan.threads);
+    t["image_decode"] = ms_since(mark);
+    result.render = render(scene, plan);
+    t["render"] = ms_since(mark);
+    if (const NonFiniteCount& bad = result.render.stats.non_finite; bad.total() > 0) {
+        result.warnings.push_back(std::to_string(bad.total()) + " image values were not finite (" +
+                                  std::to_string(bad.nan) + " NaN, " + std::to_string(bad.inf) +
+                                  " ±Inf; an input beyond float's range): NaN written as 0, ±Inf as "
+                                  "±3.4e38 (±65504 in a half EXR)");
+    }
+
+    // Only what the inputs decide, so the same inputs give the same bytes (no times,
+    // no thread count); the render time is in the stats and the batch log.
+    result.inputs = inputs.dump();
+    result.metadata = {
+        {"shade:version", SHADE_VERSION},
+        {"shade:scene", scene_path.lexically_normal().string()},
+        {"shade:config_file", config.source.empty() ? "built-in defaults" : config.source.lexically_normal().string()},
+        {"shade:config", pixel_config_json(config).dump()},
+        {"shade:inputs_hash", result.inputs_hash},
+        {"shade:inputs", result.inputs},
+        {"shade:kernel", result.render.stats.kernel},
+        {"shade:features", features_json(plan.features).dump()},
+        {"shade:colorspace", "lin_rec709 (scene-linear Rec.709 primaries, D65), premultiplied alpha"},
+    };
+    result.threads = std::max(1, plan.threads);
+    result.stats = stats_json(plan, result.render.stats);
+    result.stats["scene"] = scene_path.string();
+    result.stats["images"] = {{"decoded", scene.images.decoded}, {"skipped", scene.images.skipped}};
+    return result;
+}
+
+void write_outputs(JobResult& result, const Config& config, const DisplayPipeline& pipeline, nlohmann::json* times) {
+    Clock::time_point mark = Clock::now();
+    nlohmann::json own_times;
+    nlohmann::json& t = times ? *times : own_times;
+    check_outputs(config.output);
+    if (config.output.display) check_display_size(*config.output.display, config.width, config.height);
+    // Every file is written under a temporary name first; none appears unless all succeed.
+    const int threads = result.threads;
+    std::vector<OutputTask> tasks;
+    ExrReport report;
+    if (config.output.hdr) {
+        tasks.emplace_back().write = [&] {
+            return write_exr(*config.output.hdr, result.render.beauty, aov_layers(config.output, result.render),
+                             result.metadata, {config.output.half, config.output.compression, threads}, &report);
+        };
+    }
+    if (config.output.display) {
+        tasks.emplace_back().write = [&] {
+            return write_display(*config.output.display, result.render.beauty, pipeline,
+                                 {config.output.bits, config.output.dithered(), config.output.png_compression, threads},
+                                 {{"shade:inputs_hash", result.inputs_hash}, {"shade:inputs", result.inputs}});
+        };
+    }
+    write_concurrently(tasks);
+    if (report.clamped_to_half > 0) {
+        result.warnings.push_back(config.output.hdr->string() + ": " + std::to_string(report.clamped_to_half) +
+                                  " values beyond half's range were clamped to ±65504");
+    }
+    t["outputs"] = ms_since(mark);
+    std::vector<PendingFile> pending;
+    nlohmann::json file_times = nlohmann::json::object();
+    for (OutputTask& task : tasks) {
+        file_times[task.file->target().string()] = task.ms;
+        pending.push_back(std::move(*task.file));
+    }
+    commit_all(pending);
+    t["commit"] = ms_since(mark);
+    for (const PendingFile& f : pending) result.written.push_back(f.target());
+    nlohmann::json outputs = nlohmann::json::array();
+    for (const auto& p : result.written) outputs.push_back(p.string());
+    result.stats["outputs"] = outputs;
+    t["files"] = file_times;  // within outputs, concurrently
 }
 
 }  // namespace shade

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ struct JobResult {
     std::vector<std::string> warnings;
     nlohmann::json stats;
     RenderResult render;
+    std::map<std::string, std::string> metadata;  ///< what the EXR records (only what decides the pixels)
+    std::string inputs;                           ///< the files read, as a JSON list (the PNG records it too)
+    int threads = 1;                              ///< the render's, for encoding its files
 };
 
 /// The config a job renders with: the file (or defaults) with the job's settings laid
@@ -72,6 +76,20 @@ std::string job_inputs_hash(const Config& config, const std::vector<Scene::Sourc
 /// carry metadata (EXR, PNG) records the hash of the job's inputs as they are now.
 /// A job writing only TIFF or JPEG is never up to date.
 bool outputs_up_to_date(const RenderJob& job, const Config& config);
+
+/// Renders a loaded scene (load_gltf with its textures deferred) with `config`, writing
+/// nothing: the textures the plan reads are decoded (once; later renders reuse them),
+/// and the config's material overrides hold for this render only, so one loaded scene
+/// serves many renders (the Python module's). `times` (when given) gets the plan,
+/// image_decode and render stages. Throws InputError / RuntimeFailure.
+JobResult render_loaded(const std::filesystem::path& scene_path, Scene& scene, const Config& config,
+                        RenderProgress* progress = nullptr, nlohmann::json* times = nullptr);
+
+/// Writes the outputs `config.output` names for a rendered job, all or none (the same
+/// bytes `shade render` writes), into result.written and its stats. `times` gets the
+/// outputs, commit and files stages. Throws InputError / RuntimeFailure.
+void write_outputs(JobResult& result, const Config& config, const DisplayPipeline& pipeline,
+                   nlohmann::json* times = nullptr);
 
 /// Runs the job. Every input is checked before the render starts, and outputs
 /// appear only when all of them were written. Throws InputError / RuntimeFailure.

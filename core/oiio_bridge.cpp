@@ -12,10 +12,12 @@ namespace shade::oiio {
 namespace {
 
 std::atomic<bool> module_loaded{false};
+std::filesystem::path module_directory;  // empty: the executable's
 
 /// Beside the executable, as the build puts it (bin/): found the same way from a
 /// build tree, a test binary and a copied installation.
 std::filesystem::path module_path() {
+    if (!module_directory.empty()) return module_directory / "libshade_oiio.so";
     std::error_code ec;
     const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     return (ec ? std::filesystem::path(".") : exe.parent_path()) / "libshade_oiio.so";
@@ -52,5 +54,7 @@ const Api& api() {
 }
 
 bool loaded() { return module_loaded; }
+
+void set_module_directory(const std::filesystem::path& directory) { module_directory = directory; }
 
 }  // namespace shade::oiio

@@ -10,6 +10,8 @@
 // executable are built together, by the same compiler and standard library.
 #pragma once
 
+#include <filesystem>
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -54,6 +56,9 @@ inline constexpr int api_version = 1;
 /// The module's table, loading it on first use. Throws RuntimeFailure("image", ...)
 /// naming the module when it cannot be loaded.
 const Api& api();
+/// Where libshade_oiio.so is when it is not beside the executable (the Python module:
+/// the interpreter is the executable). Call before the first api().
+void set_module_directory(const std::filesystem::path& directory);
 
 /// Whether the module has been loaded (for --stats json: what a run paid for).
 bool loaded();

@@ -37,6 +37,9 @@ struct Features {
 /// Tiles shaded so far, for a progress display polling from another thread.
 struct RenderProgress {
     std::atomic<std::size_t> tiles_done{0}, tiles_total{0};
+    /// Set by another thread to stop the render: tiles not begun are skipped and the
+    /// render throws RuntimeFailure("render", "cancelled") (Python's Ctrl-C).
+    std::atomic<bool> cancelled{false};
 };
 
 struct RenderPlan {

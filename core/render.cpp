@@ -513,6 +513,7 @@ private:
                                                         std::size_t(bins.tiles_x));
         parallel_for((tile_count + run - 1) / run, plan_.threads, [&](std::size_t run_index) {
             for (std::size_t tile = run_index * run; tile < std::min(tile_count, (run_index + 1) * run); ++tile) {
+                if (plan_.progress && plan_.progress->cancelled.load(std::memory_order_relaxed)) return;
                 const int tx = int(tile % std::size_t(bins.tiles_x)), ty = int(tile / std::size_t(bins.tiles_x));
                 TileVisibility vis;
                 vis.x0 = tx * tile_size;
@@ -550,6 +551,7 @@ private:
                 if (plan_.progress) ++plan_.progress->tiles_done;
             }
         });
+        if (plan_.progress && plan_.progress->cancelled) throw RuntimeFailure("render", "cancelled");
         for (std::size_t i = 0; i < tile_count; ++i) {
             result.stats.fragments += fragments[i];
             result.stats.samples_shaded += shaded[i];

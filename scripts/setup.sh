@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev
   fonts-dejavu-core python3-numpy python3-matplotlib python3-jsonschema python3-yaml
+  python3-dev pybind11-dev python3-pybind11 python3-pytest
 )
 
 missing=()

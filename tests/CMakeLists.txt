@@ -71,3 +71,12 @@ if(OSMesa_FOUND AND NOT SHADE_SANITIZE AND NOT SHADE_FUZZ)
 elseif(NOT OSMesa_FOUND)
   message(WARNING "libosmesa6-dev not found: the Mesa conformance tests are not built (run scripts/setup.sh)")
 endif()
+
+# `import shade` (python/): pytest from Debian's python3-pytest, against the module
+# the build put in build/python and the shade executable beside the tests.
+if(TARGET shade_python)
+  add_dependencies(shade_tests shade_python)
+  add_test(NAME python_module COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHADE=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/shade")
+endif()

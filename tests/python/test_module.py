@@ -1,0 +1,113 @@
+"""`import shade`: arrays equal the files `shade render` writes, errors are the CLI's,
+and one loaded scene renders again with its camera, lights and materials changed."""
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import shade
+
+ROOT = Path(__file__).resolve().parents[2]
+SHADE = os.environ.get("SHADE", str(ROOT / "build" / "bin" / "shade"))
+DUCK = ROOT / "examples" / "models" / "Duck" / "glTF-Binary" / "Duck.glb"
+SIZE = {"image.width": 160, "image.height": 120}
+
+
+def cli(*args):
+    return subprocess.run([SHADE, *map(str, args)], capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def duck():
+    return shade.load(DUCK)
+
+
+def test_arrays_and_files_are_the_clis_bit_for_bit(duck, tmp_path):
+    light = '[{type: point, position: [1, 2, 3]}]'
+    r = cli("render", DUCK, "-q", "--width", 160, "--height", 120, "--samples", 4, "--set", "lights=" + light,
+            "-o", tmp_path / "cli.exr", "--display", tmp_path / "cli.png")
+    assert r.returncode == 0, r.stderr
+    img = shade.render(duck, samples=4, settings={**SIZE, "lights": [{"type": "point", "position": [1, 2, 3]}]})
+    assert img.rgba.dtype == np.float32 and img.rgba.shape == (120, 160, 4)
+    # The EXR as stored, read back by core's reader: every float the same.
+    assert np.array_equal(img.rgba, shade.read_image(tmp_path / "cli.exr"))
+    # The files through the same writers: the same bytes.
+    img.write(hdr=tmp_path / "py.exr", display=tmp_path / "py.png")
+    assert (tmp_path / "py.exr").read_bytes() == (tmp_path / "cli.exr").read_bytes()
+    assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+
+
+def test_rgba_is_a_view_of_the_render(duck):
+    img = shade.render(duck, settings=SIZE)
+    a = img.rgba
+    assert not a.flags["OWNDATA"]
+    del img  # the array keeps the render alive
+    assert np.isfinite(a).all() and a[..., 3].max() == 1.0
+
+
+def test_display_codes_are_the_display_files(duck, tmp_path):
+    img = shade.render(duck, settings=SIZE)
+    img.write(display=tmp_path / "d.png")
+    codes = img.display()
+    assert codes.dtype == np.uint8 and codes.shape == (120, 160, 4)
+    r = cli("render", DUCK, "-q", "--width", 160, "--height", 120, "--transform", "gamma:2.2", "--bits", 16,
+            "--display", tmp_path / "g.png")
+    assert r.returncode == 0, r.stderr
+    g = img.display(transform="gamma:2.2", bits=16)
+    assert g.dtype == np.uint16
+    # The 16-bit PNG read back (OpenImageIO, as floats of code/65535).
+    stored = np.rint(shade.read_image(tmp_path / "g.png") * 65535).astype(np.uint16)
+    assert np.array_equal(g, stored)
+    assert not np.array_equal(codes, img.display(exposure=1))
+
+
+def test_a_bad_config_raises_the_clis_message(tmp_path):
+    bad = tmp_path / "c.yaml"
+    bad.write_text("transparency:\n  sort: backwards\n")
+    with pytest.raises(shade.InputError) as raised:
+        shade.Config.from_file(bad)
+    r = cli("render", DUCK, "-c", bad)
+    assert r.returncode == 2
+    assert r.stderr == "shade: error: " + str(raised.value) + "\n"
+    with pytest.raises(shade.InputError) as raised:
+        shade.render(shade.load(DUCK), sort="backwards")
+    assert str(raised.value) == ("config: render(sort=...): transparency.sort: expected one of none, object, "
+                                 "triangle, exact, got 'backwards'")
+    with pytest.raises(ValueError, match=r"config dict.json: at /shading/mode: shading.mode: expected one of"):
+        shade.Config.from_dict({"shading": {"mode": "flatt"}})
+    with pytest.raises(shade.InputError, match="unknown setting 'shadng'"):
+        shade.Config().set(shadng="flat")
+
+
+def test_one_loaded_scene_renders_with_its_light_camera_and_material_changed(duck):
+    base = shade.Config.from_dict({"image": {"width": 160, "height": 120}})
+    left = shade.render(duck, base, settings={"lights": [{"type": "point", "position": [-3, 1, 2]}]})
+    right = shade.render(duck, base, settings={"lights": [{"type": "point", "position": [3, 1, 2]}]})
+    again = shade.render(duck, base, settings={"lights": [{"type": "point", "position": [-3, 1, 2]}]})
+    assert not np.array_equal(left.rgba, right.rgba)
+    assert np.array_equal(left.rgba, again.rgba)  # nothing of the first render stayed behind
+    material = duck.info()["materials"][0]["name"]
+    red = shade.render(duck, base, settings={"materials": {material: {"diffuse": [1, 0, 0], "ambient": [1, 0, 0]}}})
+    plain = shade.render(duck, base)
+    assert red.rgba[..., 1].sum() < plain.rgba[..., 1].sum()
+    assert np.array_equal(shade.render(duck, base).rgba, plain.rgba)  # the override held for one render
+    moved = shade.render(duck, base.set(settings={"camera.eye": [0, 2, 6], "camera.target": [0, 1, 0]}))
+    assert moved.config["camera"]["eye"] == [0.0, 2.0, 6.0]
+    assert not np.array_equal(moved.rgba, plain.rgba)
+    assert json.loads(json.dumps(plain.stats))["kernel"]
+
+
+def test_ctrl_c_stops_a_render_and_the_scene_renders_again(duck):
+    import signal
+    import threading
+
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        # Seconds of work (4096x4096 at 16 samples); the interrupt lands between tiles.
+        shade.render(duck, samples=16, settings={"image.width": 4096, "image.height": 4096})
+    timer.join()
+    assert shade.render(duck, settings=SIZE).rgba.shape == (120, 160, 4)
