@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/job.h"
 #include "core/scene.h"
+#include "core/sequence.h"
 #include "core/settings.h"
 #include "core/trade.h"
 
@@ -125,6 +126,32 @@ void add_setting(std::vector<shade::Setting>& out, const CLI::App* cmd, const ch
     // Not every subcommand has every flag (compare has no --compression).
     if (const CLI::Option* option = cmd->get_option_no_throw(flag); option && option->count() > 0)
         out.push_back({key, value, flag});
+}
+
+/// `render --orbit`: every frame from one loaded scene, the bar counting frames.
+int run_orbit_command(const shade::RenderJob& job, const shade::Orbit& orbit, bool resume, bool quiet) {
+    shade_cli::Progress progress(shade_cli::Progress::choose(quiet), std::size_t(orbit.frames));
+    std::size_t rendered = 0, skipped = 0;
+    std::set<std::string> warned;
+    shade::SequenceObserver observer;
+    observer.started = [&](int frame, shade::RenderProgress* tiles) {
+        // The counter lives for the frame's render; the bar holds it no longer.
+        progress.started("frame " + std::to_string(frame), std::shared_ptr<shade::RenderProgress>(tiles, [](auto*) {}));
+    };
+    observer.finished = [&](int frame, const shade::JobResult& r, bool was_skipped) {
+        (was_skipped ? skipped : rendered) += 1;
+        std::string line = "frame " + std::to_string(frame) + (was_skipped ? ": up to date" : ":");
+        for (const auto& p : r.written) line += " " + p.string();
+        progress.finished(line);
+        progress.started("", nullptr);
+        for (const std::string& w : r.warnings) {
+            if (!quiet && warned.insert(w).second) std::cerr << "shade: warning: " << w << "\n";  // once, not per frame
+        }
+    };
+    shade::run_orbit(job, orbit, resume, observer);
+    progress.stop();
+    if (!quiet) std::cerr << "shade: " << rendered << " frames rendered, " << skipped << " up to date\n";
+    return exit_ok;
 }
 
 /// `--set KEY=VALUE` entries as settings, after the other flags (so they win), in the
@@ -271,9 +298,11 @@ int main(int argc, char** argv) {
     shade::RenderJob job;
     std::string config_path, shading, specular, stats_format, precision, kernel, sort, blend;
     std::vector<std::string> render_set;
+    std::string camera, eye, target, up, orbit;
+    double fov = 0.0;
     int width = 0, height = 0, threads = 0, samples = 1;
     double memory_limit = 0.0;
-    bool quiet = false, print_config = false;
+    bool quiet = false, print_config = false, render_resume = false;
     OutputFlags render_out;
     CLI::App* render = app.add_subcommand("render", "Render a scene to an EXR and a display image");
     render->add_option("scene", job.scene, "glTF 2.0 scene (.gltf or .glb)")->required();
@@ -311,6 +340,16 @@ int main(int argc, char** argv) {
                        "Refuse a render needing more than this many GiB (default: 3/4 of the memory)");
     render->add_option("--stats", stats_format, "Print render statistics to stdout: json")
         ->check(CLI::IsMember({"json"}));
+    render->add_option("--camera", camera,
+                       "A glTF camera of the file, by name or number (0, 1, ...: as `shade info` lists them)");
+    render->add_option("--eye", eye, "X,Y,Z: the camera's position (with --target)");
+    render->add_option("--target", target, "X,Y,Z: the point the camera looks at (with --eye)");
+    render->add_option("--up", up, "X,Y,Z: the camera's up direction (default 0,1,0)");
+    render->add_option("--fov", fov, "Vertical field of view in degrees");
+    render->add_option("--orbit", orbit,
+                       "N or N:AXIS:DEGREES: a turntable of N frames about the camera's target (default y, 360), "
+                       "from one loaded scene, to frame patterns (default out/<scene>.####.exr and .png)");
+    render->add_flag("--resume", render_resume, "With --orbit: skip the frames whose files are up to date");
     render->add_option("--set", render_set, set_help);
     render->add_flag("--print-config", print_config,
                      "Print the config the render would use (the file with every flag laid over it, defaults "
@@ -503,7 +542,16 @@ int main(int argc, char** argv) {
         add_setting(s, render, "--kernel", "shading.kernel", kernel);
         add_setting(s, render, "--sort", "transparency.sort", sort);
         add_setting(s, render, "--blend", "transparency.blend", blend);
+        add_setting(s, render, "--camera", "camera.gltf_camera", camera);
+        // "X,Y,Z" on the command line, a list to the decoder.
+        add_setting(s, render, "--eye", "camera.eye", "[" + eye + "]");
+        add_setting(s, render, "--target", "camera.target", "[" + target + "]");
+        add_setting(s, render, "--up", "camera.up", "[" + up + "]");
+        add_setting(s, render, "--fov", "camera.fov_y", number_text(fov));
         add_set_entries(s, render_set);
+        if (render_resume && orbit.empty()) throw shade::InputError("arguments", "--resume goes with --orbit");
+        if (!orbit.empty() && !print_config)
+            return run_orbit_command(job, shade::parse_orbit(orbit, "--orbit"), render_resume, quiet);
         if (print_config) {
             std::cout << shade::config_to_json(shade::resolve_config(job)).dump(2) << "\n";
             return exit_ok;

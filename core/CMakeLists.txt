@@ -27,6 +27,7 @@ add_library(shade_core STATIC
   scene.cpp
   scene_files.cpp
   scene_gltf.cpp  # the only file that includes tiny_gltf.h
+  sequence.cpp  # an orbit of the camera rendered from one loaded scene, frame patterns
   settings.cpp  # the names of every enumerated setting (core/settings.h)
   shade_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
   tangents.cpp

@@ -55,15 +55,22 @@ ViewSetup resolve_camera(const Scene& scene, const CameraSettings& settings, flo
 
     const Camera* gltf = nullptr;
     if (settings.gltf_camera) {
+        const std::string& wanted = *settings.gltf_camera;
         for (const Camera& c : scene.cameras) {
-            if (c.name == *settings.gltf_camera) gltf = &c;
+            if (c.name == wanted) gltf = &c;
         }
+        // Else a number: the file's cameras counted from 0 in node order (as `shade info` lists them).
+        const bool number =
+            !wanted.empty() && wanted.size() < 9 && wanted.find_first_not_of("0123456789") == std::string::npos;
+        if (!gltf && number && std::stoul(wanted) < scene.cameras.size()) gltf = &scene.cameras[std::stoul(wanted)];
         if (!gltf) {
             std::string names;
             for (const Camera& c : scene.cameras) names += (names.empty() ? "'" : ", '") + c.name + "'";
-            throw InputError("config", "camera.gltf_camera: no camera named '" + *settings.gltf_camera + "' in " +
-                                           scene.path.string() +
-                                           (names.empty() ? " (it has none)" : " (it has " + names + ")"));
+            throw InputError(
+                "config", "camera.gltf_camera: no camera named or numbered '" + wanted + "' in " + scene.path.string() +
+                              (names.empty() ? " (it has none)"
+                                             : " (it has " + std::to_string(scene.cameras.size()) + ", 0 to " +
+                                                   std::to_string(scene.cameras.size() - 1) + ": " + names + ")"));
         }
     } else if (!settings.eye && !settings.frame_scene && !scene.cameras.empty()) {
         gltf = &scene.cameras.front();

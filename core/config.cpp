@@ -41,7 +41,11 @@ void read_camera(const ConfigNode& n, Config& c) {
         cam.projection = read_choice<Projection>(*v);
     }
     if (auto* v = f["ortho_height"]) cam.ortho_height = float(read_number_in(*v, 1e-30, float_max, "≥ 1e-30"));
-    if (auto* v = f["gltf_camera"]) cam.gltf_camera = read_string(*v);
+    if (auto* v = f["gltf_camera"]) {
+        // A name, or the camera's number in the file (0, 1, ...).
+        cam.gltf_camera =
+            v->scalar_type == ScalarType::number ? std::to_string(read_int_in(*v, 0, 1 << 30)) : read_string(*v);
+    }
     if (auto* v = f["frame_scene"]) cam.frame_scene = read_bool(*v);
     if (cam.frame_scene && (cam.eye || cam.gltf_camera))
         fail_at(n, "frame_scene: true ignores glTF cameras and needs no eye/target");

@@ -144,7 +144,7 @@ inline constexpr std::pair<const char*, const char*> variant_keys[] = {
     {"shading", "shading.mode"},        {"specular", "shading.specular"}, {"samples", "image.samples"},
     {"precision", "shading.precision"}, {"kernel", "shading.kernel"},     {"flat", "shading.flat"},
     {"sort", "transparency.sort"},      {"blend", "transparency.blend"},  {"transform", "output.transform"},
-    {"exposure", "output.exposure"},    {"tonemap", "output.tonemap"},
+    {"exposure", "output.exposure"},    {"tonemap", "output.tonemap"},    {"camera", "camera.gltf_camera"},
 };
 /// The short names as "a, b, c" for messages.
 std::string variant_key_list();

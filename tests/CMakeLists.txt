@@ -29,6 +29,7 @@ add_executable(shade_tests
   shade_simd_test.cpp
   settings_test.cpp
   shading_test.cpp
+  sequence_test.cpp
   tangents_test.cpp
   texture_test.cpp
   trade_test.cpp

@@ -50,7 +50,8 @@ TEST(Camera, UnknownGltfCameraNameIsAnError) {
         resolve_camera(unit_cube_bounds(), c, 1.0f);
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()), "camera.gltf_camera: no camera named 'Main' in s.gltf (it has none)");
+        EXPECT_EQ(std::string(e.what()),
+                  "camera.gltf_camera: no camera named or numbered 'Main' in s.gltf (it has none)");
     }
 }
 

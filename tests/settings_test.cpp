@@ -208,6 +208,14 @@ std::vector<json> sample_values(const json& schema, const json& property) {
         out.push_back(property["enum"][0].is_string() ? json("no-such-name") : json(-7));
         return out;
     }
+    if (property.contains("type") && property["type"].is_array()) {  // each type's samples
+        for (const json& t : property["type"]) {
+            json one = property;
+            one["type"] = t;
+            for (const json& v : sample_values(schema, one)) out.push_back(v);
+        }
+        return out;
+    }
     const std::string type = property.value("type", "");
     if (type == "boolean") out = {true, false, "maybe"};
     if (type == "integer" || type == "number") {
