@@ -510,16 +510,19 @@ std::string unknown_setting(const std::string& name) {
            "; expected one of " + variant_key_list() + " or a key of the config file (image.width, fog.mode, ...)";
 }
 
-Setting variant_setting(const std::string& name, const std::string& value, const std::string& origin) {
-    for (const auto& [short_name, key] : variant_keys) {
-        if (name == short_name) return {key, value, origin};
-    }
-    if (const std::string unknown = unknown_setting(name); !unknown.empty()) {
-        throw UnknownKeyError("config", origin + ": " + unknown);
+Setting config_setting(const std::string& key, const std::string& value, const std::string& origin) {
+    const std::string top = key.substr(0, key.find('.'));
+    if (std::find(std::begin(config_keys), std::end(config_keys), top) == std::end(config_keys)) {
+        std::string list;
+        for (const char* k : config_keys) list += list.empty() ? k : std::string(", ") + k;
+        const std::string nearest = nearest_name(top, config_keys);
+        throw UnknownKeyError("config", origin + ": unknown key '" + key + "'" +
+                                            (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+                                            "; expected a key of the config file, in " + list);
     }
     // The key alone, now (a batch or variants file is refused at once for a bad key);
     // its value may need the config file it is laid over, and is read with it.
-    Setting s{name, value, origin};
+    Setting s{key, value, origin};
     ConfigNode root;
     lay_over(root, s);
     try {
@@ -529,6 +532,16 @@ Setting variant_setting(const std::string& name, const std::string& value, const
     } catch (const InputError&) {
     }
     return s;
+}
+
+Setting variant_setting(const std::string& name, const std::string& value, const std::string& origin) {
+    for (const auto& [short_name, key] : variant_keys) {
+        if (name == short_name) return {key, value, origin};
+    }
+    if (const std::string unknown = unknown_setting(name); !unknown.empty()) {
+        throw UnknownKeyError("config", origin + ": " + unknown);
+    }
+    return config_setting(name, value, origin);
 }
 
 bool parse_png_compression(const std::string& text, int& out) {

@@ -151,6 +151,9 @@ std::string variant_key_list();
 /// Why `name` is neither a short name nor a key of the config file's top level, or ""
 /// when it is one (for a reader that names the key's own place).
 std::string unknown_setting(const std::string& name);
+/// A setting by a key of the config file only ("camera" is the whole camera section
+/// here, not the short name): the key checked now, as variant_setting does.
+Setting config_setting(const std::string& key, const std::string& value, const std::string& origin);
 /// A setting by a short name or a config key ("shading", "image.width"). The key is
 /// checked now (an UnknownKeyError naming `origin`); the value when the setting is laid
 /// over its config file (load_config).

@@ -26,6 +26,7 @@
 #include "core/job.h"
 #include "core/oiio_bridge.h"
 #include "core/scene.h"
+#include "core/sequence.h"
 
 namespace py = pybind11;
 
@@ -69,8 +70,8 @@ std::vector<shade::Setting> settings_from(const std::string& function, const py:
         if (name == "settings") {
             for (const auto& [k, v] : value.cast<py::dict>()) {
                 const std::string config_key = k.cast<std::string>();
-                out.push_back(shade::variant_setting(config_key, setting_text(v),
-                                                     function + "(settings={'" + config_key + "': ...})"));
+                out.push_back(shade::config_setting(config_key, setting_text(v),
+                                                    function + "(settings={'" + config_key + "': ...})"));
             }
             continue;
         }
@@ -255,6 +256,29 @@ PYBIND11_MODULE(shade, m) {
             },
             py::arg("hdr") = py::none(), py::arg("display") = py::none(),
             "Writes the EXR and/or display image, together and atomically: the bytes `shade render` writes");
+
+    m.def(
+        "orbit",
+        [](const std::shared_ptr<LoadedScene>& scene, std::optional<ConfigSpec> config, int frames,
+           const std::string& axis, double degrees, const py::kwargs& keywords) {
+            ConfigSpec spec = config.value_or(ConfigSpec{});
+            for (shade::Setting& s : settings_from("orbit", keywords)) spec.settings.push_back(std::move(s));
+            const shade::Orbit orbit =
+                shade::parse_orbit(std::to_string(frames) + ":" + axis + ":" + std::to_string(degrees), "orbit()");
+            py::list views;
+            // Each view the whole camera section, so it replaces the config's (a glTF
+            // camera or frame_scene there would contradict an eye).
+            for (const shade::Config& c : shade::orbit_configs(scene->scene, spec.resolve(), orbit)) {
+                py::dict view;
+                view["camera"] = json_to_python(shade::config_to_json(c)["camera"]);
+                views.append(view);
+            }
+            return views;
+        },
+        py::arg("scene"), py::arg("config") = py::none(), py::arg("frames") = 36, py::arg("axis") = "y",
+        py::arg("degrees") = 360.0,
+        "The views of a turntable (what `shade render --orbit` renders): a list of settings dicts "
+        "{'camera': {'eye': ..., 'target': ..., ...}}, one a frame, for render(..., settings=view)");
 
     m.def(
         "read_image",

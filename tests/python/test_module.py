@@ -111,3 +111,50 @@ def test_ctrl_c_stops_a_render_and_the_scene_renders_again(duck):
         shade.render(duck, samples=16, settings={"image.width": 4096, "image.height": 4096})
     timer.join()
     assert shade.render(duck, settings=SIZE).rgba.shape == (120, 160, 4)
+
+
+def test_orbit_views_are_the_frames_of_render_orbit(duck, tmp_path):
+    r = cli("render", DUCK, "-q", "--width", 96, "--height", 72, "--orbit", 4, "-o", tmp_path / "f.#.exr")
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.0.exr", "f.1.exr", "f.2.exr", "f.3.exr"]
+    config = shade.Config.from_dict({"image": {"width": 96, "height": 72}})
+    views = shade.orbit(duck, config, frames=4)
+    assert len(views) == 4 and set(views[0]) == {"camera"}
+    for i, view in enumerate(views):
+        assert np.array_equal(shade.render(duck, config, settings=view).rgba, shade.read_image(tmp_path / f"f.{i}.exr"))
+
+
+EXAMPLES = ROOT / "examples" / "python"
+
+
+def run_example(name, *args):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    r = subprocess.run(["/usr/bin/python3", str(EXAMPLES / name), *map(str, args)], capture_output=True, text=True,
+                       env=env)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def test_the_shininess_sweep_narrows_the_highlight(tmp_path):
+    out = run_example("shininess_sweep.py", tmp_path / "s.png")
+    areas = json.loads(out.split("highlight area (pixels) by shininess: ")[1].splitlines()[0])
+    values = [areas[k] for k in sorted(areas, key=int)]
+    assert all(a > b for a, b in zip(values, values[1:])), areas
+    assert (tmp_path / "s.png").stat().st_size > 10000
+
+
+def test_the_gamma_experiment_brightens_the_uncorrected_image(tmp_path):
+    out = run_example("gamma_experiment.py", tmp_path / "g.png")
+    mean = json.loads(out.split("mean red code by transform: ")[1].splitlines()[0])
+    assert mean["srgb"] > 1.5 * mean["none"]
+    assert abs(mean["srgb"] - mean["gamma:2.2"]) < 0.1 * mean["srgb"]
+    assert (tmp_path / "g.png").stat().st_size > 10000
+
+
+def test_the_turntable_lays_out_every_frame(tmp_path):
+    import matplotlib.image
+
+    run_example("turntable.py", tmp_path / "t.png", 8)
+    sheet = matplotlib.image.imread(tmp_path / "t.png")
+    assert sheet.shape[:2] == (2 * 120, 6 * 160)
+    assert sheet[:120, :160].std() > 0 and sheet[120:, 2 * 160:].max() == 0  # 8 frames, the rest padding
