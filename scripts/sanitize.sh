@@ -22,7 +22,8 @@ cd build-san
 # Leaks are not checked: the image and colour libraries keep caches alive until exit.
 # Left to the release suite: the 16384² image (under ASan it alone took 38 s, and its
 # code is every render's) and the byte-identity of outputs across thread counts and
-# shards (the same renders again: determinism checks, not memory ones).
+# shards (the same renders again: determinism checks, not memory ones), and the count
+# of a 36-frame orbit's files (Sequence.ATurntable… renders the same code in-process).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess' \
   ctest --output-on-failure -j2

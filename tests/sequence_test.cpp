@@ -97,6 +97,21 @@ TEST(Sequence, ATurntableIsRenderedFromOneLoadAndResumedFrameByFrame) {
     EXPECT_FALSE(std::filesystem::exists(dir / "one.exr"));
 }
 
+TEST(Sequence, Orbit36OfTheDuckWrites36FramesInOneProcess) {
+    test::TempDir dir;
+    const auto r = test::run(
+        test::shade_command("render " + test::quote(test::models_dir() / "Duck" / "glTF-Binary" / "Duck.glb") +
+                            " --orbit 36 --width 32 --height 24 -o " + test::quote(dir / "duck.####.exr") +
+                            " --display " + test::quote(dir / "duck.####.png")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("shade: 36 frames rendered, 0 up to date"), std::string::npos) << r.output;
+    int files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path())) files += entry.is_regular_file();
+    EXPECT_EQ(files, 72);
+    EXPECT_TRUE(std::filesystem::exists(dir / "duck.0035.exr"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "duck.0035.png"));
+}
+
 TEST(Sequence, ACameraByNumberIsTheFilesCameraInNodeOrder) {
     test::TempDir dir;
     const auto cameras = test::models_dir() / "Cameras" / "glTF" / "Cameras.gltf";

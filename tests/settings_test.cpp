@@ -280,7 +280,7 @@ TEST(Settings, EveryKeyOfTheConfigFileMeansTheSameAsAFlagAVariantAndABatchSet) {
             keys.emplace_back(top, property);
         }
     }
-    int accepted = 0, refused = 0;
+    int accepted = 0, refused = 0, through_binary = 0;
     for (const auto& [key, property] : keys) {
         // The lists of mappings, by example; the rest from the schema.
         const std::vector<json> values =
@@ -291,6 +291,7 @@ TEST(Settings, EveryKeyOfTheConfigFileMeansTheSameAsAFlagAVariantAndABatchSet) {
                                  : sample_values(schema, property);
         ASSERT_FALSE(values.empty()) << key << ": no sample value from the schema";
         const auto dot = key.find('.');
+        bool flag_good = false, flag_bad = false;
         for (const json& value : values) {
             SCOPED_TRACE(key + " = " + value.dump());
             const std::string yaml = dot == std::string::npos ? key + ": " + setting_text(value) + "\n"
@@ -308,16 +309,26 @@ TEST(Settings, EveryKeyOfTheConfigFileMeansTheSameAsAFlagAVariantAndABatchSet) {
                 parse_batch("jobs:\n  - {scene: a.gltf, set: {" + key + ": " + setting_text(value) + "}}\n", "j.yaml");
             EXPECT_EQ(meaning([&] { return load_config(std::nullopt, from_variant); }), from_file);
             EXPECT_EQ(meaning([&] { return load_config(std::nullopt, batch.jobs.at(0).settings); }), from_file);
-            EXPECT_EQ(meaning_of_flag(key, value), from_file);
-            (from_file.rfind("error: ", 0) == 0 ? refused : accepted) += 1;
+            // Through the binary (`--set` is split at '=' and read as a variant is),
+            // each key's first good and first bad value: a process costs 0.1 s under ASan.
+            const bool good = from_file.rfind("error: ", 0) != 0;
+            if (!(good ? flag_good : flag_bad)) {
+                EXPECT_EQ(meaning_of_flag(key, value), from_file);
+                (good ? flag_good : flag_bad) = true;
+                ++through_binary;
+            }
+            (good ? accepted : refused) += 1;
         }
     }
     // Not vacuous: most samples are good values, and the bad ones are refused alike.
     EXPECT_GT(keys.size(), 50u);
     EXPECT_GT(accepted, 150);
     EXPECT_GT(refused, 60);
-    std::printf("%zu keys, %d values accepted and %d refused alike in all four places\n", keys.size(), accepted,
-                refused);
+    EXPECT_GT(through_binary, 90);
+    std::printf(
+        "%zu keys, %d values accepted and %d refused alike in a file, a variant and a batch set: (%d of them "
+        "through shade render --set too)\n",
+        keys.size(), accepted, refused, through_binary);
 }
 
 }  // namespace

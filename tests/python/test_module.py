@@ -158,3 +158,9 @@ def test_the_turntable_lays_out_every_frame(tmp_path):
     sheet = matplotlib.image.imread(tmp_path / "t.png")
     assert sheet.shape[:2] == (2 * 120, 6 * 160)
     assert sheet[:120, :160].std() > 0 and sheet[120:, 2 * 160:].max() == 0  # 8 frames, the rest padding
+
+
+def test_info_is_shade_info_json(duck):
+    r = cli("info", DUCK, "--json")
+    assert r.returncode == 0, r.stderr
+    assert duck.info() == json.loads(r.stdout)
