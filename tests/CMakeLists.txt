@@ -41,6 +41,12 @@ target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest
 # and its time is in core/, which keeps the build's own flags. (-O0 was tried for the
 # sanitized build: 24 s less compiling, 24 s more running the images' loops.)
 target_compile_options(shade_tests PRIVATE -O1)
+if(SHADE_SANITIZE OR SHADE_FUZZ)
+  # Under clang with ASan and UBSan, -O1 made the test files three times slower to
+  # compile (settings_test.cpp: 32 s, against 11 s at -O0; gcc's release build: 13 s
+  # and 11 s); their running time is core's, which keeps -O1.
+  target_compile_options(shade_tests PRIVATE -O0)
+endif()
 add_dependencies(shade_tests shade)
 # Run as a few shards (gtest's own sharding) rather than one process per case: a
 # process per case paid the start-up (the image libraries, OSMesa) and each suite's
