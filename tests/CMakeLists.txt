@@ -38,13 +38,13 @@ add_executable(shade_tests
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 # Test code is compiled with little optimisation: it is built twice by the test command
-# and its time is in core/, which keeps the build's own flags. (-O0 was tried for the
-# sanitized build: 24 s less compiling, 24 s more running the images' loops.)
+# and its time is in core/, which keeps the build's own flags.
 target_compile_options(shade_tests PRIVATE -O1)
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   # Under clang with ASan and UBSan, -O1 made the test files three times slower to
   # compile (settings_test.cpp: 32 s, against 11 s at -O0; gcc's release build: 13 s
-  # and 11 s); their running time is core's, which keeps -O1.
+  # and 11 s). Measured on a cold clean clone: the test command 11 min 4 s -> 10 min 14 s,
+  # the sanitized suite running 10 s longer (64 -> 74 s); core keeps -O1.
   target_compile_options(shade_tests PRIVATE -O0)
 endif()
 add_dependencies(shade_tests shade)

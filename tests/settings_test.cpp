@@ -189,6 +189,18 @@ TEST(Settings, ABadValueInABatchFileAVariantsFileAndAFlagNamesItsPlace) {
 
 using nlohmann::json;
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool sanitized_build = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool sanitized_build = true;
+#else
+constexpr bool sanitized_build = false;
+#endif
+#else
+constexpr bool sanitized_build = false;
+#endif
+
 /// Values to try for a property of the schema: every name of a list, both booleans,
 /// the ends of a range (and a value past them), a list of the right length.
 std::vector<json> sample_values(const json& schema, const json& property) {
@@ -310,9 +322,10 @@ TEST(Settings, EveryKeyOfTheConfigFileMeansTheSameAsAFlagAVariantAndABatchSet) {
             EXPECT_EQ(meaning([&] { return load_config(std::nullopt, from_variant); }), from_file);
             EXPECT_EQ(meaning([&] { return load_config(std::nullopt, batch.jobs.at(0).settings); }), from_file);
             // Through the binary (`--set` is split at '=' and read as a variant is),
-            // each key's first good and first bad value: a process costs 0.1 s under ASan.
+            // each key's first good and first bad value; in the sanitized build the first
+            // key's only (a process costs 0.1 s there, and the CLI's part is no memory check).
             const bool good = from_file.rfind("error: ", 0) != 0;
-            if (!(good ? flag_good : flag_bad)) {
+            if (!(good ? flag_good : flag_bad) && (!sanitized_build || through_binary < 2)) {
                 EXPECT_EQ(meaning_of_flag(key, value), from_file);
                 (good ? flag_good : flag_bad) = true;
                 ++through_binary;
@@ -324,7 +337,7 @@ TEST(Settings, EveryKeyOfTheConfigFileMeansTheSameAsAFlagAVariantAndABatchSet) {
     EXPECT_GT(keys.size(), 50u);
     EXPECT_GT(accepted, 150);
     EXPECT_GT(refused, 60);
-    EXPECT_GT(through_binary, 90);
+    EXPECT_GT(through_binary, sanitized_build ? 1 : 90);
     std::printf(
         "%zu keys, %d values accepted and %d refused alike in a file, a variant and a batch set: (%d of them "
         "through shade render --set too)\n",
