@@ -22,8 +22,11 @@ cd build-san
 # Leaks are not checked: the image and colour libraries keep caches alive until exit.
 # Left to the release suite: the 16384² image (under ASan it alone took 38 s, and its
 # code is every render's) and the byte-identity of outputs across thread counts and
-# shards (the same renders again: determinism checks, not memory ones), and the count
-# of a 36-frame orbit's files (Sequence.ATurntable… renders the same code in-process).
+# shards (the same renders again: determinism checks, not memory ones), the count of a
+# 36-frame orbit's files (Sequence.ATurntable… renders the same code in-process), and
+# four checks of numbers over renders every other test makes too, whose own loops are
+# test code (built at -O0 here): the random scenes' analytic bound (24 s under ASan),
+# the mirrored tangents, the generated tangents and the AOV sums with every map (5-6 s each).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap' \
   ctest --output-on-failure -j2
