@@ -180,10 +180,7 @@ void read_settings(const ConfigNode& n, std::vector<Setting>& out) {
     if (n.kind != ConfigNode::Kind::map)
         fail_at(n, "expected a mapping of settings {shading: gouraud, image.width: 640, ...}, got " + describe(n));
     for (std::size_t i = 0; i < n.keys.size(); ++i) {
-        if (const std::string unknown = unknown_setting(n.keys[i]); !unknown.empty()) fail_at(key_node(n, i), unknown);
-        Setting s = variant_setting(n.keys[i], value_text(n.values[i]), key_node(n, i).where);
-        s.origin = n.values[i].where;
-        out.push_back(std::move(s));
+        out.push_back(read_setting(n, i));
     }
 }
 

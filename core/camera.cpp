@@ -62,7 +62,8 @@ ViewSetup resolve_camera(const Scene& scene, const CameraSettings& settings, flo
         // Else a number: the file's cameras counted from 0 in node order (as `shade info` lists them).
         const bool number =
             !wanted.empty() && wanted.size() < 9 && wanted.find_first_not_of("0123456789") == std::string::npos;
-        if (!gltf && number && std::stoul(wanted) < scene.cameras.size()) gltf = &scene.cameras[std::stoul(wanted)];
+        if (const std::size_t i = number ? std::stoul(wanted) : scene.cameras.size(); !gltf && i < scene.cameras.size())
+            gltf = &scene.cameras[i];
         if (!gltf) {
             std::string names;
             for (const Camera& c : scene.cameras) names += (names.empty() ? "'" : ", '") + c.name + "'";

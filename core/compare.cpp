@@ -242,9 +242,8 @@ VariantsFile parse_variants(const std::string& text, const std::filesystem::path
                 continue;
             }
             // The key is checked now; the value with the config it is laid over.
-            if (const std::string unknown = unknown_setting(key); !unknown.empty()) fail_at(key_node(item, i), unknown);
-            const Setting checked = variant_setting(key, value_text(value), key_node(item, i).where);
-            v.settings.push_back({key, checked.value, value.where});
+            const Setting s = read_setting(item, i);
+            v.settings.push_back({key, s.value, s.origin});
         }
         if (v.name.empty()) {
             for (const VariantValue& s : v.settings) v.name += (v.name.empty() ? "" : ",") + s.name + "=" + s.value;

@@ -450,7 +450,7 @@ void lay_over(ConfigNode& root, const Setting& s) {
             child.path = path;
         }
         if (dot == std::string::npos) {
-            if (!s.value.empty() && (s.value[0] == '[' || s.value[0] == '{' || s.value[0] == '"')) {
+            if (reads_as_flow(s.value)) {
                 child = parse_value(s.value, s.origin, path);
             } else if (is_list_key(s.key)) {
                 child.kind = ConfigNode::Kind::sequence;
@@ -496,29 +496,43 @@ std::string variant_key_list() {
     return list;
 }
 
+namespace {
+
+bool is_config_key(const std::string& key) {
+    const std::string top = key.substr(0, key.find('.'));
+    return std::find(std::begin(config_keys), std::end(config_keys), top) != std::end(config_keys);
+}
+
+/// "unknown setting 'x' (did you mean 'y'?); expected ...", the nearest among `known`.
+std::string unknown_message(const std::string& what, const std::string& name, std::span<const char* const> known,
+                            const std::string& expected) {
+    const std::string nearest = nearest_name(name.substr(0, name.find('.')), known);
+    return "unknown " + what + " '" + name + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+           "; " + expected;
+}
+
+}  // namespace
+
 std::string unknown_setting(const std::string& name) {
     for (const auto& k : variant_keys) {
         if (name == k.first) return "";
     }
-    const std::string top = name.substr(0, name.find('.'));
-    if (std::find(std::begin(config_keys), std::end(config_keys), top) != std::end(config_keys)) return "";
+    if (is_config_key(name)) return "";
     std::vector<const char*> known;
     for (const auto& k : variant_keys) known.push_back(k.first);
     known.insert(known.end(), std::begin(config_keys), std::end(config_keys));
-    const std::string nearest = nearest_name(top, known);
-    return "unknown setting '" + name + "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
-           "; expected one of " + variant_key_list() + " or a key of the config file (image.width, fog.mode, ...)";
+    return unknown_message(
+        "setting", name, known,
+        "expected one of " + variant_key_list() + " or a key of the config file (image.width, fog.mode, ...)");
 }
 
 Setting config_setting(const std::string& key, const std::string& value, const std::string& origin) {
-    const std::string top = key.substr(0, key.find('.'));
-    if (std::find(std::begin(config_keys), std::end(config_keys), top) == std::end(config_keys)) {
+    if (!is_config_key(key)) {
         std::string list;
         for (const char* k : config_keys) list += list.empty() ? k : std::string(", ") + k;
-        const std::string nearest = nearest_name(top, config_keys);
-        throw UnknownKeyError("config", origin + ": unknown key '" + key + "'" +
-                                            (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
-                                            "; expected a key of the config file, in " + list);
+        throw UnknownKeyError(
+            "config",
+            origin + ": " + unknown_message("key", key, config_keys, "expected a key of the config file, in " + list));
     }
     // The key alone, now (a batch or variants file is refused at once for a bad key);
     // its value may need the config file it is laid over, and is read with it.

@@ -66,12 +66,27 @@ ConfigNode parse_value(const std::string& text, const std::string& origin, const
 /// A node as YAML flow text that parse_value reads back to the same node (strings the
 /// file quoted stay quoted).
 std::string flow_text(const ConfigNode& n);
+/// Whether a setting's text is YAML flow text for parse_value (a list, a mapping, a
+/// quoted string) rather than a plain scalar.
+inline bool reads_as_flow(const std::string& text) {
+    return !text.empty() && (text[0] == '[' || text[0] == '{' || text[0] == '"');
+}
 /// A node's value as a Setting holds it: a plain scalar's text, anything else as flow
 /// text (a quoted scalar quoted, so "64" stays a string, as in a config file).
 inline std::string value_text(const ConfigNode& n) {
-    const bool plain = n.kind == ConfigNode::Kind::scalar && n.scalar_type != ScalarType::string &&
-                       (n.text.empty() || (n.text[0] != '[' && n.text[0] != '{' && n.text[0] != '"'));
+    const bool plain =
+        n.kind == ConfigNode::Kind::scalar && n.scalar_type != ScalarType::string && !reads_as_flow(n.text);
     return plain ? n.text : flow_text(n);
+}
+
+/// The i-th member of a mapping of settings (a batch `set:`, a variant) as a Setting:
+/// a bad key refused at the key's place, the setting placed at its value.
+inline Setting read_setting(const ConfigNode& map, std::size_t i) {
+    const ConfigNode at = key_node(map, i);
+    if (const std::string unknown = unknown_setting(map.keys[i]); !unknown.empty()) fail_at(at, unknown);
+    Setting s = variant_setting(map.keys[i], value_text(map.values[i]), at.where);
+    s.origin = map.values[i].where;
+    return s;
 }
 
 /// A file's text; `what` names it in the error ("config file", "batch file").

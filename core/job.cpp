@@ -27,11 +27,11 @@ OutputSettings output_settings(const std::vector<Setting>& settings) {
     return load_config(std::nullopt, settings).output;
 }
 
-void default_outputs(const std::filesystem::path& scene, OutputSettings& output) {
+void default_outputs(const std::filesystem::path& scene, OutputSettings& output, const std::string& frame_pattern) {
     if (output.hdr || output.display) return;
-    const std::string stem = scene.stem().string();
-    output.hdr = std::filesystem::path("out") / (stem + ".exr");
-    output.display = std::filesystem::path("out") / (stem + ".png");
+    const std::string name = scene.stem().string() + (frame_pattern.empty() ? "" : "." + frame_pattern);
+    output.hdr = std::filesystem::path("out") / (name + ".exr");
+    output.display = std::filesystem::path("out") / (name + ".png");
 }
 
 double default_memory_limit_gib() {
@@ -289,7 +289,6 @@ std::string memory_refusal(const Scene& scene, const RenderPlan& plan, double ne
     return text;
 }
 
-/// `start`: when the job began (before its config was resolved); `mark`: now.
 /// The scene's materials as they were loaded, put back when a render that applied
 /// its config's overrides ends (a loaded scene serves many renders).
 class MaterialsRestored {
@@ -304,6 +303,7 @@ private:
     std::vector<Material> saved_;
 };
 
+/// `start`: when the job began (before its config was resolved); `mark`: now.
 /// `start`: when the job began (before its config was resolved); `mark`: now.
 JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, Clock::time_point mark) {
     nlohmann::json times;
@@ -320,7 +320,6 @@ JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, 
     Scene scene = load_gltf(job.scene, {true, config.threads});
     times["scene_load"] = ms_since(mark);
     JobResult result = render_loaded(job.scene, scene, config, job.progress, &times);
-    mark = Clock::now();
     write_outputs(result, config, pipeline, &times);
     result.stats["config"] = job.config ? job.config->string() : "built-in defaults";
     times["job"] = ms_since(start);  // the stages above (config to commit) are its items

@@ -46,8 +46,9 @@ Config resolve_config(const RenderJob& job);
 OutputSettings output_settings(const std::vector<Setting>& settings);
 
 /// Where outputs go when neither the config nor the settings name any:
-/// out/<scene stem>.exr and out/<scene stem>.png.
-void default_outputs(const std::filesystem::path& scene, OutputSettings& output);
+/// out/<scene stem>.exr and out/<scene stem>.png, or for a sequence
+/// out/<scene stem>.<frame_pattern>.exr and .png.
+void default_outputs(const std::filesystem::path& scene, OutputSettings& output, const std::string& frame_pattern = "");
 
 /// Three quarters of the machine's physical memory, in GiB: the default limit.
 double default_memory_limit_gib();

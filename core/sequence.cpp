@@ -92,11 +92,7 @@ std::vector<Config> orbit_configs(const Scene& scene, const Config& base, const 
 std::vector<JobResult> run_orbit(const RenderJob& job, const Orbit& orbit, bool resume,
                                  const SequenceObserver& observer) {
     Config base = resolve_config(job);
-    if (!base.output.hdr && !base.output.display) {
-        const std::string stem = job.scene.stem().string();
-        base.output.hdr = std::filesystem::path("out") / (stem + ".####.exr");
-        base.output.display = std::filesystem::path("out") / (stem + ".####.png");
-    }
+    default_outputs(job.scene, base.output, "####");
     // Every name checked before the first frame.
     if (base.output.hdr) frame_path(*base.output.hdr, 0);
     if (base.output.display) frame_path(*base.output.display, 0);
