@@ -14,6 +14,7 @@ packages=(
   libosmesa6-dev
   fonts-dejavu-core python3-numpy python3-matplotlib python3-jsonschema python3-yaml
   python3-dev pybind11-dev python3-pybind11 python3-pytest
+  slurm-wlm munge parallel
 )
 
 missing=()

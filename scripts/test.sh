@@ -1,12 +1,24 @@
 #!/usr/bin/env bash
 # Quick start (2): install what is missing, build, and run the whole test suite:
-# the tests, the same tests under AddressSanitizer + UndefinedBehaviorSanitizer,
-# and a fixed run of each fuzzer (50,000 inputs, seed 1: under a minute each).
+# the tests, the farm examples on a one-node Slurm cluster and under GNU parallel,
+# the same tests under AddressSanitizer + UndefinedBehaviorSanitizer, and a fixed run
+# of each fuzzer (50,000 inputs, seed 1: under a minute each).
 # Only what the tests run is built (the benchmarks are not tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh shade shade_tests
 (cd build && ctest --output-on-failure -j2)
+# The farm test spends most of its minute waiting on Slurm's scheduler, so it runs
+# beside the sanitized build (measured: 45 s less than one after the other); its
+# report follows the sanitized suite's.
+farm_log=$(mktemp)
+bash scripts/farm_test.sh > "$farm_log" 2>&1 &
+farm_pid=$!
+trap 'kill $farm_pid 2> /dev/null || true; wait $farm_pid 2> /dev/null || true; rm -f "$farm_log"' EXIT
 bash scripts/sanitize.sh
+farm_rc=0
+wait $farm_pid || farm_rc=$?
+cat "$farm_log"
+[[ $farm_rc -eq 0 ]] || { echo "test: scripts/farm_test.sh failed (exit $farm_rc)" >&2; exit 1; }
 bash scripts/fuzz.sh --runs 50000

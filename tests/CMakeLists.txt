@@ -47,6 +47,10 @@ if(SHADE_SANITIZE OR SHADE_FUZZ)
   # the sanitized suite running 10 s longer (64 -> 74 s); core keeps -O1.
   target_compile_options(shade_tests PRIVATE -O0)
 endif()
+# Compiled as 6 unity files of ~6 tests each: every test file parses gtest, glm and the
+# core headers and instantiates the same templates, and that was most of its time
+# (release build of the suite: 168 s of compiler time in 34 files, 86 s in 6).
+set_target_properties(shade_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 add_dependencies(shade_tests shade)
 # Run as a few shards (gtest's own sharding) rather than one process per case: a
 # process per case paid the start-up (the image libraries, OSMesa) and each suite's
