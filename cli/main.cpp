@@ -431,6 +431,11 @@ int main(int argc, char** argv) {
     compare->add_option("--height", compare_height, "Image height in pixels");
     compare->add_option("--samples", compare_samples, "Samples per pixel for every variant (a variant may vary it)");
     compare->add_option("--set", compare_set, std::string(set_help) + "; for every variant, before its own");
+    compare
+        ->add_option("--repeats", compare_job.repeats,
+                     "Timed renders per variant after a warm-up; the time column is their median, the spread "
+                     "their range (default 5)")
+        ->check(CLI::Range(1, 1000));
     add_display_flags(compare, compare_flags);
 
     // shade trade

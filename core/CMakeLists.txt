@@ -69,3 +69,13 @@ if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_property(SOURCE render_kernels.cpp APPEND PROPERTY COMPILE_DEFINITIONS SHADE_FEW_KERNEL_VARIANTS)
   set_property(SOURCE shade_simd.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=pointer-overflow)
 endif()
+# The sanitized build compiles core as unity files of six, and the release build file by
+# file (the product's objects, and a quick rebuild of one file): most of a core file's
+# compile time under the sanitizers is parsing the same json, yaml and glm headers.
+# The Highway files re-include themselves per target, and the two heaviest files
+# gain nothing from company: they stay alone.
+if(SHADE_SANITIZE OR SHADE_FUZZ)
+  set_target_properties(shade_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  set_source_files_properties(coverage_simd.cpp shade_simd.cpp scene_gltf.cpp render_kernels.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()

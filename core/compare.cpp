@@ -85,8 +85,40 @@ std::vector<VariantSpec> expand_variants(const CompareJob& job) {
     return out;
 }
 
+namespace {
+
+/// The time column: `job.repeats` rounds, after a warm-up round, that render every
+/// variant once from one loaded scene, in turn, so a drift of the machine's speed
+/// falls on all variants alike; each variant's median and range. Renders of ~1 ms timed one after the other
+/// put two identical variants 0.8-2.7x apart; in rounds, within a few percent.
+void time_variants(const CompareJob& job, const std::vector<Config>& configs, int threads,
+                   std::vector<VariantOutcome>& variants) {
+    Scene scene = load_gltf(job.scene, {true, threads});
+    std::vector<std::vector<double>> times(variants.size());
+    // Round 0 is not timed: it decodes the textures into the fresh scene and warms its pages.
+    for (int round = 0; round <= job.repeats; ++round) {
+        for (std::size_t i = 0; i < variants.size(); ++i) {
+            const double ms = render_loaded(job.scene, scene, configs[i]).render.stats.total_ms;
+            if (round > 0) times[i].push_back(ms);
+        }
+    }
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        std::vector<double>& t = times[i];
+        std::sort(t.begin(), t.end());
+        const std::size_t mid = t.size() / 2;
+        variants[i].ms = t.size() % 2 ? t[mid] : 0.5 * (t[mid - 1] + t[mid]);
+        variants[i].ms_min = t.front();
+        variants[i].ms_max = t.back();
+    }
+}
+
+}  // namespace
+
 CompareResult run_compare(const CompareJob& job) {
     CompareResult result;
+    if (job.repeats < 1)
+        throw InputError("arguments",
+                         "repeats: expected at least 1 timed render per variant, got " + std::to_string(job.repeats));
     const std::vector<VariantSpec> specs = expand_variants(job);
     // Everything is checked before the first render: settings, the baseline, the config.
     std::vector<RenderJob> jobs;
@@ -115,6 +147,9 @@ CompareResult run_compare(const CompareJob& job) {
     const Config base_config = resolve_config(base_job);
     const DisplayPipeline pipeline(base_config.output.colour);
 
+    if (job.repeats < 1)
+        throw InputError("arguments",
+                         "repeats: expected at least 1 timed render per variant, got " + std::to_string(job.repeats));
     std::vector<Image> images;
     for (std::size_t i = 0; i < specs.size(); ++i) {
         JobResult r = run_render_job(jobs[i], configs[i]);
@@ -122,7 +157,6 @@ CompareResult run_compare(const CompareJob& job) {
         v.spec = specs[i];
         v.stem = file_stem(specs[i].name);
         v.kernel = r.render.stats.kernel;
-        v.ms = r.render.stats.total_ms;
         result.written.insert(result.written.end(), r.written.begin(), r.written.end());
         images.push_back(std::move(r.render.beauty));
         result.variants.push_back(std::move(v));
@@ -131,6 +165,7 @@ CompareResult run_compare(const CompareJob& job) {
                              "variant '" + specs[i].name + "' renders at a different size; variants must share one");
         }
     }
+    time_variants(job, configs, base_config.threads, result.variants);
 
     // Errors against the baseline, in linear light and as displayed.
     const Image& reference = images[result.baseline];
@@ -188,8 +223,9 @@ CompareResult run_compare(const CompareJob& job) {
     // The table.
     nlohmann::json table = nlohmann::json::array();
     std::string md =
-        "| variant | kernel | time (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|\n";
+        "| variant | kernel | time (ms) | spread (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) "
+        "|\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
     const double base_ms = result.variants[result.baseline].ms;
     for (std::size_t i = 0; i < result.variants.size(); ++i) {
         const VariantOutcome& v = result.variants[i];
@@ -201,13 +237,17 @@ CompareResult run_compare(const CompareJob& job) {
                          {"kernel", v.kernel},
                          {"exr", (job.out_dir / (v.stem + ".exr")).string()},
                          {"time_ms", v.ms},
+                         {"time_min_ms", v.ms_min},
+                         {"time_max_ms", v.ms_max},
+                         {"repeats", job.repeats},
                          {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0},
                          {"linear", error_json(v.linear)},
                          {"display", error_json(v.display)}});
         md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " +
-              format(v.ms, "%.1f") + " | " + format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " +
-              format(v.linear.rmse, "%.3g") + " | " + format(v.linear.psnr, "%.1f") + " | " +
-              format(v.linear.max_abs, "%.3g") + " | " + format(v.display.ssim, "%.4f") + " |\n";
+              format(v.ms, "%.1f") + " | " + format(v.ms_min, "%.1f") + "–" + format(v.ms_max, "%.1f") + " | " +
+              format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " + format(v.linear.rmse, "%.3g") + " | " +
+              format(v.linear.psnr, "%.1f") + " | " + format(v.linear.max_abs, "%.3g") + " | " +
+              format(v.display.ssim, "%.4f") + " |\n";
     }
     result.table = table;
     result.markdown = md;

@@ -51,13 +51,18 @@ struct CompareJob {
     std::optional<VariantsFile> variants;
     std::string baseline;  ///< a variant's name; empty: the first variant
     std::filesystem::path out_dir = "out/compare";
+    /// Timed renders per variant, in rounds after a warm-up round: the time column is
+    /// their median, its spread their range. Timed once, two identical variants came
+    /// out up to 2x apart; 5 kept them within 4 % in 9 runs of 10 (README, compare).
+    int repeats = 5;
 };
 
 struct VariantOutcome {
     VariantSpec spec;
     std::string stem;  ///< file name stem of its outputs
     std::string kernel;
-    double ms = 0.0;  ///< render time
+    double ms = 0.0;                    ///< median render time of the timed renders
+    double ms_min = 0.0, ms_max = 0.0;  ///< their range
     ImageError linear, display;
 };
 

@@ -387,19 +387,16 @@ nlohmann::json config_to_json(const Config& c) {
     if (o.hdr) output["hdr"] = o.hdr->string();
     if (o.display) output["display"] = o.display->string();
     if (!o.colour.ocio_config.empty()) output["ocio_config"] = o.colour.ocio_config.string();
+    nlohmann::json shading = {{"mode", to_string(c.shading)},        {"specular", to_string(c.specular)},
+                              {"local_viewer", c.local_viewer},      {"flat", to_string(c.flat_source)},
+                              {"precision", to_string(c.precision)}, {"kernel", name_of(c.kernel)}};
+    if (c.two_sided) shading["two_sided"] = *c.two_sided;  // unset: each material's doubleSided
     return {
         {"gl_compat", c.gl_compat},
         {"image",
          {{"width", c.width}, {"height", c.height}, {"background", vec_json(c.background)}, {"samples", c.samples}}},
         {"camera", camera},
-        {"shading",
-         {{"mode", to_string(c.shading)},
-          {"specular", to_string(c.specular)},
-          {"local_viewer", c.local_viewer},
-          {"two_sided", c.two_sided},
-          {"flat", to_string(c.flat_source)},
-          {"precision", to_string(c.precision)},
-          {"kernel", name_of(c.kernel)}}},
+        {"shading", shading},
         {"ambient", vec_json(c.global_ambient)},
         {"lights", lights},
         {"scene_lights", to_string(c.scene_lights)},

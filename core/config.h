@@ -85,7 +85,9 @@ struct Config {
     ShadingMode shading = ShadingMode::phong;
     SpecularModel specular = SpecularModel::blinn;
     bool local_viewer = true;
-    bool two_sided = false;
+    /// GL_LIGHT_MODEL_TWO_SIDE: a drawn back face is lit with the flipped normal (true)
+    /// or the front normal (false). Unset, each material's doubleSided decides (glTF).
+    std::optional<bool> two_sided;
     FlatSource flat_source = FlatSource::face;
     Precision precision = Precision::single;
     KernelChoice kernel = KernelChoice::automatic;

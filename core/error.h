@@ -16,6 +16,9 @@ inline std::string one_line(std::string text) {
     return text;
 }
 
+/// The stage that writing files reports in its errors ("shade: error: output: ...").
+inline constexpr const char* output_stage = "output";
+
 /// An error of one stage of the pipeline ("config", "scene", "output"), which the
 /// message is printed under.
 class StageError : public std::runtime_error {

@@ -14,8 +14,6 @@
 namespace shade {
 namespace {
 
-constexpr const char* stage = "output";
-
 std::string lowercase(std::string text) {
     std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return text;
@@ -136,7 +134,7 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
         display_gamma, metadata};
     std::string bytes;
     if (const std::string error = oiio::api().encode(request, bytes); !error.empty())
-        throw RuntimeFailure(stage, path.string() + ": " + error);
+        throw RuntimeFailure(output_stage, path.string() + ": " + error);
     return PendingFile(path, bytes);
 }
 

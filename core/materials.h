@@ -144,7 +144,7 @@ struct Material : ClassicMaterial {
 
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;
-    bool double_sided = false;
+    bool double_sided = false;  ///< glTF: not culled, and lit two-sided unless the config says otherwise
 
     std::optional<ShadingMode> shading;  ///< overrides the frame's mode for this material
 

@@ -19,8 +19,6 @@
 namespace shade {
 namespace {
 
-constexpr const char* stage = "output";
-
 /// Temporary files this process owns. commit_all holds the mutex for its whole
 /// run, so remove_temporary_files (a signal) never sees half the outputs moved.
 struct Registry {
@@ -99,7 +97,8 @@ void ensure_parent(const std::filesystem::path& path) {
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);
     if (ec)
-        throw RuntimeFailure(stage, path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
+        throw RuntimeFailure(output_stage,
+                             path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
 }
 
 /// Writes all of `bytes` to `fd`, however many write() calls it takes: 0, or the errno
@@ -183,13 +182,13 @@ PendingFile::PendingFile(std::filesystem::path target, std::string_view bytes) :
     const int fd = create_registered(temp_, create_failure);
     if (fd < 0) {
         owned_ = false;
-        throw RuntimeFailure(stage, target_.string() + ": " + create_failure);
+        throw RuntimeFailure(output_stage, target_.string() + ": " + create_failure);
     }
     if (const auto failure = write_whole_file(fd, bytes)) {
         ::unlink(temp_.c_str());
         unregister_temp(temp_);
         owned_ = false;
-        throw RuntimeFailure(stage, target_.string() + ": " + *failure);
+        throw RuntimeFailure(output_stage, target_.string() + ": " + *failure);
     }
 }
 
@@ -209,12 +208,12 @@ void commit_all(std::vector<PendingFile>& files) {
     std::lock_guard lock(r.mutex);
     std::set<std::filesystem::path> targets;
     for (const PendingFile& f : files) {
-        if (!f.owned_) throw RuntimeFailure(stage, f.target_.string() + ": committed twice (a bug)");
+        if (!f.owned_) throw RuntimeFailure(output_stage, f.target_.string() + ": committed twice (a bug)");
         std::error_code ec;
         if (std::filesystem::is_directory(f.target_, ec))
-            throw RuntimeFailure(stage, f.target_.string() + ": is a folder");
+            throw RuntimeFailure(output_stage, f.target_.string() + ": is a folder");
         if (!targets.insert(std::filesystem::absolute(f.target_).lexically_normal()).second) {
-            throw RuntimeFailure(stage, f.target_.string() + ": named as two outputs");
+            throw RuntimeFailure(output_stage, f.target_.string() + ": named as two outputs");
         }
     }
     // The earlier file of each target stays reachable under a second name until every
@@ -247,9 +246,9 @@ void commit_all(std::vector<PendingFile>& files) {
             }
             if (steps[i].had_backup) ::unlink(steps[i].backup.c_str());
             drop_backups(i);
-            throw RuntimeFailure(stage, f.target_.string() +
-                                            ": cannot move the finished file into place: " + errno_text(error) +
-                                            (i > 0 ? " (the outputs moved before it were put back)" : ""));
+            throw RuntimeFailure(output_stage, f.target_.string() +
+                                                   ": cannot move the finished file into place: " + errno_text(error) +
+                                                   (i > 0 ? " (the outputs moved before it were put back)" : ""));
         }
     }
     drop_backups(files.size());
@@ -303,7 +302,7 @@ std::size_t remove_stale_locked(const std::filesystem::path& target) {
 LineFile::LineFile(const std::filesystem::path& path) : path_(path) {
     ensure_parent(path);
     fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd_ < 0) throw RuntimeFailure(stage, path.string() + ": cannot write: " + errno_text(errno));
+    if (fd_ < 0) throw RuntimeFailure(output_stage, path.string() + ": cannot write: " + errno_text(errno));
 }
 
 LineFile::~LineFile() {

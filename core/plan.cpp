@@ -1,6 +1,7 @@
 #include "core/plan.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -70,6 +71,13 @@ void check_gl_compat(const Scene& scene, const Config& config) {
                                            "specular phong needs shading mode phong (per pixel)");
         }
     }
+}
+
+/// A number as a person writes it (2, 0.5, 1e+30), for messages.
+std::string shortest(float value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", double(value));
+    return text;
 }
 
 /// The plan's part of "what the scene uses and the render leaves out".
@@ -221,6 +229,7 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.ignored = scene.ignored;
     std::vector<bool> maps_checked(scene.materials.size(), false);
     plan.textures_read.assign(scene.textures.size(), false);
+    bool any_double_sided = false;
     auto visit_material = [&](int index) {
         const Material m = index >= 0 ? scene.materials[std::size_t(index)] : Material{};
         if (index >= 0 && !maps_checked[std::size_t(index)]) {
@@ -247,7 +256,8 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
             }
         }
         f.emission |= glm::any(glm::greaterThan(m.emission, glm::vec3(0.0f)));
-        f.two_sided |= m.double_sided;
+        f.two_sided |= lit_two_sided(config.two_sided, m.double_sided);
+        any_double_sided |= m.double_sided;
         f.alpha_mask |= m.alpha_mode == AlphaMode::mask;
         f.transparency |= m.alpha_mode == AlphaMode::blend;
     };
@@ -257,9 +267,18 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         check_uv_sets(prim, scene, plan);
     });
     f.specular = light_specular && material_specular && config.specular != SpecularModel::none;
-    f.two_sided |= config.two_sided;
     f.local_viewer = local_viewer;
     f.fog = config.fog.mode != FogMode::none;
+    if (config.two_sided && !any_double_sided) {
+        plan.warnings.push_back(std::string("shading.two_sided: ") + (*config.two_sided ? "true" : "false") +
+                                " changes nothing here: no drawn material is double-sided, and a single-sided "
+                                "material's back faces are culled");
+    }
+    if (config.fog.mode == FogMode::linear && config.fog.start > config.fog.end) {
+        plan.warnings.push_back("fog: linear with start " + shortest(config.fog.start) + " beyond end " +
+                                shortest(config.fog.end) +
+                                ": fog thins with distance (GL's rule, f = (end - c)/(end - start))");
+    }
     return plan;
 }
 

@@ -26,7 +26,7 @@ struct Features {
     bool textures = false;       ///< some drawn primitive samples a base-colour texture
     bool vertex_colors = false;  ///< some drawn primitive has COLOR_0
     bool emission = false;
-    bool two_sided = false;  ///< two-sided lighting (config, or a double-sided material)
+    bool two_sided = false;  ///< some drawn back face is lit with the flipped normal
     bool local_viewer = false;
     bool fog = false;
     bool alpha_mask = false;                  ///< some drawn material is alphaMode MASK
@@ -42,13 +42,22 @@ struct RenderProgress {
     std::atomic<bool> cancelled{false};
 };
 
+/// Whether a material's back faces are lit with the flipped normal. Culling is the
+/// material's alone: a single-sided material's back faces are culled, whatever the
+/// config, so only a double-sided one has back faces to light. They get the flipped
+/// normal when the config's two_sided is true, the front normal when it is false (GL's
+/// GL_LIGHT_MODEL_TWO_SIDE), and glTF's rule, the flipped normal, when it is unset.
+inline bool lit_two_sided(std::optional<bool> config_two_sided, bool double_sided) {
+    return double_sided && config_two_sided.value_or(true);
+}
+
 struct RenderPlan {
     int width = 0, height = 0;
     glm::vec4 background{0.0f};  ///< premultiplied by its alpha
     ViewSetup view;
     ShadingMode shading = ShadingMode::phong;
-    bool gl_compat = false;  ///< GL 2.1's clamping and Mesa's fog (see Config::gl_compat)
-    bool two_sided = false;  ///< the config's switch; double-sided materials add to it
+    bool gl_compat = false;         ///< GL 2.1's clamping and Mesa's fog (see Config::gl_compat)
+    std::optional<bool> two_sided;  ///< the config's GL_LIGHT_MODEL_TWO_SIDE (see lit_two_sided)
     FlatSource flat_source = FlatSource::face;
     Precision precision = Precision::single;
     KernelChoice kernel = KernelChoice::automatic;

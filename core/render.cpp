@@ -118,8 +118,7 @@ private:
             }
             // gl_compat: fixed-function GL has the base texture only (the plan warns).
             if (!plan_.gl_compat && d.material.needs_maps()) set_maps(d);
-            // glTF: double-sided materials are not culled and are lit on both sides.
-            d.two_sided = plan_.two_sided || d.material.double_sided;
+            d.two_sided = lit_two_sided(plan_.two_sided, d.material.double_sided);
             d.world_from_object = inst.world_from_object;
             const glm::mat3 m3(inst.world_from_object);
             d.mirrored = glm::determinant(m3) < 0.0f;

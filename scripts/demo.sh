@@ -4,6 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh
+bash scripts/build.sh shade  # the one executable the demo runs (the tests and benchmarks are not built)
 build/bin/shade render examples/models/Duck/glTF-Binary/Duck.glb -o out/duck.exr --display out/duck.png
 echo "wrote out/duck.exr and out/duck.png"

@@ -91,3 +91,11 @@ if(TARGET shade_python)
   set_tests_properties(python_module PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHADE=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/shade")
 endif()
+
+# Every shell command of the README's and docs/*.md's code blocks, run at a small size
+# (tests/readme_commands.py --list shows which run and why the others do not). Release
+# only: the commands are the user's, and the sanitized suite runs the same code.
+if(NOT SHADE_SANITIZE AND NOT SHADE_FUZZ)
+  add_test(NAME readme_commands COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py
+                                        ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+endif()

@@ -159,6 +159,24 @@ TEST(Cli, ConvertReproducesTheRendersDisplayImage) {
     const DisplayFile a = read_display(dir / "a.png"), b = read_display(dir / "b.png");
     EXPECT_EQ(a.codes, b.codes) << "convert gave different codes from render's own display image";
     EXPECT_EQ(a.colorspace, b.colorspace);
+    // As the README says: the same bytes but for the render's two tEXt chunks that
+    // --resume reads (shade:inputs, shade:inputs_hash).
+    const std::string render_png = file_bytes(dir / "a.png"), convert_png = file_bytes(dir / "b.png");
+    std::string without_inputs = render_png.substr(0, 8);
+    int dropped = 0;
+    for (std::size_t at = 8; at + 12 <= render_png.size();) {
+        const auto byte = [&](std::size_t i) { return std::uint32_t(std::uint8_t(render_png[i])); };
+        const std::size_t length = (byte(at) << 24) | (byte(at + 1) << 16) | (byte(at + 2) << 8) | byte(at + 3);
+        const std::string chunk = render_png.substr(at, length + 12);
+        const bool inputs = chunk.compare(4, 4, "tEXt") == 0 && chunk.compare(8, 12, "shade:inputs") == 0;
+        if (inputs)
+            ++dropped;
+        else
+            without_inputs += chunk;
+        at += length + 12;
+    }
+    EXPECT_EQ(dropped, 2);
+    EXPECT_TRUE(without_inputs == convert_png) << "convert's PNG differs from the render's in more than its inputs";
 }
 
 TEST(Cli, ConvertWithABadTransformExitsTwoAndWritesNothing) {

@@ -67,6 +67,24 @@ TEST(Compare, IdenticalRendersGiveAnAllZeroDifference) {
     for (std::uint16_t c : heat.codes) ASSERT_EQ(c, 255);
 }
 
+TEST(Compare, TheTimeIsTheMedianOfTheRepeatsAfterAWarmUpWithItsSpread) {
+    test::TempDir dir;
+    CompareJob job = box_job(dir);
+    job.vary = {{"shading", {"flat", "phong"}}};
+    job.repeats = 3;
+    const CompareResult r = run_compare(job);
+    ASSERT_EQ(r.table.size(), 2u);
+    for (const nlohmann::json& row : r.table) {
+        EXPECT_EQ(row["repeats"], 3);
+        EXPECT_GT(row["time_min_ms"].get<double>(), 0.0);
+        EXPECT_LE(row["time_min_ms"].get<double>(), row["time_ms"].get<double>());
+        EXPECT_LE(row["time_ms"].get<double>(), row["time_max_ms"].get<double>());
+    }
+    EXPECT_NE(r.markdown.find("| time (ms) | spread (ms) |"), std::string::npos) << r.markdown;
+    job.repeats = 0;
+    EXPECT_THROW(run_compare(job), InputError);
+}
+
 TEST(Compare, BadSettingsFailBeforeAnyRender) {
     test::TempDir dir;
     CompareJob job = box_job(dir);

@@ -46,7 +46,7 @@ output:  {hdr: out/render.exr, display: out/render.png, transform: srgb}
     EXPECT_EQ(c.shading, ShadingMode::phong);
     EXPECT_EQ(c.specular, SpecularModel::blinn);
     EXPECT_TRUE(c.local_viewer);
-    EXPECT_FALSE(c.two_sided);
+    EXPECT_EQ(c.two_sided, std::optional<bool>(false));
     EXPECT_EQ(c.global_ambient, glm::vec3(0.1f));
     ASSERT_EQ(c.lights.size(), 3u);
     EXPECT_EQ(c.lights[0].type, LightType::directional);

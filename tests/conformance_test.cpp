@@ -9,6 +9,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -22,6 +25,7 @@
 #include "core/plan.h"
 #include "core/render.h"
 #include "peer/mesa_peer.h"
+#include "tests/test_util.h"
 
 namespace shade {
 namespace {
@@ -186,6 +190,9 @@ const Case cases[] = {
     {"four_lights_phong", SceneKind::sphere_on_ground, "shading: {mode: phong, local_viewer: true}\n%4"},
     {"two_sided_gouraud", SceneKind::two_sided_sheet, "shading: {mode: gouraud, two_sided: true}\n%b%B"},
     {"two_sided_phong", SceneKind::two_sided_sheet, "shading: {mode: phong, two_sided: true}\n%b%B"},
+    // GL_LIGHT_MODEL_TWO_SIDE false: the sheet's back faces lit with the front normal.
+    {"one_sided_lighting_gouraud", SceneKind::two_sided_sheet, "shading: {mode: gouraud, two_sided: false}\n%b%B"},
+    {"one_sided_lighting_phong", SceneKind::two_sided_sheet, "shading: {mode: phong, two_sided: false}\n%b%B"},
     {"fog_linear_gouraud", SceneKind::sphere_on_ground,
      "shading: {mode: gouraud}\nfog: {mode: linear, start: 3, end: 9, color: [0.6, 0.65, 0.7]}\n%s"},
     {"fog_linear_phong", SceneKind::sphere_on_ground,
@@ -380,6 +387,97 @@ TEST(Conformance, NormalMappedSphereMatchesMesa) {
         "normal_map_phong", a.psnr, 100.0 * a.pixels_over_2, a.max_codes, without.psnr);
     EXPECT_GE(a.psnr, 45.0);
     EXPECT_LT(without.psnr, 40.0);
+}
+
+/// A 2×2 plane at y = 0 (normal +y), diffuse 0.5, nothing else, seen from above or from
+/// below with one white directional light from above or from below; its centre pixel.
+struct PlaneView {
+    bool double_sided, camera_below, light_below;
+    const char* two_sided;  ///< the config's value: "true", "false" or "" (unset)
+};
+
+RenderPlan plane_plan(const Scene& scene, const PlaneView& v, bool gl_compat, const char* mode) {
+    std::string yaml = std::string("gl_compat: ") + (gl_compat ? "true" : "false") +
+                       "\nimage: {width: 33, height: 33, background: [0, 0, 0, 1]}\nambient: [0, 0, 0]\n"
+                       "shading: {mode: " +
+                       mode + (*v.two_sided ? std::string(", two_sided: ") + v.two_sided : "") +
+                       ", flat: provoking}\n"
+                       "lights: [{type: directional, direction: [0, " +
+                       (v.light_below ? "1" : "-1") +
+                       ", 0], diffuse: [1, 1, 1], specular: [0, 0, 0], ambient: [0, 0, 0]}]\n"
+                       "camera: {eye: [0, " +
+                       (v.camera_below ? "-3" : "3") + ", 0], target: [0, 0, 0], up: [0, 0, 1], fov_y: 20}\n";
+    RenderPlan plan = make_plan(scene, parse_config(yaml, "plane.yaml"));
+    plan.threads = 1;
+    return plan;
+}
+
+Scene plane(bool double_sided) {
+    Scene scene;
+    Material m = material("plane", glm::vec3(0.5f), glm::vec3(0.0f), 1.0f);
+    m.ambient = glm::vec3(0.0f);
+    m.double_sided = double_sided;
+    add(scene, grid(1.0f, 2), m, glm::mat4(1.0f));
+    scene.world_bounds = compute_world_bounds(scene);
+    return scene;
+}
+
+// GL's rule (GL-REFERENCE: GL_LIGHT_MODEL_TWO_SIDE): a drawn back face is lit with the
+// flipped normal when two-sided lighting is on and with the front normal when it is
+// off; culling is separate. glTF's doubleSided decides culling, and two-sided lighting
+// when the config leaves it unset. Closed form: 0.5·max(n·l, 0), n the normal used.
+TEST(TwoSided, APlaneSeenFromBothSidesIsLitAsGLSaysWithAndWithoutGlCompatAndMesaAgrees) {
+    const PlaneView views[] = {
+        // Seen from below, lit from below: only the flipped normal faces the light.
+        {true, true, true, "true"},
+        {true, true, true, "false"},
+        {true, true, true, ""},
+        // Seen from below, lit from above: only the front normal faces the light.
+        {true, true, false, "true"},
+        {true, true, false, "false"},
+        {true, true, false, ""},
+        // Single-sided from below: culled whatever the config says.
+        {false, true, true, "true"},
+        {false, true, false, "false"},
+        {false, true, false, ""},
+        // From above: the front face, the same in every case.
+        {true, false, false, "true"},
+        {true, false, false, "false"},
+        {false, false, false, ""},
+    };
+    for (const PlaneView& v : views) {
+        const bool front_facing = !v.camera_below;
+        const bool flipped = !front_facing && v.double_sided && std::string(v.two_sided) != "false";
+        const float n_dot_l = (flipped ? -1.0f : 1.0f) * (v.light_below ? -1.0f : 1.0f);
+        const float expected = front_facing || v.double_sided ? 0.5f * std::max(n_dot_l, 0.0f) : 0.0f;
+        const Scene scene = plane(v.double_sided);
+        for (bool gl_compat : {false, true}) {
+            for (const char* mode : {"flat", "gouraud", "phong"}) {
+                const RenderPlan plan = plane_plan(scene, v, gl_compat, mode);
+                const Image image = render(scene, plan).beauty;
+                const glm::vec4 centre = image.pixels[std::size_t(16 * 33 + 16)];
+                const std::string what = std::string(v.double_sided ? "double" : "single") + "-sided, camera " +
+                                         (v.camera_below ? "below" : "above") + ", light " +
+                                         (v.light_below ? "below" : "above") + ", two_sided '" + v.two_sided + "', " +
+                                         mode + (gl_compat ? ", gl_compat" : "");
+                EXPECT_NEAR(centre.r, expected, 1e-6f) << what;
+                EXPECT_FLOAT_EQ(centre.a, 1.0f) << what;
+                if (!gl_compat) continue;
+                // Fixed-function GL for flat (provoking vertex) and Gouraud, the lecture's GLSL for Phong.
+                const glm::vec4 mesa = render_with_mesa(scene, plan).pixels[std::size_t(16 * 33 + 16)];
+                EXPECT_NEAR(mesa.r, expected, 1.0f / 255.0f) << what << " (Mesa)";
+            }
+        }
+    }
+}
+
+// The README's count of the cases ("compares both in 8-bit sRGB codes (N cases)").
+TEST(Conformance, TheReadmeCountsTheCasesThereAre) {
+    std::ifstream readme(test::source_dir() / "README.md");
+    const std::string text((std::istreambuf_iterator<char>(readme)), std::istreambuf_iterator<char>());
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(8-bit sRGB codes \((\d+) cases)"))) << "the sentence moved";
+    EXPECT_EQ(std::stoul(m[1]), std::size(cases));
 }
 
 INSTANTIATE_TEST_SUITE_P(Mesa, Conformance, ::testing::ValuesIn(cases),

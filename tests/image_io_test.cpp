@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+#include <regex>
+#include <set>
 
 #include "core/colour.h"
 #include "core/error.h"
@@ -40,6 +43,34 @@ TEST(ImageIo, ExrFromARenderCarriesMetadataReadableByOiioAndExrheader) {
     ASSERT_EQ(header.exit_code, 0) << header.output;
     EXPECT_NE(header.output.find("shade:version"), std::string::npos) << header.output;
     EXPECT_NE(header.output.find("shade:config"), std::string::npos);
+}
+
+// The README's list of EXR metadata ("metadata: `shade:version`, ...") is what a render
+// writes: every key it names, and no shade: key it leaves out.
+TEST(ImageIo, TheReadmesListOfExrMetadataIsExactlyTheShadeKeysARenderWrites) {
+    std::ifstream readme(test::source_dir() / "README.md");
+    const std::string text((std::istreambuf_iterator<char>(readme)), std::istreambuf_iterator<char>());
+    const std::size_t from = text.find("with\nmetadata: ");
+    ASSERT_NE(from, std::string::npos) << "the README's EXR metadata sentence moved";
+    const std::string sentence = text.substr(from, text.find("(`exrheader", from) - from);
+    std::set<std::string> listed;
+    const std::regex key("`(shade:[a-z_]+)`");
+    for (auto m = std::sregex_iterator(sentence.begin(), sentence.end(), key); m != std::sregex_iterator(); ++m)
+        listed.insert((*m)[1]);
+    EXPECT_GE(listed.size(), 5u) << sentence;
+
+    test::TempDir dir;
+    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 16 --height 16 -q -o " +
+                                                 test::quote(dir / "a.exr")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto in = OIIO::ImageInput::open((dir / "a.exr").string());
+    ASSERT_TRUE(in);
+    std::set<std::string> written;
+    for (const OIIO::ParamValue& p : in->spec().extra_attribs) {
+        const std::string name = p.name().string();
+        if (name.rfind("shade:", 0) == 0) written.insert(name);
+    }
+    EXPECT_EQ(listed, written);
 }
 
 TEST(ImageIo, HalfOutputClampsBeyond65504AndSaysSo) {

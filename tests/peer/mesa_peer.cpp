@@ -372,7 +372,7 @@ struct MesaPeer::State {
                     fail("flat shading needs flat: provoking");
                 if (d.mode != ShadingMode::phong && p.params.specular == SpecularModel::phong)
                     fail("fixed-function GL has no Phong specular");
-                d.two_sided = p.two_sided || d.material.double_sided;
+                d.two_sided = lit_two_sided(p.two_sided, d.material.double_sided);
                 d.world_from_object = glm::dmat4(inst.world_from_object);
                 d.mirrored = glm::determinant(glm::mat3(inst.world_from_object)) < 0.0f;
                 Bounds b;
