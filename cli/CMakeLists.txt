@@ -4,7 +4,9 @@ target_link_libraries(shade PRIVATE shade_core shade_warnings CLI11::CLI11)
 target_link_options(shade PRIVATE -Wl,--as-needed)
 
 # The config schema's lists of names, written from the settings' tables whenever they
-# change (a stamp in the build folder; the file is rewritten only when it differs).
+# change (a stamp in the build folder; the file is rewritten only when it differs), by
+# every full build and before the tests, which check the file. Not a dependency of
+# `shade`: the demo builds that one executable alone.
 add_executable(shade_schema_sync schema_sync.cpp)
 target_link_libraries(shade_schema_sync PRIVATE shade_core shade_warnings)
 target_link_options(shade_schema_sync PRIVATE -Wl,--as-needed)
@@ -15,5 +17,4 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp
   DEPENDS shade_schema_sync ${shade_schema}
   COMMENT "Writing the config schema's lists of names from core/settings.h")
-add_custom_target(config_schema_lists DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp)
-add_dependencies(shade config_schema_lists)
+add_custom_target(config_schema_lists ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp)

@@ -51,7 +51,7 @@ endif()
 # core headers and instantiates the same templates, and that was most of its time
 # (release build of the suite: 168 s of compiler time in 34 files, 86 s in 6).
 set_target_properties(shade_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
-add_dependencies(shade_tests shade)
+add_dependencies(shade_tests shade config_schema_lists)
 # Run as a few shards (gtest's own sharding) rather than one process per case: a
 # process per case paid the start-up (the image libraries, OSMesa) and each suite's
 # fixture ~300 times. One case: build/bin/shade_tests --gtest_filter='Suite.Case'.

@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <regex>
 #include <set>
 
@@ -19,12 +20,17 @@ namespace {
 
 const std::filesystem::path box = test::models_dir() / "Box" / "glTF" / "Box.gltf";
 
-TEST(ImageIo, ExrFromARenderCarriesMetadataReadableByOiioAndExrheader) {
-    test::TempDir dir;
+/// `shade render` of the Box at 64×48 into dir/a.exr, opened (null when either failed).
+std::unique_ptr<OIIO::ImageInput> rendered_box_exr(const test::TempDir& dir) {
     const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 64 --height 48 -q -o " +
                                                  test::quote(dir / "a.exr")));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    auto in = OIIO::ImageInput::open((dir / "a.exr").string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r.exit_code == 0 ? OIIO::ImageInput::open((dir / "a.exr").string()) : nullptr;
+}
+
+TEST(ImageIo, ExrFromARenderCarriesMetadataReadableByOiioAndExrheader) {
+    test::TempDir dir;
+    auto in = rendered_box_exr(dir);
     ASSERT_TRUE(in);
     const OIIO::ImageSpec& spec = in->spec();
     EXPECT_EQ(spec.get_string_attribute("shade:version"), SHADE_VERSION);
@@ -60,10 +66,7 @@ TEST(ImageIo, TheReadmesListOfExrMetadataIsExactlyTheShadeKeysARenderWrites) {
     EXPECT_GE(listed.size(), 5u) << sentence;
 
     test::TempDir dir;
-    const auto r = test::run(test::shade_command("render " + test::quote(box) + " --width 16 --height 16 -q -o " +
-                                                 test::quote(dir / "a.exr")));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    auto in = OIIO::ImageInput::open((dir / "a.exr").string());
+    auto in = rendered_box_exr(dir);
     ASSERT_TRUE(in);
     std::set<std::string> written;
     for (const OIIO::ParamValue& p : in->spec().extra_attribs) {

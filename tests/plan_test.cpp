@@ -127,5 +127,37 @@ TEST(GlCompat, GouraudFogInterpolatesTheCoordinateAsMesaDoes) {
     EXPECT_GT(gl_sum, own_sum);  // more of the white fog colour
 }
 
+bool has_warning(const RenderPlan& plan, const std::string& start) {
+    for (const std::string& w : plan.warnings)
+        if (w.rfind(start, 0) == 0) return true;
+    return false;
+}
+
+TEST(Plan, LinearFogWithStartBeyondEndIsGlsRuleAndSaysSo) {
+    const Scene scene = sphere_scene();
+    const RenderPlan inverted = make_plan(scene, parse_config("fog: {mode: linear, start: 9, end: 3}", "f.yaml"));
+    EXPECT_TRUE(has_warning(inverted, "fog: linear with start 9 beyond end 3: fog thins with distance"));
+    EXPECT_FALSE(
+        has_warning(make_plan(scene, parse_config("fog: {mode: linear, start: 3, end: 9}", "f.yaml")), "fog:"));
+}
+
+// Culling is the material's; the config's two_sided only lights drawn back faces.
+TEST(Plan, TwoSidedLightingFollowsDoubleSidedUnlessTheConfigSetsIt) {
+    EXPECT_TRUE(lit_two_sided(std::nullopt, true));
+    EXPECT_FALSE(lit_two_sided(std::nullopt, false));
+    EXPECT_TRUE(lit_two_sided(true, true));
+    EXPECT_FALSE(lit_two_sided(false, true));
+    EXPECT_FALSE(lit_two_sided(true, false));  // culled: no back face to light
+    Scene scene = sphere_scene();
+    const RenderPlan moot = make_plan(scene, parse_config("shading: {two_sided: true}", "t.yaml"));
+    EXPECT_TRUE(has_warning(moot, "shading.two_sided: true changes nothing here"));
+    EXPECT_FALSE(moot.features.two_sided);
+    scene.materials[0].double_sided = true;
+    EXPECT_TRUE(make_plan(scene, parse_config("", "t.yaml")).features.two_sided);
+    const RenderPlan off = make_plan(scene, parse_config("shading: {two_sided: false}", "t.yaml"));
+    EXPECT_FALSE(off.features.two_sided);
+    EXPECT_FALSE(has_warning(off, "shading.two_sided"));
+}
+
 }  // namespace
 }  // namespace shade
