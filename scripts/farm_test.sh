@@ -22,14 +22,23 @@ fail() {
 }
 
 [[ -x $repo/build/bin/shade ]] || fail "no build/bin/shade: run scripts/build.sh shade first"
-for tool in munged slurmctld slurmd sbatch scontrol scancel squeue sinfo parallel; do
-  command -v "$tool" > /dev/null || fail "$tool is missing: run scripts/setup.sh (slurm-wlm, munge, parallel)"
-done
+need() {
+  for tool in "$@"; do
+    command -v "$tool" > /dev/null || fail "$tool is missing: run scripts/setup.sh (slurm-wlm, munge, parallel)"
+  done
+}
+need parallel
 
 tmp=$(mktemp -d /tmp/shade-farm.XXXXXX)
 daemon_pids=()
 cleanup() {
   local rc=$?
+  # A check that failed mid-array leaves tasks running: cancel them while slurmctld is up,
+  # so no task outlives the daemons.
+  if [[ -n ${SLURM_CONF:-} ]] && ((${#daemon_pids[@]} > 1)); then
+    scancel --quiet --user "$(id -un)" 2> /dev/null || true
+    for _ in $(seq 50); do [[ -z $(squeue -h -o %i 2> /dev/null) ]] && break; sleep 0.1; done
+  fi
   for pid in "${daemon_pids[@]}"; do kill "$pid" 2> /dev/null || true; done
   for pid in "${daemon_pids[@]}"; do
     for _ in $(seq 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
@@ -114,6 +123,7 @@ if [[ $(id -u) -ne 0 ]]; then
   step ""
   skip "Slurm: its daemons need root (this is uid $(id -u)); GNU parallel passed"
 fi
+need munged slurmctld slurmd sbatch scontrol scancel squeue sinfo
 
 # ---------------------------------------------------------------- Slurm, one node
 free_port() {
