@@ -9,9 +9,9 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh shade shade_tests
 (cd build && ctest --output-on-failure -j2)
-# The farm test spends most of its minute waiting on Slurm's scheduler, so it runs
-# beside the sanitized build (measured: 45 s less than one after the other); its
-# report follows the sanitized suite's.
+# The farm test spends much of its minute waiting on Slurm's scheduler, so it runs
+# beside the sanitized build (on a cold clone that build took 44 s longer with it; the
+# test alone takes 67 s). Its report follows the sanitized suite's.
 farm_log=$(mktemp)
 bash scripts/farm_test.sh > "$farm_log" 2>&1 &
 farm_pid=$!
