@@ -89,8 +89,8 @@ namespace {
 
 /// The time column: `job.repeats` rounds, after a warm-up round, that render every
 /// variant once from one loaded scene, in turn, so a drift of the machine's speed
-/// falls on all variants alike; each variant's median and range. Renders of ~1 ms timed one after the other
-/// put two identical variants 0.8-2.7x apart; in rounds, within a few percent.
+/// falls on all variants alike; each variant's median and range. Timed once, two
+/// identical variants of the Duck (2.5 ms a render) came out 0.53-0.93 of each other.
 void time_variants(const CompareJob& job, const std::vector<Config>& configs, int threads,
                    std::vector<VariantOutcome>& variants) {
     Scene scene = load_gltf(job.scene, {true, threads});
@@ -147,9 +147,6 @@ CompareResult run_compare(const CompareJob& job) {
     const Config base_config = resolve_config(base_job);
     const DisplayPipeline pipeline(base_config.output.colour);
 
-    if (job.repeats < 1)
-        throw InputError("arguments",
-                         "repeats: expected at least 1 timed render per variant, got " + std::to_string(job.repeats));
     std::vector<Image> images;
     for (std::size_t i = 0; i < specs.size(); ++i) {
         JobResult r = run_render_job(jobs[i], configs[i]);
