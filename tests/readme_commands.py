@@ -11,7 +11,8 @@ Quick start's two commands: the demo, and the test command that runs this), or o
 needs a Slurm cluster (scripts/farm_test.sh runs that on one it starts).
 
 It also checks that every README table of numbers follows a `<!-- numbers: COMMAND -->`
-line naming the command that made them (scripts/readme_numbers.sh runs those).
+line naming the command that made them (scripts/readme_numbers.sh runs those), and that a
+YAML block quoting a bundled file (named just above it) reads as that file.
 
 Usage: tests/readme_commands.py REPO BUILD_BIN [--list]
 """
@@ -122,6 +123,26 @@ def tables_without_their_command(repo):
     return problems
 
 
+def quoted_files_that_differ(repo):
+    """A ```yaml block right after a line naming a bundled file (`examples/....yaml`)
+    quotes that file: it must read as the same YAML. Returns the problems found."""
+    import yaml  # Debian's python3-yaml (scripts/setup.sh)
+
+    lines = open(os.path.join(repo, "README.md"), encoding="utf-8").read().split("\n")
+    problems = []
+    for i, line in enumerate(lines):
+        if line.strip() != "```yaml" or i < 2:
+            continue
+        named = re.findall(r"`([\w./-]+\.ya?ml)`", lines[i - 1] + " " + lines[i - 2])
+        path = next((os.path.join(repo, n) for n in named if os.path.isfile(os.path.join(repo, n))), None)
+        if not path:
+            continue
+        end = lines.index("```", i + 1)
+        if yaml.safe_load("\n".join(lines[i + 1:end])) != yaml.safe_load(open(path, encoding="utf-8")):
+            problems.append(f"README.md:{i + 1}: the block quoting {os.path.relpath(path, repo)} is not that file")
+    return problems
+
+
 def workspace(repo, build_bin):
     root = tempfile.mkdtemp(prefix="shade-readme.")
     for folder in ("examples", "configs", "scripts", "docs"):
@@ -143,7 +164,7 @@ def main():
             print(f"{where}:{number}: {command}  [{why_skipped(command) or 'run'}]")
         return
 
-    problems = tables_without_their_command(repo)
+    problems = tables_without_their_command(repo) + quoted_files_that_differ(repo)
     for problem in problems:
         print(problem)
     root = workspace(repo, build_bin)
@@ -170,7 +191,7 @@ def main():
     finally:
         shutil.rmtree(root, ignore_errors=True)
     print(f"readme commands: {ran} run, {skipped} skipped, {len(failed)} failed; "
-          f"{len(problems)} tables without the command that made their numbers")
+          f"{len(problems)} tables without their command or quoted files that differ")
     if problems:
         sys.exit(1)
     if failed:

@@ -4,7 +4,7 @@
 #   shade batch examples/batch/jobs.yaml --resume         # only what changed
 #   shade batch examples/batch/jobs.yaml --shard 0/4      # a quarter of them (see slurm.sh, parallel.sh)
 output_dir: ../../out/batch        # default outputs: <output_dir>/<job name>.exr and .png
-set: {samples: 4}                  # settings for every job (the render flags' names)
+set: {samples: 4}                  # settings for every job: short names or any config key (image.width: 320)
 product:
   scenes: ["../models/*/glTF/*.gltf", "../models/Duck/glTF-Binary/Duck.glb"]
   configs: [../../configs/directional.yaml, ../../configs/three-point.yaml]
