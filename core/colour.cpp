@@ -25,12 +25,6 @@ bool parse_number(const std::string& s, double& out) {
     return ec == std::errc() && ptr == last && std::isfinite(out);
 }
 
-std::string format_number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
-
 }  // namespace
 
 bool DisplayTransform::parse(const std::string& text) {

@@ -91,11 +91,10 @@ namespace {
 /// variant once from one loaded scene, in turn, so a drift of the machine's speed
 /// falls on all variants alike; each variant's median and range. Timed once, two
 /// identical variants of the Duck (2.5 ms a render) came out 0.53-0.93 of each other.
-void time_variants(const CompareJob& job, const std::vector<Config>& configs, int threads,
+void time_variants(const CompareJob& job, Scene& scene, const std::vector<Config>& configs,
                    std::vector<VariantOutcome>& variants) {
-    Scene scene = load_gltf(job.scene, {true, threads});
     std::vector<std::vector<double>> times(variants.size());
-    // Round 0 is not timed: it decodes the textures into the fresh scene and warms its pages.
+    // Round 0 is not timed: a warm-up after the renders that wrote the EXRs.
     for (int round = 0; round <= job.repeats; ++round) {
         for (std::size_t i = 0; i < variants.size(); ++i) {
             const double ms = render_loaded(job.scene, scene, configs[i]).render.stats.total_ms;
@@ -147,9 +146,11 @@ CompareResult run_compare(const CompareJob& job) {
     const Config base_config = resolve_config(base_job);
     const DisplayPipeline pipeline(base_config.output.colour);
 
+    // One load serves every variant's render and the timed rounds.
+    Scene scene = load_gltf(job.scene, {true, base_config.threads});
     std::vector<Image> images;
     for (std::size_t i = 0; i < specs.size(); ++i) {
-        JobResult r = run_render_job(jobs[i], configs[i]);
+        JobResult r = run_render_job(jobs[i], configs[i], scene);
         VariantOutcome v;
         v.spec = specs[i];
         v.stem = file_stem(specs[i].name);
@@ -162,7 +163,7 @@ CompareResult run_compare(const CompareJob& job) {
                              "variant '" + specs[i].name + "' renders at a different size; variants must share one");
         }
     }
-    time_variants(job, configs, base_config.threads, result.variants);
+    time_variants(job, scene, configs, result.variants);
 
     // Errors against the baseline, in linear light and as displayed.
     const Image& reference = images[result.baseline];

@@ -2,6 +2,7 @@
 // kind of error to an exit code (input errors 2, everything else 1).
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +14,13 @@ inline std::string one_line(std::string text) {
     for (char& c : text) {
         if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
     }
+    return text;
+}
+
+/// A number as a person writes it in a message or a name (2, 0.5, 1e+30): printf's %g.
+inline std::string format_number(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
     return text;
 }
 

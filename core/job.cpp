@@ -304,8 +304,8 @@ private:
 };
 
 /// `start`: when the job began (before its config was resolved); `mark`: now.
-/// `start`: when the job began (before its config was resolved); `mark`: now.
-JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, Clock::time_point mark) {
+/// `loaded`: the job's scene, loaded already (null: load it here).
+JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, Clock::time_point mark, Scene* loaded) {
     nlohmann::json times;
     const double config_ms = std::chrono::duration<double, std::milli>(mark - start).count();
     default_outputs(job.scene, config.output);
@@ -317,9 +317,12 @@ JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, 
     times["config"] = config_ms + ms_since(mark);
 
     // Images stay encoded until the plan says which the render samples.
-    Scene scene = load_gltf(job.scene, {true, config.threads});
-    times["scene_load"] = ms_since(mark);
-    JobResult result = render_loaded(job.scene, scene, config, job.progress, &times);
+    Scene own;
+    if (!loaded) {
+        own = load_gltf(job.scene, {true, config.threads});
+        times["scene_load"] = ms_since(mark);
+    }
+    JobResult result = render_loaded(job.scene, loaded ? *loaded : own, config, job.progress, &times);
     write_outputs(result, config, pipeline, &times);
     result.stats["config"] = job.config ? job.config->string() : "built-in defaults";
     times["job"] = ms_since(start);  // the stages above (config to commit) are its items
@@ -332,12 +335,17 @@ JobResult run_job(const RenderJob& job, Config config, Clock::time_point start, 
 JobResult run_render_job(const RenderJob& job) {
     const Clock::time_point start = Clock::now();
     Config config = resolve_config(job);
-    return run_job(job, std::move(config), start, Clock::now());
+    return run_job(job, std::move(config), start, Clock::now(), nullptr);
 }
 
 JobResult run_render_job(const RenderJob& job, Config config) {
     const Clock::time_point start = Clock::now();
-    return run_job(job, std::move(config), start, start);
+    return run_job(job, std::move(config), start, start, nullptr);
+}
+
+JobResult run_render_job(const RenderJob& job, Config config, Scene& scene) {
+    const Clock::time_point start = Clock::now();
+    return run_job(job, std::move(config), start, start, &scene);
 }
 
 JobResult render_loaded(const std::filesystem::path& scene_path, Scene& scene, const Config& config,

@@ -97,5 +97,8 @@ void write_outputs(JobResult& result, const Config& config, const DisplayPipelin
 JobResult run_render_job(const RenderJob& job);
 /// The same with the config already resolved from the job (a batch resolves each once).
 JobResult run_render_job(const RenderJob& job, Config config);
+/// The same with the job's scene loaded already (load_gltf, textures deferred), as
+/// render_loaded takes it: `compare` renders every variant from one load.
+JobResult run_render_job(const RenderJob& job, Config config, Scene& scene);
 
 }  // namespace shade

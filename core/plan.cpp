@@ -1,7 +1,6 @@
 #include "core/plan.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -71,13 +70,6 @@ void check_gl_compat(const Scene& scene, const Config& config) {
                                            "specular phong needs shading mode phong (per pixel)");
         }
     }
-}
-
-/// A number as a person writes it (2, 0.5, 1e+30), for messages.
-std::string shortest(float value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", double(value));
-    return text;
 }
 
 /// The plan's part of "what the scene uses and the render leaves out".
@@ -275,8 +267,8 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
                                 "material's back faces are culled");
     }
     if (config.fog.mode == FogMode::linear && config.fog.start > config.fog.end) {
-        plan.warnings.push_back("fog: linear with start " + shortest(config.fog.start) + " beyond end " +
-                                shortest(config.fog.end) +
+        plan.warnings.push_back("fog: linear with start " + format_number(config.fog.start) + " beyond end " +
+                                format_number(config.fog.end) +
                                 ": fog thins with distance (GL's rule, f = (end - c)/(end - start))");
     }
     return plan;
