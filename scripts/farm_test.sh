@@ -212,7 +212,6 @@ submit() {
   id=$(sbatch --parsable "$@" examples/batch/slurm.sh) || fail "sbatch $* failed"
   echo "${id%%;*}"
 }
-slurm_logs() { ls "$1"/out/batch/log-*.jsonl; }
 
 step "a one-node Slurm cluster: munged, slurmctld, slurmd"
 start_slurm

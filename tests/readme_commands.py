@@ -34,7 +34,8 @@ BUILDS = {
     "bash scripts/test.sh": "the Quick start's test command: the command that runs this test",
 }
 # Commands that take an image size: they run at SMALL unless they set one.
-SIZED = ("shade render", "shade compare", "shade trade", "shade chart")
+# (trade and chart default to small images already.)
+SIZED = ("shade render", "shade compare")
 SMALL = ["--width", "64", "--height", "48"]
 
 
@@ -80,8 +81,6 @@ def small(command):
     as_shade = re.sub(r"^build/bin/shade ", "shade ", command)
     for prefix in SIZED:
         if as_shade.startswith(prefix) and "--width" not in words and "--height" not in words:
-            if prefix == "shade trade" or prefix == "shade chart":
-                return command  # their defaults are small already
             return command + " " + " ".join(SMALL)
     return command
 
