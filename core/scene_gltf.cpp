@@ -905,10 +905,31 @@ private:
 };
 
 /// tinygltf's image callback: keeps the encoded bytes; an image is decoded only when
-/// a slot the render reads needs it (decode_textures).
-bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
-                  int size, void*) {
-    image->image.assign(bytes, bytes + std::max(size, 0));
+/// a slot the render reads needs it (decode_textures). `model` is the model being
+/// parsed. For an image in a bufferView, tinygltf 2.7 passes a pointer to the view's
+/// start and the length the view claims, checked against nothing (a view past its
+/// buffer read the heap into the image), so the bytes are taken from the buffer
+/// here, after the view is checked against what the buffer holds.
+bool keep_encoded(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                  const unsigned char* bytes, int size, void* model) {
+    if (image->bufferView < 0) {  // a URI: tinygltf read or decoded exactly these bytes
+        image->image.assign(bytes, bytes + std::max(size, 0));
+        image->as_is = true;
+        return true;
+    }
+    const auto& parsed = *static_cast<const tinygltf::Model*>(model);
+    // tinygltf has checked that the view and its buffer exist before calling.
+    const tinygltf::BufferView& view = parsed.bufferViews.at(std::size_t(image->bufferView));
+    const std::vector<unsigned char>& buffer = parsed.buffers.at(std::size_t(view.buffer)).data;
+    if (view.byteOffset > buffer.size() || view.byteLength > buffer.size() - view.byteOffset) {
+        *err += "images[" + std::to_string(index) + "]: bufferView " + std::to_string(image->bufferView) +
+                " (byteOffset " + std::to_string(view.byteOffset) + ", byteLength " + std::to_string(view.byteLength) +
+                ") runs past the end of buffer " + std::to_string(view.buffer) + " (" + std::to_string(buffer.size()) +
+                " bytes)";
+        return false;
+    }
+    const auto begin = buffer.begin() + std::ptrdiff_t(view.byteOffset);
+    image->image.assign(begin, begin + std::ptrdiff_t(view.byteLength));
     image->as_is = true;
     return true;
 }
@@ -1005,8 +1026,8 @@ Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
     sandbox.root = std::filesystem::weakly_canonical(std::filesystem::absolute(path)).parent_path();
     gltf.SetFsCallbacks(
         {&tinygltf::FileExists, &tinygltf::ExpandFilePath, &sandboxed_read, &tinygltf::WriteWholeFile, &sandbox});
-    gltf.SetImageLoader(&keep_encoded, nullptr);
     tinygltf::Model model;
+    gltf.SetImageLoader(&keep_encoded, &model);
     std::string err, warn;
     const std::string ext = path.extension().string();
     const bool binary = ext == ".glb" || ext == ".GLB";

@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Writes the hostile-input corpus in tests/hostile/: malformed glTF files and
 configs, each of which shade must answer with one clear error line, exit code 2,
-no crash and no output file (tests/hostile_test.cpp runs them).
+no crash and no output file (tests/hostile_test.cpp runs them); and, in
+tests/fuzz/seeds/, small valid .glb files that reach the paths the samples reach
+only in large files (an image in a bufferView, interleaved strides, sparse data),
+so that fuzz_gltf starts next to them (scripts/fuzz.sh seeds from both folders).
 Run: /usr/bin/python3 scripts/make_hostile.py
 """
 import base64
@@ -74,11 +77,105 @@ def huge_texture(g):
     g["images"] = [{"uri": "huge-texture.png"}]
 
 
+def glb(doc, binary):
+    """A .glb of a JSON document and one BIN chunk, each padded to 4 bytes as the spec says."""
+    text = json.dumps(doc, separators=(",", ":")).encode()
+    text += b" " * (-len(text) % 4)
+    binary += b"\0" * (-len(binary) % 4)
+    body = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(binary), 0x004E4942) + binary
+    return b"glTF" + struct.pack("<II", 2, 12 + len(body)) + body
+
+
+def image_in_view(offset, length, blob=b"\x89PNG\r\n\x1a\n" + bytes(28), textured=False):
+    """A .glb whose only image lies in a bufferView of (offset, length) over a buffer of `blob`:
+    a view past its buffer once made tinygltf hand the heap beyond it to the image decoder."""
+    doc = {"asset": {"version": "2.0"}, "buffers": [{"byteLength": len(blob)}],
+           "bufferViews": [{"buffer": 0, "byteOffset": offset, "byteLength": length}],
+           "images": [{"bufferView": 0, "mimeType": "image/png"}]}
+    if textured:  # a triangle that samples it, so an image that slipped through would become texels
+        pos = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+        doc["buffers"].append({"byteLength": len(pos), "uri": data_uri(pos)})
+        doc["bufferViews"].append({"buffer": 1, "byteLength": len(pos)})
+        doc.update(textures=[{"source": 0}], materials=[{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+                   accessors=[{"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3",
+                               "min": [0, 0, 0], "max": [1, 1, 0]}],
+                   meshes=[{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+                   nodes=[{"mesh": 0}], scenes=[{"nodes": [0]}])
+    return glb(doc, blob)
+
+
+def tiny_png():
+    """A valid 2x2 RGB PNG."""
+    rows = b"".join(b"\0" + bytes([255, 0, 0, 0, 255, 0]) for _ in range(2))
+
+    def chunk(kind, body):
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 2, 2, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+
+
+def textured_triangle(interleaved=False, sparse=False):
+    """A valid .glb: a triangle with normals and uvs (interleaved in one strided view, or one
+    view each), a base-colour PNG in a bufferView, and optionally sparse positions."""
+    pos = [(0, 0, 0), (1, 0, 0), (0, 1, 0)]
+    nrm = [(0, 0, 1)] * 3
+    uv = [(0, 0), (1, 0), (0, 1)]
+    if interleaved:
+        vertices = b"".join(struct.pack("<8f", *p, *n, *t) for p, n, t in zip(pos, nrm, uv))
+        views = [{"buffer": 0, "byteOffset": 0, "byteLength": len(vertices), "byteStride": 32, "target": 34962}]
+        accessors = [{"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                      "min": [0, 0, 0], "max": [1, 1, 0]},
+                     {"bufferView": 0, "byteOffset": 12, "componentType": 5126, "count": 3, "type": "VEC3"},
+                     {"bufferView": 0, "byteOffset": 24, "componentType": 5126, "count": 3, "type": "VEC2"}]
+        blob = vertices
+    else:
+        parts = [b"".join(struct.pack("<3f", *p) for p in pos), b"".join(struct.pack("<3f", *n) for n in nrm),
+                 b"".join(struct.pack("<2f", *t) for t in uv)]
+        views, blob = [], b""
+        for part in parts:
+            views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(part)})
+            blob += part
+        accessors = [{"bufferView": i, "componentType": 5126, "count": 3, "type": t}
+                     for i, t in enumerate(["VEC3", "VEC3", "VEC2"])]
+        accessors[0].update(min=[0, 0, 0], max=[1, 1, 0])
+    if sparse:
+        extra = struct.pack("<H", 2) + b"\0\0" + struct.pack("<3f", 0, 2, 0)
+        views += [{"buffer": 0, "byteOffset": len(blob), "byteLength": 2},
+                  {"buffer": 0, "byteOffset": len(blob) + 4, "byteLength": 12}]
+        blob += extra
+        accessors[0]["sparse"] = {"count": 1, "indices": {"bufferView": len(views) - 2, "componentType": 5123},
+                                  "values": {"bufferView": len(views) - 1}}
+        accessors[0]["max"] = [1, 2, 0]
+    png = tiny_png()
+    views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(png)})
+    blob += png
+    doc = {"asset": {"version": "2.0"}, "buffers": [{"byteLength": len(blob)}], "bufferViews": views,
+           "accessors": accessors, "images": [{"bufferView": len(views) - 1, "mimeType": "image/png"}],
+           "samplers": [{"magFilter": 9728, "wrapS": 33071}], "textures": [{"source": 0, "sampler": 0}],
+           "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+           "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "material": 0}]}],
+           "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0}
+    return glb(doc, blob)
+
+
+def write_fuzz_seeds():
+    seeds = os.path.join(ROOT, "tests", "fuzz", "seeds")
+    os.makedirs(seeds, exist_ok=True)
+    for name, blob in [("image-in-view.glb", textured_triangle()),
+                       ("interleaved-stride.glb", textured_triangle(interleaved=True)),
+                       ("sparse-positions.glb", textured_triangle(sparse=True))]:
+        open(os.path.join(seeds, name), "wb").write(blob)
+    print("wrote", len(os.listdir(seeds)), "files to", os.path.relpath(seeds))
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     box = open(os.path.join(ROOT, "examples", "models", "Box", "glTF-Binary", "Box.glb"), "rb").read()
     open(os.path.join(OUT, "truncated.glb"), "wb").write(box[:100])
     open(os.path.join(OUT, "wrong-magic.glb"), "wb").write(b"glTX" + box[4:])
+    open(os.path.join(OUT, "image-view-past-buffer.glb"), "wb").write(image_in_view(0, 2 ** 31 - 1))
+    open(os.path.join(OUT, "image-view-offset-past-buffer.glb"), "wb").write(image_in_view(4096, 16))
+    open(os.path.join(OUT, "image-view-a-little-past.glb"), "wb").write(image_in_view(0, 36 + 400, textured=True))
     open(os.path.join(OUT, "bad-json.gltf"), "w").write('{"asset": {"version": "2.0"}, "nodes": [ {"mesh": 0 ]}')
     variant("accessor-offset-out-of-range.gltf", lambda g: g["accessors"][0].update(byteOffset=4000))
     variant("index-out-of-range.gltf", lambda g: g["buffers"][0].update(
@@ -105,6 +202,7 @@ def main():
     open(os.path.join(OUT, "deep-nesting.yaml"), "w").write("image: " + "[" * 5000 + "]" * 5000 + "\n")
     open(os.path.join(OUT, "deep-nesting.json"), "w").write('{"image": ' + "[" * 5000 + "]" * 5000 + "}")
     print("wrote", len(os.listdir(OUT)), "files to", os.path.relpath(OUT))
+    write_fuzz_seeds()
 
 
 main()

@@ -189,6 +189,24 @@ TEST(Batch, ABrokenJobIsLoggedAndTheOthersRun) {
     EXPECT_FALSE(std::filesystem::exists(w.dir / "out" / "bad-config.exr"));
 }
 
+TEST(Batch, AFileThatOnceReadTheHeapFailsItsJobOnlyAndResumeGetsPastIt) {
+    Workspace w;
+    std::filesystem::copy_file(source_dir() / "tests/hostile/image-view-past-buffer.glb", w.dir / "overread.glb");
+    const auto jobs = w.jobs("  - {scene: overread.glb, name: overread}\n");
+    for (const char* resume : {"", " --resume"}) {
+        const CommandResult r = run(shade_command("batch -q " + quote(jobs) + resume));
+        EXPECT_EQ(r.exit_code, 1) << r.output;  // a job failed; not a signal
+        auto log = w.log(r.output);
+        ASSERT_EQ(log.size(), 4u) << r.output;
+        EXPECT_EQ(log["overread"]["status"], "failed");
+        EXPECT_NE(log["overread"]["error"].get<std::string>().find("runs past the end of buffer 0 (36 bytes)"),
+                  std::string::npos)
+            << log["overread"];
+        for (const char* good : {"box-a", "box-b", "duck-a"})
+            EXPECT_EQ(log[good]["status"], *resume ? "skipped" : "done") << good;
+    }
+}
+
 TEST(Batch, OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders) {
     Workspace w;
     const auto jobs = w.jobs("  - {scene: Duck.glb, config: big.yaml, name: duck-big}\n");

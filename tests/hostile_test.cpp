@@ -39,6 +39,14 @@ INSTANTIATE_TEST_SUITE_P(
     Hostile, HostileInput,
     ::testing::Values(
         Hostile{"truncated.glb", "Invalid glTF binary"}, Hostile{"wrong-magic.glb", "Invalid magic"},
+        // tinygltf hands an image's bufferView over unchecked: these once read the heap
+        // (the first crashed every entry point; the last turned heap bytes into texels).
+        Hostile{
+            "image-view-past-buffer.glb",
+            "images[0]: bufferView 0 (byteOffset 0, byteLength 2147483647) runs past the end of buffer 0 (36 bytes)"},
+        Hostile{"image-view-offset-past-buffer.glb",
+                "images[0]: bufferView 0 (byteOffset 4096, byteLength 16) runs past"},
+        Hostile{"image-view-a-little-past.glb", "images[0]: bufferView 0 (byteOffset 0, byteLength 436) runs past"},
         Hostile{"bad-json.gltf", "invalid JSON: parse error at line 1, column 53"},
         Hostile{"accessor-offset-out-of-range.gltf", "do not fit in bufferView 0"},
         Hostile{"index-out-of-range.gltf", "index 999 is out of range (4 vertices)"},

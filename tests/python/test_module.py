@@ -82,6 +82,16 @@ def test_a_bad_config_raises_the_clis_message(tmp_path):
         shade.Config().set(shadng="flat")
 
 
+def test_a_file_that_once_read_the_heap_raises_the_clis_message():
+    overread = ROOT / "tests" / "hostile" / "image-view-past-buffer.glb"
+    with pytest.raises(shade.InputError) as raised:
+        shade.load(overread)
+    assert "images[0]: bufferView 0 (byteOffset 0, byteLength 2147483647) runs past the end" in str(raised.value)
+    r = cli("info", overread)
+    assert r.returncode == 2
+    assert r.stderr == "shade: error: " + str(raised.value) + "\n"
+
+
 def test_one_loaded_scene_renders_with_its_light_camera_and_material_changed(duck):
     base = shade.Config.from_dict({"image": {"width": 160, "height": 120}})
     left = shade.render(duck, base, settings={"lights": [{"type": "point", "position": [-3, 1, 2]}]})
