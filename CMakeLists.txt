@@ -40,7 +40,7 @@ find_package(TinyGLTF REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenImageIO REQUIRED)  # only in the module core/oiio_module.cpp and the tests
+find_package(OpenImageIO REQUIRED)  # only in the module core/output/oiio_module.cpp and the tests
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
 # Google's farmhash (the Fingerprint64 OpenImageIO carries a copy of) and stb_image
@@ -48,7 +48,7 @@ find_package(PNG REQUIRED)
 find_path(FARMHASH_INCLUDE_DIR farmhash.h REQUIRED)
 find_library(FARMHASH_LIBRARY farmhash REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
-find_package(hwy REQUIRED)  # Google Highway: SIMD with run-time dispatch (core/shade_simd.cpp)
+find_package(hwy REQUIRED)  # Google Highway: SIMD with run-time dispatch (core/render/shading_simd.cpp)
 # Debian's OpenImageIO target lists /usr/include/opencv4 among its include
 # folders although shade never needs OpenCV; drop folders that do not exist
 # rather than pulling in libopencv-dev.

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/colour.h"
+#include "core/output/colour.h"
 
 namespace {
 

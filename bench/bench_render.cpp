@@ -15,9 +15,9 @@
 
 #include "bench/frames.h"
 
-#include "core/meshes.h"
-#include "core/plan.h"
-#include "core/render.h"
+#include "core/render/plan.h"
+#include "core/render/render.h"
+#include "core/scene/meshes.h"
 
 namespace {
 

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
-#include "core/meshes.h"
-#include "core/plan.h"
-#include "core/render.h"
+#include "core/config/config.h"
+#include "core/render/plan.h"
+#include "core/render/render.h"
+#include "core/scene/meshes.h"
 
 namespace shade::bench {
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
-#include "core/plan.h"
-#include "core/render.h"
+#include "core/config/config.h"
+#include "core/render/plan.h"
+#include "core/render/render.h"
 
 namespace {
 

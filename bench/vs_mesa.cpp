@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "bench/frames.h"
-#include "core/metrics.h"
-#include "core/shade_simd.h"
+#include "core/output/metrics.h"
+#include "core/render/shading_simd.h"
 #include "peer/mesa_peer.h"
 
 using namespace shade;

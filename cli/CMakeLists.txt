@@ -16,5 +16,5 @@ add_custom_command(
   COMMAND shade_schema_sync ${shade_schema}
   COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp
   DEPENDS shade_schema_sync ${shade_schema}
-  COMMENT "Writing the config schema's lists of names from core/settings.h")
+  COMMENT "Writing the config schema's lists of names from core/config/choices.h")
 add_custom_target(config_schema_lists ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/config_schema.stamp)

@@ -14,14 +14,14 @@
 
 #include "cli/progress.h"
 #include "cli/signals.h"
-#include "core/batch.h"
-#include "core/compare.h"
-#include "core/error.h"
-#include "core/job.h"
-#include "core/scene.h"
-#include "core/sequence.h"
-#include "core/settings.h"
-#include "core/trade.h"
+#include "core/config/choices.h"
+#include "core/jobs/batch.h"
+#include "core/jobs/compare.h"
+#include "core/jobs/job.h"
+#include "core/jobs/sequence.h"
+#include "core/jobs/trade.h"
+#include "core/scene/scene.h"
+#include "core/util/error.h"
 
 namespace {
 
@@ -266,7 +266,7 @@ double startup_cpu_ms() {
     return double(cpu.tv_sec) * 1e3 + double(cpu.tv_nsec) * 1e-6;
 }
 
-/// --stats json's time items from the process's start: the job's stages (core/job.cpp)
+/// --stats json's time items from the process's start: the job's stages (core/jobs/job.cpp)
 /// are preceded by start-up and argument parsing, and `job` becomes the whole process.
 void add_process_times(nlohmann::json& stats, double startup_ms, std::chrono::steady_clock::time_point main_entered,
                        std::chrono::steady_clock::time_point job_started) {
@@ -320,7 +320,7 @@ int main(int argc, char** argv) {
     render->add_option("--width", width, "Image width in pixels (overrides image.width)");
     render->add_option("--height", height, "Image height in pixels (overrides image.height)");
     render->add_option("--samples", samples, "Samples per pixel: 1, 4, 9, 16, ... 256 (overrides image.samples)");
-    // Choices and help from the settings' tables (core/settings.h).
+    // Choices and help from the settings' tables (core/config/choices.h).
     render->add_option("--shading", shading, shade::names_of<shade::ShadingMode>() + " (overrides shading.mode)");
     render->add_option("--specular", specular,
                        shade::names_of<shade::SpecularModel>() + " (overrides shading.specular)");

@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "core/plan.h"
+#include "core/render/plan.h"
 
 namespace shade_cli {
 

@@ -1,7 +1,7 @@
 // Run by the build: writes the enumerated settings' lists of the config's JSON Schema
-// from their tables (core/settings.h), touching the file only when they changed, so
+// from their tables (core/config/choices.h), touching the file only when they changed, so
 // a table's new row reaches the schema editors read (configs/shade-config.schema.json)
-// with no second edit. tests/settings_test.cpp checks the file is what this writes.
+// with no second edit. tests/config/settings_test.cpp checks the file is what this writes.
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/settings.h"
+#include "core/config/choices.h"
 
 int main(int argc, char** argv) {
     if (argc != 2) {
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
         out.close();
         if (!out) throw std::runtime_error("cannot write " + temp.string());
         std::filesystem::rename(temp, path);
-        std::printf("schema_sync: %s: the settings' lists written from core/settings.h\n", path.c_str());
+        std::printf("schema_sync: %s: the settings' lists written from core/config/choices.h\n", path.c_str());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "schema_sync: %s: %s\n", path.c_str(), e.what());
         return 1;

@@ -14,7 +14,7 @@
 #include <cstring>
 #include <thread>
 
-#include "core/output_files.h"
+#include "core/output/output_files.h"
 
 namespace shade_cli {
 

@@ -1,39 +1,41 @@
+# Folders by stage, each including only folders below it (docs/architecture.md):
+# util < lighting < output < scene < config < render < jobs.
 add_library(shade_core STATIC
-  batch.cpp
-  camera.cpp
-  chart.cpp
-  colour.cpp
-  compare.cpp
-  config.cpp
-  config_tree.cpp  # YAML/JSON into one tree with places; the typed reads every file schema uses
-  coverage_simd.cpp  # compiled once per SIMD target, as shade_simd.cpp
-  exr_file.cpp  # EXR through OpenEXR
-  gltf_integers.cpp
-  image_io.cpp
-  output_files.cpp
-  job.cpp
-  materials.cpp
-  meshes.cpp
-  metrics.cpp
-  oiio_bridge.cpp  # loads libshade_oiio.so on first use
-  plan.cpp
-  png_file.cpp  # PNG through libpng
-  raster.cpp
-  render.cpp
-  render_kernels.cpp  # the pixel kernels, one instantiation per feature set
-  render_simd.cpp  # the SIMD pixel path
-  render_stats.cpp  # --stats json
-  resolve.cpp  # a tile's shaded samples into pixels
-  scene.cpp
-  scene_files.cpp
-  scene_gltf.cpp  # the only file that includes tiny_gltf.h
-  sequence.cpp  # an orbit of the camera rendered from one loaded scene, frame patterns
-  settings.cpp  # the names of every enumerated setting (core/settings.h)
-  shade_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
-  tangents.cpp
-  texture.cpp
-  trade.cpp
-  visibility.cpp  # coverage and the depth test per tile, the stage before shading
+  lighting/materials.cpp
+  output/chart.cpp
+  output/colour.cpp
+  output/exr_file.cpp  # EXR through OpenEXR
+  output/image_io.cpp
+  output/metrics.cpp
+  output/oiio_bridge.cpp  # loads libshade_oiio.so on first use
+  output/output_files.cpp
+  output/png_file.cpp  # PNG through libpng
+  scene/gltf_integers.cpp
+  scene/gltf_loader.cpp  # the only file that includes tiny_gltf.h
+  scene/meshes.cpp
+  scene/scene.cpp
+  scene/scene_files.cpp
+  scene/tangents.cpp
+  scene/texture.cpp
+  config/choices.cpp  # the names of every enumerated setting (core/config/choices.h)
+  config/config.cpp
+  config/config_tree.cpp  # YAML/JSON into one tree with places; the typed reads every file schema uses
+  render/camera.cpp
+  render/coverage_simd.cpp  # compiled once per SIMD target, as shading_simd.cpp
+  render/kernels.cpp  # the pixel kernels, one instantiation per feature set
+  render/kernels_simd.cpp  # the SIMD pixel path
+  render/plan.cpp
+  render/raster.cpp
+  render/render.cpp
+  render/render_stats.cpp  # --stats json
+  render/resolve.cpp  # a tile's shaded samples into pixels
+  render/shading_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
+  render/visibility.cpp  # coverage and the depth test per tile, the stage before shading
+  jobs/batch.cpp
+  jobs/compare.cpp
+  jobs/job.cpp
+  jobs/sequence.cpp  # an orbit of the camera rendered from one loaded scene, frame patterns
+  jobs/trade.cpp
 )
 target_include_directories(shade_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
@@ -45,9 +47,9 @@ target_link_libraries(shade_core
           ${FARMHASH_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
 target_include_directories(shade_core SYSTEM PRIVATE ${FARMHASH_INCLUDE_DIR})
 
-# OpenImageIO as a module beside the executables, opened on first use (core/oiio_bridge.h):
+# OpenImageIO as a module beside the executables, opened on first use (core/output/oiio_bridge.h):
 # linked into them it would cost every run ~0.3 s of dynamic loading.
-add_library(shade_oiio MODULE oiio_module.cpp)
+add_library(shade_oiio MODULE output/oiio_module.cpp)
 target_include_directories(shade_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shade_oiio PRIVATE shade_warnings OpenImageIO::OpenImageIO)
 set_target_properties(shade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
@@ -56,18 +58,18 @@ add_dependencies(shade_core shade_oiio)
 # The SIMD coverage loop promises depths bit-identical to the scalar loop's: no
 # multiply-add fusing there (GCC fuses by default outside ISO C, and the AVX2 and
 # AVX-512 targets have FMA).
-set_source_files_properties(coverage_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(render/coverage_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The sanitized build (ASan + UBSan, the test command's largest cost) compiles less:
 # the kernels' lighting specialisations are left to the release suite (see
-# SHADE_FEW_KERNEL_VARIANTS in render_kernels.cpp: 38 s -> 11 s), and the SIMD shading
+# SHADE_FEW_KERNEL_VARIANTS in render/kernels.cpp: 38 s -> 11 s), and the SIMD shading
 # file skips UBSan's pointer-overflow check (36 s -> 25 s; ASan still checks every access).
 if(SHADE_FUZZ)
   target_compile_options(shade_core PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 if(SHADE_SANITIZE OR SHADE_FUZZ)
-  set_property(SOURCE render_kernels.cpp APPEND PROPERTY COMPILE_DEFINITIONS SHADE_FEW_KERNEL_VARIANTS)
-  set_property(SOURCE shade_simd.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=pointer-overflow)
+  set_property(SOURCE render/kernels.cpp APPEND PROPERTY COMPILE_DEFINITIONS SHADE_FEW_KERNEL_VARIANTS)
+  set_property(SOURCE render/shading_simd.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=pointer-overflow)
 endif()
 # The sanitized build compiles core as unity files of six, and the release build file by
 # file (the product's objects, and a quick rebuild of one file): most of a core file's
@@ -76,6 +78,6 @@ endif()
 # gain nothing from company: they stay alone.
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_target_properties(shade_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
-  set_source_files_properties(coverage_simd.cpp shade_simd.cpp scene_gltf.cpp render_kernels.cpp
+  set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp scene/gltf_loader.cpp render/kernels.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

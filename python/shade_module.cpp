@@ -19,14 +19,14 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "core/colour.h"
-#include "core/config.h"
-#include "core/error.h"
-#include "core/image_io.h"
-#include "core/job.h"
-#include "core/oiio_bridge.h"
-#include "core/scene.h"
-#include "core/sequence.h"
+#include "core/config/config.h"
+#include "core/jobs/job.h"
+#include "core/jobs/sequence.h"
+#include "core/output/colour.h"
+#include "core/output/image_io.h"
+#include "core/output/oiio_bridge.h"
+#include "core/scene/scene.h"
+#include "core/util/error.h"
 
 namespace py = pybind11;
 

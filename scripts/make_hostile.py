@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes the hostile-input corpus in tests/hostile/: malformed glTF files and
 configs, each of which shade must answer with one clear error line, exit code 2,
-no crash and no output file (tests/hostile_test.cpp runs them); and, in
+no crash and no output file (tests/cli/hostile_test.cpp runs them); and, in
 tests/fuzz/seeds/, small valid .glb files that reach the paths the samples reach
 only in large files (an image in a bufferView, interleaved strides, sparse data),
 so that fuzz_gltf starts next to them (scripts/fuzz.sh seeds from both folders).

@@ -1,40 +1,40 @@
 find_package(GTest REQUIRED)
 
-# One executable for the suite keeps link time down; files mirror core/.
+# One executable for the suite keeps link time down; folders and files mirror core/.
 add_executable(shade_tests
-  batch_test.cpp
-  camera_test.cpp
-  chart_test.cpp
-  cli_test.cpp
-  colour_test.cpp
-  compare_test.cpp
-  config_test.cpp
-  coverage_simd_test.cpp
-  extremes_test.cpp
-  fog_test.cpp
-  gltf_integers_test.cpp
-  gltf_samples_test.cpp
-  hostile_test.cpp
-  image_io_test.cpp
-  job_test.cpp
-  materials_test.cpp
-  meshes_test.cpp
-  metrics_test.cpp
-  output_files_test.cpp
-  plan_test.cpp
-  raster_test.cpp
-  render_test.cpp
-  resolve_test.cpp
-  scene_test.cpp
-  shade_simd_test.cpp
-  settings_test.cpp
-  shading_test.cpp
-  sequence_test.cpp
-  tangents_test.cpp
-  texture_test.cpp
-  trade_test.cpp
-  transparency_test.cpp
-  visibility_test.cpp
+  jobs/batch_test.cpp
+  render/camera_test.cpp
+  output/chart_test.cpp
+  cli/cli_test.cpp
+  output/colour_test.cpp
+  jobs/compare_test.cpp
+  config/config_test.cpp
+  render/coverage_simd_test.cpp
+  render/extremes_test.cpp
+  lighting/fog_test.cpp
+  scene/gltf_integers_test.cpp
+  scene/gltf_samples_test.cpp
+  cli/hostile_test.cpp
+  output/image_io_test.cpp
+  jobs/job_test.cpp
+  lighting/materials_test.cpp
+  scene/meshes_test.cpp
+  output/metrics_test.cpp
+  output/output_files_test.cpp
+  render/plan_test.cpp
+  render/raster_test.cpp
+  render/render_test.cpp
+  render/resolve_test.cpp
+  scene/scene_test.cpp
+  render/shading_simd_test.cpp
+  config/settings_test.cpp
+  lighting/shading_test.cpp
+  jobs/sequence_test.cpp
+  scene/tangents_test.cpp
+  scene/texture_test.cpp
+  jobs/trade_test.cpp
+  render/transparency_test.cpp
+  render/visibility_test.cpp
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 # Test code is compiled with little optimisation: it is built twice by the test command
@@ -49,7 +49,9 @@ if(SHADE_SANITIZE OR SHADE_FUZZ)
 endif()
 # Compiled as 6 unity files of ~6 tests each: every test file parses gtest, glm and the
 # core headers and instantiates the same templates, and that was most of its time
-# (release build of the suite: 168 s of compiler time in 34 files, 86 s in 6).
+# (release build of the suite: 168 s of compiler time in 34 files, 86 s in 6). The list
+# keeps the order of file names the batches were made with: a file-local helper's name
+# must not clash with another's in its batch.
 set_target_properties(shade_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 add_dependencies(shade_tests shade config_schema_lists)
 # Run as a few shards (gtest's own sharding) rather than one process per case: a
@@ -66,6 +68,9 @@ endforeach()
 # The C++ sources as .clang-format lays them out (clang-format from scripts/setup.sh).
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh)
 
+# core/'s folders include only themselves and the folders below them, with no cycle.
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+
 # The JSON Schema of the config, checked against the bundled example configs.
 add_test(NAME config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py)
 
@@ -77,7 +82,7 @@ if(OSMesa_FOUND AND NOT SHADE_SANITIZE AND NOT SHADE_FUZZ)
   add_library(shade_mesa_peer STATIC peer/mesa_peer.cpp)
   target_include_directories(shade_mesa_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(shade_mesa_peer PUBLIC shade_core PkgConfig::OSMesa PRIVATE shade_warnings)
-  target_sources(shade_tests PRIVATE conformance_test.cpp)
+  target_sources(shade_tests PRIVATE render/conformance_test.cpp)
   target_link_libraries(shade_tests PRIVATE shade_mesa_peer)
 elseif(NOT OSMesa_FOUND)
   message(WARNING "libosmesa6-dev not found: the Mesa conformance tests are not built (run scripts/setup.sh)")

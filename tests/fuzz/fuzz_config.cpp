@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/config.h"
-#include "core/error.h"
+#include "core/config/config.h"
+#include "core/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return 0;

@@ -10,9 +10,9 @@
 
 #include <memory>
 
-#include "core/image.h"
-#include "core/plan.h"
-#include "core/scene.h"
+#include "core/output/image.h"
+#include "core/render/plan.h"
+#include "core/scene/scene.h"
 
 namespace shade {
 

@@ -1,0 +1,308 @@
+#include "core/jobs/compare.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/config/config_tree.h"
+#include "core/output/image_io.h"
+#include "core/output/oiio_bridge.h"
+#include "core/util/error.h"
+
+namespace shade {
+using namespace config_tree;
+namespace {
+
+constexpr int label_height = 28;
+constexpr const char* label_font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+std::string file_stem(const std::string& name) {
+    std::string s;
+    for (char c : name) {
+        const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.';
+        s += ok ? c : (c == '=' ? '-' : '_');
+    }
+    return s;
+}
+
+/// Blue below zero, white at zero, red above, saturating at ±scale.
+glm::vec3 diverging(float d, float scale) {
+    const float t = scale > 0.0f ? std::clamp(d / scale, -1.0f, 1.0f) : 0.0f;
+    return t >= 0.0f ? glm::vec3(1.0f, 1.0f - t, 1.0f - t) : glm::vec3(1.0f + t, 1.0f + t, 1.0f);
+}
+
+/// Draws `text` into the top label bar of a display-code image cell through
+/// OpenImageIO's text renderer. Returns false when no font could be used.
+bool draw_label(Image& cell, const std::string& text) {
+    const std::string font = std::filesystem::exists(label_font) ? label_font : "";
+    std::vector<float> pixels;
+    const bool ok =
+        oiio::api().render_text(cell.width, label_height, 6, label_height - 9, text, 14, font, pixels).empty();
+    for (int y = 0; y < label_height; ++y) {
+        for (int x = 0; x < cell.width; ++x) {
+            const float* p = &pixels[(std::size_t(y) * std::size_t(cell.width) + std::size_t(x)) * 3];
+            cell.at(x, y) = glm::vec4(p[0], p[1], p[2], 1.0f);
+        }
+    }
+    return ok;
+}
+
+std::string format(double v, const char* spec = "%.6g") {
+    if (std::isinf(v)) return "inf";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, spec, v);
+    return buf;
+}
+
+nlohmann::json error_json(const ImageError& e) {
+    return {{"rmse", e.rmse},
+            {"psnr_db", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
+            {"max_abs", e.max_abs},
+            {"mean_abs", e.mean_abs},
+            {"over_1_255", e.over_threshold},
+            {"ssim", e.ssim}};
+}
+
+}  // namespace
+
+std::vector<VariantSpec> expand_variants(const CompareJob& job) {
+    if (job.variants) return job.variants->variants;
+    std::vector<VariantSpec> out(1);
+    for (const auto& [key, values] : job.vary) {
+        if (values.empty()) throw InputError("arguments", job.vary_origin + " " + key + "=: no values");
+        std::vector<VariantSpec> next;
+        for (const VariantSpec& v : out) {
+            for (const std::string& value : values) {
+                VariantSpec w = v;
+                w.settings.push_back({key, value, job.vary_origin});
+                w.where = job.vary_origin;
+                w.name += (w.name.empty() ? "" : ",") + key + "=" + value;
+                next.push_back(std::move(w));
+            }
+        }
+        out = std::move(next);
+    }
+    if (out.size() == 1 && out[0].settings.empty()) out[0].name = "default";
+    return out;
+}
+
+namespace {
+
+/// The time column: `job.repeats` rounds, after a warm-up round, that render every
+/// variant once from one loaded scene, in turn, so a drift of the machine's speed
+/// falls on all variants alike; each variant's median and range. Timed once, two
+/// identical variants of the Duck (2.5 ms a render) came out 0.53-0.93 of each other.
+void time_variants(const CompareJob& job, Scene& scene, const std::vector<Config>& configs,
+                   std::vector<VariantOutcome>& variants) {
+    std::vector<std::vector<double>> times(variants.size());
+    // Round 0 is not timed: a warm-up after the renders that wrote the EXRs.
+    for (int round = 0; round <= job.repeats; ++round) {
+        for (std::size_t i = 0; i < variants.size(); ++i) {
+            const double ms = render_loaded(job.scene, scene, configs[i]).render.stats.total_ms;
+            if (round > 0) times[i].push_back(ms);
+        }
+    }
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        std::vector<double>& t = times[i];
+        std::sort(t.begin(), t.end());
+        const std::size_t mid = t.size() / 2;
+        variants[i].ms = t.size() % 2 ? t[mid] : 0.5 * (t[mid - 1] + t[mid]);
+        variants[i].ms_min = t.front();
+        variants[i].ms_max = t.back();
+    }
+}
+
+}  // namespace
+
+CompareResult run_compare(const CompareJob& job) {
+    CompareResult result;
+    if (job.repeats < 1)
+        throw InputError("arguments",
+                         "repeats: expected at least 1 timed render per variant, got " + std::to_string(job.repeats));
+    const std::vector<VariantSpec> specs = expand_variants(job);
+    // Everything is checked before the first render: settings, the baseline, the config.
+    std::vector<RenderJob> jobs;
+    std::vector<Config> configs;
+    for (const VariantSpec& spec : specs) {
+        RenderJob r;
+        r.scene = job.scene;
+        r.config = job.config;
+        r.settings = job.base;
+        for (const VariantValue& s : spec.settings) r.settings.push_back(variant_setting(s.name, s.value, s.where));
+        Config config = resolve_config(r);
+        config.output.display.reset();  // each variant's EXR; the sheet is the display image
+        config.output.hdr = job.out_dir / (file_stem(spec.name) + ".exr");
+        jobs.push_back(std::move(r));
+        configs.push_back(std::move(config));
+    }
+    const std::string baseline = !job.baseline.empty() ? job.baseline : job.variants ? job.variants->baseline : "";
+    if (!baseline.empty()) {
+        auto it = std::find_if(specs.begin(), specs.end(), [&](const VariantSpec& v) { return v.name == baseline; });
+        if (it == specs.end()) throw InputError("arguments", "the baseline: no variant is named '" + baseline + "'");
+        result.baseline = std::size_t(it - specs.begin());
+    }
+    RenderJob base_job;
+    base_job.config = job.config;
+    base_job.settings = job.base;
+    const Config base_config = resolve_config(base_job);
+    const DisplayPipeline pipeline(base_config.output.colour);
+
+    // One load serves every variant's render and the timed rounds.
+    Scene scene = load_gltf(job.scene, {true, base_config.threads});
+    std::vector<Image> images;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+        JobResult r = run_render_job(jobs[i], configs[i], scene);
+        VariantOutcome v;
+        v.spec = specs[i];
+        v.stem = file_stem(specs[i].name);
+        v.kernel = r.render.stats.kernel;
+        result.written.insert(result.written.end(), r.written.begin(), r.written.end());
+        images.push_back(std::move(r.render.beauty));
+        result.variants.push_back(std::move(v));
+        if (images.back().width != images.front().width || images.back().height != images.front().height) {
+            throw InputError("arguments",
+                             "variant '" + specs[i].name + "' renders at a different size; variants must share one");
+        }
+    }
+    time_variants(job, scene, configs, result.variants);
+
+    // Errors against the baseline, in linear light and as displayed.
+    const Image& reference = images[result.baseline];
+    const Image reference_display = to_display(reference, pipeline);
+    std::vector<Image> displayed;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        displayed.push_back(to_display(images[i], pipeline));
+        result.variants[i].linear = compare_images(images[i], reference);
+        result.variants[i].display = compare_images(displayed[i], reference_display);
+    }
+
+    // Difference heat-maps on one common scale, so they can be compared with each other.
+    std::vector<std::vector<float>> differences;
+    float scale = 0.0f;
+    for (const Image& image : images) {
+        differences.push_back(signed_luma_difference(image, reference));
+        for (float d : differences.back()) scale = std::max(scale, std::abs(d));
+    }
+    DisplaySettings raw;
+    raw.transform.parse("none");
+    const DisplayPipeline identity(raw);
+    std::vector<PendingFile> pending;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        Image heat(reference.width, reference.height);
+        for (std::size_t p = 0; p < heat.pixels.size(); ++p)
+            heat.pixels[p] = glm::vec4(diverging(differences[i][p], scale), 1.0f);
+        pending.push_back(
+            write_display(job.out_dir / ("diff-" + result.variants[i].stem + ".png"), heat, identity, {8, false}));
+    }
+
+    // The contact sheet: a grid of the displayed variants, each under its label.
+    result.columns = job.variants || job.vary.empty() ? int(std::ceil(std::sqrt(double(images.size()))))
+                                                      : int(job.vary.back().second.size());
+    const int rows = int((images.size() + std::size_t(result.columns) - 1) / std::size_t(result.columns));
+    const int cell_w = reference.width, cell_h = reference.height + label_height;
+    Image sheet(result.columns * cell_w, rows * cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        Image cell(cell_w, cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        draw_label(cell, result.variants[i].spec.name + (i == result.baseline ? " (baseline)" : ""));
+        for (int y = 0; y < reference.height; ++y) {
+            for (int x = 0; x < reference.width; ++x) {
+                glm::vec4 p = displayed[i].at(x, y);
+                p.a = 1.0f;
+                cell.at(x, y + label_height) = p;
+            }
+        }
+        const int ox = int(i % std::size_t(result.columns)) * cell_w,
+                  oy = int(i / std::size_t(result.columns)) * cell_h;
+        for (int y = 0; y < cell_h; ++y) {
+            for (int x = 0; x < cell_w; ++x) sheet.at(ox + x, oy + y) = cell.at(x, y);
+        }
+    }
+    pending.push_back(write_display(job.out_dir / "sheet.png", sheet, identity, {8, false}));
+
+    // The table.
+    nlohmann::json table = nlohmann::json::array();
+    std::string md =
+        "| variant | kernel | time (ms) | spread (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) "
+        "|\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    const double base_ms = result.variants[result.baseline].ms;
+    for (std::size_t i = 0; i < result.variants.size(); ++i) {
+        const VariantOutcome& v = result.variants[i];
+        nlohmann::json settings = nlohmann::json::object();
+        for (const VariantValue& s : v.spec.settings) settings[s.name] = s.value;
+        table.push_back({{"variant", v.spec.name},
+                         {"settings", settings},
+                         {"baseline", i == result.baseline},
+                         {"kernel", v.kernel},
+                         {"exr", (job.out_dir / (v.stem + ".exr")).string()},
+                         {"time_ms", v.ms},
+                         {"time_min_ms", v.ms_min},
+                         {"time_max_ms", v.ms_max},
+                         {"repeats", job.repeats},
+                         {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0},
+                         {"linear", error_json(v.linear)},
+                         {"display", error_json(v.display)}});
+        md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " +
+              format(v.ms, "%.1f") + " | " + format(v.ms_min, "%.1f") + "–" + format(v.ms_max, "%.1f") + " | " +
+              format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " + format(v.linear.rmse, "%.3g") + " | " +
+              format(v.linear.psnr, "%.1f") + " | " + format(v.linear.max_abs, "%.3g") + " | " +
+              format(v.display.ssim, "%.4f") + " |\n";
+    }
+    result.table = table;
+    result.markdown = md;
+    pending.emplace_back(job.out_dir / "table.md", md);
+    const std::string json_text = table.dump(2) + "\n";
+    pending.emplace_back(job.out_dir / "table.json", json_text);
+    commit_all(pending);
+    for (const PendingFile& f : pending) result.written.push_back(f.target());
+    return result;
+}
+
+// ---- the variants file (its schema, read through core/config/config_tree.h) ----------------
+
+VariantsFile parse_variants(const std::string& text, const std::filesystem::path& name) {
+    const ConfigNode root = parse_tree(text, name);
+    Fields f(root, {"variants", "baseline"});
+    VariantsFile out;
+    const ConfigNode* list = f["variants"];
+    if (!list || list->kind != ConfigNode::Kind::sequence || list->items.empty()) {
+        fail_at(list ? *list : root, "expected 'variants': a list of {name, setting: value, ...}");
+    }
+    for (const ConfigNode& item : list->items) {
+        if (item.kind != ConfigNode::Kind::map)
+            fail_at(item, "expected a mapping {name: ..., shading: ..., ...}, got " + describe(item));
+        VariantSpec v;
+        v.where = item.where;
+        for (std::size_t i = 0; i < item.keys.size(); ++i) {
+            const std::string& key = item.keys[i];
+            const ConfigNode& value = item.values[i];
+            if (key == "name") {
+                v.name = read_string(value);
+                continue;
+            }
+            // The key is checked now; the value with the config it is laid over.
+            const Setting s = read_setting(item, i);
+            v.settings.push_back({key, s.value, s.origin});
+        }
+        if (v.name.empty()) {
+            for (const VariantValue& s : v.settings) v.name += (v.name.empty() ? "" : ",") + s.name + "=" + s.value;
+        }
+        if (v.name.empty()) fail_at(item, "a variant needs a name or at least one setting");
+        for (const VariantSpec& other : out.variants) {
+            if (other.name == v.name) fail_at(item, "two variants are named '" + v.name + "'");
+        }
+        out.variants.push_back(std::move(v));
+    }
+    if (auto* b = f["baseline"]) {
+        out.baseline = read_string(*b);
+        bool found = false;
+        for (const VariantSpec& v : out.variants) found |= v.name == out.baseline;
+        if (!found) fail_at(*b, "no variant is named '" + out.baseline + "'");
+    }
+    return out;
+}
+
+VariantsFile load_variants(const std::filesystem::path& path) {
+    return parse_variants(read_file(path, "variants file"), path);
+}
+
+}  // namespace shade

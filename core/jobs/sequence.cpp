@@ -1,0 +1,125 @@
+#include "core/jobs/sequence.h"
+
+#include <charconv>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/render/camera.h"
+#include "core/util/error.h"
+
+namespace shade {
+
+Orbit parse_orbit(const std::string& text, const std::string& origin) {
+    auto fail = [&](const std::string& what) -> Orbit {
+        throw InputError("arguments",
+                         origin + " " + text + ": " + what + "; expected N or N:AXIS:DEGREES (36, 36:y:360, 90:x:-45)");
+    };
+    Orbit orbit;
+    std::vector<std::string> parts(1);
+    for (char c : text) {
+        if (c == ':')
+            parts.emplace_back();
+        else
+            parts.back().push_back(c);
+    }
+    if (parts.size() != 1 && parts.size() != 3) return fail("expected one or three parts");
+    const auto [end, ec] = std::from_chars(parts[0].data(), parts[0].data() + parts[0].size(), orbit.frames);
+    if (ec != std::errc() || end != parts[0].data() + parts[0].size() || orbit.frames < 1 || orbit.frames > 100000)
+        return fail("the frames must be a whole number from 1 to 100000");
+    if (parts.size() == 3) {
+        if (parts[1] != "x" && parts[1] != "y" && parts[1] != "z") return fail("the axis must be x, y or z");
+        orbit.axis = parts[1][0];
+        char* stop = nullptr;
+        orbit.degrees = std::strtod(parts[2].c_str(), &stop);
+        if (parts[2].empty() || *stop != '\0' || !std::isfinite(orbit.degrees) || std::abs(orbit.degrees) > 36000)
+            return fail("the degrees must be a number from -36000 to 36000");
+    }
+    return orbit;
+}
+
+std::filesystem::path frame_path(const std::filesystem::path& pattern, int frame) {
+    std::string name = pattern.filename().string();
+    const std::size_t first = name.find('#');
+    if (first == std::string::npos) {
+        throw InputError("arguments", pattern.string() +
+                                          ": a sequence's outputs need a frame pattern: a run of '#' for the frame "
+                                          "number (out/duck.####.exr)");
+    }
+    const std::size_t count = name.find_first_not_of('#', first) == std::string::npos
+                                  ? name.size() - first
+                                  : name.find_first_not_of('#', first) - first;
+    std::string number = std::to_string(frame);
+    if (number.size() < count) number.insert(0, count - number.size(), '0');
+    name.replace(first, count, number);
+    return pattern.parent_path() / name;
+}
+
+std::vector<Config> orbit_configs(const Scene& scene, const Config& base, const Orbit& orbit) {
+    const ViewSetup view = resolve_camera(scene, base.camera, float(base.width) / float(base.height));
+    const glm::dmat4 world_from_view = glm::inverse(view.view_from_world);
+    const glm::dvec3 eye(view.eye), forward(view.forward), up = glm::normalize(glm::dvec3(world_from_view[1]));
+    glm::dvec3 target;
+    if (base.camera.target && base.camera.eye) {
+        target = glm::dvec3(*base.camera.target);
+    } else {
+        // Level with the scene's centre along the view axis (the default framing's
+        // target exactly; a glTF camera has none of its own).
+        const Bounds b = compute_world_bounds(scene);
+        const glm::dvec3 centre = b.empty() ? eye + forward : glm::dvec3(b.min + b.max) * 0.5;
+        target = eye + forward * std::max(glm::dot(centre - eye, forward), 1e-3);
+    }
+    const glm::dvec3 axis = orbit.axis == 'x'   ? glm::dvec3(1, 0, 0)
+                            : orbit.axis == 'z' ? glm::dvec3(0, 0, 1)
+                                                : glm::dvec3(0, 1, 0);
+    std::vector<Config> frames;
+    for (int i = 0; i < orbit.frames; ++i) {
+        const double angle = glm::radians(orbit.degrees) * double(i) / double(orbit.frames);
+        const glm::dmat3 turn(glm::rotate(glm::dmat4(1.0), angle, axis));
+        Config c = base;
+        c.camera.gltf_camera.reset();
+        c.camera.frame_scene = false;
+        c.camera.eye = glm::vec3(target + turn * (eye - target));
+        c.camera.target = glm::vec3(target);
+        c.camera.up = glm::vec3(turn * up);
+        c.camera.projection = view.projection;
+        if (view.projection == Projection::perspective) c.camera.fov_y_deg = glm::degrees(view.yfov);
+        frames.push_back(std::move(c));
+    }
+    return frames;
+}
+
+std::vector<JobResult> run_orbit(const RenderJob& job, const Orbit& orbit, bool resume,
+                                 const SequenceObserver& observer) {
+    Config base = resolve_config(job);
+    default_outputs(job.scene, base.output, "####");
+    // Every name checked before the first frame.
+    if (base.output.hdr) frame_path(*base.output.hdr, 0);
+    if (base.output.display) frame_path(*base.output.display, 0);
+    check_outputs(base.output);
+    const DisplayPipeline pipeline(base.output.colour);
+    Scene scene = load_gltf(job.scene, {true, base.threads});
+    std::vector<Config> frames = orbit_configs(scene, base, orbit);
+    std::vector<JobResult> results;
+    for (int i = 0; i < int(frames.size()); ++i) {
+        Config& c = frames[std::size_t(i)];
+        if (base.output.hdr) c.output.hdr = frame_path(*base.output.hdr, i);
+        if (base.output.display) c.output.display = frame_path(*base.output.display, i);
+        if (resume && outputs_up_to_date(job, c)) {
+            JobResult skipped;
+            if (observer.finished) observer.finished(i, skipped, true);
+            results.push_back(std::move(skipped));
+            continue;
+        }
+        RenderProgress tiles;
+        if (observer.started) observer.started(i, &tiles);
+        JobResult r = render_loaded(job.scene, scene, c, &tiles);
+        write_outputs(r, c, pipeline);
+        if (observer.finished) observer.finished(i, r, false);
+        r.render = {};  // the pixels are in the files
+        results.push_back(std::move(r));
+    }
+    return results;
+}
+
+}  // namespace shade

@@ -1,0 +1,51 @@
+// Image sequences from one process: a turntable (orbit) of a scene's camera about its
+// target, every frame rendered from the scene loaded once and written to names made
+// from a frame pattern (out/duck.####.exr). What `shade render --orbit` runs.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/config/config.h"
+#include "core/jobs/job.h"
+#include "core/scene/scene.h"
+
+namespace shade {
+
+/// A turntable: `frames` views turned `degrees` in all about `axis` (through the
+/// camera's target), the first the camera itself. 360 degrees is a closed loop: the
+/// frame after the last would be the first.
+struct Orbit {
+    int frames = 0;
+    char axis = 'y';
+    double degrees = 360.0;
+};
+
+/// "N" or "N:AXIS:DEGREES" (36, 36:y:360, 90:x:-45). Throws InputError naming `origin`.
+Orbit parse_orbit(const std::string& text, const std::string& origin);
+
+/// `pattern` with its run of '#' replaced by `frame`, zero-padded to the run's length
+/// (out/duck.####.exr, 7 → out/duck.0007.exr). Throws InputError when the name has no '#'.
+std::filesystem::path frame_path(const std::filesystem::path& pattern, int frame);
+
+/// Each frame's config: the base config's camera as the scene resolves it (its glTF
+/// camera, eye and target, or the default framing; the target of the first two a
+/// point on the view axis level with the scene's centre) turned about the target.
+std::vector<Config> orbit_configs(const Scene& scene, const Config& base, const Orbit& orbit);
+
+/// What a sequence reports as it goes (any thread; may be empty).
+struct SequenceObserver {
+    std::function<void(int frame, RenderProgress* tiles)> started;
+    std::function<void(int frame, const JobResult& result, bool skipped)> finished;
+};
+
+/// Renders an orbit of the job's scene and config in one process, the scene loaded
+/// once; the outputs (the config's or the defaults, out/<scene>.####.exr and .png)
+/// must be frame patterns. With `resume`, a frame whose files record the inputs it
+/// would be made from (job_inputs_hash) is skipped. Throws InputError / RuntimeFailure.
+std::vector<JobResult> run_orbit(const RenderJob& job, const Orbit& orbit, bool resume,
+                                 const SequenceObserver& observer = {});
+
+}  // namespace shade

@@ -1,0 +1,318 @@
+#include "core/jobs/trade.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/render/plan.h"
+#include "core/render/render.h"
+#include "core/scene/meshes.h"
+#include "core/util/error.h"
+
+namespace shade {
+namespace {
+
+Material study_material(float shininess) {
+    Material m;
+    m.name = "study";
+    m.ambient = glm::vec3(0.14f, 0.10f, 0.06f);
+    m.diffuse = glm::vec3(0.7f, 0.5f, 0.3f);
+    m.specular = glm::vec3(0.6f);
+    m.shininess = shininess;
+    return m;
+}
+
+Config study_config(const TradeStudy& s) {
+    Config c;
+    c.width = s.width;
+    c.height = s.height;
+    c.threads = s.threads;
+    c.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    c.camera.eye = glm::vec3(0.3f, 0.5f, 3.4f);
+    c.camera.target = glm::vec3(0.0f);
+    c.camera.fov_y_deg = 40.0f;
+    c.global_ambient = glm::vec3(0.1f);
+    c.shading = ShadingMode::phong;
+    c.specular = SpecularModel::phong;  // the lecture's reflect model is the reference
+    c.local_viewer = true;
+    Light key;
+    key.type = LightType::directional;
+    key.direction = glm::normalize(glm::vec3(-1.0f, -0.6f, -0.8f));
+    key.diffuse = glm::vec3(0.9f, 0.85f, 0.8f);
+    key.specular = glm::vec3(1.0f);
+    Light fill;
+    fill.type = LightType::point;
+    fill.position = glm::vec3(2.0f, 1.0f, 2.5f);
+    fill.diffuse = glm::vec3(0.25f, 0.3f, 0.5f);
+    fill.specular = glm::vec3(0.5f);
+    fill.linear = 0.1f;
+    c.lights = {key, fill};
+    return c;
+}
+
+struct Rendered {
+    Image image;
+    double ms = 0.0;
+};
+
+Rendered render_timed(const Scene& scene, const Config& config, int repeats) {
+    const RenderPlan plan = make_plan(scene, config);
+    std::vector<double> times;
+    Rendered out;
+    for (int i = 0; i < std::max(repeats, 1); ++i) {
+        RenderResult r = render(scene, plan);
+        times.push_back(r.stats.total_ms);
+        out.image = std::move(r.beauty);
+    }
+    std::sort(times.begin(), times.end());
+    out.ms = times[times.size() / 2];
+    return out;
+}
+
+std::string mesh_name(const char* kind, int segments) {
+    return std::string(kind) + " " + std::to_string(segments) + "x" + std::to_string(segments / 2);
+}
+
+}  // namespace
+
+void mark_pareto_front(std::vector<TradePoint>& points) {
+    for (TradePoint& p : points) {
+        p.pareto = true;
+        for (const TradePoint& q : points) {
+            if (q.study != p.study) continue;  // a front is among the points of one scene and knob
+            const bool no_worse = q.ms <= p.ms && q.error.rmse <= p.error.rmse;
+            const bool better = q.ms < p.ms || q.error.rmse < p.error.rmse;
+            if (&q != &p && no_worse && better) {
+                p.pareto = false;
+                break;
+            }
+        }
+    }
+}
+
+TradeResult run_trade_study(const TradeStudy& s) {
+    if (s.width < 16 || s.height < 16) throw InputError("arguments", "trade: the image must be at least 16×16");
+    if (!valid_sample_count(s.samples) || !valid_sample_count(s.reference_samples)) {
+        throw InputError("arguments", "trade: samples must be square numbers (1, 4, 9, ..., 256)");
+    }
+    TradeResult result;
+    const Material material = study_material(s.shininess);
+    const Config base = study_config(s);
+
+    // The reference: float64, per-pixel Phong shading, many samples, the finest mesh.
+    Config reference_config = base;
+    reference_config.precision = Precision::double_;
+    reference_config.samples = s.reference_samples;
+    const Scene fine_sphere = scene_of(make_uv_sphere(s.reference_segments, s.reference_segments / 2, 1.0f), material);
+    const Rendered reference = render_timed(fine_sphere, reference_config, 1);
+    result.reference_ms = reference.ms;
+
+    auto add = [&](const std::string& study, const std::string& label, const std::string& mesh, double value,
+                   const Rendered& r, const Image& against) {
+        TradePoint p;
+        p.study = study;
+        p.label = label;
+        p.mesh = mesh;
+        p.value = value;
+        p.ms = r.ms;
+        p.error = compare_images(r.image, against);
+        result.points.push_back(p);
+    };
+
+    // Shading mode × mesh density, on spheres and on tori (each against its own finest mesh).
+    for (const char* kind : {"sphere", "torus"}) {
+        const bool sphere = std::string(kind) == "sphere";
+        auto make = [&](int segments) {
+            return sphere ? make_uv_sphere(segments, segments / 2, 1.0f)
+                          : make_torus(segments, segments / 2, 0.75f, 0.35f);
+        };
+        const Image* against = &reference.image;
+        Rendered torus_reference;
+        if (!sphere) {
+            torus_reference = render_timed(scene_of(make(s.reference_segments), material), reference_config, 1);
+            against = &torus_reference.image;
+        }
+        for (int segments : s.sphere_segments) {
+            const Scene scene = scene_of(make(segments), material);
+            for (ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong}) {
+                Config c = base;
+                c.samples = s.samples;
+                c.shading = mode;
+                add(std::string("mesh_") + kind, std::string(to_string(mode)) + " " + mesh_name(kind, segments),
+                    mesh_name(kind, segments), segments, render_timed(scene, c, s.repeats), *against);
+            }
+        }
+    }
+
+    // A real model: shading modes at the file's one density, against its own reference.
+    if (!s.model.empty()) {
+        const Scene model = load_gltf(s.model);
+        Config c = base;
+        c.camera = CameraSettings{};
+        c.camera.frame_scene = true;
+        Config ref = c;
+        ref.precision = Precision::double_;
+        ref.samples = s.reference_samples;
+        const Rendered model_reference = render_timed(model, ref, 1);
+        const std::string name = s.model.stem().string();
+        for (ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong}) {
+            Config v = c;
+            v.samples = s.samples;
+            v.shading = mode;
+            add("model", std::string(to_string(mode)) + " " + name, name, 0, render_timed(model, v, s.repeats),
+                model_reference.image);
+        }
+    }
+
+    // Samples per pixel, on the finest mesh.
+    for (int samples : {1, 4, 9, 16, 36}) {
+        Config c = base;
+        c.samples = samples;
+        add("samples", std::to_string(samples) + " spp", mesh_name("sphere", s.reference_segments), samples,
+            render_timed(fine_sphere, c, s.repeats), reference.image);
+    }
+
+    // float vs double, with the reference's samples: what is left is rounding.
+    for (Precision p : {Precision::single, Precision::double_}) {
+        Config c = base;
+        c.samples = s.reference_samples;
+        c.precision = p;
+        add("precision", to_string(p), mesh_name("sphere", s.reference_segments), p == Precision::single ? 32 : 64,
+            render_timed(fine_sphere, c, s.repeats), reference.image);
+    }
+
+    // Exact pow (the scalar kernel, std::pow) vs the SIMD kernel's exp(e·ln x), with the
+    // reference's samples: the error left is the fast pow's and float's, the time the gain.
+    for (KernelChoice kernel : {KernelChoice::scalar, KernelChoice::automatic}) {
+        Config c = base;
+        c.samples = s.reference_samples;
+        c.kernel = kernel;
+        add("pow", kernel == KernelChoice::scalar ? "exact pow (scalar kernel)" : "fast pow exp(e·ln x) (SIMD kernel)",
+            mesh_name("sphere", s.reference_segments), 0, render_timed(fine_sphere, c, s.repeats), reference.image);
+    }
+
+    // The specular model, with the reference's samples: what is left is the model.
+    for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched}) {
+        Config c = base;
+        c.samples = s.reference_samples;
+        c.specular = model;
+        add("specular", to_string(model), mesh_name("sphere", s.reference_segments), 0,
+            render_timed(fine_sphere, c, s.repeats), reference.image);
+    }
+
+    // Which Blinn exponent e' = k·e matches Phong's highlight best? One sample per pixel
+    // at identical positions, so the only difference is the specular model.
+    Config phong_c = base;
+    phong_c.samples = 1;
+    const Image phong_image = render_timed(fine_sphere, phong_c, 1).image;
+    auto blinn_error = [&](double k) {
+        Scene scene = fine_sphere;
+        scene.materials[0].shininess = float(k * s.shininess);
+        Config c = phong_c;
+        c.specular = SpecularModel::blinn;
+        return rmse(render_timed(scene, c, 1).image, phong_image);
+    };
+    double best_k = 1.0, best = blinn_error(1.0);
+    for (double k = 1.25; k <= 8.0; k += 0.25) {
+        const double e = blinn_error(k);
+        if (e < best) best = e, best_k = k;
+    }
+    // Golden-section refinement around the best grid point.
+    double lo = std::max(1.0, best_k - 0.25), hi = best_k + 0.25;
+    const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+    double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), f1 = blinn_error(x1), f2 = blinn_error(x2);
+    for (int i = 0; i < 20; ++i) {
+        if (f1 < f2) {
+            hi = x2, x2 = x1, f2 = f1, x1 = hi - phi * (hi - lo), f1 = blinn_error(x1);
+        } else {
+            lo = x1, x1 = x2, f1 = f2, x2 = lo + phi * (hi - lo), f2 = blinn_error(x2);
+        }
+    }
+    result.best_blinn_factor = f1 < f2 ? x1 : x2;
+    result.best_blinn_rmse = std::min({f1, f2, best});
+    result.matched_blinn_rmse = blinn_error(4.0);
+
+    mark_pareto_front(result.points);
+    return result;
+}
+
+nlohmann::json TradeResult::json() const {
+    nlohmann::json points_json = nlohmann::json::array();
+    for (const TradePoint& p : points) {
+        points_json.push_back(
+            {{"study", p.study},
+             {"label", p.label},
+             {"mesh", p.mesh},
+             {"value", p.value},
+             {"time_ms", p.ms},
+             {"rmse", p.error.rmse},
+             {"psnr_db", std::isinf(p.error.psnr) ? nlohmann::json("inf") : nlohmann::json(p.error.psnr)},
+             {"max_abs", p.error.max_abs},
+             {"mean_abs", p.error.mean_abs},
+             {"ssim", p.error.ssim},
+             {"pareto", p.pareto}});
+    }
+    return {
+        {"reference",
+         {{"precision", "double"}, {"shading", "phong"}, {"specular", "phong"}, {"time_ms", reference_ms}}},
+        {"points", points_json},
+        {"blinn_exponent_fit",
+         {{"best_factor", best_blinn_factor}, {"best_rmse", best_blinn_rmse}, {"factor_4_rmse", matched_blinn_rmse}}}};
+}
+
+std::string TradeResult::summary() const {
+    std::string out =
+        "| sphere mesh | Gouraud RMSE | Phong RMSE | Gouraud PSNR (dB) | Phong PSNR (dB) | time Gouraud / Phong |\n"
+        "|---|---:|---:|---:|---:|---:|\n";
+    auto find = [&](const std::string& label) -> const TradePoint* {
+        for (const TradePoint& p : points) {
+            if (p.study == "mesh_sphere" && p.label == label) return &p;
+        }
+        return nullptr;
+    };
+    char line[256];
+    for (const TradePoint& p : points) {
+        if (p.study != "mesh_sphere" || p.label.rfind("phong ", 0) != 0) continue;
+        const TradePoint* g = find("gouraud " + p.mesh);
+        if (!g) continue;
+        const int segments = int(p.value);
+        std::snprintf(line, sizeof line, "| %d×%d (%d triangles) | %.4f | %.4f | %.1f | %.1f | %.2f |\n", segments,
+                      segments / 2, 2 * segments * (segments / 2 - 1), g->error.rmse, p.error.rmse, g->error.psnr,
+                      p.error.psnr, g->ms / p.ms);
+        out += line;
+    }
+    std::snprintf(line, sizeof line,
+                  "\nBlinn against Phong's highlight (shininess e): best fit e' = %.2f·e, RMSE %.3g; the lecture's e' "
+                  "= 4e: RMSE %.3g "
+                  "(%.2f× the best fit's).\n",
+                  best_blinn_factor, best_blinn_rmse, matched_blinn_rmse,
+                  best_blinn_rmse > 0 ? matched_blinn_rmse / best_blinn_rmse : 0.0);
+    out += line;
+    const TradePoint *exact = nullptr, *fast = nullptr;
+    for (const TradePoint& p : points) {
+        if (p.study == "pow") (p.label.rfind("exact", 0) == 0 ? exact : fast) = &p;
+    }
+    if (exact && fast) {
+        std::snprintf(line, sizeof line,
+                      "Fast pow (SIMD kernel, exp(e·ln x)) against exact pow (scalar kernel): %.2f× the time, RMSE "
+                      "%.3g vs %.3g.\n",
+                      exact->ms > 0 ? fast->ms / exact->ms : 0.0, fast->error.rmse, exact->error.rmse);
+        out += line;
+    }
+    return out;
+}
+
+std::string TradeResult::csv() const {
+    std::string out = "study,label,mesh,value,time_ms,rmse,psnr_db,max_abs,mean_abs,ssim,pareto\n";
+    char line[512];
+    for (const TradePoint& p : points) {
+        std::snprintf(line, sizeof line, "%s,%s,%s,%g,%.4f,%.6g,%.4f,%.6g,%.6g,%.6f,%d\n", p.study.c_str(),
+                      p.label.c_str(), p.mesh.c_str(), p.value, p.ms, p.error.rmse,
+                      std::isinf(p.error.psnr) ? 999.0 : p.error.psnr, p.error.max_abs, p.error.mean_abs, p.error.ssim,
+                      int(p.pareto));
+        out += line;
+    }
+    return out;
+}
+
+}  // namespace shade

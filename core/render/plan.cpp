@@ -1,0 +1,297 @@
+#include "core/render/plan.h"
+
+#include <algorithm>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "core/util/error.h"
+
+namespace shade {
+namespace {
+
+/// OpenGL's light 0 (white, directional, from the viewer) placed in the world:
+/// what a scene with no lights at all is lit by.
+Light headlight(const ViewSetup& view) {
+    Light l;
+    l.name = "headlight (GL light 0)";
+    l.type = LightType::directional;
+    l.direction = view.forward;
+    l.ambient = glm::vec3(0.0f);
+    l.diffuse = l.specular = glm::vec3(1.0f);
+    return l;
+}
+
+/// What gl_compat changes in a light: glTF's falloff and cone have no GL state, so
+/// they become the nearest GL ones (1/d², the outer cone as the cut-off), and the
+/// spot exponent is held to GL's range. Each change is a warning.
+Light to_gl_light(Light l, std::vector<std::string>& warnings) {
+    const std::string name = "light '" + l.name + "'";
+    if (l.falloff == Falloff::inverse_square) {
+        if (l.range > 0.0f)
+            warnings.push_back("gl_compat: " + name + ": range " + std::to_string(l.range) +
+                               " dropped (GL has no range window)");
+        l.falloff = Falloff::polynomial;
+        l.constant = l.linear = 0.0f;
+        l.quadratic = 1.0f;
+    }
+    if (l.type == LightType::spot && l.spot_shape == SpotShape::smooth_cone) {
+        warnings.push_back("gl_compat: " + name +
+                           ": the smooth cone becomes GL's cut-off at the outer cone, exponent 0");
+        l.spot_shape = SpotShape::gl_exponent;
+        l.spot_cutoff_deg = glm::degrees(l.outer_cone);
+        l.spot_exponent = 0.0f;
+    }
+    if (l.spot_exponent > gl_max_exponent) {
+        warnings.push_back("gl_compat: " + name + ": spot exponent clamped to GL's 128");
+        l.spot_exponent = gl_max_exponent;
+    }
+    return l;
+}
+
+/// The choices fixed-function GL cannot make, refused rather than approximated.
+void check_gl_compat(const Scene& scene, const Config& config) {
+    const std::string where =
+        (config.source.empty() ? std::string("config") : config.source.string()) + ": gl_compat: ";
+    if (config.fog.mode == FogMode::height) {
+        throw InputError("config", where + "height fog is no OpenGL fog mode (use linear, exp or exp2)");
+    }
+    if (config.specular == SpecularModel::blinn_normalized) {
+        throw InputError("config",
+                         where + "specular blinn-normalized is not OpenGL's (use blinn, blinn-matched, phong or none)");
+    }
+    if (config.specular == SpecularModel::phong) {
+        bool vertex_lit = config.shading != ShadingMode::phong;
+        for (const Material& m : scene.materials)
+            vertex_lit |= m.shading.value_or(ShadingMode::phong) != ShadingMode::phong;
+        if (vertex_lit) {
+            throw InputError("config", where +
+                                           "fixed-function GL lights flat and Gouraud shading with Blinn-Phong; "
+                                           "specular phong needs shading mode phong (per pixel)");
+        }
+    }
+}
+
+/// The plan's part of "what the scene uses and the render leaves out".
+void ignore(RenderPlan& plan, const std::string& feature, const std::string& where, const std::string& consequence) {
+    for (const Scene::Ignored& i : plan.ignored) {
+        if (i.feature == feature && i.where == where) return;
+    }
+    plan.ignored.push_back({feature, where});
+    plan.warnings.push_back(where + ": " + feature + " is not used (" + consequence + ")");
+}
+
+/// Which maps a material's points are evaluated with, and which of them this
+/// render cannot use.
+void plan_maps(const Material& m, const Config& config, RenderPlan& plan) {
+    if (!m.gltf) return;
+    const std::string where = "material '" + m.name + "'";
+    if (config.gl_compat) {
+        for (int s = 0; s < map_slot_count; ++s) {
+            if (MapSlot(s) != MapSlot::base_color && m.has_map(MapSlot(s))) {
+                ignore(plan, std::string(to_string(MapSlot(s))) + " map", where,
+                       "gl_compat: fixed-function GL 2.1 has the base-colour texture only");
+            }
+        }
+        if (m.has_map(MapSlot::base_color) && m.gltf->map(MapSlot::base_color).transformed) {
+            ignore(plan, "KHR_texture_transform", where, "gl_compat: the base-colour texture is drawn untransformed");
+        }
+        return;
+    }
+    if (!m.needs_maps()) return;
+    for (int s = 0; s < map_slot_count; ++s) plan.features.maps[std::size_t(s)] |= m.has_map(MapSlot(s));
+    const ShadingMode mode = m.shading.value_or(config.shading);
+    if (mode != ShadingMode::phong) {
+        const std::string why =
+            std::string("shading ") + to_string(mode) + " lights vertices; per-pixel (phong) shading uses it";
+        if (m.has_map(MapSlot::normal))
+            ignore(plan, "normal map", where, why + " (shaded with the interpolated normal)");
+        if (m.has_map(MapSlot::metallic_roughness) || m.has_map(MapSlot::specular_glossiness)) {
+            ignore(plan, "per-point exponent of the roughness map", where,
+                   why + " (the vertices take the factors' exponent; colours still vary per pixel)");
+        }
+    }
+}
+
+/// A slot reading a uv set the primitive lacks is left empty.
+void check_uv_sets(const Primitive& prim, const Scene& scene, RenderPlan& plan) {
+    if (prim.material < 0) return;
+    const Material& m = scene.materials[std::size_t(prim.material)];
+    if (!m.gltf || (!m.needs_maps() && m.base_color_texture < 0)) return;
+    for (int s = 0; s < map_slot_count; ++s) {
+        const TextureSlot& slot = m.gltf->maps[std::size_t(s)];
+        if (!slot.used()) continue;
+        const auto& uv = slot.texcoord == 1 ? prim.texcoords1 : prim.texcoords;
+        if (uv.empty()) {
+            ignore(plan, std::string(to_string(MapSlot(s))) + " map",
+                   "primitive '" + prim.name + "' (material '" + m.name + "')",
+                   "it reads TEXCOORD_" + std::to_string(slot.texcoord) + ", which the primitive lacks");
+        }
+    }
+}
+
+/// The lighting's constants and lights in the scalar the kernels shade in (float, or
+/// double for the reference), from the same float inputs.
+template <typename T>
+void set_up_lighting(const Config& config, bool local_viewer, const RenderPlan& plan, LightingParams<T>& params,
+                     LightSet<T>& lights) {
+    params.global_ambient = Vec3<T>(config.global_ambient);
+    params.specular = config.specular;
+    params.local_viewer = local_viewer;
+    params.eye = Vec3<T>(plan.view.eye);
+    params.view_direction = Vec3<T>(-plan.view.forward);
+    lights = make_light_set<T>(plan.lights, params.view_direction);
+}
+
+}  // namespace
+
+RenderPlan make_plan(const Scene& scene, const Config& config) {
+    RenderPlan plan;
+    plan.width = config.width;
+    plan.height = config.height;
+    plan.background = glm::vec4(glm::vec3(config.background) * config.background.a, config.background.a);
+    plan.view = resolve_camera(scene, config.camera, float(config.width) / float(config.height));
+    plan.shading = config.shading;
+    plan.gl_compat = config.gl_compat;
+    if (config.gl_compat) check_gl_compat(scene, config);
+    plan.two_sided = config.two_sided;
+    plan.flat_source = config.flat_source;
+    plan.precision = config.precision;
+    plan.kernel = config.kernel;
+    plan.samples = config.samples;
+    plan.fog = config.fog;
+    plan.transparency_sort = config.transparency_sort;
+    plan.blend = config.blend;
+    plan.threads = config.threads > 0 ? config.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+
+    switch (config.scene_lights) {
+        case SceneLights::automatic:
+            if (!config.lights.empty()) {
+                plan.lights = config.lights;
+                plan.light_source = "config";
+            } else if (!scene.lights.empty()) {
+                plan.lights = scene.lights;
+                plan.light_source = "scene";
+            }
+            break;
+        case SceneLights::keep:
+            plan.lights = scene.lights;
+            plan.light_source = "scene";
+            break;
+        case SceneLights::replace:
+            plan.lights = config.lights;
+            plan.light_source = "config";
+            break;
+        case SceneLights::add:
+            plan.lights = scene.lights;
+            plan.lights.insert(plan.lights.end(), config.lights.begin(), config.lights.end());
+            plan.light_source = "scene+config";
+            break;
+    }
+    if (plan.lights.empty() && config.scene_lights == SceneLights::automatic) {
+        plan.lights.push_back(headlight(plan.view));
+        plan.light_source = "default headlight";
+    }
+    // The file's lights are photometric: the scale makes them the model's linear colours.
+    plan.light_scale = config.light_scale;
+    for (Light& l : plan.lights) {
+        if (!l.photometric) continue;
+        l.diffuse *= float(config.light_scale);
+        l.specular *= float(config.light_scale);
+    }
+    if (config.gl_compat) {
+        for (Light& l : plan.lights) l = to_gl_light(l, plan.warnings);
+    }
+    if (plan.lights.empty()) plan.warnings.push_back("no lights: only emission and global ambient light the scene");
+
+    // An orthographic camera has its eye at infinity, so its viewer is infinite.
+    const bool local_viewer = config.local_viewer && plan.view.projection == Projection::perspective;
+    set_up_lighting(config, local_viewer, plan, plan.params, plan.lights_f);
+    set_up_lighting(config, local_viewer, plan, plan.params_d, plan.lights_d);
+
+    Features& f = plan.features;
+    bool light_specular = false;
+    for (const Light& l : plan.lights) {
+        f.directional_lights |= l.type == LightType::directional;
+        f.point_lights |= l.type == LightType::point;
+        f.spot_lights |= l.type == LightType::spot;
+        light_specular |= glm::any(glm::greaterThan(l.specular, glm::vec3(0.0f)));
+    }
+    bool material_specular = false;
+    plan.ignored = scene.ignored;
+    std::vector<bool> maps_checked(scene.materials.size(), false);
+    plan.textures_read.assign(scene.textures.size(), false);
+    bool any_double_sided = false;
+    auto visit_material = [&](int index) {
+        const Material m = index >= 0 ? scene.materials[std::size_t(index)] : Material{};
+        if (index >= 0 && !maps_checked[std::size_t(index)]) {
+            maps_checked[std::size_t(index)] = true;
+            plan_maps(m, config, plan);
+        }
+        if (config.gl_compat && m.shininess > gl_max_exponent) {
+            const std::string warning = "gl_compat: material '" + m.name + "': shininess clamped to GL's 128";
+            if (std::find(plan.warnings.begin(), plan.warnings.end(), warning) == plan.warnings.end())
+                plan.warnings.push_back(warning);
+        }
+        material_specular |= glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f)));
+        f.textures |= m.base_color_texture >= 0;
+        // What the kernel samples: the base colour always, the other maps where
+        // plan_maps let the material use them (never under gl_compat).
+        auto reads = [&](int texture) {
+            if (texture >= 0 && std::size_t(texture) < plan.textures_read.size())
+                plan.textures_read[std::size_t(texture)] = true;
+        };
+        reads(m.base_color_texture);
+        if (m.gltf && !config.gl_compat && m.needs_maps()) {
+            for (int s = 0; s < map_slot_count; ++s) {
+                if (m.has_map(MapSlot(s))) reads(m.gltf->map(MapSlot(s)).texture);
+            }
+        }
+        f.emission |= glm::any(glm::greaterThan(m.emission, glm::vec3(0.0f)));
+        f.two_sided |= lit_two_sided(config.two_sided, m.double_sided);
+        any_double_sided |= m.double_sided;
+        f.alpha_mask |= m.alpha_mode == AlphaMode::mask;
+        f.transparency |= m.alpha_mode == AlphaMode::blend;
+    };
+    scene.for_each_draw([&](const Instance&, const Primitive& prim) {
+        visit_material(prim.material);
+        f.vertex_colors |= !prim.colors.empty();
+        check_uv_sets(prim, scene, plan);
+    });
+    f.specular = light_specular && material_specular && config.specular != SpecularModel::none;
+    f.local_viewer = local_viewer;
+    f.fog = config.fog.mode != FogMode::none;
+    if (config.two_sided && !any_double_sided) {
+        plan.warnings.push_back(std::string("shading.two_sided: ") + (*config.two_sided ? "true" : "false") +
+                                " changes nothing here: no drawn material is double-sided, and a single-sided "
+                                "material's back faces are culled");
+    }
+    if (config.fog.mode == FogMode::linear && config.fog.start > config.fog.end) {
+        plan.warnings.push_back("fog: linear with start " + format_number(config.fog.start) + " beyond end " +
+                                format_number(config.fog.end) +
+                                ": fog thins with distance (GL's rule, f = (end - c)/(end - start))");
+    }
+    return plan;
+}
+
+nlohmann::json features_json(const Features& f) {
+    nlohmann::json maps = nlohmann::json::array();
+    for (int s = 0; s < map_slot_count; ++s) {
+        if (f.maps[std::size_t(s)]) maps.push_back(to_string(MapSlot(s)));
+    }
+    return {{"directional_lights", f.directional_lights},
+            {"point_lights", f.point_lights},
+            {"spot_lights", f.spot_lights},
+            {"specular", f.specular},
+            {"textures", f.textures},
+            {"vertex_colors", f.vertex_colors},
+            {"emission", f.emission},
+            {"two_sided", f.two_sided},
+            {"local_viewer", f.local_viewer},
+            {"fog", f.fog},
+            {"alpha_mask", f.alpha_mask},
+            {"transparency", f.transparency},
+            {"maps", maps}};
+}
+
+}  // namespace shade

@@ -1,0 +1,622 @@
+#include "core/render/render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/lighting/shading.h"
+#include "core/render/frame.h"
+#include "core/render/raster.h"
+#include "core/render/shading_simd.h"
+#include "core/render/visibility.h"
+#include "core/util/denormals.h"
+#include "core/util/error.h"
+#include "core/util/parallel.h"
+
+namespace shade {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Work items of the vertex stage and of triangle set-up: big enough to amortise
+// claiming one, small enough that one large mesh keeps every thread busy.
+constexpr std::uint32_t vertex_chunk = 16384;
+constexpr std::size_t triangle_chunk = 16384;
+
+double ms_since(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+SurfaceMaterial<float> surface_material(const Material& m, const glm::vec3& modulate) {
+    SurfaceMaterial<float> s;
+    s.ambient = m.ambient * modulate;
+    s.diffuse = m.diffuse * modulate;
+    s.specular = m.specular;
+    s.emission = m.emission;
+    s.shininess = m.shininess;
+    return s;
+}
+
+/// A mapped draw's vertices are lit with a unit material: each term is then the
+/// lights' sum, which the pixel multiplies by the material the maps give there
+/// (exact for every colour; the exponent is the material's factors').
+SurfaceMaterial<float> unit_material(const Material& m) {
+    SurfaceMaterial<float> s;
+    s.ambient = s.diffuse = s.specular = glm::vec3(1.0f);
+    s.shininess = m.shininess;
+    return s;
+}
+
+/// Fixed-function GL's lit vertex colour: the terms summed and clamped to [0, 1]
+/// (GL_CLAMP_VERTEX_COLOR) as one colour (GL_SINGLE_COLOR, the default), kept in the
+/// diffuse slot so that the texture modulates all of it, as GL_MODULATE does.
+LightingTerms<float> gl_vertex_colour(const LightingTerms<float>& lit) {
+    LightingTerms<float> out;
+    out.diffuse = glm::clamp(lit.sum(), 0.0f, 1.0f);
+    return out;
+}
+
+class Renderer {
+public:
+    Renderer(const Scene& scene, const RenderPlan& plan) : scene_(scene), plan_(plan) {
+        frame_.plan = &plan;
+        clip_from_world_ = plan.view.clip_from_world;
+        frame_.world_from_clip = glm::inverse(clip_from_world_);
+        planes_ = make_clip_planes(plan.width, plan.height);
+        // Where the pattern's samples lie in a pixel: triangles are bounded by them.
+        sample_extent_ = {subpixel_one, -1, subpixel_one, -1};
+        for (const glm::i64vec2& o : sample_pattern(plan.samples)) {
+            sample_extent_.x_lo = std::min(sample_extent_.x_lo, std::int32_t(o.x)),
+            sample_extent_.x_hi = std::max(sample_extent_.x_hi, std::int32_t(o.x));
+            sample_extent_.y_lo = std::min(sample_extent_.y_lo, std::int32_t(o.y)),
+            sample_extent_.y_hi = std::max(sample_extent_.y_hi, std::int32_t(o.y));
+        }
+    }
+
+    RenderResult run() {
+        const auto start = Clock::now();
+        RenderResult result;
+        result.beauty = Image(plan_.width, plan_.height, Image::Unwritten{});  // each tile writes its background
+
+        auto t = Clock::now();
+        make_draws();
+        transform_vertices();
+        result.stats.vertex_ms = ms_since(t);
+
+        t = Clock::now();
+        blending_ = std::any_of(frame_.draws.begin(), frame_.draws.end(),
+                                [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; });
+        compute_draw_depths();
+        setup_triangles(result.stats);
+        result.stats.setup_ms = ms_since(t);
+        t = Clock::now();
+        const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height, plan_.threads);
+        result.stats.binning_ms = ms_since(t);
+
+        has_transparency_ = first_transparent_ < frame_.triangles.size();
+        const PixelKernel kernel = select_kernel(frame_, plan_.aovs);
+        if (plan_.aovs) result.aovs = std::make_shared<AovImages>(plan_.width, plan_.height);
+        result.stats.kernel = kernel.name;
+        if (kernel.name.rfind("simd_", 0) == 0) result.stats.simd_target = simd_target();
+        rasterise_and_shade(bins, kernel, result);
+        result.stats.total_ms = ms_since(start);
+        return result;
+    }
+
+private:
+    void make_draws() {
+        scene_.for_each_draw([&](const Instance& inst, const Primitive& prim) {
+            Draw d;
+            d.primitive = &prim;
+            d.material = d.primitive->material >= 0 ? scene_.materials[std::size_t(d.primitive->material)] : Material{};
+            d.mode = d.material.shading.value_or(plan_.shading);
+            if (plan_.gl_compat) d.material.shininess = std::min(d.material.shininess, gl_max_exponent);
+            const auto& base_uv =
+                d.material.base_color_texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
+            if (d.material.base_color_texture >= 0 && !base_uv.empty()) {
+                d.texture = &scene_.textures[std::size_t(d.material.base_color_texture)];
+            }
+            // gl_compat: fixed-function GL has the base texture only (the plan warns).
+            if (!plan_.gl_compat && d.material.needs_maps()) set_maps(d);
+            d.two_sided = lit_two_sided(plan_.two_sided, d.material.double_sided);
+            d.world_from_object = inst.world_from_object;
+            const glm::mat3 m3(inst.world_from_object);
+            d.mirrored = glm::determinant(m3) < 0.0f;
+            d.normal_matrix = glm::transpose(glm::inverse(m3));
+            d.first_vertex = std::uint32_t(frame_.varyings.size());
+            frame_.varyings.resize(frame_.varyings.size() + d.primitive->positions.size());
+            frame_.screen.resize(frame_.varyings.size());
+            outcodes_.resize(frame_.varyings.size());
+            vertex_lit_ |= lit_per_vertex(d);
+            frame_.draws.push_back(d);
+        });
+        if (vertex_lit_) frame_.lights.resize(frame_.varyings.size());
+        if (mapped_) frame_.maps.resize(frame_.varyings.size());
+    }
+
+    /// The textures of a mapped draw's slots; a slot whose uv set the primitive lacks
+    /// stays empty (the plan warns).
+    void set_maps(Draw& d) {
+        const GltfMaterialInputs& in = *d.material.gltf;
+        for (int s = 0; s < map_slot_count; ++s) {
+            const TextureSlot& slot = in.maps[std::size_t(s)];
+            const auto& uv = slot.texcoord == 1 ? d.primitive->texcoords1 : d.primitive->texcoords;
+            if (slot.used() && !uv.empty()) d.maps[std::size_t(s)] = &scene_.textures[std::size_t(slot.texture)];
+        }
+        d.mapped = true;
+        d.normal_mapped =
+            d.maps[std::size_t(MapSlot::normal)] && d.mode == ShadingMode::phong && !d.primitive->tangents.empty();
+        mapped_ = true;
+    }
+
+    glm::dvec4 clip_position(const Varyings& v) const {
+        return clip_from_world_ * glm::dvec4(glm::dvec3(v.world), 1.0);
+    }
+
+    /// Gouraud, and GL's flat shading (the provoking vertex's lighting), light vertices.
+    bool lit_per_vertex(const Draw& d) const {
+        return d.mode == ShadingMode::gouraud ||
+               (d.mode == ShadingMode::flat && plan_.flat_source == FlatSource::provoking);
+    }
+
+    LightingTerms<float> light(const glm::vec3& p, const glm::vec3& n, const SurfaceMaterial<float>& m) const {
+        return evaluate_lighting(p, n, m, plan_.lights_f, plan_.params);
+    }
+    /// The lighting of a vertex or face, as it is interpolated or held.
+    LightingTerms<float> vertex_light(const glm::vec3& p, const glm::vec3& n, const SurfaceMaterial<float>& m) const {
+        const LightingTerms<float> lit = light(p, n, m);
+        return plan_.gl_compat ? gl_vertex_colour(lit) : lit;
+    }
+
+    /// The vertex stage: world and clip positions, normals, and — where a draw is
+    /// Gouraud shaded or GL-flat shaded — the lighting at the vertex.
+    void transform_vertices() {
+        const bool fog = plan_.fog.mode != FogMode::none;
+        const glm::dvec3 eye(plan_.view.eye), forward(plan_.view.forward);
+        // Spans of at most vertex_chunk vertices, so one big mesh uses every thread.
+        struct Span {
+            std::uint32_t draw, begin, end;
+        };
+        std::vector<Span> spans;
+        for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
+            const auto n = std::uint32_t(frame_.draws[di].primitive->positions.size());
+            for (std::uint32_t b = 0; b < n; b += vertex_chunk) spans.push_back({di, b, std::min(n, b + vertex_chunk)});
+        }
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
+            const Draw& d = frame_.draws[spans[si].draw];
+            const Primitive& prim = *d.primitive;
+            const bool lit = lit_per_vertex(d);
+            for (std::size_t i = spans[si].begin; i < spans[si].end; ++i) {
+                Varyings& v = frame_.varyings[d.first_vertex + i];
+                const glm::vec4 world = d.world_from_object * glm::vec4(prim.positions[i], 1.0f);
+                v.world = glm::vec3(world);
+                v.normal = safe_normalize(d.normal_matrix * prim.normals[i]);
+                const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
+                v.uv = base_uv.empty() ? glm::vec2(0.0f) : base_uv[i];
+                v.color = prim.colors.empty() ? glm::vec4(1.0f) : prim.colors[i];
+                v.fog = 1.0f;
+                // Projected once here, for every triangle that shares the vertex; set-up
+                // then reads the outcode to accept, reject or clip a triangle (and
+                // recomputes clip_position for the few it clips). glTF's node transforms
+                // are affine, so the world position's w is 1.
+                const glm::dvec4 clip = clip_position(v);
+                std::uint8_t& code = outcodes_[d.first_vertex + i];
+                code = outcode(clip, planes_);
+                if (code == 0) project_vertex(clip, plan_.width, plan_.height, frame_.screen[d.first_vertex + i]);
+                if (d.mapped) {
+                    MapVaryings& m = frame_.maps[d.first_vertex + i];
+                    if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
+                    if (!prim.texcoords1.empty()) m.uv[1] = prim.texcoords1[i];
+                    if (d.normal_mapped) {
+                        // A mirroring transform flips the bitangent (b = w·n × t).
+                        const glm::vec4 t = prim.tangents[i];
+                        m.tangent = glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)),
+                                              (d.mirrored ? -t.w : t.w));
+                    }
+                }
+                // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
+                // fogs per pixel. gl_compat does as Mesa: it interpolates the fog
+                // coordinate instead, and the pixel kernel computes the factor from it.
+                if (fog && d.mode != ShadingMode::phong) {
+                    v.fog = plan_.gl_compat ? float(fog_coordinate(plan_.fog, eye, forward, glm::dvec3(v.world)))
+                                            : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
+                }
+                if (!lit) continue;
+                const SurfaceMaterial<float> m =
+                    d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
+                VertexLight& l = frame_.lights[d.first_vertex + i];
+                l.front = vertex_light(v.world, v.normal, m);
+                if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
+            }
+        });
+    }
+
+    /// Flat shading's colour of one source triangle: lit once at its centroid with
+    /// its face normal, or (GL) the lighting of its provoking vertex, the last one.
+    Face make_face(const Draw& d, const Varyings& a, const Varyings& b, const Varyings& provoking,
+                   const VertexLight* provoking_light) const {
+        Face f;
+        if (plan_.flat_source == FlatSource::provoking) {
+            f.lit = provoking_light->front;
+            f.lit_back = provoking_light->back;
+            return f;
+        }
+        const Varyings& c = provoking;
+        glm::vec3 normal = safe_normalize(glm::cross(b.world - a.world, c.world - a.world));
+        if (d.mirrored) normal = -normal;
+        const glm::vec4 colour = (a.color + b.color + c.color) / 3.0f;
+        const glm::vec3 centroid = (a.world + b.world + c.world) / 3.0f;
+        const SurfaceMaterial<float> m =
+            d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(colour));
+        f.lit = vertex_light(centroid, normal, m);
+        if (d.two_sided) f.lit_back = vertex_light(centroid, -normal, m);
+        return f;
+    }
+
+    /// What one span of a draw's source triangles sets up: its screen triangles and
+    /// their sort keys, the vertices clipping made (numbered from `base`) and the
+    /// flat faces (numbered from 0). Spans are set up in parallel and merged in
+    /// order, so the frame is the same whatever the thread count.
+    struct SetupSpan {
+        std::uint32_t draw = 0;
+        std::size_t begin = 0, end = 0;  ///< source triangles [begin, end)
+        std::vector<TriangleRecord> triangles;
+        std::vector<float> keys;
+        std::vector<Varyings> clipped;
+        std::vector<ScreenVertex> clipped_screen;  ///< each clipped vertex projected (when projectable)
+        std::vector<VertexLight> clipped_lights;   ///< when the frame lights vertices
+        std::vector<MapVaryings> clipped_maps;     ///< when the frame has mapped draws
+        std::vector<Face> faces;
+
+        std::uint64_t in = 0, culled = 0, clip_count = 0;
+    };
+
+    void setup_span(SetupSpan& s, std::uint32_t base) const {
+        const Draw& d = frame_.draws[s.draw];
+        const Primitive& prim = *d.primitive;
+        const CullMode cull = d.material.double_sided ? CullMode::none : CullMode::back;
+        std::vector<ClipVertex> poly;
+        // Built here and moved into the span at the end: spans sit side by side in memory,
+        // and per-triangle writes to them (counters, vector ends) from two threads would
+        // share cache lines.
+        std::uint64_t culled = 0, clip_count = 0;
+        std::vector<TriangleRecord> triangles;
+        std::vector<float> keys;
+        std::vector<Varyings> clipped;
+        std::vector<ScreenVertex> clipped_screen;
+        std::vector<std::uint8_t> clipped_codes;  // 0, or outcode_unprojectable
+        std::vector<VertexLight> clipped_lights;
+        std::vector<MapVaryings> clipped_maps;
+        std::vector<Face> faces;
+        const auto vertex = [&](std::uint32_t i) -> const Varyings& {
+            return i < base ? frame_.varyings[i] : clipped[i - base];
+        };
+        const auto vertex_light_of = [&](std::uint32_t i) -> const VertexLight& {
+            return i < base ? frame_.lights[i] : clipped_lights[i - base];
+        };
+        const auto map_varyings_of = [&](std::uint32_t i) -> const MapVaryings& {
+            return i < base ? frame_.maps[i] : clipped_maps[i - base];
+        };
+        const auto screen_of = [&](std::uint32_t i) -> const ScreenVertex* {
+            return i < base ? &frame_.screen[i] : &clipped_screen[i - base];
+        };
+        const auto code_of = [&](std::uint32_t i) { return i < base ? outcodes_[i] : clipped_codes[i - base]; };
+        triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
+        for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
+            std::uint32_t i0 = d.first_vertex + prim.indices[t];
+            std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
+            std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
+            const auto face = std::uint32_t(faces.size());
+            if (d.mode == ShadingMode::flat) {
+                faces.push_back(
+                    make_face(d, vertex(i0), vertex(i1), vertex(i2), vertex_lit_ ? &vertex_light_of(i2) : nullptr));
+            }
+            if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
+            // Transparent triangles are blended back to front: by their centroid's view
+            // depth (sort: triangle) or their draw's (sort: object). Clipped pieces keep
+            // their source triangle's key.
+            float key = 0.0f;
+            if (d.material.alpha_mode == AlphaMode::blend) {
+                const glm::vec3 centroid = (vertex(i0).world + vertex(i1).world + vertex(i2).world) / 3.0f;
+                key = plan_.transparency_sort == TransparencySort::object
+                          ? draw_depth_[s.draw]
+                          : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
+            }
+            // Each vertex was projected in the vertex stage; a vertex in a clipped
+            // polygon is inside every plane, so only its projectability is left to check.
+            TriangleRecord record;
+            const auto set_up = [&](const ScreenVertex* a, const ScreenVertex* b, const ScreenVertex* c,
+                                    std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) {
+                if (!setup_record({a, b, c}, {ia, ib, ic}, plan_.width, plan_.height, cull, s.draw, face, record,
+                                  sample_extent_))
+                    return false;
+                triangles.push_back(record);
+                if (blending_) keys.push_back(key);  // only the transparent order reads them
+                return true;
+            };
+            // A clipped polygon's triangle: its vertices may be new ones of this span.
+            auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+                if ((code_of(a) | code_of(b) | code_of(c)) & outcode_unprojectable) return false;
+                return set_up(screen_of(a), screen_of(b), screen_of(c), a, b, c);
+            };
+            const std::uint8_t c0 = outcodes_[i0], c1 = outcodes_[i1], c2 = outcodes_[i2];
+            bool drawn = false;
+            if ((c0 | c1 | c2) == 0) {  // the common case, without emit's checks of clipped vertices
+                const ScreenVertex* screen = frame_.screen.data();
+                drawn = set_up(screen + i0, screen + i1, screen + i2, i0, i1, i2);
+            } else if ((c0 & c1 & c2 & ~outcode_unprojectable) ==
+                       0) {  // else wholly outside one plane: nothing to clip
+                ++clip_count;
+                const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(vertex(i0)), i0},
+                                                    ClipVertex{clip_position(vertex(i1)), i1},
+                                                    ClipVertex{clip_position(vertex(i2)), i2}};
+                poly = clip_triangle(tri, planes_, [&](const ClipVertex& a, const ClipVertex& b, double k) {
+                    clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
+                    if (vertex_lit_)
+                        clipped_lights.push_back(
+                            lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
+                    if (mapped_)
+                        clipped_maps.push_back(
+                            lerp(map_varyings_of(a.attributes), map_varyings_of(b.attributes), float(k)));
+                    const glm::dvec4 clip = glm::mix(a.clip, b.clip, k);
+                    clipped_screen.emplace_back();
+                    clipped_codes.push_back(project_vertex(clip, plan_.width, plan_.height, clipped_screen.back())
+                                                ? 0
+                                                : outcode_unprojectable);
+                    return ClipVertex{clip, base + std::uint32_t(clipped.size() - 1)};
+                });
+                // The polygon's fan.
+                for (std::size_t k = 1; k + 1 < poly.size(); ++k)
+                    drawn |= emit(poly[0].attributes, poly[k].attributes, poly[k + 1].attributes);
+            }
+            if (!drawn) ++culled;
+        }
+        s.triangles = std::move(triangles);
+        s.keys = std::move(keys);
+        s.clipped = std::move(clipped);
+        s.clipped_screen = std::move(clipped_screen);
+        s.clipped_lights = std::move(clipped_lights);
+        s.clipped_maps = std::move(clipped_maps);
+        s.faces = std::move(faces);
+        s.in = s.end - s.begin;
+        s.culled = culled;
+        s.clip_count = clip_count;
+    }
+
+    void setup_triangles(RenderStats& stats) {
+        std::vector<SetupSpan> spans;
+        for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
+            const std::size_t n = frame_.draws[di].primitive->indices.size() / 3;
+            for (std::size_t b = 0; b < n; b += triangle_chunk) {
+                SetupSpan span;
+                span.draw = di;
+                span.begin = b;
+                span.end = std::min(n, b + triangle_chunk);
+                spans.push_back(std::move(span));
+            }
+        }
+        const auto base = std::uint32_t(frame_.varyings.size());
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t i) { setup_span(spans[i], base); });
+
+        // Merged in span order: each span's triangles go to their place in one
+        // array (copied in parallel), with clipped-vertex and face numbers made global.
+        std::vector<std::size_t> first_triangle(spans.size() + 1, 0);
+        std::vector<std::uint32_t> vertex_offset(spans.size()), face_offset(spans.size());
+        std::size_t clipped = 0, faces = 0;
+        for (std::size_t i = 0; i < spans.size(); ++i) {
+            first_triangle[i + 1] = first_triangle[i] + spans[i].triangles.size();
+            vertex_offset[i] = std::uint32_t(clipped);
+            face_offset[i] = std::uint32_t(faces);
+            clipped += spans[i].clipped.size();
+            faces += spans[i].faces.size();
+        }
+        frame_.triangles.resize(first_triangle.back());
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t i) {
+            TriangleRecord* out = frame_.triangles.data() + first_triangle[i];
+            if (spans[i].clipped.empty() && face_offset[i] == 0) {  // nothing to renumber
+                std::copy(spans[i].triangles.begin(), spans[i].triangles.end(), out);
+                std::vector<TriangleRecord>().swap(spans[i].triangles);
+                return;
+            }
+            for (const TriangleRecord& t : spans[i].triangles) {
+                *out = t;
+                for (std::uint32_t& a : out->vertices) {
+                    if (a >= base) a += vertex_offset[i];
+                }
+                out->face += face_offset[i];
+                ++out;
+            }
+            std::vector<TriangleRecord>().swap(spans[i].triangles);  // free as we go
+        });
+        sort_keys_.reserve(frame_.triangles.size());
+        frame_.varyings.reserve(base + clipped);
+        frame_.screen.reserve(base + clipped);
+        if (vertex_lit_) frame_.lights.reserve(base + clipped);
+        if (mapped_) frame_.maps.reserve(base + clipped);
+        frame_.faces.reserve(faces);
+        for (SetupSpan& span : spans) {
+            sort_keys_.insert(sort_keys_.end(), span.keys.begin(), span.keys.end());
+            frame_.varyings.insert(frame_.varyings.end(), span.clipped.begin(), span.clipped.end());
+            frame_.screen.insert(frame_.screen.end(), span.clipped_screen.begin(), span.clipped_screen.end());
+            frame_.lights.insert(frame_.lights.end(), span.clipped_lights.begin(), span.clipped_lights.end());
+            frame_.maps.insert(frame_.maps.end(), span.clipped_maps.begin(), span.clipped_maps.end());
+            frame_.faces.insert(frame_.faces.end(), span.faces.begin(), span.faces.end());
+            stats.triangles_in += span.in;
+            stats.triangles_culled += span.culled;
+            stats.triangles_clipped += span.clip_count;
+        }
+        stats.triangles_rasterised = frame_.triangles.size();
+        order_transparent_last();
+    }
+
+    /// The view depth of each draw's world-bounds centre (sort: object, as three.js
+    /// and Blender sort).
+    void compute_draw_depths() {
+        draw_depth_.assign(frame_.draws.size(), 0.0f);
+        if (plan_.transparency_sort != TransparencySort::object) return;  // only the object sort reads them
+        for (std::size_t di = 0; di < frame_.draws.size(); ++di) {
+            const Draw& d = frame_.draws[di];
+            Bounds b;
+            for (std::size_t i = 0; i < d.primitive->positions.size(); ++i)
+                b.extend(frame_.varyings[d.first_vertex + i].world);
+            draw_depth_[di] = b.empty() ? 0.0f : glm::dot(b.center() - plan_.view.eye, plan_.view.forward);
+        }
+    }
+
+    /// Opaque (and MASK) triangles first, in submission order; then the transparent
+    /// ones in blending order: as submitted (sort: none, and exact, which sorts per
+    /// sample later), or back to front by key (a stable sort, so ties keep submission
+    /// order and the result is the same whatever the thread count).
+    void order_transparent_last() {
+        if (!blending_) {
+            first_transparent_ = std::uint32_t(frame_.triangles.size());
+            return;  // all opaque: submission order stands
+        }
+        std::vector<std::uint32_t> order(frame_.triangles.size());
+        for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+        auto transparent = [&](std::uint32_t i) {
+            return frame_.draws[frame_.triangles[i].draw].material.alpha_mode == AlphaMode::blend;
+        };
+        const auto split =
+            std::stable_partition(order.begin(), order.end(), [&](std::uint32_t i) { return !transparent(i); });
+        first_transparent_ = std::uint32_t(split - order.begin());
+        if (plan_.transparency_sort == TransparencySort::object ||
+            plan_.transparency_sort == TransparencySort::triangle) {
+            std::stable_sort(split, order.end(),
+                             [&](std::uint32_t a, std::uint32_t b) { return sort_keys_[a] > sort_keys_[b]; });
+        }
+        UninitializedVector<TriangleRecord> sorted;
+        sorted.reserve(order.size());
+        for (std::uint32_t i : order) sorted.push_back(frame_.triangles[i]);
+        frame_.triangles.swap(sorted);
+    }
+
+    void rasterise_and_shade(const TileBins& bins, const PixelKernel& kernel, RenderResult& result) {
+        const std::size_t tile_count = bins.triangles.size();
+        const int samples = plan_.samples;
+        const std::vector<glm::i64vec2> offsets = sample_pattern(samples);
+        std::vector<std::uint64_t> fragments(tile_count, 0), shaded(tile_count, 0);
+        std::vector<double> raster_ms(tile_count, 0.0), shade_ms(tile_count, 0.0), resolve_ms(tile_count, 0.0);
+        std::vector<NonFiniteCount> non_finite(tile_count);
+        Image& image = result.beauty;
+        if (plan_.progress) {
+            plan_.progress->tiles_done = 0;
+            plan_.progress->tiles_total = tile_count;
+        }
+        // Threads claim runs of consecutive tiles in row order, not single tiles: the
+        // triangles a tile shares with its neighbour then stay in one core's cache
+        // (single-tile claims alternated tiles between the cores, and shading took a
+        // third more CPU time with two threads than with one). About eight runs per
+        // thread, at most a row, keep the load balanced.
+        const std::size_t run = std::clamp<std::size_t>(tile_count / (std::size_t(std::max(plan_.threads, 1)) * 8), 1,
+                                                        std::size_t(bins.tiles_x));
+        parallel_for((tile_count + run - 1) / run, plan_.threads, [&](std::size_t run_index) {
+            for (std::size_t tile = run_index * run; tile < std::min(tile_count, (run_index + 1) * run); ++tile) {
+                if (plan_.progress && plan_.progress->cancelled.load(std::memory_order_relaxed)) return;
+                const int tx = int(tile % std::size_t(bins.tiles_x)), ty = int(tile / std::size_t(bins.tiles_x));
+                TileVisibility vis;
+                vis.x0 = tx * tile_size;
+                vis.y0 = ty * tile_size;
+                vis.x1 = std::min(vis.x0 + tile_size, plan_.width) - 1;
+                vis.y1 = std::min(vis.y0 + tile_size, plan_.height) - 1;
+                vis.samples = samples;
+                vis.sample_offsets = offsets.data();
+                thread_local TileBuffers buffers;
+                auto t0 = Clock::now();
+                if (!kernel
+                         .writes_every_pixel) {  // the kernel writes covered pixels only: the rest hold the background
+                    for (int y = vis.y0; y <= vis.y1; ++y)
+                        std::fill_n(&image.at(vis.x0, y), vis.x1 - vis.x0 + 1, plan_.background);
+                }
+                const std::uint64_t covered = tile_visibility(frame_, {&bins.triangles[tile], first_transparent_},
+                                                              has_transparency_, plan_.transparency_sort, vis, buffers);
+                auto t1 = Clock::now();
+                resolve_ms[tile] = kernel.shade(frame_, vis, image, result.aovs.get()).resolve_ms;
+                // Nothing non-finite leaves the renderer unannounced: each tile is checked
+                // while it is in cache (the depth AOV keeps +inf where no surface is seen).
+                NonFiniteCount bad = replace_non_finite(image, vis.x0, vis.y0, vis.x1, vis.y1);
+                if (AovImages* a = result.aovs.get()) {
+                    for (Image* aov : {&a->ambient, &a->diffuse, &a->specular, &a->emission, &a->fog})
+                        bad += replace_non_finite(*aov, vis.x0, vis.y0, vis.x1, vis.y1);
+                    bad += replace_non_finite(a->normal, vis.x0, vis.y0, vis.x1, vis.y1, a->fog_factor.data());
+                }
+                non_finite[tile] = bad;
+                std::uint64_t visible = 0;
+                for (std::int32_t o : buffers.owner) visible += o >= 0;
+                fragments[tile] = covered;
+                shaded[tile] = visible;
+                raster_ms[tile] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+                shade_ms[tile] = ms_since(t1);
+                if (plan_.progress) ++plan_.progress->tiles_done;
+            }
+        });
+        if (plan_.progress && plan_.progress->cancelled) throw RuntimeFailure("render", "cancelled");
+        for (std::size_t i = 0; i < tile_count; ++i) {
+            result.stats.fragments += fragments[i];
+            result.stats.samples_shaded += shaded[i];
+            result.stats.raster_ms += raster_ms[i];
+            result.stats.shade_ms += shade_ms[i];
+            result.stats.resolve_ms += resolve_ms[i];
+            result.stats.non_finite += non_finite[i];
+        }
+    }
+
+    const Scene& scene_;
+    const RenderPlan& plan_;
+    Frame frame_;
+    glm::dmat4 clip_from_world_{1.0};
+    ClipPlanes planes_;
+    SampleExtent sample_extent_;
+    UninitializedVector<std::uint8_t>
+        outcodes_;                   ///< per source vertex (see outcode), written whole by the vertex stage
+    std::vector<float> sort_keys_;   ///< per screen triangle, before ordering
+    std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
+    std::uint32_t first_transparent_ = 0;
+    bool vertex_lit_ = false;  ///< some draw lights its vertices: frame_.lights is filled
+    bool mapped_ = false;      ///< some draw is mapped: frame_.maps is filled
+    bool has_transparency_ = false;
+    bool blending_ = false;  ///< some draw is BLEND: set-up keeps sort keys
+};
+
+}  // namespace
+
+std::uint64_t texture_memory(const Scene& scene, const RenderPlan& plan) {
+    std::uint64_t bytes = 0;
+    for (const Texture& t : scene.textures) {
+        for (const MipLevel& l : t.levels) bytes += l.texels.size() * sizeof(glm::vec4);
+    }
+    for (const Scene::PendingTexture& p : scene.pending_textures) {
+        if (std::size_t(p.texture) < plan.textures_read.size() && plan.textures_read[std::size_t(p.texture)])
+            bytes += decoded_texture_bytes(p);
+    }
+    return bytes;
+}
+
+std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
+    const std::uint64_t pixels = std::uint64_t(plan.width) * std::uint64_t(plan.height);
+    const std::uint64_t vertices = scene.instanced_vertex_count(), triangles = scene.instanced_triangle_count();
+    std::uint64_t bytes = pixels * sizeof(glm::vec4);  // the framebuffer
+    if (plan.aovs) bytes += pixels * (6 * sizeof(glm::vec4) + 3 * sizeof(float));
+    bytes += vertices * (sizeof(Varyings) + sizeof(VertexLight) + sizeof(MapVaryings) + sizeof(ScreenVertex) + 1) * 3 /
+             2;  // vertices (lit or not), and clipping's new ones
+    bytes += triangles * (sizeof(TriangleRecord) + sizeof(Face) + 2 * sizeof(float) + 4 * sizeof(std::uint32_t));
+    bytes += std::uint64_t(plan.threads) * tile_size * tile_size * std::uint64_t(plan.samples) *
+             (sizeof(double) + sizeof(std::int32_t));
+    bytes += pixels * (4 * sizeof(float) + 4 * sizeof(float) + 3 * sizeof(float));  // EXR and display conversions
+    return bytes + texture_memory(scene, plan);
+}
+
+RenderResult render(const Scene& scene, const RenderPlan& plan) {
+    try {
+        RenderResult result = [&] {
+            const DenormalsFlushed flushed(plan.precision == Precision::single);
+            return Renderer(scene, plan).run();
+        }();
+        return result;
+    } catch (const std::bad_alloc&) {
+        throw RuntimeFailure(
+            "render", "out of memory rendering " + std::to_string(plan.width) + "×" + std::to_string(plan.height));
+    }
+}
+
+}  // namespace shade

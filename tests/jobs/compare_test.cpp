@@ -1,0 +1,113 @@
+// shade compare: the variants it makes, the files it writes, the sheet's layout.
+#include "core/jobs/compare.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "core/output/image_io.h"
+#include "core/util/error.h"
+#include "tests/test_util.h"
+
+namespace shade {
+namespace {
+
+CompareJob box_job(const test::TempDir& dir) {
+    CompareJob job;
+    job.scene = test::models_dir() / "Box" / "glTF" / "Box.gltf";
+    job.base = {{"image.width", "64", "test"}, {"image.height", "48", "test"}};
+    job.out_dir = dir / "cmp";
+    return job;
+}
+
+TEST(Compare, CartesianProductInOrder) {
+    CompareJob job;
+    job.vary = {{"shading", {"flat", "phong"}}, {"specular", {"phong", "blinn", "none"}}};
+    const auto v = expand_variants(job);
+    ASSERT_EQ(v.size(), 6u);
+    EXPECT_EQ(v[0].name, "shading=flat,specular=phong");
+    EXPECT_EQ(v[5].name, "shading=phong,specular=none");
+}
+
+TEST(Compare, TwoByTwoGivesFourExrsAndATwoByTwoSheet) {
+    test::TempDir dir;
+    CompareJob job = box_job(dir);
+    job.vary = {{"shading", {"flat", "phong"}}, {"specular", {"phong", "blinn"}}};
+    const CompareResult r = run_compare(job);
+    ASSERT_EQ(r.variants.size(), 4u);
+    for (const VariantOutcome& v : r.variants) {
+        EXPECT_TRUE(std::filesystem::exists(job.out_dir / (v.stem + ".exr"))) << v.stem;
+        EXPECT_TRUE(std::filesystem::exists(job.out_dir / ("diff-" + v.stem + ".png"))) << v.stem;
+    }
+    auto sheet = OIIO::ImageInput::open((job.out_dir / "sheet.png").string());
+    ASSERT_TRUE(sheet);
+    EXPECT_EQ(sheet->spec().width, 2 * 64);
+    EXPECT_EQ(sheet->spec().height, 2 * (48 + 28));  // each cell has a 28-pixel label bar
+    EXPECT_EQ(r.columns, 2);
+    EXPECT_TRUE(std::filesystem::exists(job.out_dir / "table.md"));
+    EXPECT_TRUE(std::filesystem::exists(job.out_dir / "table.json"));
+    EXPECT_EQ(r.table.size(), 4u);
+    EXPECT_EQ(r.variants[0].linear.rmse, 0.0);  // the baseline against itself
+}
+
+TEST(Compare, IdenticalRendersGiveAnAllZeroDifference) {
+    // The specialised and the generic kernel render the same image bit for bit.
+    test::TempDir dir;
+    CompareJob job = box_job(dir);
+    job.vary = {{"kernel", {"auto", "generic"}}};
+    const CompareResult r = run_compare(job);
+    ASSERT_EQ(r.variants.size(), 2u);
+    EXPECT_EQ(r.variants[1].linear.rmse, 0.0);
+    EXPECT_EQ(r.variants[1].linear.max_abs, 0.0);
+    EXPECT_EQ(r.variants[1].display.max_abs, 0.0);
+    EXPECT_EQ(signed_luma_difference(read_image(job.out_dir / (r.variants[1].stem + ".exr")),
+                                     read_image(job.out_dir / (r.variants[0].stem + ".exr"))),
+              std::vector<float>(64 * 48, 0.0f));
+    // Zero difference maps to white in the heat-map.
+    const DisplayFile heat = read_display(job.out_dir / ("diff-" + r.variants[1].stem + ".png"));
+    for (std::uint16_t c : heat.codes) ASSERT_EQ(c, 255);
+}
+
+TEST(Compare, TheTimeIsTheMedianOfTheRepeatsAfterAWarmUpWithItsSpread) {
+    test::TempDir dir;
+    CompareJob job = box_job(dir);
+    job.vary = {{"shading", {"flat", "phong"}}};
+    job.repeats = 3;
+    const CompareResult r = run_compare(job);
+    ASSERT_EQ(r.table.size(), 2u);
+    for (const nlohmann::json& row : r.table) {
+        EXPECT_EQ(row["repeats"], 3);
+        EXPECT_GT(row["time_min_ms"].get<double>(), 0.0);
+        EXPECT_LE(row["time_min_ms"].get<double>(), row["time_ms"].get<double>());
+        EXPECT_LE(row["time_ms"].get<double>(), row["time_max_ms"].get<double>());
+    }
+    EXPECT_NE(r.markdown.find("| time (ms) | spread (ms) |"), std::string::npos) << r.markdown;
+    job.repeats = 0;
+    EXPECT_THROW(run_compare(job), InputError);
+}
+
+TEST(Compare, BadSettingsFailBeforeAnyRender) {
+    test::TempDir dir;
+    CompareJob job = box_job(dir);
+    job.vary = {{"shading", {"phong", "smooth"}}};
+    EXPECT_THROW(run_compare(job), InputError);
+    job.vary = {{"colour", {"red"}}};
+    EXPECT_THROW(run_compare(job), InputError);
+    job.vary = {{"shading", {"flat", "phong"}}};
+    job.baseline = "shading=gouraud";
+    EXPECT_THROW(run_compare(job), InputError);
+    EXPECT_FALSE(std::filesystem::exists(job.out_dir));
+}
+
+TEST(Compare, VariantsFile) {
+    const VariantsFile f = parse_variants(
+        "variants:\n  - {name: fast, shading: gouraud}\n  - {name: best, shading: phong, samples: 4}\nbaseline: best\n",
+        "v.yaml");
+    ASSERT_EQ(f.variants.size(), 2u);
+    EXPECT_EQ(f.variants[1].settings[1], (VariantValue{"samples", "4", "v.yaml:3:43"}));
+    EXPECT_EQ(f.baseline, "best");
+    EXPECT_THROW(parse_variants("variants:\n  - {name: a, colour: red}\n", "v.yaml"), InputError);
+    EXPECT_THROW(parse_variants("variants:\n  - {name: a}\nbaseline: b\n", "v.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace shade

@@ -1,0 +1,137 @@
+// Sequences: the orbit's parsing, frame patterns, the turned views, and a turntable
+// rendered from one loaded scene with --resume per frame; --camera by number.
+#include "core/jobs/sequence.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/output/image_io.h"
+#include "core/util/error.h"
+#include "tests/test_util.h"
+
+namespace shade {
+namespace {
+
+TEST(Sequence, AnOrbitIsNOrNAxisDegrees) {
+    const Orbit plain = parse_orbit("36", "--orbit");
+    EXPECT_EQ(plain.frames, 36);
+    EXPECT_EQ(plain.axis, 'y');
+    EXPECT_EQ(plain.degrees, 360.0);
+    const Orbit tilted = parse_orbit("90:x:-45", "--orbit");
+    EXPECT_EQ(tilted.frames, 90);
+    EXPECT_EQ(tilted.axis, 'x');
+    EXPECT_EQ(tilted.degrees, -45.0);
+    for (const char* bad : {"", "0", "-3", "3.5", "3:y", "3:w:10", "3:y:ten", "3:y:1e9", "x"}) {
+        EXPECT_THROW(parse_orbit(bad, "--orbit"), InputError) << bad;
+    }
+    try {
+        parse_orbit("3:w:10", "--orbit");
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "--orbit 3:w:10: the axis must be x, y or z; expected N or N:AXIS:DEGREES (36, 36:y:360, 90:x:-45)");
+    }
+}
+
+TEST(Sequence, AFramePatternIsARunOfHashes) {
+    EXPECT_EQ(frame_path("out/duck.####.exr", 7), std::filesystem::path("out/duck.0007.exr"));
+    EXPECT_EQ(frame_path("out/duck.##.png", 123), std::filesystem::path("out/duck.123.png"));
+    EXPECT_EQ(frame_path("f#", 0), std::filesystem::path("f0"));
+    EXPECT_EQ(frame_path("out.d#/x.#.exr", 2), std::filesystem::path("out.d#/x.2.exr"));  // the file's name only
+    EXPECT_THROW(frame_path("out/duck.exr", 1), InputError);
+}
+
+TEST(Sequence, TheOrbitTurnsTheEyeAboutTheTargetAtItsDistance) {
+    const Scene scene = load_gltf(test::models_dir() / "Duck" / "glTF-Binary" / "Duck.glb");
+    Config base;
+    base.camera.eye = glm::vec3(0, 1, 4);
+    base.camera.target = glm::vec3(0, 1, 0);
+    const std::vector<Config> frames = orbit_configs(scene, base, {4, 'y', 360.0});
+    ASSERT_EQ(frames.size(), 4u);
+    const glm::vec3 expected[] = {{0, 1, 4}, {4, 1, 0}, {0, 1, -4}, {-4, 1, 0}};
+    for (int i = 0; i < 4; ++i) {
+        const CameraSettings& c = frames[std::size_t(i)].camera;
+        EXPECT_NEAR(glm::distance(*c.eye, expected[i]), 0.0f, 1e-5f) << i;
+        EXPECT_EQ(*c.target, glm::vec3(0, 1, 0));
+        EXPECT_NEAR(glm::distance(*c.up, glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
+        EXPECT_FALSE(c.gltf_camera.has_value());
+    }
+    // A glTF camera (the Duck has one): the first frame is that camera's view.
+    const std::vector<Config> own = orbit_configs(scene, Config{}, {3, 'y', 360.0});
+    const ViewSetup camera = resolve_camera(scene, Config{}.camera, 960.0f / 540.0f);
+    const ViewSetup first = resolve_camera(scene, own[0].camera, 960.0f / 540.0f);
+    EXPECT_NEAR(glm::distance(first.eye, camera.eye), 0.0f, 1e-4f);
+    EXPECT_NEAR(glm::dot(first.forward, camera.forward), 1.0f, 1e-6f);
+    EXPECT_NEAR(first.yfov, camera.yfov, 1e-6f);
+}
+
+TEST(Sequence, ATurntableIsRenderedFromOneLoadAndResumedFrameByFrame) {
+    test::TempDir dir;
+    RenderJob job;
+    job.scene = test::models_dir() / "Duck" / "glTF-Binary" / "Duck.glb";
+    const std::string pattern = (dir / "duck.###.exr").string();
+    job.settings = {{"image.width", "48", "t"}, {"image.height", "32", "t"}, {"output.hdr", pattern, "t"}};
+    int started = 0;
+    SequenceObserver observer;
+    observer.started = [&](int, RenderProgress* tiles) { started += tiles != nullptr; };
+    const std::vector<JobResult> results = run_orbit(job, {6, 'y', 360.0}, false, observer);
+    ASSERT_EQ(results.size(), 6u);
+    EXPECT_EQ(started, 6);
+    const Image first = read_image(dir / "duck.000.exr"), third = read_image(dir / "duck.003.exr");
+    EXPECT_NE(first.pixels, third.pixels);  // half a turn: another view
+    // Each frame records its own inputs: all up to date, then one gone and one changed.
+    int skipped = 0;
+    observer.finished = [&](int, const JobResult&, bool was_skipped) { skipped += was_skipped; };
+    run_orbit(job, {6, 'y', 360.0}, true, observer);
+    EXPECT_EQ(skipped, 6);
+    std::filesystem::remove(dir / "duck.002.exr");
+    skipped = 0;
+    run_orbit(job, {6, 'y', 360.0}, true, observer);
+    EXPECT_EQ(skipped, 5);
+    skipped = 0;
+    run_orbit(job, {6, 'y', 180.0}, true, observer);  // other views: frame 0 alone is the same
+    EXPECT_EQ(skipped, 1);
+    // A name without a pattern is refused before anything is rendered.
+    job.settings.back().value = (dir / "one.exr").string();
+    EXPECT_THROW(run_orbit(job, {2, 'y', 360.0}, false), InputError);
+    EXPECT_FALSE(std::filesystem::exists(dir / "one.exr"));
+}
+
+TEST(Sequence, Orbit36OfTheDuckWrites36FramesInOneProcess) {
+    test::TempDir dir;
+    const auto r = test::run(
+        test::shade_command("render " + test::quote(test::models_dir() / "Duck" / "glTF-Binary" / "Duck.glb") +
+                            " --orbit 36 --width 32 --height 24 -o " + test::quote(dir / "duck.####.exr") +
+                            " --display " + test::quote(dir / "duck.####.png")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("shade: 36 frames rendered, 0 up to date"), std::string::npos) << r.output;
+    int files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path())) files += entry.is_regular_file();
+    EXPECT_EQ(files, 72);
+    EXPECT_TRUE(std::filesystem::exists(dir / "duck.0035.exr"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "duck.0035.png"));
+}
+
+TEST(Sequence, ACameraByNumberIsTheFilesCameraInNodeOrder) {
+    test::TempDir dir;
+    const auto cameras = test::models_dir() / "Cameras" / "glTF" / "Cameras.gltf";
+    auto render = [&](const std::string& flags, const std::string& name) {
+        const auto r = test::run(test::shade_command("render " + test::quote(cameras) +
+                                                     " -q --width 64 --height 48 --stats json " + flags + " -o " +
+                                                     test::quote(dir / name)));
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        return r.output;
+    };
+    EXPECT_NE(render("--camera 1", "by_number.exr").find("\"camera\": \"gltf camera 'camera 1'\""), std::string::npos);
+    render("--camera 'camera 1'", "by_name.exr");
+    render("--camera 0", "first.exr");
+    EXPECT_EQ(read_image(dir / "by_number.exr").pixels, read_image(dir / "by_name.exr").pixels);
+    EXPECT_NE(read_image(dir / "by_number.exr").pixels, read_image(dir / "first.exr").pixels);
+    const auto bad = test::run(test::shade_command("render " + test::quote(cameras) + " --camera 2"));
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("no camera named or numbered '2'"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("(it has 2, 0 to 1: 'camera 0', 'camera 1')"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace shade

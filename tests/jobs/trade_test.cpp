@@ -1,0 +1,56 @@
+#include "core/jobs/trade.h"
+
+#include <gtest/gtest.h>
+
+namespace shade {
+namespace {
+
+TEST(Trade, ParetoFrontIsPerStudy) {
+    std::vector<TradePoint> points(4);
+    const std::string a = "a",
+                      b = "b";  // assigned from strings: GCC 12 misreports literal assignment here (-Wrestrict)
+    for (int i = 0; i < 3; ++i) points[std::size_t(i)].study = a;
+    points[3].study = b;
+    points[0].ms = 1, points[0].error.rmse = 0.5;  // fast, rough: on the front
+    points[1].ms = 2, points[1].error.rmse = 0.1;  // slower, better: on the front
+    points[2].ms = 3, points[2].error.rmse = 0.2;  // slower and worse than [1]: off
+    points[3].ms = 9, points[3].error.rmse = 0.9;  // alone in its study: on its front
+    mark_pareto_front(points);
+    EXPECT_TRUE(points[0].pareto);
+    EXPECT_TRUE(points[1].pareto);
+    EXPECT_FALSE(points[2].pareto);
+    EXPECT_TRUE(points[3].pareto);
+}
+
+TEST(Trade, SmallStudyConvergesWithMeshDensity) {
+    TradeStudy s;
+    s.width = 64;
+    s.height = 48;
+    s.samples = 4;
+    s.reference_samples = 16;
+    s.repeats = 1;
+    s.sphere_segments = {8, 32};
+    s.reference_segments = 128;
+    const TradeResult r = run_trade_study(s);
+    auto rmse_of = [&](const std::string& label) {
+        for (const TradePoint& p : r.points) {
+            if (p.label == label) return p.error.rmse;
+        }
+        ADD_FAILURE() << "no point " << label;
+        return 0.0;
+    };
+    EXPECT_LT(rmse_of("phong sphere 32x16"), rmse_of("phong sphere 8x4"));
+    EXPECT_LT(rmse_of("gouraud sphere 32x16"), rmse_of("gouraud sphere 8x4"));
+    EXPECT_LT(rmse_of("phong sphere 32x16"), rmse_of("gouraud sphere 32x16"));
+    EXPECT_LT(rmse_of("float"), 1e-5);  // float against the float64 reference at equal samples: rounding only
+    // The fast pow's error stays at float's rounding level, beside the exact pow's.
+    EXPECT_LT(rmse_of("fast pow exp(e·ln x) (SIMD kernel)"), 1e-5);
+    EXPECT_LT(rmse_of("exact pow (scalar kernel)"), 1e-5);
+    EXPECT_GT(r.best_blinn_factor, 2.0);
+    EXPECT_LT(r.best_blinn_factor, 6.0);
+    EXPECT_LE(r.best_blinn_rmse, r.matched_blinn_rmse + 1e-12);
+    EXPECT_NE(r.csv().find("study,label"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace shade

@@ -1,0 +1,51 @@
+// A tile's resolve (core/render/resolve.h): every pixel written once, seen samples in row
+// order at one sample per pixel, and the mean with the background standing in for
+// uncovered samples at several.
+#include "core/render/resolve.h"
+
+#include <gtest/gtest.h>
+
+#include "core/render/raster.h"
+
+namespace shade {
+namespace {
+
+const glm::vec4 background(0.1f, 0.2f, 0.3f, 0.5f);
+
+TEST(Resolve, OneSamplePerPixelWritesSeenSamplesInRowOrderAndTheBackgroundElsewhere) {
+    Image image(70, 70, glm::vec4(-1.0f));  // a partial tile at (64, 64): 6 × 6 pixels
+    std::vector<std::int32_t> owner(std::size_t(tile_size * tile_size), -1);
+    const TileBounds tile{64, 64, 69, 69};
+    owner[0] = 5;                  // (64, 64)
+    owner[3] = 5;                  // (67, 64)
+    owner[2 * tile_size + 5] = 9;  // (69, 66)
+    const float r[] = {1, 2, 3}, g[] = {4, 5, 6}, b[] = {7, 8, 9};
+    resolve_one_sample(owner.data(), r, g, b, tile, background, image);
+    EXPECT_EQ(image.at(64, 64), glm::vec4(1, 4, 7, 1));
+    EXPECT_EQ(image.at(67, 64), glm::vec4(2, 5, 8, 1));
+    EXPECT_EQ(image.at(69, 66), glm::vec4(3, 6, 9, 1));
+    EXPECT_EQ(image.at(65, 64), background);
+    EXPECT_EQ(image.at(69, 69), background);
+    EXPECT_EQ(image.at(63, 63), glm::vec4(-1.0f));  // outside the tile: untouched
+}
+
+TEST(Resolve, SeveralSamplesAverageWithTheBackgroundForUncoveredOnes) {
+    Image image(64, 64, glm::vec4(-1.0f));
+    const TileBounds tile{0, 0, 63, 63};
+    // Pixel (2, 1): three of four samples seen; pixel (0, 0): all four.
+    const std::uint16_t pixel_of[] = {
+        0, 0, 0, 0, std::uint16_t(tile_size + 2), std::uint16_t(tile_size + 2), std::uint16_t(tile_size + 2)};
+    const float r[] = {1, 1, 1, 1, 0.4f, 0.4f, 0.4f}, g[] = {0, 0, 0, 0, 0, 0, 0}, b[] = {0, 0, 0, 0, 0.8f, 0.8f, 0.8f};
+    ResolveBuffers buffers;
+    resolve_samples(pixel_of, r, g, b, 7, 4, tile, background, buffers, image);
+    EXPECT_EQ(image.at(0, 0), glm::vec4(1, 0, 0, 1));
+    const glm::vec4 p = image.at(2, 1);
+    EXPECT_FLOAT_EQ(p.r, (3 * 0.4f + 0.1f) / 4);
+    EXPECT_FLOAT_EQ(p.g, 0.2f / 4);
+    EXPECT_FLOAT_EQ(p.b, (3 * 0.8f + 0.3f) / 4);
+    EXPECT_FLOAT_EQ(p.a, (3 + 0.5f) / 4);  // the covered share, and the background's alpha for the rest
+    EXPECT_EQ(image.at(5, 5), background);
+}
+
+}  // namespace
+}  // namespace shade

@@ -1,0 +1,226 @@
+// The SIMD lighting (core/render/shading_simd.h) against the scalar equation of
+// core/lighting/shading.h, on every SIMD target this CPU runs, at ordinary and extreme
+// inputs: the stated tolerance holds everywhere, and nothing non-finite appears.
+#include "core/render/shading_simd.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iterator>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/render/non_finite.h"
+
+namespace shade {
+namespace {
+
+struct Inputs {
+    SimdPoints points;
+    SimdMaterials materials;
+    SimdLighting lighting;
+};
+
+Inputs random_inputs(std::uint32_t seed, SpecularModel model, bool local) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), colour(0.0f, 1.0f);
+    Inputs in;
+    // Shininess from 0 to 1e6 (the extremes table's range), one material each.
+    for (float shininess : {0.0f, 1.0f, 10.0f, 128.0f, 1e3f, 1e6f}) {
+        in.materials.push({colour(rng), colour(rng), colour(rng)}, {colour(rng), colour(rng), colour(rng)},
+                          {colour(rng), colour(rng), colour(rng)}, {0.01f, 0.02f, 0.03f}, shininess);
+    }
+    for (int i = 0; i < 997; ++i) {  // not a multiple of any lane count
+        const glm::vec3 p(unit(rng), unit(rng), unit(rng));
+        glm::vec3 n(unit(rng), unit(rng), unit(rng));
+        if (i % 50 == 0) n = glm::vec3(0.0f);  // a zero normal: ambient and emission only
+        in.points.push(p, n, std::int32_t(i % int(in.materials.size())));
+    }
+    in.points.push(glm::vec3(2.0f, 1.0f, 2.0f), glm::vec3(0, 1, 0), 1);  // exactly on the point light
+    in.points.pad();
+    SimdLight sun;
+    sun.to_light = glm::normalize(glm::vec3(0.3f, 1.0f, 0.5f));
+    sun.fixed_half = glm::normalize(sun.to_light + glm::vec3(0, 0, 1));
+    sun.diffuse = sun.specular = glm::vec3(0.9f);
+    SimdLight bulb;
+    bulb.type = LightType::point;
+    bulb.position = glm::vec3(2.0f, 1.0f, 2.0f);
+    bulb.diffuse = glm::vec3(0.3f, 0.4f, 0.9f), bulb.specular = glm::vec3(1.0f), bulb.ambient = glm::vec3(0.05f);
+    bulb.constant = 0.0f, bulb.quadratic = 1.0f;  // 1/d², floored at the light
+    SimdLight physical = bulb;
+    physical.position = glm::vec3(-2.0f, 0.5f, 1.5f);
+    physical.falloff = Falloff::inverse_square;
+    physical.range = 3.0f;
+    SimdLight spot;
+    spot.type = LightType::spot;
+    spot.position = glm::vec3(0, 3, 1);
+    spot.spot_direction = glm::normalize(glm::vec3(0, -1, -0.3f));
+    spot.has_cone = true;
+    spot.spot_exponent = 10.0f;
+    spot.cos_cutoff = std::cos(35.0f * 3.14159265f / 180.0f);
+    SimdLight cone = spot;
+    cone.spot_shape = SpotShape::smooth_cone;
+    cone.cos_inner = std::cos(0.2f), cone.cos_outer = std::cos(0.6f);
+    in.lighting.lights = {sun, bulb, physical, spot, cone};
+    in.lighting.eye = glm::vec3(0.0f, 0.3f, 2.6f);
+    in.lighting.view_direction = glm::vec3(0, 0, 1);
+    in.lighting.specular = model;
+    in.lighting.local_viewer = local;
+    return in;
+}
+
+TEST(ShadeSimd, EveryTargetAgreesWithTheScalarEquationWithinTheTolerance) {
+    const std::vector<std::int64_t> targets = simd_targets_available();
+    ASSERT_FALSE(targets.empty());
+    for (std::int64_t target : targets) {
+        use_simd_target(target);
+        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched,
+                                    SpecularModel::blinn_normalized, SpecularModel::none}) {
+            for (bool local : {true, false}) {
+                const Inputs in = random_inputs(7, model, local);
+                const std::size_t n = in.points.px.size();
+                std::vector<float> r(n), g(n), b(n), rs(n), gs(n), bs(n);
+                shade_points(in.points, in.materials, in.lighting, r.data(), g.data(), b.data());
+                shade_points_scalar(in.points, in.materials, in.lighting, rs.data(), gs.data(), bs.data());
+                double worst = 0.0;  // the error as a share of each point's tolerance
+                for (std::size_t i = 0; i < in.points.count; ++i) {
+                    const double tolerance = simd_tolerance(in.materials.shininess[std::size_t(in.points.material[i])]);
+                    for (auto [simd, scalar] :
+                         {std::pair{r[i], rs[i]}, std::pair{g[i], gs[i]}, std::pair{b[i], bs[i]}}) {
+                        ASSERT_TRUE(std::isfinite(simd)) << simd_target_name(target) << " point " << i;
+                        worst = std::max(worst, double(std::abs(simd - scalar)) /
+                                                    std::max(1.0, double(std::abs(scalar))) / tolerance);
+                    }
+                }
+                EXPECT_LE(worst, 1.0) << simd_target_name(target) << " model " << int(model) << " local " << local;
+            }
+        }
+    }
+    use_simd_target(0);
+    EXPECT_EQ(simd_target(), simd_target_name(targets.front()));
+}
+
+TEST(ShadeSimd, FastPowIsWithinItsStatedErrorOverTheWholeRange) {
+    // Bases 0 to 1 (denser near 1, where highlights are), exponents 0 to 1e6.
+    std::vector<float> x, e;
+    for (int i = 0; i <= 2000; ++i) {
+        const double t = i / 2000.0;
+        for (double base : {t, 1.0 - std::pow(10.0, -7.0 * t)}) {
+            for (double exponent : {0.0, 1e-6, 0.5, 1.0, 4.0, 32.0, 128.0, 1e3, 1e4, 1e5, 1e6}) {
+                x.push_back(float(base));
+                e.push_back(float(exponent));
+            }
+        }
+    }
+    while (x.size() % simd_max_lanes != 0) x.push_back(1.0f), e.push_back(1.0f);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        std::vector<float> out(x.size());
+        simd_pow(x.data(), e.data(), out.data(), x.size());
+        double worst = 0.0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const double exact =
+                e[i] == 0.0f ? 1.0 : std::pow(double(x[i]), double(e[i]));  // from the same float inputs
+            ASSERT_TRUE(std::isfinite(out[i]));
+            if (exact >= 1e-30) {
+                worst = std::max(worst, std::abs(out[i] - exact) / exact);
+            } else {
+                EXPECT_LE(out[i], 1e-30) << x[i] << "^" << e[i];
+            }
+        }
+        EXPECT_LE(worst, simd_pow_relative_error) << simd_target_name(target);
+        std::printf("fast pow, %s: max relative error %.3g\n", simd_target_name(target).c_str(), worst);
+    }
+    use_simd_target(0);
+}
+
+TEST(ShadeSimd, GlCompatClampsEachChannelAtOne) {
+    Inputs in = random_inputs(3, SpecularModel::blinn, true);
+    for (SimdLight& l : in.lighting.lights) l.diffuse *= 50.0f;
+    in.lighting.clamp = true;
+    const std::size_t n = in.points.px.size();
+    std::vector<float> r(n), g(n), b(n);
+    shade_points(in.points, in.materials, in.lighting, r.data(), g.data(), b.data());
+    int clamped = 0;
+    for (std::size_t i = 0; i < in.points.count; ++i) {
+        EXPECT_LE(r[i], 1.0f);
+        clamped += r[i] == 1.0f;
+    }
+    EXPECT_GT(clamped, 100);
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(NonFinite, EveryTargetFindsAnInfOrNaNAtAnyPlaceAndLengthAndNothingElse) {
+    const float bad[] = {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                         std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::quiet_NaN()};
+    const float fine[] = {0.0f,
+                          -0.0f,
+                          std::numeric_limits<float>::max(),
+                          -std::numeric_limits<float>::max(),
+                          std::numeric_limits<float>::denorm_min(),
+                          1.0f};
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (std::size_t length = 0; length <= 40; ++length) {
+            std::vector<float> values(length);
+            for (std::size_t i = 0; i < length; ++i) values[i] = fine[i % std::size(fine)];
+            EXPECT_FALSE(any_non_finite(values.data(), length)) << simd_target_name(target) << " length " << length;
+            for (std::size_t at = 0; at < length; ++at) {
+                for (float b : bad) {
+                    const float keep = values[at];
+                    values[at] = b;
+                    EXPECT_TRUE(any_non_finite(values.data(), length))
+                        << simd_target_name(target) << " length " << length << " at " << at;
+                    values[at] = keep;
+                }
+            }
+        }
+        std::vector<float> image = {1.0f, std::numeric_limits<float>::quiet_NaN(),
+                                    -std::numeric_limits<float>::infinity(), 2.0f};
+        const NonFiniteCount n = replace_non_finite(image.data(), image.size());
+        EXPECT_EQ(n.nan, 1u);
+        EXPECT_EQ(n.inf, 1u);
+        EXPECT_EQ(image, (std::vector<float>{1.0f, nan_replacement, -inf_replacement, 2.0f}));
+    }
+    use_simd_target(0);
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(ShadeSimd, CollectVisibleKeepsEachSeenSampleInOrderOnEveryTarget) {
+    std::mt19937 rng(3);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (int width : {1, 5, 16, 17, 63, 64}) {
+            std::vector<std::int32_t> owners(64 + simd_max_lanes, -1);
+            for (int x = 0; x < 64; ++x) owners[std::size_t(x)] = rng() % 3 == 0 ? -1 : std::int32_t(rng() % 1000);
+            std::vector<float> xs(64 + simd_max_lanes), ys(64 + simd_max_lanes);
+            std::vector<std::int32_t> ids(64 + simd_max_lanes);
+            const std::size_t n = collect_visible(owners.data(), width, 7.5f, xs.data(), ys.data(), ids.data());
+            std::size_t k = 0;
+            for (int x = 0; x < width; ++x) {
+                if (owners[std::size_t(x)] < 0) continue;
+                ASSERT_LT(k, n);
+                EXPECT_EQ(ids[k], owners[std::size_t(x)]) << simd_target_name(target);
+                EXPECT_EQ(xs[k], float(x) + 0.5f) << simd_target_name(target);
+                EXPECT_EQ(ys[k], 7.5f) << simd_target_name(target);
+                ++k;
+            }
+            EXPECT_EQ(n, k) << simd_target_name(target) << " width " << width;
+        }
+    }
+    use_simd_target(0);
+}
+
+}  // namespace
+}  // namespace shade
