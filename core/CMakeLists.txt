@@ -10,8 +10,12 @@ add_library(shade_core STATIC
   output/oiio_bridge.cpp  # loads libshade_oiio.so on first use
   output/output_files.cpp
   output/png_file.cpp  # PNG through libpng
+  scene/gltf_accessors.cpp  # the glTF loader (core/scene/gltf_loader.h), one file per step
   scene/gltf_integers.cpp
-  scene/gltf_loader.cpp  # the only file that includes tiny_gltf.h
+  scene/gltf_loader.cpp
+  scene/gltf_materials.cpp
+  scene/gltf_meshes.cpp
+  scene/gltf_nodes.cpp
   scene/meshes.cpp
   scene/scene.cpp
   scene/scene_files.cpp
@@ -74,10 +78,10 @@ endif()
 # The sanitized build compiles core as unity files of six, and the release build file by
 # file (the product's objects, and a quick rebuild of one file): most of a core file's
 # compile time under the sanitizers is parsing the same json, yaml and glm headers.
-# The Highway files re-include themselves per target, and the two heaviest files
-# gain nothing from company: they stay alone.
+# The Highway files re-include themselves per target, and the kernels (the heaviest
+# file) gain nothing from company: they stay alone.
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_target_properties(shade_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
-  set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp scene/gltf_loader.cpp render/kernels.cpp
+  set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp render/kernels.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

@@ -1,0 +1,197 @@
+// The loader's lights, nodes and cameras (core/scene/gltf_loader.h): the node graph
+// walked from the default scene's roots into world-placed instances, cameras and lights.
+#include <functional>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/scene/gltf_loader.h"
+#include "core/util/error.h"
+
+namespace shade::gltf {
+namespace {
+
+glm::mat4 local_transform(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+        glm::dmat4 m = glm::make_mat4(n.matrix.data());  // column-major, as glTF stores it
+        return glm::mat4(m);
+    }
+    glm::dvec3 t(0.0), s(1.0);
+    glm::dquat r(1.0, 0.0, 0.0, 0.0);
+    if (n.translation.size() == 3) t = glm::dvec3(n.translation[0], n.translation[1], n.translation[2]);
+    if (n.scale.size() == 3) s = glm::dvec3(n.scale[0], n.scale[1], n.scale[2]);
+    if (n.rotation.size() == 4) r = glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(r) * glm::scale(glm::dmat4(1.0), s);
+    return glm::mat4(m);
+}
+
+}  // namespace
+
+// ---- lights, nodes, the default scene ----------------------------------
+void Loader::load_lights() {
+    for (std::size_t i = 0; i < model_.lights.size(); ++i) {
+        const tinygltf::Light& gl = model_.lights[i];
+        Light l;
+        l.name = gl.name.empty() ? "light " + std::to_string(i) : gl.name;
+        if (gl.type == "directional")
+            l.type = LightType::directional;
+        else if (gl.type == "point")
+            l.type = LightType::point;
+        else if (gl.type == "spot")
+            l.type = LightType::spot;
+        else
+            fail("KHR_lights_punctual.lights[" + std::to_string(i) + "]", "unknown light type '" + gl.type + "'");
+        const glm::vec3 colour = vec3_or(gl.color, glm::vec3(1.0f)) * float(gl.intensity);
+        l.ambient = glm::vec3(0.0f);
+        l.diffuse = l.specular = colour;
+        l.photometric = true;
+        l.falloff = Falloff::inverse_square;
+        l.range = float(gl.range);
+        if (l.type == LightType::spot) {
+            l.spot_shape = SpotShape::smooth_cone;
+            l.inner_cone = float(gl.spot.innerConeAngle);
+            l.outer_cone = float(gl.spot.outerConeAngle);
+        }
+        gltf_lights_.push_back(l);
+    }
+}
+
+void Loader::load_nodes() {
+    scene_.nodes.resize(model_.nodes.size());
+    for (std::size_t i = 0; i < model_.nodes.size(); ++i) {
+        const tinygltf::Node& gn = model_.nodes[i];
+        Node& node = scene_.nodes[i];
+        const std::string where = "nodes[" + std::to_string(i) + "]";
+        node.name = gn.name.empty() ? "node " + std::to_string(i) : gn.name;
+        node.mesh = gn.mesh;
+        node.camera = gn.camera;
+        if (gn.mesh >= int(model_.meshes.size())) fail(where, "mesh " + std::to_string(gn.mesh) + " does not exist");
+        if (gn.camera >= int(model_.cameras.size()))
+            fail(where, "camera " + std::to_string(gn.camera) + " does not exist");
+        if (auto it = gn.extensions.find("KHR_lights_punctual"); it != gn.extensions.end()) {
+            const tinygltf::Value& light = it->second.Get("light");
+            if (light.IsInt()) node.light = light.GetNumberAsInt();
+            if (node.light >= int(gltf_lights_.size()))
+                fail(where, "light " + std::to_string(node.light) + " does not exist");
+        }
+        for (int child : gn.children) {
+            if (child < 0 || std::size_t(child) >= model_.nodes.size()) {
+                fail(where, "child " + std::to_string(child) + " does not exist");
+            }
+        }
+        node.children = gn.children;
+        if (gn.skin >= 0) ignore("skin", where + " ('" + node.name + "')", "drawn in its bind pose");
+        // A node's own morph weights override its mesh's: it draws a copy of the mesh.
+        if (gn.mesh >= 0 && !gn.weights.empty() && gn.weights != model_.meshes[std::size_t(gn.mesh)].weights) {
+            Mesh variant = build_mesh(std::size_t(gn.mesh), gn.weights);
+            variant.name += " (morph weights of " + node.name + ")";
+            node.mesh = int(scene_.meshes.size());
+            scene_.meshes.push_back(std::move(variant));
+        }
+        if (auto it = gn.extensions.find("EXT_mesh_gpu_instancing"); it != gn.extensions.end() && gn.mesh >= 0) {
+            node.instances = read_instances(where + " EXT_mesh_gpu_instancing", it->second);
+        }
+    }
+}
+
+/// EXT_mesh_gpu_instancing: one transform T·R·S per instance, from the
+/// TRANSLATION, ROTATION (a unit quaternion, possibly normalized integers) and
+/// SCALE accessors, each optional, all of one count.
+std::vector<glm::mat4> Loader::read_instances(const std::string& where, const tinygltf::Value& ext) const {
+    const tinygltf::Value& attrs = ext.Get("attributes");
+    if (!attrs.IsObject()) fail(where, "expected an 'attributes' object");
+    std::size_t count = 0;
+    bool counted = false;
+    auto read = [&](const char* name, int components) {
+        if (!attrs.Has(name)) return std::vector<float>{};
+        const tinygltf::Value& index = attrs.Get(name);
+        if (!index.IsInt()) fail(where, std::string(name) + ": expected an accessor index");
+        std::vector<float> v = read_floats(where + " " + name, index.GetNumberAsInt(), components);
+        const std::size_t n = v.size() / std::size_t(components);
+        if (counted && n != count)
+            fail(where, std::string(name) + " has " + std::to_string(n) + " instances, another attribute " +
+                            std::to_string(count));
+        count = n;
+        counted = true;
+        return v;
+    };
+    const std::vector<float> t = read("TRANSLATION", 3), r = read("ROTATION", 4), s = read("SCALE", 3);
+    std::vector<glm::mat4> out(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        glm::dmat4 m(1.0);
+        if (!t.empty()) m = glm::translate(m, glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]));
+        if (!r.empty())
+            m *= glm::mat4_cast(glm::normalize(glm::dquat(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2])));
+        if (!s.empty()) m = glm::scale(m, glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
+        out[i] = glm::mat4(m);
+    }
+    return out;
+}
+
+void Loader::place_default_scene() {
+    scene_.scene_count = int(model_.scenes.size());
+    std::vector<int> roots;
+    if (!model_.scenes.empty()) {
+        scene_.scene_index = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+        if (std::size_t(scene_.scene_index) >= model_.scenes.size()) fail("scene", "default scene does not exist");
+        roots = model_.scenes[std::size_t(scene_.scene_index)].nodes;
+    } else {
+        // No scene: every node that is nobody's child is a root.
+        std::vector<bool> is_child(model_.nodes.size(), false);
+        for (const auto& n : model_.nodes)
+            for (int c : n.children) is_child[std::size_t(c)] = true;
+        for (std::size_t i = 0; i < model_.nodes.size(); ++i)
+            if (!is_child[i]) roots.push_back(int(i));
+    }
+    std::vector<int> state(model_.nodes.size(), 0);  // 0 unseen, 1 on the path, 2 done
+    std::function<void(int, const glm::mat4&)> visit = [&](int index, const glm::mat4& parent) {
+        if (index < 0 || std::size_t(index) >= model_.nodes.size())
+            fail("scenes", "node " + std::to_string(index) + " does not exist");
+        if (state[std::size_t(index)] == 1)
+            fail("nodes[" + std::to_string(index) + "]", "the node graph has a cycle through this node");
+        state[std::size_t(index)] = 1;
+        const tinygltf::Node& gn = model_.nodes[std::size_t(index)];
+        const Node& node = scene_.nodes[std::size_t(index)];
+        const glm::mat4 world = parent * local_transform(gn);
+        if (node.mesh >= 0 && node.instances.empty()) scene_.instances.push_back({node.mesh, index, world});
+        for (const glm::mat4& instance : node.instances)
+            scene_.instances.push_back({node.mesh, index, world * instance});
+        if (node.camera >= 0) place_camera(node.camera, world);
+        if (node.light >= 0) place_light(node.light, world);
+        for (int c : gn.children) visit(c, world);
+        state[std::size_t(index)] = 2;
+    };
+    for (int r : roots) visit(r, glm::mat4(1.0f));
+}
+
+void Loader::place_camera(int index, const glm::mat4& world) {
+    const tinygltf::Camera& gc = model_.cameras[std::size_t(index)];
+    Camera c;
+    c.name = gc.name.empty() ? "camera " + std::to_string(index) : gc.name;
+    if (gc.type == "orthographic") {
+        c.projection = Projection::orthographic;
+        c.xmag = float(gc.orthographic.xmag);
+        c.ymag = float(gc.orthographic.ymag);
+        c.znear = float(gc.orthographic.znear);
+        c.zfar = float(gc.orthographic.zfar);
+    } else {
+        c.projection = Projection::perspective;
+        c.yfov = float(gc.perspective.yfov);
+        c.aspect = float(gc.perspective.aspectRatio);
+        c.znear = float(gc.perspective.znear);
+        c.zfar = float(gc.perspective.zfar);
+    }
+    c.world_from_camera = world;
+    scene_.cameras.push_back(c);
+}
+
+void Loader::place_light(int index, const glm::mat4& world) {
+    Light l = gltf_lights_[std::size_t(index)];
+    l.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
+    const glm::vec3 d = glm::vec3(world * glm::vec4(0, 0, -1, 0));
+    l.direction = glm::length(d) > 0.0f ? glm::normalize(d) : glm::vec3(0, 0, -1);
+    scene_.lights.push_back(l);
+}
+
+}  // namespace shade::gltf
