@@ -1,4 +1,5 @@
-add_executable(shade main.cpp)
+add_executable(shade main.cpp cmd_render.cpp cmd_batch.cpp cmd_info.cpp cmd_images.cpp cmd_compare.cpp
+                     cmd_trade.cpp flags.cpp)
 target_link_libraries(shade PRIVATE shade_core shade_warnings CLI11::CLI11)
 # Only the libraries a symbol is taken from become dependencies: each costs start-up.
 target_link_options(shade PRIVATE -Wl,--as-needed)

@@ -1,0 +1,59 @@
+// `shade convert` (a display transform applied to an existing EXR, no re-render) and
+// `shade chart` (the lecture's gamma test chart): the two commands that make images
+// without a scene.
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/flags.h"
+#include "core/jobs/job.h"
+
+namespace shade_cli {
+namespace {
+
+struct ConvertFlags {
+    std::string in, out;
+    OutputFlags output;
+};
+
+struct ChartFlags {
+    OutputFlags output;
+    int width = 1024, height = 256, steps = 11;
+};
+
+}  // namespace
+
+Command add_convert_command(CLI::App& app) {
+    auto f = std::make_shared<ConvertFlags>();
+    CLI::App* convert = app.add_subcommand("convert", "Apply a display transform to an existing EXR (no re-render)");
+    convert->add_option("input", f->in, "Linear image to read (.exr)")->required();
+    convert->add_option("output", f->out, "Display image to write (.png, .jpg, .tif)")->required();
+    add_display_flags(convert, f->output);
+    return {convert, [convert, f] {
+                const shade::OutputSettings settings = shade::output_settings(output_settings_from(convert, f->output));
+                shade::convert_image(f->in, f->out, settings);
+                return exit_ok;
+            }};
+}
+
+Command add_chart_command(CLI::App& app) {
+    auto f = std::make_shared<ChartFlags>();
+    CLI::App* chart =
+        app.add_subcommand("chart", "Write the lecture's gamma test chart (linear vs perceptually even ramps)");
+    chart->add_option("-o,--output", f->output.hdr, "Linear chart (.exr)");
+    chart->add_option("--display", f->output.display,
+                      "Display chart (.png, ...); default out/gamma-chart.png when no output is named");
+    chart->add_option("--width", f->width, "Width in pixels (default 1024)");
+    chart->add_option("--height", f->height, "Height in pixels (default 256)");
+    chart->add_option("--steps", f->steps, "Steps of the stepped ramps (default 11: 0, 0.1, ..., 1)");
+    add_display_flags(chart, f->output);
+    return {chart, [chart, f] {
+                shade::OutputSettings settings = shade::output_settings(output_settings_from(chart, f->output));
+                if (!settings.hdr && !settings.display) settings.display = "out/gamma-chart.png";
+                for (const auto& p : shade::write_gamma_chart(f->width, f->height, f->steps, settings))
+                    std::cerr << "shade: wrote " << p.string() << "\n";
+                return exit_ok;
+            }};
+}
+
+}  // namespace shade_cli

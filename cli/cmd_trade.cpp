@@ -1,0 +1,51 @@
+// `shade trade`: every knob that buys accuracy with time, measured against a float64
+// reference; trade.csv and trade.json, and a summary on stdout.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "core/jobs/trade.h"
+#include "core/output/output_files.h"
+
+namespace shade_cli {
+namespace {
+
+struct TradeFlags {
+    shade::TradeStudy study;
+    std::string out = "out/trade";
+};
+
+int run_trade(const TradeFlags& f) {
+    const shade::TradeResult r = shade::run_trade_study(f.study);
+    shade::write_text_file(std::filesystem::path(f.out) / "trade.csv", r.csv());
+    shade::write_text_file(std::filesystem::path(f.out) / "trade.json", r.json().dump(2) + "\n");
+    std::printf("reference: %.1f ms; %zu points written to %s/trade.{csv,json}\n", r.reference_ms, r.points.size(),
+                f.out.c_str());
+    std::printf("\n%s", r.summary().c_str());
+    return exit_ok;
+}
+
+}  // namespace
+
+Command add_trade_command(CLI::App& app) {
+    auto f = std::make_shared<TradeFlags>();
+    CLI::App* trade =
+        app.add_subcommand("trade", "Measure the speed/accuracy trade of every knob against a float64 reference");
+    shade::TradeStudy& study = f->study;
+    trade->add_option("model", study.model, "A glTF model for a shading-mode study at its own density (optional)");
+    trade->add_option("-o,--output", f->out, "Folder for trade.csv and trade.json (default out/trade)");
+    trade->add_option("--width", study.width, "Image width (default 320)");
+    trade->add_option("--height", study.height, "Image height (default 240)");
+    trade->add_option("--samples", study.samples,
+                      "Samples per pixel of every point outside the samples study (default 16)");
+    trade->add_option("--reference-samples", study.reference_samples,
+                      "Samples per pixel of the reference (default 64)");
+    trade->add_option("--repeats", study.repeats, "Renders per point; the median time is kept (default 3)");
+    trade->add_option("--threads", study.threads, "Worker threads; 0 = one per hardware thread");
+    return {trade, [f] { return run_trade(*f); }};
+}
+
+}  // namespace shade_cli
