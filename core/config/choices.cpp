@@ -6,13 +6,6 @@
 
 namespace shade {
 
-std::string kernel_token(SpecularModel model) {
-    if (model == SpecularModel::none) return "nospec";
-    std::string token(name_of(model));
-    for (char& c : token) c = c == '-' ? '_' : c;
-    return token;
-}
-
 namespace {
 
 template <typename Table>

@@ -212,7 +212,4 @@ std::vector<SchemaEnum> schema_enums();
 /// holds it. Throws InputError when a pointer has no list to replace.
 std::string schema_with_tables(const std::string& schema);
 
-/// A specular model's part of a kernel's name: its name with '_' for '-', "nospec" for none.
-std::string kernel_token(SpecularModel model);
-
 }  // namespace shade

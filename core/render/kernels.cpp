@@ -482,8 +482,7 @@ PixelKernel variant() {
     std::string name = to_string(ShadingMode(Mode));
     if (Mode == int(ShadingMode::phong)) {
         name += '_';
-        name += kernel_token(SpecularModel(Model));
-        if (Model != int(SpecularModel::none)) name += Local ? "_local" : "_infinite";
+        name += kernel_lighting_name(SpecularModel(Model), Local == 1);
     }
     if (Inputs & input_texture) name += "_tex";
     if (Inputs & input_vertex_color) name += "_vcol";
@@ -602,7 +601,7 @@ PixelKernel select_kernel(const Frame& frame, bool aovs) {
             return vertex_lit_variant<int(ShadingMode::gouraud)>(textured, mapped, fog);
         case ShadingMode::phong:
         default: {
-            const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
+            const SpecularModel model = plan.specular;
             const bool local = plan.params.local_viewer;
             // A frame with maps also runs its classic draws' textures in the same kernel.
             const int inputs = (textured || mapped ? input_texture : 0) | (vertex_colored ? input_vertex_color : 0) |

@@ -31,7 +31,7 @@ SimdLighting simd_lighting(const RenderPlan& plan) {
     s.global_ambient = plan.params.global_ambient;
     s.eye = plan.params.eye;
     s.view_direction = plan.params.view_direction;
-    s.specular = plan.features.specular ? plan.params.specular : SpecularModel::none;
+    s.specular = plan.specular;
     s.local_viewer = plan.params.local_viewer;
     s.clamp = plan.gl_compat;
     return s;
@@ -187,10 +187,8 @@ std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     for (const Draw& d : frame.draws) {
         if (d.mode != ShadingMode::phong || d.texture || d.mapped || !d.primitive->colors.empty()) return std::nullopt;
     }
-    const SpecularModel model = plan.features.specular ? plan.params.specular : SpecularModel::none;
-    std::string name = "simd_phong_" + kernel_token(model);
-    if (model != SpecularModel::none) name += plan.params.local_viewer ? "_local" : "_infinite";
-    return PixelKernel{&shade_tile_simd, name, true};
+    return PixelKernel{&shade_tile_simd, "simd_phong_" + kernel_lighting_name(plan.specular, plan.params.local_viewer),
+                       true};
 }
 
 }  // namespace shade

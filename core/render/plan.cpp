@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/config/choices.h"
 #include "core/util/error.h"
 
 namespace shade {
@@ -143,27 +144,9 @@ void set_up_lighting(const Config& config, bool local_viewer, const RenderPlan& 
     lights = make_light_set<T>(plan.lights, params.view_direction);
 }
 
-}  // namespace
-
-RenderPlan make_plan(const Scene& scene, const Config& config) {
-    RenderPlan plan;
-    plan.width = config.width;
-    plan.height = config.height;
-    plan.background = glm::vec4(glm::vec3(config.background) * config.background.a, config.background.a);
-    plan.view = resolve_camera(scene, config.camera, float(config.width) / float(config.height));
-    plan.shading = config.shading;
-    plan.gl_compat = config.gl_compat;
-    if (config.gl_compat) check_gl_compat(scene, config);
-    plan.two_sided = config.two_sided;
-    plan.flat_source = config.flat_source;
-    plan.precision = config.precision;
-    plan.kernel = config.kernel;
-    plan.samples = config.samples;
-    plan.fog = config.fog;
-    plan.transparency_sort = config.transparency_sort;
-    plan.blend = config.blend;
-    plan.threads = config.threads > 0 ? config.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-
+/// The lights the render uses (scene_lights), the file's scaled to the model's linear
+/// colours, GL's under gl_compat, the headlight when there are none.
+void choose_lights(const Scene& scene, const Config& config, RenderPlan& plan) {
     switch (config.scene_lights) {
         case SceneLights::automatic:
             if (!config.lights.empty()) {
@@ -203,12 +186,12 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         for (Light& l : plan.lights) l = to_gl_light(l, plan.warnings);
     }
     if (plan.lights.empty()) plan.warnings.push_back("no lights: only emission and global ambient light the scene");
+}
 
-    // An orthographic camera has its eye at infinity, so its viewer is infinite.
-    const bool local_viewer = config.local_viewer && plan.view.projection == Projection::perspective;
-    set_up_lighting(config, local_viewer, plan, plan.params, plan.lights_f);
-    set_up_lighting(config, local_viewer, plan, plan.params_d, plan.lights_d);
-
+/// What the drawn primitives and their materials use (Features), which textures the
+/// kernel samples, and what the render leaves out; the specular model the kernels
+/// evaluate follows from it.
+void scan_features(const Scene& scene, const Config& config, RenderPlan& plan) {
     Features& f = plan.features;
     bool light_specular = false;
     for (const Light& l : plan.lights) {
@@ -259,13 +242,50 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
         check_uv_sets(prim, scene, plan);
     });
     f.specular = light_specular && material_specular && config.specular != SpecularModel::none;
-    f.local_viewer = local_viewer;
     f.fog = config.fog.mode != FogMode::none;
+    plan.specular = f.specular ? config.specular : SpecularModel::none;
     if (config.two_sided && !any_double_sided) {
         plan.warnings.push_back(std::string("shading.two_sided: ") + (*config.two_sided ? "true" : "false") +
                                 " changes nothing here: no drawn material is double-sided, and a single-sided "
                                 "material's back faces are culled");
     }
+}
+
+}  // namespace
+
+std::string kernel_lighting_name(SpecularModel model, bool local_viewer) {
+    if (model == SpecularModel::none) return "nospec";
+    std::string name(name_of(model));
+    for (char& c : name) c = c == '-' ? '_' : c;
+    return name + (local_viewer ? "_local" : "_infinite");
+}
+
+RenderPlan make_plan(const Scene& scene, const Config& config) {
+    RenderPlan plan;
+    plan.width = config.width;
+    plan.height = config.height;
+    plan.background = glm::vec4(glm::vec3(config.background) * config.background.a, config.background.a);
+    plan.view = resolve_camera(scene, config.camera, float(config.width) / float(config.height));
+    plan.shading = config.shading;
+    plan.gl_compat = config.gl_compat;
+    if (config.gl_compat) check_gl_compat(scene, config);
+    plan.two_sided = config.two_sided;
+    plan.flat_source = config.flat_source;
+    plan.precision = config.precision;
+    plan.kernel = config.kernel;
+    plan.samples = config.samples;
+    plan.fog = config.fog;
+    plan.transparency_sort = config.transparency_sort;
+    plan.blend = config.blend;
+    plan.threads = config.threads > 0 ? config.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    choose_lights(scene, config, plan);
+
+    // An orthographic camera has its eye at infinity, so its viewer is infinite.
+    const bool local_viewer = config.local_viewer && plan.view.projection == Projection::perspective;
+    set_up_lighting(config, local_viewer, plan, plan.params, plan.lights_f);
+    set_up_lighting(config, local_viewer, plan, plan.params_d, plan.lights_d);
+    plan.features.local_viewer = local_viewer;
+    scan_features(scene, config, plan);
     if (config.fog.mode == FogMode::linear && config.fog.start > config.fog.end) {
         plan.warnings.push_back("fog: linear with start " + format_number(config.fog.start) + " beyond end " +
                                 format_number(config.fog.end) +

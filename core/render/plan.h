@@ -73,6 +73,9 @@ struct RenderPlan {
     LightingParams<float> params;
     LightingParams<double> params_d;
     Features features;
+    /// The specular model the specialised kernels evaluate: the config's, or none when
+    /// no drawn light and material can make a highlight (Features::specular).
+    SpecularModel specular = SpecularModel::none;
     /// Per Scene::textures: whether the kernel samples it (the job decodes only these).
     std::vector<bool> textures_read;
     int threads = 1;
@@ -83,6 +86,10 @@ struct RenderPlan {
     /// the plan's: normal maps in per-vertex modes, maps under gl_compat, ...).
     std::vector<Scene::Ignored> ignored;
 };
+
+/// The lighting part of a per-pixel kernel's name: the specular model ('_' for '-') and
+/// the viewer, "blinn_infinite", or "nospec" (the viewer then does not matter).
+std::string kernel_lighting_name(SpecularModel model, bool local_viewer);
 
 /// Decides the plan. Throws InputError for choices the scene cannot satisfy.
 RenderPlan make_plan(const Scene& scene, const Config& config);

@@ -50,8 +50,6 @@ TEST(Settings, EveryNameMeansOneValueAndBack) {
     expect_round_trip<Falloff>();
     EXPECT_EQ(names_of<ShadingMode>(), "flat, gouraud or phong");
     EXPECT_EQ(names_of<ShadingMode>(","), "flat, gouraud, phong");
-    EXPECT_EQ(kernel_token(SpecularModel::blinn_matched), "blinn_matched");
-    EXPECT_EQ(kernel_token(SpecularModel::none), "nospec");
 }
 
 template <typename Table>
