@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/flags.h"
+#include "core/jobs/images.h"
 #include "core/jobs/job.h"
 
 namespace shade_cli {

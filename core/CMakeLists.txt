@@ -37,6 +37,7 @@ add_library(shade_core STATIC
   render/visibility.cpp  # coverage and the depth test per tile, the stage before shading
   jobs/batch.cpp
   jobs/compare.cpp
+  jobs/images.cpp  # convert and chart
   jobs/job.cpp
   jobs/sequence.cpp  # an orbit of the camera rendered from one loaded scene, frame patterns
   jobs/trade.cpp

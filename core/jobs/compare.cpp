@@ -111,17 +111,9 @@ void time_variants(const CompareJob& job, Scene& scene, const std::vector<Config
     }
 }
 
-}  // namespace
-
-CompareResult run_compare(const CompareJob& job) {
-    CompareResult result;
-    if (job.repeats < 1)
-        throw InputError("arguments",
-                         "repeats: expected at least 1 timed render per variant, got " + std::to_string(job.repeats));
-    const std::vector<VariantSpec> specs = expand_variants(job);
-    // Everything is checked before the first render: settings, the baseline, the config.
-    std::vector<RenderJob> jobs;
-    std::vector<Config> configs;
+/// Each variant's render job and config, every setting checked before the first render.
+void prepare_variants(const CompareJob& job, const std::vector<VariantSpec>& specs, std::vector<RenderJob>& jobs,
+                      std::vector<Config>& configs) {
     for (const VariantSpec& spec : specs) {
         RenderJob r;
         r.scene = job.scene;
@@ -134,12 +126,109 @@ CompareResult run_compare(const CompareJob& job) {
         jobs.push_back(std::move(r));
         configs.push_back(std::move(config));
     }
+}
+
+/// The baseline's index: the job's, else the variants file's, else the first.
+std::size_t baseline_index(const CompareJob& job, const std::vector<VariantSpec>& specs) {
     const std::string baseline = !job.baseline.empty() ? job.baseline : job.variants ? job.variants->baseline : "";
-    if (!baseline.empty()) {
-        auto it = std::find_if(specs.begin(), specs.end(), [&](const VariantSpec& v) { return v.name == baseline; });
-        if (it == specs.end()) throw InputError("arguments", "the baseline: no variant is named '" + baseline + "'");
-        result.baseline = std::size_t(it - specs.begin());
+    if (baseline.empty()) return 0;
+    auto it = std::find_if(specs.begin(), specs.end(), [&](const VariantSpec& v) { return v.name == baseline; });
+    if (it == specs.end()) throw InputError("arguments", "the baseline: no variant is named '" + baseline + "'");
+    return std::size_t(it - specs.begin());
+}
+
+/// Difference heat-maps against the reference on one common scale, so they can be
+/// compared with each other: diff-<stem>.png, pending.
+void write_heat_maps(const CompareJob& job, const std::vector<Image>& images, const Image& reference,
+                     const std::vector<VariantOutcome>& variants, const DisplayPipeline& identity,
+                     std::vector<PendingFile>& pending) {
+    std::vector<std::vector<float>> differences;
+    float scale = 0.0f;
+    for (const Image& image : images) {
+        differences.push_back(signed_luma_difference(image, reference));
+        for (float d : differences.back()) scale = std::max(scale, std::abs(d));
     }
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        Image heat(reference.width, reference.height);
+        for (std::size_t p = 0; p < heat.pixels.size(); ++p)
+            heat.pixels[p] = glm::vec4(diverging(differences[i][p], scale), 1.0f);
+        pending.push_back(
+            write_display(job.out_dir / ("diff-" + variants[i].stem + ".png"), heat, identity, {8, false}));
+    }
+}
+
+/// The contact sheet: a grid of the displayed variants, each under its label.
+Image contact_sheet(const std::vector<Image>& displayed, const CompareResult& result) {
+    const Image& first = displayed.front();
+    const int rows = int((displayed.size() + std::size_t(result.columns) - 1) / std::size_t(result.columns));
+    const int cell_w = first.width, cell_h = first.height + label_height;
+    Image sheet(result.columns * cell_w, rows * cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (std::size_t i = 0; i < displayed.size(); ++i) {
+        Image cell(cell_w, cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        draw_label(cell, result.variants[i].spec.name + (i == result.baseline ? " (baseline)" : ""));
+        for (int y = 0; y < first.height; ++y) {
+            for (int x = 0; x < first.width; ++x) {
+                glm::vec4 p = displayed[i].at(x, y);
+                p.a = 1.0f;
+                cell.at(x, y + label_height) = p;
+            }
+        }
+        const int ox = int(i % std::size_t(result.columns)) * cell_w,
+                  oy = int(i / std::size_t(result.columns)) * cell_h;
+        for (int y = 0; y < cell_h; ++y) {
+            for (int x = 0; x < cell_w; ++x) sheet.at(ox + x, oy + y) = cell.at(x, y);
+        }
+    }
+    return sheet;
+}
+
+/// The table of times and errors, as JSON (result.table) and Markdown (result.markdown).
+void make_table(const CompareJob& job, CompareResult& result) {
+    nlohmann::json table = nlohmann::json::array();
+    std::string md =
+        "| variant | kernel | time (ms) | spread (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) "
+        "|\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    const double base_ms = result.variants[result.baseline].ms;
+    for (std::size_t i = 0; i < result.variants.size(); ++i) {
+        const VariantOutcome& v = result.variants[i];
+        nlohmann::json settings = nlohmann::json::object();
+        for (const VariantValue& s : v.spec.settings) settings[s.name] = s.value;
+        table.push_back({{"variant", v.spec.name},
+                         {"settings", settings},
+                         {"baseline", i == result.baseline},
+                         {"kernel", v.kernel},
+                         {"exr", (job.out_dir / (v.stem + ".exr")).string()},
+                         {"time_ms", v.ms},
+                         {"time_min_ms", v.ms_min},
+                         {"time_max_ms", v.ms_max},
+                         {"repeats", job.repeats},
+                         {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0},
+                         {"linear", error_json(v.linear)},
+                         {"display", error_json(v.display)}});
+        md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " +
+              format(v.ms, "%.1f") + " | " + format(v.ms_min, "%.1f") + "–" + format(v.ms_max, "%.1f") + " | " +
+              format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " + format(v.linear.rmse, "%.3g") + " | " +
+              format(v.linear.psnr, "%.1f") + " | " + format(v.linear.max_abs, "%.3g") + " | " +
+              format(v.display.ssim, "%.4f") + " |\n";
+    }
+    result.table = table;
+    result.markdown = md;
+}
+
+}  // namespace
+
+CompareResult run_compare(const CompareJob& job) {
+    CompareResult result;
+    if (job.repeats < 1)
+        throw InputError("arguments",
+                         "repeats: expected at least 1 timed render per variant, got " + std::to_string(job.repeats));
+    const std::vector<VariantSpec> specs = expand_variants(job);
+    // Everything is checked before the first render: settings, the baseline, the config.
+    std::vector<RenderJob> jobs;
+    std::vector<Config> configs;
+    prepare_variants(job, specs, jobs, configs);
+    result.baseline = baseline_index(job, specs);
     RenderJob base_job;
     base_job.config = job.config;
     base_job.settings = job.base;
@@ -174,84 +263,17 @@ CompareResult run_compare(const CompareJob& job) {
         result.variants[i].linear = compare_images(images[i], reference);
         result.variants[i].display = compare_images(displayed[i], reference_display);
     }
-
-    // Difference heat-maps on one common scale, so they can be compared with each other.
-    std::vector<std::vector<float>> differences;
-    float scale = 0.0f;
-    for (const Image& image : images) {
-        differences.push_back(signed_luma_difference(image, reference));
-        for (float d : differences.back()) scale = std::max(scale, std::abs(d));
-    }
     DisplaySettings raw;
     raw.transform.parse("none");
     const DisplayPipeline identity(raw);
     std::vector<PendingFile> pending;
-    for (std::size_t i = 0; i < images.size(); ++i) {
-        Image heat(reference.width, reference.height);
-        for (std::size_t p = 0; p < heat.pixels.size(); ++p)
-            heat.pixels[p] = glm::vec4(diverging(differences[i][p], scale), 1.0f);
-        pending.push_back(
-            write_display(job.out_dir / ("diff-" + result.variants[i].stem + ".png"), heat, identity, {8, false}));
-    }
-
-    // The contact sheet: a grid of the displayed variants, each under its label.
+    write_heat_maps(job, images, reference, result.variants, identity, pending);
     result.columns = job.variants || job.vary.empty() ? int(std::ceil(std::sqrt(double(images.size()))))
                                                       : int(job.vary.back().second.size());
-    const int rows = int((images.size() + std::size_t(result.columns) - 1) / std::size_t(result.columns));
-    const int cell_w = reference.width, cell_h = reference.height + label_height;
-    Image sheet(result.columns * cell_w, rows * cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-    for (std::size_t i = 0; i < images.size(); ++i) {
-        Image cell(cell_w, cell_h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-        draw_label(cell, result.variants[i].spec.name + (i == result.baseline ? " (baseline)" : ""));
-        for (int y = 0; y < reference.height; ++y) {
-            for (int x = 0; x < reference.width; ++x) {
-                glm::vec4 p = displayed[i].at(x, y);
-                p.a = 1.0f;
-                cell.at(x, y + label_height) = p;
-            }
-        }
-        const int ox = int(i % std::size_t(result.columns)) * cell_w,
-                  oy = int(i / std::size_t(result.columns)) * cell_h;
-        for (int y = 0; y < cell_h; ++y) {
-            for (int x = 0; x < cell_w; ++x) sheet.at(ox + x, oy + y) = cell.at(x, y);
-        }
-    }
-    pending.push_back(write_display(job.out_dir / "sheet.png", sheet, identity, {8, false}));
-
-    // The table.
-    nlohmann::json table = nlohmann::json::array();
-    std::string md =
-        "| variant | kernel | time (ms) | spread (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) "
-        "|\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
-    const double base_ms = result.variants[result.baseline].ms;
-    for (std::size_t i = 0; i < result.variants.size(); ++i) {
-        const VariantOutcome& v = result.variants[i];
-        nlohmann::json settings = nlohmann::json::object();
-        for (const VariantValue& s : v.spec.settings) settings[s.name] = s.value;
-        table.push_back({{"variant", v.spec.name},
-                         {"settings", settings},
-                         {"baseline", i == result.baseline},
-                         {"kernel", v.kernel},
-                         {"exr", (job.out_dir / (v.stem + ".exr")).string()},
-                         {"time_ms", v.ms},
-                         {"time_min_ms", v.ms_min},
-                         {"time_max_ms", v.ms_max},
-                         {"repeats", job.repeats},
-                         {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0},
-                         {"linear", error_json(v.linear)},
-                         {"display", error_json(v.display)}});
-        md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " +
-              format(v.ms, "%.1f") + " | " + format(v.ms_min, "%.1f") + "–" + format(v.ms_max, "%.1f") + " | " +
-              format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " + format(v.linear.rmse, "%.3g") + " | " +
-              format(v.linear.psnr, "%.1f") + " | " + format(v.linear.max_abs, "%.3g") + " | " +
-              format(v.display.ssim, "%.4f") + " |\n";
-    }
-    result.table = table;
-    result.markdown = md;
-    pending.emplace_back(job.out_dir / "table.md", md);
-    const std::string json_text = table.dump(2) + "\n";
-    pending.emplace_back(job.out_dir / "table.json", json_text);
+    pending.push_back(write_display(job.out_dir / "sheet.png", contact_sheet(displayed, result), identity, {8, false}));
+    make_table(job, result);
+    pending.emplace_back(job.out_dir / "table.md", result.markdown);
+    pending.emplace_back(job.out_dir / "table.json", result.table.dump(2) + "\n");
     commit_all(pending);
     for (const PendingFile& f : pending) result.written.push_back(f.target());
     return result;

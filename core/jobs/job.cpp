@@ -14,7 +14,6 @@
 #include <farmhash.h>
 
 #include "core/config/choices.h"
-#include "core/output/chart.h"
 #include "core/output/image_io.h"
 #include "core/render/plan.h"
 #include "core/util/error.h"
@@ -95,40 +94,6 @@ std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResul
         }
     }
     return layers;
-}
-
-void convert_image(const std::filesystem::path& input, const std::filesystem::path& output,
-                   const OutputSettings& settings) {
-    OutputSettings check = settings;
-    check.display = output;
-    check.hdr.reset();
-    check_outputs(check);
-    const DisplayPipeline pipeline(settings.colour);
-    const Image image = read_image(input);
-    commit(write_display(output, image, pipeline, {settings.bits, settings.dithered(), settings.png_compression}));
-}
-
-std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings) {
-    if (width < 2 || width > 65536 || height < 4 || height > 65536) {
-        throw InputError("arguments", "chart: expected a size from 2×4 to 65536×65536");
-    }
-    if (steps < 2 || steps > 4096)
-        throw InputError("arguments", "chart: steps: expected 2 to 4096, got " + std::to_string(steps));
-    check_outputs(settings);
-    if (settings.display) check_display_size(*settings.display, width, height);
-    const DisplayPipeline pipeline(settings.colour);
-    const Image chart = make_gamma_chart(width, height, steps);
-    std::vector<PendingFile> pending;
-    if (settings.hdr)
-        pending.push_back(write_exr(*settings.hdr, chart, {}, {{"shade:version", SHADE_VERSION}},
-                                    {settings.half, settings.compression}));
-    if (settings.display)
-        pending.push_back(write_display(*settings.display, chart, pipeline,
-                                        {settings.bits, settings.dithered(), settings.png_compression}));
-    commit_all(pending);
-    std::vector<std::filesystem::path> written;
-    for (const PendingFile& f : pending) written.push_back(f.target());
-    return written;
 }
 
 namespace {

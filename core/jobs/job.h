@@ -59,14 +59,6 @@ void check_outputs(const OutputSettings& output);
 /// The AOV layers the config asks for, from a render that made them.
 std::vector<ExrLayer> aov_layers(const OutputSettings& output, const RenderResult& render);
 
-/// `shade convert`: an existing image (EXR) through a display pipeline to a display
-/// file, so colour experiments need no re-render. Throws InputError / RuntimeFailure.
-void convert_image(const std::filesystem::path& input, const std::filesystem::path& output,
-                   const OutputSettings& settings);
-
-/// `shade chart`: the gamma test chart as a linear EXR and/or a display image.
-std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings);
-
 /// A fingerprint of everything that decides a job's output pixels: the tool version,
 /// the effective config (less what cannot change a pixel: threads, the memory limit,
 /// the PNG compression, the output paths) and the fingerprint of every file loading read (the scene file

@@ -72,7 +72,6 @@ Rendered render_timed(const Scene& scene, const Config& config, int repeats) {
 std::string mesh_name(const char* kind, int segments) {
     return std::string(kind) + " " + std::to_string(segments) + "x" + std::to_string(segments / 2);
 }
-
 }  // namespace
 
 void mark_pareto_front(std::vector<TradePoint>& points) {
@@ -90,25 +89,151 @@ void mark_pareto_front(std::vector<TradePoint>& points) {
     }
 }
 
-TradeResult run_trade_study(const TradeStudy& s) {
-    if (s.width < 16 || s.height < 16) throw InputError("arguments", "trade: the image must be at least 16×16");
-    if (!valid_sample_count(s.samples) || !valid_sample_count(s.reference_samples)) {
-        throw InputError("arguments", "trade: samples must be square numbers (1, 4, 9, ..., 256)");
+namespace {
+
+/// One run of the study: the reference it measures against, and one method per study,
+/// each adding its points (or, for the Blinn factor, its numbers) to the result.
+class TradeRun {
+public:
+    explicit TradeRun(const TradeStudy& s)
+        : s_(s),
+          material_(study_material(s.shininess)),
+          base_(study_config(s)),
+          reference_config_(reference_of(base_, s.reference_samples)),
+          fine_sphere_(scene_of(make_uv_sphere(s.reference_segments, s.reference_segments / 2, 1.0f), material_)),
+          reference_(render_timed(fine_sphere_, reference_config_, 1)) {
+        result_.reference_ms = reference_.ms;
     }
-    TradeResult result;
-    const Material material = study_material(s.shininess);
-    const Config base = study_config(s);
 
-    // The reference: float64, per-pixel Phong shading, many samples, the finest mesh.
-    Config reference_config = base;
-    reference_config.precision = Precision::double_;
-    reference_config.samples = s.reference_samples;
-    const Scene fine_sphere = scene_of(make_uv_sphere(s.reference_segments, s.reference_segments / 2, 1.0f), material);
-    const Rendered reference = render_timed(fine_sphere, reference_config, 1);
-    result.reference_ms = reference.ms;
+    /// Shading mode × mesh density, on spheres and on tori (each against its own finest mesh).
+    void mesh_density() {
+        for (const char* kind : {"sphere", "torus"}) {
+            const bool sphere = std::string(kind) == "sphere";
+            auto make = [&](int segments) {
+                return sphere ? make_uv_sphere(segments, segments / 2, 1.0f)
+                              : make_torus(segments, segments / 2, 0.75f, 0.35f);
+            };
+            const Image* against = &reference_.image;
+            Rendered torus_reference;
+            if (!sphere) {
+                torus_reference = render_timed(scene_of(make(s_.reference_segments), material_), reference_config_, 1);
+                against = &torus_reference.image;
+            }
+            for (int segments : s_.sphere_segments) {
+                const Scene scene = scene_of(make(segments), material_);
+                for (ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong}) {
+                    Config c = base_;
+                    c.samples = s_.samples;
+                    c.shading = mode;
+                    add(std::string("mesh_") + kind, std::string(to_string(mode)) + " " + mesh_name(kind, segments),
+                        mesh_name(kind, segments), segments, render_timed(scene, c, s_.repeats), *against);
+                }
+            }
+        }
+    }
 
-    auto add = [&](const std::string& study, const std::string& label, const std::string& mesh, double value,
-                   const Rendered& r, const Image& against) {
+    /// A real model: shading modes at the file's one density, against its own reference.
+    void model() {
+        if (s_.model.empty()) return;
+        const Scene model = load_gltf(s_.model);
+        Config c = base_;
+        c.camera = CameraSettings{};
+        c.camera.frame_scene = true;
+        const Rendered model_reference = render_timed(model, reference_of(c, s_.reference_samples), 1);
+        const std::string name = s_.model.stem().string();
+        for (ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong}) {
+            Config v = c;
+            v.samples = s_.samples;
+            v.shading = mode;
+            add("model", std::string(to_string(mode)) + " " + name, name, 0, render_timed(model, v, s_.repeats),
+                model_reference.image);
+        }
+    }
+
+    /// Samples per pixel, float vs double, exact vs fast pow and the specular model, each
+    /// on the finest mesh with the rest as the reference has it.
+    void knobs() {
+        for (int samples : {1, 4, 9, 16, 36}) {
+            Config c = base_;
+            c.samples = samples;
+            add_on_fine_sphere("samples", std::to_string(samples) + " spp", samples, c);
+        }
+        // float vs double, with the reference's samples: what is left is rounding.
+        for (Precision p : {Precision::single, Precision::double_}) {
+            Config c = base_;
+            c.samples = s_.reference_samples;
+            c.precision = p;
+            add_on_fine_sphere("precision", to_string(p), p == Precision::single ? 32 : 64, c);
+        }
+        // Exact pow (the scalar kernel, std::pow) vs the SIMD kernel's exp(e·ln x), with the
+        // reference's samples: the error left is the fast pow's and float's, the time the gain.
+        for (KernelChoice kernel : {KernelChoice::scalar, KernelChoice::automatic}) {
+            Config c = base_;
+            c.samples = s_.reference_samples;
+            c.kernel = kernel;
+            add_on_fine_sphere(
+                "pow",
+                kernel == KernelChoice::scalar ? "exact pow (scalar kernel)" : "fast pow exp(e·ln x) (SIMD kernel)", 0,
+                c);
+        }
+        // The specular model, with the reference's samples: what is left is the model.
+        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched}) {
+            Config c = base_;
+            c.samples = s_.reference_samples;
+            c.specular = model;
+            add_on_fine_sphere("specular", to_string(model), 0, c);
+        }
+    }
+
+    /// Which Blinn exponent e' = k·e matches Phong's highlight best? One sample per pixel
+    /// at identical positions, so the only difference is the specular model.
+    void blinn_factor() {
+        Config phong_c = base_;
+        phong_c.samples = 1;
+        const Image phong_image = render_timed(fine_sphere_, phong_c, 1).image;
+        auto blinn_error = [&](double k) {
+            Scene scene = fine_sphere_;
+            scene.materials[0].shininess = float(k * s_.shininess);
+            Config c = phong_c;
+            c.specular = SpecularModel::blinn;
+            return rmse(render_timed(scene, c, 1).image, phong_image);
+        };
+        double best_k = 1.0, best = blinn_error(1.0);
+        for (double k = 1.25; k <= 8.0; k += 0.25) {
+            const double e = blinn_error(k);
+            if (e < best) best = e, best_k = k;
+        }
+        // Golden-section refinement around the best grid point.
+        double lo = std::max(1.0, best_k - 0.25), hi = best_k + 0.25;
+        const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+        double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), f1 = blinn_error(x1), f2 = blinn_error(x2);
+        for (int i = 0; i < 20; ++i) {
+            if (f1 < f2) {
+                hi = x2, x2 = x1, f2 = f1, x1 = hi - phi * (hi - lo), f1 = blinn_error(x1);
+            } else {
+                lo = x1, x1 = x2, f1 = f2, x2 = lo + phi * (hi - lo), f2 = blinn_error(x2);
+            }
+        }
+        result_.best_blinn_factor = f1 < f2 ? x1 : x2;
+        result_.best_blinn_rmse = std::min({f1, f2, best});
+        result_.matched_blinn_rmse = blinn_error(4.0);
+    }
+
+    TradeResult finish() {
+        mark_pareto_front(result_.points);
+        return std::move(result_);
+    }
+
+private:
+    /// The high-accuracy version of `c`: float64 and the reference's samples.
+    static Config reference_of(Config c, int samples) {
+        c.precision = Precision::double_;
+        c.samples = samples;
+        return c;
+    }
+
+    void add(const std::string& study, const std::string& label, const std::string& mesh, double value,
+             const Rendered& r, const Image& against) {
         TradePoint p;
         p.study = study;
         p.label = label;
@@ -116,124 +241,36 @@ TradeResult run_trade_study(const TradeStudy& s) {
         p.value = value;
         p.ms = r.ms;
         p.error = compare_images(r.image, against);
-        result.points.push_back(p);
-    };
-
-    // Shading mode × mesh density, on spheres and on tori (each against its own finest mesh).
-    for (const char* kind : {"sphere", "torus"}) {
-        const bool sphere = std::string(kind) == "sphere";
-        auto make = [&](int segments) {
-            return sphere ? make_uv_sphere(segments, segments / 2, 1.0f)
-                          : make_torus(segments, segments / 2, 0.75f, 0.35f);
-        };
-        const Image* against = &reference.image;
-        Rendered torus_reference;
-        if (!sphere) {
-            torus_reference = render_timed(scene_of(make(s.reference_segments), material), reference_config, 1);
-            against = &torus_reference.image;
-        }
-        for (int segments : s.sphere_segments) {
-            const Scene scene = scene_of(make(segments), material);
-            for (ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong}) {
-                Config c = base;
-                c.samples = s.samples;
-                c.shading = mode;
-                add(std::string("mesh_") + kind, std::string(to_string(mode)) + " " + mesh_name(kind, segments),
-                    mesh_name(kind, segments), segments, render_timed(scene, c, s.repeats), *against);
-            }
-        }
+        result_.points.push_back(p);
     }
 
-    // A real model: shading modes at the file's one density, against its own reference.
-    if (!s.model.empty()) {
-        const Scene model = load_gltf(s.model);
-        Config c = base;
-        c.camera = CameraSettings{};
-        c.camera.frame_scene = true;
-        Config ref = c;
-        ref.precision = Precision::double_;
-        ref.samples = s.reference_samples;
-        const Rendered model_reference = render_timed(model, ref, 1);
-        const std::string name = s.model.stem().string();
-        for (ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong}) {
-            Config v = c;
-            v.samples = s.samples;
-            v.shading = mode;
-            add("model", std::string(to_string(mode)) + " " + name, name, 0, render_timed(model, v, s.repeats),
-                model_reference.image);
-        }
+    void add_on_fine_sphere(const std::string& study, const std::string& label, double value, const Config& c) {
+        add(study, label, mesh_name("sphere", s_.reference_segments), value, render_timed(fine_sphere_, c, s_.repeats),
+            reference_.image);
     }
 
-    // Samples per pixel, on the finest mesh.
-    for (int samples : {1, 4, 9, 16, 36}) {
-        Config c = base;
-        c.samples = samples;
-        add("samples", std::to_string(samples) + " spp", mesh_name("sphere", s.reference_segments), samples,
-            render_timed(fine_sphere, c, s.repeats), reference.image);
-    }
+    const TradeStudy& s_;
+    const Material material_;
+    const Config base_;
+    const Config reference_config_;  ///< float64, per-pixel Phong shading, many samples
+    const Scene fine_sphere_;        ///< the finest mesh
+    const Rendered reference_;
+    TradeResult result_;
+};
 
-    // float vs double, with the reference's samples: what is left is rounding.
-    for (Precision p : {Precision::single, Precision::double_}) {
-        Config c = base;
-        c.samples = s.reference_samples;
-        c.precision = p;
-        add("precision", to_string(p), mesh_name("sphere", s.reference_segments), p == Precision::single ? 32 : 64,
-            render_timed(fine_sphere, c, s.repeats), reference.image);
-    }
+}  // namespace
 
-    // Exact pow (the scalar kernel, std::pow) vs the SIMD kernel's exp(e·ln x), with the
-    // reference's samples: the error left is the fast pow's and float's, the time the gain.
-    for (KernelChoice kernel : {KernelChoice::scalar, KernelChoice::automatic}) {
-        Config c = base;
-        c.samples = s.reference_samples;
-        c.kernel = kernel;
-        add("pow", kernel == KernelChoice::scalar ? "exact pow (scalar kernel)" : "fast pow exp(e·ln x) (SIMD kernel)",
-            mesh_name("sphere", s.reference_segments), 0, render_timed(fine_sphere, c, s.repeats), reference.image);
+TradeResult run_trade_study(const TradeStudy& s) {
+    if (s.width < 16 || s.height < 16) throw InputError("arguments", "trade: the image must be at least 16×16");
+    if (!valid_sample_count(s.samples) || !valid_sample_count(s.reference_samples)) {
+        throw InputError("arguments", "trade: samples must be square numbers (1, 4, 9, ..., 256)");
     }
-
-    // The specular model, with the reference's samples: what is left is the model.
-    for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched}) {
-        Config c = base;
-        c.samples = s.reference_samples;
-        c.specular = model;
-        add("specular", to_string(model), mesh_name("sphere", s.reference_segments), 0,
-            render_timed(fine_sphere, c, s.repeats), reference.image);
-    }
-
-    // Which Blinn exponent e' = k·e matches Phong's highlight best? One sample per pixel
-    // at identical positions, so the only difference is the specular model.
-    Config phong_c = base;
-    phong_c.samples = 1;
-    const Image phong_image = render_timed(fine_sphere, phong_c, 1).image;
-    auto blinn_error = [&](double k) {
-        Scene scene = fine_sphere;
-        scene.materials[0].shininess = float(k * s.shininess);
-        Config c = phong_c;
-        c.specular = SpecularModel::blinn;
-        return rmse(render_timed(scene, c, 1).image, phong_image);
-    };
-    double best_k = 1.0, best = blinn_error(1.0);
-    for (double k = 1.25; k <= 8.0; k += 0.25) {
-        const double e = blinn_error(k);
-        if (e < best) best = e, best_k = k;
-    }
-    // Golden-section refinement around the best grid point.
-    double lo = std::max(1.0, best_k - 0.25), hi = best_k + 0.25;
-    const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
-    double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), f1 = blinn_error(x1), f2 = blinn_error(x2);
-    for (int i = 0; i < 20; ++i) {
-        if (f1 < f2) {
-            hi = x2, x2 = x1, f2 = f1, x1 = hi - phi * (hi - lo), f1 = blinn_error(x1);
-        } else {
-            lo = x1, x1 = x2, f1 = f2, x2 = lo + phi * (hi - lo), f2 = blinn_error(x2);
-        }
-    }
-    result.best_blinn_factor = f1 < f2 ? x1 : x2;
-    result.best_blinn_rmse = std::min({f1, f2, best});
-    result.matched_blinn_rmse = blinn_error(4.0);
-
-    mark_pareto_front(result.points);
-    return result;
+    TradeRun run(s);
+    run.mesh_density();
+    run.model();
+    run.knobs();
+    run.blinn_factor();
+    return run.finish();
 }
 
 nlohmann::json TradeResult::json() const {
