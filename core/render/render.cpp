@@ -271,57 +271,71 @@ private:
         std::uint64_t in = 0, culled = 0, clip_count = 0;
     };
 
+    /// A span's vertices: the frame's, and after them (from index `base`) the ones its
+    /// clipping makes. Built per span and moved into it at the end: spans sit side by
+    /// side in memory, and per-triangle writes to them from two threads would share
+    /// cache lines.
+    struct SpanVertices {
+        const Frame& frame;
+        const UninitializedVector<std::uint8_t>& outcodes;
+        std::uint32_t base;
+        bool vertex_lit, mapped;
+        std::vector<Varyings> clipped;
+        std::vector<ScreenVertex> screen;
+        std::vector<std::uint8_t> codes;  // 0, or outcode_unprojectable
+        std::vector<VertexLight> lights;
+        std::vector<MapVaryings> maps;
+
+        const Varyings& vertex(std::uint32_t i) const { return i < base ? frame.varyings[i] : clipped[i - base]; }
+        const VertexLight& light(std::uint32_t i) const { return i < base ? frame.lights[i] : lights[i - base]; }
+        const MapVaryings& map(std::uint32_t i) const { return i < base ? frame.maps[i] : maps[i - base]; }
+        const ScreenVertex* screen_of(std::uint32_t i) const { return i < base ? &frame.screen[i] : &screen[i - base]; }
+        std::uint8_t code(std::uint32_t i) const { return i < base ? outcodes[i] : codes[i - base]; }
+
+        /// The vertex a clip plane makes between a and b at k, projected where it can be.
+        ClipVertex add_between(const ClipVertex& a, const ClipVertex& b, double k, int width, int height) {
+            clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
+            if (vertex_lit) lights.push_back(lerp(light(a.attributes), light(b.attributes), float(k)));
+            if (mapped) maps.push_back(lerp(map(a.attributes), map(b.attributes), float(k)));
+            const glm::dvec4 clip = glm::mix(a.clip, b.clip, k);
+            screen.emplace_back();
+            codes.push_back(project_vertex(clip, width, height, screen.back()) ? 0 : outcode_unprojectable);
+            return ClipVertex{clip, base + std::uint32_t(clipped.size() - 1)};
+        }
+    };
+
+    /// The order key of a transparent triangle, blended back to front: its centroid's
+    /// view depth (sort: triangle) or its draw's (sort: object). Clipped pieces keep
+    /// their source triangle's key.
+    float blend_key(const Draw& d, std::uint32_t draw, const SpanVertices& v, std::uint32_t i0, std::uint32_t i1,
+                    std::uint32_t i2) const {
+        if (d.material.alpha_mode != AlphaMode::blend) return 0.0f;
+        if (plan_.transparency_sort == TransparencySort::object) return draw_depth_[draw];
+        const glm::vec3 centroid = (v.vertex(i0).world + v.vertex(i1).world + v.vertex(i2).world) / 3.0f;
+        return glm::dot(centroid - plan_.view.eye, plan_.view.forward);
+    }
+
     void setup_span(SetupSpan& s, std::uint32_t base) const {
         const Draw& d = frame_.draws[s.draw];
         const Primitive& prim = *d.primitive;
         const CullMode cull = d.material.double_sided ? CullMode::none : CullMode::back;
         std::vector<ClipVertex> poly;
-        // Built here and moved into the span at the end: spans sit side by side in memory,
-        // and per-triangle writes to them (counters, vector ends) from two threads would
-        // share cache lines.
         std::uint64_t culled = 0, clip_count = 0;
         std::vector<TriangleRecord> triangles;
         std::vector<float> keys;
-        std::vector<Varyings> clipped;
-        std::vector<ScreenVertex> clipped_screen;
-        std::vector<std::uint8_t> clipped_codes;  // 0, or outcode_unprojectable
-        std::vector<VertexLight> clipped_lights;
-        std::vector<MapVaryings> clipped_maps;
         std::vector<Face> faces;
-        const auto vertex = [&](std::uint32_t i) -> const Varyings& {
-            return i < base ? frame_.varyings[i] : clipped[i - base];
-        };
-        const auto vertex_light_of = [&](std::uint32_t i) -> const VertexLight& {
-            return i < base ? frame_.lights[i] : clipped_lights[i - base];
-        };
-        const auto map_varyings_of = [&](std::uint32_t i) -> const MapVaryings& {
-            return i < base ? frame_.maps[i] : clipped_maps[i - base];
-        };
-        const auto screen_of = [&](std::uint32_t i) -> const ScreenVertex* {
-            return i < base ? &frame_.screen[i] : &clipped_screen[i - base];
-        };
-        const auto code_of = [&](std::uint32_t i) { return i < base ? outcodes_[i] : clipped_codes[i - base]; };
+        SpanVertices v{frame_, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {}, {}};
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
             std::uint32_t i0 = d.first_vertex + prim.indices[t];
             std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
             std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
             const auto face = std::uint32_t(faces.size());
-            if (d.mode == ShadingMode::flat) {
+            if (d.mode == ShadingMode::flat)
                 faces.push_back(
-                    make_face(d, vertex(i0), vertex(i1), vertex(i2), vertex_lit_ ? &vertex_light_of(i2) : nullptr));
-            }
+                    make_face(d, v.vertex(i0), v.vertex(i1), v.vertex(i2), vertex_lit_ ? &v.light(i2) : nullptr));
             if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
-            // Transparent triangles are blended back to front: by their centroid's view
-            // depth (sort: triangle) or their draw's (sort: object). Clipped pieces keep
-            // their source triangle's key.
-            float key = 0.0f;
-            if (d.material.alpha_mode == AlphaMode::blend) {
-                const glm::vec3 centroid = (vertex(i0).world + vertex(i1).world + vertex(i2).world) / 3.0f;
-                key = plan_.transparency_sort == TransparencySort::object
-                          ? draw_depth_[s.draw]
-                          : glm::dot(centroid - plan_.view.eye, plan_.view.forward);
-            }
+            const float key = blend_key(d, s.draw, v, i0, i1, i2);
             // Each vertex was projected in the vertex stage; a vertex in a clipped
             // polygon is inside every plane, so only its projectability is left to check.
             TriangleRecord record;
@@ -334,49 +348,34 @@ private:
                 if (blending_) keys.push_back(key);  // only the transparent order reads them
                 return true;
             };
-            // A clipped polygon's triangle: its vertices may be new ones of this span.
-            auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-                if ((code_of(a) | code_of(b) | code_of(c)) & outcode_unprojectable) return false;
-                return set_up(screen_of(a), screen_of(b), screen_of(c), a, b, c);
-            };
             const std::uint8_t c0 = outcodes_[i0], c1 = outcodes_[i1], c2 = outcodes_[i2];
             bool drawn = false;
-            if ((c0 | c1 | c2) == 0) {  // the common case, without emit's checks of clipped vertices
+            if ((c0 | c1 | c2) == 0) {  // the common case, without the checks of clipped vertices
                 const ScreenVertex* screen = frame_.screen.data();
                 drawn = set_up(screen + i0, screen + i1, screen + i2, i0, i1, i2);
-            } else if ((c0 & c1 & c2 & ~outcode_unprojectable) ==
-                       0) {  // else wholly outside one plane: nothing to clip
+            } else if ((c0 & c1 & c2 & ~outcode_unprojectable) == 0) {  // else wholly outside one plane
                 ++clip_count;
-                const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(vertex(i0)), i0},
-                                                    ClipVertex{clip_position(vertex(i1)), i1},
-                                                    ClipVertex{clip_position(vertex(i2)), i2}};
+                const std::array<ClipVertex, 3> tri{ClipVertex{clip_position(v.vertex(i0)), i0},
+                                                    ClipVertex{clip_position(v.vertex(i1)), i1},
+                                                    ClipVertex{clip_position(v.vertex(i2)), i2}};
                 poly = clip_triangle(tri, planes_, [&](const ClipVertex& a, const ClipVertex& b, double k) {
-                    clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
-                    if (vertex_lit_)
-                        clipped_lights.push_back(
-                            lerp(vertex_light_of(a.attributes), vertex_light_of(b.attributes), float(k)));
-                    if (mapped_)
-                        clipped_maps.push_back(
-                            lerp(map_varyings_of(a.attributes), map_varyings_of(b.attributes), float(k)));
-                    const glm::dvec4 clip = glm::mix(a.clip, b.clip, k);
-                    clipped_screen.emplace_back();
-                    clipped_codes.push_back(project_vertex(clip, plan_.width, plan_.height, clipped_screen.back())
-                                                ? 0
-                                                : outcode_unprojectable);
-                    return ClipVertex{clip, base + std::uint32_t(clipped.size() - 1)};
+                    return v.add_between(a, b, k, plan_.width, plan_.height);
                 });
-                // The polygon's fan.
-                for (std::size_t k = 1; k + 1 < poly.size(); ++k)
-                    drawn |= emit(poly[0].attributes, poly[k].attributes, poly[k + 1].attributes);
+                // The polygon's fan; its vertices may be new ones of this span.
+                for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+                    const std::uint32_t a = poly[0].attributes, b = poly[k].attributes, c = poly[k + 1].attributes;
+                    if ((v.code(a) | v.code(b) | v.code(c)) & outcode_unprojectable) continue;
+                    drawn |= set_up(v.screen_of(a), v.screen_of(b), v.screen_of(c), a, b, c);
+                }
             }
             if (!drawn) ++culled;
         }
         s.triangles = std::move(triangles);
         s.keys = std::move(keys);
-        s.clipped = std::move(clipped);
-        s.clipped_screen = std::move(clipped_screen);
-        s.clipped_lights = std::move(clipped_lights);
-        s.clipped_maps = std::move(clipped_maps);
+        s.clipped = std::move(v.clipped);
+        s.clipped_screen = std::move(v.screen);
+        s.clipped_lights = std::move(v.lights);
+        s.clipped_maps = std::move(v.maps);
         s.faces = std::move(faces);
         s.in = s.end - s.begin;
         s.culled = culled;
