@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Checks the house's one rule from the include lines: core/'s folders are stages,
 each including only its own folder and those below it (docs/architecture.md), core/
-includes nothing of cli/ or python/, and no two files include each other in a loop.
+includes nothing of cli/ or python/, and no two files include each other in a loop; and
+that docs/architecture.md names every source file of core/ and cli/ in its folder's section.
 Run: /usr/bin/python3 tests/check_layers.py [ROOT]"""
 import os
 import re
@@ -18,6 +19,27 @@ def sources(folder):
         for name in sorted(names):
             if name.endswith((".h", ".cpp")):
                 yield os.path.relpath(os.path.join(dirpath, name), ROOT)
+
+
+def files_missing_from_the_architecture():
+    """docs/architecture.md has a section per folder (### `core/render/`) naming each of its
+    files (`plan.*`, `kernels.cpp`): a source file it does not name is a problem."""
+    text = open(os.path.join(ROOT, "docs", "architecture.md"), encoding="utf-8").read()
+    sections = {}
+    for m in re.finditer(r"^### `([a-z/]+)/`[^\n]*\n(.*?)(?=^### |^## |\Z)", text, re.M | re.S):
+        sections[m.group(1)] = m.group(2)
+    problems = []
+    for folder in ["core/" + layer for layer in LAYERS] + ["cli"]:
+        section = sections.get(folder)
+        if section is None:
+            problems.append(f"docs/architecture.md: no section for {folder}/")
+            continue
+        for path in sources(folder):
+            name = os.path.basename(path)
+            stem = name.rsplit(".", 1)[0]
+            if f"`{name}`" not in section and f"`{stem}.*`" not in section:
+                problems.append(f"docs/architecture.md: {path} is not named in the section of {folder}/")
+    return problems
 
 
 def main():
@@ -61,6 +83,7 @@ def main():
     for node in sorted(graph):
         if node not in state:
             visit(node, [])
+    problems += files_missing_from_the_architecture()
     if problems:
         print("\n".join(problems), file=sys.stderr)
         print(f"layers: {len(problems)} problem(s)", file=sys.stderr)

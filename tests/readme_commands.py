@@ -10,7 +10,8 @@ reason printed beside it: a usage synopsis (placeholders in capitals, checked ag
 Quick start's two commands: the demo, and the test command that runs this), or one that
 needs a Slurm cluster (scripts/farm_test.sh runs that on one it starts).
 
-It also checks that every README table of numbers follows a `<!-- numbers: COMMAND -->`
+It also checks that every relative link leads to a file and heading that exist, that
+every table of numbers in them follows a `<!-- numbers: COMMAND -->`
 line naming the command that made them (scripts/readme_numbers.sh runs those), and that a
 YAML block quoting a bundled file (named just above it) reads as that file.
 
@@ -88,11 +89,23 @@ def small(command):
 NUMBERS = re.compile(r"^<!-- numbers: (.*) -->$")
 
 
+def doc_files(repo):
+    """The README and the pages of docs/, as paths relative to the repository."""
+    return ["README.md"] + sorted("docs/" + f for f in os.listdir(os.path.join(repo, "docs")) if f.endswith(".md"))
+
+
 def tables_without_their_command(repo):
-    """Every README table with a number in its body must follow a `<!-- numbers: COMMAND -->`
-    line naming a command that exists (scripts/readme_numbers.sh runs them), or `none`
-    with the reason. Returns the problems found."""
-    lines = open(os.path.join(repo, "README.md"), encoding="utf-8").read().split("\n")
+    """Every table of the README and docs/ with a number in its body must follow a
+    `<!-- numbers: COMMAND -->` line naming a command that exists (scripts/readme_numbers.sh
+    runs them), or `none` with the reason. Returns the problems found."""
+    problems = []
+    for doc in doc_files(repo):
+        problems += tables_of(repo, doc)
+    return problems
+
+
+def tables_of(repo, doc):
+    lines = open(os.path.join(repo, doc), encoding="utf-8").read().split("\n")
     targets = set()
     for root, _, names in os.walk(repo, followlinks=True):
         if "CMakeLists.txt" in names and "/build" not in root:
@@ -108,17 +121,17 @@ def tables_without_their_command(repo):
             continue
         match = NUMBERS.match(lines[i - 1]) if i > 0 else None
         if not match:
-            problems.append(f"README.md:{i + 1}: a table of numbers with no <!-- numbers: COMMAND --> line above it")
+            problems.append(f"{doc}:{i + 1}: a table of numbers with no <!-- numbers: COMMAND --> line above it")
             continue
         command = match.group(1).split("  #")[0].strip()
         words = shlex.split(command)
         if words[0] == "none":
             if "#" not in match.group(1):
-                problems.append(f"README.md:{i}: 'none' needs its reason after a #")
+                problems.append(f"{doc}:{i}: 'none' needs its reason after a #")
         elif words[0] == "bash" and not os.path.exists(os.path.join(repo, words[1])):
-            problems.append(f"README.md:{i}: {words[1]} does not exist")
+            problems.append(f"{doc}:{i}: {words[1]} does not exist")
         elif words[0].startswith("build/bin/") and words[0][len("build/bin/"):] not in targets:
-            problems.append(f"README.md:{i}: {words[0]} is no executable the build makes")
+            problems.append(f"{doc}:{i}: {words[0]} is no executable the build makes")
     return problems
 
 
@@ -127,7 +140,14 @@ def quoted_files_that_differ(repo):
     quotes that file: it must read as the same YAML. Returns the problems found."""
     import yaml  # Debian's python3-yaml (scripts/setup.sh)
 
-    lines = open(os.path.join(repo, "README.md"), encoding="utf-8").read().split("\n")
+    problems = []
+    for doc in doc_files(repo):
+        problems += quoted_in(repo, doc, yaml)
+    return problems
+
+
+def quoted_in(repo, doc, yaml):
+    lines = open(os.path.join(repo, doc), encoding="utf-8").read().split("\n")
     problems = []
     for i, line in enumerate(lines):
         if line.strip() != "```yaml" or i < 2:
@@ -138,7 +158,36 @@ def quoted_files_that_differ(repo):
             continue
         end = lines.index("```", i + 1)
         if yaml.safe_load("\n".join(lines[i + 1:end])) != yaml.safe_load(open(path, encoding="utf-8")):
-            problems.append(f"README.md:{i + 1}: the block quoting {os.path.relpath(path, repo)} is not that file")
+            problems.append(f"{doc}:{i + 1}: the block quoting {os.path.relpath(path, repo)} is not that file")
+    return problems
+
+
+def slug(heading):
+    """A heading's anchor as GitHub makes it: lower case, punctuation dropped, spaces as '-'."""
+    text = re.sub(r"[^\w\- ]", "", heading.strip().lower().replace("`", ""))
+    return text.replace(" ", "-")
+
+
+def links_that_lead_nowhere(repo):
+    """Every relative link of the README and docs/ names a file that exists and, with a
+    #fragment, a heading of that file. Returns the problems found."""
+    problems = []
+    for doc in doc_files(repo):
+        text = open(os.path.join(repo, doc), encoding="utf-8").read()
+        for m in re.finditer(r"\]\(([^)\s]+)\)", text):
+            target = m.group(1)
+            if re.match(r"^[a-z]+:", target):
+                continue  # http:, mailto:
+            path, _, fragment = target.partition("#")
+            file = os.path.normpath(os.path.join(os.path.dirname(os.path.join(repo, doc)), path)) if path else \
+                os.path.join(repo, doc)
+            line = text.count("\n", 0, m.start()) + 1
+            if not os.path.exists(file):
+                problems.append(f"{doc}:{line}: the link to {target} names no file")
+            elif fragment and file.endswith(".md"):
+                headings = {slug(h) for h in re.findall(r"^#+ (.*)$", open(file, encoding="utf-8").read(), re.M)}
+                if fragment not in headings:
+                    problems.append(f"{doc}:{line}: the link to {target} names no heading of {os.path.relpath(file, repo)}")
     return problems
 
 
@@ -155,15 +204,14 @@ def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     repo, build_bin = sys.argv[1], sys.argv[2]
-    files = [os.path.join(repo, "README.md")] + sorted(
-        os.path.join(repo, "docs", f) for f in os.listdir(os.path.join(repo, "docs")) if f.endswith(".md"))
+    files = [os.path.join(repo, f) for f in doc_files(repo)]
     found = [(os.path.relpath(f, repo), n, c) for f in files for n, c in commands(f)]
     if "--list" in sys.argv:
         for where, number, command in found:
             print(f"{where}:{number}: {command}  [{why_skipped(command) or 'run'}]")
         return
 
-    problems = tables_without_their_command(repo) + quoted_files_that_differ(repo)
+    problems = tables_without_their_command(repo) + quoted_files_that_differ(repo) + links_that_lead_nowhere(repo)
     for problem in problems:
         print(problem)
     root = workspace(repo, build_bin)
@@ -190,7 +238,7 @@ def main():
     finally:
         shutil.rmtree(root, ignore_errors=True)
     print(f"readme commands: {ran} run, {skipped} skipped, {len(failed)} failed; "
-          f"{len(problems)} tables without their command or quoted files that differ")
+          f"{len(problems)} tables without their command, quoted files that differ or links that lead nowhere")
     if problems:
         sys.exit(1)
     if failed:

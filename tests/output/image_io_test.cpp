@@ -51,13 +51,13 @@ TEST(ImageIo, ExrFromARenderCarriesMetadataReadableByOiioAndExrheader) {
     EXPECT_NE(header.output.find("shade:config"), std::string::npos);
 }
 
-// The README's list of EXR metadata ("metadata: `shade:version`, ...") is what a render
-// writes: every key it names, and no shade: key it leaves out.
-TEST(ImageIo, TheReadmesListOfExrMetadataIsExactlyTheShadeKeysARenderWrites) {
-    std::ifstream readme(test::source_dir() / "README.md");
+// docs/colour.md's list of EXR metadata ("metadata: `shade:version`, ...") is what a
+// render writes: every key it names, and no shade: key it leaves out.
+TEST(ImageIo, TheDocsListOfExrMetadataIsExactlyTheShadeKeysARenderWrites) {
+    std::ifstream readme(test::source_dir() / "docs" / "colour.md");
     const std::string text((std::istreambuf_iterator<char>(readme)), std::istreambuf_iterator<char>());
     const std::size_t from = text.find("with\nmetadata: ");
-    ASSERT_NE(from, std::string::npos) << "the README's EXR metadata sentence moved";
+    ASSERT_NE(from, std::string::npos) << "docs/colour.md's EXR metadata sentence moved";
     const std::string sentence = text.substr(from, text.find("(`exrheader", from) - from);
     std::set<std::string> listed;
     const std::regex key("`(shade:[a-z_]+)`");

@@ -3,7 +3,7 @@
 // for per-pixel Phong and Blinn. Compared in 8-bit sRGB display codes: PSNR ≥ 45 dB
 // and fewer than 0.5 % of pixels off by more than 2/255 in any channel.
 //
-// `shade_tests --gtest_filter='Conformance*'` prints one line per case: the README's
+// `shade_tests --gtest_filter='Conformance*'` prints one line per case: docs/gl_compat.md's
 // table.
 #include <cmath>
 #include <cstdio>
@@ -471,9 +471,9 @@ TEST(TwoSided, APlaneSeenFromBothSidesIsLitAsGLSaysWithAndWithoutGlCompatAndMesa
     }
 }
 
-// The README's count of the cases ("compares both in 8-bit sRGB codes (N cases)").
-TEST(Conformance, TheReadmeCountsTheCasesThereAre) {
-    std::ifstream readme(test::source_dir() / "README.md");
+// docs/gl_compat.md's count of the cases ("compares both in 8-bit sRGB codes (N cases)").
+TEST(Conformance, TheDocsCountTheCasesThereAre) {
+    std::ifstream readme(test::source_dir() / "docs" / "gl_compat.md");
     const std::string text((std::istreambuf_iterator<char>(readme)), std::istreambuf_iterator<char>());
     std::smatch m;
     ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(8-bit sRGB codes \((\d+) cases)"))) << "the sentence moved";
