@@ -1,6 +1,6 @@
 # The README's fog pictures: examples/scenes/fog-corridor.gltf through its own
-# camera, a low sun and a sky-coloured fog. The fog section here is exp; the
-# README's script switches the mode with fog-mode overrides of its own.
+# camera, a low sun and a sky-coloured fog. The fog section here is exp;
+# scripts/pictures/fog_modes.sh compares it with a variant per fog mode.
 image: {width: 480, height: 270, background: [0.6, 0.65, 0.7, 1], samples: 4}
 ambient: [0.15, 0.15, 0.15]
 lights:

@@ -53,7 +53,7 @@ target_link_libraries(shade_core
 target_include_directories(shade_core SYSTEM PRIVATE ${FARMHASH_INCLUDE_DIR})
 
 # OpenImageIO as a module beside the executables, opened on first use (core/output/oiio_bridge.h):
-# linked into them it would cost every run ~0.3 s of dynamic loading.
+# linked into them it would cost every run its dynamic loading (docs/performance.md).
 add_library(shade_oiio MODULE output/oiio_module.cpp)
 target_include_directories(shade_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shade_oiio PRIVATE shade_warnings OpenImageIO::OpenImageIO)
@@ -67,8 +67,9 @@ set_source_files_properties(render/coverage_simd.cpp PROPERTIES COMPILE_OPTIONS 
 
 # The sanitized build (ASan + UBSan, the test command's largest cost) compiles less:
 # the kernels' lighting specialisations are left to the release suite (see
-# SHADE_FEW_KERNEL_VARIANTS in render/kernels.cpp: 38 s -> 11 s), and the SIMD shading
-# file skips UBSan's pointer-overflow check (36 s -> 25 s; ASan still checks every access).
+# SHADE_FEW_KERNEL_VARIANTS in render/kernels.cpp, a quarter of the file's compile time),
+# and the SIMD shading file skips UBSan's pointer-overflow check (ASan still checks every
+# access).
 if(SHADE_FUZZ)
   target_compile_options(shade_core PRIVATE -fsanitize=fuzzer-no-link)
 endif()

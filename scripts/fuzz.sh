@@ -19,7 +19,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 # Seeds: the bundled small models, the hostile corpus, and small valid .glb files with an
 # image in a bufferView, interleaved strides and sparse data (tests/fuzz/seeds, written by
-# scripts/make_hostile.py: the sample models reach these paths only in files over max_len);
+# scripts/fixtures/make_hostile.py: the sample models reach these paths only in files over max_len);
 # the example configs.
 # The first byte of an input chooses .gltf/.glb (odd: .glb) or YAML/JSON (odd: JSON).
 mkdir -p "$work/gltf" "$work/config"

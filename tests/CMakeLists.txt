@@ -41,22 +41,18 @@ target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest
 # and its time is in core/, which keeps the build's own flags.
 target_compile_options(shade_tests PRIVATE -O1)
 if(SHADE_SANITIZE OR SHADE_FUZZ)
-  # Under clang with ASan and UBSan, -O1 made the test files three times slower to
-  # compile (settings_test.cpp: 32 s, against 11 s at -O0; gcc's release build: 13 s
-  # and 11 s). Measured on a cold clean clone: the test command 11 min 4 s -> 10 min 14 s,
-  # the sanitized suite running 10 s longer (64 -> 74 s); core keeps -O1.
+  # Under clang with ASan and UBSan, -O1 makes the test files three times slower to
+  # compile than -O0 and their run only a little faster (docs/development.md); core keeps -O1.
   target_compile_options(shade_tests PRIVATE -O0)
 endif()
 # Compiled as 6 unity files of ~6 tests each: every test file parses gtest, glm and the
-# core headers and instantiates the same templates, and that was most of its time
-# (release build of the suite: 168 s of compiler time in 34 files, 86 s in 6). The list
-# keeps the order of file names the batches were made with: a file-local helper's name
-# must not clash with another's in its batch.
+# core headers and instantiates the same templates, which was most of its compile time
+# (halved; docs/development.md). The list keeps the order of file names the batches were
+# made with: a file-local helper's name must not clash with another's in its batch.
 set_target_properties(shade_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 add_dependencies(shade_tests shade config_schema_lists)
-# Run as a few shards (gtest's own sharding) rather than one process per case: a
-# process per case paid the start-up (the image libraries, OSMesa) and each suite's
-# fixture ~300 times. One case: build/bin/shade_tests --gtest_filter='Suite.Case'.
+# Run as a few shards (gtest's own sharding) rather than one process per case, which
+# would pay the start-up (the image libraries, OSMesa) and each suite's fixture per case. One case: build/bin/shade_tests --gtest_filter='Suite.Case'.
 set(SHADE_TEST_SHARDS 8)
 math(EXPR last_shard "${SHADE_TEST_SHARDS} - 1")
 foreach(shard RANGE ${last_shard})

@@ -65,10 +65,4 @@ const char* to_string(ToneMap curve) { return name_of(curve); }
 const char* to_string(SceneLights mode) { return name_of(mode); }
 const char* to_string(LightType type) { return name_of(type); }
 
-bool parse_tone_map(const std::string& text, ToneMap& out) {
-    const auto curve = from_name<ToneMap>(text);
-    if (curve) out = *curve;
-    return curve.has_value();
-}
-
 }  // namespace shade

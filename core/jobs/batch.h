@@ -87,7 +87,7 @@ struct BatchSummary {
 /// Jobs run side by side, one thread each (all cores busy, and each job's serial
 /// parts — loading, set-up, writing — overlap the others'), unless a job shades more
 /// than this many samples (width × height × samples): such a job needs gigabytes, so
-/// it runs alone on every thread. Measured by scripts/batch_bench.sh (README, "Batch
+/// it runs alone on every thread. Measured by scripts/bench/batch_bench.sh (README, "Batch
 /// rendering"): side by side is 1.6× faster for 160×120 jobs and for 1920×1080 at 4 spp.
 inline constexpr double huge_job_samples = 3.4e7;
 

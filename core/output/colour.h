@@ -56,7 +56,6 @@ struct DisplayTransform {
 /// x(2.51x + 0.03)/(x(2.43x + 0.59) + 0.14); both per channel, on exposed light.
 float tone_map(ToneMap curve, float x);
 const char* to_string(ToneMap curve);
-bool parse_tone_map(const std::string& text, ToneMap& out);
 
 struct DisplaySettings {
     DisplayTransform transform;

@@ -1,7 +1,7 @@
 // PNG files through libpng. The display image of every `shade render` is a PNG by
 // default; writing it through OpenImageIO would cost each run OpenImageIO's start-up
 // (see core/output/exr_file.h), so libpng, which OpenImageIO's own PNG plugin uses, is
-// called directly. Other display formats go through OpenImageIO (core/oiio_module.h).
+// called directly. Other display formats go through OpenImageIO (core/output/oiio_bridge.h).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The hostile-input corpus (tests/hostile/, made by scripts/make_hostile.py):
+// The hostile-input corpus (tests/hostile/, made by scripts/fixtures/make_hostile.py):
 // every file gets one error line naming it, exit code 2, no crash, no output.
 #include <gtest/gtest.h>
 

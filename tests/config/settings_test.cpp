@@ -79,10 +79,12 @@ TEST(Settings, TheSchemaListsExactlyTheTablesNames) {
     EXPECT_THROW(schema_with_tables(R"({"properties": {}})"), InputError);
 }
 
-TEST(Settings, EveryExrCompressionNamedIsOneOpenExrWrites) {
-    for (const auto& c : exr_compressions) {
-        EXPECT_TRUE(is_exr_compression(std::string(c.name))) << c.name;
-        EXPECT_TRUE(valid_exr_compression(std::string(c.name))) << c.name;
+TEST(Settings, EveryExrCompressionNamedIsOneOpenExrWritesAndNoOther) {
+    for (const auto& c : exr_compressions) EXPECT_TRUE(is_exr_compression(std::string(c.name))) << c.name;
+    // The config refuses what the writer cannot write, and the writer knows no name the table lacks.
+    for (const char* name : {"lzma", "zstd", "ZIP", "", "htj2k"}) {
+        EXPECT_FALSE(valid_exr_compression(name)) << name;
+        EXPECT_FALSE(is_exr_compression(name)) << name;
     }
 }
 

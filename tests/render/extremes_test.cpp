@@ -1,4 +1,4 @@
-// Stability at the extremes: every case has a defined behaviour (docs/extremes.md)
+// Stability at the extremes: every case has a defined behaviour (docs/reliability.md)
 // and none lets a NaN or Inf reach the image.
 #include <algorithm>
 #include <cmath>

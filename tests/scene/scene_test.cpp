@@ -119,11 +119,18 @@ TEST(Scene, TexturesAreDecodedFromSrgb) {
     EXPECT_FALSE(scene.primitives[0].texcoords.empty());
 }
 
-TEST(Scene, VertexColorsAreRead) {
+TEST(Scene, VertexColorsAreReadAsTheFileHoldsThem) {
+    // COLOR_0 of BoxVertexColors is a float VEC3 in a strided view; vertices 0, 1, 2 and
+    // 23 hold (0,0,0), (1,0,0), (1,1,0) and (0,0,0) (read from its .bin), alpha 1 for VEC3.
     const Scene scene = load_gltf(test::models_dir() / "BoxVertexColors/glTF/BoxVertexColors.gltf");
-    bool any = false;
-    for (const Primitive& p : scene.primitives) any |= !p.colors.empty();
-    EXPECT_TRUE(any);
+    ASSERT_EQ(scene.primitives.size(), 1u);
+    const Primitive& p = scene.primitives[0];
+    ASSERT_EQ(p.colors.size(), p.positions.size());
+    ASSERT_EQ(p.colors.size(), 24u);
+    EXPECT_EQ(p.colors[0], glm::vec4(0, 0, 0, 1));
+    EXPECT_EQ(p.colors[1], glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(p.colors[2], glm::vec4(1, 1, 0, 1));
+    EXPECT_EQ(p.colors[23], glm::vec4(0, 0, 0, 1));
 }
 
 TEST(Scene, CamerasArePlaced) {

@@ -2,9 +2,9 @@
 # Regenerates docs/images/contact-sheet.png and docs/images/contact-sheet.md:
 # the bundled Duck as flat / Gouraud / Phong shading × Phong / Blinn specular,
 # measured against Phong shading with Phong specular.
-# Usage: bash scripts/contact_sheet.sh   (after scripts/build.sh)
+# Usage: bash scripts/pictures/contact_sheet.sh   (after scripts/build.sh)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 build/bin/shade compare examples/models/Duck/glTF-Binary/Duck.glb -c configs/showcase.yaml \

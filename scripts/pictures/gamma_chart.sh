@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Renders docs/images/gamma-chart.png: the gamma test chart through no transform
-# (top) and through the sRGB curve (bottom). Usage: bash scripts/gamma_chart.sh
+# (top) and through the sRGB curve (bottom). Usage: bash scripts/pictures/gamma_chart.sh
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf

@@ -5,9 +5,9 @@
 #     time on every thread (--jobs 1): what run_batch's size rule chooses for small jobs;
 #  3. 4 large jobs, the same two ways;
 #  4. one large job inside `shade batch` and as a plain `shade render`.
-# Usage: bash scripts/batch_bench.sh [build/bin/shade]
+# Usage: bash scripts/bench/batch_bench.sh [build/bin/shade]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 shade=$(realpath "${1:-build/bin/shade}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

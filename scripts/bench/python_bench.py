@@ -3,7 +3,7 @@
 loaded once in Python (`import shade`, arrays in memory), and as 100 `shade render`
 processes (each loading the scene and writing its EXR and PNG). Prints both times
 and their ratio, measured in this one run so the machine's noise cancels.
-Usage: PYTHONPATH=build/python scripts/python_bench.py [--frames N] [--shade PATH]"""
+Usage: PYTHONPATH=build/python scripts/bench/python_bench.py [--frames N] [--shade PATH]"""
 import argparse
 import math
 import os
@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "build" / "python"))
 import shade  # noqa: E402
 

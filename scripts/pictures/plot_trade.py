@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plots `shade trade`'s measurements: RMSE against render time, log-log, one
 panel per study, each point labelled and each study's Pareto front drawn.
-Usage: /usr/bin/python3 scripts/plot_trade.py out/trade/trade.json docs/images/trade.png
+Usage: /usr/bin/python3 scripts/pictures/plot_trade.py out/trade/trade.json docs/images/trade.png
 """
 import json
 import sys

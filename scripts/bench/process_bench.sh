@@ -4,10 +4,10 @@
 # the same run: `cat` of its input files (reading them) and oiiotool writing the
 # same EXR and PNG from the same pixels (OpenImageIO's start-up and encoders).
 # Medians of hyperfine runs (RUNS, default 10, after 2 warm-ups); a benchmark, not a test.
-# Usage: bash scripts/process_bench.sh [--markdown]   (RUNS=20 for steadier medians;
+# Usage: bash scripts/bench/process_bench.sh [--markdown]   (RUNS=20 for steadier medians;
 #        SHADE=PATH times another build, e.g. an earlier commit's, on the same cases)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 bash scripts/setup.sh
 [[ -n ${SHADE:-} ]] || bash scripts/build.sh shade >/dev/null
 runs=${RUNS:-10}
@@ -17,7 +17,7 @@ shade=${SHADE:-build/bin/shade}
 box=examples/models/Box/glTF/Box.gltf
 duck=examples/models/Duck/glTF-Binary/Duck.glb
 helmet=examples/models/DamagedHelmet/glTF
-/usr/bin/python3 scripts/make_sphere.py "$work/sphere.gltf" >/dev/null
+/usr/bin/python3 scripts/fixtures/make_sphere.py "$work/sphere.gltf" >/dev/null
 # The floors' input: the very pixels of the renders (written once here).
 "$shade" render -q "$work/sphere.gltf" --width 1920 --height 1080 -o "$work/sphere-in.exr"
 "$shade" render -q "$helmet/DamagedHelmet.gltf" --width 1920 --height 1080 -o "$work/helmet-in.exr"

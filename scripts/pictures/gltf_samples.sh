@@ -3,7 +3,7 @@
 #   docs/images/gltf-samples.png   per model: our render (left) | the upstream screenshot (right)
 # and prints, per model, a silhouette check of our render (how much of what it covers is
 # plain white or plain black, which is what an unlit / untextured render looks like).
-# Usage: bash scripts/gltf_samples.sh [SAMPLES]   (after scripts/build.sh)
+# Usage: bash scripts/pictures/gltf_samples.sh [SAMPLES]   (after scripts/build.sh)
 #   SAMPLES       folder holding one folder per model (default ../shared/assets/gltf from the repo root)
 #   SHADE=PATH    the shade binary (default build/bin/shade), e.g. a copy while a build runs
 #   TIMEOUT=SECS  give up on one render after this long (default 300)
@@ -11,7 +11,7 @@
 # failures at the end and then exits with status 1.
 set -euo pipefail
 caller=$PWD
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 samples=${1:-../shared/assets/gltf}
 [[ $# -ge 1 && $samples != /* ]] && samples=$caller/$samples
 shade=${SHADE:-build/bin/shade}
