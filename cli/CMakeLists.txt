@@ -1,6 +1,9 @@
 add_executable(shade main.cpp cmd_render.cpp cmd_batch.cpp cmd_info.cpp cmd_images.cpp cmd_compare.cpp
                      cmd_trade.cpp flags.cpp)
 target_link_libraries(shade PRIVATE shade_core shade_warnings CLI11::CLI11)
+# One translation unit: every subcommand's file parses CLI11 (header-only) and the job
+# headers, which was most of its compile time (10 s a file; docs/development.md).
+set_target_properties(shade PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 # Only the libraries a symbol is taken from become dependencies: each costs start-up.
 target_link_options(shade PRIVATE -Wl,--as-needed)
 

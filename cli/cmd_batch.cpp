@@ -31,12 +31,19 @@ int run_batch(const BatchFlags& f) {
     if (f.threads < 0 || f.jobs < 0) throw shade::InputError("arguments", "--threads and --jobs must be 0 or more");
     const std::vector<std::size_t> mine = shade::shard_jobs(batch.jobs.size(), options.shard);
     if (f.list) {
+        // Each job's scene and config are read, so a list that exits 0 is one that starts.
+        std::size_t bad = 0;
         for (std::size_t i : mine) {
             const shade::BatchJobSpec& j = batch.jobs[i];
             std::cout << i << "\t" << j.name << "\t" << j.scene.string() << "\t"
                       << (j.config ? j.config->string() : "-") << "\n";
+            if (const std::string problem = shade::job_problem(j); !problem.empty()) {
+                print_error("batch", problem);
+                ++bad;
+            }
         }
-        return exit_ok;
+        if (bad > 0) std::fprintf(stderr, "shade: batch: %zu of %zu jobs cannot start\n", bad, mine.size());
+        return bad > 0 ? exit_failure : exit_ok;
     }
     // The log is written as it goes, a whole line per job, so a killed batch leaves
     // the lines of the jobs it finished; stdout when no --log is given.
@@ -98,7 +105,9 @@ Command add_batch_command(CLI::App& app) {
     batch->add_option(
         "--jobs", f->jobs,
         "Jobs at once; 0 (default) = one per thread (a job over 3.4e7 samples runs alone on all threads)");
-    batch->add_flag("--list", f->list, "Print the shard's jobs (index, name, scene, config) and render nothing");
+    batch->add_flag("--list", f->list,
+                    "Print the shard's jobs (index, name, scene, config) and render nothing; each job's scene and "
+                    "config are read, and one that cannot start is an error (exit 1)");
     batch->add_flag("-q,--quiet", f->quiet, "No progress on stderr");
     return {batch, [f] { return run_batch(*f); }};
 }

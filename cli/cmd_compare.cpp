@@ -47,6 +47,7 @@ int run_compare(const CLI::App* compare, CompareFlags& f) {
     if (!f.variants.empty()) job.variants = shade::load_variants(f.variants);
     for (const std::string& v : f.vary) job.vary.push_back(parse_vary(v));
     const shade::CompareResult r = shade::run_compare(job);
+    for (const std::string& note : r.notes) std::cerr << "shade: compare: " << note << "\n";
     std::cout << r.markdown;
     std::cerr << "shade: wrote " << r.written.size() << " files to " << job.out_dir.string() << "\n";
     return exit_ok;

@@ -54,11 +54,15 @@ struct ConfigSpec {
     }
 };
 
-/// A Python value as a setting's text: a string as it is, anything else as JSON
-/// (YAML flow: lists, mappings, numbers, true/false).
-std::string setting_text(const py::handle& value) {
-    if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-    return py::module_::import("json").attr("dumps")(value).cast<std::string>();
+/// A Python value as a setting's text: JSON, which YAML's flow style reads as the same
+/// value (a str stays a string, so "320" is refused where a number is expected, as a
+/// quoted "320" in a config file is; numpy scalars and arrays as their Python values).
+std::string setting_text(const py::handle& value, const std::string& where) {
+    if (value.is_none()) throw py::type_error(where + ": None is no value (leave it out for the default)");
+    const py::object json = py::module_::import("json");
+    const py::object plain =
+        py::hasattr(value, "tolist") ? value.attr("tolist")() : py::reinterpret_borrow<py::object>(value);
+    return json.attr("dumps")(plain).cast<std::string>();
 }
 
 /// Keyword settings (short names: shading=, samples=) and a dict of config keys
@@ -70,12 +74,13 @@ std::vector<shade::Setting> settings_from(const std::string& function, const py:
         if (name == "settings") {
             for (const auto& [k, v] : value.cast<py::dict>()) {
                 const std::string config_key = k.cast<std::string>();
-                out.push_back(shade::config_setting(config_key, setting_text(v),
-                                                    function + "(settings={'" + config_key + "': ...})"));
+                const std::string where = function + "(settings={'" + config_key + "': ...})";
+                out.push_back(shade::config_setting(config_key, setting_text(v, where), where));
             }
             continue;
         }
-        out.push_back(shade::variant_setting(name, setting_text(value), function + "(" + name + "=...)"));
+        const std::string where = function + "(" + name + "=...)";
+        out.push_back(shade::variant_setting(name, setting_text(value, where), where));
     }
     return out;
 }
@@ -216,7 +221,8 @@ PYBIND11_MODULE(shade, m) {
                 std::vector<shade::Setting> more;
                 for (const auto& [key, value] : keywords) {
                     const std::string name = key.cast<std::string>();
-                    more.push_back({"output." + name, setting_text(value), "display(" + name + "=...)"});
+                    const std::string where = "display(" + name + "=...)";
+                    more.push_back({"output." + name, setting_text(value, where), where});
                 }
                 const shade::OutputSettings output = more.empty() ? r.config.output : r.made_with.resolve(more).output;
                 const shade::DisplayPipeline pipeline(output.colour);

@@ -26,7 +26,9 @@ cd build-san
 # 36-frame orbit's files (Sequence.ATurntable… renders the same code in-process), and
 # four checks of numbers over renders every other test makes too, whose own loops are
 # test code (built at -O0 here): the random scenes' analytic bound (24 s under ASan),
-# the mirrored tangents, the generated tangents and the AOV sums with every map (5-6 s each).
+# the mirrored tangents, the generated tangents and the AOV sums with every map (5-6 s each),
+# and the kernel-agreement guard (every bundled model through every kernel: its question is
+# whether the images agree, which the release suite answers).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:KernelAgreement.*' \
   ctest --output-on-failure -j2

@@ -35,6 +35,8 @@ add_executable(shade_tests
   jobs/trade_test.cpp
   render/transparency_test.cpp
   render/visibility_test.cpp
+  render/kernel_agreement_test.cpp
+  jobs/asked_test.cpp
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 # Test code is compiled with little optimisation: it is built twice by the test command

@@ -261,10 +261,21 @@ constexpr const char* config_keys[] = {"gl_compat", "image",        "camera",   
                                        "lights",    "scene_lights", "materials",        "fog",        "transparency",
                                        "output",    "threads",      "memory_limit_gib", "light_scale"};
 
+/// The dotted keys of every mapping member below `n` (not into lists).
+void collect_keys(const ConfigNode& n, const std::string& prefix, std::set<std::string>& out) {
+    if (n.kind != ConfigNode::Kind::map) return;
+    for (std::size_t i = 0; i < n.keys.size(); ++i) {
+        const std::string key = prefix.empty() ? n.keys[i] : prefix + "." + n.keys[i];
+        out.insert(key);
+        collect_keys(n.values[i], key, out);
+    }
+}
+
 Config decode(const ConfigNode& root, const std::filesystem::path& name) {
     Config c;
     c.source = name;
     if (root.kind == ConfigNode::Kind::null) return c;  // an empty file is the default config
+    collect_keys(root, "", c.given);
     Fields f(root, config_keys);
     // Read first: it changes the defaults of the settings below (GL's infinite viewer
     // and provoking-vertex flat shading), which the config may still set explicitly.
@@ -428,56 +439,125 @@ namespace {
 /// Keys whose value is a list (given as "a,b,c").
 bool is_list_key(const std::string& key) { return key == "output.aovs"; }
 
+/// A setting's key as the steps of its path: "lights.0.diffuse" and "lights[0].diffuse"
+/// are both lights, 0, diffuse (docs/usage.md).
+std::vector<std::string> key_parts(const std::string& key) {
+    std::string dotted;
+    for (char c : key) {
+        if (c == '[') {
+            dotted += '.';
+        } else if (c != ']') {
+            dotted += c;
+        }
+    }
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+        const std::size_t dot = dotted.find('.', start);
+        parts.push_back(dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+        if (dot == std::string::npos) return parts;
+        start = dot + 1;
+    }
+}
+
+bool is_index(const std::string& part) {
+    return !part.empty() && part.size() <= 9 &&
+           std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// The value of a setting as a node: YAML flow text parsed, "a,b,c" for a list key, or
+/// a scalar, placed at the setting's origin.
+ConfigNode setting_value(const Setting& s, const std::string& path) {
+    if (reads_as_flow(s.value)) {
+        ConfigNode flow = parse_value(s.value, s.origin, path);
+        // A list key given as one quoted "a,b,c" (Python's str) reads as the plain text would.
+        if (!is_list_key(s.key) || flow.kind != ConfigNode::Kind::scalar) return flow;
+        return setting_value({s.key, flow.text, s.origin}, path);
+    }
+    ConfigNode node;
+    node.where = s.origin;
+    node.path = path;
+    if (!is_list_key(s.key)) {
+        node.kind = ConfigNode::Kind::scalar;
+        node.text = s.value;
+        return node;
+    }
+    node.kind = ConfigNode::Kind::sequence;
+    for (std::size_t a = 0, n = 0; a <= s.value.size() && !s.value.empty(); ++n) {
+        const std::size_t comma = std::min(s.value.find(',', a), s.value.size());
+        ConfigNode item;
+        item.kind = ConfigNode::Kind::scalar;
+        item.text = s.value.substr(a, comma - a);
+        item.where = s.origin;
+        item.path = path + "[" + std::to_string(n) + "]";
+        node.items.push_back(std::move(item));
+        a = comma + 1;
+    }
+    return node;
+}
+
 /// Puts `s` into the tree at its key, creating the mappings on the way and replacing
 /// what the file said there: a node like the file's own, placed at the setting's origin.
-/// Where the file has something other than a mapping on the way, the file's node
-/// stays, and the decoder reports the file's mistake.
-void lay_over(ConfigNode& root, const Setting& s) {
+/// A number steps into a list (lights.0.diffuse): the list must have that entry, or
+/// the setting is refused. Where the file has a scalar on the way, the file's node stays,
+/// and the decoder reports the file's mistake. `probe` (a key checked alone, before its
+/// config is known) makes the entries an index names, so the rest of the path is checked.
+void lay_over(ConfigNode& root, const Setting& s, bool probe = false) {
     if (root.kind == ConfigNode::Kind::null) root.kind = ConfigNode::Kind::map;
+    const std::vector<std::string> parts = key_parts(s.key);
     ConfigNode* node = &root;
-    std::string path;
-    for (std::size_t start = 0;;) {
-        if (node->kind != ConfigNode::Kind::map) return;
-        const std::size_t dot = s.key.find('.', start);
-        const std::string part = s.key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        path = child_path(path, part);
-        std::size_t i = 0;
-        while (i < node->keys.size() && node->keys[i] != part) ++i;
-        if (i == node->keys.size()) {
-            node->keys.push_back(part);
-            node->values.emplace_back();
-            node->key_where.push_back(s.origin);
-        }
-        ConfigNode& child = node->values[i];
-        if (dot == std::string::npos || child.kind == ConfigNode::Kind::null) {
-            child = ConfigNode{};
-            child.where = s.origin;
-            child.path = path;
-        }
-        if (dot == std::string::npos) {
-            if (reads_as_flow(s.value)) {
-                child = parse_value(s.value, s.origin, path);
-            } else if (is_list_key(s.key)) {
-                child.kind = ConfigNode::Kind::sequence;
-                for (std::size_t a = 0, n = 0; a <= s.value.size() && !s.value.empty(); ++n) {
-                    const std::size_t comma = std::min(s.value.find(',', a), s.value.size());
-                    ConfigNode item;
-                    item.kind = ConfigNode::Kind::scalar;
-                    item.text = s.value.substr(a, comma - a);
-                    item.where = s.origin;
-                    item.path = path + "[" + std::to_string(n) + "]";
-                    child.items.push_back(std::move(item));
-                    a = comma + 1;
-                }
-            } else {
-                child.kind = ConfigNode::Kind::scalar;
-                child.text = s.value;
+    std::string path, key;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        const std::string& part = parts[k];
+        const bool last = k + 1 == parts.size();
+        const std::string at = key.empty() ? part : key + "." + part;
+        ConfigNode* child = nullptr;
+        // `materials` is the one mapping keyed by free names: a material may be called "0".
+        // The file's top level is a mapping or the decoder's mistake to report.
+        const bool list_step =
+            !key.empty() && (node->kind == ConfigNode::Kind::sequence ||
+                             (node->kind == ConfigNode::Kind::null && is_index(part) && key != "materials"));
+        if (list_step) {
+            if (!is_index(part)) {
+                throw InputError("config", s.origin + ": " + at + ": " + key + " is a list: expected an index (" + key +
+                                               ".0, " + key + ".1, ...), got '" + part + "'");
             }
+            const std::size_t index = std::stoul(part);
+            if (node->kind == ConfigNode::Kind::null) node->kind = ConfigNode::Kind::sequence;
+            if (probe && node->items.size() <= index) node->items.resize(index + 1);
+            if (index >= node->items.size()) {
+                const std::size_t n = node->items.size();
+                throw InputError("config", s.origin + ": " + at + ": the config has " + std::to_string(n) + " " + key +
+                                               (n == 0 ? "" : " (0 to " + std::to_string(n - 1) + ")") +
+                                               "; give the whole list with " + key + "=[...]");
+            }
+            path += "[" + part + "]";
+            child = &node->items[index];
+        } else {
+            if (node->kind != ConfigNode::Kind::map) {
+                if (node->kind != ConfigNode::Kind::null) return;  // the decoder names the file's mistake
+                node->kind = ConfigNode::Kind::map;
+            }
+            path = child_path(path, part);
+            std::size_t i = 0;
+            while (i < node->keys.size() && node->keys[i] != part) ++i;
+            if (i == node->keys.size()) {
+                node->keys.push_back(part);
+                node->values.emplace_back();
+                node->key_where.push_back(s.origin);
+            }
+            child = &node->values[i];
+        }
+        key = at;
+        if (last) {
+            *child = setting_value(s, path);
             return;
         }
-        if (child.kind == ConfigNode::Kind::null) child.kind = ConfigNode::Kind::map;
-        node = &child;
-        start = dot + 1;
+        if (child->kind == ConfigNode::Kind::null) {
+            *child = ConfigNode{};
+            child->where = s.origin;
+            child->path = path;
+        }
+        node = child;
     }
 }
 
@@ -504,7 +584,7 @@ std::string variant_key_list() {
 namespace {
 
 bool is_config_key(const std::string& key) {
-    const std::string top = key.substr(0, key.find('.'));
+    const std::string top = key_parts(key).front();
     return std::find(std::begin(config_keys), std::end(config_keys), top) != std::end(config_keys);
 }
 
@@ -543,7 +623,7 @@ Setting config_setting(const std::string& key, const std::string& value, const s
     // its value may need the config file it is laid over, and is read with it.
     Setting s{key, value, origin};
     ConfigNode root;
-    lay_over(root, s);
+    lay_over(root, s, true);
     try {
         decode(root, {});
     } catch (const UnknownKeyError&) {

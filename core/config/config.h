@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,10 @@ struct Config {
     OutputSettings output;
     int threads = 0;                ///< 0: one per hardware thread
     double memory_limit_gib = 0.0;  ///< a render needing more is refused; 0: 3/4 of the physical memory
+
+    /// The keys the file or a setting gave ("shading.specular", "fog.density"), so that
+    /// a choice that has no effect on a scene can be named (RenderPlan's warnings).
+    std::set<std::string> given;
 };
 
 /// The effective config as JSON in the config's own schema (every value, defaults

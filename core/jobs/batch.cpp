@@ -47,6 +47,18 @@ RenderJob make_render_job(const BatchJobSpec& spec) {
     return job;
 }
 
+std::string job_problem(const BatchJobSpec& spec) {
+    try {
+        const RenderJob job = make_render_job(spec);
+        const Config config = resolve_config(job);
+        check_outputs(config.output);
+        (void)load_gltf(job.scene, {true, 1});
+        return "";
+    } catch (const std::exception& e) {
+        return spec.where + ": job '" + spec.name + "': " + e.what();
+    }
+}
+
 nlohmann::json JobRecord::to_json() const {
     nlohmann::json j = {{"job", index}, {"name", name}, {"status", status}, {"time_ms", time_ms}, {"outputs", outputs}};
     if (!inputs_hash.empty()) j["inputs_hash"] = inputs_hash;

@@ -51,6 +51,11 @@ std::vector<std::size_t> shard_jobs(std::size_t job_count, const Shard& shard);
 /// The render job a batch job runs (its settings applied as overrides).
 RenderJob make_render_job(const BatchJobSpec& spec);
 
+/// Why the job would fail before rendering ("job 'x': FILE: no such file", a config or
+/// setting the decoder refuses, a scene that does not parse), or "" when its scene and
+/// config read: what `batch --list` checks. The scene's images are not decoded.
+std::string job_problem(const BatchJobSpec& spec);
+
 struct BatchOptions {
     Shard shard;
     bool resume = false;  ///< skip jobs whose outputs record the hash of their inputs as they are

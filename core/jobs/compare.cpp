@@ -1,5 +1,8 @@
 #include "core/jobs/compare.h"
 
+#include <set>
+#include <utility>
+
 #include <algorithm>
 #include <cmath>
 
@@ -51,15 +54,6 @@ std::string format(double v, const char* spec = "%.6g") {
     char buf[32];
     std::snprintf(buf, sizeof buf, spec, v);
     return buf;
-}
-
-nlohmann::json error_json(const ImageError& e) {
-    return {{"rmse", e.rmse},
-            {"psnr_db", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
-            {"max_abs", e.max_abs},
-            {"mean_abs", e.mean_abs},
-            {"over_1_255", e.over_threshold},
-            {"ssim", e.ssim}};
 }
 
 }  // namespace
@@ -182,13 +176,52 @@ Image contact_sheet(const std::vector<Image>& displayed, const CompareResult& re
     return sheet;
 }
 
+/// The config keys a variant's settings name (a short name as the key it stands for).
+std::set<std::string> varied_keys(const VariantSpec& spec) {
+    std::set<std::string> keys;
+    for (const VariantValue& s : spec.settings) {
+        std::string key = s.name;
+        for (const auto& [short_name, config_key] : variant_keys) {
+            if (key == short_name) key = config_key;
+        }
+        keys.insert(key);
+    }
+    return keys;
+}
+
+/// Marks each variant whose image is bit-identical to an earlier one's, with the reason
+/// its or the other's render gave for a varied key having no effect, and says so.
+void mark_identical(const std::vector<Image>& images, CompareResult& result) {
+    for (std::size_t i = 1; i < images.size(); ++i) {
+        for (std::size_t j = 0; j < i; ++j) {
+            if (images[i].pixels != images[j].pixels) continue;
+            VariantOutcome& v = result.variants[i];
+            const VariantOutcome& w = result.variants[j];
+            v.identical_to = j;
+            std::set<std::string> keys = varied_keys(v.spec);
+            for (const std::string& k : varied_keys(w.spec)) keys.insert(k);
+            for (const std::vector<std::string>* warnings : {&std::as_const(v.warnings), &w.warnings}) {
+                for (const std::string& warning : *warnings) {
+                    for (const std::string& k : keys) {
+                        if (v.identical_why.empty() && warning.rfind(k + ":", 0) == 0) v.identical_why = warning;
+                        if (v.identical_why.empty() && warning.rfind(k + " ", 0) == 0) v.identical_why = warning;
+                    }
+                }
+            }
+            result.notes.push_back("variant '" + v.spec.name + "' is identical to '" + w.spec.name + "'" +
+                                   (v.identical_why.empty() ? "" : ": " + v.identical_why));
+            break;
+        }
+    }
+}
+
 /// The table of times and errors, as JSON (result.table) and Markdown (result.markdown).
 void make_table(const CompareJob& job, CompareResult& result) {
     nlohmann::json table = nlohmann::json::array();
     std::string md =
         "| variant | kernel | time (ms) | spread (ms) | time / baseline | RMSE | PSNR (dB) | max abs | SSIM (display) "
-        "|\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+        "| note |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
     const double base_ms = result.variants[result.baseline].ms;
     for (std::size_t i = 0; i < result.variants.size(); ++i) {
         const VariantOutcome& v = result.variants[i];
@@ -205,12 +238,16 @@ void make_table(const CompareJob& job, CompareResult& result) {
                          {"repeats", job.repeats},
                          {"time_ratio", base_ms > 0 ? v.ms / base_ms : 0.0},
                          {"linear", error_json(v.linear)},
-                         {"display", error_json(v.display)}});
+                         {"display", error_json(v.display)},
+                         {"identical_to", v.identical_to ? nlohmann::json(result.variants[*v.identical_to].spec.name)
+                                                         : nlohmann::json(nullptr)},
+                         {"identical_why", v.identical_why}});
         md += "| " + v.spec.name + (i == result.baseline ? " (baseline)" : "") + " | " + v.kernel + " | " +
               format(v.ms, "%.1f") + " | " + format(v.ms_min, "%.1f") + "–" + format(v.ms_max, "%.1f") + " | " +
               format(base_ms > 0 ? v.ms / base_ms : 0.0, "%.2f") + " | " + format(v.linear.rmse, "%.3g") + " | " +
               format(v.linear.psnr, "%.1f") + " | " + format(v.linear.max_abs, "%.3g") + " | " +
-              format(v.display.ssim, "%.4f") + " |\n";
+              format(v.display.ssim, "%.4f") + " | " +
+              (v.identical_to ? "identical to " + result.variants[*v.identical_to].spec.name : "") + " |\n";
     }
     result.table = table;
     result.markdown = md;
@@ -244,6 +281,7 @@ CompareResult run_compare(const CompareJob& job) {
         v.spec = specs[i];
         v.stem = file_stem(specs[i].name);
         v.kernel = r.render.stats.kernel;
+        v.warnings = r.warnings;
         result.written.insert(result.written.end(), r.written.begin(), r.written.end());
         images.push_back(std::move(r.render.beauty));
         result.variants.push_back(std::move(v));
@@ -253,6 +291,7 @@ CompareResult run_compare(const CompareJob& job) {
         }
     }
     time_variants(job, scene, configs, result.variants);
+    mark_identical(images, result);
 
     // Errors against the baseline, in linear light and as displayed.
     const Image& reference = images[result.baseline];

@@ -64,6 +64,11 @@ struct VariantOutcome {
     double ms = 0.0;                    ///< median render time of the timed renders
     double ms_min = 0.0, ms_max = 0.0;  ///< their range
     ImageError linear, display;
+    std::vector<std::string> warnings;  ///< its render's, which say what had no effect
+    /// The first earlier variant whose image is bit-identical to this one's, and why
+    /// where the plan knows ("shading.specular: blinn has no effect here: ...").
+    std::optional<std::size_t> identical_to;
+    std::string identical_why;
 };
 
 struct CompareResult {
@@ -73,6 +78,9 @@ struct CompareResult {
     std::vector<std::filesystem::path> written;
     nlohmann::json table;
     std::string markdown;
+    /// One line per variant identical to an earlier one ("variant 'specular=blinn' is
+    /// identical to 'specular=phong': ..."), for the caller to print.
+    std::vector<std::string> notes;
 };
 
 /// The variants a job describes (names "key=value,key=value"). Throws InputError.

@@ -72,8 +72,10 @@ std::vector<Config> orbit_configs(const Scene& scene, const Config& base, const 
     const glm::dvec3 axis = orbit.axis == 'x'   ? glm::dvec3(1, 0, 0)
                             : orbit.axis == 'z' ? glm::dvec3(0, 0, 1)
                                                 : glm::dvec3(0, 1, 0);
-    std::vector<Config> frames;
-    for (int i = 0; i < orbit.frames; ++i) {
+    // Frame 0 is the camera itself: the base config, not a look-at rebuilt from it (which
+    // would round the view and lose what only a glTF camera carries).
+    std::vector<Config> frames = {base};
+    for (int i = 1; i < orbit.frames; ++i) {
         const double angle = glm::radians(orbit.degrees) * double(i) / double(orbit.frames);
         const glm::dmat3 turn(glm::rotate(glm::dmat4(1.0), angle, axis));
         Config c = base;
@@ -82,8 +84,14 @@ std::vector<Config> orbit_configs(const Scene& scene, const Config& base, const 
         c.camera.eye = glm::vec3(target + turn * (eye - target));
         c.camera.target = glm::vec3(target);
         c.camera.up = glm::vec3(turn * up);
+        // Everything else of the view is kept, so frame 0 is the camera's still: the
+        // projection, its field of view or magnification, and its clip range (a glTF
+        // camera's own; a framing's, fitted from the first eye).
         c.camera.projection = view.projection;
         if (view.projection == Projection::perspective) c.camera.fov_y_deg = glm::degrees(view.yfov);
+        if (view.projection == Projection::orthographic) c.camera.ortho_height = view.ortho_height;
+        c.camera.znear = view.znear;
+        c.camera.zfar = view.zfar;
         frames.push_back(std::move(c));
     }
     return frames;

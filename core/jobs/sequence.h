@@ -33,6 +33,8 @@ std::filesystem::path frame_path(const std::filesystem::path& pattern, int frame
 /// Each frame's config: the base config's camera as the scene resolves it (its glTF
 /// camera, eye and target, or the default framing; the target of the first two a
 /// point on the view axis level with the scene's centre) turned about the target.
+/// Frame 0 is the base config itself; the others keep its projection, field of view or
+/// magnification and clip range.
 std::vector<Config> orbit_configs(const Scene& scene, const Config& base, const Orbit& orbit);
 
 /// What a sequence reports as it goes (any thread; may be empty).

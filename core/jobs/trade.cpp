@@ -276,18 +276,18 @@ TradeResult run_trade_study(const TradeStudy& s) {
 nlohmann::json TradeResult::json() const {
     nlohmann::json points_json = nlohmann::json::array();
     for (const TradePoint& p : points) {
-        points_json.push_back(
-            {{"study", p.study},
-             {"label", p.label},
-             {"mesh", p.mesh},
-             {"value", p.value},
-             {"time_ms", p.ms},
-             {"rmse", p.error.rmse},
-             {"psnr_db", std::isinf(p.error.psnr) ? nlohmann::json("inf") : nlohmann::json(p.error.psnr)},
-             {"max_abs", p.error.max_abs},
-             {"mean_abs", p.error.mean_abs},
-             {"ssim", p.error.ssim},
-             {"pareto", p.pareto}});
+        points_json.push_back({{"study", p.study},
+                               {"label", p.label},
+                               {"mesh", p.mesh},
+                               {"value", p.value},
+                               {"time_ms", p.ms},
+                               {"rmse", p.error.rmse},
+                               {"psnr_db", error_json(p.error)["psnr_db"]},
+                               {"identical", std::isinf(p.error.psnr)},
+                               {"max_abs", p.error.max_abs},
+                               {"mean_abs", p.error.mean_abs},
+                               {"ssim", p.error.ssim},
+                               {"pareto", p.pareto}});
     }
     return {
         {"reference",

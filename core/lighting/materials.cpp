@@ -122,6 +122,23 @@ bool Material::needs_maps() const {
     }
 }
 
+bool Material::specular_with_maps() const {
+    const auto positive = [](const glm::vec3& s) { return glm::any(glm::greaterThan(s, glm::vec3(0.0f))); };
+    if (positive(specular)) return true;
+    if (!needs_maps() || fixed.specular) return false;
+    // The mapping's specular is mix(f0, base, metallic)·(1 − α) (spec-gloss: s·(1 − α)).
+    // Every texel but the metallic-roughness one only scales a factor, so it is non-zero
+    // somewhere only if it is at white; the metallic-roughness texel can take roughness to
+    // 0 (G = 0: 1 − α = 1) and metallic anywhere from 0 to its factor (B), and the mix is
+    // linear in metallic, so its ends bound it.
+    for (const float metallic_texel : {0.0f, 1.0f}) {
+        MapTexels texels;
+        texels[MapSlot::metallic_roughness] = glm::vec4(1.0f, 0.0f, metallic_texel, 1.0f);
+        if (positive(at(texels).specular)) return true;
+    }
+    return false;
+}
+
 ClassicMaterial Material::at(const MapTexels& texels) const {
     ClassicMaterial m = gltf ? classic_from_gltf(*gltf, texels)
                              : ClassicMaterial{ambient, diffuse, specular, emission, shininess, alpha};

@@ -166,6 +166,11 @@ struct Material : ClassicMaterial {
 
     /// The classic parameters at a point with these texels (fixed ones kept).
     ClassicMaterial at(const MapTexels& texels) const;
+
+    /// Whether the specular colour is non-zero at some point of a surface evaluated with
+    /// the maps: the factors', or what the maps can make of them (a metallic-roughness
+    /// texel can take roughness to 0). What a render that reads no maps sees is `specular`.
+    bool specular_with_maps() const;
 };
 
 /// OpenGL's range for shininess and the spot exponent: [0, 128] (gl_compat clamps to it).

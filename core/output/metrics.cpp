@@ -124,4 +124,15 @@ std::vector<float> signed_luma_difference(const Image& test, const Image& refere
     return d;
 }
 
+nlohmann::json error_json(const ImageError& e) {
+    const bool identical = std::isinf(e.psnr);
+    return {{"rmse", e.rmse},
+            {"psnr_db", identical ? nlohmann::json(nullptr) : nlohmann::json(e.psnr)},
+            {"max_abs", e.max_abs},
+            {"mean_abs", e.mean_abs},
+            {"over_1_255", e.over_threshold},
+            {"ssim", e.ssim},
+            {"identical", identical}};
+}
+
 }  // namespace shade

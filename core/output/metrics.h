@@ -4,6 +4,8 @@
 // linear light, or display codes in [0, 1] (see to_display).
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include "core/output/colour.h"
 #include "core/output/image.h"
 
@@ -22,6 +24,11 @@ struct ImageError {
 /// SSIM: Wang et al. 2004 on luma with an 11×11 Gaussian window (σ 1.5), K1 0.01,
 /// K2 0.03 and a dynamic range of 1, averaged over every window that fits.
 ImageError compare_images(const Image& test, const Image& reference, double threshold = 1.0 / 255.0);
+
+/// The errors as a JSON record: rmse, psnr_db, max_abs, mean_abs, over_1_255, ssim and
+/// identical. JSON has no infinity, so the PSNR of identical images is null and
+/// "identical" is true (never a number written as a string).
+nlohmann::json error_json(const ImageError& e);
 
 double rmse(const Image& a, const Image& b);
 double psnr(const Image& a, const Image& b);  ///< 20·log10(1 / RMSE)

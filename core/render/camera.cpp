@@ -113,6 +113,7 @@ ViewSetup resolve_camera(const Scene& scene, const CameraSettings& settings, flo
     v.znear = znear.value_or(fit_near);
     v.zfar = zfar.value_or(std::max(fit_far, v.znear * 2.0f));
     v.yfov = yfov;
+    if (v.projection == Projection::orthographic) v.ortho_height = ortho_height;
     const double a = aspect, n = v.znear;
     if (v.projection == Projection::perspective) {
         v.clip_from_view = v.zfar == 0.0f ? glm::infinitePerspective(double(yfov), a, n)

@@ -23,6 +23,7 @@ struct ViewSetup {
     glm::vec3 forward{0.0f, 0.0f, -1.0f};  ///< unit viewing direction in the world
     float znear = 0.1f, zfar = 100.0f;     ///< zfar 0: infinite
     float yfov = 0.0f;                     ///< perspective, radians
+    float ortho_height = 0.0f;             ///< orthographic: half the view volume's height
 };
 
 /// Resolves the camera for an image of the given aspect ratio (width / height).

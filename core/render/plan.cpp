@@ -188,23 +188,66 @@ void choose_lights(const Scene& scene, const Config& config, RenderPlan& plan) {
     if (plan.lights.empty()) plan.warnings.push_back("no lights: only emission and global ambient light the scene");
 }
 
+/// What the scan saw beside the features, for saying which choices change nothing.
+struct SceneFacts {
+    bool light_specular = false;     ///< some light has a specular colour
+    bool material_specular = false;  ///< some drawn material can have one
+    bool any_double_sided = false;
+    bool any_flat = false;  ///< some draw is shaded flat
+};
+
+/// A warning for every choice the config or a flag gave that cannot change this image:
+/// the user asked for something this scene does not let happen (compare says why two
+/// variants come out identical from these).
+void warn_what_has_no_effect(const Config& config, const SceneFacts& facts, RenderPlan& plan) {
+    const auto given = [&](const char* key) { return config.given.count(key) > 0; };
+    if (config.two_sided && !facts.any_double_sided) {
+        plan.warnings.push_back(std::string("shading.two_sided: ") + (*config.two_sided ? "true" : "false") +
+                                " changes nothing here: no drawn material is double-sided, and a single-sided "
+                                "material's back faces are culled");
+    }
+    if (!plan.features.specular && config.specular != SpecularModel::none) {
+        const std::string why = plan.lights.empty()     ? "there are no lights"
+                                : !facts.light_specular ? "no light has a specular colour"
+                                                        : "every drawn material's specular is 0 (glTF materials: "
+                                                          "roughness 1 gives none, and no map lowers it)";
+        if (given("shading.specular"))
+            plan.warnings.push_back(std::string("shading.specular: ") + to_string(config.specular) +
+                                    " has no effect here: " + why);
+        if (given("shading.local_viewer"))
+            plan.warnings.push_back("shading.local_viewer has no effect here: it moves highlights, and " + why);
+    }
+    if (given("shading.flat") && !facts.any_flat)
+        plan.warnings.push_back("shading.flat has no effect here: no draw is shaded flat");
+    if (!plan.features.transparency) {
+        for (const char* key : {"transparency.sort", "transparency.blend"}) {
+            if (given(key))
+                plan.warnings.push_back(std::string(key) + " has no effect here: no drawn material is alphaMode BLEND");
+        }
+    }
+    if (config.fog.mode == FogMode::none) {
+        for (const char* key : {"fog.color", "fog.density", "fog.start", "fog.end", "fog.falloff", "fog.base",
+                                "fog.coordinate", "fog.background"}) {
+            if (given(key)) plan.warnings.push_back(std::string(key) + " has no effect here: fog.mode is none");
+        }
+    }
+}
+
 /// What the drawn primitives and their materials use (Features), which textures the
 /// kernel samples, and what the render leaves out; the specular model the kernels
 /// evaluate follows from it.
 void scan_features(const Scene& scene, const Config& config, RenderPlan& plan) {
     Features& f = plan.features;
-    bool light_specular = false;
+    SceneFacts facts;
     for (const Light& l : plan.lights) {
         f.directional_lights |= l.type == LightType::directional;
         f.point_lights |= l.type == LightType::point;
         f.spot_lights |= l.type == LightType::spot;
-        light_specular |= glm::any(glm::greaterThan(l.specular, glm::vec3(0.0f)));
+        facts.light_specular |= glm::any(glm::greaterThan(l.specular, glm::vec3(0.0f)));
     }
-    bool material_specular = false;
     plan.ignored = scene.ignored;
     std::vector<bool> maps_checked(scene.materials.size(), false);
     plan.textures_read.assign(scene.textures.size(), false);
-    bool any_double_sided = false;
     auto visit_material = [&](int index) {
         const Material m = index >= 0 ? scene.materials[std::size_t(index)] : Material{};
         if (index >= 0 && !maps_checked[std::size_t(index)]) {
@@ -216,7 +259,12 @@ void scan_features(const Scene& scene, const Config& config, RenderPlan& plan) {
             if (std::find(plan.warnings.begin(), plan.warnings.end(), warning) == plan.warnings.end())
                 plan.warnings.push_back(warning);
         }
-        material_specular |= glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f)));
+        // What the kernel can make of the material: with its maps (where plan_maps let it
+        // use them), the specular they can produce, not only the factors'.
+        const bool maps_read = m.gltf && !config.gl_compat && m.needs_maps();
+        facts.material_specular |=
+            maps_read ? m.specular_with_maps() : glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f)));
+        facts.any_flat |= m.shading.value_or(config.shading) == ShadingMode::flat;
         f.textures |= m.base_color_texture >= 0;
         // What the kernel samples: the base colour always, the other maps where
         // plan_maps let the material use them (never under gl_compat).
@@ -225,14 +273,14 @@ void scan_features(const Scene& scene, const Config& config, RenderPlan& plan) {
                 plan.textures_read[std::size_t(texture)] = true;
         };
         reads(m.base_color_texture);
-        if (m.gltf && !config.gl_compat && m.needs_maps()) {
+        if (maps_read) {
             for (int s = 0; s < map_slot_count; ++s) {
                 if (m.has_map(MapSlot(s))) reads(m.gltf->map(MapSlot(s)).texture);
             }
         }
         f.emission |= glm::any(glm::greaterThan(m.emission, glm::vec3(0.0f)));
         f.two_sided |= lit_two_sided(config.two_sided, m.double_sided);
-        any_double_sided |= m.double_sided;
+        facts.any_double_sided |= m.double_sided;
         f.alpha_mask |= m.alpha_mode == AlphaMode::mask;
         f.transparency |= m.alpha_mode == AlphaMode::blend;
     };
@@ -241,14 +289,10 @@ void scan_features(const Scene& scene, const Config& config, RenderPlan& plan) {
         f.vertex_colors |= !prim.colors.empty();
         check_uv_sets(prim, scene, plan);
     });
-    f.specular = light_specular && material_specular && config.specular != SpecularModel::none;
+    f.specular = facts.light_specular && facts.material_specular && config.specular != SpecularModel::none;
     f.fog = config.fog.mode != FogMode::none;
     plan.specular = f.specular ? config.specular : SpecularModel::none;
-    if (config.two_sided && !any_double_sided) {
-        plan.warnings.push_back(std::string("shading.two_sided: ") + (*config.two_sided ? "true" : "false") +
-                                " changes nothing here: no drawn material is double-sided, and a single-sided "
-                                "material's back faces are culled");
-    }
+    warn_what_has_no_effect(config, facts, plan);
 }
 
 }  // namespace

@@ -53,7 +53,8 @@ TEST(Sequence, TheOrbitTurnsTheEyeAboutTheTargetAtItsDistance) {
         const CameraSettings& c = frames[std::size_t(i)].camera;
         EXPECT_NEAR(glm::distance(*c.eye, expected[i]), 0.0f, 1e-5f) << i;
         EXPECT_EQ(*c.target, glm::vec3(0, 1, 0));
-        EXPECT_NEAR(glm::distance(*c.up, glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
+        // Frame 0 is the base config itself, up and all (none given: (0, 1, 0)).
+        EXPECT_NEAR(glm::distance(c.up.value_or(glm::vec3(0, 1, 0)), glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
         EXPECT_FALSE(c.gltf_camera.has_value());
     }
     // A glTF camera (the Duck has one): the first frame is that camera's view.

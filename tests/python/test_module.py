@@ -92,6 +92,28 @@ def test_a_file_that_once_read_the_heap_raises_the_clis_message():
     assert r.stderr == "shade: error: " + str(raised.value) + "\n"
 
 
+def test_settings_are_typed_as_the_cli_types_them_and_reach_into_lists(duck):
+    lights = {"lights": [{"type": "point", "position": [0, 2, 2]}, {"type": "point", "position": [2, 2, 2]}]}
+    base = shade.Config.from_dict({"image": {"width": 48, "height": 32}, **lights})
+    plain = shade.render(duck, base)
+    red = shade.render(duck, base, settings={"lights.0.diffuse": [1, 0, 0]})
+    assert not np.array_equal(plain.rgba, red.rgba)
+    assert red.rgba[..., 1].sum() < plain.rgba[..., 1].sum()
+    assert np.array_equal(red.rgba, shade.render(duck, base, settings={"lights[0].diffuse": [1, 0, 0]}).rgba)
+    with pytest.raises(shade.InputError, match=r"lights.5: the config has 2 lights"):
+        shade.render(duck, base, settings={"lights.5.diffuse": [1, 0, 0]})
+    # A string is a string, as a quoted "320" is in a config file: refused where a number goes.
+    with pytest.raises(ValueError, match=r"image.width: expected a finite number, got"):
+        shade.render(duck, base, settings={"image.width": "320"})
+    with pytest.raises(TypeError, match=r"None is no value"):
+        shade.render(duck, base, settings={"image.width": None})
+    with pytest.raises(TypeError, match=r"None is no value"):
+        shade.render(duck, base, samples=None)
+    # numpy scalars are their Python values.
+    assert shade.render(duck, base, settings={"image.width": np.int64(40)}).rgba.shape == (32, 40, 4)
+    assert np.array_equal(shade.render(duck, base, samples=np.int32(1), exposure=np.float32(1.0)).rgba, plain.rgba)
+
+
 def test_one_loaded_scene_renders_with_its_light_camera_and_material_changed(duck):
     base = shade.Config.from_dict({"image": {"width": 160, "height": 120}})
     left = shade.render(duck, base, settings={"lights": [{"type": "point", "position": [-3, 1, 2]}]})

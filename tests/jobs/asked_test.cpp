@@ -1,0 +1,193 @@
+// What you ask for is what you get: a setting path into a list is applied or refused,
+// a kernel or an AOV never changes the beauty, a choice that changes nothing says so,
+// an orbit starts at the camera's own still, a batch listing checks its jobs, and JSON
+// never writes a number as a string.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/config/config_tree.h"
+#include "core/jobs/compare.h"
+#include "core/jobs/job.h"
+#include "core/jobs/sequence.h"
+#include "core/output/image_io.h"
+#include "core/render/plan.h"
+#include "core/util/error.h"
+#include "tests/test_util.h"
+
+namespace shade {
+namespace {
+
+const char* const config_of_two_lights =
+    "lights:\n"
+    "  - {type: directional, direction: [0, 0, -1], diffuse: [0.5, 0.5, 0.5]}\n"
+    "  - {type: point, position: [0, 2, 2], intensity: 1}\n";
+
+TEST(SettingPaths, AnIndexStepsIntoAListAndBothSpellingsMeanTheSame) {
+    for (const char* key : {"lights.0.diffuse", "lights[0].diffuse"}) {
+        const Config c = parse_config(config_of_two_lights, "c.yaml", {{key, "[1, 0, 0]", "--set"}});
+        ASSERT_EQ(c.lights.size(), 2u) << key;
+        EXPECT_EQ(c.lights[0].diffuse, glm::vec3(1, 0, 0)) << key;
+        EXPECT_EQ(c.lights[0].type, LightType::directional) << key;  // the rest of the light is the file's
+    }
+    const Config c = parse_config(config_of_two_lights, "c.yaml", {{"lights.1.intensity", "10", "--vary"}});
+    EXPECT_EQ(c.lights[1].diffuse, glm::vec3(10.0f));
+    // A vector's component too.
+    const Config eye = load_config(std::nullopt, {{"camera.eye", "[0, 1, 4]", "--set"},
+                                                  {"camera.target", "[0, 0, 0]", "--set"},
+                                                  {"camera.eye.2", "9", "--set"}});
+    EXPECT_EQ(*eye.camera.eye, glm::vec3(0, 1, 9));
+}
+
+TEST(SettingPaths, APathThatCannotApplyIsRefusedAtItsOrigin) {
+    auto message = [](const std::string& config, const std::string& key, const std::string& value) {
+        try {
+            (void)parse_config(config, "c.yaml", {{key, value, "--set"}});
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ(message(config_of_two_lights, "lights.3.diffuse", "[1, 0, 0]"),
+              "--set: lights.3: the config has 2 lights (0 to 1); give the whole list with lights=[...]");
+    EXPECT_EQ(message("image: {width: 64}\n", "lights.0.diffuse", "[1, 0, 0]"),
+              "--set: lights.0: the config has 0 lights; give the whole list with lights=[...]");
+    EXPECT_EQ(message(config_of_two_lights, "lights.first.diffuse", "[1, 0, 0]"),
+              "--set: lights.first: lights is a list: expected an index (lights.0, lights.1, ...), got 'first'");
+    // The key itself is checked when it is given, as every setting's is.
+    EXPECT_THROW(variant_setting("lights.0.difuse", "[1, 0, 0]", "--set"), config_tree::UnknownKeyError);
+    EXPECT_NO_THROW(variant_setting("lights.0.diffuse", "[1, 0, 0]", "--set"));
+    // A material may be named by digits: materials is a mapping, not a list.
+    const Config m = load_config(std::nullopt, {{"materials.0.shininess", "12", "--set"}});
+    ASSERT_EQ(m.materials.count("0"), 1u);
+}
+
+TEST(SettingPaths, TheCommandLineShowsAndRefusesThemInOneLine) {
+    test::TempDir dir;
+    const auto config = dir.write("c.yaml", config_of_two_lights);
+    const std::string box = test::quote(test::models_dir() / "Box/glTF/Box.gltf");
+    const auto shown = test::run(test::shade_command("render " + box + " -c " + test::quote(config) +
+                                                     " --set 'lights.0.diffuse=[1,0,0]' --print-config"));
+    ASSERT_EQ(shown.exit_code, 0) << shown.output;
+    const nlohmann::json effective = nlohmann::json::parse(shown.output);
+    EXPECT_EQ(effective["lights"][0]["diffuse"], nlohmann::json::parse("[1.0, 0.0, 0.0]")) << shown.output;
+    const auto refused =
+        test::run(test::shade_command("render " + box + " -c " + test::quote(config) +
+                                      " --set 'lights.2.diffuse=[1,0,0]' -o " + test::quote(dir / "x.exr")));
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_EQ(refused.output,
+              "shade: error: config: --set: lights.2: the config has 2 lights (0 to 1); give the "
+              "whole list with lights=[...]\n");
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.exr"));
+}
+
+TEST(SettingPaths, AVariedLightGivesDifferentImages) {
+    test::TempDir dir;
+    CompareJob job;
+    job.scene = test::models_dir() / "Box/glTF/Box.gltf";
+    job.config = dir.write("c.yaml", config_of_two_lights);
+    job.base = {{"image.width", "48", "test"}, {"image.height", "32", "test"}};
+    job.vary = {{"lights.1.intensity", {"0.1", "10"}}};
+    job.out_dir = dir / "out";
+    job.repeats = 1;
+    const CompareResult r = run_compare(job);
+    ASSERT_EQ(r.variants.size(), 2u);
+    EXPECT_GT(r.variants[1].linear.rmse, 0.0);
+    EXPECT_FALSE(r.variants[1].identical_to);
+}
+
+TEST(NoEffect, ASpecularModelOnASceneWithoutHighlightsIsAWarningAndCompareSaysWhy) {
+    // Every material of the Duck has roughness 1, which the mapping makes specular 0.
+    const std::filesystem::path duck = test::models_dir() / "Duck/glTF-Binary/Duck.glb";
+    test::TempDir dir;
+    const auto rendered = test::run(test::shade_command(
+        "render " + test::quote(duck) + " --specular phong --width 32 --height 24 -o " + test::quote(dir / "d.exr")));
+    ASSERT_EQ(rendered.exit_code, 0) << rendered.output;
+    EXPECT_NE(rendered.output.find("shade: warning: shading.specular: phong has no effect here: every drawn "
+                                   "material's specular is 0"),
+              std::string::npos)
+        << rendered.output;
+    const auto compared = test::run(test::shade_command("compare " + test::quote(duck) +
+                                                        " --vary specular=phong,blinn --width 32 --height 24 "
+                                                        "--repeats 1 -o " +
+                                                        test::quote(dir / "cmp")));
+    ASSERT_EQ(compared.exit_code, 0) << compared.output;
+    EXPECT_NE(compared.output.find("shade: compare: variant 'specular=blinn' is identical to 'specular=phong': "
+                                   "shading.specular: "),
+              std::string::npos)
+        << compared.output;
+    EXPECT_NE(compared.output.find("identical to specular=phong"), std::string::npos) << compared.output;
+    std::ifstream table(dir / "cmp" / "table.json");
+    const nlohmann::json rows = nlohmann::json::parse(table);
+    EXPECT_EQ(rows[1]["identical_to"], "specular=phong");
+    EXPECT_TRUE(rows[1]["linear"]["identical"].get<bool>());
+    EXPECT_TRUE(rows[1]["linear"]["psnr_db"].is_null());  // no "inf" string beside numbers
+    EXPECT_TRUE(rows[0]["identical_to"].is_null());
+}
+
+TEST(NoEffect, TransparencyAndFogChoicesOnASceneWithoutThemAreWarnings) {
+    const Scene box = load_gltf(test::models_dir() / "Box/glTF/Box.gltf");
+    const RenderPlan plan = make_plan(box, load_config(std::nullopt, {{"transparency.sort", "exact", "--sort"},
+                                                                      {"fog.mode", "none", "--set"},
+                                                                      {"fog.density", "0.5", "--set"}}));
+    const auto has = [&](const std::string& start) {
+        for (const std::string& w : plan.warnings)
+            if (w.rfind(start, 0) == 0) return true;
+        return false;
+    };
+    EXPECT_TRUE(has("transparency.sort has no effect here: no drawn material is alphaMode BLEND"));
+    EXPECT_TRUE(has("fog.density has no effect here: fog.mode is none"));
+    // Defaults say nothing: only what was given is named.
+    EXPECT_FALSE(has("transparency.blend"));
+    EXPECT_FALSE(has("shading.specular"));
+}
+
+TEST(Orbit, FrameZeroIsTheCamerasStillPerspectiveAndOrthographic) {
+    const std::filesystem::path cameras = test::models_dir() / "Cameras/glTF/Cameras.gltf";
+    for (const char* camera : {"0", "1"}) {  // perspective, orthographic
+        test::TempDir dir;
+        const std::string common = "render " + test::quote(cameras) + " --camera " + camera + " --width 64 --height 48";
+        ASSERT_EQ(test::run(test::shade_command(common + " -o " + test::quote(dir / "still.exr"))).exit_code, 0);
+        const auto orbit =
+            test::run(test::shade_command(common + " --orbit 4:y:90 -q -o " + test::quote(dir / "f.#.exr")));
+        ASSERT_EQ(orbit.exit_code, 0) << orbit.output;
+        const Image still = read_image(dir / "still.exr"), first = read_image(dir / "f.0.exr");
+        EXPECT_EQ(still.pixels, first.pixels) << "camera " << camera;
+        // The next frame keeps the projection: an orthographic camera's magnification too.
+        const Scene scene = load_gltf(cameras);
+        Config base = load_config(std::nullopt, {{"camera.gltf_camera", camera, "--camera"}});
+        const std::vector<Config> frames = orbit_configs(scene, base, parse_orbit("4:y:90", "--orbit"));
+        ASSERT_EQ(frames.size(), 4u);
+        const ViewSetup v0 = resolve_camera(scene, frames[0].camera, 4.0f / 3.0f),
+                        v1 = resolve_camera(scene, frames[1].camera, 4.0f / 3.0f);
+        EXPECT_EQ(v1.projection, v0.projection);
+        EXPECT_FLOAT_EQ(v1.ortho_height, v0.ortho_height);
+        EXPECT_FLOAT_EQ(v1.yfov, v0.yfov);
+        EXPECT_FLOAT_EQ(v1.znear, v0.znear);
+        EXPECT_FLOAT_EQ(v1.zfar, v0.zfar);
+    }
+}
+
+TEST(BatchList, AJobWhoseSceneOrConfigCannotBeReadFailsTheListing) {
+    test::TempDir dir;
+    std::filesystem::copy_file(test::models_dir() / "Box/glTF-Binary/Box.glb", dir / "Box.glb");
+    dir.write("bad.yaml", "image: {width: -3}\n");
+    const auto jobs = dir.write("jobs.yaml",
+                                "jobs:\n"
+                                "  - {scene: Box.glb, name: good}\n"
+                                "  - {scene: missing.gltf, name: no-scene}\n"
+                                "  - {scene: Box.glb, config: bad.yaml, name: bad-config}\n");
+    const auto r = test::run(test::shade_command("batch --list " + test::quote(jobs)));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("job 'no-scene': " + (dir / "missing.gltf").string() + ": no such file"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("job 'bad-config': "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("2 of 3 jobs cannot start"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("job 'good'"), std::string::npos) << r.output;
+    const auto good = dir.write("good.yaml", "jobs:\n  - {scene: Box.glb, name: good}\n");
+    EXPECT_EQ(test::run(test::shade_command("batch --list " + test::quote(good))).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace shade
