@@ -32,7 +32,10 @@ Command add_convert_command(CLI::App& app) {
     add_display_flags(convert, f->output);
     return {convert, [convert, f] {
                 const shade::OutputSettings settings = shade::output_settings(output_settings_from(convert, f->output));
-                shade::convert_image(f->in, f->out, settings);
+                const bool source_given = convert->get_option("--ocio-source")->count() > 0;
+                const shade::ConvertSource source = shade::convert_image(f->in, f->out, settings, source_given);
+                std::cerr << "shade: convert: " << f->in << ": the pixels are taken to be " << source.colorspace << " ("
+                          << source.because << ")\n";
                 return exit_ok;
             }};
 }

@@ -2,13 +2,37 @@
 
 #include "core/jobs/job.h"
 #include "core/output/chart.h"
+#include "core/output/exr_file.h"
 #include "core/output/image_io.h"
 #include "core/util/error.h"
 
 namespace shade {
 
-void convert_image(const std::filesystem::path& input, const std::filesystem::path& output,
-                   const OutputSettings& settings) {
+namespace {
+
+/// The input's colour space when the user named none: its EXR chromaticities.
+ConvertSource source_of(const std::filesystem::path& input) {
+    if (!has_exr_signature(input)) return {"scene_linear", "not an EXR: taken as scene-linear"};
+    const std::optional<std::array<float, 8>> xy = exr_chromaticities(input);
+    if (!xy) return {"scene_linear", "no chromaticities: OpenEXR's default, Rec. 709 with D65"};
+    const std::string name = colorspace_of_chromaticities(*xy);
+    if (name.empty()) {
+        std::string values;
+        for (float v : *xy) values += (values.empty() ? "" : ", ") + format_number(v);
+        throw InputError("input", input.string() + ": its chromaticities (" + values +
+                                      ") are no colour space shade knows (lin_rec709, ACEScg, ACES2065-1); "
+                                      "name it with --ocio-source");
+    }
+    return {name == "lin_rec709" ? "scene_linear" : name, "its chromaticities: " + name};
+}
+
+}  // namespace
+
+ConvertSource convert_image(const std::filesystem::path& input, const std::filesystem::path& output,
+                            OutputSettings settings, bool source_given) {
+    const ConvertSource source =
+        source_given ? ConvertSource{settings.colour.ocio_source, "--ocio-source"} : source_of(input);
+    settings.colour.ocio_source = source.colorspace;
     OutputSettings check = settings;
     check.display = output;
     check.hdr.reset();
@@ -16,6 +40,7 @@ void convert_image(const std::filesystem::path& input, const std::filesystem::pa
     const DisplayPipeline pipeline(settings.colour);
     const Image image = read_image(input);
     commit(write_display(output, image, pipeline, {settings.bits, settings.dithered(), settings.png_compression}));
+    return source;
 }
 
 std::vector<std::filesystem::path> write_gamma_chart(int width, int height, int steps, const OutputSettings& settings) {

@@ -112,13 +112,16 @@ std::filesystem::path default_ocio_config() {
 }
 
 struct DisplayPipeline::Ocio {
-    OCIO::ConstCPUProcessorRcPtr cpu;
+    OCIO::ConstCPUProcessorRcPtr cpu;           ///< an ocio: transform, from the source
+    OCIO::ConstCPUProcessorRcPtr to_reference;  ///< any other: the source to scene_linear first
     std::string output_colorspace;
 };
 
 DisplayPipeline::DisplayPipeline(const DisplaySettings& settings) : settings_(settings) {
     const DisplayTransform& t = settings.transform;
-    if (t.kind != TransformKind::ocio) return;
+    // The pixels are scene_linear unless a source says otherwise; only then, or for an
+    // ocio: transform, is an OpenColorIO config needed.
+    if (t.kind != TransformKind::ocio && settings.ocio_source == DisplaySettings{}.ocio_source) return;
     const std::filesystem::path path = settings.ocio_config.empty() ? default_ocio_config() : settings.ocio_config;
     OCIO::ConstConfigRcPtr config;
     try {
@@ -137,6 +140,13 @@ DisplayPipeline::DisplayPipeline(const DisplaySettings& settings) : settings_(se
     }
     ocio_ = std::make_unique<Ocio>();
     try {
+        if (t.kind != TransformKind::ocio) {
+            // The source is converted to the config's scene_linear (the pixels' reference
+            // for every non-OCIO transform), then exposed, tone-mapped and encoded as usual.
+            ocio_->to_reference =
+                config->getProcessor(settings.ocio_source.c_str(), OCIO::ROLE_SCENE_LINEAR)->getDefaultCPUProcessor();
+            return;
+        }
         OCIO::ConstProcessorRcPtr processor;
         if (!t.ocio_colorspace.empty()) {
             if (!config->getColorSpace(t.ocio_colorspace.c_str())) {
@@ -175,6 +185,25 @@ DisplayPipeline::DisplayPipeline(const DisplaySettings& settings) : settings_(se
     }
 }
 
+std::string colorspace_of_chromaticities(const std::array<float, 8>& xy) {
+    struct Known {
+        const char* name;
+        std::array<float, 8> xy;
+    };
+    // Rec. 709 / sRGB with D65 (OpenEXR's default); ACES AP1 and AP0 with the ACES white.
+    static constexpr Known known[] = {
+        {"lin_rec709", {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f}},
+        {"ACEScg", {0.713f, 0.293f, 0.165f, 0.830f, 0.128f, 0.044f, 0.32168f, 0.33767f}},
+        {"ACES2065-1", {0.7347f, 0.2653f, 0.0f, 1.0f, 0.0001f, -0.077f, 0.32168f, 0.33767f}},
+    };
+    for (const Known& k : known) {
+        bool same = true;
+        for (std::size_t i = 0; i < 8; ++i) same &= std::abs(k.xy[i] - xy[i]) <= 5e-4f;
+        if (same) return k.name;
+    }
+    return "";
+}
+
 DisplayPipeline::~DisplayPipeline() = default;
 DisplayPipeline::DisplayPipeline(DisplayPipeline&&) noexcept = default;
 
@@ -209,6 +238,10 @@ void encode_runs(float* values, std::size_t n, Encode encode) {
 }  // namespace
 
 void DisplayPipeline::apply(float* rgb, std::size_t count) const {
+    if (ocio_ && ocio_->to_reference) {
+        OCIO::PackedImageDesc image(rgb, long(count), 1, 3);
+        ocio_->to_reference->apply(image);
+    }
     const float scale = std::exp2(settings_.exposure);
     const std::size_t n = count * 3;
     for (std::size_t i = 0; i < n; ++i) {

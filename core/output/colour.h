@@ -4,6 +4,7 @@
 // quantisation (with dithering). Knows nothing of files.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -61,9 +62,17 @@ struct DisplaySettings {
     DisplayTransform transform;
     float exposure = 0.0f;  ///< stops, applied to linear light before everything else
     ToneMap tone_map = ToneMap::none;
-    std::filesystem::path ocio_config;         ///< empty: $OCIO, else the config shipped in configs/ocio
-    std::string ocio_source = "scene_linear";  ///< the colour space (or role) of the rendered pixels
+    std::filesystem::path ocio_config;  ///< empty: $OCIO, else the config shipped in configs/ocio
+    /// The colour space (or role) of the linear pixels in the OCIO config. Another than
+    /// scene_linear is converted to it first for every transform (an ocio: one converts
+    /// from it itself).
+    std::string ocio_source = "scene_linear";
 };
+
+/// The colour space of the shipped OCIO config whose primaries and white are these
+/// (CIE xy of R, G, B and the white, an EXR's `chromaticities`): lin_rec709, ACEScg or
+/// ACES2065-1; "" for any other.
+std::string colorspace_of_chromaticities(const std::array<float, 8>& xy);
 
 /// The OpenColorIO config an `ocio:` transform uses when none is named.
 std::filesystem::path default_ocio_config();

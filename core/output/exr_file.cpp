@@ -13,6 +13,7 @@
 #include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 
@@ -82,6 +83,9 @@ std::string encode_exr(const std::string& name, int width, int height, const std
         Imf::Header header(width, height);
         header.compression() = *compression;
         for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
+        // Every EXR shade writes is linear Rec. 709 with a D65 white: said in the standard
+        // attribute OpenColorIO, Nuke and oiiotool read (Imf::Chromaticities' default).
+        Imf::addChromaticities(header, Imf::Chromaticities());
         Imf::FrameBuffer frame;
         // OpenEXR converts pixel types when reading only: half channels are written
         // from half copies (Imath's conversion rounds to nearest even).
@@ -138,6 +142,17 @@ ExrPixels read_exr(const std::filesystem::path& path) {
         return out;
     } catch (const std::exception& e) {
         throw InputError("input", path.string() + ": " + e.what());
+    }
+}
+
+std::optional<std::array<float, 8>> exr_chromaticities(const std::filesystem::path& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        if (!Imf::hasChromaticities(file.header())) return std::nullopt;
+        const Imf::Chromaticities& c = Imf::chromaticities(file.header());
+        return std::array<float, 8>{c.red.x, c.red.y, c.green.x, c.green.y, c.blue.x, c.blue.y, c.white.x, c.white.y};
+    } catch (const std::exception& e) {
+        throw InputError("input", path.string() + ": " + one_line(e.what()));
     }
 }
 

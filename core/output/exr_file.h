@@ -3,6 +3,7 @@
 // ~260 shared libraries), and `shade render` writes EXR on every run.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -45,6 +46,10 @@ ExrPixels read_exr(const std::filesystem::path& path);
 
 /// The string attributes of an EXR's header, or none when it cannot be opened.
 std::optional<std::map<std::string, std::string>> exr_attributes(const std::filesystem::path& path);
+
+/// An EXR's chromaticities (CIE xy of R, G, B and the white), or none when its header
+/// has none (OpenEXR then means Rec. 709 with D65). Throws InputError naming the file.
+std::optional<std::array<float, 8>> exr_chromaticities(const std::filesystem::path& path);
 
 /// Whether the file starts as an EXR does.
 bool has_exr_signature(const std::filesystem::path& path);

@@ -11,6 +11,8 @@
 #include "core/jobs/compare.h"
 #include "core/jobs/job.h"
 #include "core/jobs/sequence.h"
+#include "core/output/colour.h"
+#include "core/output/exr_file.h"
 #include "core/output/image_io.h"
 #include "core/render/plan.h"
 #include "core/util/error.h"
@@ -187,6 +189,72 @@ TEST(BatchList, AJobWhoseSceneOrConfigCannotBeReadFailsTheListing) {
     EXPECT_EQ(r.output.find("job 'good'"), std::string::npos) << r.output;
     const auto good = dir.write("good.yaml", "jobs:\n  - {scene: Box.glb, name: good}\n");
     EXPECT_EQ(test::run(test::shade_command("batch --list " + test::quote(good))).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(SourceColourSpace, ASourceOtherThanSceneLinearIsConvertedFirstForEveryTransform) {
+    // ACEScg (0.5, 0.2, 0.1) in linear Rec. 709, by the AP1 → Rec. 709 matrix with the
+    // Bradford adaptation from the ACES white to D65, worked by hand:
+    //   R = 1.70505·0.5 − 0.62179·0.2 − 0.08326·0.1 = 0.719841
+    //   G = −0.13026·0.5 + 1.14080·0.2 − 0.01055·0.1 = 0.161975
+    //   B = −0.02400·0.5 − 0.12897·0.2 + 1.15297·0.1 = 0.077503
+    const double expected[3] = {0.719841, 0.161975, 0.077503};
+    for (const char* transform : {"srgb", "none", "gamma:2.2"}) {
+        DisplaySettings settings;
+        ASSERT_TRUE(settings.transform.parse(transform));
+        settings.ocio_source = "ACEScg";
+        float rgb[3] = {0.5f, 0.2f, 0.1f};
+        DisplayPipeline(settings).apply(rgb, 1);
+        DisplaySettings plain;
+        plain.transform.parse(transform);
+        for (int c = 0; c < 3; ++c) {
+            float reference[3] = {float(expected[0]), float(expected[1]), float(expected[2])};
+            DisplayPipeline(plain).apply(reference, 1);
+            EXPECT_NEAR(rgb[c], reference[c], 2e-4) << transform << " channel " << c;
+        }
+    }
+    // scene_linear's own names convert nothing.
+    DisplaySettings same;
+    same.ocio_source = "lin_rec709";
+    float rgb[3] = {0.5f, 0.2f, 0.1f};
+    DisplayPipeline(same).apply(rgb, 1);
+    EXPECT_NEAR(rgb[0], srgb_encode(0.5f), 1e-6);
+}
+
+TEST(SourceColourSpace, ConvertReadsTheExrsChromaticitiesAndSaysWhichItUsed) {
+    EXPECT_EQ(colorspace_of_chromaticities({0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f}), "lin_rec709");
+    EXPECT_EQ(colorspace_of_chromaticities({0.713f, 0.293f, 0.165f, 0.830f, 0.128f, 0.044f, 0.32168f, 0.33767f}),
+              "ACEScg");
+    EXPECT_EQ(colorspace_of_chromaticities({0.7f, 0.3f, 0.2f, 0.7f, 0.1f, 0.1f, 0.33f, 0.33f}), "");
+    test::TempDir dir;
+    const std::string box = test::quote(test::models_dir() / "Box/glTF/Box.gltf");
+    ASSERT_EQ(
+        test::run(test::shade_command("render " + box + " --width 32 --height 24 -q -o " + test::quote(dir / "b.exr")))
+            .exit_code,
+        0);
+    EXPECT_EQ(exr_chromaticities(dir / "b.exr").value()[6], 0.3127f);  // every EXR says Rec. 709, D65
+    const auto plain = test::run(test::shade_command("convert " + test::quote(dir / "b.exr") + " " +
+                                                     test::quote(dir / "plain.png") + " --transform srgb"));
+    ASSERT_EQ(plain.exit_code, 0) << plain.output;
+    EXPECT_NE(plain.output.find("the pixels are taken to be scene_linear (its chromaticities: lin_rec709)"),
+              std::string::npos)
+        << plain.output;
+    const auto aces =
+        test::run(test::shade_command("convert " + test::quote(dir / "b.exr") + " " + test::quote(dir / "aces.png") +
+                                      " --transform srgb --ocio-source ACEScg"));
+    ASSERT_EQ(aces.exit_code, 0) << aces.output;
+    EXPECT_NE(aces.output.find("the pixels are taken to be ACEScg (--ocio-source)"), std::string::npos);
+    EXPECT_NE(read_display(dir / "plain.png").codes, read_display(dir / "aces.png").codes);
+    const auto unknown = test::run(test::shade_command("convert " + test::quote(dir / "b.exr") + " " +
+                                                       test::quote(dir / "x.png") + " --ocio-source nonesuch"));
+    EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+    EXPECT_NE(unknown.output.find("no colour space or role 'nonesuch' (the source)"), std::string::npos)
+        << unknown.output;
 }
 
 }  // namespace
