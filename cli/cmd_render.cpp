@@ -20,7 +20,7 @@ namespace {
 
 struct RenderFlags {
     shade::RenderJob job;
-    std::string config_path, shading, specular, stats_format, precision, kernel, sort, blend;
+    std::string config_path, shading, brdf, specular, stats_format, precision, kernel, sort, blend;
     std::vector<std::string> set;
     std::string camera, eye, target, up, orbit;
     double fov = 0.0;
@@ -46,6 +46,8 @@ void add_render_flags(CLI::App* render, RenderFlags& f) {
     render->add_option("--samples", f.samples, "Samples per pixel: 1, 4, 9, 16, ... 256 (overrides image.samples)");
     // Choices and help from the settings' tables (core/config/choices.h).
     render->add_option("--shading", f.shading, shade::names_of<shade::ShadingMode>() + " (overrides shading.mode)");
+    render->add_option("--brdf", f.brdf, described(shade::brdfs) + " (overrides shading.brdf)")
+        ->check(CLI::IsMember(shade::names(shade::brdfs)));
     render->add_option("--specular", f.specular,
                        shade::names_of<shade::SpecularModel>() + " (overrides shading.specular)");
     render
@@ -90,6 +92,7 @@ std::vector<shade::Setting> render_settings(const CLI::App* render, const Render
     add_setting(s, render, "--threads", "threads", std::to_string(f.threads));
     add_setting(s, render, "--memory-limit", "memory_limit_gib", number_text(f.memory_limit));
     add_setting(s, render, "--shading", "shading.mode", f.shading);
+    add_setting(s, render, "--brdf", "shading.brdf", f.brdf);
     add_setting(s, render, "--specular", "shading.specular", f.specular);
     add_setting(s, render, "--precision", "shading.precision", f.precision);
     add_setting(s, render, "--kernel", "shading.kernel", f.kernel);

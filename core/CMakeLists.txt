@@ -1,6 +1,7 @@
 # Folders by stage, each including only folders below it (docs/architecture.md):
 # util < lighting < output < scene < config < render < jobs.
 add_library(shade_core STATIC
+  lighting/environment.cpp
   lighting/materials.cpp
   output/chart.cpp
   output/colour.cpp
@@ -37,6 +38,7 @@ add_library(shade_core STATIC
   render/visibility.cpp  # coverage and the depth test per tile, the stage before shading
   jobs/batch.cpp
   jobs/compare.cpp
+  jobs/environment_map.cpp  # an environment map read and prepared, once per file
   jobs/images.cpp  # convert and chart
   jobs/job.cpp
   jobs/sequence.cpp  # an orbit of the camera rendered from one loaded scene, frame patterns

@@ -37,6 +37,8 @@ add_executable(shade_tests
   render/visibility_test.cpp
   render/kernel_agreement_test.cpp
   jobs/asked_test.cpp
+  lighting/brdf_test.cpp
+  render/gltf_brdf_test.cpp
 )
 target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
 # Test code is compiled with little optimisation: it is built twice by the test command

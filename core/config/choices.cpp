@@ -22,6 +22,7 @@ std::vector<SchemaEnum> schema_enums() {
         schema_enum("/properties/camera/properties/projection/enum", projections),
         schema_enum("/properties/shading/properties/mode/enum", shading_modes),
         schema_enum("/properties/shading/properties/specular/enum", specular_models),
+        schema_enum("/properties/shading/properties/brdf/enum", brdfs),
         schema_enum("/properties/shading/properties/flat/enum", flat_sources),
         schema_enum("/properties/shading/properties/precision/enum", precisions),
         schema_enum("/properties/shading/properties/kernel/enum", kernel_choices),
@@ -56,6 +57,7 @@ std::string schema_with_tables(const std::string& schema) {
 // The enums' names, from their tables (declared beside each enum).
 const char* to_string(ShadingMode mode) { return name_of(mode); }
 const char* to_string(SpecularModel model) { return name_of(model); }
+const char* to_string(Brdf brdf) { return name_of(brdf); }
 const char* to_string(FlatSource source) { return name_of(source); }
 const char* to_string(Precision precision) { return name_of(precision); }
 const char* to_string(TransparencySort sort) { return name_of(sort); }

@@ -37,6 +37,10 @@ inline constexpr Choice<SpecularModel> specular_models[] = {
     {"blinn-normalized", SpecularModel::blinn_normalized, "(n+8)/8π·(n·h)^n, energy-normalised"},
     {"none", SpecularModel::none, "no specular term"},
 };
+inline constexpr Choice<Brdf> brdfs[] = {
+    {"classic", Brdf::classic, "the lecture's equation: ambient, diffuse, specular, emission"},
+    {"gltf", Brdf::gltf, "glTF 2.0's metallic-roughness BRDF: GGX, Smith, Schlick"},
+};
 inline constexpr Choice<FlatSource> flat_sources[] = {
     {"face", FlatSource::face, "lit with the face's own normal"},
     {"provoking", FlatSource::provoking, "the last vertex's colour, as OpenGL"},
@@ -103,6 +107,7 @@ inline constexpr Choice<Falloff> falloffs[] = {
 constexpr std::span<const Choice<ShadingMode>> choices(ShadingMode) { return shading_modes; }
 constexpr std::span<const Choice<SpecularModel>> choices(SpecularModel) { return specular_models; }
 constexpr std::span<const Choice<FlatSource>> choices(FlatSource) { return flat_sources; }
+constexpr std::span<const Choice<Brdf>> choices(Brdf) { return brdfs; }
 constexpr std::span<const Choice<Precision>> choices(Precision) { return precisions; }
 constexpr std::span<const Choice<KernelChoice>> choices(KernelChoice) { return kernel_choices; }
 constexpr std::span<const Choice<TransparencySort>> choices(TransparencySort) { return transparency_sorts; }

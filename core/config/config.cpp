@@ -70,8 +70,9 @@ void read_camera(const ConfigNode& n, Config& c) {
 ShadingMode read_shading_mode(const ConfigNode& n) { return read_choice<ShadingMode>(n); }
 
 void read_shading(const ConfigNode& n, Config& c) {
-    Fields f(n, {"mode", "specular", "local_viewer", "two_sided", "flat", "precision", "kernel"});
+    Fields f(n, {"mode", "brdf", "specular", "local_viewer", "two_sided", "flat", "precision", "kernel"});
     if (auto* v = f["mode"]) c.shading = read_shading_mode(*v);
+    if (auto* v = f["brdf"]) c.brdf = read_choice<Brdf>(*v);
     if (auto* v = f["flat"]) c.flat_source = read_choice<FlatSource>(*v);
     if (auto* v = f["precision"]) c.precision = read_choice<Precision>(*v);
     if (auto* v = f["kernel"]) c.kernel = read_choice<KernelChoice>(*v);
@@ -80,6 +81,19 @@ void read_shading(const ConfigNode& n, Config& c) {
     }
     if (auto* v = f["local_viewer"]) c.local_viewer = read_bool(*v);
     if (auto* v = f["two_sided"]) c.two_sided = read_bool(*v);
+}
+
+void read_environment(const ConfigNode& n, Config& c) {
+    Fields f(n, {"map", "intensity", "rotation", "background", "specular_samples"});
+    EnvironmentSettings& e = c.environment;
+    const ConfigNode* map = f["map"];
+    if (!map) fail_at(n, "missing key 'map' (an equirectangular .exr or .hdr image)");
+    e.map = read_string(*map);
+    if (e.map->empty()) fail_at(*map, "expected a file name, got an empty string");
+    if (auto* v = f["intensity"]) e.intensity = float(read_number_in(*v, 0.0, float_max, "≥ 0"));
+    if (auto* v = f["rotation"]) e.rotation_deg = float(read_number_in(*v, -36000.0, 36000.0, "from -36000 to 36000"));
+    if (auto* v = f["background"]) e.background = read_bool(*v);
+    if (auto* v = f["specular_samples"]) e.specular_samples = read_int_in(*v, 1, 4096);
 }
 
 Light read_light(const ConfigNode& n) {
@@ -257,9 +271,9 @@ void read_output(const ConfigNode& n, Config& c) {
     if (auto* v = f["ocio_source"]) o.colour.ocio_source = read_string(*v);
 }
 
-constexpr const char* config_keys[] = {"gl_compat", "image",        "camera",           "shading",    "ambient",
-                                       "lights",    "scene_lights", "materials",        "fog",        "transparency",
-                                       "output",    "threads",      "memory_limit_gib", "light_scale"};
+constexpr const char* config_keys[] = {"gl_compat", "image",        "camera",           "shading",     "ambient",
+                                       "lights",    "scene_lights", "materials",        "fog",         "transparency",
+                                       "output",    "threads",      "memory_limit_gib", "light_scale", "environment"};
 
 /// The dotted keys of every mapping member below `n` (not into lists).
 void collect_keys(const ConfigNode& n, const std::string& prefix, std::set<std::string>& out) {
@@ -304,6 +318,7 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
         for (std::size_t i = 0; i < v->keys.size(); ++i) c.materials[v->keys[i]] = read_material(v->values[i]);
     }
     if (auto* v = f["fog"]) read_fog(*v, c);
+    if (auto* v = f["environment"]) read_environment(*v, c);
     if (auto* v = f["transparency"]) {
         Fields t(*v, {"sort", "blend"});
         if (auto* x = t["sort"]) {
@@ -410,7 +425,9 @@ nlohmann::json config_to_json(const Config& c) {
                               {"local_viewer", c.local_viewer},      {"flat", to_string(c.flat_source)},
                               {"precision", to_string(c.precision)}, {"kernel", name_of(c.kernel)}};
     if (c.two_sided) shading["two_sided"] = *c.two_sided;  // unset: each material's doubleSided
-    return {
+    // Written only when not the default, so the configs (and EXRs) made before it are unchanged.
+    if (c.brdf != Brdf::classic) shading["brdf"] = to_string(c.brdf);
+    nlohmann::json out = {
         {"gl_compat", c.gl_compat},
         {"image",
          {{"width", c.width}, {"height", c.height}, {"background", vec_json(c.background)}, {"samples", c.samples}}},
@@ -426,6 +443,15 @@ nlohmann::json config_to_json(const Config& c) {
         {"output", output},
         {"threads", c.threads},
         {"memory_limit_gib", c.memory_limit_gib}};
+    if (c.environment.map) {
+        const EnvironmentSettings& e = c.environment;
+        out["environment"] = {{"map", e.map->string()},
+                              {"intensity", e.intensity},
+                              {"rotation", e.rotation_deg},
+                              {"background", e.background},
+                              {"specular_samples", e.specular_samples}};
+    }
+    return out;
 }
 
 Config parse_config(const std::string& text, const std::filesystem::path& name) {

@@ -25,6 +25,15 @@ namespace config_tree {
 struct ConfigNode;
 }
 
+/// Light from an equirectangular HDR image around the scene (core/lighting/environment.h).
+struct EnvironmentSettings {
+    std::optional<std::filesystem::path> map;  ///< .exr or .hdr; none: no environment
+    float intensity = 1.0f;                    ///< scales the image's radiance
+    float rotation_deg = 0.0f;                 ///< about +y, counter-clockwise seen from above
+    bool background = false;                   ///< drawn where no surface is, instead of image.background
+    int specular_samples = 64;                 ///< GGX samples per texel of the prefiltered radiance
+};
+
 struct CameraSettings {
     std::optional<glm::vec3> eye, target, up;
     std::optional<float> fov_y_deg, znear, zfar;
@@ -79,6 +88,7 @@ struct Config {
     bool gl_compat = false;
 
     ShadingMode shading = ShadingMode::phong;
+    Brdf brdf = Brdf::classic;
     SpecularModel specular = SpecularModel::blinn;
     bool local_viewer = true;
     /// GL_LIGHT_MODEL_TWO_SIDE: a drawn back face is lit with the flipped normal (true)
@@ -99,6 +109,7 @@ struct Config {
     std::map<std::string, MaterialOverride> materials;
 
     FogSettings fog;
+    EnvironmentSettings environment;
 
     TransparencySort transparency_sort = TransparencySort::triangle;
     BlendMode blend = BlendMode::over;
@@ -143,10 +154,11 @@ Config parse_config(const std::string& text, const std::filesystem::path& name, 
 /// every key of the config file, and the config key each stands for (each is also a
 /// render flag, whose spelling only the CLI knows).
 inline constexpr std::pair<const char*, const char*> variant_keys[] = {
-    {"shading", "shading.mode"},        {"specular", "shading.specular"}, {"samples", "image.samples"},
-    {"precision", "shading.precision"}, {"kernel", "shading.kernel"},     {"flat", "shading.flat"},
-    {"sort", "transparency.sort"},      {"blend", "transparency.blend"},  {"transform", "output.transform"},
-    {"exposure", "output.exposure"},    {"tonemap", "output.tonemap"},    {"camera", "camera.gltf_camera"},
+    {"shading", "shading.mode"},       {"specular", "shading.specular"},   {"samples", "image.samples"},
+    {"brdf", "shading.brdf"},          {"precision", "shading.precision"}, {"kernel", "shading.kernel"},
+    {"flat", "shading.flat"},          {"sort", "transparency.sort"},      {"blend", "transparency.blend"},
+    {"transform", "output.transform"}, {"exposure", "output.exposure"},    {"tonemap", "output.tonemap"},
+    {"camera", "camera.gltf_camera"},
 };
 /// The short names as "a, b, c" for messages.
 std::string variant_key_list();

@@ -14,6 +14,7 @@
 #include <farmhash.h>
 
 #include "core/config/choices.h"
+#include "core/jobs/environment_map.h"
 #include "core/output/image_io.h"
 #include "core/render/plan.h"
 #include "core/util/error.h"
@@ -326,9 +327,6 @@ JobResult render_loaded(const std::filesystem::path& scene_path, Scene& scene, c
     RenderPlan plan = make_plan(scene, config);
     plan.aovs = !config.output.aovs.empty();
     plan.progress = progress;
-    result.inputs_hash = job_inputs_hash(config, scene.files_read);
-    nlohmann::json inputs = nlohmann::json::array();
-    for (const Scene::SourceFile& f : scene.files_read) inputs.push_back(f.path);
     result.warnings.insert(result.warnings.end(), plan.warnings.begin(), plan.warnings.end());
 
     // Refused before anything big is allocated, with what it would need.
@@ -336,6 +334,17 @@ JobResult render_loaded(const std::filesystem::path& scene_path, Scene& scene, c
     const double need_gib = double(estimate_memory(scene, plan)) / double(1ull << 30);
     if (need_gib > limit_gib) throw InputError("memory", memory_refusal(scene, plan, need_gib, limit_gib));
     t["plan"] = ms_since(mark);
+    std::vector<Scene::SourceFile> files = scene.files_read;
+    if (config.environment.map) {
+        LoadedEnvironment env = load_environment(config.environment);
+        plan.environment = env.environment;
+        files.push_back(env.file);  // its path absolute: --resume finds it wherever the scene is
+        result.warnings.insert(result.warnings.end(), env.warnings.begin(), env.warnings.end());
+        t["environment"] = ms_since(mark);  // read, fingerprinted and (first time) prepared
+    }
+    result.inputs_hash = job_inputs_hash(config, files);
+    nlohmann::json inputs = nlohmann::json::array();
+    for (const Scene::SourceFile& f : files) inputs.push_back(f.path);
     decode_textures(scene, plan.textures_read, plan.threads);
     t["image_decode"] = ms_since(mark);
     result.render = render(scene, plan);

@@ -278,13 +278,15 @@ void add_light(LightingTerms<T>& out, const PreparedLight<T>& light, const Vec3<
     }
 }
 
-/// The lighting equation at one surface point.
+/// The lighting equation at one surface point, with `ambient_light` as a_global: the
+/// config's constant, or an environment's irradiance over π at n (core/lighting/environment.h).
 template <typename T, typename Options>
 LightingTerms<T> evaluate_lighting(const Vec3<T>& p, const Vec3<T>& n, const SurfaceMaterial<T>& m,
-                                   const LightSet<T>& lights, const LightingParams<T>& params, const Options& options) {
+                                   const LightSet<T>& lights, const LightingParams<T>& params, const Options& options,
+                                   const Vec3<T>& ambient_light) {
     LightingTerms<T> out;
     out.emission = m.emission;
-    out.ambient = params.global_ambient * m.ambient;
+    out.ambient = ambient_light * m.ambient;
     Vec3<T> v = params.view_direction;
     if (options.specular() != SpecularModel::none && options.local_viewer()) {
         const Vec3<T> to_eye = params.eye - p;
@@ -295,6 +297,13 @@ LightingTerms<T> evaluate_lighting(const Vec3<T>& p, const Vec3<T>& n, const Sur
     for (const auto& light : lights.point) add_light<LightType::point>(out, light, p, n, v, m, options);
     for (const auto& light : lights.spot) add_light<LightType::spot>(out, light, p, n, v, m, options);
     return out;
+}
+
+/// The lighting equation at one surface point (a_global the config's constant).
+template <typename T, typename Options>
+LightingTerms<T> evaluate_lighting(const Vec3<T>& p, const Vec3<T>& n, const SurfaceMaterial<T>& m,
+                                   const LightSet<T>& lights, const LightingParams<T>& params, const Options& options) {
+    return evaluate_lighting(p, n, m, lights, params, options, params.global_ambient);
 }
 
 /// The equation with every choice taken from `params` at run time.

@@ -8,6 +8,9 @@ namespace shade {
 enum class ShadingMode { flat, gouraud, phong };
 /// The specular term spec_k.
 enum class SpecularModel { phong, blinn, blinn_matched, blinn_normalized, none };
+/// The reflectance model: the lecture's classic equation, or glTF 2.0's metallic-roughness
+/// BRDF (its Appendix B) for the asset's own look (core/lighting/brdf.h).
+enum class Brdf { classic, gltf };
 /// Flat shading's colour: the face normal at the centroid, or GL's provoking (last) vertex.
 enum class FlatSource { face, provoking };
 /// The scalar the equation is evaluated in.
@@ -28,6 +31,7 @@ const char* to_string(TransparencySort sort);
 const char* to_string(BlendMode mode);
 const char* to_string(ShadingMode mode);
 const char* to_string(SpecularModel model);
+const char* to_string(Brdf brdf);
 const char* to_string(FlatSource source);
 const char* to_string(Precision precision);
 

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "core/config/choices.h"
+#include "core/lighting/brdf.h"
 #include "core/lighting/fog.h"
 #include "core/lighting/shading.h"
 #include "core/render/frame.h"
@@ -204,7 +205,23 @@ Sample& finish(const RenderPlan& plan, Sample& s) {
     return s;
 }
 
-template <typename T, int Mode, int Model, int Local, int Inputs, bool Fog, bool Aovs = false, bool Blend = false>
+template <typename T>
+PbrSurface<T> in_scalar(const PbrSurface<float>& s) {
+    PbrSurface<T> o;
+    o.base = Vec3<T>(s.base);
+    o.metallic = T(s.metallic);
+    o.roughness = T(s.roughness);
+    o.f0 = Vec3<T>(s.f0);
+    o.specular_weight = T(s.specular_weight);
+    o.emission = Vec3<T>(s.emission);
+    o.occlusion = T(s.occlusion);
+    return o;
+}
+
+/// `Extended`: the kernel reads the reflectance model and the environment from the
+/// plan (shading.brdf gltf, environment:), as the generic kernel reads the rest.
+template <typename T, int Mode, int Model, int Local, int Inputs, bool Fog, bool Aovs = false, bool Blend = false,
+          bool Extended = false>
 struct Kernel {
     static constexpr bool static_lighting = Model != dynamic && Local != dynamic;
     using Options =
@@ -250,6 +267,36 @@ struct Kernel {
             m.alpha *= colour.a;
         }
         return m;
+    }
+
+    static MapTexels base_texels(const glm::vec4& texel) {
+        MapTexels texels;
+        texels[MapSlot::base_color] = texel;
+        return texels;
+    }
+
+    /// The glTF BRDF at a sample: the material's glTF inputs at its texels (a classic
+    /// draw's only texel is its base texture), the vertex colour on the base, every light
+    /// and the environment's light as the ambient term.
+    template <typename W>
+    static LightingTerms<T> shade_gltf(const Frame& frame, const Draw& d, const ScreenTriangle& t, const W& w,
+                                       const Vec3<T>& p, const Vec3<T>& n, const MapTexels& texels) {
+        const RenderPlan& plan = *frame.plan;
+        PbrSurface<float> surface = pbr_surface(d.material, texels);
+        if (vertex_colored(d)) {
+            surface.base *= glm::vec3(interpolate<float>(w, frame.varyings[t.attributes[0]].color,
+                                                         frame.varyings[t.attributes[1]].color,
+                                                         frame.varyings[t.attributes[2]].color));
+        }
+        const PbrSurface<T> s = in_scalar<T>(surface);
+        const LightingParams<T>& params = params_of<T>(plan);
+        const Vec3<T> to_eye = params.eye - p;
+        const T len = glm::length(to_eye);
+        const Vec3<T> v =
+            plan.view.projection == Projection::perspective && len > T(0) ? to_eye / len : params.view_direction;
+        LightingTerms<T> terms = evaluate_gltf(p, n, v, s, lights_of<T>(plan));
+        if (plan.environment) terms.ambient = gltf_environment(*plan.environment, n, v, s);
+        return terms;
     }
 
     static Sample shade_sample(const Frame& frame, const Options& options, const ScreenTriangle& t, double px,
@@ -355,8 +402,19 @@ struct Kernel {
                     m.shininess = T(d.material.shininess);
                 }
                 if (back) n = -n;
-                const LightingTerms<T> terms =
-                    evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
+                LightingTerms<T> terms;
+                if constexpr (Extended) {
+                    if (plan.brdf == Brdf::gltf) {
+                        terms = shade_gltf(frame, d, t, w, p, n, is_mapped ? texels : base_texels(texel4));
+                    } else {
+                        const Vec3<T> ambient = plan.environment
+                                                    ? Vec3<T>(plan.environment->irradiance_over_pi(glm::vec3(n)))
+                                                    : params_of<T>(plan).global_ambient;
+                        terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options, ambient);
+                    }
+                } else {
+                    terms = evaluate_lighting(p, n, m, lights_of<T>(plan), params_of<T>(plan), options);
+                }
                 out.terms = {glm::vec3(terms.emission), glm::vec3(terms.ambient), glm::vec3(terms.diffuse),
                              glm::vec3(terms.specular)};
                 if (Fog && plan.fog.mode != FogMode::none) {
@@ -570,6 +628,22 @@ float surface_alpha(const Frame& frame, const ScreenTriangle& t, double px, doub
 PixelKernel select_kernel(const Frame& frame, bool aovs) {
     if (auto simd = simd_kernel(frame, aovs)) return *simd;
     const RenderPlan& plan = *frame.plan;
+    if (plan.brdf == Brdf::gltf || plan.environment) {
+        // The glTF BRDF and the environment read the plan at run time, in the generic kernel.
+        const std::string model = plan.brdf == Brdf::gltf ? "_gltf" : "_env";
+        if (plan.precision == Precision::double_) {
+            if (aovs)
+                return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true, true, true>::shade_tile,
+                        "generic_double_aov" + model};
+            return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, false, true, true>::shade_tile,
+                    "generic_double" + model};
+        }
+        if (aovs)
+            return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, true, true, true>::shade_tile,
+                    "generic_aov" + model};
+        return {&Kernel<float, dynamic, dynamic, dynamic, dynamic, true, false, true, true>::shade_tile,
+                "generic" + model};
+    }
     if (plan.precision == Precision::double_) {
         if (aovs)
             return {&Kernel<double, dynamic, dynamic, dynamic, dynamic, true, true, true>::shade_tile,

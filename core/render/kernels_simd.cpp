@@ -181,7 +181,8 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
 std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     const RenderPlan& plan = *frame.plan;
     if (plan.kernel != KernelChoice::automatic || plan.precision != Precision::single || aovs ||
-        plan.features.transparency || plan.fog.mode != FogMode::none) {
+        plan.features.transparency || plan.fog.mode != FogMode::none || plan.brdf != Brdf::classic ||
+        plan.environment) {
         return std::nullopt;
     }
     for (const Draw& d : frame.draws) {

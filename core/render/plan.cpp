@@ -57,6 +57,12 @@ void check_gl_compat(const Scene& scene, const Config& config) {
     if (config.fog.mode == FogMode::height) {
         throw InputError("config", where + "height fog is no OpenGL fog mode (use linear, exp or exp2)");
     }
+    if (config.brdf == Brdf::gltf) {
+        throw InputError("config", where + "shading.brdf gltf is no OpenGL 2.1 model (use brdf classic)");
+    }
+    if (config.environment.map) {
+        throw InputError("config", where + "an environment map is no OpenGL 2.1 light (remove environment)");
+    }
     if (config.specular == SpecularModel::blinn_normalized) {
         throw InputError("config",
                          where + "specular blinn-normalized is not OpenGL's (use blinn, blinn-matched, phong or none)");
@@ -70,6 +76,21 @@ void check_gl_compat(const Scene& scene, const Config& config) {
                                            "fixed-function GL lights flat and Gouraud shading with Blinn-Phong; "
                                            "specular phong needs shading mode phong (per pixel)");
         }
+    }
+}
+
+/// What the glTF BRDF cannot take: it is evaluated per pixel, so every drawn material
+/// must be shaded phong.
+void check_gltf_brdf(const Scene& scene, const Config& config) {
+    const std::string why =
+        "shading.brdf gltf is evaluated per pixel; flat and Gouraud shading light with the "
+        "classic model (use shading.mode phong, or brdf classic)";
+    if (config.shading != ShadingMode::phong) {
+        throw InputError("config", "shading.mode " + std::string(to_string(config.shading)) + ": " + why);
+    }
+    for (const Material& m : scene.materials) {
+        if (m.shading && *m.shading != ShadingMode::phong)
+            throw InputError("config", "materials." + m.name + ".shading " + to_string(*m.shading) + ": " + why);
     }
 }
 
@@ -206,7 +227,30 @@ void warn_what_has_no_effect(const Config& config, const SceneFacts& facts, Rend
                                 " changes nothing here: no drawn material is double-sided, and a single-sided "
                                 "material's back faces are culled");
     }
-    if (!plan.features.specular && config.specular != SpecularModel::none) {
+    if (config.brdf == Brdf::gltf) {
+        if (given("shading.specular"))
+            plan.warnings.push_back("shading.specular has no effect under shading.brdf gltf: its specular lobe is GGX");
+        if (given("shading.local_viewer"))
+            plan.warnings.push_back(
+                "shading.local_viewer has no effect under shading.brdf gltf: it views from the eye");
+        for (const Light& l : plan.lights) {
+            if (glm::any(glm::greaterThan(l.ambient, glm::vec3(0.0f))))
+                plan.warnings.push_back("light '" + l.name +
+                                        "': its ambient colour has no effect under shading.brdf gltf (indirect light "
+                                        "is the environment's)");
+            if (l.specular != l.diffuse)
+                plan.warnings.push_back("light '" + l.name +
+                                        "': its specular colour has no effect under shading.brdf gltf: its diffuse "
+                                        "colour is its strength for both lobes");
+        }
+    }
+    if (given("ambient") && (config.brdf == Brdf::gltf || config.environment.map)) {
+        plan.warnings.push_back(config.environment.map
+                                    ? "ambient has no effect here: the environment's light replaces it"
+                                    : "ambient has no effect under shading.brdf gltf: its indirect light is an "
+                                      "environment's (environment.map)");
+    }
+    if (config.brdf == Brdf::classic && !plan.features.specular && config.specular != SpecularModel::none) {
         const std::string why = plan.lights.empty()     ? "there are no lights"
                                 : !facts.light_specular ? "no light has a specular colour"
                                                         : "every drawn material's specular is 0 (glTF materials: "
@@ -265,6 +309,13 @@ void scan_features(const Scene& scene, const Config& config, RenderPlan& plan) {
         facts.material_specular |=
             maps_read ? m.specular_with_maps() : glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f)));
         facts.any_flat |= m.shading.value_or(config.shading) == ShadingMode::flat;
+        if (config.brdf == Brdf::gltf && m.fixed.any()) {
+            const std::string warning = "materials." + m.name +
+                                        ": the config's classic parameters have no effect under shading.brdf gltf "
+                                        "(it reads the glTF inputs)";
+            if (std::find(plan.warnings.begin(), plan.warnings.end(), warning) == plan.warnings.end())
+                plan.warnings.push_back(warning);
+        }
         f.textures |= m.base_color_texture >= 0;
         // What the kernel samples: the base colour always, the other maps where
         // plan_maps let the material use them (never under gl_compat).
@@ -289,9 +340,12 @@ void scan_features(const Scene& scene, const Config& config, RenderPlan& plan) {
         f.vertex_colors |= !prim.colors.empty();
         check_uv_sets(prim, scene, plan);
     });
-    f.specular = facts.light_specular && facts.material_specular && config.specular != SpecularModel::none;
+    // The glTF BRDF's specular lobe is there wherever a light is.
+    f.specular = config.brdf == Brdf::gltf
+                     ? !plan.lights.empty()
+                     : facts.light_specular && facts.material_specular && config.specular != SpecularModel::none;
     f.fog = config.fog.mode != FogMode::none;
-    plan.specular = f.specular ? config.specular : SpecularModel::none;
+    plan.specular = f.specular && config.brdf == Brdf::classic ? config.specular : SpecularModel::none;
     warn_what_has_no_effect(config, facts, plan);
 }
 
@@ -311,8 +365,13 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.background = glm::vec4(glm::vec3(config.background) * config.background.a, config.background.a);
     plan.view = resolve_camera(scene, config.camera, float(config.width) / float(config.height));
     plan.shading = config.shading;
+    plan.brdf = config.brdf;
     plan.gl_compat = config.gl_compat;
     if (config.gl_compat) check_gl_compat(scene, config);
+    if (config.brdf == Brdf::gltf) check_gltf_brdf(scene, config);
+    // The environment is drawn under the image: the render leaves those samples clear.
+    plan.environment_background = config.environment.map && config.environment.background;
+    if (plan.environment_background) plan.background = glm::vec4(0.0f);
     plan.two_sided = config.two_sided;
     plan.flat_source = config.flat_source;
     plan.precision = config.precision;

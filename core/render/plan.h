@@ -5,12 +5,14 @@
 
 #include <array>
 #include <atomic>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
 #include "core/config/config.h"
+#include "core/lighting/environment.h"
 #include "core/lighting/shading.h"
 #include "core/render/camera.h"
 #include "core/scene/scene.h"
@@ -56,8 +58,13 @@ struct RenderPlan {
     glm::vec4 background{0.0f};  ///< premultiplied by its alpha
     ViewSetup view;
     ShadingMode shading = ShadingMode::phong;
-    bool gl_compat = false;         ///< GL 2.1's clamping and Mesa's fog (see Config::gl_compat)
-    std::optional<bool> two_sided;  ///< the config's GL_LIGHT_MODEL_TWO_SIDE (see lit_two_sided)
+    Brdf brdf = Brdf::classic;
+    /// The environment's light (core/jobs/job.cpp prepares it when the config names a
+    /// map): a_global under classic, both lobes' indirect light under gltf.
+    std::shared_ptr<const Environment> environment;
+    bool environment_background = false;  ///< drawn where no surface is (the plan's background is then clear)
+    bool gl_compat = false;               ///< GL 2.1's clamping and Mesa's fog (see Config::gl_compat)
+    std::optional<bool> two_sided;        ///< the config's GL_LIGHT_MODEL_TWO_SIDE (see lit_two_sided)
     FlatSource flat_source = FlatSource::face;
     Precision precision = Precision::single;
     KernelChoice kernel = KernelChoice::automatic;

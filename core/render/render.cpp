@@ -160,6 +160,11 @@ private:
     }
 
     LightingTerms<float> light(const glm::vec3& p, const glm::vec3& n, const SurfaceMaterial<float>& m) const {
+        if (plan_.environment) {
+            return evaluate_lighting(p, n, m, plan_.lights_f, plan_.params,
+                                     DynamicLighting{plan_.params.specular, plan_.params.local_viewer},
+                                     plan_.environment->irradiance_over_pi(n));
+        }
         return evaluate_lighting(p, n, m, plan_.lights_f, plan_.params);
     }
     /// The lighting of a vertex or face, as it is interpolated or held.
@@ -605,12 +610,38 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
     return bytes + texture_memory(scene, plan);
 }
 
+namespace {
+
+/// environment.background: the environment along each pixel centre's ray, under the
+/// render (left clear there by the plan): colour += (1 − alpha) · L(ray), alpha = 1.
+void draw_environment_background(const RenderPlan& plan, Image& image) {
+    const glm::dmat4 world_from_clip = glm::inverse(plan.view.clip_from_world);
+    const glm::dvec3 eye(plan.view.eye);
+    parallel_for(std::size_t(image.height), plan.threads, [&](std::size_t row) {
+        const int y = int(row);
+        for (int x = 0; x < image.width; ++x) {
+            glm::vec4& pixel = image.at(x, y);
+            if (pixel.a >= 1.0f) continue;
+            glm::dvec3 ray(plan.view.forward);
+            if (plan.view.projection == Projection::perspective) {
+                const glm::dvec2 ndc((x + 0.5) / image.width * 2.0 - 1.0, 1.0 - (y + 0.5) / image.height * 2.0);
+                const glm::dvec4 near = world_from_clip * glm::dvec4(ndc, -1.0, 1.0);
+                ray = glm::normalize(glm::dvec3(near) / near.w - eye);
+            }
+            pixel += glm::vec4((1.0f - pixel.a) * plan.environment->radiance(glm::vec3(ray)), 1.0f - pixel.a);
+        }
+    });
+}
+
+}  // namespace
+
 RenderResult render(const Scene& scene, const RenderPlan& plan) {
     try {
         RenderResult result = [&] {
             const DenormalsFlushed flushed(plan.precision == Precision::single);
             return Renderer(scene, plan).run();
         }();
+        if (plan.environment && plan.environment_background) draw_environment_background(plan, result.beauty);
         return result;
     } catch (const std::bad_alloc&) {
         throw RuntimeFailure(

@@ -45,9 +45,10 @@ TEST_P(BadConfigTest, ExitsTwoWithMessageAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(
     Cli, BadConfigTest,
     ::testing::Values(
-        BadConfig{"UnknownKey", "c.yaml", "shading:\n  mode: phong\n  shininess: 3\n",
-                  ":3:3: shading.shininess: unknown key 'shininess'; expected one of mode, specular, local_viewer, "
-                  "two_sided, flat, precision, kernel"},
+        BadConfig{
+            "UnknownKey", "c.yaml", "shading:\n  mode: phong\n  shininess: 3\n",
+            ":3:3: shading.shininess: unknown key 'shininess'; expected one of mode, brdf, specular, local_viewer, "
+            "two_sided, flat, precision, kernel"},
         BadConfig{"WrongType", "c.yaml", "image: {width: 640, height: tall}\n",
                   ":1:29: image.height: expected a finite number, got tall"},
         BadConfig{"WrongArrayLength", "c.yaml", "lights:\n  - {type: directional, direction: [0, -1]}\n",

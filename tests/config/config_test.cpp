@@ -83,7 +83,7 @@ TEST(Config, EmptyFileIsTheDefaults) {
 TEST(Config, UnknownKeyNamesPlaceAndSuggests) {
     EXPECT_EQ(error_of("shading:\n  mode: flat\n  specularr: phong\n"),
               "c.yaml:3:3: shading.specularr: unknown key 'specularr' (did you mean 'specular'?); "
-              "expected one of mode, specular, local_viewer, two_sided, flat, precision, kernel");
+              "expected one of mode, brdf, specular, local_viewer, two_sided, flat, precision, kernel");
 }
 
 TEST(Config, WrongTypeNamesPlace) {

@@ -75,7 +75,7 @@ TEST(Settings, TheSchemaListsExactlyTheTablesNames) {
     // Every table the decoder reads has its list.
     std::set<std::string> pointers;
     for (const SchemaEnum& e : schema_enums()) pointers.insert(e.pointer);
-    EXPECT_EQ(pointers.size(), 17u);
+    EXPECT_EQ(pointers.size(), 18u);
     EXPECT_THROW(schema_with_tables(R"({"properties": {}})"), InputError);
 }
 

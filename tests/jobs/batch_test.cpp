@@ -58,11 +58,11 @@ TEST(Batch, BadBatchFilesNameThePlace) {
               "/tmp/jobs.yaml:1:34: jobs[1]: two jobs are named 'x' (the other at /tmp/jobs.yaml:1:8)");
     EXPECT_EQ(batch_error("jobs: [{scene: a.gltf, name: x, hdr: o.exr}, {scene: b.gltf, name: y, hdr: o.exr}]\n"),
               "/tmp/jobs.yaml:1:46: jobs 'x' and 'y' both write /tmp/o.exr");
-    EXPECT_EQ(
-        batch_error("jobs: [{scene: a.gltf, set: {colour: red}}]\n"),
-        "/tmp/jobs.yaml:1:30: jobs[0].set.colour: unknown setting 'colour'; expected one of shading, specular, "
-        "samples, precision, kernel, flat, sort, blend, transform, exposure, tonemap, camera or a key of the config "
-        "file (image.width, fog.mode, ...)");
+    EXPECT_EQ(batch_error("jobs: [{scene: a.gltf, set: {colour: red}}]\n"),
+              "/tmp/jobs.yaml:1:30: jobs[0].set.colour: unknown setting 'colour'; expected one of shading, specular, "
+              "samples, brdf, precision, kernel, flat, sort, blend, transform, exposure, tonemap, camera or a key of "
+              "the config "
+              "file (image.width, fog.mode, ...)");
     EXPECT_EQ(batch_error("jobs: [{config: c.yaml}]\n"), "/tmp/jobs.yaml:1:8: jobs[0]: a job needs a scene");
     EXPECT_EQ(batch_error("product: {scenes: [nothing-here-*.gltf]}\n"),
               "/tmp/jobs.yaml:1:19: product.scenes: 'nothing-here-*.gltf' matches no file");
