@@ -2,6 +2,7 @@
 # run, so machine noise cancels in the ratios.
 add_executable(shade_bench bench_render.cpp)
 target_link_libraries(shade_bench PRIVATE shade_core shade_warnings benchmark::benchmark)
+target_compile_definitions(shade_bench PRIVATE SHADE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 # Not a Google Benchmark: prints the 8-bit banding table of the README.
 add_executable(shade_banding banding.cpp)

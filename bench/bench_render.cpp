@@ -4,8 +4,10 @@
 // shade_vs_mesa) and the 1 M-triangle, 4-light frame's speed-up from 1 to 2 threads,
 // frames alternating between the two. Run: build/bin/shade_bench (add
 // --benchmark_repetitions=N).
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <numbers>
 
@@ -15,6 +17,7 @@
 
 #include "bench/frames.h"
 
+#include "core/jobs/environment_map.h"
 #include "core/render/plan.h"
 #include "core/render/render.h"
 #include "core/scene/meshes.h"
@@ -174,6 +177,38 @@ int main(int argc, char** argv) {
         "\n1,001,112 triangles, 4 lights: 1 thread %.1f ms, 2 threads %.1f ms, speed-up %.2fx (medians of %d "
         "alternating frames)\n",
         one_thread, two_threads, two_threads > 0 ? one_thread / two_threads : 0.0, frames);
+
+    // The asset's model against the lecture's: glTF's BRDF with an environment map
+    // against classic Blinn-Phong, the 100k sphere at 1920x1080, 2 threads.
+    {
+        Config classic = full_hd(true);
+        classic.threads = 2;
+        Config gltf = classic;
+        gltf.brdf = Brdf::gltf;
+        gltf.environment.map = std::filesystem::path(SHADE_EXAMPLES_DIR) / "environments" / "studio.exr";
+        const auto start = std::chrono::steady_clock::now();
+        const LoadedEnvironment env = load_environment(gltf.environment);
+        const double prepare_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        const RenderPlan classic_plan = make_plan(mesh_100k(), classic);
+        RenderPlan gltf_plan = make_plan(mesh_100k(), gltf);
+        gltf_plan.environment = env.environment;
+        render(mesh_100k(), classic_plan);
+        render(mesh_100k(), gltf_plan);
+        std::vector<double> a, b;
+        std::string kernels;
+        for (int i = 0; i < frames; ++i) {
+            a.push_back(render(mesh_100k(), classic_plan).stats.total_ms);
+            const RenderResult r = render(mesh_100k(), gltf_plan);
+            b.push_back(r.stats.total_ms);
+            kernels = r.stats.kernel;
+        }
+        std::printf(
+            "\n1920x1080, %zu triangles, 2 threads: classic Blinn-Phong %.1f ms, glTF BRDF with an environment %.1f "
+            "ms (%s), ratio %.2f (medians of %d alternating frames); the environment's preparation %.1f ms\n",
+            mesh_100k().instanced_triangle_count(), bench::median(a), bench::median(b), kernels.c_str(),
+            bench::median(b) / bench::median(a), frames, prepare_ms);
+    }
     benchmark::Shutdown();
     return 0;
 }

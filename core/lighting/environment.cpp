@@ -13,17 +13,21 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
+/// The irradiance convolution per function (A_0 = π, A_1 = 2π/3, A_2 = π/4), over π.
+constexpr double sh_band_over_pi[9] = {1.0, 2.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0, 0.25, 0.25, 0.25, 0.25, 0.25};
+
 /// The 9 real SH basis functions at a unit direction (band 0, 1, 2).
-std::array<double, 9> sh_basis(const glm::dvec3& d) {
-    return {0.282095,
-            0.488603 * d.y,
-            0.488603 * d.z,
-            0.488603 * d.x,
-            1.092548 * d.x * d.y,
-            1.092548 * d.y * d.z,
-            0.315392 * (3.0 * d.z * d.z - 1.0),
-            1.092548 * d.x * d.z,
-            0.546274 * (d.x * d.x - d.y * d.y)};
+template <typename T>
+std::array<T, 9> sh_basis(const glm::vec<3, T>& d) {
+    return {T(sh_c0),
+            T(sh_c1) * d.y,
+            T(sh_c1) * d.z,
+            T(sh_c1) * d.x,
+            T(sh_c2) * d.x * d.y,
+            T(sh_c2) * d.y * d.z,
+            T(sh_c3) * (T(3) * d.z * d.z - T(1)),
+            T(sh_c2) * d.x * d.z,
+            T(sh_c4) * (d.x * d.x - d.y * d.y)};
 }
 
 /// Van der Corput / Hammersley point i of n.
@@ -71,24 +75,33 @@ std::array<double, 9> sh_row_integrals(int y, int /*width*/, int height) {
             0.0};
 }
 
-/// The 9 basis functions (sh_basis's order) integrated over texel x of a row.
-std::array<double, 9> sh_texel_integral(const std::array<double, 9>& row, int x, int width) {
+/// A column's φ integrals: [dφ, cos, sin, sin·cos, cos², sin²] over [φ0, φ1].
+std::array<double, 6> sh_column_integrals(int x, int width) {
     const double p0 = (double(x) / width - 0.5) * 2.0 * pi, p1 = (double(x + 1) / width - 0.5) * 2.0 * pi;
-    const double dphi = p1 - p0;
-    const double i_cos = std::sin(p1) - std::sin(p0), i_sin = std::cos(p0) - std::cos(p1);
-    const double i_sin_cos = (std::sin(p1) * std::sin(p1) - std::sin(p0) * std::sin(p0)) / 2.0;
-    const double i_cos2 = dphi / 2.0 + (std::sin(2.0 * p1) - std::sin(2.0 * p0)) / 4.0;
-    const double i_sin2 = dphi / 2.0 - (std::sin(2.0 * p1) - std::sin(2.0 * p0)) / 4.0;
+    const double dphi = p1 - p0, sin2 = (std::sin(2.0 * p1) - std::sin(2.0 * p0)) / 4.0;
+    return {dphi,
+            std::sin(p1) - std::sin(p0),
+            std::cos(p0) - std::cos(p1),
+            (std::sin(p1) * std::sin(p1) - std::sin(p0) * std::sin(p0)) / 2.0,
+            dphi / 2.0 + sin2,
+            dphi / 2.0 - sin2};
+}
+
+/// The 9 basis functions (sh_basis's order) integrated over one texel, from its row's θ
+/// integrals and its column's φ integrals.
+std::array<double, 9> sh_texel_integral(const std::array<double, 9>& row, const std::array<double, 6>& column) {
+    const double dphi = column[0], i_cos = column[1], i_sin = column[2], i_sin_cos = column[3], i_cos2 = column[4],
+                 i_sin2 = column[5];
     const double sin1 = row[0], cos_sin = row[1], sin2 = row[2], sin2_cos = row[3], sin3 = row[4], cos2_sin = row[5];
-    return {0.282095 * sin1 * dphi,
-            0.488603 * cos_sin * dphi,                       // y = cos θ
-            0.488603 * -sin2 * i_cos,                        // z = −sin θ cos φ
-            0.488603 * sin2 * i_sin,                         // x = sin θ sin φ
-            1.092548 * sin2_cos * i_sin,                     // x·y
-            1.092548 * -sin2_cos * i_cos,                    // y·z
-            0.315392 * (3.0 * sin3 * i_cos2 - sin1 * dphi),  // 3z² − 1
-            1.092548 * -sin3 * i_sin_cos,                    // x·z
-            0.546274 * (sin3 * i_sin2 - cos2_sin * dphi)};   // x² − y²
+    return {sh_c0 * sin1 * dphi,
+            sh_c1 * cos_sin * dphi,                       // y = cos θ
+            sh_c1 * -sin2 * i_cos,                        // z = −sin θ cos φ
+            sh_c1 * sin2 * i_sin,                         // x = sin θ sin φ
+            sh_c2 * sin2_cos * i_sin,                     // x·y
+            sh_c2 * -sin2_cos * i_cos,                    // y·z
+            sh_c3 * (3.0 * sin3 * i_cos2 - sin1 * dphi),  // 3z² − 1
+            sh_c2 * -sin3 * i_sin_cos,                    // x·z
+            sh_c4 * (sin3 * i_sin2 - cos2_sin * dphi)};   // x² − y²
 }
 
 EquirectImage half_size(const EquirectImage& in) {
@@ -161,8 +174,8 @@ glm::dvec2 integrate_dfg(double n_dot_v, double roughness, int samples) {
 }
 
 Environment::Environment(const EquirectImage& radiance, const EnvironmentOptions& options) {
-    cos_rotation_ = std::cos(double(options.rotation_deg) * pi / 180.0);
-    sin_rotation_ = std::sin(double(options.rotation_deg) * pi / 180.0);
+    cos_rotation_ = float(std::cos(double(options.rotation_deg) * pi / 180.0));
+    sin_rotation_ = float(std::sin(double(options.rotation_deg) * pi / 180.0));
     EquirectImage source = radiance;
     for (glm::vec3& t : source.texels) t *= options.intensity;
 
@@ -170,65 +183,74 @@ Environment::Environment(const EquirectImage& radiance, const EnvironmentOptions
     // the texel's patch of the sphere: a uniform image projects on band 0 alone, and
     // E(n)/π returns its radiance to rounding, whatever the image's size.
     std::array<glm::dvec3, 9> sh{};
-    std::vector<std::array<double, 9>> column_weights(std::size_t(source.width));
+    std::vector<std::array<double, 6>> columns(std::size_t(source.width));
+    for (int x = 0; x < source.width; ++x) columns[std::size_t(x)] = sh_column_integrals(x, source.width);
     for (int y = 0; y < source.height; ++y) {
         const std::array<double, 9> row = sh_row_integrals(y, source.width, source.height);
         for (int x = 0; x < source.width; ++x) {
-            const std::array<double, 9> w = sh_texel_integral(row, x, source.width);
+            const std::array<double, 9> w = sh_texel_integral(row, columns[std::size_t(x)]);
             const glm::dvec3 l(source.at(x, y));
             for (int k = 0; k < 9; ++k) sh[std::size_t(k)] += l * w[std::size_t(k)];
         }
     }
-    for (int k = 0; k < 9; ++k) sh_[std::size_t(k)] = glm::vec3(sh[std::size_t(k)]);
+    // Kept convolved: E(n)/π is then Σ sh_k · Y_k(n).
+    for (int k = 0; k < 9; ++k) sh_[std::size_t(k)] = glm::vec3(sh[std::size_t(k)] * sh_band_over_pi[k]);
 
-    mips_.push_back(source);
+    mips_.push_back(std::move(source));
     while (mips_.back().width > 8) mips_.push_back(half_size(mips_.back()));
 
     // Prefiltered radiance: level 0 is the source (a mirror); level k the GGX lobe of
     // roughness k/5 about each texel's direction (n = v = r), importance-sampled and read
     // from the mip whose texels match each sample's solid angle (Křivánek and Colbert).
-    prefiltered_.push_back(source);
+    prefiltered_.push_back({});  // level 0 is mips_[0] itself: not copied
     const int samples = std::max(1, options.specular_samples);
-    const double source_texel = 4.0 * pi / (double(source.width) * double(source.height));
+    const double source_texel = 4.0 * pi / (double(mips_[0].width) * double(mips_[0].height));
     for (int level = 1; level < prefiltered_levels; ++level) {
         const double roughness = double(level) / double(prefiltered_levels - 1), alpha = roughness * roughness;
         EquirectImage out;
         out.width = std::max(16, options.specular_size >> (level - 1));
         out.height = out.width / 2;
         out.texels.resize(std::size_t(out.width) * std::size_t(out.height));
-        parallel_for(
-            std::size_t(out.height), int(std::max(1u, std::thread::hardware_concurrency())), [&](std::size_t row) {
-                const int y = int(row);
-                for (int x = 0; x < out.width; ++x) {
-                    const glm::dvec3 n = uv_to_direction((x + 0.5) / out.width, (y + 0.5) / out.height);
-                    glm::dvec3 t, b;
-                    basis(n, t, b);
-                    glm::dvec3 sum(0.0);
-                    double weight = 0.0;
-                    for (int i = 0; i < samples; ++i) {
-                        const glm::dvec3 hl =
-                            ggx_half_vector(hammersley(std::uint32_t(i), std::uint32_t(samples)), alpha);
-                        const glm::dvec3 h = hl.x * t + hl.y * b + hl.z * n;
-                        const glm::dvec3 l = 2.0 * glm::dot(n, h) * h - n;
-                        const double n_dot_l = glm::dot(n, l);
-                        if (n_dot_l <= 0.0) continue;
-                        const double n_dot_h = std::max(hl.z, 1e-6);
-                        const double pdf = ggx_distribution(n_dot_h, alpha) / 4.0;  // n = v: D·n·h/(4 v·h) = D/4
-                        const double sample_angle = 1.0 / (double(samples) * pdf + 1e-9);
-                        const double lod = std::clamp(0.5 * std::log2(sample_angle / source_texel) + 1.0, 0.0,
-                                                      double(mips_.size() - 1));
-                        const int lo = int(lod);
-                        const int hi = std::min(lo + 1, int(mips_.size()) - 1);
-                        const glm::dvec2 uv = direction_to_uv(l);
-                        const glm::vec3 c = glm::mix(bilinear(mips_[std::size_t(lo)], uv),
-                                                     bilinear(mips_[std::size_t(hi)], uv), float(lod - lo));
-                        sum += glm::dvec3(c) * n_dot_l;
-                        weight += n_dot_l;
-                    }
-                    out.texels[std::size_t(y) * std::size_t(out.width) + std::size_t(x)] =
-                        glm::vec3(weight > 0.0 ? sum / weight : sum);
-                }
-            });
+        // The samples are the same about every texel's direction: each one's direction in
+        // the lobe's frame (n = v, so l = 2(n·h)h − n), weight n·l and mip level, made once.
+        struct LobeSample {
+            glm::dvec3 l;
+            double weight;
+            int lo, hi;
+            float t;
+        };
+        std::vector<LobeSample> lobe;
+        for (int i = 0; i < samples; ++i) {
+            const glm::dvec3 h = ggx_half_vector(hammersley(std::uint32_t(i), std::uint32_t(samples)), alpha);
+            const glm::dvec3 l = 2.0 * h.z * h - glm::dvec3(0, 0, 1);
+            if (l.z <= 0.0) continue;
+            const double pdf = ggx_distribution(std::max(h.z, 1e-6), alpha) / 4.0;  // n = v: D·n·h/(4 v·h) = D/4
+            const double sample_angle = 1.0 / (double(samples) * pdf + 1e-9);
+            const double lod =
+                std::clamp(0.5 * std::log2(sample_angle / source_texel) + 1.0, 0.0, double(mips_.size() - 1));
+            const int lo = int(lod);
+            lobe.push_back({l, l.z, lo, std::min(lo + 1, int(mips_.size()) - 1), float(lod - lo)});
+        }
+        parallel_for(std::size_t(out.height), int(std::max(1u, std::thread::hardware_concurrency())),
+                     [&](std::size_t row) {
+                         const int y = int(row);
+                         for (int x = 0; x < out.width; ++x) {
+                             const glm::dvec3 n = uv_to_direction((x + 0.5) / out.width, (y + 0.5) / out.height);
+                             glm::dvec3 t, b;
+                             basis(n, t, b);
+                             glm::dvec3 sum(0.0);
+                             double weight = 0.0;
+                             for (const LobeSample& ls : lobe) {
+                                 const glm::dvec2 uv = direction_to_uv(ls.l.x * t + ls.l.y * b + ls.l.z * n);
+                                 const glm::vec3 c = glm::mix(bilinear(mips_[std::size_t(ls.lo)], uv),
+                                                              bilinear(mips_[std::size_t(ls.hi)], uv), ls.t);
+                                 sum += glm::dvec3(c) * ls.weight;
+                                 weight += ls.weight;
+                             }
+                             out.texels[std::size_t(y) * std::size_t(out.width) + std::size_t(x)] =
+                                 glm::vec3(weight > 0.0 ? sum / weight : sum);
+                         }
+                     });
         prefiltered_.push_back(std::move(out));
     }
 
@@ -246,45 +268,43 @@ Environment::Environment(const EquirectImage& radiance, const EnvironmentOptions
     dfg_ = table;
 }
 
-glm::dvec3 Environment::local(const glm::vec3& d) const {
+glm::vec3 Environment::local(const glm::vec3& d) const {
     // The environment turned by +rotation about y: a world direction looks up the image
     // turned back by it.
-    const glm::dvec3 w(d);
-    return {cos_rotation_ * w.x - sin_rotation_ * w.z, w.y, sin_rotation_ * w.x + cos_rotation_ * w.z};
+    return {cos_rotation_ * d.x - sin_rotation_ * d.z, d.y, sin_rotation_ * d.x + cos_rotation_ * d.z};
 }
 
-glm::vec3 Environment::sample(const EquirectImage& image, const glm::dvec3& d) const {
-    return bilinear(image, direction_to_uv(d));
+glm::vec2 Environment::uv_of(const glm::vec3& d) const {
+    const glm::vec3 l = local(d);
+    const float len = glm::length(l);
+    if (!(len > 0.0f)) return glm::vec2(0.5f);
+    // direction_to_uv in float: a lookup's precision is its texels', far coarser.
+    return {0.5f + std::atan2(l.x, -l.z) * float(0.5 / pi),
+            std::acos(std::clamp(l.y / len, -1.0f, 1.0f)) * float(1.0 / pi)};
 }
 
 glm::vec3 Environment::irradiance_over_pi(const glm::vec3& n) const {
-    const glm::dvec3 d = local(n);
-    const double len = glm::length(d);
-    if (!(len > 0.0)) return sh_[0] * float(0.282095);  // no normal: the average radiance
-    const std::array<double, 9> y = sh_basis(d / len);
-    // E = Σ A_l · L_lm · Y_lm with A_0 = π, A_1 = 2π/3, A_2 = π/4; over π.
-    constexpr double band[9] = {1.0, 2.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0, 0.25, 0.25, 0.25, 0.25, 0.25};
-    glm::dvec3 e(0.0);
-    for (int k = 0; k < 9; ++k) e += glm::dvec3(sh_[std::size_t(k)]) * (band[k] * y[std::size_t(k)]);
-    return glm::vec3(glm::max(e, glm::dvec3(0.0)));
+    const glm::vec3 d = local(n);
+    const float len = glm::length(d);
+    if (!(len > 0.0f)) return sh_[0] * float(sh_c0);  // no normal: the average radiance
+    const std::array<float, 9> y = sh_basis(d / len);
+    glm::vec3 e(0.0f);
+    for (int k = 0; k < 9; ++k) e += sh_[std::size_t(k)] * y[std::size_t(k)];
+    return glm::max(e, glm::vec3(0.0f));
 }
 
-glm::vec3 Environment::radiance(const glm::vec3& d) const {
-    const glm::dvec3 l = local(d);
-    const double len = glm::length(l);
-    return len > 0.0 ? sample(prefiltered_[0], l / len) : glm::vec3(0.0f);
-}
+glm::vec3 Environment::radiance(const glm::vec3& d) const { return bilinear(mips_[0], glm::dvec2(uv_of(d))); }
 
 glm::vec3 Environment::prefiltered(const glm::vec3& d, float roughness) const {
-    const glm::dvec3 l = local(d);
-    const double len = glm::length(l);
-    if (!(len > 0.0)) return glm::vec3(0.0f);
-    const double level = std::clamp(double(roughness), 0.0, 1.0) * (prefiltered_levels - 1);
+    const float level = std::clamp(roughness, 0.0f, 1.0f) * float(prefiltered_levels - 1);
     const int lo = int(level);
     const int hi = std::min(lo + 1, prefiltered_levels - 1);
-    const glm::dvec3 u = l / len;
-    return glm::mix(sample(prefiltered_[std::size_t(lo)], u), sample(prefiltered_[std::size_t(hi)], u),
-                    float(level - lo));
+    const glm::dvec2 uv(uv_of(d));
+    const auto level_image = [&](int k) -> const EquirectImage& {
+        return k == 0 ? mips_[0] : prefiltered_[std::size_t(k)];
+    };
+    const glm::vec3 a = bilinear(level_image(lo), uv);
+    return lo == hi ? a : glm::mix(a, bilinear(level_image(hi), uv), level - float(lo));
 }
 
 glm::vec2 Environment::dfg(float n_dot_v, float roughness) const {

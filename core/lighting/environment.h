@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstddef>
+#include <numbers>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -36,6 +37,14 @@ glm::dvec3 uv_to_direction(double u, double v);
 /// The split sum's second factor: ∫ of the GGX lobe's (1 − F_c, F_c) weights over the
 /// hemisphere for n·v and roughness, so a surface reflects L·(F0·A + F90·B).
 glm::dvec2 integrate_dfg(double n_dot_v, double roughness, int samples);
+
+// The real SH basis's constants, exactly: 1/(2√π), √3/(2√π), √15/(2√π), √5/(4√π), √15/(4√π).
+inline constexpr double sh_sqrt5 = 2.0 * std::numbers::phi - 1.0;
+inline constexpr double sh_c0 = 0.5 * std::numbers::inv_sqrtpi,
+                        sh_c1 = 0.5 * std::numbers::sqrt3 * std::numbers::inv_sqrtpi,
+                        sh_c2 = 0.5 * std::numbers::sqrt3 * sh_sqrt5 * std::numbers::inv_sqrtpi,
+                        sh_c3 = 0.25 * sh_sqrt5 * std::numbers::inv_sqrtpi,
+                        sh_c4 = 0.25 * std::numbers::sqrt3 * sh_sqrt5 * std::numbers::inv_sqrtpi;
 
 struct EnvironmentOptions {
     float intensity = 1.0f;
@@ -60,19 +69,27 @@ public:
     /// (A, B) of the split sum at n·v and roughness, from the table.
     glm::vec2 dfg(float n_dot_v, float roughness) const;
 
+    /// What the SIMD lookups read (core/render/shading_simd.cpp): the convolved SH
+    /// coefficients (E(n)/π = Σ sh_k Y_k(n)), each roughness level's image, the DFG table
+    /// and the rotation.
     const std::array<glm::vec3, 9>& sh() const { return sh_; }
+    const EquirectImage& level(int k) const { return k == 0 ? mips_[0] : prefiltered_[std::size_t(k)]; }
+    const std::vector<glm::vec2>& dfg_table() const { return dfg_; }
+    float cos_rotation() const { return cos_rotation_; }
+    float sin_rotation() const { return sin_rotation_; }
+
     static constexpr int prefiltered_levels = 6;  ///< roughness 0, 0.2, ..., 1
     static constexpr int dfg_size = 32;
 
 private:
-    glm::dvec3 local(const glm::vec3& d) const;  ///< a world direction in the image's frame
-    glm::vec3 sample(const EquirectImage& image, const glm::dvec3& d) const;
+    glm::vec3 local(const glm::vec3& d) const;  ///< a world direction in the image's frame
+    glm::vec2 uv_of(const glm::vec3& d) const;  ///< where a world direction lands in the image
 
     std::array<glm::vec3, 9> sh_{};           ///< radiance's SH coefficients (RGB), scaled
     std::vector<EquirectImage> mips_;         ///< the source, halved level by level
-    std::vector<EquirectImage> prefiltered_;  ///< per roughness level; [0] is the source
+    std::vector<EquirectImage> prefiltered_;  ///< per roughness level; [0] empty: level 0 is mips_[0]
     std::vector<glm::vec2> dfg_;              ///< dfg_size², n·v along x, roughness along y
-    double cos_rotation_ = 1.0, sin_rotation_ = 0.0;
+    float cos_rotation_ = 1.0f, sin_rotation_ = 0.0f;
 };
 
 }  // namespace shade

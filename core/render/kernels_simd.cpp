@@ -34,6 +34,9 @@ SimdLighting simd_lighting(const RenderPlan& plan) {
     s.specular = plan.specular;
     s.local_viewer = plan.params.local_viewer;
     s.clamp = plan.gl_compat;
+    s.brdf = plan.brdf;
+    s.environment = plan.environment.get();
+    s.orthographic = plan.view.projection == Projection::orthographic;
     return s;
 }
 
@@ -85,7 +88,8 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
         if (d == draw) return slot;
     }
     const Material& m = frame.draws[draw].material;
-    const std::int32_t slot = work.materials.push(m.ambient, m.diffuse, m.specular, m.emission, m.shininess);
+    const std::int32_t slot =
+        work.materials.push(m.ambient, m.diffuse, m.specular, m.emission, m.shininess, pbr_surface(m, MapTexels{}));
     work.material_of_draw.emplace_back(draw, slot);
     return slot;
 }
@@ -181,14 +185,16 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
 std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     const RenderPlan& plan = *frame.plan;
     if (plan.kernel != KernelChoice::automatic || plan.precision != Precision::single || aovs ||
-        plan.features.transparency || plan.fog.mode != FogMode::none || plan.brdf != Brdf::classic ||
-        plan.environment) {
+        plan.features.transparency || plan.fog.mode != FogMode::none) {
         return std::nullopt;
     }
     for (const Draw& d : frame.draws) {
         if (d.mode != ShadingMode::phong || d.texture || d.mapped || !d.primitive->colors.empty()) return std::nullopt;
     }
-    return PixelKernel{&shade_tile_simd, "simd_phong_" + kernel_lighting_name(plan.specular, plan.params.local_viewer),
+    const std::string environment = plan.environment ? "_env" : "";
+    if (plan.brdf == Brdf::gltf) return PixelKernel{&shade_tile_simd, "simd_gltf" + environment, true};
+    return PixelKernel{&shade_tile_simd,
+                       "simd_phong_" + kernel_lighting_name(plan.specular, plan.params.local_viewer) + environment,
                        true};
 }
 

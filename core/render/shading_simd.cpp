@@ -69,12 +69,11 @@ struct Accumulated {
     V ambient[3], diffuse[3], specular[3];
 };
 
-void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n,
-               const Vec3V& v, V exponent, V normalization, Accumulated& acc) {
-    Vec3V l{hn::Set(d, light.to_light.x), hn::Set(d, light.to_light.y), hn::Set(d, light.to_light.z)};
-    V scale = hn::Set(d, 1.0f);
-    const bool directional = light.type == LightType::directional;
-    if (!directional) {
+/// The direction to a light and its atten · spot, as add_light of core/lighting/shading.h.
+HWY_INLINE void light_at(D d, const SimdLight& light, const Vec3V& p, const Vec3V& n, Vec3V& l, V& scale) {
+    l = Vec3V{hn::Set(d, light.to_light.x), hn::Set(d, light.to_light.y), hn::Set(d, light.to_light.z)};
+    scale = hn::Set(d, 1.0f);
+    if (light.type != LightType::directional) {
         const Vec3V to_light{hn::Sub(hn::Set(d, light.position.x), p.x), hn::Sub(hn::Set(d, light.position.y), p.y),
                              hn::Sub(hn::Set(d, light.position.z), p.z)};
         V dist;
@@ -97,6 +96,14 @@ void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const 
         }
         if (light.type == LightType::spot && light.has_cone) scale = hn::Mul(scale, spot_factor(d, light, l));
     }
+}
+
+void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n,
+               const Vec3V& v, V exponent, V normalization, Accumulated& acc) {
+    const bool directional = light.type == LightType::directional;
+    Vec3V l;
+    V scale;
+    light_at(d, light, p, n, l, scale);
     for (int c = 0; c < 3; ++c) acc.ambient[c] = hn::MulAdd(scale, hn::Set(d, light.ambient[c]), acc.ambient[c]);
     const V n_dot_l = dot(n, l);
     const auto lit = hn::Gt(n_dot_l, hn::Zero(d));  // GL's f_k
@@ -120,10 +127,243 @@ void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const 
     for (int c = 0; c < 3; ++c) acc.specular[c] = hn::MulAdd(specular, hn::Set(d, light.specular[c]), acc.specular[c]);
 }
 
+using DI = hn::RebindToSigned<D>;
+using VI = hn::Vec<DI>;
+constexpr float simd_pi = 3.14159265358979323846f;
+
+/// atan2(y, x) from Highway's Atan (contrib/math has no atan2): the quadrant restored.
+HWY_INLINE V atan2(D d, V y, V x) {
+    const auto x_zero = hn::Eq(x, hn::Zero(d));
+    const V a = hn::Atan(d, hn::Div(y, hn::IfThenElse(x_zero, hn::Set(d, 1.0f), x)));
+    const auto up = hn::Ge(y, hn::Zero(d));
+    const V turned = hn::IfThenElse(up, hn::Add(a, hn::Set(d, simd_pi)), hn::Sub(a, hn::Set(d, simd_pi)));
+    const V half = hn::IfThenElse(up, hn::Set(d, 0.5f * simd_pi), hn::Set(d, -0.5f * simd_pi));
+    return hn::IfThenElse(x_zero, half, hn::IfThenElse(hn::Lt(x, hn::Zero(d)), turned, a));
+}
+
+/// A world direction in the environment's frame (Environment::local).
+HWY_INLINE Vec3V env_local(D d, const Environment& env, const Vec3V& w) {
+    const V cr = hn::Set(d, env.cos_rotation()), sr = hn::Set(d, env.sin_rotation());
+    return {hn::MulSub(cr, w.x, hn::Mul(sr, w.z)), w.y, hn::MulAdd(sr, w.x, hn::Mul(cr, w.z))};
+}
+
+/// E(n)/π from the convolved SH coefficients (Environment::irradiance_over_pi).
+HWY_INLINE void env_irradiance(D d, const Environment& env, const Vec3V& n_world, V e[3]) {
+    const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
+    const Vec3V n = normalize_or(d, env_local(d, env, n_world), zero);
+    const float c0 = float(sh_c0), c1 = float(sh_c1), c2 = float(sh_c2), c3 = float(sh_c3), c4 = float(sh_c4);
+    const V y[9] = {hn::Set(d, c0),
+                    hn::Mul(hn::Set(d, c1), n.y),
+                    hn::Mul(hn::Set(d, c1), n.z),
+                    hn::Mul(hn::Set(d, c1), n.x),
+                    hn::Mul(hn::Set(d, c2), hn::Mul(n.x, n.y)),
+                    hn::Mul(hn::Set(d, c2), hn::Mul(n.y, n.z)),
+                    hn::Mul(hn::Set(d, c3), hn::MulSub(hn::Set(d, 3.0f), hn::Mul(n.z, n.z), hn::Set(d, 1.0f))),
+                    hn::Mul(hn::Set(d, c2), hn::Mul(n.x, n.z)),
+                    hn::Mul(hn::Set(d, c4), hn::MulSub(n.x, n.x, hn::Mul(n.y, n.y)))};
+    const auto& sh = env.sh();
+    for (int c = 0; c < 3; ++c) {
+        V sum = hn::Zero(d);
+        for (int k = 0; k < 9; ++k) sum = hn::MulAdd(hn::Set(d, sh[std::size_t(k)][c]), y[k], sum);
+        // No normal: the average radiance, as the scalar code.
+        const auto has_normal = hn::Gt(dot(n, n), hn::Zero(d));
+        e[c] = hn::IfThenElse(has_normal, hn::Max(sum, hn::Zero(d)), hn::Set(d, sh[0][c] * c0));
+    }
+}
+
+/// Where a world direction lands in the environment's images (Environment::uv_of).
+HWY_INLINE void env_uv(D d, const Environment& env, const Vec3V& dir, V& u, V& v) {
+    const Vec3V l = env_local(d, env, dir);
+    const V len = hn::Sqrt(dot(l, l));
+    const auto ok = hn::Gt(len, hn::Zero(d));
+    const V y = hn::Div(l.y, hn::IfThenElse(ok, len, hn::Set(d, 1.0f)));
+    u = hn::MulAdd(atan2(d, l.x, hn::Neg(l.z)), hn::Set(d, 0.5f / simd_pi), hn::Set(d, 0.5f));
+    v = hn::Mul(hn::Acos(d, hn::Min(hn::Max(y, hn::Set(d, -1.0f)), hn::Set(d, 1.0f))), hn::Set(d, 1.0f / simd_pi));
+    u = hn::IfThenElse(ok, u, hn::Set(d, 0.5f));
+    v = hn::IfThenElse(ok, v, hn::Set(d, 0.5f));
+}
+
+/// An equirectangular image at (u, v), bilinear, wrapping in u and clamped in v, by
+/// gathers (the texels are RGB floats).
+HWY_INLINE void env_bilinear(D d, const EquirectImage& image, V u, V v, V out[3]) {
+    const DI di;
+    const V fx = hn::MulSub(u, hn::Set(d, float(image.width)), hn::Set(d, 0.5f));
+    const V fy = hn::MulSub(v, hn::Set(d, float(image.height)), hn::Set(d, 0.5f));
+    const V x0f = hn::Floor(fx), y0f = hn::Floor(fy);
+    const V tx = hn::Sub(fx, x0f), ty = hn::Sub(fy, y0f);
+    // Highway 1.0 compares signed integers with Lt and Gt only.
+    const VI w = hn::Set(di, image.width), one = hn::Set(di, 1), w_last = hn::Set(di, image.width - 1);
+    VI x0 = hn::ConvertTo(di, x0f);
+    x0 = hn::IfThenElse(hn::Lt(x0, hn::Zero(di)), hn::Add(x0, w), x0);
+    x0 = hn::IfThenElse(hn::Gt(x0, w_last), hn::Sub(x0, w), x0);
+    VI x1 = hn::Add(x0, one);
+    x1 = hn::IfThenElse(hn::Gt(x1, w_last), hn::Sub(x1, w), x1);
+    const VI top = hn::Set(di, image.height - 1);
+    const VI y0i = hn::ConvertTo(di, y0f);
+    const VI y0 = hn::Min(hn::Max(y0i, hn::Zero(di)), top), y1 = hn::Min(hn::Max(hn::Add(y0i, one), hn::Zero(di)), top);
+    const VI three = hn::Set(di, 3);
+    const VI i00 = hn::Mul(hn::Add(hn::Mul(y0, w), x0), three), i01 = hn::Mul(hn::Add(hn::Mul(y0, w), x1), three);
+    const VI i10 = hn::Mul(hn::Add(hn::Mul(y1, w), x0), three), i11 = hn::Mul(hn::Add(hn::Mul(y1, w), x1), three);
+    const float* base = &image.texels.data()->x;
+    for (int c = 0; c < 3; ++c) {
+        const float* channel = base + c;
+        const V a = hn::GatherIndex(d, channel, i00), b = hn::GatherIndex(d, channel, i01);
+        const V e = hn::GatherIndex(d, channel, i10), f = hn::GatherIndex(d, channel, i11);
+        const V row0 = hn::MulAdd(tx, hn::Sub(b, a), a), row1 = hn::MulAdd(tx, hn::Sub(f, e), e);
+        out[c] = hn::MulAdd(ty, hn::Sub(row1, row0), row0);
+    }
+}
+
+/// (A, B) of the split sum from the DFG table (Environment::dfg), gathered.
+HWY_INLINE void env_dfg(D d, const Environment& env, V n_dot_v, V roughness, V& a, V& b) {
+    const DI di;
+    constexpr int size = Environment::dfg_size;
+    const V x = hn::Min(hn::Max(hn::MulSub(n_dot_v, hn::Set(d, float(size)), hn::Set(d, 0.5f)), hn::Zero(d)),
+                        hn::Set(d, float(size - 1)));
+    const V y = hn::Mul(hn::Min(hn::Max(roughness, hn::Zero(d)), hn::Set(d, 1.0f)), hn::Set(d, float(size - 1)));
+    const V x0f = hn::Floor(x), y0f = hn::Floor(y);
+    const V tx = hn::Sub(x, x0f), ty = hn::Sub(y, y0f);
+    const VI last = hn::Set(di, size - 1), one = hn::Set(di, 1), n = hn::Set(di, size), two = hn::Set(di, 2);
+    const VI x0 = hn::ConvertTo(di, x0f), y0 = hn::ConvertTo(di, y0f);
+    const VI x1 = hn::Min(hn::Add(x0, one), last), y1 = hn::Min(hn::Add(y0, one), last);
+    const VI i00 = hn::Mul(hn::Add(hn::Mul(y0, n), x0), two), i01 = hn::Mul(hn::Add(hn::Mul(y0, n), x1), two);
+    const VI i10 = hn::Mul(hn::Add(hn::Mul(y1, n), x0), two), i11 = hn::Mul(hn::Add(hn::Mul(y1, n), x1), two);
+    const float* table = &env.dfg_table().data()->x;
+    V out[2];
+    for (int c = 0; c < 2; ++c) {
+        const V p = hn::GatherIndex(d, table + c, i00), q = hn::GatherIndex(d, table + c, i01);
+        const V r = hn::GatherIndex(d, table + c, i10), s = hn::GatherIndex(d, table + c, i11);
+        const V row0 = hn::MulAdd(tx, hn::Sub(q, p), p), row1 = hn::MulAdd(tx, hn::Sub(s, r), r);
+        out[c] = hn::MulAdd(ty, hn::Sub(row1, row0), row0);
+    }
+    a = out[0];
+    b = out[1];
+}
+
+/// The radiance prefiltered about r for each lane's roughness (Environment::prefiltered):
+/// gathered from the two levels when the lanes share one roughness (one material), else
+/// looked up lane by lane.
+HWY_INLINE void env_prefiltered(D d, const Environment& env, const Vec3V& r, V roughness, V out[3]) {
+    alignas(64) float lanes_roughness[simd_max_lanes];
+    hn::Store(roughness, d, lanes_roughness);
+    const float first = lanes_roughness[0];
+    if (hn::AllTrue(d, hn::Eq(roughness, hn::Set(d, first)))) {
+        const float level = std::clamp(first, 0.0f, 1.0f) * float(Environment::prefiltered_levels - 1);
+        const int lo = int(level), hi = std::min(lo + 1, Environment::prefiltered_levels - 1);
+        V u, v;
+        env_uv(d, env, r, u, v);
+        env_bilinear(d, env.level(lo), u, v, out);
+        if (hi != lo && level > float(lo)) {
+            V upper[3];
+            env_bilinear(d, env.level(hi), u, v, upper);
+            const V t = hn::Set(d, level - float(lo));
+            for (int c = 0; c < 3; ++c) out[c] = hn::MulAdd(t, hn::Sub(upper[c], out[c]), out[c]);
+        }
+        return;
+    }
+    alignas(64) float x[simd_max_lanes], y[simd_max_lanes], z[simd_max_lanes], o[3][simd_max_lanes];
+    hn::Store(r.x, d, x), hn::Store(r.y, d, y), hn::Store(r.z, d, z);
+    for (std::size_t k = 0; k < hn::Lanes(d); ++k) {
+        const glm::vec3 c = env.prefiltered(glm::vec3(x[k], y[k], z[k]), lanes_roughness[k]);
+        o[0][k] = c.x, o[1][k] = c.y, o[2][k] = c.z;
+    }
+    for (int c = 0; c < 3; ++c) out[c] = hn::Load(d, o[c]);
+}
+
+/// core/lighting/brdf.h's model for one group of lanes: every light's two lobes and the
+/// environment's split sum.
+HWY_INLINE void shade_lanes_gltf(D d, const Vec3V& p, const Vec3V& n_in, VI index, const SimdMaterials& materials,
+                                 const SimdLighting& lighting, float* const out[3], std::size_t i) {
+    const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
+    const Vec3V n = normalize_or(d, n_in, zero);
+    Vec3V v{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y),
+            hn::Set(d, lighting.view_direction.z)};
+    if (!lighting.orthographic) {
+        const Vec3V to_eye{hn::Sub(hn::Set(d, lighting.eye.x), p.x), hn::Sub(hn::Set(d, lighting.eye.y), p.y),
+                           hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
+        v = normalize_or(d, to_eye, v);
+    }
+    const bool one_material = materials.size() == 1;
+    const auto material = [&](const std::vector<float>& field) {
+        return one_material ? hn::Set(d, field[0]) : hn::GatherIndex(d, field.data(), index);
+    };
+    V base[3], f0[3], emission[3];
+    for (int c = 0; c < 3; ++c) {
+        base[c] = material(materials.base[c]);
+        emission[c] = material(materials.emission[c]);
+    }
+    const V metallic = material(materials.metallic), roughness = material(materials.roughness);
+    const V weight = material(materials.specular_weight);
+    for (int c = 0; c < 3; ++c) f0[c] = hn::Mul(hn::Min(material(materials.f0[c]), hn::Set(d, 1.0f)), weight);
+    const V k = hn::Sub(hn::Set(d, 1.0f), metallic);
+    const V alpha = hn::Mul(roughness, roughness), a2 = hn::Mul(alpha, alpha);
+    const V a2_floor = hn::Max(a2, hn::Set(d, 1e-8f)), one_minus_a2 = hn::Sub(hn::Set(d, 1.0f), a2);
+    const V raw_n_dot_v = dot(n, v);
+    const V n_dot_v = hn::Max(raw_n_dot_v, hn::Set(d, 1e-4f));
+    V diffuse[3], specular[3];
+    for (int c = 0; c < 3; ++c) diffuse[c] = specular[c] = hn::Zero(d);
+    for (const SimdLight& light : lighting.lights) {
+        Vec3V l;
+        V scale;
+        light_at(d, light, p, n, l, scale);
+        const V n_dot_l = dot(n, l);
+        const auto lit = hn::Gt(n_dot_l, hn::Zero(d));
+        const Vec3V h = normalize_or(d, Vec3V{hn::Add(l.x, v.x), hn::Add(l.y, v.y), hn::Add(l.z, v.z)}, n);
+        const V n_dot_h = hn::Max(dot(n, h), hn::Zero(d)), v_dot_h = hn::Max(dot(v, h), hn::Zero(d));
+        // GGX D and the height-correlated Smith V, as core/lighting/brdf.h writes them.
+        const V dd = hn::MulAdd(hn::Mul(n_dot_h, n_dot_h), a2_floor,
+                                hn::Mul(hn::Sub(hn::Set(d, 1.0f), n_dot_h), hn::Add(hn::Set(d, 1.0f), n_dot_h)));
+        const V distribution = hn::Div(a2_floor, hn::Mul(hn::Set(d, simd_pi), hn::Mul(dd, dd)));
+        const V gv = hn::Mul(n_dot_l, hn::Sqrt(hn::MulAdd(hn::Mul(n_dot_v, n_dot_v), one_minus_a2, a2)));
+        const V gl = hn::Mul(n_dot_v, hn::Sqrt(hn::MulAdd(hn::Mul(n_dot_l, n_dot_l), one_minus_a2, a2)));
+        const V sum = hn::Add(gv, gl);
+        const auto positive = hn::Gt(sum, hn::Zero(d));
+        const V visibility =
+            hn::IfThenElseZero(positive, hn::Div(hn::Set(d, 0.5f), hn::IfThenElse(positive, sum, hn::Set(d, 1.0f))));
+        const V lobe = hn::Mul(hn::Mul(distribution, visibility), n_dot_l);
+        const V m = hn::Min(hn::Max(hn::Sub(hn::Set(d, 1.0f), v_dot_h), hn::Zero(d)), hn::Set(d, 1.0f));
+        const V m2 = hn::Mul(m, m), m5 = hn::Mul(hn::Mul(m2, m2), m);
+        const V lambert = hn::Mul(n_dot_l, hn::Set(d, 1.0f / simd_pi));
+        for (int c = 0; c < 3; ++c) {
+            const V f_dielectric = hn::MulAdd(hn::Sub(weight, f0[c]), m5, f0[c]);
+            const V f_metal = hn::MulAdd(hn::Sub(hn::Set(d, 1.0f), base[c]), m5, base[c]);
+            const V strength = hn::IfThenElseZero(lit, hn::Mul(scale, hn::Set(d, light.diffuse[c])));
+            const V diff = hn::Mul(hn::Mul(k, hn::Sub(hn::Set(d, 1.0f), f_dielectric)), hn::Mul(base[c], lambert));
+            const V spec = hn::Mul(hn::MulAdd(k, f_dielectric, hn::Mul(metallic, f_metal)), lobe);
+            diffuse[c] = hn::MulAdd(strength, diff, diffuse[c]);
+            specular[c] = hn::MulAdd(strength, spec, specular[c]);
+        }
+    }
+    V environment[3] = {hn::Zero(d), hn::Zero(d), hn::Zero(d)};
+    if (lighting.environment) {
+        const Environment& env = *lighting.environment;
+        V irradiance[3], radiance[3], a, b;
+        env_irradiance(d, env, n, irradiance);
+        const V two_nv = hn::Add(raw_n_dot_v, raw_n_dot_v);
+        const Vec3V r{hn::MulSub(two_nv, n.x, v.x), hn::MulSub(two_nv, n.y, v.y), hn::MulSub(two_nv, n.z, v.z)};
+        env_prefiltered(d, env, r, roughness, radiance);
+        env_dfg(d, env, hn::Min(n_dot_v, hn::Set(d, 1.0f)), roughness, a, b);
+        const V occlusion = material(materials.occlusion);
+        for (int c = 0; c < 3; ++c) {
+            const V fs_dielectric = hn::MulAdd(f0[c], a, hn::Mul(weight, b));
+            const V fs_metal = hn::MulAdd(base[c], a, b);
+            const V dielectric = hn::MulAdd(hn::Sub(hn::Set(d, 1.0f), fs_dielectric), hn::Mul(irradiance[c], base[c]),
+                                            hn::Mul(fs_dielectric, radiance[c]));
+            const V metal = hn::Mul(fs_metal, radiance[c]);
+            environment[c] = hn::Mul(hn::MulAdd(k, dielectric, hn::Mul(metallic, metal)), occlusion);
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        const V colour = hn::Add(hn::Add(emission[c], environment[c]), hn::Add(diffuse[c], specular[c]));
+        hn::StoreU(colour, d, out[c] + i);
+    }
+}
+
 /// The equation for one group of lanes: the colour of each point, stored at out[c] + i.
 HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::RebindToSigned<D>> index,
                             const SimdMaterials& materials, const SimdLighting& lighting, float* const out[3],
                             std::size_t i) {
+    if (lighting.brdf == Brdf::gltf) return shade_lanes_gltf(d, p, n_in, index, materials, lighting, out, i);
     const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
     const Vec3V n = normalize_or(d, n_in, zero);
     Vec3V v{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y),
@@ -149,12 +389,19 @@ HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::
     Accumulated acc;
     for (int c = 0; c < 3; ++c) acc.ambient[c] = acc.diffuse[c] = acc.specular[c] = hn::Zero(d);
     for (const SimdLight& light : lighting.lights) add_light(d, light, lighting, p, n, v, exponent, normalization, acc);
+    // a_global: the config's constant, or the environment's irradiance over π at n.
+    V ambient_light[3];
+    if (lighting.environment) {
+        env_irradiance(d, *lighting.environment, n, ambient_light);
+    } else {
+        for (int c = 0; c < 3; ++c) ambient_light[c] = hn::Set(d, lighting.global_ambient[c]);
+    }
     for (int c = 0; c < 3; ++c) {
         const V ambient = material(materials.ambient[c]);
         const V diffuse = material(materials.diffuse[c]);
         const V specular = material(materials.specular[c]);
         V colour = material(materials.emission[c]);
-        colour = hn::MulAdd(hn::Add(hn::Set(d, lighting.global_ambient[c]), acc.ambient[c]), ambient, colour);
+        colour = hn::MulAdd(hn::Add(ambient_light[c], acc.ambient[c]), ambient, colour);
         colour = hn::MulAdd(acc.diffuse[c], diffuse, colour);
         colour = hn::MulAdd(acc.specular[c], specular, colour);
         if (lighting.clamp) colour = hn::Min(colour, hn::Set(d, 1.0f));
@@ -335,18 +582,27 @@ void SimdPoints::pad() {
 }
 
 void SimdMaterials::clear() {
-    for (int c = 0; c < 3; ++c) ambient[c].clear(), diffuse[c].clear(), specular[c].clear(), emission[c].clear();
-    shininess.clear();
+    for (int c = 0; c < 3; ++c) {
+        ambient[c].clear(), diffuse[c].clear(), specular[c].clear(), emission[c].clear();
+        base[c].clear(), f0[c].clear();
+    }
+    shininess.clear(), metallic.clear(), roughness.clear(), specular_weight.clear(), occlusion.clear();
 }
 
 std::int32_t SimdMaterials::push(const glm::vec3& a, const glm::vec3& d, const glm::vec3& s, const glm::vec3& e,
-                                 float shine) {
+                                 float shine, const PbrSurface<float>& pbr) {
     for (int c = 0; c < 3; ++c) {
         ambient[c].push_back(a[c]);
         diffuse[c].push_back(d[c]);
         specular[c].push_back(s[c]);
         emission[c].push_back(e[c]);
+        base[c].push_back(pbr.base[c]);
+        f0[c].push_back(pbr.f0[c]);
     }
+    metallic.push_back(pbr.metallic);
+    roughness.push_back(pbr.roughness);
+    specular_weight.push_back(pbr.specular_weight);
+    occlusion.push_back(pbr.occlusion);
     shininess.push_back(shine);
     return std::int32_t(shininess.size() - 1);
 }
@@ -382,7 +638,29 @@ void shade_points_scalar(const SimdPoints& points, const SimdMaterials& material
         glm::vec3 n(points.nx[i], points.ny[i], points.nz[i]);
         const float len = glm::length(n);
         n = len > 0.0f ? n / len : glm::vec3(0.0f);
-        glm::vec3 c = evaluate_lighting(glm::vec3(points.px[i], points.py[i], points.pz[i]), n, m, set, params).sum();
+        const glm::vec3 p(points.px[i], points.py[i], points.pz[i]);
+        glm::vec3 c;
+        if (lighting.brdf == Brdf::gltf) {
+            PbrSurface<float> s;
+            s.base = {materials.base[0][k], materials.base[1][k], materials.base[2][k]};
+            s.f0 = {materials.f0[0][k], materials.f0[1][k], materials.f0[2][k]};
+            s.metallic = materials.metallic[k];
+            s.roughness = materials.roughness[k];
+            s.specular_weight = materials.specular_weight[k];
+            s.occlusion = materials.occlusion[k];
+            s.emission = m.emission;
+            const glm::vec3 to_eye = lighting.eye - p;
+            const glm::vec3 v =
+                !lighting.orthographic && glm::length(to_eye) > 0.0f ? glm::normalize(to_eye) : lighting.view_direction;
+            LightingTerms<float> terms = evaluate_gltf(p, n, v, s, set);
+            if (lighting.environment) terms.ambient = gltf_environment(*lighting.environment, n, v, s);
+            c = terms.sum();
+        } else {
+            const glm::vec3 ambient =
+                lighting.environment ? lighting.environment->irradiance_over_pi(n) : params.global_ambient;
+            c = evaluate_lighting(p, n, m, set, params, DynamicLighting{params.specular, params.local_viewer}, ambient)
+                    .sum();
+        }
         if (lighting.clamp) c = glm::min(c, glm::vec3(1.0f));
         r[i] = c.r, g[i] = c.g, b[i] = c.b;
     }

@@ -13,6 +13,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/lighting/brdf.h"
+#include "core/lighting/environment.h"
 #include "core/lighting/shading.h"
 
 namespace shade {
@@ -23,6 +25,18 @@ namespace shade {
 /// exponent's conditioning, not an error of either kernel: they round n·h differently
 /// (fused multiply-adds), and at e = 1e6 two ulps move a highlight's peak by 24 %.
 inline constexpr double simd_tolerance(double shininess) { return 2e-5 + shininess * 2.384185791015625e-07; }
+
+/// The same bound for `brdf: gltf` and the environment's lookups, at a material's
+/// roughness: |simd − scalar| ≤ this · max(1, |scalar|) per channel, pinned by the same
+/// test on every target. 1e-4 for the lookups (Highway's atan and acos and fused
+/// multiply-adds move a texture coordinate by a few ulps; the worst seen, beside a 500×
+/// brighter sun texel, was 3.4e-5), plus the GGX lobe's conditioning: two ulps of n·h
+/// (2.4e-7) times |d ln D / d(n·h)| ≤ 4/α², which near a smooth surface's highlight of a
+/// light is no agreement at all (a mirror's is a spike of 1/(π·1e-8)).
+inline constexpr double simd_gltf_tolerance(double roughness) {
+    const double alpha = roughness * roughness, a2 = alpha * alpha;
+    return 1e-4 + 2.384185791015625e-07 * 4.0 / (a2 > 1e-8 ? a2 : 1e-8);
+}
 
 /// Lanes are at most this wide (AVX-512 floats): point arrays are padded to a multiple.
 inline constexpr std::size_t simd_max_lanes = 16;
@@ -66,13 +80,15 @@ struct SimdTriangles {
                       const glm::vec3 (&normal)[3], std::int32_t material);
 };
 
-/// Materials, structure of arrays (GL colour material already applied).
+/// Materials, structure of arrays (GL colour material already applied), with their
+/// glTF inputs for `brdf: gltf` (core/lighting/brdf.h's PbrSurface).
 struct SimdMaterials {
     std::vector<float> ambient[3], diffuse[3], specular[3], emission[3], shininess;
+    std::vector<float> base[3], f0[3], metallic, roughness, specular_weight, occlusion;
     std::size_t size() const { return shininess.size(); }
     void clear();
     std::int32_t push(const glm::vec3& ambient, const glm::vec3& diffuse, const glm::vec3& specular,
-                      const glm::vec3& emission, float shininess);
+                      const glm::vec3& emission, float shininess, const PbrSurface<float>& pbr = {});
 };
 
 /// A light as the scalar equation takes it (directional, point or spot; cosines and
@@ -84,7 +100,11 @@ struct SimdLighting {
     glm::vec3 global_ambient{0.2f}, eye{0.0f}, view_direction{0.0f, 0.0f, 1.0f};
     SpecularModel specular = SpecularModel::blinn;
     bool local_viewer = true;
-    bool clamp = false;  ///< gl_compat: each channel of the colour clamped to 1
+    bool clamp = false;         ///< gl_compat: each channel of the colour clamped to 1
+    Brdf brdf = Brdf::classic;  ///< gltf: core/lighting/brdf.h's model, always viewed from the eye
+    /// The environment's light: a_global under classic, the split sum under gltf.
+    const Environment* environment = nullptr;
+    bool orthographic = false;  ///< gltf's view vector: the view direction, not toward the eye
 };
 
 /// The colour at each point (emission + ambient + Σ lights), written to r, g, b

@@ -89,20 +89,25 @@ TEST_P(GltfSphere, MatchesAppendixBInFloat64) {
     Config config = sphere_config();
     config.lights = {directional({-1.0f, -0.6f, -1.0f}, {2.0f, 1.9f, 1.7f}),
                      directional({1.0f, -0.2f, -0.5f}, {0.4f, 0.5f, 0.9f})};
-    const RenderPlan plan = make_plan(scene, config);
-    const RenderResult result = render(scene, plan);
-    EXPECT_EQ(result.stats.kernel, "generic_gltf");
-    const test::Comparison cmp = test::compare_pixels(
-        scene, config, result, plan,
-        [&](const test::Hit& h) {
-            const D3 v = glm::normalize(D3(*config.camera.eye) - h.position);
-            D3 sum(0.0);
-            for (const Light& l : config.lights) sum += appendix_b(h.normal, v, -D3(l.direction), c, D3(l.diffuse));
-            return sum;
-        },
-        2e-3);
-    EXPECT_GT(cmp.checked, 100);
-    std::printf("%s: %d pixels, worst |difference| %.2e\n", c.name, cmp.checked, cmp.worst);
+    // The SIMD kernel (the default) and the scalar one, which is its reference.
+    for (const KernelChoice kernel : {KernelChoice::automatic, KernelChoice::generic}) {
+        config.kernel = kernel;
+        const RenderPlan plan = make_plan(scene, config);
+        const RenderResult result = render(scene, plan);
+        EXPECT_EQ(result.stats.kernel, kernel == KernelChoice::automatic ? "simd_gltf" : "generic_gltf");
+        const test::Comparison cmp = test::compare_pixels(
+            scene, config, result, plan,
+            [&](const test::Hit& h) {
+                const D3 v = glm::normalize(D3(*config.camera.eye) - h.position);
+                D3 sum(0.0);
+                for (const Light& l : config.lights) sum += appendix_b(h.normal, v, -D3(l.direction), c, D3(l.diffuse));
+                return sum;
+            },
+            2e-3);
+        EXPECT_GT(cmp.checked, 100);
+        std::printf("%s, %s: %d pixels, worst |difference| %.2e\n", c.name, result.stats.kernel.c_str(), cmp.checked,
+                    cmp.worst);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Brdf, GltfSphere,

@@ -6,6 +6,7 @@
 // render with every AOV on must give the same beauty. A kernel picked for a feature set
 // the scene does not have (a map-driven highlight dropped, say) fails here.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@
 
 #include "core/config/choices.h"
 #include "core/jobs/job.h"
+#include "core/lighting/brdf.h"
 #include "core/render/shading_simd.h"
 #include "core/util/error.h"
 #include "tests/test_util.h"
@@ -53,12 +55,21 @@ Difference difference(const Image& a, const Image& b) {
     return d;
 }
 
-Config config_of(const std::string& shading, int samples, const std::string& kernel, bool aovs) {
+/// The lighting a render asks for: the classic model, the classic model with an
+/// environment's ambient, or glTF's BRDF under an environment.
+enum class Lighting { classic, classic_environment, gltf_environment };
+
+Config config_of(const std::string& shading, int samples, const std::string& kernel, bool aovs, Lighting lighting) {
     std::vector<Setting> s = {{"image.width", "96", "test"},
                               {"image.height", "72", "test"},
                               {"image.samples", std::to_string(samples), "test"},
                               {"shading.mode", shading, "test"},
                               {"shading.kernel", kernel, "test"}};
+    if (lighting != Lighting::classic) {
+        s.push_back({"environment.map", (test::source_dir() / "examples/environments/studio.exr").string(), "test"});
+        s.push_back({"environment.specular_samples", "16", "test"});
+    }
+    if (lighting == Lighting::gltf_environment) s.push_back({"shading.brdf", "gltf", "test"});
     if (aovs) {
         std::string all;
         for (const auto& a : aov_names) all += (all.empty() ? "" : ",") + std::string(a.name);
@@ -80,6 +91,14 @@ double max_shininess(const Scene& scene) {
     return e;
 }
 
+/// The smallest roughness a draw the SIMD path shades can have: the factors' (the SIMD
+/// path reads no maps).
+double min_roughness(const Scene& scene) {
+    double r = 1.0;
+    for (const Material& m : scene.materials) r = std::min(r, double(pbr_surface(m, MapTexels{}).roughness));
+    return r;
+}
+
 TEST(KernelAgreement, EveryModelRendersTheSameWithEveryKernelAndWithEveryAov) {
     std::vector<std::filesystem::path> files = model_files(test::models_dir());
     if (const char* extra = std::getenv("SHADE_SAMPLE_MODELS")) {
@@ -94,26 +113,36 @@ TEST(KernelAgreement, EveryModelRendersTheSameWithEveryKernelAndWithEveryAov) {
         } catch (const InputError&) {
             continue;  // a file shade refuses (compressed meshes, say) has no kernel to check
         }
-        const double tolerance = simd_tolerance(max_shininess(scene));
-        for (const char* shading : {"phong", "gouraud"}) {
-            for (int samples : {1, 4}) {
-                const std::string what = file.string() + " " + shading + " " + std::to_string(samples) + " spp";
-                const JobResult generic = render_loaded(file, scene, config_of(shading, samples, "generic", false));
-                const JobResult scalar = render_loaded(file, scene, config_of(shading, samples, "scalar", false));
-                const JobResult automatic = render_loaded(file, scene, config_of(shading, samples, "auto", false));
-                const JobResult with_aovs = render_loaded(file, scene, config_of(shading, samples, "auto", true));
-                renders += 4;
-                simd += automatic.render.stats.kernel.rfind("simd", 0) == 0;
-                const Difference s = difference(scalar.render.beauty, generic.render.beauty);
-                EXPECT_EQ(s.pixels, 0u) << what << ": " << scalar.render.stats.kernel << " differs from generic by "
-                                        << s.worst << " on " << s.pixels << " pixels";
-                const Difference a = difference(automatic.render.beauty, scalar.render.beauty);
-                EXPECT_LE(a.worst, tolerance) << what << ": " << automatic.render.stats.kernel << " differs from "
-                                              << scalar.render.stats.kernel << " on " << a.pixels << " pixels";
-                const Difference v = difference(with_aovs.render.beauty, automatic.render.beauty);
-                EXPECT_LE(v.worst, tolerance)
-                    << what << ": the AOV render (" << with_aovs.render.stats.kernel << ") differs from "
-                    << automatic.render.stats.kernel << " on " << v.pixels << " pixels";
+        for (const Lighting lighting : {Lighting::classic, Lighting::classic_environment, Lighting::gltf_environment}) {
+            const double tolerance = lighting == Lighting::gltf_environment ? simd_gltf_tolerance(min_roughness(scene))
+                                                                            : simd_tolerance(max_shininess(scene));
+            for (const char* shading : {"phong", "gouraud"}) {
+                if (lighting == Lighting::gltf_environment && std::string(shading) != "phong")
+                    continue;  // per pixel only
+                for (int samples : {1, 4}) {
+                    const std::string what = file.string() + " " + shading + " " + std::to_string(samples) + " spp" +
+                                             std::array{"", " with an environment", " glTF BRDF"}[int(lighting)];
+                    const auto render_with = [&](const char* kernel, bool aovs) {
+                        return render_loaded(file, scene, config_of(shading, samples, kernel, aovs, lighting));
+                    };
+                    const JobResult generic = render_with("generic", false);
+                    const JobResult scalar = render_with("scalar", false);
+                    const JobResult automatic = render_with("auto", false);
+                    const JobResult with_aovs = render_with("auto", true);
+                    renders += 4;
+                    simd += automatic.render.stats.kernel.rfind("simd", 0) == 0;
+                    const Difference s = difference(scalar.render.beauty, generic.render.beauty);
+                    EXPECT_EQ(s.pixels, 0u) << what << ": " << scalar.render.stats.kernel << " differs from generic by "
+                                            << s.worst << " on " << s.pixels << " pixels";
+                    const Difference a = difference(automatic.render.beauty, scalar.render.beauty);
+                    EXPECT_LE(a.worst, tolerance) << what << ": " << automatic.render.stats.kernel << " differs from "
+                                                  << scalar.render.stats.kernel << " on " << a.pixels << " pixels"
+                                                  << ", by " << a.worst;
+                    const Difference v = difference(with_aovs.render.beauty, automatic.render.beauty);
+                    EXPECT_LE(v.worst, tolerance)
+                        << what << ": the AOV render (" << with_aovs.render.stats.kernel << ") differs from "
+                        << automatic.render.stats.kernel << " on " << v.pixels << " pixels";
+                }
             }
         }
     }

@@ -13,6 +13,9 @@
 
 #include "core/render/non_finite.h"
 
+#include <array>
+#include <memory>
+
 namespace shade {
 namespace {
 
@@ -99,6 +102,88 @@ TEST(ShadeSimd, EveryTargetAgreesWithTheScalarEquationWithinTheTolerance) {
     }
     use_simd_target(0);
     EXPECT_EQ(simd_target(), simd_target_name(targets.front()));
+}
+
+/// An environment with the structure a real one has: a sky gradient, a bright sun and
+/// dark ground, so lookups land on steep and flat texels alike.
+std::shared_ptr<const Environment> test_environment(float rotation) {
+    EquirectImage image;
+    image.width = 128;
+    image.height = 64;
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const float up = 1.0f - float(y) / float(image.height);
+            glm::vec3 c = y < image.height / 2 ? glm::vec3(0.3f, 0.5f, 1.0f) * up : glm::vec3(0.1f, 0.08f, 0.05f);
+            if (std::abs(x - 40) < 3 && std::abs(y - 12) < 3) c = glm::vec3(500.0f, 450.0f, 400.0f);
+            image.texels.push_back(c);
+        }
+    }
+    EnvironmentOptions options;
+    options.rotation_deg = rotation;
+    options.specular_samples = 32;
+    return std::make_shared<const Environment>(image, options);
+}
+
+TEST(ShadeSimd, TheGltfBrdfAndTheEnvironmentAgreeWithTheScalarCodeOnEveryTarget) {
+    const std::vector<std::int64_t> targets = simd_targets_available();
+    const auto environment = test_environment(30.0f);
+    for (std::int64_t target : targets) {
+        use_simd_target(target);
+        for (const Brdf brdf : {Brdf::gltf, Brdf::classic}) {
+            for (bool one_material : {true, false}) {
+                for (bool with_environment : {true, false}) {
+                    Inputs in = random_inputs(11, SpecularModel::blinn, true);
+                    if (one_material) {
+                        for (std::int32_t& m : in.points.material) m = 2;
+                    }
+                    std::mt19937 rng(5);
+                    std::uniform_real_distribution<float> colour(0.0f, 1.0f);
+                    SimdMaterials pbr;
+                    for (std::size_t k = 0; k < in.materials.size(); ++k) {
+                        PbrSurface<float> s;
+                        s.base = {colour(rng), colour(rng), colour(rng)};
+                        s.metallic = std::array{0.0f, 0.5f, 1.0f}[k % 3];
+                        s.roughness = std::array{0.0f, 0.05f, 0.3f, 0.7f, 1.0f, 0.45f}[k % 6];
+                        s.f0 = glm::vec3(0.04f, 0.05f, 0.06f);
+                        s.specular_weight = k == 4 ? 0.5f : 1.0f;
+                        s.occlusion = k == 5 ? 0.3f : 1.0f;
+                        const std::size_t j = k;
+                        pbr.push(
+                            {in.materials.ambient[0][j], in.materials.ambient[1][j], in.materials.ambient[2][j]},
+                            {in.materials.diffuse[0][j], in.materials.diffuse[1][j], in.materials.diffuse[2][j]},
+                            {in.materials.specular[0][j], in.materials.specular[1][j], in.materials.specular[2][j]},
+                            {in.materials.emission[0][j], in.materials.emission[1][j], in.materials.emission[2][j]},
+                            in.materials.shininess[j], s);
+                    }
+                    in.materials = pbr;
+                    in.lighting.brdf = brdf;
+                    in.lighting.environment = with_environment ? environment.get() : nullptr;
+                    const std::size_t n = in.points.px.size();
+                    std::vector<float> r(n), g(n), b(n), rs(n), gs(n), bs(n);
+                    shade_points(in.points, in.materials, in.lighting, r.data(), g.data(), b.data());
+                    shade_points_scalar(in.points, in.materials, in.lighting, rs.data(), gs.data(), bs.data());
+                    double worst = 0.0;
+                    for (std::size_t i = 0; i < in.points.count; ++i) {
+                        const std::size_t m = std::size_t(in.points.material[i]);
+                        const double tolerance = brdf == Brdf::gltf ? simd_gltf_tolerance(in.materials.roughness[m])
+                                                                    : simd_tolerance(in.materials.shininess[m]);
+                        for (auto [simd, scalar] :
+                             {std::pair{r[i], rs[i]}, std::pair{g[i], gs[i]}, std::pair{b[i], bs[i]}}) {
+                            ASSERT_TRUE(std::isfinite(simd)) << simd_target_name(target) << " point " << i;
+                            worst = std::max(worst, double(std::abs(simd - scalar)) /
+                                                        std::max(1.0, double(std::abs(scalar))) / tolerance);
+                        }
+                    }
+                    EXPECT_LE(worst, 1.0) << simd_target_name(target) << " " << to_string(brdf) << " one material "
+                                          << one_material << " environment " << with_environment;
+                    std::printf("%s %s one material %d environment %d: worst %.3f of the tolerance\n",
+                                simd_target_name(target).c_str(), to_string(brdf), one_material, with_environment,
+                                worst);
+                }
+            }
+        }
+    }
+    use_simd_target(0);
 }
 
 TEST(ShadeSimd, FastPowIsWithinItsStatedErrorOverTheWholeRange) {
