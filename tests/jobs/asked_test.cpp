@@ -259,3 +259,31 @@ TEST(SourceColourSpace, ConvertReadsTheExrsChromaticitiesAndSaysWhichItUsed) {
 
 }  // namespace
 }  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(CompareModels, TheBrdfAndTheEnvironmentVaryAsEveryOtherKey) {
+    test::TempDir dir;
+    const auto duck = test::quote(test::models_dir() / "Duck/glTF-Binary/Duck.glb");
+    const auto env = test::source_dir() / "examples" / "environments";
+    const auto r =
+        test::run(test::shade_command("compare " + duck + " --vary brdf=classic,gltf --vary environment.map=" +
+                                      test::quote(env / "studio.exr") + "," + test::quote(env / "courtyard.exr") +
+                                      " --width 48 --height 32 --repeats 1 -o " + test::quote(dir / "cmp")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream table(dir / "cmp" / "table.json");
+    const nlohmann::json rows = nlohmann::json::parse(table);
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(rows[2]["kernel"], "generic_gltf");  // the Duck is textured: the scalar kernel
+    for (std::size_t i = 1; i < 4; ++i) EXPECT_FALSE(rows[i]["linear"]["identical"].get<bool>()) << rows[i];
+    // A map that is not there is refused before anything is written.
+    const auto missing = test::run(
+        test::shade_command("render " + duck + " --set environment.map=nope.exr -o " + test::quote(dir / "x.exr")));
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_EQ(missing.output, "shade: error: environment: environment.map: nope.exr: no such file\n");
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.exr"));
+}
+
+}  // namespace
+}  // namespace shade

@@ -12,6 +12,7 @@
 #include "core/render/plan.h"
 #include "core/render/render.h"
 #include "core/scene/meshes.h"
+#include "core/util/error.h"
 #include "tests/render/closed_form.h"
 
 namespace shade {
@@ -203,6 +204,55 @@ TEST(Furnace, TheClassicModelInAUniformEnvironmentIsItsAmbient) {
         }
         EXPECT_LE(worst, 1e-5) << to_string(mode);
     }
+}
+
+}  // namespace
+}  // namespace shade
+
+namespace shade {
+namespace {
+
+TEST(GltfBrdf, TheAovsSumToTheBeautyWithTheEnvironmentAsTheAmbientTerm) {
+    const Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), gltf_material({"gold", {1.0f, 0.8f, 0.3f}, 0.7f, 0.4f}));
+    Config config = sphere_config();
+    config.lights = {directional({-1.0f, -0.6f, -1.0f}, {1.5f, 1.5f, 1.5f})};
+    config.samples = 4;
+    RenderPlan plan = make_plan(scene, config);
+    plan.aovs = true;
+    plan.environment = uniform_environment(glm::vec3(0.4f, 0.5f, 0.6f));
+    const RenderResult r = render(scene, plan);
+    ASSERT_TRUE(r.aovs);
+    double worst = 0.0, environment = 0.0;
+    for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i) {
+        const AovImages& a = *r.aovs;
+        const glm::vec3 sum = glm::vec3(a.emission.pixels[i] + a.ambient.pixels[i] + a.diffuse.pixels[i] +
+                                        a.specular.pixels[i] + a.fog.pixels[i]) +
+                              (1.0f - a.coverage[i]) * glm::vec3(plan.background);
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(sum[c] - r.beauty.pixels[i][c])));
+        environment += a.ambient.pixels[i].g;
+    }
+    EXPECT_LE(worst, 1e-5);
+    EXPECT_GT(environment, 0.0);  // the environment's light is the ambient AOV
+}
+
+TEST(GltfBrdf, WhatTheBrdfCannotTakeIsRefusedWithTheReason) {
+    const Scene scene = scene_of(make_uv_sphere(8, 4, 1.0f), gltf_material({"m", {1, 1, 1}, 0.0f, 0.5f}));
+    auto refusal = [&](const char* yaml) {
+        try {
+            (void)make_plan(scene, parse_config(yaml, "c.yaml"));
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ(refusal("gl_compat: true\nshading: {brdf: gltf}\n"),
+              "c.yaml: gl_compat: shading.brdf gltf is no OpenGL 2.1 model (use brdf classic)");
+    EXPECT_EQ(refusal("shading: {brdf: gltf, mode: gouraud}\n"),
+              "shading.mode gouraud: shading.brdf gltf is evaluated per pixel; flat and Gouraud shading light with the "
+              "classic model (use shading.mode phong, or brdf classic)");
+    EXPECT_EQ(refusal("gl_compat: true\nenvironment: {map: x.exr}\n"),
+              "c.yaml: gl_compat: an environment map is no OpenGL 2.1 light (remove environment)");
+    EXPECT_EQ(refusal("shading: {brdf: gltf}\n"), "accepted");
 }
 
 }  // namespace
