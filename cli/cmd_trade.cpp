@@ -45,6 +45,9 @@ Command add_trade_command(CLI::App& app) {
                       "Samples per pixel of the reference (default 64)");
     trade->add_option("--repeats", study.repeats, "Renders per point; the median time is kept (default 3)");
     trade->add_option("--threads", study.threads, "Worker threads; 0 = one per hardware thread");
+    trade->add_option("--environment", study.environment,
+                      "An environment map (.exr, .hdr) for the environment study: its resolution and prefilter "
+                      "samples on a metal sphere under the glTF BRDF, against a 1024-sample reference");
     return {trade, [f] { return run_trade(*f); }};
 }
 

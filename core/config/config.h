@@ -31,7 +31,7 @@ struct EnvironmentSettings {
     float intensity = 1.0f;                    ///< scales the image's radiance
     float rotation_deg = 0.0f;                 ///< about +y, counter-clockwise seen from above
     bool background = false;                   ///< drawn where no surface is, instead of image.background
-    int specular_samples = 64;                 ///< GGX samples per texel of the prefiltered radiance
+    int specular_samples = 128;                ///< GGX samples per texel of the prefiltered radiance
 };
 
 struct CameraSettings {

@@ -1,9 +1,13 @@
 #include "core/jobs/trade.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
+#include "core/jobs/environment_map.h"
+#include "core/output/image_io.h"
 #include "core/render/plan.h"
 #include "core/render/render.h"
 #include "core/scene/meshes.h"
@@ -219,6 +223,53 @@ public:
         result_.matched_blinn_rmse = blinn_error(4.0);
     }
 
+    /// The prefiltered environment's resolution (the first level's width) and the
+    /// prefilter's sample count, on a metal sphere of roughness 0.3 under the glTF BRDF,
+    /// against 256 wide and 1024 samples; the time is the preparation's and the render's.
+    void environment() {
+        if (s_.environment.empty()) return;
+        (void)load_environment(EnvironmentSettings{s_.environment});  // refused as a render would refuse it
+        EquirectImage radiance;
+        {
+            const Image image = read_image(s_.environment);
+            radiance.width = image.width;
+            radiance.height = image.height;
+            for (const glm::vec4& p : image.pixels)
+                radiance.texels.push_back(glm::max(glm::vec3(p), glm::vec3(0.0f)));  // as the loader reads it
+        }
+        GltfMaterialInputs metal;
+        metal.base_color = glm::vec4(0.95f, 0.8f, 0.55f, 1.0f);
+        metal.metallic = 1.0f;
+        metal.roughness = 0.3f;
+        const Scene sphere = scene_of(make_uv_sphere(128, 64, 1.0f), material_from_gltf(metal));
+        Config c = base_;
+        c.brdf = Brdf::gltf;
+        c.samples = s_.samples;
+        c.lights.clear();
+        c.scene_lights = SceneLights::replace;  // the environment alone
+        const auto render_with = [&](int size, int samples) {
+            const auto start = std::chrono::steady_clock::now();
+            EnvironmentOptions options;
+            options.specular_samples = samples;
+            options.specular_size = size;
+            RenderPlan plan = make_plan(sphere, c);
+            plan.environment = std::make_shared<const Environment>(radiance, options);
+            RenderResult r = render(sphere, plan);
+            return Rendered{
+                std::move(r.beauty),
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()};
+        };
+        const Rendered reference = render_with(256, 1024);
+        for (int size : {32, 64, 128}) {
+            for (int samples : {16, 64, 256}) {
+                Rendered best = render_with(size, samples);
+                for (int r = 1; r < s_.repeats; ++r) best.ms = std::min(best.ms, render_with(size, samples).ms);
+                add("environment", std::to_string(size) + " wide, " + std::to_string(samples) + " samples",
+                    "metal sphere 128x64", double(size) * samples, best, reference.image);
+            }
+        }
+    }
+
     TradeResult finish() {
         mark_pareto_front(result_.points);
         return std::move(result_);
@@ -270,6 +321,7 @@ TradeResult run_trade_study(const TradeStudy& s) {
     run.model();
     run.knobs();
     run.blinn_factor();
+    run.environment();
     return run.finish();
 }
 

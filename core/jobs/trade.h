@@ -39,6 +39,10 @@ struct TradeStudy {
     /// A real model for a shading-mode study at its own (fixed) density, framed
     /// from the front and lit as the spheres are; empty: none.
     std::filesystem::path model;
+    /// An environment map for the environment study (the glTF BRDF on a metal sphere):
+    /// its resolution and the prefilter's sample count against a high-sample reference,
+    /// the time counting its preparation; empty: none.
+    std::filesystem::path environment;
 };
 
 struct TradeResult {

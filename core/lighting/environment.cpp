@@ -104,6 +104,24 @@ std::array<double, 9> sh_texel_integral(const std::array<double, 9>& row, const 
             sh_c4 * (sin3 * i_sin2 - cos2_sin * dphi)};   // x² − y²
 }
 
+/// Bilinear, wrapping in u and clamped in v.
+glm::vec3 bilinear(const EquirectImage& image, const glm::dvec2& uv) {
+    const double fx = uv.x * image.width - 0.5, fy = uv.y * image.height - 0.5;
+    const double x0 = std::floor(fx), y0 = std::floor(fy);
+    const float tx = float(fx - x0), ty = float(fy - y0);
+    auto texel = [&](double x, double y) {
+        int ix = int(x) % image.width;
+        if (ix < 0) ix += image.width;
+        const int iy = std::clamp(int(y), 0, image.height - 1);
+        return image.at(ix, iy);
+    };
+    const glm::vec3 top = glm::mix(texel(x0, y0), texel(x0 + 1, y0), tx);
+    const glm::vec3 bottom = glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), tx);
+    return glm::mix(top, bottom, ty);
+}
+
+}  // namespace
+
 EquirectImage half_size(const EquirectImage& in) {
     EquirectImage out;
     out.width = std::max(1, in.width / 2);
@@ -125,24 +143,6 @@ EquirectImage half_size(const EquirectImage& in) {
     }
     return out;
 }
-
-/// Bilinear, wrapping in u and clamped in v.
-glm::vec3 bilinear(const EquirectImage& image, const glm::dvec2& uv) {
-    const double fx = uv.x * image.width - 0.5, fy = uv.y * image.height - 0.5;
-    const double x0 = std::floor(fx), y0 = std::floor(fy);
-    const float tx = float(fx - x0), ty = float(fy - y0);
-    auto texel = [&](double x, double y) {
-        int ix = int(x) % image.width;
-        if (ix < 0) ix += image.width;
-        const int iy = std::clamp(int(y), 0, image.height - 1);
-        return image.at(ix, iy);
-    };
-    const glm::vec3 top = glm::mix(texel(x0, y0), texel(x0 + 1, y0), tx);
-    const glm::vec3 bottom = glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), tx);
-    return glm::mix(top, bottom, ty);
-}
-
-}  // namespace
 
 glm::dvec2 direction_to_uv(const glm::dvec3& d) {
     const double u = 0.5 + std::atan2(d.x, -d.z) / (2.0 * pi);

@@ -29,6 +29,9 @@ struct EquirectImage {
     const glm::vec3& at(int x, int y) const { return texels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
 };
 
+/// The image at half its width and height, each texel the mean of the four it covers.
+EquirectImage half_size(const EquirectImage& image);
+
 /// Where a unit direction lands in an equirectangular image, u and v in [0, 1].
 glm::dvec2 direction_to_uv(const glm::dvec3& d);
 /// The unit direction of (u, v).
@@ -49,8 +52,8 @@ inline constexpr double sh_c0 = 0.5 * std::numbers::inv_sqrtpi,
 struct EnvironmentOptions {
     float intensity = 1.0f;
     float rotation_deg = 0.0f;
-    int specular_samples = 64;  ///< GGX samples per texel of each prefiltered level
-    int specular_size = 128;    ///< width of the first prefiltered level (then halved)
+    int specular_samples = 128;  ///< GGX samples per texel of each prefiltered level
+    int specular_size = 128;     ///< width of the first prefiltered level (then halved)
 };
 
 class Environment {

@@ -1,6 +1,11 @@
 #include "core/jobs/trade.h"
 
+#include <filesystem>
+#include <map>
+
 #include <gtest/gtest.h>
+
+#include "tests/test_util.h"
 
 namespace shade {
 namespace {
@@ -50,6 +55,27 @@ TEST(Trade, SmallStudyConvergesWithMeshDensity) {
     EXPECT_LT(r.best_blinn_factor, 6.0);
     EXPECT_LE(r.best_blinn_rmse, r.matched_blinn_rmse + 1e-12);
     EXPECT_NE(r.csv().find("study,label"), std::string::npos);
+}
+
+TEST(Trade, TheEnvironmentStudyConvergesWithResolutionAndSamples) {
+    TradeStudy s;
+    s.width = 48;
+    s.height = 36;
+    s.samples = 1;
+    s.reference_samples = 1;
+    s.repeats = 1;
+    s.sphere_segments = {8};
+    s.reference_segments = 16;
+    s.environment = test::source_dir() / "examples/environments/studio.exr";
+    const TradeResult r = run_trade_study(s);
+    std::map<std::string, double> rmse;
+    for (const TradePoint& p : r.points) {
+        if (p.study == "environment") rmse[p.label] = p.error.rmse;
+    }
+    ASSERT_EQ(rmse.size(), 9u);
+    EXPECT_LT(rmse["128 wide, 256 samples"], rmse["128 wide, 16 samples"]);
+    EXPECT_LT(rmse["128 wide, 256 samples"], rmse["32 wide, 256 samples"]);
+    for (const auto& [label, e] : rmse) EXPECT_LE(rmse["128 wide, 256 samples"], e) << label;
 }
 
 }  // namespace
