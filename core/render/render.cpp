@@ -612,23 +612,34 @@ std::uint64_t estimate_memory(const Scene& scene, const RenderPlan& plan) {
 
 namespace {
 
-/// environment.background: the environment along each pixel centre's ray, under the
-/// render (left clear there by the plan): colour += (1 − alpha) · L(ray), alpha = 1.
+/// environment.background: the environment seen through each pixel, under the render
+/// (left clear there by the plan): colour += (1 − alpha) · L, alpha = 1.
 void draw_environment_background(const RenderPlan& plan, Image& image) {
     const glm::dmat4 world_from_clip = glm::inverse(plan.view.clip_from_world);
     const glm::dvec3 eye(plan.view.eye);
+    const int k = std::max(1, int(std::lround(std::sqrt(double(plan.samples)))));
     parallel_for(std::size_t(image.height), plan.threads, [&](std::size_t row) {
         const int y = int(row);
         for (int x = 0; x < image.width; ++x) {
             glm::vec4& pixel = image.at(x, y);
             if (pixel.a >= 1.0f) continue;
-            glm::dvec3 ray(plan.view.forward);
-            if (plan.view.projection == Projection::perspective) {
-                const glm::dvec2 ndc((x + 0.5) / image.width * 2.0 - 1.0, 1.0 - (y + 0.5) / image.height * 2.0);
-                const glm::dvec4 near = world_from_clip * glm::dvec4(ndc, -1.0, 1.0);
-                ray = glm::normalize(glm::dvec3(near) / near.w - eye);
+            // Over a k×k grid in the pixel, as the surfaces' samples resolve: a sharp
+            // environment antialiased alike.
+            glm::vec3 radiance(0.0f);
+            for (int j = 0; j < k; ++j) {
+                for (int i = 0; i < k; ++i) {
+                    glm::dvec3 ray(plan.view.forward);
+                    if (plan.view.projection == Projection::perspective) {
+                        const glm::dvec2 ndc((x + (i + 0.5) / k) / image.width * 2.0 - 1.0,
+                                             1.0 - (y + (j + 0.5) / k) / image.height * 2.0);
+                        const glm::dvec4 near = world_from_clip * glm::dvec4(ndc, -1.0, 1.0);
+                        ray = glm::normalize(glm::dvec3(near) / near.w - eye);
+                    }
+                    radiance += plan.environment->radiance(glm::vec3(ray));
+                }
             }
-            pixel += glm::vec4((1.0f - pixel.a) * plan.environment->radiance(glm::vec3(ray)), 1.0f - pixel.a);
+            radiance /= float(k * k);
+            pixel += glm::vec4((1.0f - pixel.a) * radiance, 1.0f - pixel.a);
         }
     });
 }
