@@ -586,9 +586,7 @@ private:
 
 std::uint64_t texture_memory(const Scene& scene, const RenderPlan& plan) {
     std::uint64_t bytes = 0;
-    for (const Texture& t : scene.textures) {
-        for (const MipLevel& l : t.levels) bytes += l.texels.size() * sizeof(glm::vec4);
-    }
+    for (const Texture& t : scene.textures) bytes += t.memory_bytes();
     for (const Scene::PendingTexture& p : scene.pending_textures) {
         if (std::size_t(p.texture) < plan.textures_read.size() && plan.textures_read[std::size_t(p.texture)])
             bytes += decoded_texture_bytes(p);

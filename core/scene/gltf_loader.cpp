@@ -150,9 +150,8 @@ tinygltf::Image decode_image(const std::vector<unsigned char>& bytes, const std:
 }  // namespace
 
 std::uint64_t decoded_texture_bytes(const Scene::PendingTexture& pending) {
-    // The mip chain adds a third; the decoded codes (RGBA, up to 16 bits) live while it is built.
-    const std::uint64_t texels = std::uint64_t(pending.width) * std::uint64_t(pending.height);
-    return texels * sizeof(glm::vec4) * 4 / 3 + texels * 8;
+    // The codes are kept as level 0 (RGBA, up to 16 bits: the larger), the mips in float.
+    return texture_bytes(pending.width, pending.height, 16);
 }
 
 void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads) {
@@ -172,12 +171,24 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
     parallel_for(work.size(), threads, [&](std::size_t w) {
         const auto& [image, textures] = work[w];
         const Scene::PendingTexture& first = scene.pending_textures[textures.front()];
-        const tinygltf::Image decoded = decode_image(scene.encoded_images[std::size_t(image)], first.what);
+        tinygltf::Image decoded = decode_image(scene.encoded_images[std::size_t(image)], first.what);
+        // The decoder's RGBA codes become the textures' level 0 as they are, shared by every
+        // texture that reads the image (its sRGB and linear uses, other samplers).
+        std::shared_ptr<const TextureCodes> codes;
+        if (decoded.component == 4) {
+            auto c = std::make_shared<TextureCodes>();
+            c->width = decoded.width;
+            c->height = decoded.height;
+            c->bits = decoded.bits;
+            c->data = std::move(decoded.image);
+            codes = std::move(c);
+        }
         for (std::size_t i : textures) {
             const Scene::PendingTexture& p = scene.pending_textures[i];
             Texture& t = scene.textures[std::size_t(p.texture)];
-            t = Texture::from_pixels(std::move(t.name), decoded.width, decoded.height, decoded.image.data(),
-                                     decoded.component, decoded.bits, p.srgb, t.sampler);
+            t = codes ? Texture::from_codes(std::move(t.name), codes, p.srgb, t.sampler)
+                      : Texture::from_pixels(std::move(t.name), decoded.width, decoded.height, decoded.image.data(),
+                                             decoded.component, decoded.bits, p.srgb, t.sampler);
         }
     });
     scene.images.decoded += int(work.size());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "core/output/colour.h"
 
@@ -26,10 +27,38 @@ int wrap_index(int i, int n, Wrap wrap) {
     }
 }
 
-MipLevel downsample(const MipLevel& src) {
+/// Code → linear value for 8-bit codes, colour channels decoded from sRGB or as stored.
+const std::array<float, 256>& table8(bool srgb) {
+    static const auto make = [](bool s) {
+        std::array<float, 256> t;
+        for (int i = 0; i < 256; ++i) t[std::size_t(i)] = s ? srgb_decode(float(i) / 255.0f) : float(i) / 255.0f;
+        return t;
+    };
+    static const std::array<float, 256> linear = make(false), encoded = make(true);
+    return srgb ? encoded : linear;
+}
+
+/// The same for 16-bit codes, made on first use (256 KB each).
+const std::vector<float>& table16(bool srgb) {
+    static std::once_flag once[2];
+    static std::vector<float> tables[2];
+    std::call_once(once[srgb], [&] {
+        std::vector<float>& t = tables[srgb];
+        t.resize(65536);
+        for (int i = 0; i < 65536; ++i) {
+            const float v = float(i) / 65535.0f;
+            t[std::size_t(i)] = srgb ? srgb_decode(v) : v;
+        }
+    });
+    return tables[srgb];
+}
+
+MipLevel downsample(const Texture& t, int level) {
+    const int src_w = level == 0 ? t.codes->width : t.levels[std::size_t(level)].width;
+    const int src_h = level == 0 ? t.codes->height : t.levels[std::size_t(level)].height;
     MipLevel dst;
-    dst.width = std::max(1, src.width / 2);
-    dst.height = std::max(1, src.height / 2);
+    dst.width = std::max(1, src_w / 2);
+    dst.height = std::max(1, src_h / 2);
     dst.texels.resize(std::size_t(dst.width) * dst.height);
     for (int y = 0; y < dst.height; ++y) {
         for (int x = 0; x < dst.width; ++x) {
@@ -37,9 +66,7 @@ MipLevel downsample(const MipLevel& src) {
             int count = 0;
             for (int dy = 0; dy < 2; ++dy) {
                 for (int dx = 0; dx < 2; ++dx) {
-                    const int sx = std::min(2 * x + dx, src.width - 1);
-                    const int sy = std::min(2 * y + dy, src.height - 1);
-                    sum += src.texels[std::size_t(sy) * src.width + sx];
+                    sum += t.texel(level, std::min(2 * x + dx, src_w - 1), std::min(2 * y + dy, src_h - 1));
                     ++count;
                 }
             }
@@ -47,6 +74,12 @@ MipLevel downsample(const MipLevel& src) {
         }
     }
     return dst;
+}
+
+/// Mip levels down to 1×1, averaged in linear light, where averaging is physically right.
+void build_mips(Texture& t) {
+    while (t.levels.back().width > 1 || t.levels.back().height > 1)
+        t.levels.push_back(downsample(t, int(t.levels.size() - 1)));
 }
 
 }  // namespace
@@ -57,63 +90,106 @@ Texture Texture::from_srgb8(std::string name, int width, int height, const std::
 
 Texture Texture::from_pixels(std::string name, int width, int height, const std::uint8_t* data, int channels, int bits,
                              bool srgb, Sampler sampler) {
+    auto codes = std::make_shared<TextureCodes>();
+    codes->width = width;
+    codes->height = height;
+    codes->bits = bits;
+    const int bytes = bits / 8;
+    const std::size_t texels = std::size_t(width) * std::size_t(height);
+    codes->data.resize(texels * 4 * std::size_t(bytes));
+    const unsigned top = bits == 16 ? 65535u : 255u;
+    // Where each of R, G, B, A comes from: grey fills R, G and B; a missing alpha is opaque (-1).
+    const int source[4] = {channels <= 2 ? 0 : 0, channels <= 2 ? 0 : 1, channels <= 2 ? 0 : 2,
+                           channels == 2   ? 1
+                           : channels == 4 ? 3
+                                           : -1};
+    for (std::size_t i = 0; i < texels; ++i) {
+        for (int k = 0; k < 4; ++k) {
+            unsigned code = top;
+            if (source[k] >= 0) {
+                const std::size_t at = i * std::size_t(channels) + std::size_t(source[k]);
+                code = bytes == 2 ? unsigned(data[2 * at]) | unsigned(data[2 * at + 1]) << 8 : data[at];
+            }
+            const std::size_t out = (i * 4 + std::size_t(k)) * std::size_t(bytes);
+            codes->data[out] = std::uint8_t(code & 0xffu);
+            if (bytes == 2) codes->data[out + 1] = std::uint8_t(code >> 8);
+        }
+    }
+    return from_codes(std::move(name), std::move(codes), srgb, sampler);
+}
+
+Texture Texture::from_codes(std::string name, std::shared_ptr<const TextureCodes> codes, bool srgb, Sampler sampler) {
     Texture t;
     t.name = std::move(name);
     t.sampler = sampler;
+    t.srgb_ = srgb;
     MipLevel base;
-    base.width = width;
-    base.height = height;
-    base.texels.resize(std::size_t(width) * height);
-    const bool wide = bits == 16;
-    const float max_code = wide ? 65535.0f : 255.0f;
-    // A table per code for 8 bits; 16-bit codes are decoded one by one.
-    float decode8[256];
-    for (int i = 0; i < 256; ++i) decode8[i] = srgb ? srgb_decode(float(i) / 255.0f) : float(i) / 255.0f;
-    auto channel = [&](std::size_t pixel, int k) {
-        const std::size_t at = pixel * std::size_t(channels) + std::size_t(k);
-        const unsigned code = wide ? unsigned(data[2 * at]) | unsigned(data[2 * at + 1]) << 8 : data[at];
-        return code;
-    };
-    auto colour = [&](unsigned code) {
-        if (!wide) return decode8[code];
-        const float v = float(code) / max_code;
-        return srgb ? srgb_decode(v) : v;
-    };
-    for (std::size_t i = 0; i < base.texels.size(); ++i) {
-        glm::vec4 texel(0.0f, 0.0f, 0.0f, 1.0f);
-        if (channels <= 2) {  // grey (+ alpha)
-            texel = glm::vec4(glm::vec3(colour(channel(i, 0))), channels == 2 ? float(channel(i, 1)) / max_code : 1.0f);
-        } else {
-            for (int k = 0; k < 3; ++k) texel[k] = colour(channel(i, k));
-            if (channels == 4) texel.a = float(channel(i, 3)) / max_code;
-        }
-        base.texels[i] = texel;
-    }
+    base.width = codes->width;
+    base.height = codes->height;
+    t.codes = std::move(codes);
     t.levels.push_back(std::move(base));
-    // Mip levels are averaged in linear light, where averaging is physically right.
-    while (t.levels.back().width > 1 || t.levels.back().height > 1) {
-        t.levels.push_back(downsample(t.levels.back()));
-    }
+    build_mips(t);
     return t;
 }
 
+glm::vec4 Texture::code_texel(std::size_t index) const {
+    const std::uint8_t* p = codes->data.data();
+    if (codes->bits == 16) {
+        const std::vector<float>& colour = table16(srgb_);
+        auto code = [&](int k) {
+            const std::size_t at = (index * 4 + std::size_t(k)) * 2;
+            return unsigned(p[at]) | unsigned(p[at + 1]) << 8;
+        };
+        return {colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f};
+    }
+    const std::array<float, 256>& colour = table8(srgb_);
+    const std::uint8_t* c = p + index * 4;
+    return {colour[c[0]], colour[c[1]], colour[c[2]], float(c[3]) / 255.0f};
+}
+
+glm::vec4 Texture::texel(int level, int x, int y) const {
+    const MipLevel& m = levels[std::size_t(level)];
+    const std::size_t index = std::size_t(y) * std::size_t(m.width) + std::size_t(x);
+    return level == 0 && codes ? code_texel(index) : m.texels[index];
+}
+
+std::vector<glm::vec4> Texture::level_texels(int level) const {
+    const MipLevel& m = levels[std::size_t(level)];
+    std::vector<glm::vec4> out;
+    out.reserve(std::size_t(m.width) * std::size_t(m.height));
+    for (int y = 0; y < m.height; ++y)
+        for (int x = 0; x < m.width; ++x) out.push_back(texel(level, x, y));
+    return out;
+}
+
+std::uint64_t Texture::memory_bytes() const {
+    std::uint64_t bytes = codes ? codes->data.size() : 0;
+    for (const MipLevel& l : levels) bytes += l.texels.size() * sizeof(glm::vec4);
+    return bytes;
+}
+
+std::uint64_t texture_bytes(int width, int height, int bits) {
+    const std::uint64_t texels = std::uint64_t(width) * std::uint64_t(height);
+    return texels * 4 * std::uint64_t(bits / 8) + texels * sizeof(glm::vec4) / 3;  // the codes, then the mips
+}
+
 glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
-    const MipLevel& m = levels[std::size_t(std::clamp(level, 0, int(levels.size()) - 1))];
+    level = std::clamp(level, 0, int(levels.size()) - 1);
+    const MipLevel& m = levels[std::size_t(level)];
     const float x = uv.x * float(m.width);
     const float y = uv.y * float(m.height);
-    auto texel = [&](int ix, int iy) {
-        return m.texels[std::size_t(wrap_index(iy, m.height, sampler.wrap_t)) * m.width +
-                        wrap_index(ix, m.width, sampler.wrap_s)];
+    auto fetch = [&](int ix, int iy) {
+        return texel(level, wrap_index(ix, m.width, sampler.wrap_s), wrap_index(iy, m.height, sampler.wrap_t));
     };
     if (filter == Filter::nearest) {
-        return texel(int(std::floor(x)), int(std::floor(y)));
+        return fetch(int(std::floor(x)), int(std::floor(y)));
     }
     const float fx = x - 0.5f, fy = y - 0.5f;
     const float x0 = std::floor(fx), y0 = std::floor(fy);
     const float tx = fx - x0, ty = fy - y0;
     const int ix = int(x0), iy = int(y0);
-    const glm::vec4 top = glm::mix(texel(ix, iy), texel(ix + 1, iy), tx);
-    const glm::vec4 bottom = glm::mix(texel(ix, iy + 1), texel(ix + 1, iy + 1), tx);
+    const glm::vec4 top = glm::mix(fetch(ix, iy), fetch(ix + 1, iy), tx);
+    const glm::vec4 bottom = glm::mix(fetch(ix, iy + 1), fetch(ix + 1, iy + 1), tx);
     return glm::mix(top, bottom, ty);
 }
 

@@ -1,9 +1,13 @@
-// Textures: decoded once at load (colour slots from sRGB to linear, data slots
-// as stored), mip-mapped in linear values, and sampled with the glTF sampler's
-// wrap and filter modes.
+// Textures: decoded once at load and sampled with the glTF sampler's wrap and filter
+// modes. The full-size level keeps the image's own codes (RGBA, 8 or 16 bits) and turns
+// a texel into linear values as it is read, through a table (colour slots from sRGB,
+// data slots as stored): 4 bytes a texel instead of 16, and the same floats a decode to
+// float would give. The mip levels are averaged in linear light, in float.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,13 +31,23 @@ struct Sampler {
 
 struct MipLevel {
     int width = 0, height = 0;
-    UninitializedVector<glm::vec4> texels;  ///< linear RGBA, row 0 at the top (v = 0); written whole when built
+    /// Linear RGBA, row 0 at the top (v = 0); written whole when built. Empty for level 0,
+    /// whose texels are the image's codes (Texture::codes).
+    UninitializedVector<glm::vec4> texels;
+};
+
+/// An image's decoded codes, shared by the textures that read it (its sRGB and its linear
+/// use, other samplers): RGBA, `bits` 8 or 16 (little-endian), row 0 at the top.
+struct TextureCodes {
+    int width = 0, height = 0, bits = 8;
+    std::vector<std::uint8_t> data;
 };
 
 struct Texture {
     std::string name;
     Sampler sampler;
-    std::vector<MipLevel> levels;  ///< level 0 is the full image
+    std::vector<MipLevel> levels;               ///< level 0 is the full image
+    std::shared_ptr<const TextureCodes> codes;  ///< level 0's texels
 
     /// Builds a texture from 8-bit sRGB-encoded RGBA (alpha is linear, as glTF says).
     static Texture from_srgb8(std::string name, int width, int height, const std::uint8_t* rgba, Sampler sampler);
@@ -44,10 +58,26 @@ struct Texture {
     /// Alpha is always linear.
     static Texture from_pixels(std::string name, int width, int height, const std::uint8_t* data, int channels,
                                int bits, bool srgb, Sampler sampler);
+    /// The same from codes already RGBA, kept as they are (no copy).
+    static Texture from_codes(std::string name, std::shared_ptr<const TextureCodes> codes, bool srgb, Sampler sampler);
 
     /// Samples at uv with the screen-space derivatives of uv choosing the mip level.
     glm::vec4 sample(glm::vec2 uv, glm::vec2 duv_dx, glm::vec2 duv_dy) const;
     glm::vec4 sample_level(glm::vec2 uv, int level, Filter filter) const;
+
+    /// Texel (x, y) of a level, linear RGBA.
+    glm::vec4 texel(int level, int x, int y) const;
+    /// A level's texels, linear RGBA, row by row (for uploads and tests).
+    std::vector<glm::vec4> level_texels(int level) const;
+    /// The bytes it holds: level 0's codes (shared ones counted whole) and the mips.
+    std::uint64_t memory_bytes() const;
+
+private:
+    bool srgb_ = false;
+    glm::vec4 code_texel(std::size_t index) const;
 };
+
+/// The bytes a texture of width × height of `bits`-bit codes will hold, mips included.
+std::uint64_t texture_bytes(int width, int height, int bits);
 
 }  // namespace shade

@@ -161,7 +161,8 @@ GLuint upload_texture(const Texture& t) {
     glBindTexture(GL_TEXTURE_2D, id);
     for (std::size_t i = 0; i < t.levels.size(); ++i) {
         const MipLevel& l = t.levels[i];
-        glTexImage2D(GL_TEXTURE_2D, GLint(i), GL_RGBA32F, l.width, l.height, 0, GL_RGBA, GL_FLOAT, l.texels.data());
+        const std::vector<glm::vec4> texels = t.level_texels(int(i));
+        glTexImage2D(GL_TEXTURE_2D, GLint(i), GL_RGBA32F, l.width, l.height, 0, GL_RGBA, GL_FLOAT, texels.data());
     }
     const Sampler& s = t.sampler;
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(t.levels.size()) - 1);

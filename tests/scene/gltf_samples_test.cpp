@@ -66,12 +66,13 @@ MappingCheck check_mapping(const Scene& scene, const RenderPlan& plan, const Ren
             const Material& m = scene.materials[std::size_t(prim.material)];
             if (!m.has_map(slot)) continue;
             const TextureSlot& s = m.gltf->map(slot);
-            const MipLevel& level = scene.textures[std::size_t(s.texture)].levels[0];
+            const Texture& texture = scene.textures[std::size_t(s.texture)];
+            const MipLevel& level = texture.levels[0];
             const auto& uvs = s.texcoord == 1 ? prim.texcoords1 : prim.texcoords;
             auto texel_at = [&](int x, int y) {
                 x = std::clamp(x, 0, level.width - 1);
                 y = std::clamp(y, 0, level.height - 1);
-                return level.texels[std::size_t(y) * std::size_t(level.width) + std::size_t(x)];
+                return texture.texel(0, x, y);
             };
             for (std::size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
                 const std::uint32_t* v = &prim.indices[t];
@@ -303,11 +304,10 @@ TEST(GltfSamples, TextureEncodingTestDecodesColourSlotsAndKeepsDataLinear) {
                 << " " << means[3].g;
         }
     }
-    EXPECT_NEAR(scene.textures[std::size_t(scene.materials[1].base_color_texture)].levels[0].texels[0].g, code136,
-                1e-6f);
+    EXPECT_NEAR(scene.textures[std::size_t(scene.materials[1].base_color_texture)].texel(0, 0, 0).g, code136, 1e-6f);
     const Material& mr = scene.materials[9];
     ASSERT_TRUE(mr.has_map(MapSlot::metallic_roughness));
-    EXPECT_NEAR(scene.textures[std::size_t(mr.gltf->map(MapSlot::metallic_roughness).texture)].levels[0].texels[0].g,
+    EXPECT_NEAR(scene.textures[std::size_t(mr.gltf->map(MapSlot::metallic_roughness).texture)].texel(0, 0, 0).g,
                 136.0f / 255.0f, 1e-6f);
 }
 

@@ -22,8 +22,8 @@ Texture checker(Sampler s) {
 TEST(Texture, DecodesSrgbButNotAlpha) {
     std::uint8_t texel[4] = {188, 188, 188, 188};
     const Texture t = Texture::from_srgb8("grey", 1, 1, texel, Sampler{});
-    EXPECT_NEAR(t.levels[0].texels[0].r, srgb_decode(188.0f / 255.0f), 1e-6f);
-    EXPECT_NEAR(t.levels[0].texels[0].a, 188.0f / 255.0f, 1e-6f);
+    EXPECT_NEAR(t.texel(0, 0, 0).r, srgb_decode(188.0f / 255.0f), 1e-6f);
+    EXPECT_NEAR(t.texel(0, 0, 0).a, 188.0f / 255.0f, 1e-6f);
 }
 
 TEST(Texture, NearestAndWrapModes) {
@@ -50,9 +50,49 @@ TEST(Texture, BilinearBetweenTexelCentres) {
 TEST(Texture, MipChainAveragesInLinearLight) {
     const Texture t = checker(Sampler{});
     ASSERT_EQ(t.levels.size(), 3u);
-    EXPECT_NEAR(t.levels[2].texels[0].r, 0.5f, 1e-6f);
+    EXPECT_NEAR(t.texel(2, 0, 0).r, 0.5f, 1e-6f);
     // A minified lookup (derivative of 4 texels per pixel) reads the averaged level.
     EXPECT_NEAR(t.sample({0.5f, 0.5f}, {1.0f, 0.0f}, {0.0f, 1.0f}).r, 0.5f, 1e-6f);
+}
+
+TEST(Texture, Level0KeepsTheImagesCodesAndReadsTheSameFloatsADecodeToFloatWould) {
+    // 16 bits and 8, grey, grey + alpha, RGB and RGBA: every texel read is what decoding
+    // each code (from sRGB or as data) gives, and 8-bit RGBA costs 4 bytes a texel.
+    for (int bits : {8, 16}) {
+        for (int channels : {1, 2, 3, 4}) {
+            for (bool srgb : {true, false}) {
+                const int w = 5, h = 3;
+                std::vector<std::uint8_t> data;
+                for (int i = 0; i < w * h * channels; ++i) {
+                    const unsigned code = bits == 8 ? unsigned(i * 37 % 256) : unsigned(i * 2731 % 65536);
+                    data.push_back(std::uint8_t(code & 0xff));
+                    if (bits == 16) data.push_back(std::uint8_t(code >> 8));
+                }
+                const Texture t = Texture::from_pixels("t", w, h, data.data(), channels, bits, srgb, Sampler{});
+                const float top = bits == 8 ? 255.0f : 65535.0f;
+                auto code = [&](int texel, int k) {
+                    const std::size_t at = std::size_t(texel * channels + k);
+                    return bits == 8 ? float(data[at])
+                                     : float(unsigned(data[2 * at]) | unsigned(data[2 * at + 1]) << 8);
+                };
+                for (int i = 0; i < w * h; ++i) {
+                    const glm::vec4 got = t.texel(0, i % w, i / w);
+                    for (int k = 0; k < 3; ++k) {
+                        const float v = code(i, channels <= 2 ? 0 : k) / top;
+                        EXPECT_EQ(got[k], srgb ? srgb_decode(v) : v) << bits << " " << channels << " " << k;
+                    }
+                    const float alpha = channels == 2 ? code(i, 1) / top : channels == 4 ? code(i, 3) / top : 1.0f;
+                    EXPECT_EQ(got.a, alpha);
+                }
+            }
+        }
+    }
+    std::vector<std::uint8_t> big(256 * 256 * 4, 7);
+    const Texture t = Texture::from_pixels("big", 256, 256, big.data(), 4, 8, true, Sampler{});
+    EXPECT_EQ(
+        t.memory_bytes(),
+        256u * 256u * 4u + (128u * 128u + 64u * 64u + 32u * 32u + 16u * 16u + 8u * 8u + 4u * 4u + 2u * 2u + 1u) * 16u);
+    EXPECT_GE(texture_bytes(256, 256, 8), t.memory_bytes());
 }
 
 }  // namespace
