@@ -26,9 +26,11 @@ cd build-san
 # 36-frame orbit's files (Sequence.ATurntable… renders the same code in-process), and
 # four checks of numbers over renders every other test makes too, whose own loops are
 # test code (built at -O0 here): the random scenes' analytic bound (24 s under ASan),
+# the environment study's convergence (68 s: it prefilters the studio map nine times and
+# at 256 wide with 1024 samples; the environment tests prefilter under the sanitizers too),
 # the mirrored tangents, the generated tangents and the AOV sums with every map (5-6 s each),
 # and the kernel-agreement guard (every bundled model through every kernel: its question is
 # whether the images agree, which the release suite answers).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:KernelAgreement.*' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*' \
   ctest --output-on-failure -j2

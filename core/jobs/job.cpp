@@ -243,8 +243,8 @@ std::string memory_refusal(const Scene& scene, const RenderPlan& plan, double ne
                 (!largest || decoded_texture_bytes(p) > decoded_texture_bytes(*largest)))
                 largest = &p;
         }
-        std::snprintf(message, sizeof message, "; textures take %.2f GiB of it (decoded to float RGBA with mip levels)",
-                      textures_gib);
+        std::snprintf(message, sizeof message,
+                      "; textures take %.2f GiB of it (the images' codes and float mip levels)", textures_gib);
         text += message;
         if (largest) {
             const std::string image = largest->what.substr(largest->what.rfind(": ") + 2);

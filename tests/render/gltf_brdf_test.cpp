@@ -2,6 +2,8 @@
 // written out here, independently of core/lighting/brdf.h and environment.h: the
 // specification's Appendix B at each pixel's traced hit point, the white furnace, and the
 // lecture's ambient as the special case of a uniform environment.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -149,6 +151,28 @@ double white_metal_albedo(double n_dot_v, double roughness) {
     return sum / n;
 }
 
+/// white_metal_albedo on 129 even steps of sqrt(n·v), read linearly: the albedo is smooth
+/// in sqrt(n·v) (the interpolation is off by < 4e-4 down to grazing, far inside the test's
+/// 0.02), and 65536 samples a pixel made this test 10 s under the sanitizers.
+class WhiteMetalAlbedoTable {
+public:
+    explicit WhiteMetalAlbedoTable(double roughness) {
+        for (int i = 0; i <= steps; ++i) {
+            const double s = double(i) / steps;
+            values_[i] = white_metal_albedo(std::max(s * s, 1e-6), roughness);
+        }
+    }
+    double operator()(double n_dot_v) const {
+        const double x = std::sqrt(std::clamp(n_dot_v, 0.0, 1.0)) * steps;
+        const int i = std::min(int(x), steps - 1);
+        return values_[i] + (x - i) * (values_[i + 1] - values_[i]);
+    }
+
+private:
+    static constexpr int steps = 128;
+    std::array<double, steps + 1> values_{};
+};
+
 TEST(Furnace, AWhiteMirrorMetalInAUniformEnvironmentIsOneEverywhereAndRougherOnesLoseWhatGgxLoses) {
     for (float roughness : {0.0f, 0.5f, 1.0f}) {
         const GltfCase white{"white_metal", {1.0f, 1.0f, 1.0f}, 1.0f, roughness};
@@ -158,12 +182,13 @@ TEST(Furnace, AWhiteMirrorMetalInAUniformEnvironmentIsOneEverywhereAndRougherOne
         RenderPlan plan = make_plan(scene, config);
         plan.environment = uniform_environment(glm::vec3(1.0f));
         const RenderResult result = render(scene, plan);
+        const WhiteMetalAlbedoTable albedo(roughness);
         double low = 10, high = 0;
         const test::Comparison cmp = test::compare_pixels(
             scene, config, result, plan,
             [&](const test::Hit& h) {
                 const double nv = glm::dot(h.normal, glm::normalize(D3(*config.camera.eye) - h.position));
-                const double expected = roughness == 0.0f ? 1.0 : white_metal_albedo(nv, roughness);
+                const double expected = roughness == 0.0f ? 1.0 : albedo(nv);
                 low = std::min(low, expected);
                 high = std::max(high, expected);
                 return D3(expected);
