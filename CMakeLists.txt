@@ -43,6 +43,7 @@ find_package(CLI11 REQUIRED)
 find_package(OpenImageIO REQUIRED)  # only in the module core/output/oiio_module.cpp and the tests
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: the JPEG textures (core/scene/image_decode.cpp)
 # Google's farmhash (the Fingerprint64 OpenImageIO carries a copy of) and stb_image
 # (tinygltf's decoder): Debian ships no CMake files for them.
 find_path(FARMHASH_INCLUDE_DIR farmhash.h REQUIRED)

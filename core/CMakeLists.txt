@@ -17,6 +17,7 @@ add_library(shade_core STATIC
   scene/gltf_materials.cpp
   scene/gltf_meshes.cpp
   scene/gltf_nodes.cpp
+  scene/image_decode.cpp  # PNG through libpng, JPEG through libjpeg-turbo, the rest through stb_image
   scene/meshes.cpp
   scene/scene.cpp
   scene/scene_files.cpp
@@ -50,7 +51,7 @@ target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
   SHADE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/configs/ocio/config.ocio")
 target_link_libraries(shade_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenEXR::OpenEXR PNG::PNG PkgConfig::OpenColorIO
+  PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenEXR::OpenEXR PNG::PNG JPEG::JPEG PkgConfig::OpenColorIO
           ${FARMHASH_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
 target_include_directories(shade_core SYSTEM PRIVATE ${FARMHASH_INCLUDE_DIR})
 

@@ -30,7 +30,10 @@ cd build-san
 # at 256 wide with 1024 samples; the environment tests prefilter under the sanitizers too),
 # the mirrored tangents, the generated tangents and the AOV sums with every map (5-6 s each),
 # and the kernel-agreement guard (every bundled model through every kernel: its question is
-# whether the images agree, which the release suite answers).
+# whether the images agree, which the release suite answers); likewise the image decoders'
+# agreement with stb_image over every bundled PNG and JPEG and the DamagedHelmet render
+# (23 s here): every decode path still runs sanitized, on the generated PNG layouts, the
+# grey and CMYK JPEGs and the files cut short.
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*:ImageDecode.EveryModelsPngDecodesToStbImagesCodes:ImageDecode.EveryModelsJpegIsWithinTheStatedToleranceOfStbImage:ImageDecode.DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedByStbImage' \
   ctest --output-on-failure -j2

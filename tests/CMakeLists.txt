@@ -39,8 +39,9 @@ add_executable(shade_tests
   jobs/asked_test.cpp
   lighting/brdf_test.cpp
   render/gltf_brdf_test.cpp
+  scene/image_decode_test.cpp
 )
-target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO)
+target_link_libraries(shade_tests PRIVATE shade_core shade_warnings GTest::gtest_main OpenImageIO::OpenImageIO PNG::PNG JPEG::JPEG ${STB_LIBRARY})
 # Test code is compiled with little optimisation: it is built twice by the test command
 # and its time is in core/, which keeps the build's own flags.
 target_compile_options(shade_tests PRIVATE -O1)

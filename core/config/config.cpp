@@ -8,6 +8,7 @@
 
 #include "core/config/config_tree.h"
 #include "core/util/error.h"
+#include "core/util/json_vec.h"
 
 namespace shade {
 using namespace config_tree;
@@ -335,9 +336,6 @@ Config decode(const ConfigNode& root, const std::filesystem::path& name) {
         c.memory_limit_gib = read_number_in(*v, 0.0, 1e6, "≥ 0 (0: 3/4 of the physical memory)");
     return c;
 }
-
-nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
-nlohmann::json vec_json(const glm::vec4& v) { return {v.x, v.y, v.z, v.w}; }
 
 nlohmann::json light_json(const Light& l) {
     nlohmann::json j = {{"type", to_string(l.type)},

@@ -13,6 +13,7 @@
 
 #include "core/scene/gltf_integers.h"
 #include "core/scene/gltf_loader.h"
+#include "core/scene/image_decode.h"
 #include "core/scene/scene.h"
 #include "core/scene/scene_files.h"
 #include "core/util/error.h"
@@ -128,25 +129,6 @@ std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary)
     return std::string_view(text + 20, u32(12));
 }
 
-/// One image decoded as tinygltf decodes it (stb_image, expanded to RGBA, 8 or 16
-/// bits), or an InputError naming it.
-tinygltf::Image decode_image(const std::vector<unsigned char>& bytes, const std::string& what) {
-    tinygltf::Image out;
-    std::string err, warn;
-    // No options: tinygltf then expands every image to RGBA (8 or 16 bits).
-    if (bytes.size() > std::size_t(std::numeric_limits<int>::max()) ||
-        !tinygltf::LoadImageData(&out, 0, &err, &warn, 0, 0, bytes.data(), int(bytes.size()), nullptr)) {
-        throw InputError(
-            stage, what + " could not be decoded (shade reads PNG, JPEG, BMP, GIF, TGA, PSD, HDR and PNM images)");
-    }
-    const std::size_t size =
-        std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.component) * std::size_t(out.bits / 8);
-    if (out.component < 1 || out.component > 4 || (out.bits != 8 && out.bits != 16) || out.image.size() < size) {
-        throw InputError(stage, what + ": decoded image data is shorter than its size says");
-    }
-    return out;
-}
-
 }  // namespace
 
 std::uint64_t decoded_texture_bytes(const Scene::PendingTexture& pending) {
@@ -171,24 +153,14 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
     parallel_for(work.size(), threads, [&](std::size_t w) {
         const auto& [image, textures] = work[w];
         const Scene::PendingTexture& first = scene.pending_textures[textures.front()];
-        tinygltf::Image decoded = decode_image(scene.encoded_images[std::size_t(image)], first.what);
-        // The decoder's RGBA codes become the textures' level 0 as they are, shared by every
-        // texture that reads the image (its sRGB and linear uses, other samplers).
-        std::shared_ptr<const TextureCodes> codes;
-        if (decoded.component == 4) {
-            auto c = std::make_shared<TextureCodes>();
-            c->width = decoded.width;
-            c->height = decoded.height;
-            c->bits = decoded.bits;
-            c->data = std::move(decoded.image);
-            codes = std::move(c);
-        }
+        // The image's RGBA codes become the textures' level 0 as they are, shared by every
+        // texture that reads it (its sRGB and linear uses, other samplers).
+        auto codes = std::make_shared<const TextureCodes>(
+            decode_image_codes(scene.encoded_images[std::size_t(image)], first.what));
         for (std::size_t i : textures) {
             const Scene::PendingTexture& p = scene.pending_textures[i];
             Texture& t = scene.textures[std::size_t(p.texture)];
-            t = codes ? Texture::from_codes(std::move(t.name), codes, p.srgb, t.sampler)
-                      : Texture::from_pixels(std::move(t.name), decoded.width, decoded.height, decoded.image.data(),
-                                             decoded.component, decoded.bits, p.srgb, t.sampler);
+            t = Texture::from_codes(std::move(t.name), codes, p.srgb, t.sampler);
         }
     });
     scene.images.decoded += int(work.size());

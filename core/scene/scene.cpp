@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/util/json_vec.h"
+
 namespace shade {
 
 std::size_t Scene::instanced_triangle_count() const {
@@ -54,8 +56,6 @@ Bounds compute_world_bounds(const Scene& scene) {
 }
 
 namespace {
-
-nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 
 const char* alpha_mode_name(AlphaMode m) {
     static constexpr const char* names[] = {"OPAQUE", "MASK", "BLEND"};  // glTF's, in the enum's order

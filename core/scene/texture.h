@@ -40,7 +40,7 @@ struct MipLevel {
 /// use, other samplers): RGBA, `bits` 8 or 16 (little-endian), row 0 at the top.
 struct TextureCodes {
     int width = 0, height = 0, bits = 8;
-    std::vector<std::uint8_t> data;
+    UninitializedVector<std::uint8_t> data;  ///< written whole by the decoder; on huge pages when large
 };
 
 struct Texture {
