@@ -53,6 +53,9 @@ public:
     uint64_t tellp() override { return position_; }
     void seekp(uint64_t pos) override { position_ = std::size_t(pos); }
     std::string take() { return std::move(bytes_); }
+    /// Room for the whole file at once: growing by doubling copied it and touched twice
+    /// its pages (fresh pages cost ~10 µs each on the test VM); untouched room costs none.
+    void reserve(std::size_t bytes) { bytes_.reserve(bytes); }
 
 private:
     std::string bytes_;
@@ -82,6 +85,11 @@ std::string encode_exr(const std::string& name, int width, int height, const std
     try {
         Imf::Header header(width, height);
         header.compression() = *compression;
+        // zlib's fastest level for zip and zips: on DamagedHelmet's 1080p float RGBA, 58 ms
+        // and 2.64 MB on 2 threads against OpenEXR's default level 4's 80 ms and 2.53 MB (96
+        // against 138 ms on one); the pixels are the same, the file 4 % larger
+        // (docs/performance.md has every compression's figures).
+        header.zipCompressionLevel() = 1;
         for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
         // Every EXR shade writes is linear Rec. 709 with a D65 white: said in the standard
         // attribute OpenColorIO, Nuke and oiiotool read (Imf::Chromaticities' default).
@@ -106,6 +114,10 @@ std::string encode_exr(const std::string& name, int width, int height, const std
                                             sizeof(float) * c.stride * std::size_t(width)));
         }
         MemoryStream stream(name);
+        // At most the raw pixels (OpenEXR stores a block raw when compression would grow it),
+        // the line offsets and the header.
+        const std::size_t raw = channels.size() * pixels * (encoding.half ? 2 : 4) + 8 * std::size_t(height);
+        stream.reserve(raw + (std::size_t(64) << 10));  // a hint: larger attributes grow it
         {
             Imf::OutputFile file(stream, header, exr_threads(encoding.threads));
             file.setFrameBuffer(frame);

@@ -127,7 +127,7 @@ PendingFile write_display(const std::filesystem::path& path, const Image& image,
         const PngTags tags{pipeline.output_colorspace(), lowercase(pipeline.output_colorspace()) == "srgb",
                            display_gamma, metadata};
         return PendingFile(path, encode_png(path.string(), image.width, image.height, channels, bits, q.data(), tags,
-                                            options.png_compression));
+                                            options.png_compression, options.threads));
     }
     oiio::EncodeRequest request{
         path.string(), image.width, image.height, channels, bits, q.data(), pipeline.output_colorspace(),

@@ -26,15 +26,17 @@ struct PngTags {
 /// zlib's matcher): zlib level 6 with libpng's adaptive filters took 758 ms for
 /// 1.83 MB; the Sub filter with run-length matching (Z_RLE) 80 ms for 1.76 MB. On an
 /// undithered render with flat areas, Z_RLE's file is ~1.4× level 6's (33 vs 24 kB)
-/// at half the time: a level buys the smaller file (output.png_compression).
+/// at half the time: a level buys the smaller file (output.png_compression). `fast`
+/// deflates bands of rows in parallel into one zlib stream (png_file.cpp).
 inline constexpr int png_fast = 0;
 inline constexpr int default_png_compression = png_fast;
 
 /// The bytes of a PNG of 3 (RGB) or 4 (RGBA, straight alpha) channels of 8 or 16
 /// bits from `codes` (channels per pixel, row by row), compressed as `compression`
-/// says (png_fast or a zlib level). Throws RuntimeFailure naming `name`.
+/// says (png_fast or a zlib level), `png_fast` on `threads` threads (the same bytes
+/// for any count). Throws RuntimeFailure naming `name`.
 std::string encode_png(const std::string& name, int width, int height, int channels, int bits,
-                       const std::uint16_t* codes, const PngTags& tags, int compression);
+                       const std::uint16_t* codes, const PngTags& tags, int compression, int threads = 1);
 
 struct PngCodes {
     int width = 0, height = 0, channels = 0, bits = 0;

@@ -160,9 +160,15 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
         for (std::size_t i : textures) {
             const Scene::PendingTexture& p = scene.pending_textures[i];
             Texture& t = scene.textures[std::size_t(p.texture)];
-            t = Texture::from_codes(std::move(t.name), codes, p.srgb, t.sampler);
+            t = Texture::without_mips(std::move(t.name), codes, p.srgb, t.sampler);
         }
     });
+    // The mips after every decode: level by level over all the textures, so that the
+    // threads share the large images' rows instead of waiting on the last image.
+    std::vector<Texture*> built;
+    for (const auto& [image, textures] : work)
+        for (std::size_t i : textures) built.push_back(&scene.textures[std::size_t(scene.pending_textures[i].texture)]);
+    build_mip_levels(built, threads);
     scene.images.decoded += int(work.size());
     // The images still pending are the skipped ones; every other has been built from
     // and is not needed again.

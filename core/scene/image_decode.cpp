@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>  // before jpeglib.h, which uses FILE and size_t without declaring them
 #include <cstring>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <jerror.h>  // after jpeglib.h: its message codes need jpeglib's macros
 #include <png.h>
 #include <stb/stb_image.h>
+#include <sys/mman.h>
 
 #include "core/util/error.h"
 
@@ -63,14 +65,74 @@ void jpeg_warn(j_common_ptr info, int level) {
     }
 }
 
+/// A progressive JPEG's coefficients (128 bytes a block: 3 × an RGB image's bytes at
+/// 4:4:4) sit in arrays libjpeg allocates with malloc and zeroes before the first scan.
+/// On 4 KiB pages that zeroing was half of DamagedHelmet's progressive map's decode
+/// (5,700 faults, ~10 µs each on the test VM). libjpeg's memory manager is a table of
+/// methods an application may wrap: the wrapper notes each coefficient array asked
+/// for, and once libjpeg has allocated them (before any is touched) advises huge pages
+/// for their rows. Advice only: the memory and every value decoded stay libjpeg's.
+struct CoefficientArrays {
+    struct Array {
+        jvirt_barray_ptr handle;
+        JDIMENSION blocks_per_row, rows;
+    };
+    Array arrays[MAX_COMPONENTS];
+    int count = 0;
+    decltype(jpeg_memory_mgr::request_virt_barray) request = nullptr;
+    decltype(jpeg_memory_mgr::realize_virt_arrays) realize = nullptr;
+};
+
+jvirt_barray_ptr request_coefficients(j_common_ptr info, int pool, boolean pre_zero, JDIMENSION blocks_per_row,
+                                      JDIMENSION rows, JDIMENSION max_access) {
+    auto* arrays = static_cast<CoefficientArrays*>(info->client_data);
+    const jvirt_barray_ptr handle = arrays->request(info, pool, pre_zero, blocks_per_row, rows, max_access);
+    if (arrays->count < MAX_COMPONENTS) arrays->arrays[arrays->count++] = {handle, blocks_per_row, rows};
+    return handle;
+}
+
+void advise_huge_pages(const void* begin, std::size_t bytes) {
+    constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
+    const std::uintptr_t first = (reinterpret_cast<std::uintptr_t>(begin) + huge - 1) & ~(huge - 1);
+    const std::uintptr_t last = (reinterpret_cast<std::uintptr_t>(begin) + bytes) & ~(huge - 1);
+    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+}
+
+void realize_coefficients(j_common_ptr info) {
+    auto* arrays = static_cast<CoefficientArrays*>(info->client_data);
+    arrays->realize(info);
+    for (int i = 0; i < arrays->count; ++i) {
+        const CoefficientArrays::Array& a = arrays->arrays[i];
+        if (a.rows == 0) continue;
+        // Zero rows from row 0, read-only: libjpeg returns its row table and touches nothing.
+        // Rows come in chunks of contiguous blocks (one chunk below 1 GB): advised run by run.
+        const JBLOCKARRAY rows = info->mem->access_virt_barray(info, a.handle, 0, 0, FALSE);
+        const std::size_t row_bytes = std::size_t(a.blocks_per_row) * sizeof(JBLOCK);
+        JDIMENSION run = 0;
+        for (JDIMENSION r = 1; r <= a.rows; ++r) {
+            if (r < a.rows && reinterpret_cast<const unsigned char*>(rows[r]) ==
+                                  reinterpret_cast<const unsigned char*>(rows[r - 1]) + row_bytes)
+                continue;
+            advise_huge_pages(rows[run], std::size_t(r - run) * row_bytes);
+            run = r;
+        }
+    }
+}
+
 struct JpegDecoder {
     jpeg_decompress_struct info{};
     JpegErrors errors;
+    CoefficientArrays coefficients;
     JpegDecoder() {
         info.err = jpeg_std_error(&errors.manager);
         errors.manager.error_exit = jpeg_fail;
         errors.manager.emit_message = jpeg_warn;
         jpeg_create_decompress(&info);
+        info.client_data = &coefficients;
+        coefficients.request = info.mem->request_virt_barray;
+        coefficients.realize = info.mem->realize_virt_arrays;
+        info.mem->request_virt_barray = request_coefficients;
+        info.mem->realize_virt_arrays = realize_coefficients;
     }
     ~JpegDecoder() { jpeg_destroy_decompress(&info); }
     JpegDecoder(const JpegDecoder&) = delete;

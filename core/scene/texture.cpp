@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "core/output/colour.h"
+#include "core/util/parallel.h"
 
 namespace shade {
 namespace {
@@ -53,33 +54,55 @@ const std::vector<float>& table16(bool srgb) {
     return tables[srgb];
 }
 
-MipLevel downsample(const Texture& t, int level) {
-    const int src_w = level == 0 ? t.codes->width : t.levels[std::size_t(level)].width;
-    const int src_h = level == 0 ? t.codes->height : t.levels[std::size_t(level)].height;
-    MipLevel dst;
-    dst.width = std::max(1, src_w / 2);
-    dst.height = std::max(1, src_h / 2);
-    dst.texels.resize(std::size_t(dst.width) * dst.height);
-    for (int y = 0; y < dst.height; ++y) {
+/// Rows [y_begin, y_end) of the level below `src` (the next smaller), each texel the
+/// mean of its 2×2 source texels in linear light; `fetch(x, y)` reads a source texel.
+/// The sum runs in a fixed order, so the mips are the same bits however rows are split.
+template <typename Fetch>
+void downsample_rows(const Fetch& fetch, int src_w, int src_h, MipLevel& dst, int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+        const int y0 = std::min(2 * y, src_h - 1), y1 = std::min(2 * y + 1, src_h - 1);
+        glm::vec4* out = dst.texels.data() + std::size_t(y) * std::size_t(dst.width);
         for (int x = 0; x < dst.width; ++x) {
-            glm::vec4 sum(0.0f);
-            int count = 0;
-            for (int dy = 0; dy < 2; ++dy) {
-                for (int dx = 0; dx < 2; ++dx) {
-                    sum += t.texel(level, std::min(2 * x + dx, src_w - 1), std::min(2 * y + dy, src_h - 1));
-                    ++count;
-                }
-            }
-            dst.texels[std::size_t(y) * dst.width + x] = sum / float(count);
+            const int x0 = std::min(2 * x, src_w - 1), x1 = std::min(2 * x + 1, src_w - 1);
+            glm::vec4 sum = fetch(x0, y0);
+            sum += fetch(x1, y0);
+            sum += fetch(x0, y1);
+            sum += fetch(x1, y1);
+            out[x] = sum / 4.0f;
         }
     }
-    return dst;
 }
 
-/// Mip levels down to 1×1, averaged in linear light, where averaging is physically right.
-void build_mips(Texture& t) {
-    while (t.levels.back().width > 1 || t.levels.back().height > 1)
-        t.levels.push_back(downsample(t, int(t.levels.size() - 1)));
+/// Rows [y_begin, y_end) of level `level + 1` from level `level`: level 0 read through the
+/// codes' table, the others from their floats (one branch a row band, none a texel).
+void downsample(Texture& t, int level, int y_begin, int y_end, const std::array<float, 256>& colour8,
+                const std::vector<float>* colour16) {
+    const MipLevel& src = t.levels[std::size_t(level)];
+    MipLevel& dst = t.levels[std::size_t(level) + 1];
+    const std::size_t row = std::size_t(src.width);
+    if (level > 0) {
+        const glm::vec4* texels = src.texels.data();
+        downsample_rows([&](int x, int y) { return texels[std::size_t(y) * row + std::size_t(x)]; }, src.width,
+                        src.height, dst, y_begin, y_end);
+    } else if (t.codes->bits == 16) {
+        const std::uint8_t* p = t.codes->data.data();
+        const std::vector<float>& colour = *colour16;
+        downsample_rows(
+            [&](int x, int y) {
+                const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 8;
+                auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
+                return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
+            },
+            src.width, src.height, dst, y_begin, y_end);
+    } else {
+        const std::uint8_t* p = t.codes->data.data();
+        downsample_rows(
+            [&](int x, int y) {
+                const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 4;
+                return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
+            },
+            src.width, src.height, dst, y_begin, y_end);
+    }
 }
 
 }  // namespace
@@ -118,7 +141,7 @@ Texture Texture::from_pixels(std::string name, int width, int height, const std:
     return from_codes(std::move(name), std::move(codes), srgb, sampler);
 }
 
-Texture Texture::from_codes(std::string name, std::shared_ptr<const TextureCodes> codes, bool srgb, Sampler sampler) {
+Texture Texture::without_mips(std::string name, std::shared_ptr<const TextureCodes> codes, bool srgb, Sampler sampler) {
     Texture t;
     t.name = std::move(name);
     t.sampler = sampler;
@@ -128,8 +151,45 @@ Texture Texture::from_codes(std::string name, std::shared_ptr<const TextureCodes
     base.height = codes->height;
     t.codes = std::move(codes);
     t.levels.push_back(std::move(base));
-    build_mips(t);
     return t;
+}
+
+Texture Texture::from_codes(std::string name, std::shared_ptr<const TextureCodes> codes, bool srgb, Sampler sampler) {
+    Texture t = without_mips(std::move(name), std::move(codes), srgb, sampler);
+    build_mip_levels({&t}, 1);
+    return t;
+}
+
+void build_mip_levels(const std::vector<Texture*>& textures, int threads) {
+    // Level by level, every texture's rows in bands of about 64 KB of output, so that
+    // one large image keeps every thread busy; level n + 1 waits for level n.
+    constexpr std::size_t band_texels = 4096;
+    for (std::size_t level = 0;; ++level) {
+        struct Band {
+            Texture* texture;
+            int y_begin, y_end;
+        };
+        std::vector<Band> bands;
+        for (Texture* t : textures) {
+            if (t->levels.size() != level + 1) continue;
+            const MipLevel& src = t->levels.back();
+            if (src.width == 1 && src.height == 1) continue;
+            MipLevel dst;
+            dst.width = std::max(1, src.width / 2);
+            dst.height = std::max(1, src.height / 2);
+            dst.texels.resize(std::size_t(dst.width) * std::size_t(dst.height));
+            const int rows = int(std::max<std::size_t>(1, band_texels / std::size_t(dst.width)));
+            for (int y = 0; y < dst.height; y += rows) bands.push_back({t, y, std::min(dst.height, y + rows)});
+            t->levels.push_back(std::move(dst));
+        }
+        if (bands.empty()) return;
+        parallel_for(bands.size(), threads, [&](std::size_t i) {
+            const Band& b = bands[i];
+            const bool srgb = b.texture->srgb_;
+            const bool wide = level == 0 && b.texture->codes->bits == 16;
+            downsample(*b.texture, int(level), b.y_begin, b.y_end, table8(srgb), wide ? &table16(srgb) : nullptr);
+        });
+    }
 }
 
 glm::vec4 Texture::code_texel(std::size_t index) const {

@@ -60,6 +60,9 @@ struct Texture {
                                int bits, bool srgb, Sampler sampler);
     /// The same from codes already RGBA, kept as they are (no copy).
     static Texture from_codes(std::string name, std::shared_ptr<const TextureCodes> codes, bool srgb, Sampler sampler);
+    /// Level 0 alone, for build_mip_levels to complete with others in parallel.
+    static Texture without_mips(std::string name, std::shared_ptr<const TextureCodes> codes, bool srgb,
+                                Sampler sampler);
 
     /// Samples at uv with the screen-space derivatives of uv choosing the mip level.
     glm::vec4 sample(glm::vec2 uv, glm::vec2 duv_dx, glm::vec2 duv_dy) const;
@@ -73,9 +76,15 @@ struct Texture {
     std::uint64_t memory_bytes() const;
 
 private:
+    friend void build_mip_levels(const std::vector<Texture*>& textures, int threads);
     bool srgb_ = false;
     glm::vec4 code_texel(std::size_t index) const;
 };
+
+/// Mip levels down to 1×1 for textures holding level 0 alone, averaged in linear light
+/// (where averaging is physically right), spread over `threads` threads; the same bits
+/// for any thread count.
+void build_mip_levels(const std::vector<Texture*>& textures, int threads);
 
 /// The bytes a texture of width × height of `bits`-bit codes will hold, mips included.
 std::uint64_t texture_bytes(int width, int height, int bits);

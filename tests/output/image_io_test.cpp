@@ -12,6 +12,7 @@
 #include <set>
 
 #include "core/output/colour.h"
+#include "core/output/png_file.h"
 #include "core/util/error.h"
 #include "tests/test_util.h"
 
@@ -247,6 +248,36 @@ TEST(ImageIo, PngCompressionChangesTheSizeAndTimeNotTheCodes) {
         EXPECT_EQ(files.back().colorspace, "sRGB") << name;
     }
     EXPECT_LT(std::filesystem::file_size(dir / "c9.png"), std::filesystem::file_size(dir / "c1.png"));
+}
+
+TEST(ImageIo, FastPngIsTheSameBytesOnAnyThreadCountAndDecodesToItsCodes) {
+    // Bands of rows deflated in parallel and joined into one zlib stream: every layout
+    // (8 and 16 bits, RGB and RGBA, one band and many, a last band cut short, one
+    // column, one pixel) decodes through libpng, which checks the stream's adler32,
+    // to the codes written, and the bytes do not depend on the threads.
+    test::TempDir dir;
+    struct Layout {
+        int width, height, channels, bits;
+    };
+    for (const Layout l : {Layout{1920, 301, 4, 8}, Layout{300, 997, 3, 16}, Layout{1, 1, 4, 8}, Layout{1, 700, 3, 8},
+                           Layout{64, 64, 4, 16}}) {
+        const std::uint32_t top = l.bits == 16 ? 65535u : 255u;
+        std::vector<std::uint16_t> codes(std::size_t(l.width) * std::size_t(l.height) * std::size_t(l.channels));
+        for (std::size_t i = 0; i < codes.size(); ++i)  // noise and flat runs, as a dithered render has
+            codes[i] = std::uint16_t(i % 5000 < 2500 ? (std::uint32_t(i) * 2654435761u >> 7) % (top + 1) : top / 3);
+        const std::string one =
+            encode_png("t.png", l.width, l.height, l.channels, l.bits, codes.data(), {}, png_fast, 1);
+        for (int threads : {2, 5})
+            EXPECT_EQ(encode_png("t.png", l.width, l.height, l.channels, l.bits, codes.data(), {}, png_fast, threads),
+                      one)
+                << l.width << "x" << l.height << " on " << threads;
+        const auto path = dir.write("t.png", one);
+        const PngCodes back = read_png(path);
+        EXPECT_EQ(back.width, l.width);
+        EXPECT_EQ(back.channels, l.channels);
+        EXPECT_EQ(back.bits, l.bits);
+        EXPECT_EQ(back.codes, codes) << l.width << "x" << l.height;
+    }
 }
 
 TEST(ImageIo, PngCompressionIsFastOrALevelFromOneToNine) {

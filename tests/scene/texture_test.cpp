@@ -95,5 +95,48 @@ TEST(Texture, Level0KeepsTheImagesCodesAndReadsTheSameFloatsADecodeToFloatWould)
     EXPECT_GE(texture_bytes(256, 256, 8), t.memory_bytes());
 }
 
+TEST(Texture, MipsBuiltInParallelBandsAreTheMeanOfEach2x2InLinearLight) {
+    // Odd and one-texel sides, 8 and 16 bits, sRGB and data, one thread and three: every
+    // mip texel is exactly the four-texel mean of the level above, summed in one order
+    // (clamped at a side of one), so the threads and bands cannot change a bit.
+    for (int bits : {8, 16}) {
+        for (auto [w, h] : {std::pair{301, 77}, std::pair{64, 1}, std::pair{1, 9}, std::pair{130, 130}}) {
+            std::vector<std::uint8_t> data;
+            for (int i = 0; i < w * h * 4; ++i) {
+                const unsigned code = unsigned(i) * 2654435761u >> (bits == 8 ? 24 : 16);
+                data.push_back(std::uint8_t(code & 0xff));
+                if (bits == 16) data.push_back(std::uint8_t(code >> 8));
+            }
+            for (bool srgb : {true, false}) {
+                const Texture serial = Texture::from_pixels("t", w, h, data.data(), 4, bits, srgb, Sampler{});
+                std::vector<Texture> parallel(3, Texture::without_mips("t", serial.codes, srgb, Sampler{}));
+                std::vector<Texture*> all;
+                for (Texture& t : parallel) all.push_back(&t);
+                build_mip_levels(all, 3);
+                for (std::size_t level = 1; level < serial.levels.size(); ++level) {
+                    const MipLevel& m = serial.levels[level];
+                    const MipLevel& above = serial.levels[level - 1];
+                    ASSERT_EQ(m.width, std::max(1, above.width / 2));
+                    ASSERT_EQ(m.height, std::max(1, above.height / 2));
+                    for (int y = 0; y < m.height; ++y) {
+                        for (int x = 0; x < m.width; ++x) {
+                            auto at = [&](int dx, int dy) {
+                                return serial.texel(int(level) - 1, std::min(2 * x + dx, above.width - 1),
+                                                    std::min(2 * y + dy, above.height - 1));
+                            };
+                            const glm::vec4 mean = (((at(0, 0) + at(1, 0)) + at(0, 1)) + at(1, 1)) / 4.0f;
+                            ASSERT_EQ(serial.texel(int(level), x, y), mean) << bits << " " << w << "x" << h;
+                            for (const Texture& t : parallel) ASSERT_EQ(t.texel(int(level), x, y), mean);
+                        }
+                    }
+                }
+                const MipLevel& last = serial.levels.back();
+                EXPECT_EQ(last.width * last.height, 1);
+                for (const Texture& t : parallel) EXPECT_EQ(t.levels.size(), serial.levels.size());
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace shade
