@@ -17,4 +17,7 @@ target_compile_definitions(shade_transparency PRIVATE SHADE_SOURCE_DIR="${PROJEC
 if(TARGET shade_mesa_peer)
   add_executable(shade_vs_mesa vs_mesa.cpp)
   target_link_libraries(shade_vs_mesa PRIVATE shade_core shade_mesa_peer shade_warnings)
+  # llvmpipe's whole process beside shade's (scripts/bench/process_bench.sh).
+  add_executable(shade_mesa_render mesa_render.cpp)
+  target_link_libraries(shade_mesa_render PRIVATE shade_core shade_mesa_peer shade_warnings)
 endif()

@@ -35,12 +35,12 @@ inline Scene sphere(int segments) {
     return scene_of(make_uv_sphere(segments, segments, 1.0f), m);
 }
 
-inline RenderPlan plan_for(const Scene& scene, const char* lights, int threads = 2) {
+inline RenderPlan plan_for(const Scene& scene, const char* lights, int threads = 2, const char* mode = "phong") {
     const std::string yaml = "gl_compat: true\nthreads: " + std::to_string(threads) +
                              "\nimage: {width: 1920, height: 1080}\n"
                              "camera: {eye: [0, 0.3, 2.6], target: [0, 0, 0]}\n"
-                             "shading: {mode: phong, specular: blinn, local_viewer: true}\n" +
-                             lights;
+                             "shading: {mode: " +
+                             std::string(mode) + ", specular: blinn, local_viewer: true}\n" + lights;
     return make_plan(scene, parse_config(yaml, "bench.yaml"));
 }
 

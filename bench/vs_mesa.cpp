@@ -70,6 +70,41 @@ int main(int argc, char** argv) {
         "\nllvmpipe / shade > 1: shade is faster by that factor. SIMD gain: the scalar kernel's frame time / the SIMD "
         "one's (%s).\n",
         simd_target().c_str());
+
+    // The per-vertex modes (Mesa: fixed-function GL lighting, glShadeModel) against the
+    // same frame shaded per pixel, all in one alternation so the ratios share the noise.
+    std::printf(
+        "\nGouraud and flat (GL's provoking vertex), median of %d frames, beside the per-pixel frame:\n\n"
+        "| triangles | lights | Phong ms | Gouraud ms | flat ms | Gouraud / Phong | flat / Phong | llvmpipe "
+        "Gouraud ms | llvmpipe / shade Gouraud | PSNR Gouraud vs Mesa |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        frames);
+    for (const int segments : sphere_segments) {
+        const Scene scene = sphere(segments);
+        for (const char* lights : {one_light, four_lights}) {
+            const RenderPlan phong = plan_for(scene, lights), gouraud = plan_for(scene, lights, 2, "gouraud"),
+                             flat = plan_for(scene, lights, 2, "flat");
+            MesaPeer mesa(scene, gouraud);
+            mesa.draw();
+            std::vector<double> phong_ms, gouraud_ms, flat_ms, mesa_ms;
+            Image ours;
+            for (int i = 0; i < frames; ++i) {
+                phong_ms.push_back(render(scene, phong).stats.total_ms);
+                const RenderResult g = render(scene, gouraud);
+                gouraud_ms.push_back(g.stats.total_ms);
+                if (i == 0) ours = g.beauty;
+                flat_ms.push_back(render(scene, flat).stats.total_ms);
+                mesa_ms.push_back(mesa.draw());
+            }
+            const DisplayPipeline display{DisplaySettings{}};
+            const double psnr_db = psnr(to_display(ours, display), to_display(mesa.image(), display));
+            const double p = median(phong_ms), g = median(gouraud_ms), f = median(flat_ms), m = median(mesa_ms);
+            std::printf("| %zu | %zu | %.1f | %.1f | %.1f | %.2f | %.2f | %.1f | %.2f | %.1f dB |\n",
+                        scene.instanced_triangle_count(), phong.lights.size(), p, g, f, g / p, f / p, m, m / g,
+                        psnr_db);
+            std::fflush(stdout);
+        }
+    }
     std::printf(
         "\nshade's stages (median frame; coverage, shading and resolve are CPU time over all threads ÷ "
         "threads):\n\n%s%s"

@@ -41,6 +41,13 @@ struct VertexLight {
     LightingTerms<float> back;  ///< two-sided lighting
 };
 
+/// A vertex's lighting as the SIMD vertex-lit kernel reads it: each side's terms summed
+/// (light_vertices_simd). Trivial, so a large frame's array is allocated unwritten.
+struct LitColour {
+    glm::vec3 front, back;
+};
+LitColour lerp(const LitColour& a, const LitColour& b, float t);
+
 /// What a vertex carries for texture maps (normal, metallic-roughness, occlusion,
 /// emissive, ...): both uv sets and the world-space tangent frame. Kept apart from
 /// Varyings so a frame without maps neither carries nor first-touches it.
@@ -83,11 +90,16 @@ struct Frame {
     std::vector<Draw> draws;
     UninitializedVector<Varyings> varyings;  ///< written whole by the vertex stage
     std::vector<VertexLight> lights;         ///< one per varyings entry when a draw is lit per vertex, else empty
-    std::vector<MapVaryings> maps;           ///< one per varyings entry when a draw is mapped, else empty
+    /// Instead of `lights` when the SIMD vertex-lit kernel shades the frame.
+    UninitializedVector<LitColour> lit_colours;
+    std::vector<MapVaryings> maps;  ///< one per varyings entry when a draw is mapped, else empty
     /// Per varyings entry: the vertex projected once (valid where it was inside every
     /// clip plane), which the triangles index.
     UninitializedVector<ScreenVertex> screen;
     std::vector<Face> faces;
+    /// Instead of faces under SIMD vertex lighting (sums), for faces lit at their centroid;
+    /// a GL-flat triangle's record names its provoking vertex there instead of a face.
+    UninitializedVector<LitColour> face_colours;
     UninitializedVector<TriangleRecord> triangles;  ///< written whole by set-up
 
     /// Triangle i with its vertices' screen data, as coverage and shading read it.
@@ -151,6 +163,17 @@ struct PixelKernel {
 
 /// The SIMD kernel (core/render/kernels_simd.cpp) when the frame's features allow it.
 std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs);
+
+/// Whether simd_kernel takes the vertex-lit path (Gouraud, flat) for this frame: then the
+/// vertex stage lights its vertices in SIMD lanes too (light_vertices_simd).
+bool simd_lights_vertices(const Frame& frame, bool aovs);
+
+/// The lighting of `count` vertices of draw `d` in SIMD lanes (core/render/shading_simd.h),
+/// within simd_tolerance of the scalar equation: each vertex's terms summed (and under
+/// gl_compat clamped to [0, 1], as GL clamps a lit vertex colour); the back face's too
+/// when the draw is lit two-sided.
+void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* vertices, std::size_t count,
+                         LitColour* out);
 
 /// The kernel specialised for exactly the frame's features (or the generic one
 /// when the plan asks for it, the modes are mixed, precision is double, or AOVs

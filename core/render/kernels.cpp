@@ -46,6 +46,10 @@ VertexLight lerp(const VertexLight& a, const VertexLight& b, float t) {
     return {mix(a.front, b.front, t), mix(a.back, b.back, t)};
 }
 
+LitColour lerp(const LitColour& a, const LitColour& b, float t) {
+    return {glm::mix(a.front, b.front, t), glm::mix(a.back, b.back, t)};
+}
+
 MapVaryings lerp(const MapVaryings& a, const MapVaryings& b, float t) {
     MapVaryings r;
     r.uv[0] = glm::mix(a.uv[0], b.uv[0], t);

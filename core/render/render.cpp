@@ -80,6 +80,11 @@ public:
 
         auto t = Clock::now();
         make_draws();
+        simd_vertex_lighting_ = simd_lights_vertices(frame_, plan_.aovs);
+        if (vertex_lit_ && simd_vertex_lighting_)
+            frame_.lit_colours.resize(frame_.varyings.size());  // 24 bytes a vertex, left unwritten here
+        else if (vertex_lit_)
+            frame_.lights.resize(frame_.varyings.size());
         transform_vertices();
         result.stats.vertex_ms = ms_since(t);
 
@@ -130,7 +135,6 @@ private:
             vertex_lit_ |= lit_per_vertex(d);
             frame_.draws.push_back(d);
         });
-        if (vertex_lit_) frame_.lights.resize(frame_.varyings.size());
         if (mapped_) frame_.maps.resize(frame_.varyings.size());
     }
 
@@ -226,12 +230,17 @@ private:
                     v.fog = plan_.gl_compat ? float(fog_coordinate(plan_.fog, eye, forward, glm::dvec3(v.world)))
                                             : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
                 }
-                if (!lit) continue;
+                if (!lit || simd_vertex_lighting_) continue;
                 const SurfaceMaterial<float> m =
                     d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
                 VertexLight& l = frame_.lights[d.first_vertex + i];
                 l.front = vertex_light(v.world, v.normal, m);
                 if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
+            }
+            if (lit && simd_vertex_lighting_) {
+                const std::size_t first = d.first_vertex + spans[si].begin;
+                light_vertices_simd(plan_, d, &frame_.varyings[first], spans[si].end - spans[si].begin,
+                                    &frame_.lit_colours[first]);
             }
         });
     }
@@ -270,8 +279,10 @@ private:
         std::vector<Varyings> clipped;
         std::vector<ScreenVertex> clipped_screen;  ///< each clipped vertex projected (when projectable)
         std::vector<VertexLight> clipped_lights;   ///< when the frame lights vertices
+        std::vector<LitColour> clipped_colours;    ///< when it lights them in SIMD lanes
         std::vector<MapVaryings> clipped_maps;     ///< when the frame has mapped draws
         std::vector<Face> faces;
+        std::vector<LitColour> face_colours;  ///< instead of faces under SIMD vertex lighting
 
         std::uint64_t in = 0, culled = 0, clip_count = 0;
     };
@@ -290,9 +301,11 @@ private:
         std::vector<std::uint8_t> codes;  // 0, or outcode_unprojectable
         std::vector<VertexLight> lights;
         std::vector<MapVaryings> maps;
+        std::vector<LitColour> colours;  // instead of lights when the frame has lit_colours
 
         const Varyings& vertex(std::uint32_t i) const { return i < base ? frame.varyings[i] : clipped[i - base]; }
         const VertexLight& light(std::uint32_t i) const { return i < base ? frame.lights[i] : lights[i - base]; }
+        const LitColour& colour(std::uint32_t i) const { return i < base ? frame.lit_colours[i] : colours[i - base]; }
         const MapVaryings& map(std::uint32_t i) const { return i < base ? frame.maps[i] : maps[i - base]; }
         const ScreenVertex* screen_of(std::uint32_t i) const { return i < base ? &frame.screen[i] : &screen[i - base]; }
         std::uint8_t code(std::uint32_t i) const { return i < base ? outcodes[i] : codes[i - base]; }
@@ -300,7 +313,10 @@ private:
         /// The vertex a clip plane makes between a and b at k, projected where it can be.
         ClipVertex add_between(const ClipVertex& a, const ClipVertex& b, double k, int width, int height) {
             clipped.push_back(lerp(vertex(a.attributes), vertex(b.attributes), float(k)));
-            if (vertex_lit) lights.push_back(lerp(light(a.attributes), light(b.attributes), float(k)));
+            if (vertex_lit && !frame.lit_colours.empty())
+                colours.push_back(lerp(colour(a.attributes), colour(b.attributes), float(k)));
+            else if (vertex_lit)
+                lights.push_back(lerp(light(a.attributes), light(b.attributes), float(k)));
             if (mapped) maps.push_back(lerp(map(a.attributes), map(b.attributes), float(k)));
             const glm::dvec4 clip = glm::mix(a.clip, b.clip, k);
             screen.emplace_back();
@@ -329,16 +345,37 @@ private:
         std::vector<TriangleRecord> triangles;
         std::vector<float> keys;
         std::vector<Face> faces;
-        SpanVertices v{frame_, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {}, {}};
+        std::vector<LitColour> face_colours;
+        SpanVertices v{frame_, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {}, {}, {}};
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
+        if (d.mode == ShadingMode::flat && plan_.flat_source != FlatSource::provoking)
+            (simd_vertex_lighting_ ? face_colours.reserve((s.end - s.begin) / 2 + 16)
+                                   : faces.reserve((s.end - s.begin) / 2 + 16));
         for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
             std::uint32_t i0 = d.first_vertex + prim.indices[t];
             std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
             std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
-            const auto face = std::uint32_t(faces.size());
-            if (d.mode == ShadingMode::flat)
-                faces.push_back(
-                    make_face(d, v.vertex(i0), v.vertex(i1), v.vertex(i2), vertex_lit_ ? &v.light(i2) : nullptr));
+            // A flat triangle's face is lit when a piece of it is first set up: the culled
+            // half of a closed mesh costs no lighting. Its provoking vertex is the last
+            // one as the file gives it, before a mirror's swap.
+            // Under SIMD vertex lighting a GL-flat triangle's "face" is its provoking vertex,
+            // whose lit colour it reads: no face is made.
+            const std::uint32_t f0 = i0, f1 = i1, f2 = i2;
+            const bool provoking_face = simd_vertex_lighting_ && plan_.flat_source == FlatSource::provoking;
+            const auto face =
+                provoking_face ? f2 : std::uint32_t(simd_vertex_lighting_ ? face_colours.size() : faces.size());
+            bool face_made = d.mode != ShadingMode::flat || provoking_face;
+            const auto make_face_once = [&] {
+                if (face_made) return;
+                face_made = true;
+                if (!simd_vertex_lighting_) {
+                    faces.push_back(
+                        make_face(d, v.vertex(f0), v.vertex(f1), v.vertex(f2), vertex_lit_ ? &v.light(f2) : nullptr));
+                } else {
+                    const Face f = make_face(d, v.vertex(f0), v.vertex(f1), v.vertex(f2), nullptr);
+                    face_colours.push_back({f.lit.sum(), f.lit_back.sum()});
+                }
+            };
             if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
             const float key = blend_key(d, s.draw, v, i0, i1, i2);
             // Each vertex was projected in the vertex stage; a vertex in a clipped
@@ -350,6 +387,7 @@ private:
                                   sample_extent_))
                     return false;
                 triangles.push_back(record);
+                make_face_once();
                 if (blending_) keys.push_back(key);  // only the transparent order reads them
                 return true;
             };
@@ -380,8 +418,10 @@ private:
         s.clipped = std::move(v.clipped);
         s.clipped_screen = std::move(v.screen);
         s.clipped_lights = std::move(v.lights);
+        s.clipped_colours = std::move(v.colours);
         s.clipped_maps = std::move(v.maps);
         s.faces = std::move(faces);
+        s.face_colours = std::move(face_colours);
         s.in = s.end - s.begin;
         s.culled = culled;
         s.clip_count = clip_count;
@@ -412,10 +452,14 @@ private:
             vertex_offset[i] = std::uint32_t(clipped);
             face_offset[i] = std::uint32_t(faces);
             clipped += spans[i].clipped.size();
-            faces += spans[i].faces.size();
+            faces += spans[i].faces.size() + spans[i].face_colours.size();
         }
         frame_.triangles.resize(first_triangle.back());
+        if (simd_vertex_lighting_) frame_.face_colours.resize(faces);  // trivial: copied into in parallel below
         parallel_for(spans.size(), plan_.threads, [&](std::size_t i) {
+            std::copy(spans[i].face_colours.begin(), spans[i].face_colours.end(),
+                      frame_.face_colours.data() + face_offset[i]);
+            std::vector<LitColour>().swap(spans[i].face_colours);
             TriangleRecord* out = frame_.triangles.data() + first_triangle[i];
             if (spans[i].clipped.empty() && face_offset[i] == 0) {  // nothing to renumber
                 std::copy(spans[i].triangles.begin(), spans[i].triangles.end(), out);
@@ -435,14 +479,17 @@ private:
         sort_keys_.reserve(frame_.triangles.size());
         frame_.varyings.reserve(base + clipped);
         frame_.screen.reserve(base + clipped);
-        if (vertex_lit_) frame_.lights.reserve(base + clipped);
+        if (vertex_lit_ && !simd_vertex_lighting_) frame_.lights.reserve(base + clipped);
+        if (simd_vertex_lighting_) frame_.lit_colours.reserve(base + clipped);
         if (mapped_) frame_.maps.reserve(base + clipped);
-        frame_.faces.reserve(faces);
+        if (!simd_vertex_lighting_) frame_.faces.reserve(faces);
         for (SetupSpan& span : spans) {
             sort_keys_.insert(sort_keys_.end(), span.keys.begin(), span.keys.end());
             frame_.varyings.insert(frame_.varyings.end(), span.clipped.begin(), span.clipped.end());
             frame_.screen.insert(frame_.screen.end(), span.clipped_screen.begin(), span.clipped_screen.end());
             frame_.lights.insert(frame_.lights.end(), span.clipped_lights.begin(), span.clipped_lights.end());
+            frame_.lit_colours.insert(frame_.lit_colours.end(), span.clipped_colours.begin(),
+                                      span.clipped_colours.end());
             frame_.maps.insert(frame_.maps.end(), span.clipped_maps.begin(), span.clipped_maps.end());
             frame_.faces.insert(frame_.faces.end(), span.faces.begin(), span.faces.end());
             stats.triangles_in += span.in;
@@ -577,7 +624,11 @@ private:
     std::vector<float> draw_depth_;  ///< per draw: view depth of its bounds centre
     std::uint32_t first_transparent_ = 0;
     bool vertex_lit_ = false;  ///< some draw lights its vertices: frame_.lights is filled
-    bool mapped_ = false;      ///< some draw is mapped: frame_.maps is filled
+    /// The SIMD vertex-lit kernel will shade the frame: the vertices lit per vertex are lit
+    /// in SIMD lanes (light_vertices_simd), and they and the flat faces hold their terms'
+    /// sums (frame_.lit_colours, frame_.face_colours).
+    bool simd_vertex_lighting_ = false;
+    bool mapped_ = false;  ///< some draw is mapped: frame_.maps is filled
     bool has_transparency_ = false;
     bool blending_ = false;  ///< some draw is BLEND: set-up keeps sort keys
 };

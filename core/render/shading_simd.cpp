@@ -469,6 +469,45 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
     }
 }
 
+void ShadeVertexLit(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* out_r,
+                    float* out_g, float* out_b) {
+    const D d;
+    const hn::RebindToSigned<D> di;
+    float* const out[3] = {out_r, out_g, out_b};
+    alignas(64) std::int32_t ids[simd_max_lanes];
+    for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
+        const auto t = hn::LoadU(di, &samples.triangle[i]);
+        V a[3], b[3], c[3], colour[3][3];
+        hn::Store(t, di, ids);
+        auto remaining = hn::FirstN(d, hn::Lanes(d));
+        for (intptr_t lane;
+             (lane = hn::FindFirstTrue(d, remaining)) >= 0;) {  // as ShadeSamples: a broadcast a triangle
+            const std::size_t id = std::size_t(ids[lane]);
+            const auto mine = hn::RebindMask(d, hn::Eq(t, hn::Set(di, ids[lane])));
+            const bool first = lane == 0;
+            const auto take = [&](V& v, const std::vector<float>& field) {
+                v = first ? hn::Set(d, field[id]) : hn::IfThenElse(mine, hn::Set(d, field[id]), v);
+            };
+            for (int k = 0; k < 3; ++k) {
+                take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
+                for (int j = 0; j < 3; ++j) take(colour[k][j], triangles.colour[k][j]);
+            }
+            remaining = hn::AndNot(mine, remaining);
+        }
+        const V x = hn::LoadU(d, &samples.x[i]), y = hn::LoadU(d, &samples.y[i]);
+        V q[3];
+        for (int k = 0; k < 3; ++k) q[k] = hn::MulAdd(a[k], x, hn::MulAdd(b[k], y, c[k]));
+        const V inv = hn::Div(hn::Set(d, 1.0f), hn::Add(q[0], hn::Add(q[1], q[2])));
+        for (int j = 0; j < 3; ++j) {
+            V v = hn::Mul(q[0], colour[0][j]);
+            v = hn::MulAdd(q[1], colour[1][j], v);
+            v = hn::Mul(hn::MulAdd(q[2], colour[2][j], v), inv);
+            if (clamp) v = hn::Min(v, hn::Set(d, 1.0f));
+            hn::StoreU(v, d, out[j] + i);
+        }
+    }
+}
+
 std::size_t CollectVisible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids) {
     const hn::ScalableTag<std::int32_t> di;
     const hn::Rebind<float, decltype(di)> df;
@@ -518,6 +557,7 @@ namespace shade {
 
 HWY_EXPORT(ShadePoints);
 HWY_EXPORT(ShadeSamples);
+HWY_EXPORT(ShadeVertexLit);
 HWY_EXPORT(PowArrays);
 HWY_EXPORT(AnyNonFinite);
 HWY_EXPORT(CollectVisible);
@@ -534,34 +574,69 @@ void simd_pow(const float* x, const float* e, float* out, std::size_t count) {
     HWY_DYNAMIC_DISPATCH(PowArrays)(x, e, out, count);
 }
 
+namespace {
+
+/// Stores triangle i's weight planes, scaled so that the largest coefficient is 1: q's
+/// common factor cancels in the weights, and float keeps its range whatever 1/w was.
+void store_planes(std::size_t i, const double (&plane_a)[3], const double (&plane_b)[3], const double (&plane_c)[3],
+                  std::vector<float> (&a)[3], std::vector<float> (&b)[3], std::vector<float> (&c)[3]) {
+    double scale = 0.0;
+    for (int k = 0; k < 3; ++k)
+        scale = std::max({scale, std::abs(plane_a[k]), std::abs(plane_b[k]), std::abs(plane_c[k])});
+    const double inv = scale > 0.0 ? 1.0 / scale : 1.0;
+    for (int k = 0; k < 3; ++k)
+        a[k][i] = float(plane_a[k] * inv), b[k][i] = float(plane_b[k] * inv), c[k][i] = float(plane_c[k] * inv);
+}
+
+/// Room for one more triangle: the arrays only grow, so a tile's pushes are plain stores.
+template <typename Each>
+void grow_for(std::size_t count, std::size_t capacity, Each&& resize_each) {
+    if (count == capacity) resize_each(std::max<std::size_t>(64, 2 * count));
+}
+
+}  // namespace
+
 std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plane_b)[3], const double (&plane_c)[3],
                                  const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
-    if (count == material.size()) {
-        const std::size_t grown = std::max<std::size_t>(64, 2 * count);
+    grow_for(count, material.size(), [&](std::size_t grown) {
         for (int k = 0; k < 3; ++k) {
             a[k].resize(grown), b[k].resize(grown), c[k].resize(grown);
             for (int j = 0; j < 3; ++j) world[k][j].resize(grown), normal[k][j].resize(grown);
         }
         material.resize(grown);
-    }
-    // The planes are scaled so that the largest |c| is 1: q's common factor cancels in
-    // the weights, and float keeps its range whatever 1/w was.
-    double scale = 0.0;
-    for (int k = 0; k < 3; ++k)
-        scale = std::max({scale, std::abs(plane_a[k]), std::abs(plane_b[k]), std::abs(plane_c[k])});
-    const double inv = scale > 0.0 ? 1.0 / scale : 1.0;
+    });
     const std::size_t i = count++;
+    store_planes(i, plane_a, plane_b, plane_c, a, b, c);
     for (int k = 0; k < 3; ++k) {
-        a[k][i] = float(plane_a[k] * inv), b[k][i] = float(plane_b[k] * inv), c[k][i] = float(plane_c[k] * inv);
         for (int j = 0; j < 3; ++j) world[k][j][i] = w[k][j], normal[k][j][i] = n[k][j];
     }
     material[i] = m;
     return std::int32_t(i);
 }
 
+std::int32_t SimdColourTriangles::push(const double (&plane_a)[3], const double (&plane_b)[3],
+                                       const double (&plane_c)[3], const glm::vec3 (&vertex_colour)[3]) {
+    grow_for(count, a[0].size(), [&](std::size_t grown) {
+        for (int k = 0; k < 3; ++k) {
+            a[k].resize(grown), b[k].resize(grown), c[k].resize(grown);
+            for (int j = 0; j < 3; ++j) colour[k][j].resize(grown);
+        }
+    });
+    const std::size_t i = count++;
+    store_planes(i, plane_a, plane_b, plane_c, a, b, c);
+    for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 3; ++j) colour[k][j][i] = vertex_colour[k][j];
+    return std::int32_t(i);
+}
+
 void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials,
                    const SimdLighting& lighting, float* r, float* g, float* b) {
     HWY_DYNAMIC_DISPATCH(ShadeSamples)(samples, triangles, materials, lighting, r, g, b);
+}
+
+void shade_vertex_lit_samples(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* r,
+                              float* g, float* b) {
+    HWY_DYNAMIC_DISPATCH(ShadeVertexLit)(samples, triangles, clamp, r, g, b);
 }
 
 void SimdPoints::push(const glm::vec3& p, const glm::vec3& n, std::int32_t m) {

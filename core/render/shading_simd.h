@@ -80,6 +80,17 @@ struct SimdTriangles {
                       const glm::vec3 (&normal)[3], std::int32_t material);
 };
 
+/// The triangles of a tile lit per vertex (Gouraud, and flat as three equal colours):
+/// the same weight planes as SimdTriangles and each vertex's colour, the sum of its
+/// lighting terms (the back face's where a two-sided triangle shows its back).
+struct SimdColourTriangles {
+    std::size_t count = 0;
+    std::vector<float> a[3], b[3], c[3];
+    std::vector<float> colour[3][3];  ///< [vertex][channel]
+    void clear() { count = 0; }
+    std::int32_t push(const double (&a)[3], const double (&b)[3], const double (&c)[3], const glm::vec3 (&colour)[3]);
+};
+
 /// Materials, structure of arrays (GL colour material already applied), with their
 /// glTF inputs for `brdf: gltf` (core/lighting/brdf.h's PbrSurface).
 struct SimdMaterials {
@@ -115,6 +126,12 @@ void shade_points(const SimdPoints& points, const SimdMaterials& materials, cons
 /// Interpolates each sample's position and normal on its triangle, then shade_points.
 void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials,
                    const SimdLighting& lighting, float* r, float* g, float* b);
+
+/// Interpolates each sample's colour on its triangle, perspective-correct, as the scalar
+/// Gouraud and flat kernels do term by term (here the terms' sum: within simd_tolerance(0)
+/// of them); `clamp` (gl_compat) holds each channel at most 1.
+void shade_vertex_lit_samples(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* r,
+                              float* g, float* b);
 
 /// The visible samples of one row of a tile at one sample per pixel: for each
 /// owners[x] ≥ 0 (x < width), in order, its owner to ids, x + 0.5 to xs and y to ys.

@@ -1,7 +1,7 @@
 // The guard that keeps specialisation honest: every bundled model (every variant of it
 // shade reads), and every model of $SHADE_SAMPLE_MODELS when it names a folder, rendered
-// with --kernel auto, scalar and generic, at 1 and 4 samples per pixel, per-pixel and
-// Gouraud shading, must agree: the scalar specialisation bit for bit with the generic
+// with --kernel auto, scalar and generic, at 1 and 4 samples per pixel, per-pixel,
+// Gouraud and flat shading, must agree: the scalar specialisation bit for bit with the generic
 // kernel, the automatic choice (SIMD where it applies) within simd_tolerance; and the
 // render with every AOV on must give the same beauty. A kernel picked for a feature set
 // the scene does not have (a map-driven highlight dropped, say) fails here.
@@ -116,7 +116,7 @@ TEST(KernelAgreement, EveryModelRendersTheSameWithEveryKernelAndWithEveryAov) {
         for (const Lighting lighting : {Lighting::classic, Lighting::classic_environment, Lighting::gltf_environment}) {
             const double tolerance = lighting == Lighting::gltf_environment ? simd_gltf_tolerance(min_roughness(scene))
                                                                             : simd_tolerance(max_shininess(scene));
-            for (const char* shading : {"phong", "gouraud"}) {
+            for (const char* shading : {"phong", "gouraud", "flat"}) {
                 if (lighting == Lighting::gltf_environment && std::string(shading) != "phong")
                     continue;  // per pixel only
                 for (int samples : {1, 4}) {

@@ -366,6 +366,54 @@ TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryTarget) {
     use_simd_target(0);
 }
 
+TEST(Render, SimdVertexLitKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryTarget) {
+    // Gouraud and flat (GL's provoking vertex and the face's centroid), lit in SIMD lanes
+    // at the vertices and interpolated in them at the samples, against the scalar kernels:
+    // every light type, two-sided lighting, 1 and 4 samples, with and without gl_compat's
+    // clamp, a camera far and one whose near plane cuts the sphere (clipped vertices carry
+    // interpolated lighting), on every SIMD target this machine runs.
+    Material m = test_material();
+    m.emission = glm::vec3(0.02f, 0.01f, 0.0f);
+    m.double_sided = true;
+    Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (ShadingMode mode : {ShadingMode::gouraud, ShadingMode::flat}) {
+            for (int samples : {1, 4}) {
+                for (bool gl : {false, true}) {
+                    for (float eye_z : {4.0f, 1.05f}) {
+                        Config config = test_config({sun(), bulb(), spotlight()});
+                        config.shading = mode;
+                        config.samples = samples;
+                        config.gl_compat = gl;
+                        config.two_sided = true;
+                        config.camera.eye = glm::vec3(0.3f, 0.2f, eye_z);
+                        if (eye_z < 2.0f) config.camera.znear = 0.3f;
+                        const RenderResult simd = render(scene, make_plan(scene, config));
+                        config.kernel = KernelChoice::scalar;
+                        const RenderResult scalar = render(scene, make_plan(scene, config));
+                        ASSERT_EQ(simd.stats.kernel, mode == ShadingMode::flat ? "simd_flat" : "simd_gouraud");
+                        EXPECT_EQ(scalar.stats.kernel.rfind("simd", 0), std::string::npos);
+                        if (eye_z < 2.0f) EXPECT_GT(simd.stats.triangles_clipped, 0u);
+                        double worst = 0.0;
+                        for (std::size_t i = 0; i < simd.beauty.pixels.size(); ++i) {
+                            for (int c = 0; c < 4; ++c) {
+                                const double s = scalar.beauty.pixels[i][c];
+                                worst = std::max(worst,
+                                                 std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
+                            }
+                        }
+                        EXPECT_LE(worst, simd_tolerance(m.shininess))
+                            << simd_target_name(target) << " " << simd.stats.kernel << " " << samples << " spp, gl "
+                            << gl << ", eye z " << eye_z;
+                    }
+                }
+            }
+        }
+    }
+    use_simd_target(0);
+}
+
 TEST(Render, PerMaterialShadingModeMixesKernels) {
     Material m = test_material();
     m.shading = ShadingMode::flat;
@@ -374,7 +422,7 @@ TEST(Render, PerMaterialShadingModeMixesKernels) {
     config.shading = ShadingMode::phong;
     const RenderPlan plan = make_plan(scene, config);
     const RenderResult r = render(scene, plan);
-    EXPECT_EQ(r.stats.kernel, "flat");  // every draw is flat: still one specialised kernel
+    EXPECT_EQ(r.stats.kernel, "simd_flat");  // every draw is flat: still one specialised kernel
     const Primitive& prim = scene.primitives[0];
     compare_pixels(
         scene, config, r, plan,
