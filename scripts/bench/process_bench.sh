@@ -18,6 +18,26 @@ box=examples/models/Box/glTF/Box.gltf
 duck=examples/models/Duck/glTF-Binary/Duck.glb
 helmet=examples/models/DamagedHelmet/glTF
 /usr/bin/python3 scripts/fixtures/make_sphere.py "$work/sphere.gltf" >/dev/null
+# Against llvmpipe's whole process (build/bin/shade_mesa_render: shade's loader and EXR
+# writer around Mesa's frame) on shade_vs_mesa's frame: gl_compat Blinn-Phong per pixel.
+for n in 1 4; do
+  {
+    echo "gl_compat: true"
+    echo "threads: 2"
+    echo "image: {width: 1920, height: 1080}"
+    echo "camera: {eye: [0, 0.3, 2.6], target: [0, 0, 0]}"
+    echo "shading: {mode: phong, specular: blinn, local_viewer: true}"
+    echo "lights:"
+    echo "  - {type: directional, direction: [-1, -0.5, -1], diffuse: [0.6, 0.6, 0.6]}"
+    if [[ $n == 4 ]]; then
+      echo "  - {type: point, position: [2, 1, 2], diffuse: [0.3, 0.4, 0.9], attenuation: {constant: 1, linear: 0.1, quadratic: 0}}"
+      echo "  - {type: point, position: [-2, 0.5, 1.5], diffuse: [0.8, 0.4, 0.2], attenuation: {constant: 1, linear: 0, quadratic: 0.1}}"
+      echo "  - {type: spot, position: [0, 3, 1], direction: [0, -1, -0.3], spot: {exponent: 10, cutoff: 35}}"
+    fi
+  } > "$work/lights$n.yaml"
+done
+mesa=build/bin/shade_mesa_render
+[[ -x $mesa ]] || bash scripts/build.sh shade_mesa_render >/dev/null
 # The floors' input: the very pixels of the renders (written once here).
 "$shade" render -q "$work/sphere.gltf" --width 1920 --height 1080 -o "$work/sphere-in.exr"
 "$shade" render -q "$helmet/DamagedHelmet.gltf" --width 1920 --height 1080 -o "$work/helmet-in.exr"
@@ -31,6 +51,10 @@ hyperfine -N --style basic --warmup 2 --runs "$runs" --export-json "$work/times.
      "$shade render -q $work/sphere.gltf --width 1920 --height 1080 -o $work/s.exr --display $work/s.png" \
   -n "render DamagedHelmet 1920x1080, EXR + PNG" \
      "$shade render -q $helmet/DamagedHelmet.gltf --width 1920 --height 1080 -o $work/h.exr --display $work/h.png" \
+  -n "sphere EXR, 1 light" "$shade render -q $work/sphere.gltf -c $work/lights1.yaml -o $work/l1.exr" \
+  -n "llvmpipe sphere EXR, 1 light" "$mesa $work/sphere.gltf $work/lights1.yaml $work/m1.exr" \
+  -n "sphere EXR, 4 lights" "$shade render -q $work/sphere.gltf -c $work/lights4.yaml -o $work/l4.exr" \
+  -n "llvmpipe sphere EXR, 4 lights" "$mesa $work/sphere.gltf $work/lights4.yaml $work/m4.exr" \
   -n "floor: cat Box" "cat $box examples/models/Box/glTF/Box0.bin" \
   -n "floor: cat Duck" "cat $duck" \
   -n "floor: cat sphere" "cat $work/sphere.gltf $work/sphere.bin" \
@@ -64,4 +88,13 @@ for name, cat, oiio in cases:
     print(("| " + " | ".join(row) + " |") if md else "%-44s %10s %17s %22s %17s" % tuple(row))
 print("(medians of %d runs each, hyperfine %s, this machine; oiiotool reads the render's EXR and writes it as EXR and 8-bit PNG)"
       % (len(results["shade --version"]["times"]), "-N"))
+print()
+header = ("100k sphere 1920x1080 to EXR, whole process", "shade ms", "llvmpipe ms", "shade / llvmpipe")
+if md:
+    print("| " + " | ".join(header) + " |")
+    print("|---|" + "---:|" * (len(header) - 1))
+for lights in ("1 light", "4 lights"):
+    a, b = median["sphere EXR, " + lights], median["llvmpipe sphere EXR, " + lights]
+    row = ["gl_compat Blinn-Phong per pixel, " + lights, "%.0f" % a, "%.0f" % b, "%.2f" % (a / b)]
+    print(("| " + " | ".join(row) + " |") if md else "%-44s %10s %12s %17s" % tuple(row))
 PY
