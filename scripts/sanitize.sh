@@ -33,7 +33,8 @@ cd build-san
 # whether the images agree, which the release suite answers); likewise the image decoders'
 # agreement with stb_image over every bundled PNG and JPEG and the DamagedHelmet render
 # (23 s here): every decode path still runs sanitized, on the generated PNG layouts, the
-# grey and CMYK JPEGs and the files cut short.
+# grey and CMYK JPEGs and the files cut short; and the multisample coverage's bit-identity
+# with the scalar loop (its SIMD loop runs sanitized in every 4-sample render).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*:ImageDecode.EveryModelsPngDecodesToStbImagesCodes:ImageDecode.EveryModelsJpegIsWithinTheStatedToleranceOfStbImage:ImageDecode.DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedByStbImage' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*:ImageDecode.EveryModelsPngDecodesToStbImagesCodes:ImageDecode.EveryModelsJpegIsWithinTheStatedToleranceOfStbImage:ImageDecode.DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedByStbImage:CoverageSimd.SeveralSamplesAPixelGiveTheScalarLoopsOwnersAndDepthsBitForBit' \
   ctest --output-on-failure -j2

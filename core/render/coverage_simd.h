@@ -24,19 +24,27 @@ struct OpaqueRun {
     std::size_t attribute_stride = 0;
 };
 
-/// A tile's depth and owner buffers at one sample per pixel, rows tile_size apart;
-/// each holds coverage_padding entries past tile_size² (whole vectors are loaded).
+/// A tile's depth and owner buffers, `samples` entries a pixel (in pattern order), rows
+/// tile_size pixels apart; each holds coverage_padding entries past its end (whole
+/// vectors are loaded).
 struct DepthTile {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< inclusive pixel bounds
     double* depth = nullptr;
     std::int32_t* owner = nullptr;
+    int samples = 1;                        ///< per pixel; 1: the pixel centre
+    const glm::i64vec2* offsets = nullptr;  ///< the samples' positions in the pixel, in subpixels (samples > 1)
 };
 
 inline constexpr std::size_t coverage_padding = 16;
 
-/// The depth test and write at pixel centres for every triangle of the run, in order
-/// (strict less: the first triangle at a depth keeps the pixel). Returns the pixels
-/// covered before the depth test.
+/// The depth test and write at every sample for every triangle of the run, in order
+/// (strict less: the first triangle at a depth keeps the sample). Returns the samples
+/// covered before the depth test. Several samples a pixel share a vector (a lane a
+/// sample, pixels side by side): when cover_opaque_simd_takes(samples).
 std::uint64_t cover_opaque_simd(const OpaqueRun& run, const DepthTile& tile);
+
+/// Whether cover_opaque_simd takes `samples` a pixel on this CPU's target: 1, or a
+/// number that divides its vector of doubles (4 on AVX2 and AVX-512).
+bool cover_opaque_simd_takes(int samples);
 
 }  // namespace shade

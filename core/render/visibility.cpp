@@ -52,8 +52,8 @@ std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles
     const std::size_t n = std::size_t(tile_size * tile_size * vis.samples);
     b.depth.assign(n + coverage_padding, std::numeric_limits<double>::infinity());
     b.owner.assign(n + coverage_padding, -1);
-    // One sample per pixel takes the SIMD loop, unless the scalar kernel was asked for.
-    const bool simd = vis.samples == 1 && frame.plan->kernel != KernelChoice::scalar;
+    // The SIMD loop where it takes the sample count, unless the scalar kernel was asked for.
+    const bool simd = frame.plan->kernel != KernelChoice::scalar && cover_opaque_simd_takes(vis.samples);
     const auto is_masked = [&](std::uint32_t ti) {
         return frame.draws[frame.triangles[ti].draw].material.alpha_mode == AlphaMode::mask;
     };
@@ -65,9 +65,10 @@ std::uint64_t tile_visibility(const Frame& frame, const TileTriangles& triangles
         if (simd && !is_masked(list[next])) {
             std::size_t end = next + 1;
             while (end < list.size() && list[end] < triangles.first_transparent && !is_masked(list[end])) ++end;
-            covered += cover_opaque_simd({frame.triangles.data(), frame.screen.data(), list.data() + next, end - next,
-                                          frame.varyings.data(), sizeof(Varyings)},
-                                         {vis.x0, vis.y0, vis.x1, vis.y1, b.depth.data(), b.owner.data()});
+            covered += cover_opaque_simd(
+                {frame.triangles.data(), frame.screen.data(), list.data() + next, end - next, frame.varyings.data(),
+                 sizeof(Varyings)},
+                {vis.x0, vis.y0, vis.x1, vis.y1, b.depth.data(), b.owner.data(), vis.samples, vis.sample_offsets});
             next = end - 1;
             continue;
         }

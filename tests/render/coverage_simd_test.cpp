@@ -57,18 +57,18 @@ struct RandomFrame {
 
     /// The owners and depths of tile (tx, ty) with the given kernel choice.
     std::pair<std::vector<std::int32_t>, std::vector<double>> tile(int tx, int ty, KernelChoice kernel,
-                                                                   std::uint64_t& covered) {
+                                                                   std::uint64_t& covered, int samples = 1) {
         plan.kernel = kernel;
-        static const std::vector<glm::i64vec2> centre = sample_pattern(1);
+        const std::vector<glm::i64vec2> pattern = sample_pattern(samples);
         TileVisibility vis;
         vis.x0 = tx * tile_size, vis.y0 = ty * tile_size;
         vis.x1 = vis.x0 + tile_size - 1, vis.y1 = vis.y0 + tile_size - 1;
-        vis.samples = 1;
-        vis.sample_offsets = centre.data();
+        vis.samples = samples;
+        vis.sample_offsets = pattern.data();
         TileBuffers b;
         covered = tile_visibility(frame, {&list, std::uint32_t(frame.triangles.size())}, false, TransparencySort::none,
                                   vis, b);
-        const std::size_t n = std::size_t(tile_size * tile_size);
+        const std::size_t n = std::size_t(tile_size * tile_size * samples);
         return {std::vector<std::int32_t>(b.owner.begin(), b.owner.begin() + std::ptrdiff_t(n)),
                 std::vector<double>(b.depth.begin(), b.depth.begin() + std::ptrdiff_t(n))};
     }
@@ -95,6 +95,37 @@ TEST(CoverageSimd, EveryTargetGivesTheScalarLoopsOwnersAndDepthsBitForBit) {
     }
     use_simd_target(0);
     RecordProperty("sliver_records", sliver_records);
+}
+
+TEST(CoverageSimd, SeveralSamplesAPixelGiveTheScalarLoopsOwnersAndDepthsBitForBit) {
+    // 4 samples a pixel share a vector on AVX2 and AVX-512 (a lane a sample); 9 does not
+    // divide a vector, nor 4 one of SSE's two doubles, and those keep the scalar loop: the
+    // comparison holds for every count and target all the same. Two tiles of the centre
+    // (where most triangles overlap) keep it short.
+    RandomFrame f(11);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (int samples : {4, 9}) {
+            for (int ty = 1; ty < 3; ++ty) {
+                {
+                    const int tx = ty;
+                    std::uint64_t covered_scalar = 0, covered_simd = 0;
+                    const auto [owner_scalar, depth_scalar] =
+                        f.tile(tx, ty, KernelChoice::scalar, covered_scalar, samples);
+                    const auto [owner_simd, depth_simd] =
+                        f.tile(tx, ty, KernelChoice::automatic, covered_simd, samples);
+                    const std::string what = simd_target_name(target) + " " + std::to_string(samples) + " spp, tile " +
+                                             std::to_string(tx) + "," + std::to_string(ty);
+                    EXPECT_EQ(covered_simd, covered_scalar) << what;
+                    EXPECT_EQ(owner_simd, owner_scalar) << what;
+                    EXPECT_EQ(0,
+                              std::memcmp(depth_simd.data(), depth_scalar.data(), depth_simd.size() * sizeof(double)))
+                        << what;
+                }
+            }
+        }
+    }
+    use_simd_target(0);
 }
 
 }  // namespace
