@@ -233,24 +233,55 @@ std::uint64_t texture_bytes(int width, int height, int bits) {
     return texels * 4 * std::uint64_t(bits / 8) + texels * sizeof(glm::vec4) / 3;  // the codes, then the mips
 }
 
-glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
-    level = std::clamp(level, 0, int(levels.size()) - 1);
-    const MipLevel& m = levels[std::size_t(level)];
+namespace {
+
+/// One level's nearest or bilinear lookup; `read(index)` gives texel `index` of the level
+/// as linear RGBA, from the storage it has (codes through a table, or floats), so that
+/// no fetch tests which. The four texels' wrapped columns and rows are found once.
+template <typename Read>
+glm::vec4 filter_level(const MipLevel& m, const Sampler& sampler, glm::vec2 uv, Filter filter, const Read& read) {
     const float x = uv.x * float(m.width);
     const float y = uv.y * float(m.height);
-    auto fetch = [&](int ix, int iy) {
-        return texel(level, wrap_index(ix, m.width, sampler.wrap_s), wrap_index(iy, m.height, sampler.wrap_t));
-    };
+    const auto at = [&](int ix, int iy) { return std::size_t(iy) * std::size_t(m.width) + std::size_t(ix); };
     if (filter == Filter::nearest) {
-        return fetch(int(std::floor(x)), int(std::floor(y)));
+        return read(at(wrap_index(int(std::floor(x)), m.width, sampler.wrap_s),
+                       wrap_index(int(std::floor(y)), m.height, sampler.wrap_t)));
     }
     const float fx = x - 0.5f, fy = y - 0.5f;
     const float x0 = std::floor(fx), y0 = std::floor(fy);
     const float tx = fx - x0, ty = fy - y0;
     const int ix = int(x0), iy = int(y0);
-    const glm::vec4 top = glm::mix(fetch(ix, iy), fetch(ix + 1, iy), tx);
-    const glm::vec4 bottom = glm::mix(fetch(ix, iy + 1), fetch(ix + 1, iy + 1), tx);
+    const int xa = wrap_index(ix, m.width, sampler.wrap_s), xb = wrap_index(ix + 1, m.width, sampler.wrap_s);
+    const int ya = wrap_index(iy, m.height, sampler.wrap_t), yb = wrap_index(iy + 1, m.height, sampler.wrap_t);
+    const glm::vec4 top = glm::mix(read(at(xa, ya)), read(at(xb, ya)), tx);
+    const glm::vec4 bottom = glm::mix(read(at(xa, yb)), read(at(xb, yb)), tx);
     return glm::mix(top, bottom, ty);
+}
+
+}  // namespace
+
+glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
+    level = std::clamp(level, 0, int(levels.size()) - 1);
+    const MipLevel& m = levels[std::size_t(level)];
+    if (level > 0 || !codes) {
+        const glm::vec4* texels = m.texels.data();
+        return filter_level(m, sampler, uv, filter, [texels](std::size_t i) { return texels[i]; });
+    }
+    // Level 0: the image's codes, as code_texel reads them.
+    const std::uint8_t* p = codes->data.data();
+    if (codes->bits == 16) {
+        const float* colour = table16(srgb_).data();
+        return filter_level(m, sampler, uv, filter, [p, colour](std::size_t i) {
+            const std::uint8_t* c = p + i * 8;
+            const auto code = [c](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
+            return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
+        });
+    }
+    const float* colour = table8(srgb_).data();
+    return filter_level(m, sampler, uv, filter, [p, colour](std::size_t i) {
+        const std::uint8_t* c = p + i * 4;
+        return glm::vec4(colour[c[0]], colour[c[1]], colour[c[2]], float(c[3]) / 255.0f);
+    });
 }
 
 glm::vec4 Texture::sample(glm::vec2 uv, glm::vec2 duv_dx, glm::vec2 duv_dy) const {

@@ -1,5 +1,7 @@
 #include "core/scene/texture.h"
 
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "core/output/colour.h"
@@ -133,6 +135,61 @@ TEST(Texture, MipsBuiltInParallelBandsAreTheMeanOfEach2x2InLinearLight) {
                 const MipLevel& last = serial.levels.back();
                 EXPECT_EQ(last.width * last.height, 1);
                 for (const Texture& t : parallel) EXPECT_EQ(t.levels.size(), serial.levels.size());
+            }
+        }
+    }
+}
+
+/// The lookup as the texture's documented rules give it, texel by texel through texel():
+/// the reference for sample_level's storage-specialised reads.
+int reference_wrap(int i, int n, Wrap wrap) {
+    if (wrap == Wrap::clamp_to_edge) return std::clamp(i, 0, n - 1);
+    if (wrap == Wrap::mirrored_repeat) {
+        const int m = ((i % (2 * n)) + 2 * n) % (2 * n);
+        return m < n ? m : 2 * n - 1 - m;
+    }
+    return ((i % n) + n) % n;
+}
+
+glm::vec4 reference_sample_level(const Texture& t, glm::vec2 uv, int level, Filter filter) {
+    level = std::clamp(level, 0, int(t.levels.size()) - 1);
+    const MipLevel& m = t.levels[std::size_t(level)];
+    const float x = uv.x * float(m.width), y = uv.y * float(m.height);
+    const auto fetch = [&](int ix, int iy) {
+        return t.texel(level, reference_wrap(ix, m.width, t.sampler.wrap_s),
+                       reference_wrap(iy, m.height, t.sampler.wrap_t));
+    };
+    if (filter == Filter::nearest) return fetch(int(std::floor(x)), int(std::floor(y)));
+    const float fx = x - 0.5f, fy = y - 0.5f, x0 = std::floor(fx), y0 = std::floor(fy);
+    const float tx = fx - x0, ty = fy - y0;
+    const int ix = int(x0), iy = int(y0);
+    return glm::mix(glm::mix(fetch(ix, iy), fetch(ix + 1, iy), tx),
+                    glm::mix(fetch(ix, iy + 1), fetch(ix + 1, iy + 1), tx), ty);
+}
+
+TEST(Texture, SampleLevelReadsEachStorageAsTexelDoes) {
+    // 8- and 16-bit codes (sRGB and data) at level 0, float mips above, every wrap mode,
+    // nearest and bilinear, coordinates inside, outside and on the edges: bit for bit.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> coordinate(-2.5f, 3.5f);
+    for (int bits : {8, 16}) {
+        const int w = 37, h = 22;
+        std::vector<std::uint8_t> data;
+        for (int i = 0; i < w * h * 4 * (bits / 8); ++i) data.push_back(std::uint8_t(rng()));
+        for (bool srgb : {true, false}) {
+            Texture t = Texture::from_pixels("t", w, h, data.data(), 4, bits, srgb, Sampler{});
+            for (Wrap ws : {Wrap::repeat, Wrap::clamp_to_edge, Wrap::mirrored_repeat}) {
+                for (Wrap wt : {Wrap::repeat, Wrap::clamp_to_edge, Wrap::mirrored_repeat}) {
+                    t.sampler.wrap_s = ws, t.sampler.wrap_t = wt;
+                    for (int n = 0; n < 300; ++n) {
+                        glm::vec2 uv(coordinate(rng), coordinate(rng));
+                        if (n % 10 == 0) uv = glm::vec2(float(n % 3) * 0.5f, 1.0f);  // edges and centres
+                        for (int level = 0; level < int(t.levels.size()); ++level)
+                            for (Filter f : {Filter::nearest, Filter::linear})
+                                ASSERT_EQ(t.sample_level(uv, level, f), reference_sample_level(t, uv, level, f))
+                                    << bits << " bits, level " << level << ", uv " << uv.x << "," << uv.y;
+                    }
+                }
             }
         }
     }
