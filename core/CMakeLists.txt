@@ -5,6 +5,7 @@ add_library(shade_core STATIC
   lighting/materials.cpp
   output/chart.cpp
   output/colour.cpp
+  output/srgb_simd.cpp  # compiled once per SIMD target, as render/shading_simd.cpp
   output/exr_file.cpp  # EXR through OpenEXR
   output/image_io.cpp
   output/metrics.cpp
@@ -87,6 +88,6 @@ endif()
 # file) gain nothing from company: they stay alone.
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_target_properties(shade_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
-  set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp render/kernels.cpp
+  set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp render/kernels.cpp output/srgb_simd.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

@@ -9,6 +9,7 @@
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include "core/output/srgb_simd.h"
 #include "core/util/error.h"
 
 namespace OCIO = OCIO_NAMESPACE;
@@ -253,9 +254,9 @@ void DisplayPipeline::apply(float* rgb, std::size_t count) const {
         case TransformKind::none:
             break;
         case TransformKind::srgb:
-            // In double, so the codes are correctly rounded when quantised. The last
-            // value is remembered: a background or a flat area is one pow per run.
-            encode_runs(rgb, n, [](float v) { return float(srgb_encode(double(std::clamp(v, 0.0f, 1.0f)))); });
+            // In double, so the codes are correctly rounded when quantised; in SIMD lanes
+            // with the scalar formula's floats exactly (core/output/srgb_simd.h).
+            srgb_encode_in_place(rgb, n);
             break;
         case TransformKind::gamma:
             encode_runs(rgb, n, [&](float v) { return float(t.model.code(double(v))); });
@@ -279,17 +280,19 @@ std::vector<std::uint16_t> quantise(const std::vector<float>& codes, int width, 
 void quantise_range(const float* codes, std::size_t first, std::size_t count, int width, int channels, int bits,
                     bool dither, int dithered_channels, std::uint16_t* out) {
     const double top = bits == 16 ? 65535.0 : 255.0;
+    // The value's channel and pixel are counted along, not divided out of its index
+    // (four integer divisions a value were half of a 1080p display image's quantisation).
+    const std::size_t first_pixel = first / std::size_t(channels);
+    int channel = int(first % std::size_t(channels));
+    std::uint32_t x = std::uint32_t(first_pixel % std::size_t(width)),
+                  y = std::uint32_t(first_pixel / std::size_t(width));
     for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t i = first + k;
         double v = double(codes[k]) * top;
-        if (dither && int(i % std::size_t(channels)) < dithered_channels) {
+        if (dither && channel < dithered_channels) {
             // Triangular noise in (−1, 1) codes from two uniform values hashed from the
             // pixel position: deterministic, so identical inputs give identical bytes.
-            const std::size_t pixel = i / std::size_t(channels);
-            const std::uint32_t x = std::uint32_t(pixel % std::size_t(width)),
-                                y = std::uint32_t(pixel / std::size_t(width));
             std::uint64_t h = (std::uint64_t(x) * 0x9E3779B97F4A7C15ULL) ^ (std::uint64_t(y) * 0xC2B2AE3D27D4EB4FULL) ^
-                              (std::uint64_t(i % std::size_t(channels)) * 0x165667B19E3779F9ULL);
+                              (std::uint64_t(channel) * 0x165667B19E3779F9ULL);
             h ^= h >> 33;
             h *= 0xFF51AFD7ED558CCDULL;
             h ^= h >> 33;
@@ -299,6 +302,13 @@ void quantise_range(const float* codes, std::size_t first, std::size_t count, in
             v += u1 + u2 - 1.0;
         }
         out[k] = std::uint16_t(std::clamp(std::floor(v + 0.5), 0.0, top));
+        if (++channel == channels) {
+            channel = 0;
+            if (++x == std::uint32_t(width)) {
+                x = 0;
+                ++y;
+            }
+        }
     }
 }
 

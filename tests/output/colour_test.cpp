@@ -2,11 +2,17 @@
 // quantisation, and agreement with OpenColorIO and oiiotool.
 #include "core/output/colour.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <numeric>
 
 #include <gtest/gtest.h>
 
 #include "core/output/image_io.h"
+#include "core/output/srgb_simd.h"
+#include "core/render/shading_simd.h"
 #include "core/util/error.h"
 #include "tests/test_util.h"
 
@@ -237,6 +243,39 @@ TEST_F(OiiotoolRamp, WithoutOcioOiiotoolsApproximateSrgbMisroundsOneTie) {
         EXPECT_EQ(std::abs(int(ours.codes[i]) - int(theirs.codes[i])), 1);
     }
     EXPECT_LE(differ, 3);  // measured: one pixel (its R, G and B) of 4096
+}
+
+TEST(Colour, SrgbEncodingInSimdLanesGivesTheScalarFormulasFloatsExactly) {
+    // Every float of a sweep of [0, 1] (each 2003rd of its 1.07e9 floats), the curve's
+    // knee, the ends, values outside [0, 1], −0 and NaN: the SIMD encoder's floats are the
+    // scalar formula's bit for bit, on every target, and it leaves few to the formula.
+    std::vector<float> inputs;
+    for (std::uint32_t bits = 0; bits <= 0x3f800000u; bits += 2003) {
+        float v;
+        std::memcpy(&v, &bits, 4);
+        inputs.push_back(v);
+    }
+    for (float v : {0.0031308f, std::nextafter(0.0031308f, 0.0f), std::nextafter(0.0031308f, 1.0f), 1.0f, -0.0f, -1.0f,
+                    2.0f, 1e30f, -1e30f, std::numeric_limits<float>::infinity(),
+                    std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::denorm_min()})
+        inputs.push_back(v);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        std::vector<float> simd = inputs;
+        srgb_encode_in_place(simd.data(), simd.size());
+        const std::size_t fallbacks = srgb_encode_fallbacks();
+        for (std::size_t i = 0; i < inputs.size(); ++i) {
+            const float want = float(srgb_encode(double(std::clamp(inputs[i], 0.0f, 1.0f))));
+            if (std::isnan(want)) {
+                ASSERT_TRUE(std::isnan(simd[i])) << inputs[i];
+                continue;
+            }
+            ASSERT_EQ(std::memcmp(&simd[i], &want, 4), 0)
+                << simd_target_name(target) << ": " << inputs[i] << " gave " << simd[i] << ", not " << want;
+        }
+        EXPECT_LT(fallbacks, inputs.size() / 10000) << simd_target_name(target);
+    }
+    use_simd_target(0);
 }
 
 }  // namespace
