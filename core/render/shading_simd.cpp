@@ -421,6 +421,27 @@ void ShadePoints(const SimdPoints& points, const SimdMaterials& materials, const
     }
 }
 
+/// The lanes' triangle data, one triangle at a time: neighbouring samples mostly see a
+/// few triangles, and a broadcast and a blend per field and triangle cost far less than
+/// a gather per field (gathers were most of ShadeSamples' time). `fields(take)` calls
+/// take(vector, field) for each field; every lane starts with the first lane's triangle.
+template <class Fields>
+HWY_INLINE void for_each_triangle_of_lanes(D d, hn::Vec<hn::RebindToSigned<D>> t, std::int32_t* ids,
+                                           const Fields& fields) {
+    const hn::RebindToSigned<D> di;
+    hn::Store(t, di, ids);
+    auto remaining = hn::FirstN(d, hn::Lanes(d));
+    for (intptr_t lane; (lane = hn::FindFirstTrue(d, remaining)) >= 0;) {
+        const std::size_t id = std::size_t(ids[lane]);
+        const auto mine = hn::RebindMask(d, hn::Eq(t, hn::Set(di, ids[lane])));
+        const bool first = lane == 0;
+        fields([&](V& v, const std::vector<float>& field) {
+            v = first ? hn::Set(d, field[id]) : hn::IfThenElse(mine, hn::Set(d, field[id]), v);
+        });
+        remaining = hn::AndNot(mine, remaining);
+    }
+}
+
 void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials,
                   const SimdLighting& lighting, float* out_r, float* out_g, float* out_b) {
     const D d;
@@ -429,26 +450,14 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
     alignas(64) std::int32_t ids[simd_max_lanes];
     for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
         const auto t = hn::LoadU(di, &samples.triangle[i]);
-        // The lanes' triangle data, one triangle at a time: neighbouring samples mostly
-        // see a few triangles, and a broadcast and a blend per field and triangle cost
-        // far less than a gather per field (gathers were most of this function's time).
         V a[3], b[3], c[3], world[3][3], normal[3][3];
-        hn::Store(t, di, ids);
-        auto remaining = hn::FirstN(d, hn::Lanes(d));
-        for (intptr_t lane; (lane = hn::FindFirstTrue(d, remaining)) >= 0;) {
-            const std::size_t id = std::size_t(ids[lane]);
-            const auto mine = hn::RebindMask(d, hn::Eq(t, hn::Set(di, ids[lane])));
-            const bool first = lane == 0;  // every lane starts with the first lane's triangle
-            const auto take = [&](V& v, const std::vector<float>& field) {
-                v = first ? hn::Set(d, field[id]) : hn::IfThenElse(mine, hn::Set(d, field[id]), v);
-            };
+        for_each_triangle_of_lanes(d, t, ids, [&](const auto& take) {
             for (int k = 0; k < 3; ++k) {
                 take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
                 for (int j = 0; j < 3; ++j)
                     take(world[k][j], triangles.world[k][j]), take(normal[k][j], triangles.normal[k][j]);
             }
-            remaining = hn::AndNot(mine, remaining);
-        }
+        });
         const V x = hn::LoadU(d, &samples.x[i]), y = hn::LoadU(d, &samples.y[i]);
         // Perspective-correct weights q_k / Σ q, q_k a plane in the tile's own coordinates.
         V q[3];
@@ -478,22 +487,12 @@ void ShadeVertexLit(const SimdSamples& samples, const SimdColourTriangles& trian
     for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
         const auto t = hn::LoadU(di, &samples.triangle[i]);
         V a[3], b[3], c[3], colour[3][3];
-        hn::Store(t, di, ids);
-        auto remaining = hn::FirstN(d, hn::Lanes(d));
-        for (intptr_t lane;
-             (lane = hn::FindFirstTrue(d, remaining)) >= 0;) {  // as ShadeSamples: a broadcast a triangle
-            const std::size_t id = std::size_t(ids[lane]);
-            const auto mine = hn::RebindMask(d, hn::Eq(t, hn::Set(di, ids[lane])));
-            const bool first = lane == 0;
-            const auto take = [&](V& v, const std::vector<float>& field) {
-                v = first ? hn::Set(d, field[id]) : hn::IfThenElse(mine, hn::Set(d, field[id]), v);
-            };
+        for_each_triangle_of_lanes(d, t, ids, [&](const auto& take) {
             for (int k = 0; k < 3; ++k) {
                 take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
                 for (int j = 0; j < 3; ++j) take(colour[k][j], triangles.colour[k][j]);
             }
-            remaining = hn::AndNot(mine, remaining);
-        }
+        });
         const V x = hn::LoadU(d, &samples.x[i]), y = hn::LoadU(d, &samples.y[i]);
         V q[3];
         for (int k = 0; k < 3; ++k) q[k] = hn::MulAdd(a[k], x, hn::MulAdd(b[k], y, c[k]));

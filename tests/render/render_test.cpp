@@ -317,15 +317,34 @@ TEST(Render, DiffuseOnlySceneRunsTheKernelWithoutSpecular) {
     EXPECT_EQ(render(scene, make_plan(scene, scalar)).stats.kernel, "phong_nospec");
 }
 
+/// The largest |a − b| / max(1, |b|) over every channel of two images of one size: the
+/// form simd_tolerance bounds.
+double worst_relative_difference(const Image& a, const Image& b) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+        for (int c = 0; c < 4; ++c) {
+            const double s = b.pixels[i][c];
+            worst = std::max(worst, std::abs(a.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
+        }
+    }
+    return worst;
+}
+
+/// The SIMD agreement tests' material: emissive, double-sided (its back faces lit).
+Material agreement_material() {
+    Material m = test_material();
+    m.emission = glm::vec3(0.02f, 0.01f, 0.0f);
+    m.double_sided = true;
+    return m;
+}
+
 TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryTarget) {
     // Every light type, both viewers, every specular model, two-sided lighting, 1 and
     // 4 samples, with and without gl_compat's clamp, on every SIMD target this machine
     // runs (the SIMD coverage, collection and shading all dispatch); the scalar kernel
     // is the reference.
-    Material m = test_material();
-    m.emission = glm::vec3(0.02f, 0.01f, 0.0f);
-    m.double_sided = true;
-    Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
+    const Material m = agreement_material();
+    const Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
     for (std::int64_t target : simd_targets_available()) {
         use_simd_target(target);
         for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::blinn_matched,
@@ -347,14 +366,7 @@ TEST(Render, SimdKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryTarget) {
                         ASSERT_EQ(simd.stats.kernel.rfind("simd_phong", 0), 0u) << simd.stats.kernel;
                         EXPECT_FALSE(simd.stats.simd_target.empty());
                         EXPECT_EQ(scalar.stats.kernel.rfind("phong", 0), 0u) << scalar.stats.kernel;
-                        double worst = 0.0;
-                        for (std::size_t i = 0; i < simd.beauty.pixels.size(); ++i) {
-                            for (int c = 0; c < 4; ++c) {
-                                const double s = scalar.beauty.pixels[i][c];
-                                worst = std::max(worst,
-                                                 std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
-                            }
-                        }
+                        const double worst = worst_relative_difference(simd.beauty, scalar.beauty);
                         EXPECT_LE(worst, simd_tolerance(m.shininess))
                             << simd_target_name(target) << " " << simd.stats.kernel << " " << samples << " spp, gl "
                             << gl;
@@ -372,10 +384,8 @@ TEST(Render, SimdVertexLitKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryT
     // every light type, two-sided lighting, 1 and 4 samples, with and without gl_compat's
     // clamp, a camera far and one whose near plane cuts the sphere (clipped vertices carry
     // interpolated lighting), on every SIMD target this machine runs.
-    Material m = test_material();
-    m.emission = glm::vec3(0.02f, 0.01f, 0.0f);
-    m.double_sided = true;
-    Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
+    const Material m = agreement_material();
+    const Scene scene = scene_of(make_uv_sphere(48, 24, 1.0f), m);
     for (std::int64_t target : simd_targets_available()) {
         use_simd_target(target);
         for (ShadingMode mode : {ShadingMode::gouraud, ShadingMode::flat}) {
@@ -395,14 +405,7 @@ TEST(Render, SimdVertexLitKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryT
                         ASSERT_EQ(simd.stats.kernel, mode == ShadingMode::flat ? "simd_flat" : "simd_gouraud");
                         EXPECT_EQ(scalar.stats.kernel.rfind("simd", 0), std::string::npos);
                         if (eye_z < 2.0f) EXPECT_GT(simd.stats.triangles_clipped, 0u);
-                        double worst = 0.0;
-                        for (std::size_t i = 0; i < simd.beauty.pixels.size(); ++i) {
-                            for (int c = 0; c < 4; ++c) {
-                                const double s = scalar.beauty.pixels[i][c];
-                                worst = std::max(worst,
-                                                 std::abs(simd.beauty.pixels[i][c] - s) / std::max(1.0, std::abs(s)));
-                            }
-                        }
+                        const double worst = worst_relative_difference(simd.beauty, scalar.beauty);
                         EXPECT_LE(worst, simd_tolerance(m.shininess))
                             << simd_target_name(target) << " " << simd.stats.kernel << " " << samples << " spp, gl "
                             << gl << ", eye z " << eye_z;
