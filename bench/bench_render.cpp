@@ -3,7 +3,8 @@
 // kernel; then the stages of issue 15's four frames (bench/frames.h, the frames of
 // shade_vs_mesa) and the 1 M-triangle, 4-light frame's speed-up from 1 to 2 threads,
 // frames alternating between the two. Run: build/bin/shade_bench (add
-// --benchmark_repetitions=N).
+// --benchmark_repetitions=N); build/bin/shade_bench --first-frames prints only the first
+// frames of a process.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -133,7 +134,23 @@ private:
 
 }  // namespace
 
+/// shade_vs_mesa's 1-light frames rendered 8 times each in a fresh process: what the
+/// first frames pay for memory touched the first time (docs/performance.md).
+int first_frames() {
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);  // as `shade` does (cli/main.cpp)
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    for (const int segments : bench::sphere_segments) {
+        const Scene scene = bench::sphere(segments);
+        const RenderPlan plan = bench::plan_for(scene, bench::one_light);
+        std::printf("%zu triangles, frames 1-8 of one process (ms):", scene.instanced_triangle_count());
+        for (int i = 0; i < 8; ++i) std::printf(" %.1f", render(scene, plan).stats.total_ms);
+        std::printf("\n");
+    }
+    return 0;
+}
+
 int main(int argc, char** argv) {
+    if (argc == 2 && std::string(argv[1]) == "--first-frames") return first_frames();
     benchmark::Initialize(&argc, argv);
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
