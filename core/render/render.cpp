@@ -255,16 +255,24 @@ private:
             f.lit_back = provoking_light->back;
             return f;
         }
-        const Varyings& c = provoking;
-        glm::vec3 normal = safe_normalize(glm::cross(b.world - a.world, c.world - a.world));
-        if (d.mirrored) normal = -normal;
-        const glm::vec4 colour = (a.color + b.color + c.color) / 3.0f;
-        const glm::vec3 centroid = (a.world + b.world + c.world) / 3.0f;
+        const Varyings centre = face_point(d, a, b, provoking);
         const SurfaceMaterial<float> m =
-            d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(colour));
-        f.lit = vertex_light(centroid, normal, m);
-        if (d.two_sided) f.lit_back = vertex_light(centroid, -normal, m);
+            d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(centre.color));
+        f.lit = vertex_light(centre.world, centre.normal, m);
+        if (d.two_sided) f.lit_back = vertex_light(centre.world, -centre.normal, m);
         return f;
+    }
+
+    /// Where a flat face is lit when it is lit at its centroid: the centroid, the face
+    /// normal (a mirror's flipped) and the vertices' mean colour.
+    static Varyings face_point(const Draw& d, const Varyings& a, const Varyings& b, const Varyings& c) {
+        Varyings p{};
+        p.world = (a.world + b.world + c.world) / 3.0f;
+        p.normal = safe_normalize(glm::cross(b.world - a.world, c.world - a.world));
+        if (d.mirrored) p.normal = -p.normal;
+        p.color = (a.color + b.color + c.color) / 3.0f;
+        p.fog = 1.0f;
+        return p;
     }
 
     /// What one span of a draw's source triangles sets up: its screen triangles and
@@ -346,6 +354,7 @@ private:
         std::vector<float> keys;
         std::vector<Face> faces;
         std::vector<LitColour> face_colours;
+        std::vector<Varyings> face_points;  // the SIMD path's faces lit at their centroid
         SpanVertices v{frame_, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {}, {}, {}};
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         if (d.mode == ShadingMode::flat && plan_.flat_source != FlatSource::provoking)
@@ -371,9 +380,9 @@ private:
                 if (!simd_vertex_lighting_) {
                     faces.push_back(
                         make_face(d, v.vertex(f0), v.vertex(f1), v.vertex(f2), vertex_lit_ ? &v.light(f2) : nullptr));
-                } else {
-                    const Face f = make_face(d, v.vertex(f0), v.vertex(f1), v.vertex(f2), nullptr);
-                    face_colours.push_back({f.lit.sum(), f.lit_back.sum()});
+                } else {  // lit below, all of the span's faces at once in SIMD lanes
+                    face_points.push_back(face_point(d, v.vertex(f0), v.vertex(f1), v.vertex(f2)));
+                    face_colours.emplace_back();
                 }
             };
             if (d.mirrored) std::swap(i1, i2);  // a mirroring transform flips the winding
@@ -420,6 +429,7 @@ private:
         s.clipped_lights = std::move(v.lights);
         s.clipped_colours = std::move(v.colours);
         s.clipped_maps = std::move(v.maps);
+        light_vertices_simd(plan_, d, face_points.data(), face_points.size(), face_colours.data());
         s.faces = std::move(faces);
         s.face_colours = std::move(face_colours);
         s.in = s.end - s.begin;
