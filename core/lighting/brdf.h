@@ -171,16 +171,9 @@ Vec3<T> gltf_environment(const Environment& env, const Vec3<T>& n, const Vec3<T>
 template <LightType Type, typename T>
 void add_gltf_light(LightingTerms<T>& out, const PreparedLight<T>& light, const Vec3<T>& p, const Vec3<T>& n,
                     const Vec3<T>& v, const PbrSurface<T>& s) {
-    Vec3<T> l = light.to_light;
-    T scale = T(1);
-    if constexpr (Type != LightType::directional) {
-        const Vec3<T> to_light = light.position - p;
-        const T d = glm::length(to_light);
-        l = d > T(0) ? to_light / d : n;
-        scale = attenuation(light, d);
-        if constexpr (Type == LightType::spot) scale *= spot_factor(light, l);
-        if (scale == T(0)) return;
-    }
+    Vec3<T> l;
+    T scale;
+    if (!light_at<Type>(light, p, n, l, scale)) return;
     const BrdfLobes<T> f = gltf_brdf(n, v, l, s);
     out.diffuse += scale * f.diffuse * light.diffuse;
     out.specular += scale * f.specular * light.diffuse;

@@ -251,11 +251,13 @@ struct StaticLighting {
 };
 
 /// One light's share of the equation: atten · spot · (ambient + diffuse + f · specular).
-template <LightType Type, typename T, typename Options>
-void add_light(LightingTerms<T>& out, const PreparedLight<T>& light, const Vec3<T>& p, const Vec3<T>& n,
-               const Vec3<T>& v, const SurfaceMaterial<T>& m, const Options& options) {
-    Vec3<T> l = light.to_light;
-    T scale = T(1);
+/// The unit vector l from p toward the light, and the light's attenuation × spot factor
+/// there (1 for a directional light); false when that factor is 0 (no share at all).
+/// Both models' per-light sums start here.
+template <LightType Type, typename T>
+bool light_at(const PreparedLight<T>& light, const Vec3<T>& p, const Vec3<T>& n, Vec3<T>& l, T& scale) {
+    l = light.to_light;
+    scale = T(1);
     if constexpr (Type != LightType::directional) {
         const Vec3<T> to_light = light.position - p;
         const T d = glm::length(to_light);
@@ -263,8 +265,17 @@ void add_light(LightingTerms<T>& out, const PreparedLight<T>& light, const Vec3<
         l = d > T(0) ? to_light / d : n;
         scale = attenuation(light, d);
         if constexpr (Type == LightType::spot) scale *= spot_factor(light, l);
-        if (scale == T(0)) return;
+        if (scale == T(0)) return false;
     }
+    return true;
+}
+
+template <LightType Type, typename T, typename Options>
+void add_light(LightingTerms<T>& out, const PreparedLight<T>& light, const Vec3<T>& p, const Vec3<T>& n,
+               const Vec3<T>& v, const SurfaceMaterial<T>& m, const Options& options) {
+    Vec3<T> l;
+    T scale;
+    if (!light_at<Type>(light, p, n, l, scale)) return;
     const T n_dot_l = glm::dot(n, l);
     out.ambient += scale * light.ambient * m.ambient;
     if (n_dot_l > T(0)) {  // GL's f_k: no diffuse and no highlight facing away

@@ -270,23 +270,37 @@ HWY_INLINE void env_prefiltered(D d, const Environment& env, const Vec3V& r, V r
     for (int c = 0; c < 3; ++c) out[c] = hn::Load(d, o[c]);
 }
 
+/// The infinite viewer's direction in every lane.
+HWY_INLINE Vec3V view_direction(D d, const SimdLighting& lighting) {
+    return {hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y),
+            hn::Set(d, lighting.view_direction.z)};
+}
+
+/// The unit vector from each point toward the eye, `fallback` where a point is at the eye.
+HWY_INLINE Vec3V toward_eye(D d, const SimdLighting& lighting, const Vec3V& p, const Vec3V& fallback) {
+    const Vec3V to_eye{hn::Sub(hn::Set(d, lighting.eye.x), p.x), hn::Sub(hn::Set(d, lighting.eye.y), p.y),
+                       hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
+    return normalize_or(d, to_eye, fallback);
+}
+
+/// A reader of the lanes' material fields: one material (a tile of one draw, the common
+/// case) is broadcast, not gathered, as gathers are most of a lane shader's cost.
+HWY_INLINE auto material_fields(D d, const SimdMaterials& materials, VI index) {
+    const bool one_material = materials.size() == 1;
+    return [d, one_material, index](const std::vector<float>& field) {
+        return one_material ? hn::Set(d, field[0]) : hn::GatherIndex(d, field.data(), index);
+    };
+}
+
 /// core/lighting/brdf.h's model for one group of lanes: every light's two lobes and the
 /// environment's split sum.
 HWY_INLINE void shade_lanes_gltf(D d, const Vec3V& p, const Vec3V& n_in, VI index, const SimdMaterials& materials,
                                  const SimdLighting& lighting, float* const out[3], std::size_t i) {
     const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
     const Vec3V n = normalize_or(d, n_in, zero);
-    Vec3V v{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y),
-            hn::Set(d, lighting.view_direction.z)};
-    if (!lighting.orthographic) {
-        const Vec3V to_eye{hn::Sub(hn::Set(d, lighting.eye.x), p.x), hn::Sub(hn::Set(d, lighting.eye.y), p.y),
-                           hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
-        v = normalize_or(d, to_eye, v);
-    }
-    const bool one_material = materials.size() == 1;
-    const auto material = [&](const std::vector<float>& field) {
-        return one_material ? hn::Set(d, field[0]) : hn::GatherIndex(d, field.data(), index);
-    };
+    const Vec3V view = view_direction(d, lighting);
+    const Vec3V v = lighting.orthographic ? view : toward_eye(d, lighting, p, view);
+    const auto material = material_fields(d, materials, index);
     V base[3], f0[3], emission[3];
     for (int c = 0; c < 3; ++c) {
         base[c] = material(materials.base[c]);
@@ -366,19 +380,9 @@ HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::
     if (lighting.brdf == Brdf::gltf) return shade_lanes_gltf(d, p, n_in, index, materials, lighting, out, i);
     const Vec3V zero{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
     const Vec3V n = normalize_or(d, n_in, zero);
-    Vec3V v{hn::Set(d, lighting.view_direction.x), hn::Set(d, lighting.view_direction.y),
-            hn::Set(d, lighting.view_direction.z)};
-    if (lighting.specular != SpecularModel::none && lighting.local_viewer) {
-        const Vec3V to_eye{hn::Sub(hn::Set(d, lighting.eye.x), p.x), hn::Sub(hn::Set(d, lighting.eye.y), p.y),
-                           hn::Sub(hn::Set(d, lighting.eye.z), p.z)};
-        v = normalize_or(d, to_eye, n);
-    }
-    // One material (a tile of one draw, the common case) is broadcast, not gathered:
-    // gathers are most of this function's cost.
-    const bool one_material = materials.size() == 1;
-    const auto material = [&](const std::vector<float>& field) {
-        return one_material ? hn::Set(d, field[0]) : hn::GatherIndex(d, field.data(), index);
-    };
+    const bool local = lighting.specular != SpecularModel::none && lighting.local_viewer;
+    const Vec3V v = local ? toward_eye(d, lighting, p, n) : view_direction(d, lighting);
+    const auto material = material_fields(d, materials, index);
     const V shininess = material(materials.shininess);
     V exponent = shininess, normalization = hn::Set(d, 1.0f);
     if (lighting.specular == SpecularModel::blinn_matched) exponent = hn::Mul(shininess, hn::Set(d, 4.0f));

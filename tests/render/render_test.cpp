@@ -404,7 +404,9 @@ TEST(Render, SimdVertexLitKernelAgreesWithTheScalarOneWithinItsToleranceOnEveryT
                         const RenderResult scalar = render(scene, make_plan(scene, config));
                         ASSERT_EQ(simd.stats.kernel, mode == ShadingMode::flat ? "simd_flat" : "simd_gouraud");
                         EXPECT_EQ(scalar.stats.kernel.rfind("simd", 0), std::string::npos);
-                        if (eye_z < 2.0f) EXPECT_GT(simd.stats.triangles_clipped, 0u);
+                        if (eye_z < 2.0f) {
+                            EXPECT_GT(simd.stats.triangles_clipped, 0u);
+                        }
                         const double worst = worst_relative_difference(simd.beauty, scalar.beauty);
                         EXPECT_LE(worst, simd_tolerance(m.shininess))
                             << simd_target_name(target) << " " << simd.stats.kernel << " " << samples << " spp, gl "
