@@ -4,7 +4,8 @@
 // shade_vs_mesa) and the 1 M-triangle, 4-light frame's speed-up from 1 to 2 threads,
 // frames alternating between the two. Run: build/bin/shade_bench (add
 // --benchmark_repetitions=N); build/bin/shade_bench --first-frames prints only the first
-// frames of a process.
+// frames of a process; build/bin/shade_bench --textured MODEL a textured model's shading
+// against its maps dropped.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,7 @@
 #include "core/render/plan.h"
 #include "core/render/render.h"
 #include "core/scene/meshes.h"
+#include "core/scene/scene.h"
 
 namespace {
 
@@ -149,8 +151,48 @@ int first_frames() {
     return 0;
 }
 
+/// A textured model's frame against the same model with every map dropped (its factors
+/// alone), 1920×1080, 2 threads, frames alternating: the shading CPU time per visible
+/// sample of each and their ratio (issue 31: the textured SIMD kernel within 4× of the
+/// untextured one on DamagedHelmet).
+int textured(const std::filesystem::path& model, int frames) {
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);  // as `shade` does (cli/main.cpp): no page is zeroed twice
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    Scene mapped = load_gltf(model, {false, 2});
+    Scene plain = mapped;
+    for (Material& m : plain.materials) {
+        m.base_color_texture = -1;
+        if (!m.gltf) continue;
+        for (TextureSlot& slot : m.gltf->maps) slot.texture = -1;
+        // A highlight to light, as the maps give one: the same lighting terms in both.
+        m.gltf->roughness = std::min(m.gltf->roughness, 0.5f);
+        static_cast<ClassicMaterial&>(m) = classic_from_gltf(*m.gltf, MapTexels{});
+    }
+    Config config;
+    config.width = 1920, config.height = 1080, config.threads = 2;
+    const RenderPlan mapped_plan = make_plan(mapped, config), plain_plan = make_plan(plain, config);
+    render(mapped, mapped_plan), render(plain, plain_plan);  // first touch
+    std::vector<double> a, b;
+    std::string kernels[2];
+    for (int i = 0; i < frames; ++i) {
+        for (int k = 0; k < 2; ++k) {
+            const RenderResult r = k == 0 ? render(mapped, mapped_plan) : render(plain, plain_plan);
+            (k == 0 ? a : b)
+                .push_back(1e6 * r.stats.shade_ms / double(std::max<std::uint64_t>(1, r.stats.samples_shaded)));
+            kernels[k] = r.stats.kernel;
+        }
+    }
+    std::printf(
+        "%s 1920x1080, 2 threads, shading CPU per visible sample (medians of %d alternating frames):\n"
+        "  with its maps (%s)  %8.1f ns\n  maps dropped (%s)  %8.1f ns\n  ratio  %.2f\n",
+        model.filename().string().c_str(), frames, kernels[0].c_str(), bench::median(a), kernels[1].c_str(),
+        bench::median(b), bench::median(a) / bench::median(b));
+    return 0;
+}
+
 int main(int argc, char** argv) {
     if (argc == 2 && std::string(argv[1]) == "--first-frames") return first_frames();
+    if (argc == 3 && std::string(argv[1]) == "--textured") return textured(argv[2], 15);
     benchmark::Initialize(&argc, argv);
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);

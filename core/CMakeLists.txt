@@ -37,6 +37,7 @@ add_library(shade_core STATIC
   render/render_stats.cpp  # --stats json
   render/resolve.cpp  # a tile's shaded samples into pixels
   render/shading_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
+  render/surface_simd.cpp  # the same: texture maps and materials per sample in lanes
   render/visibility.cpp  # coverage and the depth test per tile, the stage before shading
   jobs/batch.cpp
   jobs/compare.cpp
@@ -79,7 +80,8 @@ if(SHADE_FUZZ)
 endif()
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_property(SOURCE render/kernels.cpp APPEND PROPERTY COMPILE_DEFINITIONS SHADE_FEW_KERNEL_VARIANTS)
-  set_property(SOURCE render/shading_simd.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=pointer-overflow)
+  set_property(SOURCE render/shading_simd.cpp render/surface_simd.cpp APPEND PROPERTY COMPILE_OPTIONS
+               -fno-sanitize=pointer-overflow)
 endif()
 # The sanitized build compiles core as unity files of six, and the release build file by
 # file (the product's objects, and a quick rebuild of one file): most of a core file's
@@ -88,6 +90,7 @@ endif()
 # file) gain nothing from company: they stay alone.
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_target_properties(shade_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
-  set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp render/kernels.cpp output/srgb_simd.cpp
+  set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp render/surface_simd.cpp
+                              render/kernels.cpp output/srgb_simd.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

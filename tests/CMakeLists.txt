@@ -27,6 +27,7 @@ add_executable(shade_tests
   render/resolve_test.cpp
   scene/scene_test.cpp
   render/shading_simd_test.cpp
+  render/surface_simd_test.cpp
   config/settings_test.cpp
   lighting/shading_test.cpp
   jobs/sequence_test.cpp

@@ -244,7 +244,7 @@ std::string memory_refusal(const Scene& scene, const RenderPlan& plan, double ne
                 largest = &p;
         }
         std::snprintf(message, sizeof message,
-                      "; textures take %.2f GiB of it (the images' codes and float mip levels)", textures_gib);
+                      "; textures take %.2f GiB of it (the images' codes and 16-bit mip levels)", textures_gib);
         text += message;
         if (largest) {
             const std::string image = largest->what.substr(largest->what.rfind(": ") + 2);

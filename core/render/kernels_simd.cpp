@@ -3,10 +3,11 @@
 // point (the perspective-correct position and normal, the draw's material) is lit by
 // the equation, or (Gouraud and flat) the vertices' or face's lighting is
 // interpolated; the samples are then resolved into pixels. It serves frames whose
-// draws are all Phong-shaded with constant materials (no texture, vertex colour or
-// maps) or all lit per vertex without a texture or maps, in both cases without fog,
-// blending or AOVs; every other frame keeps the scalar kernels of
-// core/render/kernels.cpp, which stay the reference.
+// draws are all Phong-shaded without vertex colours, their materials constant or made
+// per point from a base texture or metallic-roughness maps (core/render/surface_simd.h),
+// or all lit per vertex without a texture or maps, in both cases without fog, blending
+// or AOVs; every other frame keeps the scalar kernels of core/render/kernels.cpp, which
+// stay the reference.
 #include <algorithm>
 #include <chrono>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "core/render/raster.h"
 #include "core/render/resolve.h"
 #include "core/render/shading_simd.h"
+#include "core/render/surface_simd.h"
 
 namespace shade {
 namespace {
@@ -49,7 +51,13 @@ struct TileWork {
     SimdColourTriangles colour_triangles;  ///< the vertex-lit path's
     SimdMaterials materials;
     std::vector<std::pair<std::uint32_t, std::int32_t>> material_of_draw;  ///< the tile's draws
-    std::vector<std::uint16_t> pixel_of;                                   ///< the tile pixel each point belongs to
+    // The surface path's: each triangle's uv sets and tangents, the draws' materials,
+    // and each sample's point and material.
+    SimdSurfaceTriangles surface_triangles;
+    std::vector<SimdSurfaceDraw> surface_draws;
+    SimdPoints points;
+    SimdMaterials point_materials;
+    std::vector<std::uint16_t> pixel_of;  ///< the tile pixel each point belongs to
     std::vector<float> r, g, b;
     /// The tile's slot of each frame triangle (-1: not yet in the tile), reset after
     /// each tile for the triangles it saw: each triangle is set up once per tile.
@@ -118,6 +126,114 @@ std::int32_t add_vertex_lit_triangle(TileWork& work, const Frame& frame, std::in
     return work.colour_triangles.push(p.a, p.b, p.c, colour);
 }
 
+/// Which map slots the lanes read, and the channels of each.
+constexpr std::pair<MapSlot, unsigned> surface_slots[surface_slot_count] = {
+    {MapSlot::base_color, 0b0111u},
+    {MapSlot::metallic_roughness, 0b0110u},  // G roughness, B metallic
+    {MapSlot::normal, 0b0111u},
+    {MapSlot::occlusion, 0b0001u},
+    {MapSlot::emissive, 0b0111u}};
+
+/// Whether the surface path shades a draw as the scalar kernels do: per pixel, no vertex
+/// colours, and a lone base texture or metallic-roughness maps (no parameter fixed by the
+/// config, no KHR_materials_specular map), each texture one the lanes sample.
+bool surface_lanes_shade(const Draw& d) {
+    if (d.mode != ShadingMode::phong || !d.primitive->colors.empty()) return false;
+    const Material& m = d.material;
+    if (!d.mapped) return !d.texture || (m.gltf && lanes_sample(*d.texture));
+    if (!m.gltf || m.gltf->workflow != Workflow::metallic_roughness || m.fixed.any()) return false;
+    for (const MapSlot other : {MapSlot::specular_glossiness, MapSlot::specular, MapSlot::specular_color}) {
+        if (m.has_map(other)) return false;
+    }
+    for (const auto& [slot, channels] : surface_slots) {
+        const Texture* t = d.maps[std::size_t(slot)];
+        if (t && (slot != MapSlot::normal || d.normal_mapped) && !lanes_sample(*t)) return false;
+    }
+    return true;
+}
+
+SimdSurfaceDraw surface_draw(const Draw& d, Brdf brdf) {
+    SimdSurfaceDraw s;
+    const Material& m = d.material;
+    s.classic = static_cast<const ClassicMaterial&>(m);
+    s.pbr = pbr_surface(m, MapTexels{});
+    if (brdf == Brdf::gltf) s.classic.emission = s.pbr.emission;  // the scalar glTF path's
+    if (!d.mapped) {
+        if (d.texture) {
+            s.kind = SurfaceKind::base_texture;
+            s.lookups.push_back(lookup_of(*d.texture, 0, nullptr, 0b0111u));  // Varyings::uv, set 0 here
+            s.lookup_of_slot[surface_base] = 0;
+            group_footprints(s);
+        }
+        return s;
+    }
+    s.kind = SurfaceKind::metallic_roughness;
+    s.inputs = *m.gltf;
+    s.f0_classic = glm::min(0.04f * s.inputs.specular_color, glm::vec3(1.0f)) * s.inputs.specular_weight;
+    s.normal_mapped = d.normal_mapped;
+    const Texture* looked_up[surface_slot_count] = {};
+    for (int k = 0; k < surface_slot_count; ++k) {
+        const auto& [slot, channels] = surface_slots[k];
+        const Texture* t = d.maps[std::size_t(slot)];
+        if (!t || (slot == MapSlot::normal && !d.normal_mapped)) continue;
+        const TextureSlot& in = s.inputs.maps[std::size_t(slot)];
+        // Slots on one texture through one uv set and transform (an ORM texture's
+        // occlusion and metallic-roughness) share one lookup.
+        int shared = -1;
+        for (std::size_t j = 0; j < s.lookups.size() && shared < 0; ++j) {
+            const SimdLookup& l = s.lookups[j];
+            if (looked_up[j] == t && l.texcoord == in.texcoord && l.transformed == in.transformed &&
+                (!in.transformed || l.transform == in.uv_transform))
+                shared = int(j);
+        }
+        if (shared >= 0) {
+            s.lookups[std::size_t(shared)].channels |= channels;
+        } else {
+            shared = int(s.lookups.size());
+            looked_up[shared] = t;
+            s.lookups.push_back(lookup_of(*t, in.texcoord, &in, channels));
+        }
+        s.lookup_of_slot[k] = shared;
+    }
+    group_footprints(s);
+    return s;
+}
+
+std::int32_t surface_draw_slot(TileWork& work, const Frame& frame, std::uint32_t draw) {
+    for (const auto& [d, slot] : work.material_of_draw) {
+        if (d == draw) return slot;
+    }
+    const auto slot = std::int32_t(work.surface_draws.size());
+    work.surface_draws.push_back(surface_draw(frame.draws[draw], frame.plan->brdf));
+    work.material_of_draw.emplace_back(draw, slot);
+    return slot;
+}
+
+/// A triangle of the surface path: its weight planes, positions and (unflipped: the
+/// normal map works on the front's frame) normals, and its uv sets and tangents.
+std::int32_t add_surface_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
+    const TriangleRecord& t = frame.triangles[std::size_t(owner)];
+    const WeightPlanes p = weight_planes(frame, t, x0, y0);
+    const Draw& d = frame.draws[t.draw];
+    glm::vec3 world[3], normal[3];
+    glm::vec2 uv[2][3] = {};
+    glm::vec4 tangent[3] = {};
+    for (int i = 0; i < 3; ++i) {
+        const std::uint32_t v = t.vertices[std::size_t(i)];
+        world[i] = frame.varyings[v].world;
+        normal[i] = frame.varyings[v].normal;
+        if (d.mapped) {
+            const MapVaryings& m = frame.maps[v];
+            uv[0][i] = m.uv[0], uv[1][i] = m.uv[1], tangent[i] = m.tangent;
+        } else {
+            uv[0][i] = frame.varyings[v].uv;
+        }
+    }
+    const std::int32_t slot = surface_draw_slot(work, frame, t.draw);
+    work.triangles.push(p.a, p.b, p.c, world, normal, 0);
+    return work.surface_triangles.push(uv, tangent, !t.front_facing && d.two_sided, slot);
+}
+
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw) {
     for (const auto& [d, slot] : work.material_of_draw) {
         if (d == draw) return slot;
@@ -129,15 +245,22 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
     return slot;
 }
 
-/// VertexLit: the samples' colours are interpolated (Gouraud, flat), else lit (Phong).
-template <bool VertexLit>
+/// How the samples' colours are made: lit at a surface point of constant material,
+/// interpolated from the vertices' or faces' lighting (Gouraud, flat), or lit at a
+/// surface point whose material (and normal) the maps give.
+enum class TilePath { lit, vertex_lit, surface };
+
+template <TilePath Path>
 TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& image, AovImages*) {
     const RenderPlan& plan = *frame.plan;
     thread_local TileWork work;
+    constexpr bool VertexLit = Path == TilePath::vertex_lit;
     work.triangles.clear();
     work.colour_triangles.clear();
     work.materials.clear();
     work.material_of_draw.clear();
+    work.surface_triangles.clear();
+    work.surface_draws.clear();
     const int width = tile.x1 - tile.x0 + 1, height = tile.y1 - tile.y0 + 1;
     // Sized for every sample of the tile (and the padding), then written by index: the
     // gather is the scalar part of this path, so it does no more than it must.
@@ -166,8 +289,9 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
             last_owner = owner;
             std::int32_t& slot = slot_of[std::size_t(owner)];
             if (slot < 0) {
-                slot = VertexLit ? add_vertex_lit_triangle(work, frame, owner, tile.x0, tile.y0)
-                                 : add_triangle(work, frame, owner, tile.x0, tile.y0);
+                slot = Path == TilePath::vertex_lit ? add_vertex_lit_triangle(work, frame, owner, tile.x0, tile.y0)
+                       : Path == TilePath::surface  ? add_surface_triangle(work, frame, owner, tile.x0, tile.y0)
+                                                    : add_triangle(work, frame, owner, tile.x0, tile.y0);
                 work.seen.push_back(owner);
             }
             last_slot = slot;
@@ -207,6 +331,16 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
         if constexpr (VertexLit) {
             shade_vertex_lit_samples(samples, work.colour_triangles, plan.gl_compat, work.r.data(), work.g.data(),
                                      work.b.data());
+        } else if constexpr (Path == TilePath::surface) {
+            SurfaceNeeds needs;
+            for (const SimdSurfaceDraw& d : work.surface_draws) {
+                needs.tangents |= d.normal_mapped;
+                for (const SimdLookup& l : d.lookups) needs.second_uv |= l.texcoord == 1;
+            }
+            surface_points(samples, work.triangles, work.surface_triangles, work.surface_draws, needs, plan.brdf,
+                           work.points, work.point_materials);
+            shade_points(work.points, work.point_materials, simd_lighting(plan), work.r.data(), work.g.data(),
+                         work.b.data());
         } else {
             shade_samples(samples, work.triangles, work.materials, simd_lighting(plan), work.r.data(), work.g.data(),
                           work.b.data());
@@ -228,7 +362,7 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
 
 bool simd_lights_vertices(const Frame& frame, bool aovs) {
     const std::optional<PixelKernel> kernel = simd_kernel(frame, aovs);
-    return kernel && kernel->shade == &shade_tile_simd<true>;
+    return kernel && kernel->shade == &shade_tile_simd<TilePath::vertex_lit>;
 }
 
 void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* vertices, std::size_t count,
@@ -284,9 +418,13 @@ std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     // Every draw per pixel, or every draw per vertex (flat and Gouraud may mix: a flat
     // triangle is one colour three times); vertex colours are inside the vertex-lit
     // modes' lighting, and a texture or map is read per pixel by the scalar kernels.
-    bool phong = false, vertex_lit = false, flat = false, gouraud = false;
+    bool phong = false, vertex_lit = false, flat = false, gouraud = false, surface = false;
     for (const Draw& d : frame.draws) {
-        if (d.texture || d.mapped) return std::nullopt;
+        if (d.texture || d.mapped) {
+            if (!surface_lanes_shade(d)) return std::nullopt;
+            surface = phong = true;
+            continue;
+        }
         if (d.mode == ShadingMode::phong) {
             if (!d.primitive->colors.empty()) return std::nullopt;
             phong = true;
@@ -297,17 +435,19 @@ std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     }
     if (phong && vertex_lit) return std::nullopt;
     if (vertex_lit) {
-        return PixelKernel{&shade_tile_simd<true>,
+        return PixelKernel{&shade_tile_simd<TilePath::vertex_lit>,
                            gouraud && flat ? "simd_vertex_lit"
                            : flat          ? "simd_flat"
                                            : "simd_gouraud",
                            true};
     }
     const std::string environment = plan.environment ? "_env" : "";
-    if (plan.brdf == Brdf::gltf) return PixelKernel{&shade_tile_simd<false>, "simd_gltf" + environment, true};
-    return PixelKernel{&shade_tile_simd<false>,
-                       "simd_phong_" + kernel_lighting_name(plan.specular, plan.params.local_viewer) + environment,
-                       true};
+    const auto shade = surface ? &shade_tile_simd<TilePath::surface> : &shade_tile_simd<TilePath::lit>;
+    const std::string maps = surface ? "maps_" : "";
+    if (plan.brdf == Brdf::gltf) return PixelKernel{shade, "simd_" + maps + "gltf" + environment, true};
+    return PixelKernel{
+        shade, "simd_" + maps + "phong_" + kernel_lighting_name(plan.specular, plan.params.local_viewer) + environment,
+        true};
 }
 
 }  // namespace shade

@@ -8,6 +8,8 @@
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
+#include "core/render/lanes-inl.h"
+
 #include "core/lighting/shading.h"
 #include "core/render/shading_simd.h"
 
@@ -17,30 +19,6 @@
 HWY_BEFORE_NAMESPACE();
 namespace shade {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
-
-using D = hn::ScalableTag<float>;
-using V = hn::Vec<D>;
-
-struct Vec3V {
-    V x, y, z;
-};
-
-HWY_INLINE V dot(const Vec3V& a, const Vec3V& b) {
-    return hn::MulAdd(a.x, b.x, hn::MulAdd(a.y, b.y, hn::Mul(a.z, b.z)));
-}
-
-/// a/|a|, and `fallback` where |a| = 0 (as the scalar code's tests).
-HWY_INLINE Vec3V normalize_or(D d, const Vec3V& a, const Vec3V& fallback, V* length = nullptr) {
-    const V len = hn::Sqrt(dot(a, a));
-    if (length) *length = len;
-    const auto nonzero = hn::Gt(len, hn::Zero(d));
-    const V inv = hn::Div(hn::Set(d, 1.0f), hn::IfThenElse(nonzero, len, hn::Set(d, 1.0f)));
-    return {hn::IfThenElse(nonzero, hn::Mul(a.x, inv), fallback.x),
-            hn::IfThenElse(nonzero, hn::Mul(a.y, inv), fallback.y),
-            hn::IfThenElse(nonzero, hn::Mul(a.z, inv), fallback.z)};
-}
-
 /// x^e for x in [0, 1] with 0^0 = 1, as specular_power: exp(e·ln x) where x > 0.
 HWY_INLINE V power(D d, V x, V e) {
     const auto positive = hn::Gt(x, hn::Zero(d));
@@ -127,8 +105,6 @@ void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const 
     for (int c = 0; c < 3; ++c) acc.specular[c] = hn::MulAdd(specular, hn::Set(d, light.specular[c]), acc.specular[c]);
 }
 
-using DI = hn::RebindToSigned<D>;
-using VI = hn::Vec<DI>;
 constexpr float simd_pi = 3.14159265358979323846f;
 
 /// atan2(y, x) from Highway's Atan (contrib/math has no atan2): the quadrant restored.
@@ -284,10 +260,12 @@ HWY_INLINE Vec3V toward_eye(D d, const SimdLighting& lighting, const Vec3V& p, c
 }
 
 /// A reader of the lanes' material fields: one material (a tile of one draw, the common
-/// case) is broadcast, not gathered, as gathers are most of a lane shader's cost.
-HWY_INLINE auto material_fields(D d, const SimdMaterials& materials, VI index) {
-    const bool one_material = materials.size() == 1;
-    return [d, one_material, index](const std::vector<float>& field) {
+/// case) is broadcast, not gathered, as gathers are most of a lane shader's cost; a
+/// material per point (SimdMaterials::per_point) is loaded from the lanes' own rows i….
+HWY_INLINE auto material_fields(D d, const SimdMaterials& materials, VI index, std::size_t i) {
+    const bool one_material = materials.size() == 1 && !materials.per_point, per_point = materials.per_point;
+    return [d, one_material, per_point, index, i](const std::vector<float>& field) {
+        if (per_point) return hn::LoadU(d, field.data() + i);
         return one_material ? hn::Set(d, field[0]) : hn::GatherIndex(d, field.data(), index);
     };
 }
@@ -300,7 +278,7 @@ HWY_INLINE void shade_lanes_gltf(D d, const Vec3V& p, const Vec3V& n_in, VI inde
     const Vec3V n = normalize_or(d, n_in, zero);
     const Vec3V view = view_direction(d, lighting);
     const Vec3V v = lighting.orthographic ? view : toward_eye(d, lighting, p, view);
-    const auto material = material_fields(d, materials, index);
+    const auto material = material_fields(d, materials, index, i);
     V base[3], f0[3], emission[3];
     for (int c = 0; c < 3; ++c) {
         base[c] = material(materials.base[c]);
@@ -382,7 +360,7 @@ HWY_INLINE void shade_lanes(D d, const Vec3V& p, const Vec3V& n_in, hn::Vec<hn::
     const Vec3V n = normalize_or(d, n_in, zero);
     const bool local = lighting.specular != SpecularModel::none && lighting.local_viewer;
     const Vec3V v = local ? toward_eye(d, lighting, p, n) : view_direction(d, lighting);
-    const auto material = material_fields(d, materials, index);
+    const auto material = material_fields(d, materials, index, i);
     const V shininess = material(materials.shininess);
     V exponent = shininess, normalization = hn::Set(d, 1.0f);
     if (lighting.specular == SpecularModel::blinn_matched) exponent = hn::Mul(shininess, hn::Set(d, 4.0f));
@@ -425,27 +403,6 @@ void ShadePoints(const SimdPoints& points, const SimdMaterials& materials, const
     }
 }
 
-/// The lanes' triangle data, one triangle at a time: neighbouring samples mostly see a
-/// few triangles, and a broadcast and a blend per field and triangle cost far less than
-/// a gather per field (gathers were most of ShadeSamples' time). `fields(take)` calls
-/// take(vector, field) for each field; every lane starts with the first lane's triangle.
-template <class Fields>
-HWY_INLINE void for_each_triangle_of_lanes(D d, hn::Vec<hn::RebindToSigned<D>> t, std::int32_t* ids,
-                                           const Fields& fields) {
-    const hn::RebindToSigned<D> di;
-    hn::Store(t, di, ids);
-    auto remaining = hn::FirstN(d, hn::Lanes(d));
-    for (intptr_t lane; (lane = hn::FindFirstTrue(d, remaining)) >= 0;) {
-        const std::size_t id = std::size_t(ids[lane]);
-        const auto mine = hn::RebindMask(d, hn::Eq(t, hn::Set(di, ids[lane])));
-        const bool first = lane == 0;
-        fields([&](V& v, const std::vector<float>& field) {
-            v = first ? hn::Set(d, field[id]) : hn::IfThenElse(mine, hn::Set(d, field[id]), v);
-        });
-        remaining = hn::AndNot(mine, remaining);
-    }
-}
-
 void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, const SimdMaterials& materials,
                   const SimdLighting& lighting, float* out_r, float* out_g, float* out_b) {
     const D d;
@@ -462,12 +419,8 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
                     take(world[k][j], triangles.world[k][j]), take(normal[k][j], triangles.normal[k][j]);
             }
         });
-        const V x = hn::LoadU(d, &samples.x[i]), y = hn::LoadU(d, &samples.y[i]);
-        // Perspective-correct weights q_k / Σ q, q_k a plane in the tile's own coordinates.
-        V q[3];
-        for (int k = 0; k < 3; ++k) q[k] = hn::MulAdd(a[k], x, hn::MulAdd(b[k], y, c[k]));
-        const V inv = hn::Div(hn::Set(d, 1.0f), hn::Add(q[0], hn::Add(q[1], q[2])));
-        for (V& qk : q) qk = hn::Mul(qk, inv);
+        V q[3];  // the planes are in the tile's own coordinates
+        plane_weights(a, b, c, hn::LoadU(d, &samples.x[i]), hn::LoadU(d, &samples.y[i]), q);
         Vec3V p{hn::Zero(d), hn::Zero(d), hn::Zero(d)}, n = p;
         for (int k = 0; k < 3; ++k) {
             p.x = hn::MulAdd(q[k], world[k][0], p.x);
@@ -477,7 +430,9 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
             n.y = hn::MulAdd(q[k], normal[k][1], n.y);
             n.z = hn::MulAdd(q[k], normal[k][2], n.z);
         }
-        const auto material = materials.size() == 1 ? hn::Zero(di) : hn::GatherIndex(di, triangles.material.data(), t);
+        const auto material = materials.size() == 1 || materials.per_point
+                                  ? hn::Zero(di)
+                                  : hn::GatherIndex(di, triangles.material.data(), t);
         shade_lanes(d, p, n, material, materials, lighting, out, i);
     }
 }
@@ -706,7 +661,7 @@ void shade_points_scalar(const SimdPoints& points, const SimdMaterials& material
             .push_back(l);
     }
     for (std::size_t i = 0; i < points.count; ++i) {
-        const std::size_t k = std::size_t(points.material[i]);
+        const std::size_t k = materials.per_point ? i : std::size_t(points.material[i]);
         SurfaceMaterial<float> m;
         m.ambient = {materials.ambient[0][k], materials.ambient[1][k], materials.ambient[2][k]};
         m.diffuse = {materials.diffuse[0][k], materials.diffuse[1][k], materials.diffuse[2][k]};

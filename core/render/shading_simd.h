@@ -93,9 +93,12 @@ struct SimdColourTriangles {
 
 /// Materials, structure of arrays (GL colour material already applied), with their
 /// glTF inputs for `brdf: gltf` (core/lighting/brdf.h's PbrSurface).
+/// per_point: row i is point i's material (the points' `material` is not read), the
+/// arrays as long as the points', each written only where the lighting model reads it.
 struct SimdMaterials {
     std::vector<float> ambient[3], diffuse[3], specular[3], emission[3], shininess;
     std::vector<float> base[3], f0[3], metallic, roughness, specular_weight, occlusion;
+    bool per_point = false;
     std::size_t size() const { return shininess.size(); }
     void clear();
     std::int32_t push(const glm::vec3& ambient, const glm::vec3& diffuse, const glm::vec3& specular,

@@ -132,7 +132,7 @@ std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary)
 }  // namespace
 
 std::uint64_t decoded_texture_bytes(const Scene::PendingTexture& pending) {
-    // The codes are kept as level 0 (RGBA, up to 16 bits: the larger), the mips in float.
+    // The codes are kept as level 0 (RGBA, up to 16 bits: the larger), the mips at 16 bits.
     return texture_bytes(pending.width, pending.height, 16);
 }
 

@@ -189,7 +189,7 @@ Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options = 
 /// stay undecoded and are counted as skipped. Throws InputError naming the image.
 void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads);
 
-/// The bytes a pending texture takes once decoded (every mip level, float RGBA).
+/// The bytes a pending texture takes once decoded (its codes and every mip level).
 std::uint64_t decoded_texture_bytes(const Scene::PendingTexture& pending);
 
 /// World-space bounds of every instanced primitive.

@@ -1,7 +1,9 @@
 #include "core/scene/texture.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 #include <mutex>
 
 #include "core/output/colour.h"
@@ -54,36 +56,54 @@ const std::vector<float>& table16(bool srgb) {
     return tables[srgb];
 }
 
-/// Rows [y_begin, y_end) of the level below `src` (the next smaller), each texel the
-/// mean of its 2×2 source texels in linear light; `fetch(x, y)` reads a source texel.
-/// The sum runs in a fixed order, so the mips are the same bits however rows are split.
-template <typename Fetch>
-void downsample_rows(const Fetch& fetch, int src_w, int src_h, MipLevel& dst, int y_begin, int y_end) {
+/// A linear value in [0, 1] to its nearest code of `Code`'s width (in double: v · 65535
+/// in float rounds by up to 1/256 of a step, enough to pick the farther code).
+template <typename Code>
+Code unorm(float v) {
+    constexpr double top = double(std::numeric_limits<Code>::max());
+    return Code(double(std::clamp(v, 0.0f, 1.0f)) * top + 0.5);
+}
+
+/// Rows [y_begin, y_end) of the level below the source (the next smaller), each texel the
+/// mean of its 2×2 source texels in linear light, in float to `means` (the next level's
+/// source) and as codes to `codes`; `fetch(x, y)` reads a source texel. The sum runs in
+/// a fixed order, so the mips are the same bits however rows are split.
+template <typename Code, typename Fetch>
+void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, glm::vec4* means, Code* codes, int y_begin,
+                     int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
         const int y0 = std::min(2 * y, src_h - 1), y1 = std::min(2 * y + 1, src_h - 1);
-        glm::vec4* out = dst.texels.data() + std::size_t(y) * std::size_t(dst.width);
-        for (int x = 0; x < dst.width; ++x) {
+        const std::size_t row = std::size_t(y) * std::size_t(dst_w);
+        for (int x = 0; x < dst_w; ++x) {
             const int x0 = std::min(2 * x, src_w - 1), x1 = std::min(2 * x + 1, src_w - 1);
             glm::vec4 sum = fetch(x0, y0);
             sum += fetch(x1, y0);
             sum += fetch(x0, y1);
             sum += fetch(x1, y1);
-            out[x] = sum / 4.0f;
+            const glm::vec4 mean = sum / 4.0f;
+            means[row + std::size_t(x)] = mean;
+            for (int c = 0; c < 4; ++c) codes[(row + std::size_t(x)) * 4 + std::size_t(c)] = unorm<Code>(mean[c]);
         }
     }
 }
 
+template <typename Fetch>
+void downsample_rows(const Fetch& fetch, int src_w, int src_h, MipLevel& dst, glm::vec4* means, int y_begin,
+                     int y_end) {
+    downsample_rows(fetch, src_w, src_h, dst.width, means, dst.texels.data(), y_begin, y_end);
+}
+
 /// Rows [y_begin, y_end) of level `level + 1` from level `level`: level 0 read through the
-/// codes' table, the others from their floats (one branch a row band, none a texel).
-void downsample(Texture& t, int level, int y_begin, int y_end, const std::array<float, 256>& colour8,
-                const std::vector<float>* colour16) {
+/// codes' table, the others from the float means kept while the mips are built (one
+/// branch a row band, none a texel).
+void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4* means, int y_begin, int y_end,
+                const std::array<float, 256>& colour8, const std::vector<float>* colour16) {
     const MipLevel& src = t.levels[std::size_t(level)];
     MipLevel& dst = t.levels[std::size_t(level) + 1];
     const std::size_t row = std::size_t(src.width);
     if (level > 0) {
-        const glm::vec4* texels = src.texels.data();
-        downsample_rows([&](int x, int y) { return texels[std::size_t(y) * row + std::size_t(x)]; }, src.width,
-                        src.height, dst, y_begin, y_end);
+        downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
+                        src.height, dst, means, y_begin, y_end);
     } else if (t.codes->bits == 16) {
         const std::uint8_t* p = t.codes->data.data();
         const std::vector<float>& colour = *colour16;
@@ -93,7 +113,7 @@ void downsample(Texture& t, int level, int y_begin, int y_end, const std::array<
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
-            src.width, src.height, dst, y_begin, y_end);
+            src.width, src.height, dst, means, y_begin, y_end);
     } else {
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
@@ -101,8 +121,13 @@ void downsample(Texture& t, int level, int y_begin, int y_end, const std::array<
                 const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 4;
                 return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
             },
-            src.width, src.height, dst, y_begin, y_end);
+            src.width, src.height, dst, means, y_begin, y_end);
     }
+}
+
+/// A 16-bit mip texel as linear RGBA.
+glm::vec4 mip_texel(const std::uint16_t* c) {
+    return {float(c[0]) / 65535.0f, float(c[1]) / 65535.0f, float(c[2]) / 65535.0f, float(c[3]) / 65535.0f};
 }
 
 }  // namespace
@@ -162,35 +187,45 @@ Texture Texture::from_codes(std::string name, std::shared_ptr<const TextureCodes
 
 void build_mip_levels(const std::vector<Texture*>& textures, int threads) {
     // Level by level, every texture's rows in bands of about 64 KB of output, so that
-    // one large image keeps every thread busy; level n + 1 waits for level n.
+    // one large image keeps every thread busy; level n + 1 waits for level n, whose
+    // float means are kept until then (each stored level is quantised from floats, so
+    // its error is its own half step, not the sum of the levels above).
     constexpr std::size_t band_texels = 4096;
+    std::vector<UninitializedVector<glm::vec4>> means(textures.size()), next(textures.size());
     for (std::size_t level = 0;; ++level) {
         struct Band {
-            Texture* texture;
+            std::size_t texture;
             int y_begin, y_end;
         };
         std::vector<Band> bands;
-        for (Texture* t : textures) {
+        for (std::size_t i = 0; i < textures.size(); ++i) {
+            Texture* t = textures[i];
             if (t->levels.size() != level + 1) continue;
             const MipLevel& src = t->levels.back();
             if (src.width == 1 && src.height == 1) continue;
             MipLevel dst;
             dst.width = std::max(1, src.width / 2);
             dst.height = std::max(1, src.height / 2);
-            dst.texels.resize(std::size_t(dst.width) * std::size_t(dst.height));
+            const std::size_t texels = std::size_t(dst.width) * std::size_t(dst.height);
+            dst.texels.resize(texels * 4);
+            next[i].resize(texels);
             const int rows = int(std::max<std::size_t>(1, band_texels / std::size_t(dst.width)));
-            for (int y = 0; y < dst.height; y += rows) bands.push_back({t, y, std::min(dst.height, y + rows)});
+            for (int y = 0; y < dst.height; y += rows) bands.push_back({i, y, std::min(dst.height, y + rows)});
             t->levels.push_back(std::move(dst));
         }
         if (bands.empty()) return;
-        parallel_for(bands.size(), threads, [&](std::size_t i) {
-            const Band& b = bands[i];
-            const bool srgb = b.texture->srgb_;
-            const bool wide = level == 0 && b.texture->codes->bits == 16;
-            downsample(*b.texture, int(level), b.y_begin, b.y_end, table8(srgb), wide ? &table16(srgb) : nullptr);
+        parallel_for(bands.size(), threads, [&](std::size_t k) {
+            const Band& b = bands[k];
+            Texture& t = *textures[b.texture];
+            const bool wide = level == 0 && t.codes->bits == 16;
+            downsample(t, int(level), means[b.texture].data(), next[b.texture].data(), b.y_begin, b.y_end,
+                       table8(t.srgb_), wide ? &table16(t.srgb_) : nullptr);
         });
+        for (std::size_t i = 0; i < textures.size(); ++i) std::swap(means[i], next[i]);
     }
 }
+
+const float* Texture::code_table8() const { return table8(srgb_).data(); }
 
 glm::vec4 Texture::code_texel(std::size_t index) const {
     const std::uint8_t* p = codes->data.data();
@@ -210,7 +245,7 @@ glm::vec4 Texture::code_texel(std::size_t index) const {
 glm::vec4 Texture::texel(int level, int x, int y) const {
     const MipLevel& m = levels[std::size_t(level)];
     const std::size_t index = std::size_t(y) * std::size_t(m.width) + std::size_t(x);
-    return level == 0 && codes ? code_texel(index) : m.texels[index];
+    return level == 0 && codes ? code_texel(index) : mip_texel(m.texels.data() + index * 4);
 }
 
 std::vector<glm::vec4> Texture::level_texels(int level) const {
@@ -224,13 +259,13 @@ std::vector<glm::vec4> Texture::level_texels(int level) const {
 
 std::uint64_t Texture::memory_bytes() const {
     std::uint64_t bytes = codes ? codes->data.size() : 0;
-    for (const MipLevel& l : levels) bytes += l.texels.size() * sizeof(glm::vec4);
+    for (const MipLevel& l : levels) bytes += l.texels.size() * sizeof(std::uint16_t);
     return bytes;
 }
 
 std::uint64_t texture_bytes(int width, int height, int bits) {
     const std::uint64_t texels = std::uint64_t(width) * std::uint64_t(height);
-    return texels * 4 * std::uint64_t(bits / 8) + texels * sizeof(glm::vec4) / 3;  // the codes, then the mips
+    return texels * 4 * std::uint64_t(bits / 8) + texels * 8 / 3;  // the codes, then the mips (at most 16 bits)
 }
 
 namespace {
@@ -264,8 +299,8 @@ glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
     level = std::clamp(level, 0, int(levels.size()) - 1);
     const MipLevel& m = levels[std::size_t(level)];
     if (level > 0 || !codes) {
-        const glm::vec4* texels = m.texels.data();
-        return filter_level(m, sampler, uv, filter, [texels](std::size_t i) { return texels[i]; });
+        const std::uint16_t* texels = m.texels.data();
+        return filter_level(m, sampler, uv, filter, [texels](std::size_t i) { return mip_texel(texels + i * 4); });
     }
     // Level 0: the image's codes, as code_texel reads them.
     const std::uint8_t* p = codes->data.data();

@@ -2,7 +2,9 @@
 // modes. The full-size level keeps the image's own codes (RGBA, 8 or 16 bits) and turns
 // a texel into linear values as it is read, through a table (colour slots from sRGB,
 // data slots as stored): 4 bytes a texel instead of 16, and the same floats a decode to
-// float would give. The mip levels are averaged in linear light, in float.
+// float would give. The mip levels are averaged in linear light, in float, and kept as
+// 16-bit linear codes: 8 bytes a texel instead of 16, each within half a step (2⁻¹⁷) of
+// its float mean (mip_tolerance), so that a minified lookup reads half the memory.
 #pragma once
 
 #include <array>
@@ -29,11 +31,19 @@ struct Sampler {
     Filter mip = Filter::linear;  ///< between mip levels
 };
 
+/// How far a mip texel's value is from the float mean it was averaged to: half a step of
+/// its 16-bit code, and the rounding of code / 65535 to float (tests/scene/texture_test.cpp).
+/// (8-bit mips for the data maps would read a quarter of today's memory, not a half: on
+/// DamagedHelmet under the glTF BRDF their half step of roughness moved a near-mirror
+/// highlight from 2.50 to 3.31.)
+inline constexpr float mip_tolerance = 0.5f / 65535.0f + 0x1p-24f;
+
 struct MipLevel {
     int width = 0, height = 0;
-    /// Linear RGBA, row 0 at the top (v = 0); written whole when built. Empty for level 0,
-    /// whose texels are the image's codes (Texture::codes).
-    UninitializedVector<glm::vec4> texels;
+    /// Linear RGBA as 16-bit codes (value = code / 65535), row 0 at the top (v = 0);
+    /// written whole when built. Empty for level 0, whose texels are the image's codes
+    /// (Texture::codes).
+    UninitializedVector<std::uint16_t> texels;
 };
 
 /// An image's decoded codes, shared by the textures that read it (its sRGB and its linear
@@ -74,6 +84,10 @@ struct Texture {
     std::vector<glm::vec4> level_texels(int level) const;
     /// The bytes it holds: level 0's codes (shared ones counted whole) and the mips.
     std::uint64_t memory_bytes() const;
+    /// Whether level 0's colour codes are sRGB-encoded (a colour slot's) or data.
+    bool srgb() const { return srgb_; }
+    /// The linear values of 8-bit colour codes at level 0 (256: sRGB-decoded, or code / 255).
+    const float* code_table8() const;
 
 private:
     friend void build_mip_levels(const std::vector<Texture*>& textures, int threads);

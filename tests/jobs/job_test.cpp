@@ -99,15 +99,15 @@ TEST(Job, MemoryLimitCountsTexturesFromTheirHeadersBeforeDecoding) {
     job.settings.push_back({"memory_limit_gib", "1", "--memory-limit"});
     try {
         run_render_job(job);
-        FAIL() << "a render needing 3 GiB of texture passed a 1 GiB limit";
+        FAIL() << "a render needing 2.7 GiB of texture passed a 1 GiB limit";
     } catch (const InputError& e) {
         const std::string message = e.what();
         EXPECT_EQ(e.stage(), "memory");
         // 16384² texels' codes (RGBA at up to 16 bits: 2 GiB, before the header's depth is
-        // trusted) and the float mip levels above them (1.33 GiB).
-        EXPECT_NE(message.find("would need about 3.3"), std::string::npos) << message;
+        // trusted) and the 16-bit mip levels above them (0.67 GiB).
+        EXPECT_NE(message.find("would need about 2.6"), std::string::npos) << message;
         EXPECT_NE(message.find("the limit is 1.00 GiB"), std::string::npos) << message;
-        EXPECT_NE(message.find("textures take 3.33 GiB of it"), std::string::npos) << message;
+        EXPECT_NE(message.find("textures take 2.67 GiB of it"), std::string::npos) << message;
         EXPECT_NE(message.find("images[0] ('base.png') 16384×16384"), std::string::npos) << message;
     }
     EXPECT_FALSE(std::filesystem::exists(dir / "out.exr"));

@@ -21,7 +21,7 @@ namespace shade {
 namespace {
 
 using test::D3;
-constexpr double pi = std::numbers::pi;
+constexpr double half_turn = std::numbers::pi;  // not `pi`: brdf_test.cpp, in one unity file with this one, has it
 
 struct GltfCase {
     const char* name;
@@ -37,7 +37,7 @@ D3 appendix_b(const D3& n, const D3& v, const D3& l, const GltfCase& m, const D3
     const D3 h = glm::normalize(l + v);
     const double nh = std::max(glm::dot(n, h), 0.0), vh = std::max(glm::dot(v, h), 0.0);
     const double a = double(m.roughness) * m.roughness, a2 = std::max(a * a, 1e-8);
-    const double d = a2 / (pi * std::pow(nh * nh * (a2 - 1.0) + 1.0, 2.0));
+    const double d = a2 / (half_turn * std::pow(nh * nh * (a2 - 1.0) + 1.0, 2.0));
     const double vis =
         0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) + nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
     const double fc = std::pow(1.0 - vh, 5.0);
@@ -45,7 +45,7 @@ D3 appendix_b(const D3& n, const D3& v, const D3& l, const GltfCase& m, const D3
     for (int c = 0; c < 3; ++c) {
         const double base = m.base[c];
         const double f_dielectric = 0.04 + 0.96 * fc, f_metal = base + (1.0 - base) * fc;
-        const double dielectric = (1.0 - f_dielectric) * base / pi + f_dielectric * d * vis;
+        const double dielectric = (1.0 - f_dielectric) * base / half_turn + f_dielectric * d * vis;
         const double metal = f_metal * d * vis;
         out[c] = ((1.0 - m.metallic) * dielectric + m.metallic * metal) * strength[c] * nl;
     }
@@ -140,7 +140,7 @@ double white_metal_albedo(double n_dot_v, double roughness) {
         // Stratified GGX half vectors (phi by golden ratio, cos θ by inversion).
         const double u = (i + 0.5) / n, w = std::fmod(i * 0.6180339887498949, 1.0);
         const double cos_t = std::sqrt((1 - u) / (1 + (a * a - 1) * u)), sin_t = std::sqrt(1 - cos_t * cos_t);
-        const D3 h(sin_t * std::cos(2 * pi * w), sin_t * std::sin(2 * pi * w), cos_t);
+        const D3 h(sin_t * std::cos(2 * half_turn * w), sin_t * std::sin(2 * half_turn * w), cos_t);
         const D3 l = 2.0 * glm::dot(v, h) * h - v;
         if (l.z <= 0) continue;
         const double nl = l.z, vh = glm::dot(v, h);

@@ -18,6 +18,7 @@
 #include "core/jobs/job.h"
 #include "core/lighting/brdf.h"
 #include "core/render/shading_simd.h"
+#include "core/render/surface_simd.h"
 #include "core/util/error.h"
 #include "tests/test_util.h"
 
@@ -91,11 +92,28 @@ double max_shininess(const Scene& scene) {
     return e;
 }
 
-/// The smallest roughness a draw the SIMD path shades can have: the factors' (the SIMD
-/// path reads no maps).
+/// The widest side of a texture the scene's materials read (0: none): simd_map_tolerance.
+int widest_texture(const Scene& scene) {
+    int widest = 0;
+    for (const Texture& t : scene.textures)
+        if (!t.levels.empty()) widest = std::max({widest, t.levels[0].width, t.levels[0].height});
+    return widest;
+}
+
+/// The smallest roughness a draw can have: its factor times the least G of its
+/// metallic-roughness map's texels (mips average them, never lower).
 double min_roughness(const Scene& scene) {
     double r = 1.0;
-    for (const Material& m : scene.materials) r = std::min(r, double(pbr_surface(m, MapTexels{}).roughness));
+    for (const Material& m : scene.materials) {
+        double factor = pbr_surface(m, MapTexels{}).roughness;
+        if (m.has_map(MapSlot::metallic_roughness)) {
+            const Texture& t = scene.textures[std::size_t(m.gltf->map(MapSlot::metallic_roughness).texture)];
+            float least = 1.0f;
+            for (const glm::vec4& texel : t.level_texels(0)) least = std::min(least, texel.g);
+            factor *= least;
+        }
+        r = std::min(r, factor);
+    }
     return r;
 }
 
@@ -113,9 +131,11 @@ TEST(KernelAgreement, EveryModelRendersTheSameWithEveryKernelAndWithEveryAov) {
         } catch (const InputError&) {
             continue;  // a file shade refuses (compressed meshes, say) has no kernel to check
         }
+        decode_textures(scene, {}, 2);  // the tolerances read the textures
         for (const Lighting lighting : {Lighting::classic, Lighting::classic_environment, Lighting::gltf_environment}) {
-            const double tolerance = lighting == Lighting::gltf_environment ? simd_gltf_tolerance(min_roughness(scene))
-                                                                            : simd_tolerance(max_shininess(scene));
+            const double tolerance = (lighting == Lighting::gltf_environment ? simd_gltf_tolerance(min_roughness(scene))
+                                                                             : simd_tolerance(max_shininess(scene))) +
+                                     simd_map_tolerance(widest_texture(scene));
             for (const char* shading : {"phong", "gouraud", "flat"}) {
                 if (lighting == Lighting::gltf_environment && std::string(shading) != "phong")
                     continue;  // per pixel only

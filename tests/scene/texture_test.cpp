@@ -52,14 +52,14 @@ TEST(Texture, BilinearBetweenTexelCentres) {
 TEST(Texture, MipChainAveragesInLinearLight) {
     const Texture t = checker(Sampler{});
     ASSERT_EQ(t.levels.size(), 3u);
-    EXPECT_NEAR(t.texel(2, 0, 0).r, 0.5f, 1e-6f);
+    EXPECT_NEAR(t.texel(2, 0, 0).r, 0.5f, mip_tolerance);  // its 16-bit code's half step
     // A minified lookup (derivative of 4 texels per pixel) reads the averaged level.
-    EXPECT_NEAR(t.sample({0.5f, 0.5f}, {1.0f, 0.0f}, {0.0f, 1.0f}).r, 0.5f, 1e-6f);
+    EXPECT_NEAR(t.sample({0.5f, 0.5f}, {1.0f, 0.0f}, {0.0f, 1.0f}).r, 0.5f, mip_tolerance);
 }
 
 TEST(Texture, Level0KeepsTheImagesCodesAndReadsTheSameFloatsADecodeToFloatWould) {
     // 16 bits and 8, grey, grey + alpha, RGB and RGBA: every texel read is what decoding
-    // each code (from sRGB or as data) gives, and 8-bit RGBA costs 4 bytes a texel.
+    // each code (from sRGB or as data) gives, and 8-bit RGBA costs 4 bytes a texel (a mip's, 8).
     for (int bits : {8, 16}) {
         for (int channels : {1, 2, 3, 4}) {
             for (bool srgb : {true, false}) {
@@ -93,14 +93,15 @@ TEST(Texture, Level0KeepsTheImagesCodesAndReadsTheSameFloatsADecodeToFloatWould)
     const Texture t = Texture::from_pixels("big", 256, 256, big.data(), 4, 8, true, Sampler{});
     EXPECT_EQ(
         t.memory_bytes(),
-        256u * 256u * 4u + (128u * 128u + 64u * 64u + 32u * 32u + 16u * 16u + 8u * 8u + 4u * 4u + 2u * 2u + 1u) * 16u);
+        256u * 256u * 4u + (128u * 128u + 64u * 64u + 32u * 32u + 16u * 16u + 8u * 8u + 4u * 4u + 2u * 2u + 1u) * 8u);
     EXPECT_GE(texture_bytes(256, 256, 8), t.memory_bytes());
 }
 
 TEST(Texture, MipsBuiltInParallelBandsAreTheMeanOfEach2x2InLinearLight) {
     // Odd and one-texel sides, 8 and 16 bits, sRGB and data, one thread and three: every
-    // mip texel is exactly the four-texel mean of the level above, summed in one order
-    // (clamped at a side of one), so the threads and bands cannot change a bit.
+    // mip texel is the four-texel float mean of the level above (the float means, summed
+    // in one order, clamped at a side of one) within mip_tolerance, its 16-bit code's half
+    // step, and the threads and bands cannot change a bit.
     for (int bits : {8, 16}) {
         for (auto [w, h] : {std::pair{301, 77}, std::pair{64, 1}, std::pair{1, 9}, std::pair{130, 130}}) {
             std::vector<std::uint8_t> data;
@@ -115,22 +116,30 @@ TEST(Texture, MipsBuiltInParallelBandsAreTheMeanOfEach2x2InLinearLight) {
                 std::vector<Texture*> all;
                 for (Texture& t : parallel) all.push_back(&t);
                 build_mip_levels(all, 3);
+                std::vector<glm::vec4> above_means = serial.level_texels(0);  // level 0 is exact
                 for (std::size_t level = 1; level < serial.levels.size(); ++level) {
                     const MipLevel& m = serial.levels[level];
                     const MipLevel& above = serial.levels[level - 1];
                     ASSERT_EQ(m.width, std::max(1, above.width / 2));
                     ASSERT_EQ(m.height, std::max(1, above.height / 2));
+                    std::vector<glm::vec4> means;
                     for (int y = 0; y < m.height; ++y) {
                         for (int x = 0; x < m.width; ++x) {
                             auto at = [&](int dx, int dy) {
-                                return serial.texel(int(level) - 1, std::min(2 * x + dx, above.width - 1),
-                                                    std::min(2 * y + dy, above.height - 1));
+                                return above_means[std::size_t(std::min(2 * y + dy, above.height - 1)) *
+                                                       std::size_t(above.width) +
+                                                   std::size_t(std::min(2 * x + dx, above.width - 1))];
                             };
                             const glm::vec4 mean = (((at(0, 0) + at(1, 0)) + at(0, 1)) + at(1, 1)) / 4.0f;
-                            ASSERT_EQ(serial.texel(int(level), x, y), mean) << bits << " " << w << "x" << h;
-                            for (const Texture& t : parallel) ASSERT_EQ(t.texel(int(level), x, y), mean);
+                            means.push_back(mean);
+                            const glm::vec4 stored = serial.texel(int(level), x, y);
+                            for (int c = 0; c < 4; ++c)
+                                ASSERT_LE(std::abs(stored[c] - mean[c]), mip_tolerance)
+                                    << bits << " " << w << "x" << h << " level " << level;
+                            for (const Texture& t : parallel) ASSERT_EQ(t.texel(int(level), x, y), stored);
                         }
                     }
+                    above_means = std::move(means);
                 }
                 const MipLevel& last = serial.levels.back();
                 EXPECT_EQ(last.width * last.height, 1);
@@ -168,7 +177,7 @@ glm::vec4 reference_sample_level(const Texture& t, glm::vec2 uv, int level, Filt
 }
 
 TEST(Texture, SampleLevelReadsEachStorageAsTexelDoes) {
-    // 8- and 16-bit codes (sRGB and data) at level 0, float mips above, every wrap mode,
+    // 8- and 16-bit codes (sRGB and data) at level 0, 16-bit mips above, every wrap mode,
     // nearest and bilinear, coordinates inside, outside and on the edges: bit for bit.
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> coordinate(-2.5f, 3.5f);
