@@ -46,6 +46,26 @@ HWY_INLINE VI wrap_lanes(D d, V i, int n, Wrap wrap) {
     return hn::Min(hn::Max(m, hn::Zero(di)), hn::Set(di, n - 1));
 }
 
+/// wrap_lanes for lanes each at its own level: n the lanes' sizes (all powers of two
+/// when `power_of_two`).
+HWY_INLINE VI wrap_lanes(D d, V i, VI n, Wrap wrap, bool power_of_two) {
+    const DI di;
+    const VI one = hn::Set(di, 1);
+    if (wrap == Wrap::repeat && power_of_two) return hn::And(hn::ConvertTo(di, i), hn::Sub(n, one));
+    VI m;
+    if (wrap == Wrap::clamp_to_edge) {
+        m = hn::ConvertTo(di, i);
+    } else {
+        const VI period = wrap == Wrap::repeat ? n : hn::Add(n, n);
+        const V p = hn::ConvertTo(d, period);
+        VI k = hn::ConvertTo(di, hn::NegMulAdd(hn::Floor(hn::Div(i, p)), p, i));
+        k = hn::IfThenElse(hn::Lt(k, hn::Zero(di)), hn::Add(k, period), k);
+        k = hn::IfThenElse(hn::Gt(k, hn::Sub(period, one)), hn::Sub(k, period), k);
+        m = wrap == Wrap::repeat ? k : hn::IfThenElse(hn::Lt(k, n), k, hn::Sub(hn::Sub(period, one), k));
+    }
+    return hn::Min(hn::Max(m, hn::Zero(di)), hn::Sub(n, one));
+}
+
 /// Channel c of the lanes' texels from their gathered 32-bit words: level 0's RGBA8 word,
 /// or a mip's word c / 2 (two 16-bit channels). Codes are returned as they are (`scaled`
 /// false: the caller divides the filtered sum once) except level 0's sRGB colour, which
@@ -144,19 +164,16 @@ HWY_INLINE void add_bilinear(D d, const SimdLookup& lookup, const SimdTextureLev
     }
 }
 
-/// The levels a lookup reads at each lane: the one level (magnified, or no mips; t = 0)
-/// or the two around the level of detail from the longer derivative, as Texture::sample.
+/// The level of detail's two levels at each lane, as Texture::sample picks them: lo, and
+/// lo + 1 with weight t (t = 0: magnified, no mips, or the last level).
 struct Levels {
-    VI lo, hi;
+    VI lo;
     V t;
-    int first = 0, last = 0;
 };
 
 HWY_INLINE Levels levels_of(D d, const SimdLookup& lookup, V dudx, V dvdx, V dudy, V dvdy) {
     const DI di;
-    Levels out;
-    out.lo = out.hi = hn::Zero(di);
-    out.t = hn::Zero(d);
+    Levels out{hn::Zero(di), hn::Zero(d)};
     const int top = int(lookup.levels.size()) - 1;
     if (!lookup.mipmaps || top == 0) return out;
     const V infinity = hn::Set(d, std::numeric_limits<float>::infinity());
@@ -170,21 +187,7 @@ HWY_INLINE Levels levels_of(D d, const SimdLookup& lookup, V dudx, V dvdx, V dud
     const V lo = hn::IfThenElseZero(minified, hn::Floor(clamped));
     out.t = hn::IfThenElseZero(minified, hn::Sub(clamped, lo));
     out.lo = hn::ConvertTo(di, lo);
-    out.hi = hn::IfThenElse(hn::RebindMask(di, hn::Gt(out.t, hn::Zero(d))), hn::Add(out.lo, hn::Set(di, 1)), out.lo);
-    alignas(64) std::int32_t los[simd_max_lanes], his[simd_max_lanes];
-    hn::Store(out.lo, di, los), hn::Store(out.hi, di, his);
-    out.first = top, out.last = 0;
-    for (std::size_t k = 0; k < hn::Lanes(d); ++k)
-        out.first = std::min(out.first, los[k]), out.last = std::max(out.last, his[k]);
     return out;
-}
-
-/// The weight of `level` in each lane (zero where the lane reads other levels).
-HWY_INLINE V level_weight(D d, const Levels& l, int level) {
-    const DI di;
-    const VI at = hn::Set(di, level);
-    return hn::Add(hn::IfThenElseZero(hn::RebindMask(d, hn::Eq(l.lo, at)), hn::Sub(hn::Set(d, 1.0f), l.t)),
-                   hn::IfThenElseZero(hn::RebindMask(d, hn::Eq(l.hi, at)), l.t));
 }
 
 /// A non-finite uv reads at 0, as Texture::sample.
@@ -194,47 +197,110 @@ HWY_INLINE void finite_uv(D d, V& u, V& v) {
     u = hn::IfThenElseZero(finite, u), v = hn::IfThenElseZero(finite, v);
 }
 
+/// The corners of each lane at its own mip level (≥ 1), as texel indices into the chain.
+HWY_INLINE Corners chain_corners(D d, const SimdLookup& lookup, VI level, V u, V v) {
+    const DI di;
+    const VI w = hn::GatherIndex(di, lookup.level_width.data(), level);
+    const VI h = hn::GatherIndex(di, lookup.level_height.data(), level);
+    const VI offset = hn::GatherIndex(di, lookup.level_offset.data(), level);
+    const bool power_of_two = (lookup.levels[0].width & (lookup.levels[0].width - 1)) == 0 &&
+                              (lookup.levels[0].height & (lookup.levels[0].height - 1)) == 0;
+    const V fx = hn::Sub(hn::Mul(u, hn::ConvertTo(d, w)), hn::Set(d, 0.5f));
+    const V fy = hn::Sub(hn::Mul(v, hn::ConvertTo(d, h)), hn::Set(d, 0.5f));
+    const V x0 = hn::Floor(fx), y0 = hn::Floor(fy);
+    const V one = hn::Set(d, 1.0f);
+    const VI xa = wrap_lanes(d, x0, w, lookup.wrap_s, power_of_two);
+    const VI xb = wrap_lanes(d, hn::Add(x0, one), w, lookup.wrap_s, power_of_two);
+    const VI ya = wrap_lanes(d, y0, h, lookup.wrap_t, power_of_two);
+    const VI yb = wrap_lanes(d, hn::Add(y0, one), h, lookup.wrap_t, power_of_two);
+    const VI row_a = hn::Add(offset, hn::Mul(ya, w)), row_b = hn::Add(offset, hn::Mul(yb, w));
+    return {{hn::Add(row_a, xa), hn::Add(row_a, xb), hn::Add(row_b, xa), hn::Add(row_b, xb)},
+            hn::Sub(fx, x0),
+            hn::Sub(fy, y0)};
+}
+
+/// Lanes that do not read a pass (weight 0) take a reading lane's texels: their own
+/// corners there would be lines no lookup needs.
+HWY_INLINE void keep_to_reading_lanes(D d, V weight, Corners& at) {
+    const DI di;
+    const auto reads = hn::RebindMask(di, hn::Gt(weight, hn::Zero(d)));
+    if (hn::AllTrue(di, reads)) return;
+    const intptr_t lane = hn::FindFirstTrue(di, reads);
+    if (lane < 0) return;
+    alignas(64) std::int32_t index[simd_max_lanes];
+    for (VI& corner : at.index) {
+        hn::Store(corner, di, index);
+        corner = hn::IfThenElse(reads, corner, hn::Set(di, index[lane]));
+    }
+}
+
 /// Asks for the lines the samples four rows below will read first (their bottom texel
 /// row, which no sample above them reads), guessed on these samples' planes, for every
 /// texture of a footprint and every other lane (neighbours mostly share a line). A
 /// minified lookup of a large map finds its lines in no cache, and asked for a few rows
-/// early they arrive in time: DamagedHelmet's textured frame takes 0.9 of the time it
-/// took without (docs/performance.md).
-HWY_INLINE void prefetch_below(D d, const SimdLookup* lookups, const int* members, std::size_t count, int level, V u,
-                               V v, V dudy, V dvdy) {
+/// early they arrive in time (docs/performance.md).
+HWY_INLINE void prefetch(D d, const Corners& below, const std::uint8_t* const* bases, std::size_t count,
+                         std::size_t texel_bytes) {
     const DI di;
-    const SimdLookup& first = lookups[members[0]];
-    const V rows = hn::Set(d, 4.0f);
-    const Corners below =
-        corners(d, first, first.levels[std::size_t(level)], hn::MulAdd(rows, dudy, u), hn::MulAdd(rows, dvdy, v));
     alignas(64) std::int32_t bottom[simd_max_lanes];
     hn::Store(below.index[2], di, bottom);
     for (std::size_t m = 0; m < count; ++m) {
-        const SimdTextureLevel& l = lookups[members[m]].levels[std::size_t(level)];
-        const std::size_t bytes = l.mip ? 8 : 4;
-        const auto* base = l.mip ? reinterpret_cast<const std::uint8_t*>(l.mip) : l.codes;
         for (std::size_t lane = 0; lane < hn::Lanes(d); lane += 2)
-            __builtin_prefetch(base + std::size_t(bottom[lane]) * bytes);
+            __builtin_prefetch(bases[m] + std::size_t(bottom[lane]) * texel_bytes);
     }
 }
 
 /// Texture::sample in lanes for lookups that share a footprint (`members` of `lookups`):
-/// each level the lanes read, its corners found once, each texture filtered bilinear.
+/// level 0 where lanes read it, then each lane's lower mip level and its upper one (two
+/// passes however many levels the lanes span), the corners found once a pass for every
+/// texture, each filtered bilinear and weighted.
 HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members, std::size_t count, V u, V v, V dudx,
                              V dvdx, V dudy, V dvdy, V (*out)[4]) {
+    const DI di;
     finite_uv(d, u, v);
     for (std::size_t m = 0; m < count; ++m)
         for (V& o : out[members[m]]) o = hn::Zero(d);
     const SimdLookup& first = lookups[members[0]];
     const Levels levels = levels_of(d, first, dudx, dvdx, dudy, dvdy);
-    for (int level = levels.first; level <= levels.last; ++level) {
-        const V weight = level_weight(d, levels, level);
-        if (hn::AllTrue(d, hn::Eq(weight, hn::Zero(d)))) continue;
-        const Corners at = corners(d, first, first.levels[std::size_t(level)], u, v);
-        prefetch_below(d, lookups, members, count, level, u, v, dudy, dvdy);
+    const V one = hn::Set(d, 1.0f), rows = hn::Set(d, 4.0f);
+    const V u_below = hn::MulAdd(rows, dudy, u), v_below = hn::MulAdd(rows, dvdy, v);
+    const std::uint8_t* bases[surface_slot_count];
+    const auto lo_is = [&](int level) { return hn::RebindMask(d, hn::Eq(levels.lo, hn::Set(di, level))); };
+    const V level0 = hn::IfThenElseZero(lo_is(0), hn::Sub(one, levels.t));
+    if (!hn::AllTrue(d, hn::Eq(level0, hn::Zero(d)))) {
+        const SimdTextureLevel& at0 = first.levels[0];
+        Corners at = corners(d, first, at0, u, v);
+        keep_to_reading_lanes(d, level0, at);
+        for (std::size_t m = 0; m < count; ++m) bases[m] = lookups[members[m]].levels[0].codes;
+        prefetch(d, corners(d, first, at0, u_below, v_below), bases, count, 4);
         for (std::size_t m = 0; m < count; ++m) {
             const SimdLookup& lookup = lookups[members[m]];
-            add_bilinear(d, lookup, lookup.levels[std::size_t(level)], at, weight, out[members[m]]);
+            add_bilinear(d, lookup, lookup.levels[0], at, level0, out[members[m]]);
+        }
+    }
+    if (!first.chain) return;
+    for (std::size_t m = 0; m < count; ++m) bases[m] = reinterpret_cast<const std::uint8_t*>(lookups[members[m]].chain);
+    // The lower mip level: lo (weight 1 − t), or level 1 where lo is 0 (weight t); the
+    // upper: lo + 1 where lo ≥ 1 and t > 0 (weight t), else the lower again, unweighted.
+    const auto at_zero = lo_is(0);
+    const VI lower_level = hn::Max(levels.lo, hn::Set(di, 1));
+    const V lower = hn::IfThenElse(at_zero, levels.t, hn::Sub(one, levels.t));
+    const auto has_upper = hn::AndNot(at_zero, hn::Gt(levels.t, hn::Zero(d)));
+    const V upper = hn::IfThenElseZero(has_upper, levels.t);
+    const VI upper_level =
+        hn::IfThenElse(hn::RebindMask(di, has_upper), hn::Add(levels.lo, hn::Set(di, 1)), lower_level);
+    for (int pass = 0; pass < 2; ++pass) {
+        const V weight = pass == 0 ? lower : upper;
+        if (hn::AllTrue(d, hn::Eq(weight, hn::Zero(d)))) continue;
+        const VI level = pass == 0 ? lower_level : upper_level;
+        Corners at = chain_corners(d, first, level, u, v);
+        keep_to_reading_lanes(d, weight, at);
+        prefetch(d, chain_corners(d, first, level, u_below, v_below), bases, count, 8);
+        for (std::size_t m = 0; m < count; ++m) {
+            const SimdLookup& lookup = lookups[members[m]];
+            SimdTextureLevel chain;
+            chain.mip = lookup.chain;
+            add_bilinear(d, lookup, chain, at, weight, out[members[m]]);
         }
     }
 }
@@ -539,7 +605,7 @@ SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, un
         if (k == 0) {
             level.codes = t.codes->data.data();
         } else {
-            level.mip = m.texels.data();
+            level.mip = t.mip_texels(int(k));
         }
         l.levels.push_back(level);
     }
@@ -550,6 +616,13 @@ SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, un
     l.texcoord = texcoord;
     if (slot && slot->transformed) l.transformed = true, l.transform = slot->uv_transform;
     l.channels = channels;
+    if (t.levels.size() > 1) {
+        l.chain = t.mips.data();
+        for (const MipLevel& m : t.levels) {
+            l.level_width.push_back(m.width), l.level_height.push_back(m.height);
+            l.level_offset.push_back(std::int32_t(m.offset));
+        }
+    }
     return l;
 }
 

@@ -46,6 +46,10 @@ struct SimdLookup {
     bool transformed = false;
     glm::mat3 transform{1.0f};
     unsigned channels = 0;  ///< bit c: channel c (R, G, B, A) is read
+    /// Levels 1… in one array (Texture::mips), and each level's width, height and first
+    /// texel there (index 0 unused): each lane reads its own level from one base.
+    const std::uint16_t* chain = nullptr;
+    std::vector<std::int32_t> level_width, level_height, level_offset;
 };
 
 /// Whether the lanes sample `t` as Texture::sample does: 8-bit codes and linear filters

@@ -88,9 +88,9 @@ void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, glm::v
 }
 
 template <typename Fetch>
-void downsample_rows(const Fetch& fetch, int src_w, int src_h, MipLevel& dst, glm::vec4* means, int y_begin,
-                     int y_end) {
-    downsample_rows(fetch, src_w, src_h, dst.width, means, dst.texels.data(), y_begin, y_end);
+void downsample_rows(const Fetch& fetch, int src_w, int src_h, Texture& t, const MipLevel& dst, glm::vec4* means,
+                     int y_begin, int y_end) {
+    downsample_rows(fetch, src_w, src_h, dst.width, means, t.mips.data() + dst.offset * 4, y_begin, y_end);
 }
 
 /// Rows [y_begin, y_end) of level `level + 1` from level `level`: level 0 read through the
@@ -103,7 +103,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
     const std::size_t row = std::size_t(src.width);
     if (level > 0) {
         downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
-                        src.height, dst, means, y_begin, y_end);
+                        src.height, t, dst, means, y_begin, y_end);
     } else if (t.codes->bits == 16) {
         const std::uint8_t* p = t.codes->data.data();
         const std::vector<float>& colour = *colour16;
@@ -113,7 +113,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
-            src.width, src.height, dst, means, y_begin, y_end);
+            src.width, src.height, t, dst, means, y_begin, y_end);
     } else {
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
@@ -121,7 +121,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 4;
                 return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
             },
-            src.width, src.height, dst, means, y_begin, y_end);
+            src.width, src.height, t, dst, means, y_begin, y_end);
     }
 }
 
@@ -185,13 +185,19 @@ Texture Texture::from_codes(std::string name, std::shared_ptr<const TextureCodes
     return t;
 }
 
-void build_mip_levels(const std::vector<Texture*>& textures, int threads) {
+namespace {
+
+/// `means` and `next` (one each a texture of the batch) are kept from batch to batch,
+/// so that every batch writes into the same pages.
+using MeanBuffers = std::vector<UninitializedVector<glm::vec4>>;
+
+void build_mip_batch(const std::vector<Texture*>& textures, int threads, MeanBuffers& means, MeanBuffers& next) {
     // Level by level, every texture's rows in bands of about 64 KB of output, so that
     // one large image keeps every thread busy; level n + 1 waits for level n, whose
     // float means are kept until then (each stored level is quantised from floats, so
     // its error is its own half step, not the sum of the levels above).
     constexpr std::size_t band_texels = 4096;
-    std::vector<UninitializedVector<glm::vec4>> means(textures.size()), next(textures.size());
+    if (means.size() < textures.size()) means.resize(textures.size()), next.resize(textures.size());
     for (std::size_t level = 0;; ++level) {
         struct Band {
             std::size_t texture;
@@ -207,7 +213,16 @@ void build_mip_levels(const std::vector<Texture*>& textures, int threads) {
             dst.width = std::max(1, src.width / 2);
             dst.height = std::max(1, src.height / 2);
             const std::size_t texels = std::size_t(dst.width) * std::size_t(dst.height);
-            dst.texels.resize(texels * 4);
+            if (level == 0) {  // the whole chain at once: its levels' sizes follow from level 0's
+                std::size_t total = 0;
+                for (int w = dst.width, h = dst.height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+                    total += std::size_t(w) * std::size_t(h);
+                    if (w == 1 && h == 1) break;
+                }
+                t->mips.resize(total * 4);
+            } else {
+                dst.offset = src.offset + std::size_t(src.width) * std::size_t(src.height);
+            }
             next[i].resize(texels);
             const int rows = int(std::max<std::size_t>(1, band_texels / std::size_t(dst.width)));
             for (int y = 0; y < dst.height; y += rows) bands.push_back({i, y, std::min(dst.height, y + rows)});
@@ -219,10 +234,31 @@ void build_mip_levels(const std::vector<Texture*>& textures, int threads) {
             Texture& t = *textures[b.texture];
             const bool wide = level == 0 && t.codes->bits == 16;
             downsample(t, int(level), means[b.texture].data(), next[b.texture].data(), b.y_begin, b.y_end,
-                       table8(t.srgb_), wide ? &table16(t.srgb_) : nullptr);
+                       table8(t.srgb()), wide ? &table16(t.srgb()) : nullptr);
         });
         for (std::size_t i = 0; i < textures.size(); ++i) std::swap(means[i], next[i]);
     }
+}
+
+}  // namespace
+
+void build_mip_levels(const std::vector<Texture*>& textures, int threads) {
+    // In batches whose float means (a quarter of level 0's texels at 16 bytes, and the
+    // level below while it is made) stay under 32 MB: five 2048² maps at once held
+    // 100 MB of them at the peak, more than their whole mip chains.
+    constexpr std::size_t budget = std::size_t(32) << 20;
+    std::vector<Texture*> batch;
+    std::size_t held = 0;
+    MeanBuffers means, next;
+    for (Texture* t : textures) {
+        const std::size_t bytes = std::size_t(t->levels[0].width) * std::size_t(t->levels[0].height) / 4 * 20;
+        if (!batch.empty() && held + bytes > budget) {
+            build_mip_batch(batch, threads, means, next);
+            batch.clear(), held = 0;
+        }
+        batch.push_back(t), held += bytes;
+    }
+    if (!batch.empty()) build_mip_batch(batch, threads, means, next);
 }
 
 const float* Texture::code_table8() const { return table8(srgb_).data(); }
@@ -245,7 +281,7 @@ glm::vec4 Texture::code_texel(std::size_t index) const {
 glm::vec4 Texture::texel(int level, int x, int y) const {
     const MipLevel& m = levels[std::size_t(level)];
     const std::size_t index = std::size_t(y) * std::size_t(m.width) + std::size_t(x);
-    return level == 0 && codes ? code_texel(index) : mip_texel(m.texels.data() + index * 4);
+    return level == 0 && codes ? code_texel(index) : mip_texel(mip_texels(level) + index * 4);
 }
 
 std::vector<glm::vec4> Texture::level_texels(int level) const {
@@ -259,7 +295,7 @@ std::vector<glm::vec4> Texture::level_texels(int level) const {
 
 std::uint64_t Texture::memory_bytes() const {
     std::uint64_t bytes = codes ? codes->data.size() : 0;
-    for (const MipLevel& l : levels) bytes += l.texels.size() * sizeof(std::uint16_t);
+    bytes += mips.size() * sizeof(std::uint16_t);
     return bytes;
 }
 
@@ -299,7 +335,7 @@ glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
     level = std::clamp(level, 0, int(levels.size()) - 1);
     const MipLevel& m = levels[std::size_t(level)];
     if (level > 0 || !codes) {
-        const std::uint16_t* texels = m.texels.data();
+        const std::uint16_t* texels = mip_texels(level);
         return filter_level(m, sampler, uv, filter, [texels](std::size_t i) { return mip_texel(texels + i * 4); });
     }
     // Level 0: the image's codes, as code_texel reads them.

@@ -40,10 +40,9 @@ inline constexpr float mip_tolerance = 0.5f / 65535.0f + 0x1p-24f;
 
 struct MipLevel {
     int width = 0, height = 0;
-    /// Linear RGBA as 16-bit codes (value = code / 65535), row 0 at the top (v = 0);
-    /// written whole when built. Empty for level 0, whose texels are the image's codes
-    /// (Texture::codes).
-    UninitializedVector<std::uint16_t> texels;
+    /// Where the level's texels start in Texture::mips, in texels (level 0's are the
+    /// image's codes, Texture::codes, instead).
+    std::size_t offset = 0;
 };
 
 /// An image's decoded codes, shared by the textures that read it (its sRGB and its linear
@@ -58,6 +57,13 @@ struct Texture {
     Sampler sampler;
     std::vector<MipLevel> levels;               ///< level 0 is the full image
     std::shared_ptr<const TextureCodes> codes;  ///< level 0's texels
+    /// Levels 1… one after another: linear RGBA as 16-bit codes (value = code / 65535),
+    /// rows from the top (v = 0); written whole when built. One array, so that a lane of
+    /// SIMD code reads its own level from one base.
+    UninitializedVector<std::uint16_t> mips;
+
+    /// Level `level` ≥ 1's first texel's codes.
+    const std::uint16_t* mip_texels(int level) const { return mips.data() + levels[std::size_t(level)].offset * 4; }
 
     /// Builds a texture from 8-bit sRGB-encoded RGBA (alpha is linear, as glTF says).
     static Texture from_srgb8(std::string name, int width, int height, const std::uint8_t* rgba, Sampler sampler);
