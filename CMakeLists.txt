@@ -69,6 +69,8 @@ endforeach()
 # its pkg-config file is where one expects it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO)
+# The EXR writer's deflate (core/output/exr_file.cpp).
+pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)
 find_package(Threads REQUIRED)
 
 # Project warnings only; dependencies are included as system headers.

@@ -6,7 +6,7 @@ add_library(shade_core STATIC
   output/chart.cpp
   output/colour.cpp
   output/srgb_simd.cpp  # compiled once per SIMD target, as render/shading_simd.cpp
-  output/exr_file.cpp  # EXR through OpenEXR
+  output/exr_file.cpp  # EXR through OpenEXR (zip and zips: OpenEXR's Core API, libdeflate)
   output/image_io.cpp
   output/metrics.cpp
   output/oiio_bridge.cpp  # loads libshade_oiio.so on first use
@@ -53,7 +53,8 @@ target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
   SHADE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/configs/ocio/config.ocio")
 target_link_libraries(shade_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenEXR::OpenEXR PNG::PNG JPEG::JPEG PkgConfig::OpenColorIO
+  PRIVATE shade_warnings hwy::hwy TinyGLTF::TinyGLTF yaml-cpp OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::libdeflate
+          PNG::PNG JPEG::JPEG PkgConfig::OpenColorIO
           ${FARMHASH_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
 target_include_directories(shade_core SYSTEM PRIVATE ${FARMHASH_INCLUDE_DIR})
 

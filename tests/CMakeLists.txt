@@ -7,6 +7,7 @@ add_executable(shade_tests
   output/chart_test.cpp
   cli/cli_test.cpp
   output/colour_test.cpp
+  output/exr_file_test.cpp
   jobs/compare_test.cpp
   config/config_test.cpp
   render/coverage_simd_test.cpp

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/util/uninitialized.h"
+
 namespace shade {
 
 /// One float channel of an image being written: `base[i * stride]` is pixel i.
@@ -26,10 +28,14 @@ struct ExrEncoding {
     int threads = 0;                  ///< OpenEXR's compression threads; 0: one per hardware thread
 };
 
+/// A file's bytes, encoded in memory before any reaches the disk (grown unwritten, and
+/// on 2 MiB pages when large: a fresh 4 KiB page costs ~10 µs on the test VM).
+using EncodedFile = UninitializedVector<char>;
+
 /// The bytes of a scanline EXR holding `channels` (written as given, or as half),
 /// RGBA premultiplied as EXR expects, with string attributes. Throws RuntimeFailure
 /// naming `name` when OpenEXR refuses.
-std::string encode_exr(const std::string& name, int width, int height, const std::vector<ExrChannel>& channels,
+EncodedFile encode_exr(const std::string& name, int width, int height, const std::vector<ExrChannel>& channels,
                        const std::map<std::string, std::string>& attributes, const ExrEncoding& encoding);
 
 /// Whether an EXR compression name is one OpenEXR writes.

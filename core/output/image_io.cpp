@@ -60,9 +60,9 @@ PendingFile write_exr(const std::filesystem::path& path, const Image& image, con
     // time out of the file); kept, so a file's bytes are what they were.
     std::map<std::string, std::string> attributes = metadata;
     attributes.emplace("capDate", "");
-    const std::string bytes = encode_exr(path.string(), image.width, image.height, channels, attributes,
+    const EncodedFile bytes = encode_exr(path.string(), image.width, image.height, channels, attributes,
                                          {options.half, options.compression, options.threads});
-    return PendingFile(path, bytes);
+    return PendingFile(path, std::string_view(bytes.data(), bytes.size()));
 }
 
 bool is_jpeg(const std::filesystem::path& path) {
