@@ -5,7 +5,7 @@
 // frames alternating between the two. Run: build/bin/shade_bench (add
 // --benchmark_repetitions=N); build/bin/shade_bench --first-frames prints only the first
 // frames of a process; build/bin/shade_bench --textured MODEL a textured model's shading
-// against its maps dropped.
+// against its maps dropped; build/bin/shade_bench --samples the frames at 4 spp against 1.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -190,9 +190,36 @@ int textured(const std::filesystem::path& model, int frames) {
     return 0;
 }
 
+/// shade_vs_mesa's frames at 1 and 4 samples per pixel, frames alternating: the 4 spp
+/// frame's time over the 1 spp frame's (issue 31: at most 3).
+int samples_per_pixel(int frames) {
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);  // as `shade` does (cli/main.cpp)
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    std::printf("| triangles | lights | 1 spp | 4 spp | 4 spp / 1 spp |\n|---:|---:|---:|---:|---:|\n");
+    for (const int segments : bench::sphere_segments) {
+        const Scene scene = bench::sphere(segments);
+        for (const char* lights : {bench::one_light, bench::four_lights}) {
+            const RenderPlan one = bench::plan_for(scene, lights);
+            RenderPlan four = one;
+            four.samples = 4;
+            render(scene, one), render(scene, four);  // first touch
+            std::vector<double> a, b;
+            for (int i = 0; i < frames; ++i) {
+                a.push_back(render(scene, one).stats.total_ms);
+                b.push_back(render(scene, four).stats.total_ms);
+            }
+            std::printf("| %zu | %zu | %.1f ms | %.1f ms | %.2f |\n", scene.instanced_triangle_count(),
+                        one.lights_f.directional.size() + one.lights_f.point.size() + one.lights_f.spot.size(),
+                        bench::median(a), bench::median(b), bench::median(b) / bench::median(a));
+        }
+    }
+    return 0;
+}
+
 int main(int argc, char** argv) {
     if (argc == 2 && std::string(argv[1]) == "--first-frames") return first_frames();
     if (argc == 3 && std::string(argv[1]) == "--textured") return textured(argv[2], 15);
+    if (argc == 2 && std::string(argv[1]) == "--samples") return samples_per_pixel(7);
     benchmark::Initialize(&argc, argv);
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -25,6 +25,8 @@
 namespace shade {
 namespace {
 
+static_assert(SampleEntries::tile_width == tile_size);
+
 /// The lights and the viewer as the SIMD code takes them (the plan's prepared lights).
 SimdLighting simd_lighting(const RenderPlan& plan) {
     SimdLighting s;
@@ -57,7 +59,8 @@ struct TileWork {
     std::vector<SimdSurfaceDraw> surface_draws;
     SimdPoints points;
     SimdMaterials point_materials;
-    std::vector<std::uint16_t> pixel_of;  ///< the tile pixel each point belongs to
+    std::vector<std::int32_t> pixel_of;  ///< the tile pixel each point belongs to
+    SampleEntries entries;               ///< the frame's sample pattern along a tile row
     std::vector<float> r, g, b;
     /// The tile's slot of each frame triangle (-1: not yet in the tile), reset after
     /// each tile for the triangles it saw: each triangle is set up once per tile.
@@ -282,7 +285,8 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
     float* const xs = samples.x.data();
     float* const ys = samples.y.data();
     std::int32_t* const slots = samples.triangle.data();
-    std::uint16_t* const pixels = work.pixel_of.data();
+    std::int32_t* const pixels = work.pixel_of.data();
+    if (tile.samples > 1) work.entries.prepare(tile.samples, offset_x, offset_y);
     std::int32_t* const slot_of = work.slot_of_triangle.data();
     const auto slot_for = [&](std::int32_t owner) {
         if (owner != last_owner) {
@@ -306,17 +310,10 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
             for (std::size_t k = first; k < count; ++k) slots[k] = slot_for(slots[k]);
             continue;
         }
-        for (int dx = 0; dx < width; ++dx) {
-            for (int s = 0; s < tile.samples; ++s) {
-                const std::int32_t owner = row[dx * tile.samples + s];
-                if (owner < 0) continue;
-                xs[count] = float(dx) + offset_x[s];
-                ys[count] = float(dy) + offset_y[s];
-                slots[count] = slot_for(owner);
-                pixels[count] = std::uint16_t(dy * tile_size + dx);
-                ++count;
-            }
-        }
+        const std::size_t first = count;  // compacted in SIMD lanes too, pixel by pixel
+        count += collect_visible_samples(row, std::size_t(width * tile.samples), work.entries, float(dy),
+                                         dy * tile_size, xs + count, ys + count, slots + count, pixels + count);
+        for (std::size_t k = first; k < count; ++k) slots[k] = slot_for(slots[k]);
     }
     for (std::int32_t t : work.seen) work.slot_of_triangle[std::size_t(t)] = -1;
     work.seen.clear();

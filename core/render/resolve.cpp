@@ -22,7 +22,7 @@ void resolve_one_sample(const std::int32_t* owner, const float* r, const float* 
     }
 }
 
-void resolve_samples(const std::uint16_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
+void resolve_samples(const std::int32_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
                      int samples, const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers,
                      Image& image) {
     buffers.sum.assign(std::size_t(tile_size * tile_size), glm::vec3(0.0f));

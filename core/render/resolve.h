@@ -35,7 +35,7 @@ struct ResolveBuffers {
 /// pixel_of[k] (y·tile_size + x). A pixel is the mean of its samples, the background
 /// standing in for those not covered (its alpha too: the covered share plus the
 /// background's alpha times the rest).
-void resolve_samples(const std::uint16_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
+void resolve_samples(const std::int32_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
                      int samples, const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers,
                      Image& image);
 

@@ -483,6 +483,29 @@ std::size_t CollectVisible(const std::int32_t* owners, int width, float y, float
     return count;
 }
 
+std::size_t CollectVisibleSamples(const std::int32_t* owners, std::size_t entries, const SampleEntries& entry, float y,
+                                  std::int32_t pixel_row, float* xs, float* ys, std::int32_t* ids,
+                                  std::int32_t* pixels) {
+    const hn::ScalableTag<std::int32_t> di;
+    const hn::Rebind<float, decltype(di)> df;
+    const std::size_t lanes = hn::Lanes(di);
+    const auto row_y = hn::Set(df, y);
+    const auto row_pixel = hn::Set(di, pixel_row);
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < entries; k += lanes) {
+        const auto owner = hn::LoadU(di, owners + k);
+        const auto seen = hn::And(hn::Gt(owner, hn::Set(di, -1)), hn::FirstN(di, entries - k));
+        if (hn::AllFalse(di, seen)) continue;
+        const auto seen_f = hn::RebindMask(df, seen);
+        hn::CompressStore(owner, seen, di, ids + count);
+        hn::CompressStore(hn::LoadU(df, entry.x.data() + k), seen_f, df, xs + count);
+        hn::CompressStore(hn::Add(hn::LoadU(df, entry.y.data() + k), row_y), seen_f, df, ys + count);
+        hn::CompressStore(hn::Add(hn::LoadU(di, entry.pixel.data() + k), row_pixel), seen, di, pixels + count);
+        count += hn::CountTrue(di, seen);
+    }
+    return count;
+}
+
 bool AnyNonFinite(const float* values, std::size_t count) {
     const D d;
     const hn::RebindToUnsigned<D> du;
@@ -519,9 +542,32 @@ HWY_EXPORT(ShadeVertexLit);
 HWY_EXPORT(PowArrays);
 HWY_EXPORT(AnyNonFinite);
 HWY_EXPORT(CollectVisible);
+HWY_EXPORT(CollectVisibleSamples);
 
 std::size_t collect_visible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids) {
     return HWY_DYNAMIC_DISPATCH(CollectVisible)(owners, width, y, xs, ys, ids);
+}
+
+std::size_t collect_visible_samples(const std::int32_t* owners, std::size_t entries, const SampleEntries& entry,
+                                    float y, std::int32_t pixel_row, float* xs, float* ys, std::int32_t* ids,
+                                    std::int32_t* pixels) {
+    return HWY_DYNAMIC_DISPATCH(CollectVisibleSamples)(owners, entries, entry, y, pixel_row, xs, ys, ids, pixels);
+}
+
+void SampleEntries::prepare(int samples, const float* offset_x, const float* offset_y) {
+    if (samples == samples_ && std::equal(offset_x, offset_x + samples, x.begin() + 0) &&
+        std::equal(offset_y, offset_y + samples, y.begin() + 0))
+        return;  // the frame's pattern, laid out already
+    samples_ = samples;
+    const std::size_t entries = std::size_t(tile_width) * std::size_t(samples);
+    x.assign(entries + simd_max_lanes, 0.0f), y.assign(entries + simd_max_lanes, 0.0f);
+    pixel.assign(entries + simd_max_lanes, 0);
+    for (std::size_t k = 0; k < entries; ++k) {
+        const std::size_t dx = k / std::size_t(samples), s = k % std::size_t(samples);
+        x[k] = float(dx) + offset_x[s];
+        y[k] = offset_y[s];
+        pixel[k] = std::int32_t(dx);
+    }
 }
 
 bool any_non_finite(const float* values, std::size_t count) {

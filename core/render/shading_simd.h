@@ -143,6 +143,27 @@ void shade_vertex_lit_samples(const SimdSamples& samples, const SimdColourTriang
 /// many.
 std::size_t collect_visible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids);
 
+/// A tile row's sample entries at several samples per pixel (entry k: pixel k / samples,
+/// sample k % samples): each one's x in the tile, its y offset in the pixel, its pixel's
+/// column; laid out once for a frame's pattern (padded for whole vectors).
+struct SampleEntries {
+    static constexpr int tile_width = 64;  ///< core/render/raster.h's tile_size
+    std::vector<float> x, y;
+    std::vector<std::int32_t> pixel;
+    void prepare(int samples, const float* offset_x, const float* offset_y);
+
+private:
+    int samples_ = 0;
+};
+
+/// collect_visible at several samples per pixel: for each owners[k] ≥ 0 (k < entries,
+/// whole vectors past it readable), in order, its owner to ids, its x to xs, y plus its
+/// offset to ys and pixel_row plus its column to pixels. The outputs need room for whole
+/// vectors past what they hold. Returns how many.
+std::size_t collect_visible_samples(const std::int32_t* owners, std::size_t entries, const SampleEntries& entry,
+                                    float y, std::int32_t pixel_row, float* xs, float* ys, std::int32_t* ids,
+                                    std::int32_t* pixels);
+
 /// shade_points with the scalar reference of core/lighting/shading.h, point by point (tests).
 void shade_points_scalar(const SimdPoints& points, const SimdMaterials& materials, const SimdLighting& lighting,
                          float* r, float* g, float* b);

@@ -18,11 +18,19 @@ HWY_BEFORE_NAMESPACE();
 namespace shade {
 namespace HWY_NAMESPACE {
 
+/// A whole number held as a float, held within ±2³⁰ so that its conversion to int is
+/// defined on every target (Highway's emulated one casts); wrapping needs no more.
+HWY_INLINE V in_int_range(D d, V i) {
+    const V big = hn::Set(d, 1073741824.0f);
+    return hn::Min(hn::Max(i, hn::Neg(big)), big);
+}
+
 /// wrap_index of core/scene/texture.cpp in lanes, for whole numbers `i` held as floats.
 /// The result is clamped into [0, n) whatever i is (a uv too large for exact
 /// arithmetic reads some texel, never memory outside the level).
 HWY_INLINE VI wrap_lanes(D d, V i, int n, Wrap wrap) {
     const DI di;
+    i = in_int_range(d, i);
     VI m;
     if (wrap == Wrap::repeat && (n & (n - 1)) == 0) {
         // A power of two: the low bits of the two's-complement index are i mod n (an
@@ -50,6 +58,7 @@ HWY_INLINE VI wrap_lanes(D d, V i, int n, Wrap wrap) {
 /// when `power_of_two`).
 HWY_INLINE VI wrap_lanes(D d, V i, VI n, Wrap wrap, bool power_of_two) {
     const DI di;
+    i = in_int_range(d, i);
     const VI one = hn::Set(di, 1);
     if (wrap == Wrap::repeat && power_of_two) return hn::And(hn::ConvertTo(di, i), hn::Sub(n, one));
     VI m;
@@ -263,7 +272,8 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
     const SimdLookup& first = lookups[members[0]];
     const Levels levels = levels_of(d, first, dudx, dvdx, dudy, dvdy);
     const V one = hn::Set(d, 1.0f), rows = hn::Set(d, 4.0f);
-    const V u_below = hn::MulAdd(rows, dudy, u), v_below = hn::MulAdd(rows, dvdy, v);
+    V u_below = hn::MulAdd(rows, dudy, u), v_below = hn::MulAdd(rows, dvdy, v);
+    finite_uv(d, u_below, v_below);  // a non-finite derivative guesses nothing
     const std::uint8_t* bases[surface_slot_count];
     const auto lo_is = [&](int level) { return hn::RebindMask(d, hn::Eq(levels.lo, hn::Set(di, level))); };
     const V level0 = hn::IfThenElseZero(lo_is(0), hn::Sub(one, levels.t));

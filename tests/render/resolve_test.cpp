@@ -33,8 +33,7 @@ TEST(Resolve, SeveralSamplesAverageWithTheBackgroundForUncoveredOnes) {
     Image image(64, 64, glm::vec4(-1.0f));
     const TileBounds tile{0, 0, 63, 63};
     // Pixel (2, 1): three of four samples seen; pixel (0, 0): all four.
-    const std::uint16_t pixel_of[] = {
-        0, 0, 0, 0, std::uint16_t(tile_size + 2), std::uint16_t(tile_size + 2), std::uint16_t(tile_size + 2)};
+    const std::int32_t pixel_of[] = {0, 0, 0, 0, tile_size + 2, tile_size + 2, tile_size + 2};
     const float r[] = {1, 1, 1, 1, 0.4f, 0.4f, 0.4f}, g[] = {0, 0, 0, 0, 0, 0, 0}, b[] = {0, 0, 0, 0, 0.8f, 0.8f, 0.8f};
     ResolveBuffers buffers;
     resolve_samples(pixel_of, r, g, b, 7, 4, tile, background, buffers, image);
