@@ -237,6 +237,16 @@ std::int32_t add_surface_triangle(TileWork& work, const Frame& frame, std::int32
     return work.surface_triangles.push(uv, tangent, !t.front_facing && d.two_sided, slot);
 }
 
+/// A triangle of a frame shaded flat throughout: its face's colour (GL's provoking vertex,
+/// or the face lit at its centroid), back or front.
+std::int32_t add_flat_triangle(TileWork& work, const Frame& frame, std::int32_t owner) {
+    const TriangleRecord& t = frame.triangles[std::size_t(owner)];
+    const bool back = !t.front_facing && frame.draws[t.draw].two_sided;
+    const LitColour& f =
+        frame.plan->flat_source == FlatSource::provoking ? frame.lit_colours[t.face] : frame.face_colours[t.face];
+    return work.colour_triangles.push_flat(back ? f.back : f.front);
+}
+
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw) {
     for (const auto& [d, slot] : work.material_of_draw) {
         if (d == draw) return slot;
@@ -249,15 +259,16 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 }
 
 /// How the samples' colours are made: lit at a surface point of constant material,
-/// interpolated from the vertices' or faces' lighting (Gouraud, flat), or lit at a
-/// surface point whose material (and normal) the maps give.
-enum class TilePath { lit, vertex_lit, surface };
+/// interpolated from the vertices' or faces' lighting (Gouraud, or flat beside it), each
+/// its flat triangle's (a frame flat throughout), or lit at a surface point whose
+/// material (and normal) the maps give.
+enum class TilePath { lit, vertex_lit, flat, surface };
 
 template <TilePath Path>
 TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& image, AovImages*) {
     const RenderPlan& plan = *frame.plan;
     thread_local TileWork work;
-    constexpr bool VertexLit = Path == TilePath::vertex_lit;
+    constexpr bool VertexLit = Path == TilePath::vertex_lit || Path == TilePath::flat;
     work.triangles.clear();
     work.colour_triangles.clear();
     work.materials.clear();
@@ -294,6 +305,7 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
             std::int32_t& slot = slot_of[std::size_t(owner)];
             if (slot < 0) {
                 slot = Path == TilePath::vertex_lit ? add_vertex_lit_triangle(work, frame, owner, tile.x0, tile.y0)
+                       : Path == TilePath::flat     ? add_flat_triangle(work, frame, owner)
                        : Path == TilePath::surface  ? add_surface_triangle(work, frame, owner, tile.x0, tile.y0)
                                                     : add_triangle(work, frame, owner, tile.x0, tile.y0);
                 work.seen.push_back(owner);
@@ -325,7 +337,10 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
         }
         const std::size_t padded = (count + simd_max_lanes - 1) / simd_max_lanes * simd_max_lanes;
         work.r.resize(padded), work.g.resize(padded), work.b.resize(padded);
-        if constexpr (VertexLit) {
+        if constexpr (Path == TilePath::flat) {
+            shade_flat_samples(samples, work.colour_triangles, plan.gl_compat, work.r.data(), work.g.data(),
+                               work.b.data());
+        } else if constexpr (VertexLit) {
             shade_vertex_lit_samples(samples, work.colour_triangles, plan.gl_compat, work.r.data(), work.g.data(),
                                      work.b.data());
         } else if constexpr (Path == TilePath::surface) {
@@ -359,7 +374,8 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
 
 bool simd_lights_vertices(const Frame& frame, bool aovs) {
     const std::optional<PixelKernel> kernel = simd_kernel(frame, aovs);
-    return kernel && kernel->shade == &shade_tile_simd<TilePath::vertex_lit>;
+    return kernel && (kernel->shade == &shade_tile_simd<TilePath::vertex_lit> ||
+                      kernel->shade == &shade_tile_simd<TilePath::flat>);
 }
 
 void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* vertices, std::size_t count,
@@ -432,11 +448,8 @@ std::optional<PixelKernel> simd_kernel(const Frame& frame, bool aovs) {
     }
     if (phong && vertex_lit) return std::nullopt;
     if (vertex_lit) {
-        return PixelKernel{&shade_tile_simd<TilePath::vertex_lit>,
-                           gouraud && flat ? "simd_vertex_lit"
-                           : flat          ? "simd_flat"
-                                           : "simd_gouraud",
-                           true};
+        if (flat && !gouraud) return PixelKernel{&shade_tile_simd<TilePath::flat>, "simd_flat", true};
+        return PixelKernel{&shade_tile_simd<TilePath::vertex_lit>, flat ? "simd_vertex_lit" : "simd_gouraud", true};
     }
     const std::string environment = plan.environment ? "_env" : "";
     const auto shade = surface ? &shade_tile_simd<TilePath::surface> : &shade_tile_simd<TilePath::lit>;

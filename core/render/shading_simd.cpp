@@ -466,6 +466,21 @@ void ShadeVertexLit(const SimdSamples& samples, const SimdColourTriangles& trian
     }
 }
 
+void ShadeFlat(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* out_r, float* out_g,
+               float* out_b) {
+    const D d;
+    const hn::RebindToSigned<D> di;
+    float* const out[3] = {out_r, out_g, out_b};
+    alignas(64) std::int32_t ids[simd_max_lanes];
+    for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
+        V colour[3];
+        for_each_triangle_of_lanes(d, hn::LoadU(di, &samples.triangle[i]), ids, [&](const auto& take) {
+            for (int j = 0; j < 3; ++j) take(colour[j], triangles.colour[0][j]);
+        });
+        for (int j = 0; j < 3; ++j) hn::StoreU(clamp ? hn::Min(colour[j], hn::Set(d, 1.0f)) : colour[j], d, out[j] + i);
+    }
+}
+
 std::size_t CollectVisible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids) {
     const hn::ScalableTag<std::int32_t> di;
     const hn::Rebind<float, decltype(di)> df;
@@ -539,6 +554,7 @@ namespace shade {
 HWY_EXPORT(ShadePoints);
 HWY_EXPORT(ShadeSamples);
 HWY_EXPORT(ShadeVertexLit);
+HWY_EXPORT(ShadeFlat);
 HWY_EXPORT(PowArrays);
 HWY_EXPORT(AnyNonFinite);
 HWY_EXPORT(CollectVisible);
@@ -641,6 +657,20 @@ void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, c
 void shade_vertex_lit_samples(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* r,
                               float* g, float* b) {
     HWY_DYNAMIC_DISPATCH(ShadeVertexLit)(samples, triangles, clamp, r, g, b);
+}
+
+void shade_flat_samples(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* r,
+                        float* g, float* b) {
+    HWY_DYNAMIC_DISPATCH(ShadeFlat)(samples, triangles, clamp, r, g, b);
+}
+
+std::int32_t SimdColourTriangles::push_flat(const glm::vec3& face) {
+    grow_for(count, colour[0][0].size(), [&](std::size_t grown) {
+        for (int j = 0; j < 3; ++j) colour[0][j].resize(grown);
+    });
+    const std::size_t i = count++;
+    for (int j = 0; j < 3; ++j) colour[0][j][i] = face[j];
+    return std::int32_t(i);
 }
 
 void SimdPoints::push(const glm::vec3& p, const glm::vec3& n, std::int32_t m) {

@@ -89,6 +89,8 @@ struct SimdColourTriangles {
     std::vector<float> colour[3][3];  ///< [vertex][channel]
     void clear() { count = 0; }
     std::int32_t push(const double (&a)[3], const double (&b)[3], const double (&c)[3], const glm::vec3 (&colour)[3]);
+    /// A flat triangle of a frame shaded flat throughout: its one colour (colour[0]), no planes.
+    std::int32_t push_flat(const glm::vec3& colour);
 };
 
 /// Materials, structure of arrays (GL colour material already applied), with their
@@ -135,6 +137,11 @@ void shade_samples(const SimdSamples& samples, const SimdTriangles& triangles, c
 /// of them); `clamp` (gl_compat) holds each channel at most 1.
 void shade_vertex_lit_samples(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* r,
                               float* g, float* b);
+
+/// Each sample the colour of its flat triangle (SimdColourTriangles::push_flat): no
+/// weights to find, so a frame shaded flat throughout costs less than one interpolated.
+void shade_flat_samples(const SimdSamples& samples, const SimdColourTriangles& triangles, bool clamp, float* r,
+                        float* g, float* b);
 
 /// The visible samples of one row of a tile at one sample per pixel: for each
 /// owners[x] ≥ 0 (x < width), in order, its owner to ids, x + 0.5 to xs and y to ys.
