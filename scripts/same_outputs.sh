@@ -15,7 +15,9 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 render_all() {
   local bin=$1 dir=$2 png=()
-  if "$bin" render --help | grep -q -- --png-compression; then png=(--png-compression 6); fi
+  # grep reads the whole help (with -q it would stop early, and pipefail would take the
+  # writer's SIGPIPE for a missing flag)
+  if "$bin" render --help | grep -- --png-compression >/dev/null; then png=(--png-compression 6); fi
   mkdir -p "$dir"
   for f in examples/models/*/glTF*/*.gl* examples/scenes/*.gltf; do
     local n; n=$(echo "$f" | tr '/' '_')
