@@ -17,6 +17,7 @@ struct CompareFlags {
     std::vector<std::string> vary, set;
     OutputFlags output;
     int width = 0, height = 0, samples = 1;
+    bool quiet = false;
 };
 
 /// `--vary KEY=V1,V2,...` as the key and its values.
@@ -47,9 +48,10 @@ int run_compare(const CLI::App* compare, CompareFlags& f) {
     if (!f.variants.empty()) job.variants = shade::load_variants(f.variants);
     for (const std::string& v : f.vary) job.vary.push_back(parse_vary(v));
     const shade::CompareResult r = shade::run_compare(job);
-    for (const std::string& note : r.notes) std::cerr << "shade: compare: " << note << "\n";
+    if (!f.quiet)
+        for (const std::string& note : r.notes) std::cerr << "shade: compare: " << note << "\n";
     std::cout << r.markdown;
-    std::cerr << "shade: wrote " << r.written.size() << " files to " << job.out_dir.string() << "\n";
+    if (!f.quiet) std::cerr << "shade: wrote " << r.written.size() << " files to " << job.out_dir.string() << "\n";
     return exit_ok;
 }
 
@@ -80,6 +82,7 @@ Command add_compare_command(CLI::App& app) {
                      "their range (default 5)")
         ->check(CLI::Range(1, 1000));
     add_display_flags(compare, f->output);
+    compare->add_flag("-q,--quiet", f->quiet, "Print only the table (stdout): no notes, no line of the files written");
     return {compare, [compare, f] { return run_compare(compare, *f); }};
 }
 

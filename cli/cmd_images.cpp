@@ -15,11 +15,13 @@ namespace {
 struct ConvertFlags {
     std::string in, out;
     OutputFlags output;
+    bool quiet = false;
 };
 
 struct ChartFlags {
     OutputFlags output;
     int width = 1024, height = 256, steps = 11;
+    bool quiet = false;
 };
 
 }  // namespace
@@ -30,12 +32,15 @@ Command add_convert_command(CLI::App& app) {
     convert->add_option("input", f->in, "Linear image to read (.exr)")->required();
     convert->add_option("output", f->out, "Display image to write (.png, .jpg, .tif)")->required();
     add_display_flags(convert, f->output);
+    convert->add_flag("-q,--quiet", f->quiet, "Print no note of the colour space the pixels are taken to be in");
     return {convert, [convert, f] {
                 const shade::OutputSettings settings = shade::output_settings(output_settings_from(convert, f->output));
                 const bool source_given = convert->get_option("--ocio-source")->count() > 0;
                 const shade::ConvertSource source = shade::convert_image(f->in, f->out, settings, source_given);
-                std::cerr << "shade: convert: " << f->in << ": the pixels are taken to be " << source.colorspace << " ("
-                          << source.because << ")\n";
+                if (!f->quiet) {
+                    std::cerr << "shade: convert: " << f->in << ": the pixels are taken to be " << source.colorspace
+                              << " (" << source.because << ")\n";
+                }
                 return exit_ok;
             }};
 }
@@ -51,11 +56,12 @@ Command add_chart_command(CLI::App& app) {
     chart->add_option("--height", f->height, "Height in pixels (default 256)");
     chart->add_option("--steps", f->steps, "Steps of the stepped ramps (default 11: 0, 0.1, ..., 1)");
     add_display_flags(chart, f->output);
+    chart->add_flag("-q,--quiet", f->quiet, "Print no line for each file written");
     return {chart, [chart, f] {
                 shade::OutputSettings settings = shade::output_settings(output_settings_from(chart, f->output));
                 if (!settings.hdr && !settings.display) settings.display = "out/gamma-chart.png";
                 for (const auto& p : shade::write_gamma_chart(f->width, f->height, f->steps, settings))
-                    std::cerr << "shade: wrote " << p.string() << "\n";
+                    if (!f->quiet) std::cerr << "shade: wrote " << p.string() << "\n";
                 return exit_ok;
             }};
 }

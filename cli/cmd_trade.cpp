@@ -16,12 +16,14 @@ namespace {
 struct TradeFlags {
     shade::TradeStudy study;
     std::string out = "out/trade";
+    bool quiet = false;
 };
 
 int run_trade(const TradeFlags& f) {
     const shade::TradeResult r = shade::run_trade_study(f.study);
     shade::write_text_file(std::filesystem::path(f.out) / "trade.csv", r.csv());
     shade::write_text_file(std::filesystem::path(f.out) / "trade.json", r.json().dump(2) + "\n");
+    if (f.quiet) return exit_ok;
     std::printf("reference: %.1f ms; %zu points written to %s/trade.{csv,json}\n", r.reference_ms, r.points.size(),
                 f.out.c_str());
     std::printf("\n%s", r.summary().c_str());
@@ -48,6 +50,7 @@ Command add_trade_command(CLI::App& app) {
     trade->add_option("--environment", study.environment,
                       "An environment map (.exr, .hdr) for the environment study: its resolution and prefilter "
                       "samples on a metal sphere under the glTF BRDF, against a 1024-sample reference");
+    trade->add_flag("-q,--quiet", f->quiet, "Print no summary: the files only");
     return {trade, [f] { return run_trade(*f); }};
 }
 

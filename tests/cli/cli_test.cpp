@@ -73,6 +73,27 @@ INSTANTIATE_TEST_SUITE_P(
                   "unexpected '}'; expected string literal"}),
     [](const ::testing::TestParamInfo<BadConfig>& param_info) { return std::string(param_info.param.name); });
 
+TEST(Cli, EveryCommandTakesQuietAndThenSaysNothingOnStderr) {
+    // render and batch had -q; chart, convert, compare and trade take it too, and with it
+    // stderr stays empty on success (stdout keeps a command's result; info writes only that).
+    TempDir dir;
+    const std::string exr = quote(dir / "c.exr");
+    ASSERT_EQ(run(shade_command("chart -q -o " + exr + " --width 64 --height 16")).exit_code, 0);
+    const std::vector<std::string> commands = {
+        "chart -q -o " + quote(dir / "d.exr") + " --width 64 --height 16",
+        "convert -q " + exr + " " + quote(dir / "c.png"),
+        "compare -q " + quote(box) + " --width 32 --height 24 --repeats 1 --vary shading=flat,phong -o " +
+            quote(dir / "cmp"),
+        "trade -q --width 32 --height 24 --samples 1 --reference-samples 1 --repeats 1 -o " + quote(dir / "trade"),
+        "render -q " + quote(box) + " --width 32 --height 24 -o " + quote(dir / "r.exr")};
+    for (const std::string& c : commands) {
+        const std::string err = (dir / "stderr.txt").string();
+        const auto r = run(shade_command(c) + " 2>" + quote(err) + " >/dev/null");
+        EXPECT_EQ(r.exit_code, 0) << c << ": " << file_bytes(err);
+        EXPECT_EQ(file_bytes(err), "") << c;
+    }
+}
+
 TEST(Cli, BadArgumentExitsTwo) {
     TempDir dir;
     const auto r = run(shade_command("render " + quote(box) + " --shading smooth -o " + quote(dir / "a.exr")));
