@@ -12,6 +12,7 @@
 
 #include "cli/commands.h"
 #include "cli/signals.h"
+#include "core/jobs/build_info.h"
 #include "core/util/error.h"
 
 namespace shade_cli {
@@ -60,11 +61,25 @@ int main(int argc, char** argv) {
         "shade: offline shading of glTF 2.0 scenes with the classic lighting model\n"
         "(ambient, diffuse, specular, emission; Phong and Blinn-Phong; flat, Gouraud and Phong shading),\n"
         "in linear float, to HDR OpenEXR and a display image."};
-    app.set_version_flag("--version", SHADE_VERSION);
+    const auto version = [] {  // CLI11 ends the line itself
+        std::string report = shade::version_report();
+        if (!report.empty() && report.back() == '\n') report.pop_back();
+        return report;
+    };
+    app.set_version_flag("-V,--version", version, "Print the version, the SIMD target and the libraries', and exit");
     app.require_subcommand(1);
-    const std::vector<Command> commands = {
-        add_render_command(app, clock), add_batch_command(app),   add_info_command(app), add_convert_command(app),
-        add_chart_command(app),         add_compare_command(app), add_trade_command(app)};
+    CLI::App* version_command = app.add_subcommand("version", "Print the version, the SIMD target and the libraries'");
+    const std::vector<Command> commands = {add_render_command(app, clock),
+                                           add_batch_command(app),
+                                           add_info_command(app),
+                                           add_convert_command(app),
+                                           add_chart_command(app),
+                                           add_compare_command(app),
+                                           add_trade_command(app),
+                                           {version_command, [] {
+                                                std::cout << shade::version_report();
+                                                return exit_ok;
+                                            }}};
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {  // --help, --help-all, --version: CLI11 prints them

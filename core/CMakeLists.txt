@@ -40,6 +40,7 @@ add_library(shade_core STATIC
   render/surface_simd.cpp  # the same: texture maps and materials per sample in lanes
   render/visibility.cpp  # coverage and the depth test per tile, the stage before shading
   jobs/batch.cpp
+  jobs/build_info.cpp  # --version: the SIMD target and the libraries' versions
   jobs/compare.cpp
   jobs/environment_map.cpp  # an environment map read and prepared, once per file
   jobs/images.cpp  # convert and chart
@@ -49,6 +50,7 @@ add_library(shade_core STATIC
 )
 target_include_directories(shade_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(shade_core PUBLIC SHADE_VERSION="${PROJECT_VERSION}"
+  SHADE_OIIO_VERSION="${OpenImageIO_VERSION}"
   # The OpenColorIO config `ocio:` transforms use when neither the config nor $OCIO names one.
   SHADE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/configs/ocio/config.ocio")
 target_link_libraries(shade_core

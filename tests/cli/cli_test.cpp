@@ -94,6 +94,18 @@ TEST(Cli, EveryCommandTakesQuietAndThenSaysNothingOnStderr) {
     }
 }
 
+TEST(Cli, VersionNamesTheSimdTargetAndTheLibraries) {
+    // --version, -V and the `version` command alike: what a bug report needs.
+    for (const char* how : {"--version", "-V", "version"}) {
+        const auto r = run(shade_command(how));
+        EXPECT_EQ(r.exit_code, 0) << how << ": " << r.output;
+        EXPECT_EQ(r.output.rfind(std::string("shade ") + SHADE_VERSION + "\nSIMD: ", 0), 0u) << how << ": " << r.output;
+        for (const char* library : {"OpenEXR ", "OpenColorIO ", "OpenImageIO ", "libpng ", "libdeflate ", "Highway "})
+            EXPECT_NE(r.output.find(library), std::string::npos) << how << ": " << library;
+        EXPECT_EQ(r.output.find("\n\n"), std::string::npos) << how << ": no blank line";
+    }
+}
+
 TEST(Cli, BadArgumentExitsTwo) {
     TempDir dir;
     const auto r = run(shade_command("render " + quote(box) + " --shading smooth -o " + quote(dir / "a.exr")));
