@@ -141,7 +141,14 @@ int run_orbit(const shade::RenderJob& job, const shade::Orbit& orbit, bool resum
     };
     shade::run_orbit(job, orbit, resume, observer);
     progress.stop();
-    if (!quiet) std::cerr << "shade: " << rendered << " frames rendered, " << skipped << " up to date\n";
+    if (!quiet) {
+        std::cerr << "shade: " << rendered << " frames rendered, " << skipped << " up to date\n";
+        // As a single render, an orbit writes the outputs named, once one is: said, since
+        // a turntable of EXRs alone is easy to mistake for one with its pictures.
+        const shade::OutputSettings& out = shade::resolve_config(job).output;
+        if (out.hdr && !out.display)
+            std::cerr << "shade: note: EXR frames only; --display PATTERN (out/x.####.png) writes display frames too\n";
+    }
     return exit_ok;
 }
 

@@ -106,6 +106,20 @@ TEST(Cli, VersionNamesTheSimdTargetAndTheLibraries) {
     }
 }
 
+TEST(Cli, AnOrbitOfEXRsAloneSaysHowToHaveItsPictures) {
+    TempDir dir;
+    const std::string orbit =
+        "render " + quote(box) + " --orbit 2 --width 16 --height 12 -o " + quote(dir / "x.##.exr");
+    const auto exr_only = run(shade_command(orbit));
+    EXPECT_EQ(exr_only.exit_code, 0) << exr_only.output;
+    EXPECT_NE(exr_only.output.find("shade: note: EXR frames only; --display PATTERN"), std::string::npos)
+        << exr_only.output;
+    const auto both = run(shade_command(orbit + " --display " + quote(dir / "x.##.png")));
+    EXPECT_EQ(both.exit_code, 0) << both.output;
+    EXPECT_EQ(both.output.find("EXR frames only"), std::string::npos) << both.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "x.01.png"));
+}
+
 TEST(Cli, BadArgumentExitsTwo) {
     TempDir dir;
     const auto r = run(shade_command("render " + quote(box) + " --shading smooth -o " + quote(dir / "a.exr")));
