@@ -1,10 +1,13 @@
 // `shade compare`: variants of one scene (--vary's cartesian product or a variants
 // file) rendered side by side and measured against a baseline.
+#include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.h"
 #include "cli/flags.h"
+#include "cli/progress.h"
 #include "core/jobs/compare.h"
 #include "core/util/error.h"
 
@@ -47,7 +50,21 @@ int run_compare(const CLI::App* compare, CompareFlags& f) {
         throw shade::InputError("arguments", "give --vary or --variants, not both");
     if (!f.variants.empty()) job.variants = shade::load_variants(f.variants);
     for (const std::string& v : f.vary) job.vary.push_back(parse_vary(v));
+    // A bar on a terminal (a comparison takes seconds to minutes); nothing in a log.
+    const bool bar = !f.quiet && Progress::choose(false) == Progress::Mode::bar;
+    std::size_t count = job.variants ? job.variants->variants.size() : 1;
+    if (!job.variants)
+        for (const auto& [key, values] : job.vary) count *= std::max<std::size_t>(values.size(), 1);
+    Progress progress(bar ? Progress::Mode::bar : Progress::Mode::quiet, count * std::size_t(job.repeats + 2),
+                      std::chrono::milliseconds(500));
+    bool first = true;
+    job.progress = [&](const std::string& what) {
+        if (!first) progress.finished("");
+        first = false;
+        progress.started(what, nullptr);
+    };
     const shade::CompareResult r = shade::run_compare(job);
+    progress.stop();
     if (!f.quiet)
         for (const std::string& note : r.notes) std::cerr << "shade: compare: " << note << "\n";
     std::cout << r.markdown;

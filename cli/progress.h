@@ -39,10 +39,14 @@ public:
         tiles_ = std::move(tiles);
     }
 
-    /// A job ended; `line` is what the plain mode prints for it.
+    /// A job ended; `line` is what the plain mode prints for it (empty: nothing, the bar moves).
     void finished(const std::string& line) {
         std::lock_guard lock(mutex_);
         ++done_;
+        if (line.empty()) {
+            if (mode_ == Mode::bar && shown_) paint_locked();
+            return;
+        }
         if (mode_ == Mode::lines) std::fprintf(stderr, "shade: [%zu/%zu] %s\n", done_, jobs_, line.c_str());
         if (mode_ == Mode::bar && shown_) {
             std::fprintf(stderr, "\r\033[K%s\n", line.c_str());  // the line above the bar
@@ -94,8 +98,10 @@ private:
             const int left = int(elapsed / fraction * (1.0 - fraction) + 0.5);
             std::snprintf(eta, sizeof eta, "%d:%02d", left / 60, left % 60);
         }
-        std::fprintf(stderr, "\r\033[K[%s] %zu/%zu jobs  tiles %zu/%zu  %s  left %s", bar.c_str(), done_, jobs_,
-                     tiles_done, tiles_total, current_.c_str(), eta);
+        char tiles[48] = "";  // a job without a tile counter (compare's renders) shows none
+        if (tiles_) std::snprintf(tiles, sizeof tiles, "  tiles %zu/%zu", tiles_done, tiles_total);
+        std::fprintf(stderr, "\r\033[K[%s] %zu/%zu jobs%s  %s  left %s", bar.c_str(), done_, jobs_, tiles,
+                     current_.c_str(), eta);
         std::fflush(stderr);
     }
 

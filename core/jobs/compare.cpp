@@ -91,6 +91,9 @@ void time_variants(const CompareJob& job, Scene& scene, const std::vector<Config
     // Round 0 is not timed: a warm-up after the renders that wrote the EXRs.
     for (int round = 0; round <= job.repeats; ++round) {
         for (std::size_t i = 0; i < variants.size(); ++i) {
+            if (job.progress)
+                job.progress(round == 0 ? "warm-up"
+                                        : "round " + std::to_string(round) + " of " + std::to_string(job.repeats));
             const double ms = render_loaded(job.scene, scene, configs[i]).render.stats.total_ms;
             if (round > 0) times[i].push_back(ms);
         }
@@ -276,6 +279,7 @@ CompareResult run_compare(const CompareJob& job) {
     Scene scene = load_gltf(job.scene, {true, base_config.threads});
     std::vector<Image> images;
     for (std::size_t i = 0; i < specs.size(); ++i) {
+        if (job.progress) job.progress("variant " + specs[i].name);
         JobResult r = run_render_job(jobs[i], configs[i], scene);
         VariantOutcome v;
         v.spec = specs[i];

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,9 @@ struct CompareJob {
     /// their median, its spread their range. Timed once, two identical variants came
     /// out up to 2x apart; 5 kept them within 4 % in 9 runs of 10 (README, compare).
     int repeats = 5;
+    /// Called before each render with what it renders ("variant NAME", "round R of N"):
+    /// variants × (repeats + 2) calls, for a progress bar.
+    std::function<void(const std::string& what)> progress;
 };
 
 struct VariantOutcome {
