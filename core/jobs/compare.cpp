@@ -218,6 +218,14 @@ void mark_identical(const std::vector<Image>& images, CompareResult& result) {
     }
 }
 
+/// A setting's value as the table's JSON gives it: a number, true or false, or a list as
+/// such (samples=4 is 4, not "4"), anything else as its text.
+nlohmann::json setting_json(const std::string& value) {
+    nlohmann::json parsed = nlohmann::json::parse(value, nullptr, false);
+    if (!parsed.is_discarded() && (parsed.is_number() || parsed.is_boolean() || parsed.is_array())) return parsed;
+    return value;
+}
+
 /// The table of times and errors, as JSON (result.table) and Markdown (result.markdown).
 void make_table(const CompareJob& job, CompareResult& result) {
     nlohmann::json table = nlohmann::json::array();
@@ -229,7 +237,7 @@ void make_table(const CompareJob& job, CompareResult& result) {
     for (std::size_t i = 0; i < result.variants.size(); ++i) {
         const VariantOutcome& v = result.variants[i];
         nlohmann::json settings = nlohmann::json::object();
-        for (const VariantValue& s : v.spec.settings) settings[s.name] = s.value;
+        for (const VariantValue& s : v.spec.settings) settings[s.name] = setting_json(s.value);
         table.push_back({{"variant", v.spec.name},
                          {"settings", settings},
                          {"baseline", i == result.baseline},

@@ -49,6 +49,23 @@ TEST(Compare, TwoByTwoGivesFourExrsAndATwoByTwoSheet) {
     EXPECT_EQ(r.variants[0].linear.rmse, 0.0);  // the baseline against itself
 }
 
+TEST(Compare, TheTablesSettingsAreTypedAsTheyRead) {
+    // samples=4 is the number 4 in table.json, a list a list; a name stays text.
+    test::TempDir dir;
+    CompareJob job = box_job(dir);
+    job.repeats = 1;
+    job.vary = {{"samples", {"1", "4"}}, {"image.background", {"[0, 0, 0.5, 1]"}}, {"shading", {"flat"}}};
+    const CompareResult r = run_compare(job);
+    ASSERT_EQ(r.table.size(), 2u);
+    const nlohmann::json& settings = r.table[1]["settings"];
+    EXPECT_TRUE(settings["samples"].is_number_integer()) << settings.dump();
+    EXPECT_EQ(settings["samples"], 4);
+    EXPECT_EQ(settings["image.background"], nlohmann::json::parse("[0, 0, 0.5, 1]"));
+    EXPECT_EQ(settings["shading"], "flat");
+    const nlohmann::json file = nlohmann::json::parse(test::file_bytes(job.out_dir / "table.json"));
+    EXPECT_EQ(file[1]["settings"]["samples"], 4);
+}
+
 TEST(Compare, IdenticalRendersGiveAnAllZeroDifference) {
     // The specialised and the generic kernel render the same image bit for bit.
     test::TempDir dir;
