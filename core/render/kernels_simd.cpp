@@ -52,7 +52,8 @@ struct TileWork {
     SimdTriangles triangles;
     SimdColourTriangles colour_triangles;  ///< the vertex-lit path's
     SimdMaterials materials;
-    std::vector<std::pair<std::uint32_t, std::int32_t>> material_of_draw;  ///< the tile's draws
+    /// The tile's draws and their slots: in `materials`, or (the surface path) in `surface_draws`.
+    std::vector<std::pair<std::uint32_t, std::int32_t>> material_of_draw;
     // The surface path's: each triangle's uv sets and tangents, the draws' materials,
     // and each sample's point and material.
     SimdSurfaceTriangles surface_triangles;

@@ -25,46 +25,22 @@ HWY_INLINE V in_int_range(D d, V i) {
     return hn::Min(hn::Max(i, hn::Neg(big)), big);
 }
 
-/// wrap_index of core/scene/texture.cpp in lanes, for whole numbers `i` held as floats.
-/// The result is clamped into [0, n) whatever i is (a uv too large for exact
-/// arithmetic reads some texel, never memory outside the level).
-HWY_INLINE VI wrap_lanes(D d, V i, int n, Wrap wrap) {
-    const DI di;
-    i = in_int_range(d, i);
-    VI m;
-    if (wrap == Wrap::repeat && (n & (n - 1)) == 0) {
-        // A power of two: the low bits of the two's-complement index are i mod n (an
-        // index beyond int's range converts to one end of it, still masked into range).
-        return hn::And(hn::ConvertTo(di, i), hn::Set(di, n - 1));
-    }
-    if (wrap == Wrap::clamp_to_edge) {
-        m = hn::ConvertTo(di, i);
-    } else {
-        const int period = wrap == Wrap::repeat ? n : 2 * n;
-        const V p = hn::Set(d, float(period));
-        // i − period·⌊i / period⌋, exact while |i| < 2²³; the quotient by a reciprocal
-        // can round across a whole number, leaving k one period out: the two steps
-        // bring it back.
-        VI k = hn::ConvertTo(di, hn::NegMulAdd(hn::Floor(hn::Mul(i, hn::Set(d, 1.0f / float(period)))), p, i));
-        k = hn::IfThenElse(hn::Lt(k, hn::Zero(di)), hn::Add(k, hn::Set(di, period)), k);
-        k = hn::IfThenElse(hn::Gt(k, hn::Set(di, period - 1)), hn::Sub(k, hn::Set(di, period)), k);
-        m = wrap == Wrap::repeat ? k
-                                 : hn::IfThenElse(hn::Lt(k, hn::Set(di, n)), k, hn::Sub(hn::Set(di, period - 1), k));
-    }
-    return hn::Min(hn::Max(m, hn::Zero(di)), hn::Set(di, n - 1));
-}
-
-/// wrap_lanes for lanes each at its own level: n the lanes' sizes (all powers of two
-/// when `power_of_two`).
+/// wrap_index of core/scene/texture.cpp in lanes, for whole numbers `i` held as floats,
+/// each lane's level of size n (all powers of two when `power_of_two`). The result is
+/// clamped into [0, n) whatever i is (a uv too large for exact arithmetic reads some
+/// texel, never memory outside the level).
 HWY_INLINE VI wrap_lanes(D d, V i, VI n, Wrap wrap, bool power_of_two) {
     const DI di;
     i = in_int_range(d, i);
     const VI one = hn::Set(di, 1);
+    // A power of two: the low bits of the two's-complement index are i mod n.
     if (wrap == Wrap::repeat && power_of_two) return hn::And(hn::ConvertTo(di, i), hn::Sub(n, one));
     VI m;
     if (wrap == Wrap::clamp_to_edge) {
         m = hn::ConvertTo(di, i);
     } else {
+        // i − period·⌊i / period⌋, exact while |i| < 2²³; a quotient rounded across a whole
+        // number leaves k one period out, which the two steps bring back.
         const VI period = wrap == Wrap::repeat ? n : hn::Add(n, n);
         const V p = hn::ConvertTo(d, period);
         VI k = hn::ConvertTo(di, hn::NegMulAdd(hn::Floor(hn::Div(i, p)), p, i));
@@ -128,22 +104,37 @@ struct Corners {
     V tx, ty;
 };
 
-HWY_INLINE Corners corners(D d, const SimdLookup& lookup, const SimdTextureLevel& level, V u, V v) {
-    const DI di;
-    // As filter_level: the two roundings of u·w − ½ kept apart.
-    const V fx = hn::Sub(hn::Mul(u, hn::Set(d, float(level.width))), hn::Set(d, 0.5f));
-    const V fy = hn::Sub(hn::Mul(v, hn::Set(d, float(level.height))), hn::Set(d, 0.5f));
+/// The corners in lanes whose levels are w × h texels, starting at texel `offset` of
+/// their array (as filter_level: the two roundings of u·w − ½ kept apart).
+HWY_INLINE Corners corners(D d, const SimdLookup& lookup, VI w, VI h, VI offset, V u, V v) {
+    const V fx = hn::Sub(hn::Mul(u, hn::ConvertTo(d, w)), hn::Set(d, 0.5f));
+    const V fy = hn::Sub(hn::Mul(v, hn::ConvertTo(d, h)), hn::Set(d, 0.5f));
     const V x0 = hn::Floor(fx), y0 = hn::Floor(fy);
     const V one = hn::Set(d, 1.0f);
-    const VI xa = wrap_lanes(d, x0, level.width, lookup.wrap_s),
-             xb = wrap_lanes(d, hn::Add(x0, one), level.width, lookup.wrap_s);
-    const VI ya = wrap_lanes(d, y0, level.height, lookup.wrap_t),
-             yb = wrap_lanes(d, hn::Add(y0, one), level.height, lookup.wrap_t);
-    const VI w = hn::Set(di, level.width);
-    const VI row_a = hn::Mul(ya, w), row_b = hn::Mul(yb, w);
+    const bool pow2 = lookup.power_of_two;
+    const VI xa = wrap_lanes(d, x0, w, lookup.wrap_s, pow2),
+             xb = wrap_lanes(d, hn::Add(x0, one), w, lookup.wrap_s, pow2);
+    const VI ya = wrap_lanes(d, y0, h, lookup.wrap_t, pow2),
+             yb = wrap_lanes(d, hn::Add(y0, one), h, lookup.wrap_t, pow2);
+    const VI row_a = hn::Add(offset, hn::Mul(ya, w)), row_b = hn::Add(offset, hn::Mul(yb, w));
     return {{hn::Add(row_a, xa), hn::Add(row_a, xb), hn::Add(row_b, xa), hn::Add(row_b, xb)},
             hn::Sub(fx, x0),
             hn::Sub(fy, y0)};
+}
+
+/// Level 0's corners.
+HWY_INLINE Corners level0_corners(D d, const SimdLookup& lookup, V u, V v) {
+    const DI di;
+    return corners(d, lookup, hn::Set(di, lookup.level_width[0]), hn::Set(di, lookup.level_height[0]), hn::Zero(di), u,
+                   v);
+}
+
+/// The corners of each lane at its own mip level (≥ 1), as texel indices into the chain.
+HWY_INLINE Corners chain_corners(D d, const SimdLookup& lookup, VI level, V u, V v) {
+    const DI di;
+    return corners(d, lookup, hn::GatherIndex(di, lookup.level_width.data(), level),
+                   hn::GatherIndex(di, lookup.level_height.data(), level),
+                   hn::GatherIndex(di, lookup.level_offset.data(), level), u, v);
 }
 
 /// Adds weight · the bilinear lookup of one level at the corners to out (the channels read).
@@ -183,10 +174,10 @@ struct Levels {
 HWY_INLINE Levels levels_of(D d, const SimdLookup& lookup, V dudx, V dvdx, V dudy, V dvdy) {
     const DI di;
     Levels out{hn::Zero(di), hn::Zero(d)};
-    const int top = int(lookup.levels.size()) - 1;
+    const int top = int(lookup.level_width.size()) - 1;
     if (!lookup.mipmaps || top == 0) return out;
     const V infinity = hn::Set(d, std::numeric_limits<float>::infinity());
-    const V w0 = hn::Set(d, float(lookup.levels[0].width)), h0 = hn::Set(d, float(lookup.levels[0].height));
+    const V w0 = hn::Set(d, float(lookup.level_width[0])), h0 = hn::Set(d, float(lookup.level_height[0]));
     const V ax = hn::Mul(dudx, w0), bx = hn::Mul(dvdx, h0), ay = hn::Mul(dudy, w0), by = hn::Mul(dvdy, h0);
     const V rho = hn::Max(hn::Sqrt(hn::MulAdd(ax, ax, hn::Mul(bx, bx))), hn::Sqrt(hn::MulAdd(ay, ay, hn::Mul(by, by))));
     const auto usable = hn::And(hn::Gt(rho, hn::Zero(d)), hn::Lt(rho, infinity));
@@ -204,28 +195,6 @@ HWY_INLINE void finite_uv(D d, V& u, V& v) {
     const V infinity = hn::Set(d, std::numeric_limits<float>::infinity());
     const auto finite = hn::And(hn::Lt(hn::Abs(u), infinity), hn::Lt(hn::Abs(v), infinity));
     u = hn::IfThenElseZero(finite, u), v = hn::IfThenElseZero(finite, v);
-}
-
-/// The corners of each lane at its own mip level (≥ 1), as texel indices into the chain.
-HWY_INLINE Corners chain_corners(D d, const SimdLookup& lookup, VI level, V u, V v) {
-    const DI di;
-    const VI w = hn::GatherIndex(di, lookup.level_width.data(), level);
-    const VI h = hn::GatherIndex(di, lookup.level_height.data(), level);
-    const VI offset = hn::GatherIndex(di, lookup.level_offset.data(), level);
-    const bool power_of_two = (lookup.levels[0].width & (lookup.levels[0].width - 1)) == 0 &&
-                              (lookup.levels[0].height & (lookup.levels[0].height - 1)) == 0;
-    const V fx = hn::Sub(hn::Mul(u, hn::ConvertTo(d, w)), hn::Set(d, 0.5f));
-    const V fy = hn::Sub(hn::Mul(v, hn::ConvertTo(d, h)), hn::Set(d, 0.5f));
-    const V x0 = hn::Floor(fx), y0 = hn::Floor(fy);
-    const V one = hn::Set(d, 1.0f);
-    const VI xa = wrap_lanes(d, x0, w, lookup.wrap_s, power_of_two);
-    const VI xb = wrap_lanes(d, hn::Add(x0, one), w, lookup.wrap_s, power_of_two);
-    const VI ya = wrap_lanes(d, y0, h, lookup.wrap_t, power_of_two);
-    const VI yb = wrap_lanes(d, hn::Add(y0, one), h, lookup.wrap_t, power_of_two);
-    const VI row_a = hn::Add(offset, hn::Mul(ya, w)), row_b = hn::Add(offset, hn::Mul(yb, w));
-    return {{hn::Add(row_a, xa), hn::Add(row_a, xb), hn::Add(row_b, xa), hn::Add(row_b, xb)},
-            hn::Sub(fx, x0),
-            hn::Sub(fy, y0)};
 }
 
 /// Lanes that do not read a pass (weight 0) take a reading lane's texels: their own
@@ -278,18 +247,18 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
     const auto lo_is = [&](int level) { return hn::RebindMask(d, hn::Eq(levels.lo, hn::Set(di, level))); };
     const V level0 = hn::IfThenElseZero(lo_is(0), hn::Sub(one, levels.t));
     if (!hn::AllTrue(d, hn::Eq(level0, hn::Zero(d)))) {
-        const SimdTextureLevel& at0 = first.levels[0];
-        Corners at = corners(d, first, at0, u, v);
+        Corners at = level0_corners(d, first, u, v);
         keep_to_reading_lanes(d, level0, at);
-        for (std::size_t m = 0; m < count; ++m) bases[m] = lookups[members[m]].levels[0].codes;
-        prefetch(d, corners(d, first, at0, u_below, v_below), bases, count, 4);
+        for (std::size_t m = 0; m < count; ++m) bases[m] = lookups[members[m]].level0.codes;
+        prefetch(d, level0_corners(d, first, u_below, v_below), bases, count, 4);
         for (std::size_t m = 0; m < count; ++m) {
             const SimdLookup& lookup = lookups[members[m]];
-            add_bilinear(d, lookup, lookup.levels[0], at, level0, out[members[m]]);
+            add_bilinear(d, lookup, lookup.level0, at, level0, out[members[m]]);
         }
     }
-    if (!first.chain) return;
-    for (std::size_t m = 0; m < count; ++m) bases[m] = reinterpret_cast<const std::uint8_t*>(lookups[members[m]].chain);
+    if (!first.chain.mip) return;
+    for (std::size_t m = 0; m < count; ++m)
+        bases[m] = reinterpret_cast<const std::uint8_t*>(lookups[members[m]].chain.mip);
     // The lower mip level: lo (weight 1 − t), or level 1 where lo is 0 (weight t); the
     // upper: lo + 1 where lo ≥ 1 and t > 0 (weight t), else the lower again, unweighted.
     const auto at_zero = lo_is(0);
@@ -308,9 +277,7 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
         prefetch(d, chain_corners(d, first, level, u_below, v_below), bases, count, 8);
         for (std::size_t m = 0; m < count; ++m) {
             const SimdLookup& lookup = lookups[members[m]];
-            SimdTextureLevel chain;
-            chain.mip = lookup.chain;
-            add_bilinear(d, lookup, chain, at, weight, out[members[m]]);
+            add_bilinear(d, lookup, lookup.chain, at, weight, out[members[m]]);
         }
     }
 }
@@ -608,17 +575,14 @@ bool lanes_sample(const Texture& t) {
 
 SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, unsigned channels) {
     SimdLookup l;
-    for (std::size_t k = 0; k < t.levels.size(); ++k) {
-        const MipLevel& m = t.levels[k];
-        SimdTextureLevel level;
-        level.width = m.width, level.height = m.height;
-        if (k == 0) {
-            level.codes = t.codes->data.data();
-        } else {
-            level.mip = t.mip_texels(int(k));
-        }
-        l.levels.push_back(level);
+    l.level0.codes = t.codes->data.data();
+    if (t.levels.size() > 1) l.chain.mip = t.mips.data();
+    for (const MipLevel& m : t.levels) {
+        l.level_width.push_back(m.width), l.level_height.push_back(m.height);
+        l.level_offset.push_back(std::int32_t(m.offset));
     }
+    const int w = t.levels[0].width, h = t.levels[0].height;
+    l.power_of_two = (w & (w - 1)) == 0 && (h & (h - 1)) == 0;
     l.srgb = t.srgb();
     l.colour_table = t.code_table8();
     l.wrap_s = t.sampler.wrap_s, l.wrap_t = t.sampler.wrap_t;
@@ -626,27 +590,15 @@ SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, un
     l.texcoord = texcoord;
     if (slot && slot->transformed) l.transformed = true, l.transform = slot->uv_transform;
     l.channels = channels;
-    if (t.levels.size() > 1) {
-        l.chain = t.mips.data();
-        for (const MipLevel& m : t.levels) {
-            l.level_width.push_back(m.width), l.level_height.push_back(m.height);
-            l.level_offset.push_back(std::int32_t(m.offset));
-        }
-    }
     return l;
 }
 
 void group_footprints(SimdSurfaceDraw& draw) {
     draw.footprints.clear();
     const auto same = [](const SimdLookup& a, const SimdLookup& b) {
-        if (a.texcoord != b.texcoord || a.transformed != b.transformed ||
-            (a.transformed && a.transform != b.transform) || a.wrap_s != b.wrap_s || a.wrap_t != b.wrap_t ||
-            a.mipmaps != b.mipmaps || a.levels.size() != b.levels.size())
-            return false;
-        for (std::size_t k = 0; k < a.levels.size(); ++k) {
-            if (a.levels[k].width != b.levels[k].width || a.levels[k].height != b.levels[k].height) return false;
-        }
-        return true;
+        return a.texcoord == b.texcoord && a.transformed == b.transformed &&
+               (!a.transformed || a.transform == b.transform) && a.wrap_s == b.wrap_s && a.wrap_t == b.wrap_t &&
+               a.mipmaps == b.mipmaps && a.level_width == b.level_width && a.level_height == b.level_height;
     };
     for (std::size_t j = 0; j < draw.lookups.size(); ++j) {
         bool placed = false;

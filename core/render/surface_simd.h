@@ -26,10 +26,9 @@ namespace shade {
 /// ulps of a uv up to 1) times the widest texture's side. Both paths read the same texels.
 inline constexpr double simd_map_tolerance(int widest_texture_side) { return 0x1p-21 * widest_texture_side; }
 
-/// A texture level as the lanes read it: the image's 8-bit RGBA codes (level 0), or a
-/// mip's 16-bit linear ones.
+/// Where one read of a texture finds its texels: the image's 8-bit RGBA codes (level 0),
+/// or the 16-bit linear mip chain (levels 1…, Texture::mips).
 struct SimdTextureLevel {
-    int width = 0, height = 0;
     const std::uint8_t* codes = nullptr;
     const std::uint16_t* mip = nullptr;
 };
@@ -37,7 +36,11 @@ struct SimdTextureLevel {
 /// One lookup a draw makes per point: a texture through one uv set and transform, and the
 /// channels the slots reading it need (two slots on one texture share its lookup).
 struct SimdLookup {
-    std::vector<SimdTextureLevel> levels;
+    SimdTextureLevel level0, chain;  ///< chain: null without mips
+    /// Each level's width, height and (levels 1…) first texel in the chain: each lane
+    /// reads its own level from one base.
+    std::vector<std::int32_t> level_width, level_height, level_offset;
+    bool power_of_two = false;            ///< level 0's sides are (so every level's are)
     const float* colour_table = nullptr;  ///< level 0's colour codes to linear (sRGB); else code / 255
     bool srgb = false;
     Wrap wrap_s = Wrap::repeat, wrap_t = Wrap::repeat;
@@ -46,10 +49,6 @@ struct SimdLookup {
     bool transformed = false;
     glm::mat3 transform{1.0f};
     unsigned channels = 0;  ///< bit c: channel c (R, G, B, A) is read
-    /// Levels 1… in one array (Texture::mips), and each level's width, height and first
-    /// texel there (index 0 unused): each lane reads its own level from one base.
-    const std::uint16_t* chain = nullptr;
-    std::vector<std::int32_t> level_width, level_height, level_offset;
 };
 
 /// Whether the lanes sample `t` as Texture::sample does: 8-bit codes and linear filters

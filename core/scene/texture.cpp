@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <limits>
 #include <mutex>
 
 #include "core/output/colour.h"
@@ -56,21 +55,17 @@ const std::vector<float>& table16(bool srgb) {
     return tables[srgb];
 }
 
-/// A linear value in [0, 1] to its nearest code of `Code`'s width (in double: v · 65535
-/// in float rounds by up to 1/256 of a step, enough to pick the farther code).
-template <typename Code>
-Code unorm(float v) {
-    constexpr double top = double(std::numeric_limits<Code>::max());
-    return Code(double(std::clamp(v, 0.0f, 1.0f)) * top + 0.5);
-}
+/// A linear value in [0, 1] to its nearest 16-bit code (in double: v · 65535 in float
+/// rounds by up to 1/256 of a step, enough to pick the farther code).
+std::uint16_t unorm16(float v) { return std::uint16_t(double(std::clamp(v, 0.0f, 1.0f)) * 65535.0 + 0.5); }
 
 /// Rows [y_begin, y_end) of the level below the source (the next smaller), each texel the
 /// mean of its 2×2 source texels in linear light, in float to `means` (the next level's
-/// source) and as codes to `codes`; `fetch(x, y)` reads a source texel. The sum runs in
-/// a fixed order, so the mips are the same bits however rows are split.
-template <typename Code, typename Fetch>
-void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, glm::vec4* means, Code* codes, int y_begin,
-                     int y_end) {
+/// source) and as 16-bit codes to `codes`; `fetch(x, y)` reads a source texel. The sum
+/// runs in a fixed order, so the mips are the same bits however rows are split.
+template <typename Fetch>
+void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, glm::vec4* means, std::uint16_t* codes,
+                     int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
         const int y0 = std::min(2 * y, src_h - 1), y1 = std::min(2 * y + 1, src_h - 1);
         const std::size_t row = std::size_t(y) * std::size_t(dst_w);
@@ -82,15 +77,9 @@ void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, glm::v
             sum += fetch(x1, y1);
             const glm::vec4 mean = sum / 4.0f;
             means[row + std::size_t(x)] = mean;
-            for (int c = 0; c < 4; ++c) codes[(row + std::size_t(x)) * 4 + std::size_t(c)] = unorm<Code>(mean[c]);
+            for (int c = 0; c < 4; ++c) codes[(row + std::size_t(x)) * 4 + std::size_t(c)] = unorm16(mean[c]);
         }
     }
-}
-
-template <typename Fetch>
-void downsample_rows(const Fetch& fetch, int src_w, int src_h, Texture& t, const MipLevel& dst, glm::vec4* means,
-                     int y_begin, int y_end) {
-    downsample_rows(fetch, src_w, src_h, dst.width, means, t.mips.data() + dst.offset * 4, y_begin, y_end);
 }
 
 /// Rows [y_begin, y_end) of level `level + 1` from level `level`: level 0 read through the
@@ -99,11 +88,12 @@ void downsample_rows(const Fetch& fetch, int src_w, int src_h, Texture& t, const
 void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4* means, int y_begin, int y_end,
                 const std::array<float, 256>& colour8, const std::vector<float>* colour16) {
     const MipLevel& src = t.levels[std::size_t(level)];
-    MipLevel& dst = t.levels[std::size_t(level) + 1];
+    const MipLevel& dst = t.levels[std::size_t(level) + 1];
     const std::size_t row = std::size_t(src.width);
+    std::uint16_t* const codes = t.mips.data() + dst.offset * 4;
     if (level > 0) {
         downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
-                        src.height, t, dst, means, y_begin, y_end);
+                        src.height, dst.width, means, codes, y_begin, y_end);
     } else if (t.codes->bits == 16) {
         const std::uint8_t* p = t.codes->data.data();
         const std::vector<float>& colour = *colour16;
@@ -113,7 +103,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
-            src.width, src.height, t, dst, means, y_begin, y_end);
+            src.width, src.height, dst.width, means, codes, y_begin, y_end);
     } else {
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
@@ -121,7 +111,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 4;
                 return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
             },
-            src.width, src.height, t, dst, means, y_begin, y_end);
+            src.width, src.height, dst.width, means, codes, y_begin, y_end);
     }
 }
 
