@@ -74,7 +74,7 @@ int exr_threads(int requested) {
     static std::once_flag once;
     static int threads = 0;
     std::call_once(once, [&] {
-        threads = requested > 0 ? requested : int(std::max(1u, std::thread::hardware_concurrency()));
+        threads = thread_count(requested);
         Imf::setGlobalThreadCount(threads);
     });
     return threads;
@@ -179,8 +179,7 @@ EncodedFile encode_exr_zip(const std::string& name, int width, int height, const
     }
     const std::size_t line_bytes = std::size_t(width) * order_of_channels.size() * (encoding.half ? 2 : 4);
     const int chunks = (height + lines - 1) / lines;
-    const int threads =
-        encoding.threads > 0 ? encoding.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = thread_count(encoding.threads);
     // Each chunk packed and deflated in its thread's buffers, then handed to Core in
     // order: no array of every chunk's bytes (on this VM a fresh page costs ~10 µs, and
     // the file's bytes are already touched twice, in memory and in the page cache).

@@ -1,12 +1,12 @@
 #include "core/render/plan.h"
 
 #include <algorithm>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "core/config/choices.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 
 namespace shade {
 namespace {
@@ -380,7 +380,7 @@ RenderPlan make_plan(const Scene& scene, const Config& config) {
     plan.fog = config.fog;
     plan.transparency_sort = config.transparency_sort;
     plan.blend = config.blend;
-    plan.threads = config.threads > 0 ? config.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    plan.threads = thread_count(config.threads);
     choose_lights(scene, config, plan);
 
     // An orthographic camera has its eye at infinity, so its viewer is infinite.

@@ -149,7 +149,7 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
             still_pending.push_back(p);
     }
     std::vector<std::pair<int, std::vector<std::size_t>>> work(by_image.begin(), by_image.end());
-    if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = thread_count(threads);
     parallel_for(work.size(), threads, [&](std::size_t w) {
         const auto& [image, textures] = work[w];
         const Scene::PendingTexture& first = scene.pending_textures[textures.front()];

@@ -13,6 +13,11 @@
 
 namespace shade {
 
+/// The threads to use for `requested`: itself, or one per hardware thread when it is 0 or less.
+inline int thread_count(int requested) {
+    return requested > 0 ? requested : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 /// Calls work(i) for every i in [0, count) on up to `threads` threads; the first
 /// exception thrown by any call is rethrown here after all threads stop.
 template <typename Work>
