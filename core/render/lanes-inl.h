@@ -42,13 +42,40 @@ HWY_INLINE Vec3V normalize_or(D d, const Vec3V& a, const Vec3V& fallback, V* len
             hn::IfThenElse(nonzero, hn::Mul(a.z, inv), fallback.z)};
 }
 
-/// The lanes' triangle data, one triangle at a time: neighbouring samples mostly see a
-/// few triangles, and a broadcast and a blend per field and triangle cost far less than
-/// a gather per field (gathers were most of ShadeSamples' time). `fields(take)` calls
-/// take(vector, field) for each field; every lane starts with the first lane's triangle.
+/// The lanes' triangle data: take(vector, field) gives each lane field[its triangle's
+/// slot]. Neighbouring samples see a few triangles, and a tile numbers its triangles as
+/// it first sees them, so the lanes' slots mostly lie within two vectors' width: then a
+/// field is two loads and table lookups (the field arrays are padded for the reads past
+/// the last slot: lane_table_padding). Otherwise one triangle at a time, a broadcast and
+/// a blend per field (gathers were most of ShadeSamples' time, and the per-triangle
+/// broadcasts were, at 3 to 8 triangles a vector, before the lookups). Either way each
+/// lane gets exactly its triangle's values.
 template <class Fields>
-HWY_INLINE void for_each_triangle_of_lanes(D d, VI t, std::int32_t* ids, const Fields& fields) {
+HWY_INLINE void fetch_triangle_fields(D d, VI t, std::int32_t* ids, const Fields& fields) {
     const DI di;
+    const auto lanes = std::int32_t(hn::Lanes(d));
+    const std::int32_t lo = hn::GetLane(hn::MinOfLanes(di, t)), hi = hn::GetLane(hn::MaxOfLanes(di, t));
+    if (lo == hi) {
+        fields([&](V& v, const std::vector<float>& field) { v = hn::Set(d, field[std::size_t(lo)]); });
+        return;
+    }
+    const VI offset = hn::Sub(t, hn::Set(di, lo));
+    if (hi - lo < lanes) {
+        const auto index = hn::IndicesFromVec(d, offset);
+        fields([&](V& v, const std::vector<float>& field) {
+            v = hn::TableLookupLanes(hn::LoadU(d, field.data() + lo), index);
+        });
+        return;
+    }
+    if (hi - lo < 2 * lanes) {
+        const auto index = hn::IndicesFromVec(d, hn::And(offset, hn::Set(di, lanes - 1)));
+        const auto upper = hn::RebindMask(d, hn::Gt(offset, hn::Set(di, lanes - 1)));
+        fields([&](V& v, const std::vector<float>& field) {
+            v = hn::IfThenElse(upper, hn::TableLookupLanes(hn::LoadU(d, field.data() + lo + lanes), index),
+                               hn::TableLookupLanes(hn::LoadU(d, field.data() + lo), index));
+        });
+        return;
+    }
     hn::Store(t, di, ids);
     auto remaining = hn::FirstN(d, hn::Lanes(d));
     for (intptr_t lane; (lane = hn::FindFirstTrue(d, remaining)) >= 0;) {

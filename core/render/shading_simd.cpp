@@ -412,7 +412,7 @@ void ShadeSamples(const SimdSamples& samples, const SimdTriangles& triangles, co
     for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
         const auto t = hn::LoadU(di, &samples.triangle[i]);
         V a[3], b[3], c[3], world[3][3], normal[3][3];
-        for_each_triangle_of_lanes(d, t, ids, [&](const auto& take) {
+        fetch_triangle_fields(d, t, ids, [&](const auto& take) {
             for (int k = 0; k < 3; ++k) {
                 take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
                 for (int j = 0; j < 3; ++j)
@@ -446,7 +446,7 @@ void ShadeVertexLit(const SimdSamples& samples, const SimdColourTriangles& trian
     for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
         const auto t = hn::LoadU(di, &samples.triangle[i]);
         V a[3], b[3], c[3], colour[3][3];
-        for_each_triangle_of_lanes(d, t, ids, [&](const auto& take) {
+        fetch_triangle_fields(d, t, ids, [&](const auto& take) {
             for (int k = 0; k < 3; ++k) {
                 take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
                 for (int j = 0; j < 3; ++j) take(colour[k][j], triangles.colour[k][j]);
@@ -474,7 +474,7 @@ void ShadeFlat(const SimdSamples& samples, const SimdColourTriangles& triangles,
     alignas(64) std::int32_t ids[simd_max_lanes];
     for (std::size_t i = 0; i < samples.count; i += hn::Lanes(d)) {
         V colour[3];
-        for_each_triangle_of_lanes(d, hn::LoadU(di, &samples.triangle[i]), ids, [&](const auto& take) {
+        fetch_triangle_fields(d, hn::LoadU(di, &samples.triangle[i]), ids, [&](const auto& take) {
             for (int j = 0; j < 3; ++j) take(colour[j], triangles.colour[0][j]);
         });
         for (int j = 0; j < 3; ++j) hn::StoreU(clamp ? hn::Min(colour[j], hn::Set(d, 1.0f)) : colour[j], d, out[j] + i);
@@ -608,10 +608,11 @@ void store_planes(std::size_t i, const double (&plane_a)[3], const double (&plan
         a[k][i] = float(plane_a[k] * inv), b[k][i] = float(plane_b[k] * inv), c[k][i] = float(plane_c[k] * inv);
 }
 
-/// Room for one more triangle: the arrays only grow, so a tile's pushes are plain stores.
+/// Room for one more triangle and the lookups' padding after it: the arrays only grow,
+/// so a tile's pushes are plain stores.
 template <typename Each>
 void grow_for(std::size_t count, std::size_t capacity, Each&& resize_each) {
-    if (count == capacity) resize_each(std::max<std::size_t>(64, 2 * count));
+    if (count + lane_table_padding >= capacity) resize_each(grown_rows(count));
 }
 
 }  // namespace

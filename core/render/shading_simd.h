@@ -6,6 +6,7 @@
 // simd_tolerance, not to the bit. Directional, point and spot lights.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -40,6 +41,11 @@ inline constexpr double simd_gltf_tolerance(double roughness) {
 
 /// Lanes are at most this wide (AVX-512 floats): point arrays are padded to a multiple.
 inline constexpr std::size_t simd_max_lanes = 16;
+/// Rows past the last triangle of a tile's SoA triangle arrays: the lanes read up to two
+/// vectors from any slot (lanes-inl.h's fetch_triangle_fields).
+inline constexpr std::size_t lane_table_padding = 2 * simd_max_lanes;
+/// The rows such an array grows to when `count` rows and the padding fill it.
+inline std::size_t grown_rows(std::size_t count) { return std::max<std::size_t>(64, 2 * count) + lane_table_padding; }
 
 /// Surface points, structure of arrays, `count` used and padded with valid points to
 /// a multiple of simd_max_lanes. n need not be unit length (zero: lit by ambient and

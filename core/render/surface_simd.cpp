@@ -484,7 +484,7 @@ void SurfacePoints(const SimdSamples& samples, const SimdTriangles& triangles, c
             for (auto& vertex : set) vertex[0] = vertex[1] = hn::Zero(d);
         for (auto& vertex : tangent)
             for (V& field : vertex) field = hn::Zero(d);
-        for_each_triangle_of_lanes(d, t, ids, [&](const auto& take) {
+        fetch_triangle_fields(d, t, ids, [&](const auto& take) {
             for (int k = 0; k < 3; ++k) {
                 take(a[k], triangles.a[k]), take(b[k], triangles.b[k]), take(c[k], triangles.c[k]);
                 for (int j = 0; j < 3; ++j)
@@ -615,8 +615,8 @@ void group_footprints(SimdSurfaceDraw& draw) {
 
 std::int32_t SimdSurfaceTriangles::push(const glm::vec2 (&uvs)[2][3], const glm::vec4 (&tangents)[3], bool back,
                                         std::int32_t d) {
-    if (count == draw.size()) {
-        const std::size_t grown = std::max<std::size_t>(64, 2 * count);
+    if (count + lane_table_padding >= draw.size()) {  // as SimdTriangles grows
+        const std::size_t grown = grown_rows(count);
         for (auto& set : uv)
             for (auto& vertex : set)
                 for (auto& field : vertex) field.resize(grown);

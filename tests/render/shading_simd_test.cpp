@@ -282,6 +282,60 @@ TEST(NonFinite, EveryTargetFindsAnInfOrNaNAtAnyPlaceAndLengthAndNothingElse) {
 namespace shade {
 namespace {
 
+/// Samples whose slots lie in one triangle, within one vector's width, within two, and
+/// far apart (fetch_triangle_fields' four ways to fetch a triangle's fields): shaded
+/// together, each sample's colour is bit for bit the one it gets shaded alone.
+TEST(ShadeSimd, EachSampleGetsItsOwnTrianglesColourHoweverFarApartTheSlotsOfItsVectorAre) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), positive(0.1f, 1.0f);
+    const Inputs in = random_inputs(5, SpecularModel::blinn, true);
+    SimdTriangles triangles;
+    SimdColourTriangles colours;
+    constexpr int triangle_count = 300;
+    for (int t = 0; t < triangle_count; ++t) {
+        double a[3], b[3], c[3];
+        glm::vec3 world[3], normal[3], colour[3];
+        for (int k = 0; k < 3; ++k) {
+            a[k] = unit(rng), b[k] = unit(rng), c[k] = 4.0 + positive(rng);
+            world[k] = {unit(rng), unit(rng), unit(rng)}, normal[k] = {unit(rng), unit(rng), unit(rng)};
+            colour[k] = {positive(rng), positive(rng), positive(rng)};
+        }
+        triangles.push(a, b, c, world, normal, std::int32_t(t % int(in.materials.size())));
+        colours.push(a, b, c, colour);
+    }
+    SimdSamples samples;
+    for (const int spread : {1, 5, 16, 17, 31, 32, 40, triangle_count}) {
+        const int first = triangle_count - spread;  // the last slots: the reads past them use the padding
+        for (int i = 0; i < 160; ++i) {
+            samples.x.push_back(positive(rng) * 64.0f), samples.y.push_back(positive(rng) * 64.0f);
+            samples.triangle.push_back(first + int(rng() % unsigned(spread)));
+        }
+    }
+    samples.count = samples.x.size();
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        const std::size_t n = samples.count;
+        std::vector<float> r(n), g(n), b(n), vr(n), vg(n), vb(n), fr(n), fg(n), fb(n);
+        shade_samples(samples, triangles, in.materials, in.lighting, r.data(), g.data(), b.data());
+        shade_vertex_lit_samples(samples, colours, false, vr.data(), vg.data(), vb.data());
+        shade_flat_samples(samples, colours, false, fr.data(), fg.data(), fb.data());
+        for (std::size_t i = 0; i < n; ++i) {
+            SimdSamples alone;  // padded to a vector with copies of itself, as a tile pads its last one
+            alone.x.assign(simd_max_lanes, samples.x[i]), alone.y.assign(simd_max_lanes, samples.y[i]);
+            alone.triangle.assign(simd_max_lanes, samples.triangle[i]);
+            alone.count = 1;
+            float c[9][simd_max_lanes];
+            shade_samples(alone, triangles, in.materials, in.lighting, c[0], c[1], c[2]);
+            shade_vertex_lit_samples(alone, colours, false, c[3], c[4], c[5]);
+            shade_flat_samples(alone, colours, false, c[6], c[7], c[8]);
+            const float together[9] = {r[i], g[i], b[i], vr[i], vg[i], vb[i], fr[i], fg[i], fb[i]};
+            for (int k = 0; k < 9; ++k)
+                ASSERT_EQ(together[k], c[k][0]) << simd_target_name(target) << " sample " << i << " output " << k;
+        }
+    }
+    use_simd_target(0);
+}
+
 TEST(ShadeSimd, CollectVisibleKeepsEachSeenSampleInOrderOnEveryTarget) {
     std::mt19937 rng(3);
     for (std::int64_t target : simd_targets_available()) {
