@@ -195,24 +195,39 @@ private:
             const Draw& d = frame_.draws[spans[si].draw];
             const Primitive& prim = *d.primitive;
             const bool lit = lit_per_vertex(d);
+            // The loop's inputs in locals: through the stores to the frame's arrays the
+            // compiler would otherwise re-read every one of them for every vertex.
+            const glm::mat4 world_from_object = d.world_from_object;
+            const glm::mat3 normal_matrix = d.normal_matrix;
+            const glm::dmat4 clip_from_world = clip_from_world_;
+            const ClipPlanes planes = planes_;
+            const int width = plan_.width, height = plan_.height;
+            const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
+            const glm::vec2* const uvs = base_uv.empty() ? nullptr : base_uv.data();
+            const glm::vec4* const colours = prim.colors.empty() ? nullptr : prim.colors.data();
+            const glm::vec3* const positions = prim.positions.data();
+            const glm::vec3* const normals = prim.normals.data();
+            Varyings* const varyings = frame_.varyings.data() + d.first_vertex;
+            ScreenVertex* const screen = frame_.screen.data() + d.first_vertex;
+            std::uint8_t* const codes = outcodes_.data() + d.first_vertex;
+            const bool mapped = d.mapped, vertex_fog = fog && d.mode != ShadingMode::phong;
+            const bool scalar_lit = lit && !simd_vertex_lighting_;
             for (std::size_t i = spans[si].begin; i < spans[si].end; ++i) {
-                Varyings& v = frame_.varyings[d.first_vertex + i];
-                const glm::vec4 world = d.world_from_object * glm::vec4(prim.positions[i], 1.0f);
+                Varyings& v = varyings[i];
+                const glm::vec4 world = world_from_object * glm::vec4(positions[i], 1.0f);
                 v.world = glm::vec3(world);
-                v.normal = safe_normalize(d.normal_matrix * prim.normals[i]);
-                const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
-                v.uv = base_uv.empty() ? glm::vec2(0.0f) : base_uv[i];
-                v.color = prim.colors.empty() ? glm::vec4(1.0f) : prim.colors[i];
+                v.normal = safe_normalize(normal_matrix * normals[i]);
+                v.uv = uvs ? uvs[i] : glm::vec2(0.0f);
+                v.color = colours ? colours[i] : glm::vec4(1.0f);
                 v.fog = 1.0f;
                 // Projected once here, for every triangle that shares the vertex; set-up
                 // then reads the outcode to accept, reject or clip a triangle (and
                 // recomputes clip_position for the few it clips). glTF's node transforms
                 // are affine, so the world position's w is 1.
-                const glm::dvec4 clip = clip_position(v);
-                std::uint8_t& code = outcodes_[d.first_vertex + i];
-                code = outcode(clip, planes_);
-                if (code == 0) project_vertex(clip, plan_.width, plan_.height, frame_.screen[d.first_vertex + i]);
-                if (d.mapped) {
+                const glm::dvec4 clip = clip_from_world * glm::dvec4(glm::dvec3(v.world), 1.0);
+                codes[i] = outcode(clip, planes);
+                if (codes[i] == 0) project_vertex(clip, width, height, screen[i]);
+                if (mapped) {
                     MapVaryings& m = frame_.maps[d.first_vertex + i];
                     if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
                     if (!prim.texcoords1.empty()) m.uv[1] = prim.texcoords1[i];
@@ -226,11 +241,11 @@ private:
                 // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
                 // fogs per pixel. gl_compat does as Mesa: it interpolates the fog
                 // coordinate instead, and the pixel kernel computes the factor from it.
-                if (fog && d.mode != ShadingMode::phong) {
+                if (vertex_fog) {
                     v.fog = plan_.gl_compat ? float(fog_coordinate(plan_.fog, eye, forward, glm::dvec3(v.world)))
                                             : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
                 }
-                if (!lit || simd_vertex_lighting_) continue;
+                if (!scalar_lit) continue;
                 const SurfaceMaterial<float> m =
                     d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
                 VertexLight& l = frame_.lights[d.first_vertex + i];
@@ -391,7 +406,7 @@ private:
             // polygon is inside every plane, so only its projectability is left to check.
             TriangleRecord record;
             const auto set_up = [&](const ScreenVertex* a, const ScreenVertex* b, const ScreenVertex* c,
-                                    std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) {
+                                    std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) __attribute__((always_inline)) {
                 if (!setup_record({a, b, c}, {ia, ib, ic}, plan_.width, plan_.height, cull, s.draw, face, record,
                                   sample_extent_))
                     return false;
