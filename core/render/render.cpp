@@ -406,7 +406,8 @@ private:
             // polygon is inside every plane, so only its projectability is left to check.
             TriangleRecord record;
             const auto set_up = [&](const ScreenVertex* a, const ScreenVertex* b, const ScreenVertex* c,
-                                    std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) __attribute__((always_inline)) {
+                                    std::uint32_t ia, std::uint32_t ib, std::uint32_t ic)
+                __attribute__((always_inline)) {
                 if (!setup_record({a, b, c}, {ia, ib, ic}, plan_.width, plan_.height, cull, s.draw, face, record,
                                   sample_extent_))
                     return false;
