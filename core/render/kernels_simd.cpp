@@ -381,10 +381,14 @@ bool simd_lights_vertices(const Frame& frame, bool aovs) {
 
 void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* vertices, std::size_t count,
                          LitColour* out) {
-    thread_local SimdPoints points;
-    thread_local SimdMaterials materials;
-    thread_local std::vector<float> r, g, b;
+    thread_local SimdPoints thread_points;
+    thread_local SimdMaterials thread_materials;
+    thread_local std::vector<float> thread_r, thread_g, thread_b;
     if (count == 0) return;
+    // Plain references: each use of a thread_local goes through its wrapper otherwise.
+    SimdPoints& points = thread_points;
+    SimdMaterials& materials = thread_materials;
+    std::vector<float>&r = thread_r, &g = thread_g, &b = thread_b;
     points.clear();
     materials.clear();
     const Material& m = d.material;

@@ -180,8 +180,6 @@ private:
     /// The vertex stage: world and clip positions, normals, and — where a draw is
     /// Gouraud shaded or GL-flat shaded — the lighting at the vertex.
     void transform_vertices() {
-        const bool fog = plan_.fog.mode != FogMode::none;
-        const glm::dvec3 eye(plan_.view.eye), forward(plan_.view.forward);
         // Spans of at most vertex_chunk vertices, so one big mesh uses every thread.
         struct Span {
             std::uint32_t draw, begin, end;
@@ -192,72 +190,91 @@ private:
             for (std::uint32_t b = 0; b < n; b += vertex_chunk) spans.push_back({di, b, std::min(n, b + vertex_chunk)});
         }
         parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
-            const Draw& d = frame_.draws[spans[si].draw];
-            const Primitive& prim = *d.primitive;
-            const bool lit = lit_per_vertex(d);
-            // The loop's inputs in locals: through the stores to the frame's arrays the
-            // compiler would otherwise re-read every one of them for every vertex.
-            const glm::mat4 world_from_object = d.world_from_object;
-            const glm::mat3 normal_matrix = d.normal_matrix;
-            const glm::dmat4 clip_from_world = clip_from_world_;
-            const ClipPlanes planes = planes_;
-            const int width = plan_.width, height = plan_.height;
-            const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
-            const glm::vec2* const uvs = base_uv.empty() ? nullptr : base_uv.data();
-            const glm::vec4* const colours = prim.colors.empty() ? nullptr : prim.colors.data();
-            const glm::vec3* const positions = prim.positions.data();
-            const glm::vec3* const normals = prim.normals.data();
-            Varyings* const varyings = frame_.varyings.data() + d.first_vertex;
-            ScreenVertex* const screen = frame_.screen.data() + d.first_vertex;
-            std::uint8_t* const codes = outcodes_.data() + d.first_vertex;
-            const bool mapped = d.mapped, vertex_fog = fog && d.mode != ShadingMode::phong;
-            const bool scalar_lit = lit && !simd_vertex_lighting_;
-            for (std::size_t i = spans[si].begin; i < spans[si].end; ++i) {
-                Varyings& v = varyings[i];
-                const glm::vec4 world = world_from_object * glm::vec4(positions[i], 1.0f);
-                v.world = glm::vec3(world);
-                v.normal = safe_normalize(normal_matrix * normals[i]);
-                v.uv = uvs ? uvs[i] : glm::vec2(0.0f);
-                v.color = colours ? colours[i] : glm::vec4(1.0f);
-                v.fog = 1.0f;
-                // Projected once here, for every triangle that shares the vertex; set-up
-                // then reads the outcode to accept, reject or clip a triangle (and
-                // recomputes clip_position for the few it clips). glTF's node transforms
-                // are affine, so the world position's w is 1.
-                const glm::dvec4 clip = clip_from_world * glm::dvec4(glm::dvec3(v.world), 1.0);
-                codes[i] = outcode(clip, planes);
-                if (codes[i] == 0) project_vertex(clip, width, height, screen[i]);
-                if (mapped) {
-                    MapVaryings& m = frame_.maps[d.first_vertex + i];
-                    if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
-                    if (!prim.texcoords1.empty()) m.uv[1] = prim.texcoords1[i];
-                    if (d.normal_mapped) {
-                        // A mirroring transform flips the bitangent (b = w·n × t).
-                        const glm::vec4 t = prim.tangents[i];
-                        m.tangent = glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)),
-                                              (d.mirrored ? -t.w : t.w));
-                    }
-                }
-                // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
-                // fogs per pixel. gl_compat does as Mesa: it interpolates the fog
-                // coordinate instead, and the pixel kernel computes the factor from it.
-                if (vertex_fog) {
-                    v.fog = plan_.gl_compat ? float(fog_coordinate(plan_.fog, eye, forward, glm::dvec3(v.world)))
-                                            : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
-                }
-                if (!scalar_lit) continue;
-                const SurfaceMaterial<float> m =
-                    d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
-                VertexLight& l = frame_.lights[d.first_vertex + i];
-                l.front = vertex_light(v.world, v.normal, m);
-                if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
-            }
-            if (lit && simd_vertex_lighting_) {
-                const std::size_t first = d.first_vertex + spans[si].begin;
-                light_vertices_simd(plan_, d, &frame_.varyings[first], spans[si].end - spans[si].begin,
-                                    &frame_.lit_colours[first]);
-            }
+            transform_span(frame_.draws[spans[si].draw], spans[si].begin, spans[si].end);
         });
+    }
+
+    /// Vertices [begin, end) of draw d: world position, normal, the base uv, colour and
+    /// fog factor, the outcode and projection, the maps' varyings, and the scalar path's
+    /// vertex lighting.
+    void transform_block(const Draw& d, std::uint32_t begin, std::uint32_t end) {
+        const bool fog = plan_.fog.mode != FogMode::none;
+        const glm::dvec3 eye(plan_.view.eye), forward(plan_.view.forward);
+        const Primitive& prim = *d.primitive;
+        const bool lit = lit_per_vertex(d);
+        // The loop's inputs in locals: through the stores to the frame's arrays the
+        // compiler would otherwise re-read every one of them for every vertex.
+        const glm::mat4 world_from_object = d.world_from_object;
+        const glm::mat3 normal_matrix = d.normal_matrix;
+        const glm::dmat4 clip_from_world = clip_from_world_;
+        const ClipPlanes planes = planes_;
+        const int width = plan_.width, height = plan_.height;
+        const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
+        const glm::vec2* const uvs = base_uv.empty() ? nullptr : base_uv.data();
+        const glm::vec4* const colours = prim.colors.empty() ? nullptr : prim.colors.data();
+        const glm::vec3* const positions = prim.positions.data();
+        const glm::vec3* const normals = prim.normals.data();
+        Varyings* const varyings = frame_.varyings.data() + d.first_vertex;
+        ScreenVertex* const screen = frame_.screen.data() + d.first_vertex;
+        std::uint8_t* const codes = outcodes_.data() + d.first_vertex;
+        const bool mapped = d.mapped, vertex_fog = fog && d.mode != ShadingMode::phong;
+        const bool scalar_lit = lit && !simd_vertex_lighting_;
+        for (std::size_t i = begin; i < end; ++i) {
+            Varyings& v = varyings[i];
+            const glm::vec4 world = world_from_object * glm::vec4(positions[i], 1.0f);
+            v.world = glm::vec3(world);
+            v.normal = safe_normalize(normal_matrix * normals[i]);
+            v.uv = uvs ? uvs[i] : glm::vec2(0.0f);
+            v.color = colours ? colours[i] : glm::vec4(1.0f);
+            v.fog = 1.0f;
+            // Projected once here, for every triangle that shares the vertex; set-up
+            // then reads the outcode to accept, reject or clip a triangle (and
+            // recomputes clip_position for the few it clips). glTF's node transforms
+            // are affine, so the world position's w is 1.
+            const glm::dvec4 clip = clip_from_world * glm::dvec4(glm::dvec3(v.world), 1.0);
+            codes[i] = outcode(clip, planes);
+            if (codes[i] == 0) project_vertex(clip, width, height, screen[i]);
+            if (mapped) {
+                MapVaryings& m = frame_.maps[d.first_vertex + i];
+                if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
+                if (!prim.texcoords1.empty()) m.uv[1] = prim.texcoords1[i];
+                if (d.normal_mapped) {
+                    // A mirroring transform flips the bitangent (b = w·n × t).
+                    const glm::vec4 t = prim.tangents[i];
+                    m.tangent = glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)),
+                                          (d.mirrored ? -t.w : t.w));
+                }
+            }
+            // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
+            // fogs per pixel. gl_compat does as Mesa: it interpolates the fog
+            // coordinate instead, and the pixel kernel computes the factor from it.
+            if (vertex_fog) {
+                v.fog = plan_.gl_compat ? float(fog_coordinate(plan_.fog, eye, forward, glm::dvec3(v.world)))
+                                        : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
+            }
+            if (!scalar_lit) continue;
+            const SurfaceMaterial<float> m =
+                d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
+            VertexLight& l = frame_.lights[d.first_vertex + i];
+            l.front = vertex_light(v.world, v.normal, m);
+            if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
+        }
+    }
+
+    /// The vertex stage of one span: the vertices transformed and projected (and lit
+    /// where the draw lights its vertices), in blocks whose varyings the SIMD lighting
+    /// then reads from L1.
+    void transform_span(const Draw& d, std::uint32_t begin, std::uint32_t end) {
+        constexpr std::uint32_t lit_block = 512;  // 26 KB of varyings
+        const bool simd_lit = lit_per_vertex(d) && simd_vertex_lighting_;
+        for (std::uint32_t b = begin; b < end; b += simd_lit ? lit_block : end - begin) {
+            const std::uint32_t e = simd_lit ? std::min(end, b + lit_block) : end;
+            transform_block(d, b, e);
+            if (simd_lit) {
+                const std::size_t first = d.first_vertex + b;
+                light_vertices_simd(plan_, d, &frame_.varyings[first], e - b, &frame_.lit_colours[first]);
+            }
+        }
     }
 
     /// Flat shading's colour of one source triangle: lit once at its centroid with
