@@ -171,9 +171,11 @@ bool simd_lights_vertices(const Frame& frame, bool aovs);
 /// The lighting of `count` vertices of draw `d` in SIMD lanes (core/render/shading_simd.h),
 /// within simd_tolerance of the scalar equation: each vertex's terms summed (and under
 /// gl_compat clamped to [0, 1], as GL clamps a lit vertex colour); the back face's too
-/// when the draw is lit two-sided.
+/// when the draw is lit two-sided. With `indices`, the vertices lit are
+/// vertices[indices[i]], each written to out[indices[i]]. Each vertex has lanes of its
+/// own: its colour is the same whichever vertices are lit beside it.
 void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* vertices, std::size_t count,
-                         LitColour* out);
+                         LitColour* out, const std::uint32_t* indices = nullptr);
 
 /// The kernel specialised for exactly the frame's features (or the generic one
 /// when the plan asks for it, the modes are mixed, precision is double, or AOVs

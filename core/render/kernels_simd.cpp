@@ -380,7 +380,7 @@ bool simd_lights_vertices(const Frame& frame, bool aovs) {
 }
 
 void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* vertices, std::size_t count,
-                         LitColour* out) {
+                         LitColour* out, const std::uint32_t* indices) {
     thread_local SimdPoints thread_points;
     thread_local SimdMaterials thread_materials;
     thread_local std::vector<float> thread_r, thread_g, thread_b;
@@ -402,7 +402,8 @@ void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* 
     for (auto* field : {&points.px, &points.py, &points.pz, &points.nx, &points.ny, &points.nz}) field->resize(padded);
     points.material.resize(padded);
     for (std::size_t i = 0; i < padded; ++i) {
-        const Varyings& v = vertices[std::min(i, count - 1)];  // the padding: copies of the last vertex
+        const std::size_t k = std::min(i, count - 1);  // the padding: copies of the last vertex
+        const Varyings& v = vertices[indices ? indices[k] : k];
         points.px[i] = v.world.x, points.py[i] = v.world.y, points.pz[i] = v.world.z;
         points.nx[i] = v.normal.x, points.ny[i] = v.normal.y, points.nz[i] = v.normal.z;
         points.material[i] = coloured && i < count ? material_for(glm::vec3(v.color)) : shared;
@@ -414,12 +415,16 @@ void light_vertices_simd(const RenderPlan& plan, const Draw& d, const Varyings* 
         shade_points(points, materials, lighting, r.data(), g.data(), b.data());
         for (std::size_t i = 0; i < count; ++i) {
             const glm::vec3 c(r[i], g[i], b[i]);
-            out[i].*side = plan.gl_compat ? glm::max(c, glm::vec3(0.0f)) : c;  // the clamp's lower half
+            out[indices ? indices[i] : i].*side =
+                plan.gl_compat ? glm::max(c, glm::vec3(0.0f)) : c;  // the clamp's lower half
         }
     };
     store(&LitColour::front);
     if (!d.two_sided) {
-        for (std::size_t i = 0; i < count; ++i) out[i].back = out[i].front;  // never read: written, not left unset
+        for (std::size_t i = 0; i < count; ++i) {  // never read: written, not left unset
+            LitColour& o = out[indices ? indices[i] : i];
+            o.back = o.front;
+        }
         return;
     }
     for (std::size_t i = 0; i < points.nx.size(); ++i)

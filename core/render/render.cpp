@@ -1,6 +1,7 @@
 #include "core/render/render.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -81,9 +82,10 @@ public:
         auto t = Clock::now();
         make_draws();
         simd_vertex_lighting_ = simd_lights_vertices(frame_, plan_.aovs);
-        if (vertex_lit_ && simd_vertex_lighting_)
-            frame_.lit_colours.resize(frame_.varyings.size());  // 24 bytes a vertex, left unwritten here
-        else if (vertex_lit_)
+        if (vertex_lit_ && simd_vertex_lighting_) {
+            frame_.lit_colours.resize(frame_.varyings.size());  // 24 bytes a vertex, lit after set-up
+            used_vertices_.assign(frame_.varyings.size(), 0);
+        } else if (vertex_lit_)
             frame_.lights.resize(frame_.varyings.size());
         transform_vertices();
         result.stats.vertex_ms = ms_since(t);
@@ -94,6 +96,11 @@ public:
         compute_draw_depths();
         setup_triangles(result.stats);
         result.stats.setup_ms = ms_since(t);
+        if (vertex_lit_ && simd_vertex_lighting_) {
+            t = Clock::now();
+            light_used_vertices();
+            result.stats.vertex_ms += ms_since(t);  // the vertex stage's lighting, made for the vertices set-up kept
+        }
         t = Clock::now();
         const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height, plan_.threads);
         result.stats.binning_ms = ms_since(t);
@@ -190,7 +197,7 @@ private:
             for (std::uint32_t b = 0; b < n; b += vertex_chunk) spans.push_back({di, b, std::min(n, b + vertex_chunk)});
         }
         parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
-            transform_span(frame_.draws[spans[si].draw], spans[si].begin, spans[si].end);
+            transform_block(frame_.draws[spans[si].draw], spans[si].begin, spans[si].end);
         });
     }
 
@@ -261,20 +268,32 @@ private:
         }
     }
 
-    /// The vertex stage of one span: the vertices transformed and projected (and lit
-    /// where the draw lights its vertices), in blocks whose varyings the SIMD lighting
-    /// then reads from L1.
-    void transform_span(const Draw& d, std::uint32_t begin, std::uint32_t end) {
-        constexpr std::uint32_t lit_block = 512;  // 26 KB of varyings
-        const bool simd_lit = lit_per_vertex(d) && simd_vertex_lighting_;
-        for (std::uint32_t b = begin; b < end; b += simd_lit ? lit_block : end - begin) {
-            const std::uint32_t e = simd_lit ? std::min(end, b + lit_block) : end;
-            transform_block(d, b, e);
-            if (simd_lit) {
-                const std::size_t first = d.first_vertex + b;
-                light_vertices_simd(plan_, d, &frame_.varyings[first], e - b, &frame_.lit_colours[first]);
-            }
+    /// The SIMD vertex lighting, for the vertices of the triangles set-up kept (marked in
+    /// used_vertices_): the culled half of a closed mesh, and what lies off screen or
+    /// between pixel centres, is never lit. Each vertex is lit in lanes of its own, so
+    /// which others share its vector changes nothing.
+    void light_used_vertices() {
+        struct Span {
+            std::uint32_t draw, begin, end;
+        };
+        std::vector<Span> spans;
+        for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
+            if (!lit_per_vertex(frame_.draws[di])) continue;
+            const auto n = std::uint32_t(frame_.draws[di].primitive->positions.size());
+            for (std::uint32_t b = 0; b < n; b += vertex_chunk) spans.push_back({di, b, std::min(n, b + vertex_chunk)});
         }
+        parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
+            const Draw& d = frame_.draws[spans[si].draw];
+            thread_local std::vector<std::uint32_t> thread_used;
+            std::vector<std::uint32_t>& used = thread_used;
+            used.clear();
+            const std::uint8_t* const marks = used_vertices_.data() + d.first_vertex;
+            for (std::uint32_t i = spans[si].begin; i < spans[si].end; ++i) {
+                if (marks[i]) used.push_back(i);
+            }
+            light_vertices_simd(plan_, d, &frame_.varyings[d.first_vertex], used.size(),
+                                &frame_.lit_colours[d.first_vertex], used.data());
+        });
     }
 
     /// Flat shading's colour of one source triangle: lit once at its centroid with
@@ -333,6 +352,7 @@ private:
     /// cache lines.
     struct SpanVertices {
         const Frame& frame;
+        const Draw* draw;  ///< the span's
         const UninitializedVector<std::uint8_t>& outcodes;
         std::uint32_t base;
         bool vertex_lit, mapped;
@@ -345,7 +365,14 @@ private:
 
         const Varyings& vertex(std::uint32_t i) const { return i < base ? frame.varyings[i] : clipped[i - base]; }
         const VertexLight& light(std::uint32_t i) const { return i < base ? frame.lights[i] : lights[i - base]; }
-        const LitColour& colour(std::uint32_t i) const { return i < base ? frame.lit_colours[i] : colours[i - base]; }
+        /// A source vertex's SIMD lighting is made after set-up (light_used_vertices): a
+        /// vertex clipping interpolates from is lit here, with the value that pass gives it.
+        LitColour colour(std::uint32_t i) const {
+            if (i >= base) return colours[i - base];
+            LitColour lit;
+            light_vertices_simd(*frame.plan, *draw, &frame.varyings[i], 1, &lit);
+            return lit;
+        }
         const MapVaryings& map(std::uint32_t i) const { return i < base ? frame.maps[i] : maps[i - base]; }
         const ScreenVertex* screen_of(std::uint32_t i) const { return i < base ? &frame.screen[i] : &screen[i - base]; }
         std::uint8_t code(std::uint32_t i) const { return i < base ? outcodes[i] : codes[i - base]; }
@@ -387,7 +414,7 @@ private:
         std::vector<Face> faces;
         std::vector<LitColour> face_colours;
         std::vector<Varyings> face_points;  // the SIMD path's faces lit at their centroid
-        SpanVertices v{frame_, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {}, {}, {}};
+        SpanVertices v{frame_, &d, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {}, {}, {}};
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         if (d.mode == ShadingMode::flat && plan_.flat_source != FlatSource::provoking)
             (simd_vertex_lighting_ ? face_colours.reserve((s.end - s.begin) / 2 + 16)
@@ -455,6 +482,7 @@ private:
             }
             if (!drawn) ++culled;
         }
+        if (!used_vertices_.empty()) mark_used_vertices(triangles, base);
         s.triangles = std::move(triangles);
         s.keys = std::move(keys);
         s.clipped = std::move(v.clipped);
@@ -468,6 +496,21 @@ private:
         s.in = s.end - s.begin;
         s.culled = culled;
         s.clip_count = clip_count;
+    }
+
+    /// Marks the source vertices the triangles read their lighting from (a GL-flat
+    /// triangle's provoking vertex among them) for light_used_vertices.
+    void mark_used_vertices(const std::vector<TriangleRecord>& triangles, std::uint32_t base) const {
+        const bool provoking = plan_.flat_source == FlatSource::provoking;
+        std::uint8_t* const used = used_vertices_.data();
+        // Spans share vertices: relaxed atomic stores, all of the same 1.
+        const auto mark = [&](std::uint32_t i) {
+            if (i < base) std::atomic_ref(used[i]).store(1, std::memory_order_relaxed);
+        };
+        for (const TriangleRecord& t : triangles) {
+            for (const std::uint32_t i : t.vertices) mark(i);
+            if (provoking && frame_.draws[t.draw].mode == ShadingMode::flat) mark(t.face);
+        }
     }
 
     void setup_triangles(RenderStats& stats) {
@@ -671,6 +714,9 @@ private:
     /// in SIMD lanes (light_vertices_simd), and they and the flat faces hold their terms'
     /// sums (frame_.lit_colours, frame_.face_colours).
     bool simd_vertex_lighting_ = false;
+    /// Per source vertex, under SIMD vertex lighting: 1 where a set-up triangle uses it.
+    /// Mutable: set-up (const) marks it, from several threads (relaxed atomic stores).
+    mutable std::vector<std::uint8_t> used_vertices_;
     bool mapped_ = false;  ///< some draw is mapped: frame_.maps is filled
     bool has_transparency_ = false;
     bool blending_ = false;  ///< some draw is BLEND: set-up keeps sort keys
