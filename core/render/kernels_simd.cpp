@@ -265,6 +265,24 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 /// material (and normal) the maps give.
 enum class TilePath { lit, vertex_lit, flat, surface };
 
+/// What number_samples calls for a triangle a tile's samples see for the first time:
+/// its lanes' data added to the tile's table.
+template <TilePath Path>
+struct TriangleAdder {
+    TileWork& work;
+    const Frame& frame;
+    const TileVisibility& tile;
+
+    static std::int32_t add(void* context, std::int32_t owner) {
+        auto& a = *static_cast<TriangleAdder*>(context);
+        a.work.seen.push_back(owner);
+        return Path == TilePath::vertex_lit ? add_vertex_lit_triangle(a.work, a.frame, owner, a.tile.x0, a.tile.y0)
+               : Path == TilePath::flat     ? add_flat_triangle(a.work, a.frame, owner)
+               : Path == TilePath::surface  ? add_surface_triangle(a.work, a.frame, owner, a.tile.x0, a.tile.y0)
+                                            : add_triangle(a.work, a.frame, owner, a.tile.x0, a.tile.y0);
+    }
+};
+
 template <TilePath Path>
 TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& image, AovImages*) {
     const RenderPlan& plan = *frame.plan;
@@ -291,7 +309,6 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
     if (work.slot_of_triangle.size() != frame.triangles.size())
         work.slot_of_triangle.assign(frame.triangles.size(), -1);
     std::size_t count = 0;
-    std::int32_t last_owner = -1, last_slot = -1;  // neighbouring samples mostly see one triangle
     // Plain pointers: `work` is thread_local, and through it every store would
     // re-read the thread's base.
     float* const xs = samples.x.data();
@@ -299,34 +316,17 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
     std::int32_t* const slots = samples.triangle.data();
     std::int32_t* const pixels = work.pixel_of.data();
     if (tile.samples > 1) work.entries.prepare(tile.samples, offset_x, offset_y);
-    std::int32_t* const slot_of = work.slot_of_triangle.data();
-    const auto slot_for = [&](std::int32_t owner) {
-        if (owner != last_owner) {
-            last_owner = owner;
-            std::int32_t& slot = slot_of[std::size_t(owner)];
-            if (slot < 0) {
-                slot = Path == TilePath::vertex_lit ? add_vertex_lit_triangle(work, frame, owner, tile.x0, tile.y0)
-                       : Path == TilePath::flat     ? add_flat_triangle(work, frame, owner)
-                       : Path == TilePath::surface  ? add_surface_triangle(work, frame, owner, tile.x0, tile.y0)
-                                                    : add_triangle(work, frame, owner, tile.x0, tile.y0);
-                work.seen.push_back(owner);
-            }
-            last_slot = slot;
-        }
-        return last_slot;
-    };
+    TriangleAdder<Path> adder{work, frame, tile};
     for (int dy = 0; dy < height; ++dy) {
         const std::int32_t* row = tile.owner + std::size_t(dy * tile_size * tile.samples);
+        const std::size_t first = count;
         if (tile.samples == 1) {  // compacted in SIMD lanes; pixel_of is not needed (pixels are written in row order)
-            const std::size_t first = count;
             count += collect_visible(row, width, float(dy) + 0.5f, xs + count, ys + count, slots + count);
-            for (std::size_t k = first; k < count; ++k) slots[k] = slot_for(slots[k]);
-            continue;
+        } else {  // compacted in SIMD lanes too, pixel by pixel
+            count += collect_visible_samples(row, std::size_t(width * tile.samples), work.entries, float(dy),
+                                             dy * tile_size, xs + count, ys + count, slots + count, pixels + count);
         }
-        const std::size_t first = count;  // compacted in SIMD lanes too, pixel by pixel
-        count += collect_visible_samples(row, std::size_t(width * tile.samples), work.entries, float(dy),
-                                         dy * tile_size, xs + count, ys + count, slots + count, pixels + count);
-        for (std::size_t k = first; k < count; ++k) slots[k] = slot_for(slots[k]);
+        number_samples(slots + first, count - first, work.slot_of_triangle.data(), &TriangleAdder<Path>::add, &adder);
     }
     for (std::int32_t t : work.seen) work.slot_of_triangle[std::size_t(t)] = -1;
     work.seen.clear();

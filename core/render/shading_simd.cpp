@@ -498,6 +498,29 @@ std::size_t CollectVisible(const std::int32_t* owners, int width, float y, float
     return count;
 }
 
+void NumberSamples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of,
+                   std::int32_t (*add)(void* context, std::int32_t id), void* context) {
+    const hn::ScalableTag<std::int32_t> di;
+    const std::size_t lanes = hn::Lanes(di);
+    for (std::size_t k = 0; k < count; k += lanes) {
+        const auto valid = hn::FirstN(di, count - k);
+        // Past count, the first id stands in (the gather reads only valid indices).
+        const auto id = hn::IfThenElse(valid, hn::LoadU(di, ids + k), hn::Set(di, ids[k]));
+        auto slot = hn::GatherIndex(di, slot_of, id);
+        if (!hn::AllFalse(di, hn::And(valid, hn::Lt(slot, hn::Zero(di))))) {
+            // Triangles seen for the first time, numbered in sample order; a lane can
+            // repeat an id an earlier lane just numbered.
+            const std::size_t n = std::min(lanes, count - k);
+            for (std::size_t j = 0; j < n; ++j) {
+                std::int32_t& s = slot_of[std::size_t(ids[k + j])];
+                if (s < 0) s = add(context, ids[k + j]);
+            }
+            slot = hn::GatherIndex(di, slot_of, id);
+        }
+        hn::StoreU(slot, di, ids + k);
+    }
+}
+
 std::size_t CollectVisibleSamples(const std::int32_t* owners, std::size_t entries, const SampleEntries& entry, float y,
                                   std::int32_t pixel_row, float* xs, float* ys, std::int32_t* ids,
                                   std::int32_t* pixels) {
@@ -558,10 +581,16 @@ HWY_EXPORT(ShadeFlat);
 HWY_EXPORT(PowArrays);
 HWY_EXPORT(AnyNonFinite);
 HWY_EXPORT(CollectVisible);
+HWY_EXPORT(NumberSamples);
 HWY_EXPORT(CollectVisibleSamples);
 
 std::size_t collect_visible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids) {
     return HWY_DYNAMIC_DISPATCH(CollectVisible)(owners, width, y, xs, ys, ids);
+}
+
+void number_samples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of,
+                    std::int32_t (*add)(void* context, std::int32_t id), void* context) {
+    HWY_DYNAMIC_DISPATCH(NumberSamples)(ids, count, slot_of, add, context);
 }
 
 std::size_t collect_visible_samples(const std::int32_t* owners, std::size_t entries, const SampleEntries& entry,

@@ -3,6 +3,7 @@
 // inputs: the stated tolerance holds everywhere, and nothing non-finite appears.
 #include "core/render/shading_simd.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -331,6 +332,42 @@ TEST(ShadeSimd, EachSampleGetsItsOwnTrianglesColourHoweverFarApartTheSlotsOfItsV
             const float together[9] = {r[i], g[i], b[i], vr[i], vg[i], vb[i], fr[i], fg[i], fb[i]};
             for (int k = 0; k < 9; ++k)
                 ASSERT_EQ(together[k], c[k][0]) << simd_target_name(target) << " sample " << i << " output " << k;
+        }
+    }
+    use_simd_target(0);
+}
+
+/// number_samples on every target: each id becomes its slot, the ids seen for the first
+/// time are added in sample order (each once, repeats within a vector included), and
+/// the slots given before are kept.
+TEST(ShadeSimd, NumberSamplesGivesEachTriangleOneSlotInTheOrderItIsFirstSeen) {
+    std::mt19937 rng(5);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (std::size_t count : {1u, 7u, 16u, 17u, 100u, 333u}) {
+            std::vector<std::int32_t> ids(count + simd_max_lanes), original(count);
+            for (std::size_t k = 0; k < count; ++k)
+                original[k] = ids[k] = k > 0 && rng() % 2 ? ids[k - 1] : std::int32_t(rng() % 50);
+            std::vector<std::int32_t> slot_of(50, -1);
+            slot_of[7] = 1000;  // numbered by an earlier row
+            struct Adder {
+                std::vector<std::int32_t> added;
+                static std::int32_t add(void* context, std::int32_t id) {
+                    auto& a = *static_cast<Adder*>(context);
+                    a.added.push_back(id);
+                    return std::int32_t(a.added.size() - 1);
+                }
+            } adder;
+            number_samples(ids.data(), count, slot_of.data(), &Adder::add, &adder);
+            std::vector<std::int32_t> expected_added;
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::int32_t id = original[k];
+                if (id != 7 && std::find(expected_added.begin(), expected_added.end(), id) == expected_added.end())
+                    expected_added.push_back(id);
+                ASSERT_EQ(ids[k], slot_of[std::size_t(id)]) << simd_target_name(target) << " sample " << k;
+            }
+            EXPECT_EQ(adder.added, expected_added) << simd_target_name(target) << " count " << count;
+            EXPECT_EQ(slot_of[7], 1000);
         }
     }
     use_simd_target(0);
