@@ -506,18 +506,18 @@ void NumberSamples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of,
         const auto valid = hn::FirstN(di, count - k);
         // Past count, the first id stands in (the gather reads only valid indices).
         const auto id = hn::IfThenElse(valid, hn::LoadU(di, ids + k), hn::Set(di, ids[k]));
-        auto slot = hn::GatherIndex(di, slot_of, id);
-        if (!hn::AllFalse(di, hn::And(valid, hn::Lt(slot, hn::Zero(di))))) {
-            // Triangles seen for the first time, numbered in sample order; a lane can
-            // repeat an id an earlier lane just numbered.
-            const std::size_t n = std::min(lanes, count - k);
-            for (std::size_t j = 0; j < n; ++j) {
-                std::int32_t& s = slot_of[std::size_t(ids[k + j])];
-                if (s < 0) s = add(context, ids[k + j]);
-            }
-            slot = hn::GatherIndex(di, slot_of, id);
+        const auto slot = hn::GatherIndex(di, slot_of, id);
+        if (hn::AllFalse(di, hn::And(valid, hn::Lt(slot, hn::Zero(di))))) {
+            hn::StoreU(slot, di, ids + k);
+            continue;
         }
-        hn::StoreU(slot, di, ids + k);
+        // Triangles seen for the first time, numbered in sample order (a lane can repeat
+        // an id an earlier lane just numbered): this vector one lane at a time.
+        for (std::size_t j = 0; j < std::min(lanes, count - k); ++j) {
+            std::int32_t& s = slot_of[std::size_t(ids[k + j])];
+            if (s < 0) s = add(context, ids[k + j]);
+            ids[k + j] = s;
+        }
     }
 }
 
