@@ -37,6 +37,7 @@ add_executable(shade_tests
   scene/texture_test.cpp
   jobs/trade_test.cpp
   render/transparency_test.cpp
+  render/vertex_simd_test.cpp
   render/visibility_test.cpp
   render/kernel_agreement_test.cpp
   jobs/asked_test.cpp

@@ -9,6 +9,7 @@
 #include "core/render/frame.h"
 #include "core/render/raster.h"
 #include "core/render/shading_simd.h"
+#include "core/render/vertex_simd.h"
 #include "core/render/visibility.h"
 #include "core/util/denormals.h"
 #include "core/util/error.h"
@@ -82,24 +83,30 @@ public:
         auto t = Clock::now();
         make_draws();
         simd_vertex_lighting_ = simd_lights_vertices(frame_, plan_.aovs);
-        if (vertex_lit_ && simd_vertex_lighting_) {
-            frame_.lit_colours.resize(frame_.varyings.size());  // 24 bytes a vertex, lit after set-up
-            used_vertices_.assign(frame_.varyings.size(), 0);
-        } else if (vertex_lit_)
+        blending_ = std::any_of(frame_.draws.begin(), frame_.draws.end(),
+                                [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; });
+        deferred_attributes_ = defers_attributes();
+        if (vertex_lit_ && simd_vertex_lighting_)
+            frame_.lit_colours.resize(frame_.varyings.size());  // 24 bytes a vertex, left unwritten here
+        else if (vertex_lit_)
             frame_.lights.resize(frame_.varyings.size());
+        if (deferred_attributes_) used_vertices_.assign(frame_.varyings.size(), 0);
+        for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
+            const auto n = std::uint32_t(frame_.draws[di].primitive->positions.size());
+            for (std::uint32_t b = 0; b < n; b += vertex_chunk)
+                vertex_spans_.push_back({di, b, std::min(n, b + vertex_chunk)});
+        }
         transform_vertices();
         result.stats.vertex_ms = ms_since(t);
 
         t = Clock::now();
-        blending_ = std::any_of(frame_.draws.begin(), frame_.draws.end(),
-                                [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; });
         compute_draw_depths();
         setup_triangles(result.stats);
         result.stats.setup_ms = ms_since(t);
-        if (vertex_lit_ && simd_vertex_lighting_) {
+        if (deferred_attributes_) {
             t = Clock::now();
-            light_used_vertices();
-            result.stats.vertex_ms += ms_since(t);  // the vertex stage's lighting, made for the vertices set-up kept
+            attribute_used_vertices();
+            result.stats.vertex_ms += ms_since(t);  // the vertex stage's second half, for the vertices set-up kept
         }
         t = Clock::now();
         const TileBins bins = bin_triangles(frame_.triangles, plan_.width, plan_.height, plan_.threads);
@@ -184,115 +191,149 @@ private:
         return plan_.gl_compat ? gl_vertex_colour(lit) : lit;
     }
 
-    /// The vertex stage: world and clip positions, normals, and — where a draw is
-    /// Gouraud shaded or GL-flat shaded — the lighting at the vertex.
-    void transform_vertices() {
-        // Spans of at most vertex_chunk vertices, so one big mesh uses every thread.
-        struct Span {
-            std::uint32_t draw, begin, end;
-        };
-        std::vector<Span> spans;
-        for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
-            const auto n = std::uint32_t(frame_.draws[di].primitive->positions.size());
-            for (std::uint32_t b = 0; b < n; b += vertex_chunk) spans.push_back({di, b, std::min(n, b + vertex_chunk)});
-        }
-        parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
-            transform_block(frame_.draws[spans[si].draw], spans[si].begin, spans[si].end);
+    /// Whether the vertex stage only projects, and each vertex set-up keeps gets its
+    /// varyings (and maps, and lighting) after set-up: a closed mesh's back half, and what
+    /// lies off screen or between pixel centres, is never written. Not when set-up reads
+    /// more than a clipped triangle's vertices: blending's sort keys, flat faces (lit at
+    /// their centroid, or by the scalar path from their provoking vertex).
+    bool defers_attributes() const {
+        if (blending_) return false;
+        return std::none_of(frame_.draws.begin(), frame_.draws.end(), [&](const Draw& d) {
+            return d.mode == ShadingMode::flat &&
+                   !(plan_.flat_source == FlatSource::provoking && simd_vertex_lighting_);
         });
     }
 
-    /// Vertices [begin, end) of draw d: world position, normal, the base uv, colour and
-    /// fog factor, the outcode and projection, the maps' varyings, and the scalar path's
-    /// vertex lighting.
-    void transform_block(const Draw& d, std::uint32_t begin, std::uint32_t end) {
-        const bool fog = plan_.fog.mode != FogMode::none;
-        const glm::dvec3 eye(plan_.view.eye), forward(plan_.view.forward);
+    /// One draw's vertex computations, its inputs in locals: through the stores to the
+    /// frame's arrays the compiler would otherwise re-read every one of them per vertex.
+    /// The vertex stage, the pass after set-up and set-up's clipping all compute a
+    /// vertex through these, so its values are the same whichever computes them.
+    struct DrawVertices {
+        const Renderer& r;
+        const Draw& d;
         const Primitive& prim = *d.primitive;
-        const bool lit = lit_per_vertex(d);
-        // The loop's inputs in locals: through the stores to the frame's arrays the
-        // compiler would otherwise re-read every one of them for every vertex.
         const glm::mat4 world_from_object = d.world_from_object;
         const glm::mat3 normal_matrix = d.normal_matrix;
-        const glm::dmat4 clip_from_world = clip_from_world_;
-        const ClipPlanes planes = planes_;
-        const int width = plan_.width, height = plan_.height;
-        const auto& base_uv = d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
-        const glm::vec2* const uvs = base_uv.empty() ? nullptr : base_uv.data();
+        const glm::vec2* const uvs = base_uv().empty() ? nullptr : base_uv().data();
         const glm::vec4* const colours = prim.colors.empty() ? nullptr : prim.colors.data();
-        const glm::vec3* const positions = prim.positions.data();
-        const glm::vec3* const normals = prim.normals.data();
-        Varyings* const varyings = frame_.varyings.data() + d.first_vertex;
-        ScreenVertex* const screen = frame_.screen.data() + d.first_vertex;
-        std::uint8_t* const codes = outcodes_.data() + d.first_vertex;
-        const bool mapped = d.mapped, vertex_fog = fog && d.mode != ShadingMode::phong;
-        const bool scalar_lit = lit && !simd_vertex_lighting_;
-        for (std::size_t i = begin; i < end; ++i) {
-            Varyings& v = varyings[i];
-            const glm::vec4 world = world_from_object * glm::vec4(positions[i], 1.0f);
-            v.world = glm::vec3(world);
-            v.normal = safe_normalize(normal_matrix * normals[i]);
+        // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
+        // fogs per pixel.
+        const bool vertex_fog = r.plan_.fog.mode != FogMode::none && d.mode != ShadingMode::phong;
+
+        const std::vector<glm::vec2>& base_uv() const {
+            return d.material.base_color_texcoord == 1 ? prim.texcoords1 : prim.texcoords;
+        }
+        glm::vec3 world(std::size_t i) const {
+            return glm::vec3(world_from_object * glm::vec4(prim.positions[i], 1.0f));
+        }
+        /// Vertex i's varyings (i counted in the draw).
+        Varyings varyings(std::size_t i) const {
+            Varyings v;
+            v.world = world(i);
+            v.normal = safe_normalize(normal_matrix * prim.normals[i]);
             v.uv = uvs ? uvs[i] : glm::vec2(0.0f);
             v.color = colours ? colours[i] : glm::vec4(1.0f);
             v.fog = 1.0f;
-            // Projected once here, for every triangle that shares the vertex; set-up
-            // then reads the outcode to accept, reject or clip a triangle (and
-            // recomputes clip_position for the few it clips). glTF's node transforms
-            // are affine, so the world position's w is 1.
-            const glm::dvec4 clip = clip_from_world * glm::dvec4(glm::dvec3(v.world), 1.0);
-            codes[i] = outcode(clip, planes);
-            if (codes[i] == 0) project_vertex(clip, width, height, screen[i]);
-            if (mapped) {
-                MapVaryings& m = frame_.maps[d.first_vertex + i];
-                if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
-                if (!prim.texcoords1.empty()) m.uv[1] = prim.texcoords1[i];
-                if (d.normal_mapped) {
-                    // A mirroring transform flips the bitangent (b = w·n × t).
-                    const glm::vec4 t = prim.tangents[i];
-                    m.tangent = glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)),
-                                          (d.mirrored ? -t.w : t.w));
-                }
-            }
-            // Flat and Gouraud fog per vertex and interpolate the factor; Phong shading
-            // fogs per pixel. gl_compat does as Mesa: it interpolates the fog
-            // coordinate instead, and the pixel kernel computes the factor from it.
+            // gl_compat does as Mesa: it interpolates the fog coordinate instead, and the
+            // pixel kernel computes the factor from it.
             if (vertex_fog) {
-                v.fog = plan_.gl_compat ? float(fog_coordinate(plan_.fog, eye, forward, glm::dvec3(v.world)))
-                                        : float(surface_fog_factor(plan_.fog, eye, forward, glm::dvec3(v.world)));
+                const RenderPlan& plan = r.plan_;
+                const glm::dvec3 eye(plan.view.eye), forward(plan.view.forward);
+                v.fog = plan.gl_compat ? float(fog_coordinate(plan.fog, eye, forward, glm::dvec3(v.world)))
+                                       : float(surface_fog_factor(plan.fog, eye, forward, glm::dvec3(v.world)));
             }
-            if (!scalar_lit) continue;
+            return v;
+        }
+        MapVaryings maps(std::size_t i) const {
+            MapVaryings m;
+            if (!prim.texcoords.empty()) m.uv[0] = prim.texcoords[i];
+            if (!prim.texcoords1.empty()) m.uv[1] = prim.texcoords1[i];
+            if (d.normal_mapped) {
+                // A mirroring transform flips the bitangent (b = w·n × t).
+                const glm::vec4 t = prim.tangents[i];
+                m.tangent =
+                    glm::vec4(safe_normalize(glm::mat3(d.world_from_object) * glm::vec3(t)), (d.mirrored ? -t.w : t.w));
+            }
+            return m;
+        }
+        /// The scalar path's lighting of a vertex with these varyings.
+        VertexLight light(const Varyings& v) const {
             const SurfaceMaterial<float> m =
                 d.mapped ? unit_material(d.material) : surface_material(d.material, glm::vec3(v.color));
-            VertexLight& l = frame_.lights[d.first_vertex + i];
-            l.front = vertex_light(v.world, v.normal, m);
-            if (d.two_sided) l.back = vertex_light(v.world, -v.normal, m);
+            VertexLight l;
+            l.front = r.vertex_light(v.world, v.normal, m);
+            if (d.two_sided) l.back = r.vertex_light(v.world, -v.normal, m);
+            return l;
+        }
+        /// The SIMD path's lighting of a vertex with these varyings (its lanes' own).
+        LitColour colour(const Varyings& v) const {
+            LitColour lit;
+            light_vertices_simd(r.plan_, d, &v, 1, &lit);
+            return lit;
+        }
+        /// Vertex i's varyings, maps and scalar lighting, written to the frame.
+        void write_attributes(std::size_t i, const Varyings& v, Frame& frame) const {
+            const std::size_t k = d.first_vertex + i;
+            frame.varyings[k] = v;
+            if (d.mapped) frame.maps[k] = maps(i);
+            if (r.lit_per_vertex(d) && !r.simd_vertex_lighting_) frame.lights[k] = light(v);
+        }
+    };
+
+    /// The vertex stage: clip positions and outcodes, and each vertex inside the clip
+    /// planes projected; and unless they are deferred (defers_attributes), the varyings,
+    /// maps and scalar lighting.
+    void transform_vertices() {
+        // Spans of at most vertex_chunk vertices, so one big mesh uses every thread.
+        parallel_for(vertex_spans_.size(), plan_.threads, [&](std::size_t si) {
+            const VertexSpan& span = vertex_spans_[si];
+            transform_block(frame_.draws[span.draw], span.begin, span.end);
+        });
+    }
+
+    void transform_block(const Draw& d, std::uint32_t begin, std::uint32_t end) {
+        if (!deferred_attributes_) {
+            const DrawVertices vertices{*this, d};
+            for (std::size_t i = begin; i < end; ++i) vertices.write_attributes(i, vertices.varyings(i), frame_);
+        }
+        // Projected once here, for every triangle that shares the vertex; set-up then
+        // reads the outcode to accept, reject or clip a triangle (and recomputes
+        // clip_position for the few it clips).
+        ProjectionInputs in;
+        in.positions = d.primitive->positions.data();
+        in.world_from_object = d.world_from_object;
+        in.clip_from_world = clip_from_world_;
+        in.planes = planes_;
+        in.width = plan_.width, in.height = plan_.height;
+        project_vertices(in, begin, end, frame_.screen.data() + d.first_vertex, outcodes_.data() + d.first_vertex);
+        if (!deferred_attributes_ && lit_per_vertex(d) && simd_vertex_lighting_) {
+            const std::size_t first = d.first_vertex + begin;
+            light_vertices_simd(plan_, d, &frame_.varyings[first], end - begin, &frame_.lit_colours[first]);
         }
     }
 
-    /// The SIMD vertex lighting, for the vertices of the triangles set-up kept (marked in
-    /// used_vertices_): the culled half of a closed mesh, and what lies off screen or
-    /// between pixel centres, is never lit. Each vertex is lit in lanes of its own, so
-    /// which others share its vector changes nothing.
-    void light_used_vertices() {
-        struct Span {
-            std::uint32_t draw, begin, end;
-        };
-        std::vector<Span> spans;
-        for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
-            if (!lit_per_vertex(frame_.draws[di])) continue;
-            const auto n = std::uint32_t(frame_.draws[di].primitive->positions.size());
-            for (std::uint32_t b = 0; b < n; b += vertex_chunk) spans.push_back({di, b, std::min(n, b + vertex_chunk)});
-        }
-        parallel_for(spans.size(), plan_.threads, [&](std::size_t si) {
-            const Draw& d = frame_.draws[spans[si].draw];
+    /// The vertex stage's second half when it is deferred: the varyings (maps, lighting)
+    /// of the vertices the kept triangles use (marked in used_vertices_ by set-up); then
+    /// their SIMD lighting where the draw lights its vertices in lanes, each vertex in
+    /// lanes of its own, so which others share its vector changes nothing.
+    void attribute_used_vertices() {
+        parallel_for(vertex_spans_.size(), plan_.threads, [&](std::size_t si) {
+            const VertexSpan& span = vertex_spans_[si];
+            const Draw& d = frame_.draws[span.draw];
+            const DrawVertices vertices{*this, d};
             thread_local std::vector<std::uint32_t> thread_used;
             std::vector<std::uint32_t>& used = thread_used;
             used.clear();
             const std::uint8_t* const marks = used_vertices_.data() + d.first_vertex;
-            for (std::uint32_t i = spans[si].begin; i < spans[si].end; ++i) {
-                if (marks[i]) used.push_back(i);
+            for (std::uint32_t i = span.begin; i < span.end; ++i) {
+                if (!marks[i]) continue;
+                used.push_back(i);
+                vertices.write_attributes(i, vertices.varyings(i), frame_);
             }
-            light_vertices_simd(plan_, d, &frame_.varyings[d.first_vertex], used.size(),
-                                &frame_.lit_colours[d.first_vertex], used.data());
+            if (lit_per_vertex(d) && simd_vertex_lighting_) {
+                light_vertices_simd(plan_, d, &frame_.varyings[d.first_vertex], used.size(),
+                                    &frame_.lit_colours[d.first_vertex], used.data());
+            }
         });
     }
 
@@ -352,7 +393,8 @@ private:
     /// cache lines.
     struct SpanVertices {
         const Frame& frame;
-        const Draw* draw;  ///< the span's
+        const DrawVertices& source;  ///< the span's draw's, for its vertices' attributes when they are deferred
+        bool deferred;               ///< the source vertices' attributes are made after set-up
         const UninitializedVector<std::uint8_t>& outcodes;
         std::uint32_t base;
         bool vertex_lit, mapped;
@@ -363,17 +405,26 @@ private:
         std::vector<MapVaryings> maps;
         std::vector<LitColour> colours;  // instead of lights when the frame has lit_colours
 
-        const Varyings& vertex(std::uint32_t i) const { return i < base ? frame.varyings[i] : clipped[i - base]; }
-        const VertexLight& light(std::uint32_t i) const { return i < base ? frame.lights[i] : lights[i - base]; }
-        /// A source vertex's SIMD lighting is made after set-up (light_used_vertices): a
-        /// vertex clipping interpolates from is lit here, with the value that pass gives it.
+        // A source vertex's attributes, when they are deferred, are computed here for the
+        // few set-up reads (the vertices of a clipped triangle), as the pass after set-up
+        // computes them.
+        std::uint32_t in_draw(std::uint32_t i) const { return i - source.d.first_vertex; }
+        Varyings vertex(std::uint32_t i) const {
+            if (i >= base) return clipped[i - base];
+            return deferred ? source.varyings(in_draw(i)) : frame.varyings[i];
+        }
+        VertexLight light(std::uint32_t i) const {
+            if (i >= base) return lights[i - base];
+            return deferred ? source.light(vertex(i)) : frame.lights[i];
+        }
         LitColour colour(std::uint32_t i) const {
             if (i >= base) return colours[i - base];
-            LitColour lit;
-            light_vertices_simd(*frame.plan, *draw, &frame.varyings[i], 1, &lit);
-            return lit;
+            return deferred ? source.colour(vertex(i)) : frame.lit_colours[i];
         }
-        const MapVaryings& map(std::uint32_t i) const { return i < base ? frame.maps[i] : maps[i - base]; }
+        MapVaryings map(std::uint32_t i) const {
+            if (i >= base) return maps[i - base];
+            return deferred ? source.maps(in_draw(i)) : frame.maps[i];
+        }
         const ScreenVertex* screen_of(std::uint32_t i) const { return i < base ? &frame.screen[i] : &screen[i - base]; }
         std::uint8_t code(std::uint32_t i) const { return i < base ? outcodes[i] : codes[i - base]; }
 
@@ -414,7 +465,9 @@ private:
         std::vector<Face> faces;
         std::vector<LitColour> face_colours;
         std::vector<Varyings> face_points;  // the SIMD path's faces lit at their centroid
-        SpanVertices v{frame_, &d, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {}, {}, {}};
+        const DrawVertices source{*this, d};
+        SpanVertices v{frame_, source, deferred_attributes_, outcodes_, base, vertex_lit_, mapped_, {}, {}, {}, {},
+                       {},     {}};
         triangles.reserve((s.end - s.begin) / 2 + 16);  // about half face the camera
         if (d.mode == ShadingMode::flat && plan_.flat_source != FlatSource::provoking)
             (simd_vertex_lighting_ ? face_colours.reserve((s.end - s.begin) / 2 + 16)
@@ -437,8 +490,8 @@ private:
                 if (face_made) return;
                 face_made = true;
                 if (!simd_vertex_lighting_) {
-                    faces.push_back(
-                        make_face(d, v.vertex(f0), v.vertex(f1), v.vertex(f2), vertex_lit_ ? &v.light(f2) : nullptr));
+                    const VertexLight provoking_light = vertex_lit_ ? v.light(f2) : VertexLight{};
+                    faces.push_back(make_face(d, v.vertex(f0), v.vertex(f1), v.vertex(f2), &provoking_light));
                 } else {  // lit below, all of the span's faces at once in SIMD lanes
                     face_points.push_back(face_point(d, v.vertex(f0), v.vertex(f1), v.vertex(f2)));
                     face_colours.emplace_back();
@@ -482,7 +535,7 @@ private:
             }
             if (!drawn) ++culled;
         }
-        if (!used_vertices_.empty()) mark_used_vertices(triangles, base);
+        if (deferred_attributes_) mark_used_vertices(triangles, base);
         s.triangles = std::move(triangles);
         s.keys = std::move(keys);
         s.clipped = std::move(v.clipped);
@@ -590,7 +643,9 @@ private:
     /// and Blender sort).
     void compute_draw_depths() {
         draw_depth_.assign(frame_.draws.size(), 0.0f);
-        if (plan_.transparency_sort != TransparencySort::object) return;  // only the object sort reads them
+        // Only the object sort of BLEND triangles reads them (and only without blending
+        // are the varyings deferred).
+        if (!blending_ || plan_.transparency_sort != TransparencySort::object) return;
         for (std::size_t di = 0; di < frame_.draws.size(); ++di) {
             const Draw& d = frame_.draws[di];
             Bounds b;
@@ -717,7 +772,12 @@ private:
     /// Per source vertex, under SIMD vertex lighting: 1 where a set-up triangle uses it.
     /// Mutable: set-up (const) marks it, from several threads (relaxed atomic stores).
     mutable std::vector<std::uint8_t> used_vertices_;
-    bool mapped_ = false;  ///< some draw is mapped: frame_.maps is filled
+    bool deferred_attributes_ = false;  ///< see defers_attributes
+    struct VertexSpan {
+        std::uint32_t draw, begin, end;  ///< vertices [begin, end) of a draw
+    };
+    std::vector<VertexSpan> vertex_spans_;  ///< the vertex stage's work items
+    bool mapped_ = false;                   ///< some draw is mapped: frame_.maps is filled
     bool has_transparency_ = false;
     bool blending_ = false;  ///< some draw is BLEND: set-up keeps sort keys
 };
