@@ -472,7 +472,10 @@ private:
         if (d.mode == ShadingMode::flat && plan_.flat_source != FlatSource::provoking)
             (simd_vertex_lighting_ ? face_colours.reserve((s.end - s.begin) / 2 + 16)
                                    : faces.reserve((s.end - s.begin) / 2 + 16));
-        for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
+        const bool provoking_face = simd_vertex_lighting_ && plan_.flat_source == FlatSource::provoking;
+        // One source triangle (its indices from index t) with everything it can need: a
+        // flat face, a blending key, clipping.
+        const auto set_up_triangle = [&](std::size_t t) __attribute__((noinline)) {
             std::uint32_t i0 = d.first_vertex + prim.indices[t];
             std::uint32_t i1 = d.first_vertex + prim.indices[t + 1];
             std::uint32_t i2 = d.first_vertex + prim.indices[t + 2];
@@ -482,7 +485,6 @@ private:
             // Under SIMD vertex lighting a GL-flat triangle's "face" is its provoking vertex,
             // whose lit colour it reads: no face is made.
             const std::uint32_t f0 = i0, f1 = i1, f2 = i2;
-            const bool provoking_face = simd_vertex_lighting_ && plan_.flat_source == FlatSource::provoking;
             const auto face =
                 provoking_face ? f2 : std::uint32_t(simd_vertex_lighting_ ? face_colours.size() : faces.size());
             bool face_made = d.mode != ShadingMode::flat || provoking_face;
@@ -534,6 +536,35 @@ private:
                 }
             }
             if (!drawn) ++culled;
+        };
+        if (blending_ || d.mode == ShadingMode::flat) {
+            for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) set_up_triangle(t);
+        } else {
+            // The common case in a loop of its own, small enough for the compiler to keep
+            // in registers (inside the general one it spilled): no face, no key, and a
+            // triangle inside every clip plane. The rest goes through set_up_triangle.
+            const std::uint32_t* const indices = prim.indices.data();
+            const std::uint8_t* const codes = outcodes_.data();
+            const ScreenVertex* const screen = frame_.screen.data();
+            const std::uint32_t first = d.first_vertex;
+            const bool mirrored = d.mirrored;
+            const int width = plan_.width, height = plan_.height;
+            const SampleExtent extent = sample_extent_;
+            TriangleRecord record;
+            for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) {
+                std::uint32_t i0 = first + indices[t], i1 = first + indices[t + 1], i2 = first + indices[t + 2];
+                if ((codes[i0] | codes[i1] | codes[i2]) != 0) {
+                    set_up_triangle(t);
+                    continue;
+                }
+                const std::uint32_t face = provoking_face ? i2 : 0;  // as set_up_triangle numbers it
+                if (mirrored) std::swap(i1, i2);
+                if (setup_record({screen + i0, screen + i1, screen + i2}, {i0, i1, i2}, width, height, cull, s.draw,
+                                 face, record, extent))
+                    triangles.push_back(record);
+                else
+                    ++culled;
+            }
         }
         if (deferred_attributes_) mark_used_vertices(triangles, base);
         s.triangles = std::move(triangles);
