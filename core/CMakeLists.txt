@@ -42,7 +42,7 @@ add_library(shade_core STATIC
   render/raster.cpp
   render/render.cpp
   render/render_stats.cpp  # --stats json
-  render/resolve.cpp  # a tile's shaded samples into pixels
+  render/resolve.cpp  # a tile's shaded samples into pixels (per SIMD target, as shading_simd.cpp)
   render/shading_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
   render/surface_simd.cpp  # the same: texture maps and materials per sample in lanes
   render/vertex_simd.cpp  # the same: the vertex stage's projection in lanes
@@ -106,6 +106,6 @@ endif()
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_target_properties(shade_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
   set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp render/surface_simd.cpp
-                              render/vertex_simd.cpp render/kernels.cpp output/srgb_simd.cpp
+                              render/vertex_simd.cpp render/resolve.cpp render/kernels.cpp output/srgb_simd.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

@@ -1,11 +1,73 @@
-#include "core/render/resolve.h"
+// Compiled once per SIMD target (see core/render/shading_simd.cpp): the one-sample
+// resolve writes whole vectors of pixels.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "core/render/resolve.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+
+#include <hwy/highway.h>
 
 #include "core/render/raster.h"
+#include "core/render/resolve.h"
 
+HWY_BEFORE_NAMESPACE();
 namespace shade {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+/// resolve_one_sample_scalar's pixels, a vector of them at a time where a row's pixels
+/// are all seen (their colours consecutive) or all background.
+void ResolveOneSample(const std::int32_t* owner, const float* r, const float* g, const float* b, const TileBounds& tile,
+                      const glm::vec4& background, Image& image) {
+    const hn::ScalableTag<float> d;
+    const hn::RebindToSigned<decltype(d)> di;
+    const int lanes = int(hn::Lanes(d));
+    const auto one = hn::Set(d, 1.0f);
+    const auto bg_r = hn::Set(d, background.r), bg_g = hn::Set(d, background.g), bg_b = hn::Set(d, background.b),
+               bg_a = hn::Set(d, background.a);
+    const int width = tile.x1 - tile.x0 + 1;
+    std::size_t k = 0;
+    const auto pixel = [&](std::int32_t seen_by) {
+        if (seen_by < 0) return background;
+        const glm::vec4 colour(r[k], g[k], b[k], 1.0f);
+        ++k;
+        return colour;
+    };
+    for (int y = tile.y0; y <= tile.y1; ++y) {
+        const std::int32_t* row = owner + std::size_t((y - tile.y0) * tile_size);
+        glm::vec4* out = &image.at(tile.x0, y);
+        int dx = 0;
+        for (; dx + lanes <= width; dx += lanes) {
+            const auto seen = hn::Gt(hn::LoadU(di, row + dx), hn::Set(di, -1));
+            float* const rgba = &out[dx].x;
+            if (hn::AllTrue(di, seen)) {
+                hn::StoreInterleaved4(hn::LoadU(d, r + k), hn::LoadU(d, g + k), hn::LoadU(d, b + k), one, d, rgba);
+                k += std::size_t(lanes);
+            } else if (hn::AllFalse(di, seen)) {
+                hn::StoreInterleaved4(bg_r, bg_g, bg_b, bg_a, d, rgba);
+            } else {
+                for (int l = dx; l < dx + lanes; ++l) out[l] = pixel(row[l]);
+            }
+        }
+        for (; dx < width; ++dx) out[dx] = pixel(row[dx]);
+    }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace shade
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace shade {
+
+HWY_EXPORT(ResolveOneSample);
 
 void resolve_one_sample(const std::int32_t* owner, const float* r, const float* g, const float* b,
                         const TileBounds& tile, const glm::vec4& background, Image& image) {
+    HWY_DYNAMIC_DISPATCH(ResolveOneSample)(owner, r, g, b, tile, background, image);
+}
+
+void resolve_one_sample_scalar(const std::int32_t* owner, const float* r, const float* g, const float* b,
+                               const TileBounds& tile, const glm::vec4& background, Image& image) {
     const int width = tile.x1 - tile.x0 + 1;
     std::size_t k = 0;
     for (int y = tile.y0; y <= tile.y1; ++y) {
@@ -47,3 +109,4 @@ void resolve_samples(const std::int32_t* pixel_of, const float* r, const float* 
 }
 
 }  // namespace shade
+#endif  // HWY_ONCE

@@ -22,8 +22,12 @@ struct TileBounds {
 
 /// One sample per pixel: `owner` has a row of tile_size entries per pixel row
 /// (≥ 0: seen), and r, g, b one colour per seen sample in row order.
+/// In SIMD lanes (pixels copied, so the same as resolve_one_sample_scalar's).
 void resolve_one_sample(const std::int32_t* owner, const float* r, const float* g, const float* b,
                         const TileBounds& tile, const glm::vec4& background, Image& image);
+/// The scalar reference of resolve_one_sample.
+void resolve_one_sample_scalar(const std::int32_t* owner, const float* r, const float* g, const float* b,
+                               const TileBounds& tile, const glm::vec4& background, Image& image);
 
 /// What resolve_samples keeps between tiles (per thread).
 struct ResolveBuffers {

@@ -3,9 +3,13 @@
 // uncovered samples at several.
 #include "core/render/resolve.h"
 
+#include <random>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "core/render/raster.h"
+#include "core/render/shading_simd.h"
 
 namespace shade {
 namespace {
@@ -27,6 +31,34 @@ TEST(Resolve, OneSamplePerPixelWritesSeenSamplesInRowOrderAndTheBackgroundElsewh
     EXPECT_EQ(image.at(65, 64), background);
     EXPECT_EQ(image.at(69, 69), background);
     EXPECT_EQ(image.at(63, 63), glm::vec4(-1.0f));  // outside the tile: untouched
+}
+
+/// The SIMD resolve against the scalar one on every target, over tiles whose rows are
+/// all seen, all empty and mixed, full and partial.
+TEST(Resolve, OneSamplePerPixelInLanesIsTheScalarResolveOnEveryTarget) {
+    std::mt19937 rng(9);
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (const TileBounds tile : {TileBounds{0, 0, 63, 63}, TileBounds{64, 0, 69, 40}, TileBounds{0, 64, 40, 69}}) {
+            std::vector<std::int32_t> owner(std::size_t(tile_size * tile_size), -1);
+            std::vector<float> r, g, b;
+            for (int y = 0; y <= tile.y1 - tile.y0; ++y) {
+                const int kind = int(rng() % 3);  // all seen, all empty, mixed
+                for (int x = 0; x <= tile.x1 - tile.x0; ++x) {
+                    if (kind == 1 || (kind == 2 && rng() % 2)) continue;
+                    owner[std::size_t(y * tile_size + x)] = int(rng() % 100);
+                    r.push_back(float(rng() % 1000)), g.push_back(float(rng() % 1000)),
+                        b.push_back(float(rng() % 1000));
+                }
+            }
+            Image lanes(70, 70, glm::vec4(-1.0f)), scalar(70, 70, glm::vec4(-1.0f));
+            resolve_one_sample(owner.data(), r.data(), g.data(), b.data(), tile, background, lanes);
+            resolve_one_sample_scalar(owner.data(), r.data(), g.data(), b.data(), tile, background, scalar);
+            for (std::size_t i = 0; i < lanes.pixels.size(); ++i)
+                ASSERT_EQ(lanes.pixels[i], scalar.pixels[i]) << simd_target_name(target) << " pixel " << i;
+        }
+    }
+    use_simd_target(0);
 }
 
 TEST(Resolve, SeveralSamplesAverageWithTheBackgroundForUncoveredOnes) {
