@@ -9,6 +9,7 @@
 // or AOVs; every other frame keeps the scalar kernels of core/render/kernels.cpp, which
 // stay the reference.
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -265,23 +266,20 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 /// material (and normal) the maps give.
 enum class TilePath { lit, vertex_lit, flat, surface };
 
-/// What number_samples calls for a triangle a tile's samples see for the first time:
-/// its lanes' data added to the tile's table.
+/// The tile's table of triangles, in the slots number_samples gave them (the order the
+/// samples first see them), all of the tile's in one loop.
 template <TilePath Path>
-struct TriangleAdder {
-    TileWork& work;
-    const Frame& frame;
-    const TileVisibility& tile;
-
-    static std::int32_t add(void* context, std::int32_t owner) {
-        auto& a = *static_cast<TriangleAdder*>(context);
-        a.work.seen.push_back(owner);
-        return Path == TilePath::vertex_lit ? add_vertex_lit_triangle(a.work, a.frame, owner, a.tile.x0, a.tile.y0)
-               : Path == TilePath::flat     ? add_flat_triangle(a.work, a.frame, owner)
-               : Path == TilePath::surface  ? add_surface_triangle(a.work, a.frame, owner, a.tile.x0, a.tile.y0)
-                                            : add_triangle(a.work, a.frame, owner, a.tile.x0, a.tile.y0);
+void add_seen_triangles(TileWork& work, const Frame& frame, const TileVisibility& tile) {
+    for (std::size_t slot = 0; slot < work.seen.size(); ++slot) {
+        const std::int32_t owner = work.seen[slot];
+        [[maybe_unused]] const std::int32_t added =
+            Path == TilePath::vertex_lit ? add_vertex_lit_triangle(work, frame, owner, tile.x0, tile.y0)
+            : Path == TilePath::flat     ? add_flat_triangle(work, frame, owner)
+            : Path == TilePath::surface  ? add_surface_triangle(work, frame, owner, tile.x0, tile.y0)
+                                         : add_triangle(work, frame, owner, tile.x0, tile.y0);
+        assert(added == std::int32_t(slot));
     }
-};
+}
 
 template <TilePath Path>
 TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image& image, AovImages*) {
@@ -316,7 +314,6 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
     std::int32_t* const slots = samples.triangle.data();
     std::int32_t* const pixels = work.pixel_of.data();
     if (tile.samples > 1) work.entries.prepare(tile.samples, offset_x, offset_y);
-    TriangleAdder<Path> adder{work, frame, tile};
     for (int dy = 0; dy < height; ++dy) {
         const std::int32_t* row = tile.owner + std::size_t(dy * tile_size * tile.samples);
         const std::size_t first = count;
@@ -326,8 +323,9 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
             count += collect_visible_samples(row, std::size_t(width * tile.samples), work.entries, float(dy),
                                              dy * tile_size, xs + count, ys + count, slots + count, pixels + count);
         }
-        number_samples(slots + first, count - first, work.slot_of_triangle.data(), &TriangleAdder<Path>::add, &adder);
+        number_samples(slots + first, count - first, work.slot_of_triangle.data(), work.seen);
     }
+    add_seen_triangles<Path>(work, frame, tile);
     for (std::int32_t t : work.seen) work.slot_of_triangle[std::size_t(t)] = -1;
     work.seen.clear();
     samples.count = count;

@@ -498,8 +498,7 @@ std::size_t CollectVisible(const std::int32_t* owners, int width, float y, float
     return count;
 }
 
-void NumberSamples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of,
-                   std::int32_t (*add)(void* context, std::int32_t id), void* context) {
+void NumberSamples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of, std::vector<std::int32_t>& seen) {
     const hn::ScalableTag<std::int32_t> di;
     const std::size_t lanes = hn::Lanes(di);
     for (std::size_t k = 0; k < count; k += lanes) {
@@ -514,8 +513,12 @@ void NumberSamples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of,
         // Triangles seen for the first time, numbered in sample order (a lane can repeat
         // an id an earlier lane just numbered): this vector one lane at a time.
         for (std::size_t j = 0; j < std::min(lanes, count - k); ++j) {
-            std::int32_t& s = slot_of[std::size_t(ids[k + j])];
-            if (s < 0) s = add(context, ids[k + j]);
+            const std::int32_t id_j = ids[k + j];
+            std::int32_t& s = slot_of[std::size_t(id_j)];
+            if (s < 0) {
+                s = std::int32_t(seen.size());
+                seen.push_back(id_j);
+            }
             ids[k + j] = s;
         }
     }
@@ -588,9 +591,8 @@ std::size_t collect_visible(const std::int32_t* owners, int width, float y, floa
     return HWY_DYNAMIC_DISPATCH(CollectVisible)(owners, width, y, xs, ys, ids);
 }
 
-void number_samples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of,
-                    std::int32_t (*add)(void* context, std::int32_t id), void* context) {
-    HWY_DYNAMIC_DISPATCH(NumberSamples)(ids, count, slot_of, add, context);
+void number_samples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of, std::vector<std::int32_t>& seen) {
+    HWY_DYNAMIC_DISPATCH(NumberSamples)(ids, count, slot_of, seen);
 }
 
 std::size_t collect_visible_samples(const std::int32_t* owners, std::size_t entries, const SampleEntries& entry,

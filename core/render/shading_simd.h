@@ -156,11 +156,11 @@ void shade_flat_samples(const SimdSamples& samples, const SimdColourTriangles& t
 /// many.
 std::size_t collect_visible(const std::int32_t* owners, int width, float y, float* xs, float* ys, std::int32_t* ids);
 
-/// Replaces ids[0 .. count) (frame triangle indices) with slot_of[id], in lanes; where
-/// that is still −1, calls add(context, id) in sample order for the id's slot and stores
-/// it in slot_of first. ids must have room for whole vectors past count.
-void number_samples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of,
-                    std::int32_t (*add)(void* context, std::int32_t id), void* context);
+/// Replaces ids[0 .. count) (frame triangle indices) with slot_of[id], in lanes; an id
+/// whose slot is still −1 is seen for the first time: it gets the next slot (seen's
+/// size, in sample order) and joins `seen`. ids must have room for whole vectors past
+/// count.
+void number_samples(std::int32_t* ids, std::size_t count, std::int32_t* slot_of, std::vector<std::int32_t>& seen);
 
 /// A tile row's sample entries at several samples per pixel (entry k: pixel k / samples,
 /// sample k % samples): each one's x in the tile, its y offset in the pixel, its pixel's

@@ -338,7 +338,7 @@ TEST(ShadeSimd, EachSampleGetsItsOwnTrianglesColourHoweverFarApartTheSlotsOfItsV
 }
 
 /// number_samples on every target: each id becomes its slot, the ids seen for the first
-/// time are added in sample order (each once, repeats within a vector included), and
+/// time are numbered in sample order (each once, repeats within a vector included), and
 /// the slots given before are kept.
 TEST(ShadeSimd, NumberSamplesGivesEachTriangleOneSlotInTheOrderItIsFirstSeen) {
     std::mt19937 rng(5);
@@ -350,15 +350,8 @@ TEST(ShadeSimd, NumberSamplesGivesEachTriangleOneSlotInTheOrderItIsFirstSeen) {
                 original[k] = ids[k] = k > 0 && rng() % 2 ? ids[k - 1] : std::int32_t(rng() % 50);
             std::vector<std::int32_t> slot_of(50, -1);
             slot_of[7] = 1000;  // numbered by an earlier row
-            struct Adder {
-                std::vector<std::int32_t> added;
-                static std::int32_t add(void* context, std::int32_t id) {
-                    auto& a = *static_cast<Adder*>(context);
-                    a.added.push_back(id);
-                    return std::int32_t(a.added.size() - 1);
-                }
-            } adder;
-            number_samples(ids.data(), count, slot_of.data(), &Adder::add, &adder);
+            std::vector<std::int32_t> seen;
+            number_samples(ids.data(), count, slot_of.data(), seen);
             std::vector<std::int32_t> expected_added;
             for (std::size_t k = 0; k < count; ++k) {
                 const std::int32_t id = original[k];
@@ -366,7 +359,8 @@ TEST(ShadeSimd, NumberSamplesGivesEachTriangleOneSlotInTheOrderItIsFirstSeen) {
                     expected_added.push_back(id);
                 ASSERT_EQ(ids[k], slot_of[std::size_t(id)]) << simd_target_name(target) << " sample " << k;
             }
-            EXPECT_EQ(adder.added, expected_added) << simd_target_name(target) << " count " << count;
+            EXPECT_EQ(seen, expected_added) << simd_target_name(target) << " count " << count;
+            for (std::size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(slot_of[std::size_t(seen[k])], std::int32_t(k));
             EXPECT_EQ(slot_of[7], 1000);
         }
     }
