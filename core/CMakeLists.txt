@@ -46,6 +46,7 @@ add_library(shade_core STATIC
   render/shading_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
   render/surface_simd.cpp  # the same: texture maps and materials per sample in lanes
   render/vertex_simd.cpp  # the same: the vertex stage's projection in lanes
+  render/planes_simd.cpp  # the same: a tile's triangles' weight planes in lanes
   render/visibility.cpp  # coverage and the depth test per tile, the stage before shading
   jobs/batch.cpp
   jobs/build_info.cpp  # --version: the SIMD target and the libraries' versions
@@ -79,11 +80,11 @@ set_target_properties(shade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUN
                       CXX_VISIBILITY_PRESET hidden)
 add_dependencies(shade_core shade_oiio)
 install(TARGETS shade_oiio LIBRARY DESTINATION lib/shade)  # core/util/install_paths.h finds it there
-# The SIMD coverage loop and projection promise depths and positions bit-identical to
-# the scalar code's: no multiply-add fusing there (GCC fuses by default outside ISO C,
+# The SIMD coverage loop, projection and weight planes promise depths, positions and
+# planes bit-identical to the scalar code's: no multiply-add fusing there (GCC fuses by default outside ISO C,
 # and the AVX2 and AVX-512 targets have FMA).
-set_source_files_properties(render/coverage_simd.cpp render/vertex_simd.cpp PROPERTIES COMPILE_OPTIONS
-                            -ffp-contract=off)
+set_source_files_properties(render/coverage_simd.cpp render/vertex_simd.cpp render/planes_simd.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The sanitized build (ASan + UBSan, the test command's largest cost) compiles less:
 # the kernels' lighting specialisations are left to the release suite (see
@@ -106,6 +107,7 @@ endif()
 if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_target_properties(shade_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
   set_source_files_properties(render/coverage_simd.cpp render/shading_simd.cpp render/surface_simd.cpp
-                              render/vertex_simd.cpp render/resolve.cpp render/kernels.cpp output/srgb_simd.cpp
+                              render/vertex_simd.cpp render/planes_simd.cpp render/resolve.cpp render/kernels.cpp
+                              output/srgb_simd.cpp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

@@ -38,6 +38,7 @@ add_executable(shade_tests
   jobs/trade_test.cpp
   render/transparency_test.cpp
   render/vertex_simd_test.cpp
+  render/planes_simd_test.cpp
   render/visibility_test.cpp
   render/kernel_agreement_test.cpp
   jobs/asked_test.cpp

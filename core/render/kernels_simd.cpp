@@ -18,6 +18,7 @@
 
 #include "core/config/choices.h"
 #include "core/render/frame.h"
+#include "core/render/planes_simd.h"
 #include "core/render/raster.h"
 #include "core/render/resolve.h"
 #include "core/render/shading_simd.h"
@@ -68,38 +69,18 @@ struct TileWork {
     /// each tile for the triangles it saw: each triangle is set up once per tile.
     std::vector<std::int32_t> slot_of_triangle;
     std::vector<std::int32_t> seen;
+    /// The seen triangles' corners as their weight planes read them (add_planes).
+    std::vector<double> corner_fx[3], corner_fy[3], corner_inv_w[3];
     ResolveBuffers resolve;
 };
 
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw);
 
-/// Adds triangle `owner` to the tile's table: screen_weights' edge functions e_i as
-/// planes, times 1/w_i (so that q_i / Σ q are the perspective-correct weights; the
-/// area cancels), moved to the tile's corner (x0, y0) so float keeps their precision.
-/// Read from the record and its vertices (what expand_triangle would give).
-struct WeightPlanes {
-    double a[3], b[3], c[3];
-};
-
-WeightPlanes weight_planes(const Frame& frame, const TriangleRecord& t, int x0, int y0) {
-    const ScreenVertex* v[3] = {&frame.screen[t.vertices[0]], &frame.screen[t.vertices[1]],
-                                &frame.screen[t.vertices[2]]};
-    const WeightTriangle weights = weight_triangle(t, frame.screen.data());
-    const std::array<double, 3>&fx = weights.fx, &fy = weights.fy;
-    WeightPlanes p;
-    for (int i = 0; i < 3; ++i) {
-        const int from = (i + 1) % 3, to = (i + 2) % 3;
-        const double dx = fx[to] - fx[from], dy = fy[to] - fy[from];
-        p.a[i] = -dy * v[i]->inv_w;
-        p.b[i] = dx * v[i]->inv_w;
-        p.c[i] = (dy * (fx[from] - x0) - dx * (fy[from] - y0)) * v[i]->inv_w;
-    }
-    return p;
-}
-
-std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
+/// Adds triangle `owner`'s corners to the tile's table (their world positions and
+/// normals, negated where a two-sided triangle shows its back) and its material; its
+/// weight planes come after (add_seen_triangles).
+std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner) {
     const TriangleRecord& t = frame.triangles[std::size_t(owner)];
-    const WeightPlanes p = weight_planes(frame, t, x0, y0);
     glm::vec3 world[3], normal[3];
     const bool flip = !t.front_facing && frame.draws[t.draw].two_sided;
     for (int i = 0; i < 3; ++i) {
@@ -107,14 +88,42 @@ std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner
         world[i] = vary.world;
         normal[i] = flip ? -vary.normal : vary.normal;
     }
-    return work.triangles.push(p.a, p.b, p.c, world, normal, material_slot(work, frame, t.draw));
+    return work.triangles.push(world, normal, material_slot(work, frame, t.draw));
+}
+
+/// The weight planes of the tile's triangles (in `work.seen`'s order, their slots):
+/// screen_weights' edge functions e_i as planes, times 1/w_i (so that q_i / Σ q are the
+/// perspective-correct weights; the area cancels), moved to the tile's corner so float
+/// keeps their precision; read from each record and its vertices as weight_triangle
+/// gives them. In SIMD lanes (core/render/planes_simd.h).
+void add_planes(TileWork& work, const Frame& frame, const TileVisibility& tile, std::vector<float> (&a)[3],
+                std::vector<float> (&b)[3], std::vector<float> (&c)[3]) {
+    const std::size_t n = work.seen.size();
+    for (int k = 0; k < 3; ++k) {
+        for (auto* corner : {&work.corner_fx[k], &work.corner_fy[k], &work.corner_inv_w[k]})
+            corner->resize(n + simd_max_lanes);  // the lanes read whole vectors
+    }
+    const ScreenVertex* const screen = frame.screen.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        const TriangleRecord& t = frame.triangles[std::size_t(work.seen[i])];
+        for (int k = 0; k < 3; ++k) {
+            const ScreenVertex& v = screen[t.vertices[std::size_t(k)]];
+            work.corner_fx[k][i] = t.snapped_weights ? double(v.x) / double(subpixel_one) : v.fx;
+            work.corner_fy[k][i] = t.snapped_weights ? double(v.y) / double(subpixel_one) : v.fy;
+            work.corner_inv_w[k][i] = v.inv_w;
+        }
+    }
+    const PlaneCorners corners{{work.corner_fx[0].data(), work.corner_fx[1].data(), work.corner_fx[2].data()},
+                               {work.corner_fy[0].data(), work.corner_fy[1].data(), work.corner_fy[2].data()},
+                               {work.corner_inv_w[0].data(), work.corner_inv_w[1].data(), work.corner_inv_w[2].data()}};
+    triangle_planes(corners, n, tile.x0, tile.y0, {a[0].data(), a[1].data(), a[2].data()},
+                    {b[0].data(), b[1].data(), b[2].data()}, {c[0].data(), c[1].data(), c[2].data()});
 }
 
 /// The same for a triangle lit per vertex: its vertices' lighting (Gouraud) or its
 /// face's (flat, at all three), each the sum of its terms, back or front.
-std::int32_t add_vertex_lit_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
+std::int32_t add_vertex_lit_triangle(TileWork& work, const Frame& frame, std::int32_t owner) {
     const TriangleRecord& t = frame.triangles[std::size_t(owner)];
-    const WeightPlanes p = weight_planes(frame, t, x0, y0);
     const Draw& d = frame.draws[t.draw];
     const bool back = !t.front_facing && d.two_sided;
     glm::vec3 colour[3];
@@ -128,7 +137,7 @@ std::int32_t add_vertex_lit_triangle(TileWork& work, const Frame& frame, std::in
             colour[i] = back ? l.back : l.front;
         }
     }
-    return work.colour_triangles.push(p.a, p.b, p.c, colour);
+    return work.colour_triangles.push(colour);
 }
 
 /// Which map slots the lanes read, and the channels of each.
@@ -216,9 +225,8 @@ std::int32_t surface_draw_slot(TileWork& work, const Frame& frame, std::uint32_t
 
 /// A triangle of the surface path: its weight planes, positions and (unflipped: the
 /// normal map works on the front's frame) normals, and its uv sets and tangents.
-std::int32_t add_surface_triangle(TileWork& work, const Frame& frame, std::int32_t owner, int x0, int y0) {
+std::int32_t add_surface_triangle(TileWork& work, const Frame& frame, std::int32_t owner) {
     const TriangleRecord& t = frame.triangles[std::size_t(owner)];
-    const WeightPlanes p = weight_planes(frame, t, x0, y0);
     const Draw& d = frame.draws[t.draw];
     glm::vec3 world[3], normal[3];
     glm::vec2 uv[2][3] = {};
@@ -235,7 +243,7 @@ std::int32_t add_surface_triangle(TileWork& work, const Frame& frame, std::int32
         }
     }
     const std::int32_t slot = surface_draw_slot(work, frame, t.draw);
-    work.triangles.push(p.a, p.b, p.c, world, normal, 0);
+    work.triangles.push(world, normal, 0);
     return work.surface_triangles.push(uv, tangent, !t.front_facing && d.two_sided, slot);
 }
 
@@ -273,11 +281,16 @@ void add_seen_triangles(TileWork& work, const Frame& frame, const TileVisibility
     for (std::size_t slot = 0; slot < work.seen.size(); ++slot) {
         const std::int32_t owner = work.seen[slot];
         [[maybe_unused]] const std::int32_t added =
-            Path == TilePath::vertex_lit ? add_vertex_lit_triangle(work, frame, owner, tile.x0, tile.y0)
+            Path == TilePath::vertex_lit ? add_vertex_lit_triangle(work, frame, owner)
             : Path == TilePath::flat     ? add_flat_triangle(work, frame, owner)
-            : Path == TilePath::surface  ? add_surface_triangle(work, frame, owner, tile.x0, tile.y0)
-                                         : add_triangle(work, frame, owner, tile.x0, tile.y0);
+            : Path == TilePath::surface  ? add_surface_triangle(work, frame, owner)
+                                         : add_triangle(work, frame, owner);
         assert(added == std::int32_t(slot));
+    }
+    if constexpr (Path == TilePath::vertex_lit) {
+        add_planes(work, frame, tile, work.colour_triangles.a, work.colour_triangles.b, work.colour_triangles.c);
+    } else if constexpr (Path != TilePath::flat) {
+        add_planes(work, frame, tile, work.triangles.a, work.triangles.b, work.triangles.c);
     }
 }
 

@@ -627,18 +627,6 @@ void simd_pow(const float* x, const float* e, float* out, std::size_t count) {
 
 namespace {
 
-/// Stores triangle i's weight planes, scaled so that the largest coefficient is 1: q's
-/// common factor cancels in the weights, and float keeps its range whatever 1/w was.
-void store_planes(std::size_t i, const double (&plane_a)[3], const double (&plane_b)[3], const double (&plane_c)[3],
-                  std::vector<float> (&a)[3], std::vector<float> (&b)[3], std::vector<float> (&c)[3]) {
-    double scale = 0.0;
-    for (int k = 0; k < 3; ++k)
-        scale = std::max({scale, std::abs(plane_a[k]), std::abs(plane_b[k]), std::abs(plane_c[k])});
-    const double inv = scale > 0.0 ? 1.0 / scale : 1.0;
-    for (int k = 0; k < 3; ++k)
-        a[k][i] = float(plane_a[k] * inv), b[k][i] = float(plane_b[k] * inv), c[k][i] = float(plane_c[k] * inv);
-}
-
 /// Room for one more triangle and the lookups' padding after it: the arrays only grow,
 /// so a tile's pushes are plain stores.
 template <typename Each>
@@ -648,8 +636,7 @@ void grow_for(std::size_t count, std::size_t capacity, Each&& resize_each) {
 
 }  // namespace
 
-std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plane_b)[3], const double (&plane_c)[3],
-                                 const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
+std::int32_t SimdTriangles::push(const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
     grow_for(count, material.size(), [&](std::size_t grown) {
         for (int k = 0; k < 3; ++k) {
             a[k].resize(grown), b[k].resize(grown), c[k].resize(grown);
@@ -658,7 +645,6 @@ std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plan
         material.resize(grown);
     });
     const std::size_t i = count++;
-    store_planes(i, plane_a, plane_b, plane_c, a, b, c);
     for (int k = 0; k < 3; ++k) {
         for (int j = 0; j < 3; ++j) world[k][j][i] = w[k][j], normal[k][j][i] = n[k][j];
     }
@@ -666,8 +652,7 @@ std::int32_t SimdTriangles::push(const double (&plane_a)[3], const double (&plan
     return std::int32_t(i);
 }
 
-std::int32_t SimdColourTriangles::push(const double (&plane_a)[3], const double (&plane_b)[3],
-                                       const double (&plane_c)[3], const glm::vec3 (&vertex_colour)[3]) {
+std::int32_t SimdColourTriangles::push(const glm::vec3 (&vertex_colour)[3]) {
     grow_for(count, a[0].size(), [&](std::size_t grown) {
         for (int k = 0; k < 3; ++k) {
             a[k].resize(grown), b[k].resize(grown), c[k].resize(grown);
@@ -675,7 +660,6 @@ std::int32_t SimdColourTriangles::push(const double (&plane_a)[3], const double 
         }
     });
     const std::size_t i = count++;
-    store_planes(i, plane_a, plane_b, plane_c, a, b, c);
     for (int k = 0; k < 3; ++k)
         for (int j = 0; j < 3; ++j) colour[k][j][i] = vertex_colour[k][j];
     return std::int32_t(i);

@@ -82,8 +82,8 @@ struct SimdTriangles {
     std::vector<float> world[3][3], normal[3][3];  ///< [vertex][axis]
     std::vector<std::int32_t> material;
     void clear() { count = 0; }
-    std::int32_t push(const double (&a)[3], const double (&b)[3], const double (&c)[3], const glm::vec3 (&world)[3],
-                      const glm::vec3 (&normal)[3], std::int32_t material);
+    /// A triangle's corners and material; its planes are written after (triangle_planes).
+    std::int32_t push(const glm::vec3 (&world)[3], const glm::vec3 (&normal)[3], std::int32_t material);
 };
 
 /// The triangles of a tile lit per vertex (Gouraud, and flat as three equal colours):
@@ -94,7 +94,7 @@ struct SimdColourTriangles {
     std::vector<float> a[3], b[3], c[3];
     std::vector<float> colour[3][3];  ///< [vertex][channel]
     void clear() { count = 0; }
-    std::int32_t push(const double (&a)[3], const double (&b)[3], const double (&c)[3], const glm::vec3 (&colour)[3]);
+    std::int32_t push(const glm::vec3 (&colour)[3]);  ///< its planes are written after, as SimdTriangles'.
     /// A flat triangle of a frame shaded flat throughout: its one colour (colour[0]), no planes.
     std::int32_t push_flat(const glm::vec3& colour);
 };

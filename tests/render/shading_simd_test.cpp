@@ -301,8 +301,13 @@ TEST(ShadeSimd, EachSampleGetsItsOwnTrianglesColourHoweverFarApartTheSlotsOfItsV
             world[k] = {unit(rng), unit(rng), unit(rng)}, normal[k] = {unit(rng), unit(rng), unit(rng)};
             colour[k] = {positive(rng), positive(rng), positive(rng)};
         }
-        triangles.push(a, b, c, world, normal, std::int32_t(t % int(in.materials.size())));
-        colours.push(a, b, c, colour);
+        triangles.push(world, normal, std::int32_t(t % int(in.materials.size())));
+        colours.push(colour);
+        for (int k = 0; k < 3; ++k) {
+            triangles.a[k][std::size_t(t)] = colours.a[k][std::size_t(t)] = float(a[k]);
+            triangles.b[k][std::size_t(t)] = colours.b[k][std::size_t(t)] = float(b[k]);
+            triangles.c[k][std::size_t(t)] = colours.c[k][std::size_t(t)] = float(c[k]);
+        }
     }
     SimdSamples samples;
     for (const int spread : {1, 5, 16, 17, 31, 32, 40, triangle_count}) {
