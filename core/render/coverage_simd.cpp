@@ -94,7 +94,7 @@ std::uint64_t CoverOpaqueSamples(const OpaqueRun& run, const DepthTile& tile) {
             for (int x = x0; x <= x1; x += int(pixels_per_vector)) {
                 const auto inside = hn::And(hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, std::int64_t(-1))),
                                             hn::FirstN(di, std::size_t(x1 - x + 1) * samples));
-                if (!hn::AllFalse(di, inside)) {
+                {  // no branch on the masks: at a few samples a triangle they mispredicted
                     covered += hn::CountTrue(di, inside);
                     const VD sx = hn::Add(hn::Set(dd, double(x)), sample_x);
                     VD w[3];
@@ -109,11 +109,9 @@ std::uint64_t CoverOpaqueSamples(const OpaqueRun& run, const DepthTile& tile) {
                                 hn::Mul(w[2], hn::Set(dd, v[2]->z)));
                     const std::size_t k = std::size_t((y - tile.y0) * tile_size + (x - tile.x0)) * samples;
                     const auto nearer = hn::And(hn::RebindMask(dd, inside), hn::Lt(z, hn::LoadU(dd, tile.depth + k)));
-                    if (!hn::AllFalse(dd, nearer)) {
-                        hn::BlendedStore(z, nearer, dd, tile.depth + k);
-                        hn::StoreMaskBits(dd, nearer, mask_bits);
-                        hn::BlendedStore(hn::Set(d32, id), hn::LoadMaskBits(d32, mask_bits), d32, tile.owner + k);
-                    }
+                    hn::BlendedStore(z, nearer, dd, tile.depth + k);
+                    hn::StoreMaskBits(dd, nearer, mask_bits);
+                    hn::BlendedStore(hn::Set(d32, id), hn::LoadMaskBits(d32, mask_bits), d32, tile.owner + k);
                 }
                 e0 = hn::Add(e0, step_vector[0]);
                 e1 = hn::Add(e1, step_vector[1]);
