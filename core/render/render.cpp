@@ -228,9 +228,13 @@ private:
         }
         /// Vertex i's varyings (i counted in the draw).
         Varyings varyings(std::size_t i) const {
+            return varyings(i, world(i), safe_normalize(normal_matrix * prim.normals[i]));
+        }
+        /// The same with its world position and normal made already (world_normals).
+        Varyings varyings(std::size_t i, const glm::vec3& world_position, const glm::vec3& normal) const {
             Varyings v;
-            v.world = world(i);
-            v.normal = safe_normalize(normal_matrix * prim.normals[i]);
+            v.world = world_position;
+            v.normal = normal;
             v.uv = uvs ? uvs[i] : glm::vec2(0.0f);
             v.color = colours ? colours[i] : glm::vec4(1.0f);
             v.fog = 1.0f;
@@ -326,10 +330,17 @@ private:
             used.clear();
             const std::uint8_t* const marks = used_vertices_.data() + d.first_vertex;
             for (std::uint32_t i = span.begin; i < span.end; ++i) {
-                if (!marks[i]) continue;
-                used.push_back(i);
-                vertices.write_attributes(i, vertices.varyings(i), frame_);
+                if (marks[i]) used.push_back(i);
             }
+            // Positions and normals in SIMD lanes (bit for bit what varyings(i) makes).
+            thread_local std::vector<glm::vec3> thread_world, thread_normal;
+            std::vector<glm::vec3>&world = thread_world, &normal = thread_normal;
+            world.resize(used.size()), normal.resize(used.size());
+            world_normals(
+                {d.primitive->positions.data(), d.primitive->normals.data(), d.world_from_object, d.normal_matrix},
+                used.data(), used.size(), world.data(), normal.data());
+            for (std::size_t k = 0; k < used.size(); ++k)
+                vertices.write_attributes(used[k], vertices.varyings(used[k], world[k], normal[k]), frame_);
             if (lit_per_vertex(d) && simd_vertex_lighting_) {
                 light_vertices_simd(plan_, d, &frame_.varyings[d.first_vertex], used.size(),
                                     &frame_.lit_colours[d.first_vertex], used.data());

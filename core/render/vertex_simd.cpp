@@ -25,6 +25,11 @@ inline void project_one(const ProjectionInputs& in, std::size_t i, ScreenVertex*
     if (codes[i] == 0) project_vertex(clip, in.width, in.height, screen[i]);
 }
 
+inline void world_normal_of_one(const SurfaceInputs& in, std::uint32_t i, glm::vec3& world, glm::vec3& normal) {
+    world = glm::vec3(in.world_from_object * glm::vec4(in.positions[i], 1.0f));
+    normal = safe_normalize(in.normal_matrix * in.normals[i]);
+}
+
 }  // namespace
 }  // namespace shade
 #endif
@@ -115,6 +120,44 @@ void ProjectVertices(const ProjectionInputs& in, std::size_t begin, std::size_t 
     for (; i < end; ++i) project_one(in, i, screen, codes);
 }
 
+void WorldNormals(const SurfaceInputs& in, const std::uint32_t* indices, std::size_t count, glm::vec3* world,
+                  glm::vec3* normal) {
+    const hn::ScalableTag<float> df;
+    using VF = hn::Vec<decltype(df)>;
+    const std::size_t lanes = hn::Lanes(df);
+    const glm::mat4& m = in.world_from_object;
+    const glm::mat3& nm = in.normal_matrix;
+    const VF zero = hn::Zero(df), infinity = hn::Set(df, HUGE_VALF);
+    alignas(64) float p[3][hn::MaxLanes(df)], n[3][hn::MaxLanes(df)], w[3][hn::MaxLanes(df)], o[3][hn::MaxLanes(df)];
+    std::size_t k = 0;
+    for (; k + lanes <= count; k += lanes) {
+        for (std::size_t l = 0; l < lanes; ++l) {
+            const glm::vec3 &position = in.positions[indices[k + l]], &direction = in.normals[indices[k + l]];
+            for (int a = 0; a < 3; ++a) p[a][l] = position[a], n[a][l] = direction[a];
+        }
+        const VF x = hn::Load(df, p[0]), y = hn::Load(df, p[1]), z = hn::Load(df, p[2]);
+        const VF nx = hn::Load(df, n[0]), ny = hn::Load(df, n[1]), nz = hn::Load(df, n[2]);
+        VF t[3];
+        for (int r = 0; r < 3; ++r) {
+            // glm's mat4 · vec4, (m0·x + m1·y) + (m2·z + m3·1), and mat3 · vec3, (m0·x + m1·y) + m2·z.
+            const VF xy = hn::Add(hn::Mul(hn::Set(df, m[0][r]), x), hn::Mul(hn::Set(df, m[1][r]), y));
+            hn::Store(hn::Add(xy, hn::Add(hn::Mul(hn::Set(df, m[2][r]), z), hn::Set(df, m[3][r]))), df, w[r]);
+            t[r] = hn::Add(hn::Add(hn::Mul(hn::Set(df, nm[0][r]), nx), hn::Mul(hn::Set(df, nm[1][r]), ny)),
+                           hn::Mul(hn::Set(df, nm[2][r]), nz));
+        }
+        // safe_normalize: v / |v| where |v| = sqrt((x² + y²) + z²) is > 0 and finite, else 0.
+        const VF length = hn::Sqrt(hn::Add(hn::Add(hn::Mul(t[0], t[0]), hn::Mul(t[1], t[1])), hn::Mul(t[2], t[2])));
+        const auto usable = hn::And(hn::Gt(length, zero), hn::Lt(length, infinity));
+        const VF divisor = hn::IfThenElse(usable, length, hn::Set(df, 1.0f));
+        for (int r = 0; r < 3; ++r) hn::Store(hn::IfThenElseZero(usable, hn::Div(t[r], divisor)), df, o[r]);
+        for (std::size_t l = 0; l < lanes; ++l) {
+            world[k + l] = glm::vec3(w[0][l], w[1][l], w[2][l]);
+            normal[k + l] = glm::vec3(o[0][l], o[1][l], o[2][l]);
+        }
+    }
+    for (; k < count; ++k) world_normal_of_one(in, indices[k], world[k], normal[k]);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace shade
 HWY_AFTER_NAMESPACE();
@@ -123,6 +166,17 @@ HWY_AFTER_NAMESPACE();
 namespace shade {
 
 HWY_EXPORT(ProjectVertices);
+HWY_EXPORT(WorldNormals);
+
+void world_normals(const SurfaceInputs& in, const std::uint32_t* indices, std::size_t count, glm::vec3* world,
+                   glm::vec3* normal) {
+    HWY_DYNAMIC_DISPATCH(WorldNormals)(in, indices, count, world, normal);
+}
+
+void world_normals_scalar(const SurfaceInputs& in, const std::uint32_t* indices, std::size_t count, glm::vec3* world,
+                          glm::vec3* normal) {
+    for (std::size_t k = 0; k < count; ++k) world_normal_of_one(in, indices[k], world[k], normal[k]);
+}
 
 void project_vertices(const ProjectionInputs& in, std::size_t begin, std::size_t end, ScreenVertex* screen,
                       std::uint8_t* codes) {

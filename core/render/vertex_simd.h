@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/lighting/shading.h"
 #include "core/render/raster.h"
 
 namespace shade {
@@ -29,6 +30,25 @@ struct ProjectionInputs {
 /// clip_from_world · (world_from_object · (p, 1)) as the vertex stage computes them.
 void project_vertices(const ProjectionInputs& in, std::size_t begin, std::size_t end, ScreenVertex* screen,
                       std::uint8_t* codes);
+
+/// What the world positions and normals of one draw's vertices read.
+struct SurfaceInputs {
+    const glm::vec3* positions = nullptr;  ///< object space
+    const glm::vec3* normals = nullptr;
+    glm::mat4 world_from_object{1.0f};
+    glm::mat3 normal_matrix{1.0f};  ///< the inverse transpose of world_from_object's upper 3×3
+};
+
+/// For k < count, vertex indices[k]'s world position world_from_object · (p, 1) and
+/// normal safe_normalize(normal_matrix · n), to world[k] and normal[k], as the scalar
+/// vertex stage computes them (glm's products, the length's sum and the three
+/// divisions in the same order).
+void world_normals(const SurfaceInputs& in, const std::uint32_t* indices, std::size_t count, glm::vec3* world,
+                   glm::vec3* normal);
+
+/// The scalar reference of world_normals.
+void world_normals_scalar(const SurfaceInputs& in, const std::uint32_t* indices, std::size_t count, glm::vec3* world,
+                          glm::vec3* normal);
 
 /// The scalar reference of project_vertices, one vertex at a time.
 void project_vertices_scalar(const ProjectionInputs& in, std::size_t begin, std::size_t end, ScreenVertex* screen,

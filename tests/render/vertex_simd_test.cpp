@@ -68,5 +68,42 @@ TEST(VertexSimd, ProjectionIsTheScalarOneBitForBitOnEveryTarget) {
     use_simd_target(0);
 }
 
+TEST(VertexSimd, WorldPositionsAndNormalsAreTheScalarOnesBitForBitOnEveryTarget) {
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    std::vector<glm::vec3> positions, normals;
+    for (int i = 0; i < 3000; ++i) {
+        const float scale = i % 3 == 0 ? 1.0f : i % 3 == 1 ? 1e4f : 1e-4f;
+        positions.emplace_back(unit(rng) * scale, unit(rng) * scale, unit(rng) * scale);
+        normals.emplace_back(unit(rng) * scale, unit(rng) * scale, unit(rng) * scale);
+    }
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    normals[5] = glm::vec3(0.0f), normals[17] = glm::vec3(nan, 0, 0), normals[40] = glm::vec3(inf, 1, 0);
+    normals[41] = glm::vec3(3e38f, 3e38f, 0);  // a length that overflows
+    SurfaceInputs in;
+    in.positions = positions.data(), in.normals = normals.data();
+    in.world_from_object =
+        glm::rotate(glm::scale(glm::mat4(1.0f), glm::vec3(1.3f, -0.7f, 1.1f)), 0.4f, glm::vec3(0.2f, 1.0f, 0.1f));
+    in.world_from_object[3] = glm::vec4(0.1f, -0.2f, 0.3f, 1.0f);
+    in.normal_matrix = glm::transpose(glm::inverse(glm::mat3(in.world_from_object)));
+    std::vector<std::uint32_t> used;
+    for (std::uint32_t i = 0; i < positions.size(); ++i)
+        if (rng() % 3 != 0) used.push_back(i);
+    const std::size_t n = used.size() - 1;  // not a multiple of any lane count
+    std::vector<glm::vec3> world(n), normal(n), expected_world(n), expected_normal(n);
+    world_normals_scalar(in, used.data(), n, expected_world.data(), expected_normal.data());
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        world_normals(in, used.data(), n, world.data(), normal.data());
+        for (std::size_t k = 0; k < n; ++k) {
+            ASSERT_EQ(std::memcmp(&world[k], &expected_world[k], sizeof(glm::vec3)), 0)
+                << simd_target_name(target) << " vertex " << used[k];
+            ASSERT_EQ(std::memcmp(&normal[k], &expected_normal[k], sizeof(glm::vec3)), 0)
+                << simd_target_name(target) << " vertex " << used[k];
+        }
+    }
+    use_simd_target(0);
+}
+
 }  // namespace
 }  // namespace shade
