@@ -76,21 +76,6 @@ struct TileWork {
 
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw);
 
-/// Adds triangle `owner`'s corners to the tile's table (their world positions and
-/// normals, negated where a two-sided triangle shows its back) and its material; its
-/// weight planes come after (add_seen_triangles).
-std::int32_t add_triangle(TileWork& work, const Frame& frame, std::int32_t owner) {
-    const TriangleRecord& t = frame.triangles[std::size_t(owner)];
-    glm::vec3 world[3], normal[3];
-    const bool flip = !t.front_facing && frame.draws[t.draw].two_sided;
-    for (int i = 0; i < 3; ++i) {
-        const Varyings& vary = frame.varyings[t.vertices[std::size_t(i)]];
-        world[i] = vary.world;
-        normal[i] = flip ? -vary.normal : vary.normal;
-    }
-    return work.triangles.push(world, normal, material_slot(work, frame, t.draw));
-}
-
 /// The weight planes of the tile's triangles (in `work.seen`'s order, their slots):
 /// screen_weights' edge functions e_i as planes, times 1/w_i (so that q_i / Σ q are the
 /// perspective-correct weights; the area cancels), moved to the tile's corner so float
@@ -276,15 +261,51 @@ enum class TilePath { lit, vertex_lit, flat, surface };
 
 /// The tile's table of triangles, in the slots number_samples gave them (the order the
 /// samples first see them), all of the tile's in one loop.
+/// add_triangle for all of the tile's triangles at once: the rows sized once and written
+/// by index, the material looked up when the draw changes.
+void add_lit_triangles(TileWork& work, const Frame& frame) {
+    SimdTriangles& table = work.triangles;
+    const std::size_t n = work.seen.size();
+    table.set_count(n);
+    float* world[3][3];
+    float* normal[3][3];
+    for (int k = 0; k < 3; ++k) {
+        for (int j = 0; j < 3; ++j) world[k][j] = table.world[k][j].data(), normal[k][j] = table.normal[k][j].data();
+    }
+    std::int32_t* const material = table.material.data();
+    std::uint32_t draw = UINT32_MAX;
+    std::int32_t slot = 0;
+    bool two_sided = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        const TriangleRecord& t = frame.triangles[std::size_t(work.seen[i])];
+        if (t.draw != draw) {
+            draw = t.draw;
+            slot = material_slot(work, frame, draw);
+            two_sided = frame.draws[draw].two_sided;
+        }
+        const bool flip = !t.front_facing && two_sided;
+        for (int k = 0; k < 3; ++k) {
+            const Varyings& v = frame.varyings[t.vertices[std::size_t(k)]];
+            for (int j = 0; j < 3; ++j)
+                world[k][j][i] = v.world[j], normal[k][j][i] = flip ? -v.normal[j] : v.normal[j];
+        }
+        material[i] = slot;
+    }
+}
+
 template <TilePath Path>
 void add_seen_triangles(TileWork& work, const Frame& frame, const TileVisibility& tile) {
+    if constexpr (Path == TilePath::lit) {
+        add_lit_triangles(work, frame);
+        add_planes(work, frame, tile, work.triangles.a, work.triangles.b, work.triangles.c);
+        return;
+    }
     for (std::size_t slot = 0; slot < work.seen.size(); ++slot) {
         const std::int32_t owner = work.seen[slot];
-        [[maybe_unused]] const std::int32_t added =
-            Path == TilePath::vertex_lit ? add_vertex_lit_triangle(work, frame, owner)
-            : Path == TilePath::flat     ? add_flat_triangle(work, frame, owner)
-            : Path == TilePath::surface  ? add_surface_triangle(work, frame, owner)
-                                         : add_triangle(work, frame, owner);
+        [[maybe_unused]] const std::int32_t added = Path == TilePath::vertex_lit
+                                                        ? add_vertex_lit_triangle(work, frame, owner)
+                                                    : Path == TilePath::flat ? add_flat_triangle(work, frame, owner)
+                                                                             : add_surface_triangle(work, frame, owner);
         assert(added == std::int32_t(slot));
     }
     if constexpr (Path == TilePath::vertex_lit) {

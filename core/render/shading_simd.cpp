@@ -636,14 +636,20 @@ void grow_for(std::size_t count, std::size_t capacity, Each&& resize_each) {
 
 }  // namespace
 
-std::int32_t SimdTriangles::push(const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
-    grow_for(count, material.size(), [&](std::size_t grown) {
+void SimdTriangles::set_count(std::size_t n) {
+    if (n + lane_table_padding >= material.size()) {
+        const std::size_t grown = grown_rows(n);
         for (int k = 0; k < 3; ++k) {
             a[k].resize(grown), b[k].resize(grown), c[k].resize(grown);
             for (int j = 0; j < 3; ++j) world[k][j].resize(grown), normal[k][j].resize(grown);
         }
         material.resize(grown);
-    });
+    }
+    count = n;
+}
+
+std::int32_t SimdTriangles::push(const glm::vec3 (&w)[3], const glm::vec3 (&n)[3], std::int32_t m) {
+    set_count(count);  // room for one more
     const std::size_t i = count++;
     for (int k = 0; k < 3; ++k) {
         for (int j = 0; j < 3; ++j) world[k][j][i] = w[k][j], normal[k][j][i] = n[k][j];

@@ -84,6 +84,8 @@ struct SimdTriangles {
     void clear() { count = 0; }
     /// A triangle's corners and material; its planes are written after (triangle_planes).
     std::int32_t push(const glm::vec3 (&world)[3], const glm::vec3 (&normal)[3], std::int32_t material);
+    /// Holds n triangles, their rows (and the padding) to be written by index.
+    void set_count(std::size_t n);
 };
 
 /// The triangles of a tile lit per vertex (Gouraud, and flat as three equal colours):
