@@ -548,7 +548,8 @@ private:
             }
             if (!drawn) ++culled;
         };
-        if (blending_ || d.mode == ShadingMode::flat) {
+        // A flat face is made only where it is lit at its centroid or by the scalar path.
+        if (blending_ || (d.mode == ShadingMode::flat && !provoking_face)) {
             for (std::size_t t = 3 * s.begin; t < 3 * s.end; t += 3) set_up_triangle(t);
         } else {
             // The common case in a loop of its own, small enough for the compiler to keep
