@@ -71,7 +71,6 @@ struct TileWork {
     std::vector<std::int32_t> seen;
     /// The seen triangles' corners as their weight planes read them (add_planes).
     std::vector<double> corner_fx[3], corner_fy[3], corner_inv_w[3];
-    ResolveBuffers resolve;
 };
 
 std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t draw);
@@ -398,7 +397,7 @@ TileTimes shade_tile_simd(const Frame& frame, const TileVisibility& tile, Image&
         resolve_one_sample(tile.owner, work.r.data(), work.g.data(), work.b.data(), bounds, plan.background, image);
     } else {
         resolve_samples(work.pixel_of.data(), work.r.data(), work.g.data(), work.b.data(), count, tile.samples, bounds,
-                        plan.background, work.resolve, image);
+                        plan.background, image);
     }
     return {std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - resolve_start).count()};
 }

@@ -85,25 +85,25 @@ void resolve_one_sample_scalar(const std::int32_t* owner, const float* r, const 
 }
 
 void resolve_samples(const std::int32_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
-                     int samples, const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers,
-                     Image& image) {
-    buffers.sum.assign(std::size_t(tile_size * tile_size), glm::vec3(0.0f));
-    buffers.covered.assign(std::size_t(tile_size * tile_size), 0);
-    for (std::size_t k = 0; k < count; ++k) {
-        buffers.sum[pixel_of[k]] += glm::vec3(r[k], g[k], b[k]);
-        ++buffers.covered[pixel_of[k]];
-    }
+                     int samples, const TileBounds& tile, const glm::vec4& background, Image& image) {
+    // The samples come in pixel order (a tile row's pixels, each pixel's samples): one
+    // pass, each pixel summing its own run, with no per-tile sums to clear and scatter into.
     const float inv_samples = 1.0f / float(samples);
+    std::size_t k = 0;
     for (int y = tile.y0; y <= tile.y1; ++y) {
+        glm::vec4* out = &image.at(tile.x0, y);
         for (int x = tile.x0; x <= tile.x1; ++x) {
-            const auto p = std::size_t((y - tile.y0) * tile_size + (x - tile.x0));
-            if (buffers.covered[p] == 0) {
-                image.at(x, y) = background;
+            const auto p = std::int32_t((y - tile.y0) * tile_size + (x - tile.x0));
+            glm::vec3 sum(0.0f);
+            int covered = 0;
+            for (; k < count && pixel_of[k] == p; ++k, ++covered) sum += glm::vec3(r[k], g[k], b[k]);
+            if (covered == 0) {
+                out[x - tile.x0] = background;
                 continue;
             }
-            const float uncovered = float(samples - buffers.covered[p]);
-            const glm::vec3 rgb = (buffers.sum[p] + uncovered * glm::vec3(background)) * inv_samples;
-            image.at(x, y) = glm::vec4(rgb, (float(buffers.covered[p]) + uncovered * background.a) * inv_samples);
+            const float uncovered = float(samples - covered);
+            const glm::vec3 rgb = (sum + uncovered * glm::vec3(background)) * inv_samples;
+            out[x - tile.x0] = glm::vec4(rgb, (float(covered) + uncovered * background.a) * inv_samples);
         }
     }
 }

@@ -7,7 +7,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -29,18 +28,11 @@ void resolve_one_sample(const std::int32_t* owner, const float* r, const float* 
 void resolve_one_sample_scalar(const std::int32_t* owner, const float* r, const float* g, const float* b,
                                const TileBounds& tile, const glm::vec4& background, Image& image);
 
-/// What resolve_samples keeps between tiles (per thread).
-struct ResolveBuffers {
-    std::vector<glm::vec3> sum;
-    std::vector<std::uint16_t> covered;
-};
-
 /// Several samples per pixel: sample k's colour (r, g, b)[k] belongs to tile pixel
-/// pixel_of[k] (y·tile_size + x). A pixel is the mean of its samples, the background
+/// pixel_of[k] (y·tile_size + x), the samples in pixel order. A pixel is the mean of its samples, the background
 /// standing in for those not covered (its alpha too: the covered share plus the
 /// background's alpha times the rest).
 void resolve_samples(const std::int32_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
-                     int samples, const TileBounds& tile, const glm::vec4& background, ResolveBuffers& buffers,
-                     Image& image);
+                     int samples, const TileBounds& tile, const glm::vec4& background, Image& image);
 
 }  // namespace shade

@@ -67,8 +67,7 @@ TEST(Resolve, SeveralSamplesAverageWithTheBackgroundForUncoveredOnes) {
     // Pixel (2, 1): three of four samples seen; pixel (0, 0): all four.
     const std::int32_t pixel_of[] = {0, 0, 0, 0, tile_size + 2, tile_size + 2, tile_size + 2};
     const float r[] = {1, 1, 1, 1, 0.4f, 0.4f, 0.4f}, g[] = {0, 0, 0, 0, 0, 0, 0}, b[] = {0, 0, 0, 0, 0.8f, 0.8f, 0.8f};
-    ResolveBuffers buffers;
-    resolve_samples(pixel_of, r, g, b, 7, 4, tile, background, buffers, image);
+    resolve_samples(pixel_of, r, g, b, 7, 4, tile, background, image);
     EXPECT_EQ(image.at(0, 0), glm::vec4(1, 0, 0, 1));
     const glm::vec4 p = image.at(2, 1);
     EXPECT_FLOAT_EQ(p.r, (3 * 0.4f + 0.1f) / 4);
