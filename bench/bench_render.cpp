@@ -163,7 +163,9 @@ int first_frames() {
 int textured(const std::filesystem::path& model, int frames) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30);  // as `shade` does (cli/main.cpp): no page is zeroed twice
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    Scene mapped = load_gltf(model, {false, 2});
+    LoadOptions options;
+    options.threads = 2;
+    Scene mapped = load_gltf(model, options);
     Scene plain = mapped;
     for (Material& m : plain.materials) {
         m.base_color_texture = -1;

@@ -322,7 +322,7 @@ TEST(Cli, NoOutputMayBeAnInputOfTheSameRun) {
 
 TEST(Cli, AnEmptyOutputNameAndAGammaNoFileCanRecordAreRefusedBeforeRendering) {
     TempDir dir;
-    for (const std::string& flags : {" -o ''", " --display ''", " --set output.hdr=''", " --transform gamma:1e-6"}) {
+    for (const std::string flags : {" -o ''", " --display ''", " --set output.hdr=''", " --transform gamma:1e-6"}) {
         const auto r = run("cd " + quote(dir.path()) + " && " +
                            shade_command("render " + quote(box) + flags + " --width 32 --height 24"));
         EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.output;

@@ -86,17 +86,17 @@ nlohmann::json compressed_quad(const test::TempDir& dir, std::vector<unsigned ch
     if (glb) {  // the header, the JSON chunk (space-padded), the BIN chunk
         std::string json = g.dump();
         json.resize((json.size() + 3) / 4 * 4, ' ');
-        std::vector<unsigned char> out;
+        std::vector<unsigned char> file;
         const auto u32 = [&](std::uint32_t v) {
-            for (int k = 0; k < 4; ++k) out.push_back(static_cast<unsigned char>(v >> (8 * k)));
+            for (int k = 0; k < 4; ++k) file.push_back(static_cast<unsigned char>(v >> (8 * k)));
         };
-        out.insert(out.end(), {'g', 'l', 'T', 'F'});
+        file.insert(file.end(), {'g', 'l', 'T', 'F'});
         u32(2), u32(std::uint32_t(12 + 8 + json.size() + 8 + blob.size()));
         u32(std::uint32_t(json.size())), u32(0x4E4F534A);
-        out.insert(out.end(), json.begin(), json.end());
+        file.insert(file.end(), json.begin(), json.end());
         u32(std::uint32_t(blob.size())), u32(0x004E4942);
-        out.insert(out.end(), blob.begin(), blob.end());
-        *glb = std::move(out);
+        file.insert(file.end(), blob.begin(), blob.end());
+        *glb = std::move(file);
     }
     return g;
 }
