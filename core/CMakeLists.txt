@@ -40,7 +40,9 @@ add_library(shade_core STATIC
   render/kernels_simd.cpp  # the SIMD pixel path
   render/plan.cpp
   render/raster.cpp
-  render/render.cpp
+  render/render.cpp  # the frame: its stages in order, the tiles on threads
+  render/vertex_stage.cpp  # vertices projected; varyings and vertex lighting where set-up keeps them
+  render/setup.cpp  # clipping, culling and bounding into triangle records
   render/render_stats.cpp  # --stats json
   render/resolve.cpp  # a tile's shaded samples into pixels (per SIMD target, as shading_simd.cpp)
   render/shading_simd.cpp  # compiled once per SIMD target by Highway's foreach_target.h
