@@ -82,10 +82,10 @@ set_target_properties(shade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUN
                       CXX_VISIBILITY_PRESET hidden)
 add_dependencies(shade_core shade_oiio)
 install(TARGETS shade_oiio LIBRARY DESTINATION lib/shade)  # core/util/install_paths.h finds it there
-# The SIMD coverage loop, projection and weight planes promise depths, positions and
-# planes bit-identical to the scalar code's: no multiply-add fusing there (GCC fuses by default outside ISO C,
+# The SIMD coverage loop, projection, weight planes and resolve promise depths, positions,
+# planes and pixels bit-identical to the scalar code's: no multiply-add fusing there (GCC fuses by default outside ISO C,
 # and the AVX2 and AVX-512 targets have FMA).
-set_source_files_properties(render/coverage_simd.cpp render/vertex_simd.cpp render/planes_simd.cpp
+set_source_files_properties(render/coverage_simd.cpp render/vertex_simd.cpp render/planes_simd.cpp render/resolve.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The sanitized build (ASan + UBSan, the test command's largest cost) compiles less:

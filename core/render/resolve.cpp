@@ -9,6 +9,30 @@
 #include "core/render/raster.h"
 #include "core/render/resolve.h"
 
+#ifndef SHADE_RENDER_RESOLVE_SCALAR_  // once, not per target
+#define SHADE_RENDER_RESOLVE_SCALAR_
+namespace shade {
+namespace {
+
+/// One pixel of resolve_samples: the run of samples k.. that belong to tile pixel p (in
+/// sample order), their mean with the background standing in for the rest.
+inline glm::vec4 resolve_pixel(const std::int32_t* pixel_of, const float* r, const float* g, const float* b,
+                               std::size_t count, std::size_t& k, std::int32_t p, int samples,
+                               const glm::vec4& background) {
+    glm::vec3 sum(0.0f);
+    int covered = 0;
+    for (; k < count && pixel_of[k] == p; ++k, ++covered) sum += glm::vec3(r[k], g[k], b[k]);
+    if (covered == 0) return background;
+    const float inv_samples = 1.0f / float(samples);
+    const float uncovered = float(samples - covered);
+    const glm::vec3 rgb = (sum + uncovered * glm::vec3(background)) * inv_samples;
+    return glm::vec4(rgb, (float(covered) + uncovered * background.a) * inv_samples);
+}
+
+}  // namespace
+}  // namespace shade
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace shade {
 namespace HWY_NAMESPACE {
@@ -52,6 +76,57 @@ void ResolveOneSample(const std::int32_t* owner, const float* r, const float* g,
     }
 }
 
+/// resolve_samples: at 4 samples a pixel, a vector of whole pixels at a time where each has
+/// its 4 samples (a 128-bit block a pixel; each sum made in the scalar loop's order), the
+/// scalar pixel elsewhere.
+void ResolveSamples(const std::int32_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
+                    int samples, const TileBounds& tile, const glm::vec4& background, Image& image) {
+    const hn::ScalableTag<float> d;
+    const hn::RebindToSigned<decltype(d)> di;
+    const std::size_t lanes = hn::Lanes(d);
+    const bool blocks = samples == 4 && lanes % 4 == 0;
+    const std::size_t pixels_per_vector = lanes / 4;
+    const auto pixel_of_lane = hn::ShiftRight<2>(hn::Iota(di, 0));  // lane l's pixel: l / 4
+    const float inv_samples = 1.0f / float(samples);
+    const auto zero = hn::Zero(d), inv = hn::Set(d, inv_samples);
+    // uncovered · background with uncovered = 0, as the scalar formula adds it.
+    const auto none_r = hn::Set(d, 0.0f * background.r), none_g = hn::Set(d, 0.0f * background.g),
+               none_b = hn::Set(d, 0.0f * background.b);
+    const float alpha = (4.0f + 0.0f * background.a) * inv_samples;
+    alignas(64) float mean[3][hn::MaxLanes(d)];
+    std::size_t k = 0;
+    for (int y = tile.y0; y <= tile.y1; ++y) {
+        glm::vec4* out = &image.at(tile.x0, y);
+        const auto row = std::int32_t((y - tile.y0) * tile_size);
+        for (int x = tile.x0; x <= tile.x1;) {
+            const auto p = row + std::int32_t(x - tile.x0);
+            if (blocks && x + int(pixels_per_vector) - 1 <= tile.x1 && k + lanes <= count &&
+                hn::AllTrue(di, hn::Eq(hn::LoadU(di, pixel_of + k), hn::Add(pixel_of_lane, hn::Set(di, p))))) {
+                const auto mean_of = [&](const float* channel, hn::Vec<decltype(d)> none, float* to) {
+                    const auto v = hn::LoadU(d, channel + k);
+#if HWY_TARGET == HWY_SCALAR  // one lane: never a whole pixel (blocks is false)
+                    hn::Store(v, d, to), (void)none, (void)zero, (void)inv;
+#else
+                    auto sum = hn::Add(zero, hn::Broadcast<0>(v));
+                    sum = hn::Add(sum, hn::Broadcast<1>(v));
+                    sum = hn::Add(sum, hn::Broadcast<2>(v));
+                    sum = hn::Add(sum, hn::Broadcast<3>(v));
+                    hn::Store(hn::Mul(hn::Add(sum, none), inv), d, to);
+#endif
+                };
+                mean_of(r, none_r, mean[0]), mean_of(g, none_g, mean[1]), mean_of(b, none_b, mean[2]);
+                for (std::size_t q = 0; q < pixels_per_vector; ++q)
+                    out[x - tile.x0 + int(q)] = glm::vec4(mean[0][4 * q], mean[1][4 * q], mean[2][4 * q], alpha);
+                k += lanes;
+                x += int(pixels_per_vector);
+                continue;
+            }
+            out[x - tile.x0] = resolve_pixel(pixel_of, r, g, b, count, k, p, samples, background);
+            ++x;
+        }
+    }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace shade
 HWY_AFTER_NAMESPACE();
@@ -60,6 +135,7 @@ HWY_AFTER_NAMESPACE();
 namespace shade {
 
 HWY_EXPORT(ResolveOneSample);
+HWY_EXPORT(ResolveSamples);
 
 void resolve_one_sample(const std::int32_t* owner, const float* r, const float* g, const float* b,
                         const TileBounds& tile, const glm::vec4& background, Image& image) {
@@ -86,24 +162,20 @@ void resolve_one_sample_scalar(const std::int32_t* owner, const float* r, const 
 
 void resolve_samples(const std::int32_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
                      int samples, const TileBounds& tile, const glm::vec4& background, Image& image) {
+    HWY_DYNAMIC_DISPATCH(ResolveSamples)(pixel_of, r, g, b, count, samples, tile, background, image);
+}
+
+void resolve_samples_scalar(const std::int32_t* pixel_of, const float* r, const float* g, const float* b,
+                            std::size_t count, int samples, const TileBounds& tile, const glm::vec4& background,
+                            Image& image) {
     // The samples come in pixel order (a tile row's pixels, each pixel's samples): one
     // pass, each pixel summing its own run, with no per-tile sums to clear and scatter into.
-    const float inv_samples = 1.0f / float(samples);
     std::size_t k = 0;
     for (int y = tile.y0; y <= tile.y1; ++y) {
         glm::vec4* out = &image.at(tile.x0, y);
         for (int x = tile.x0; x <= tile.x1; ++x) {
             const auto p = std::int32_t((y - tile.y0) * tile_size + (x - tile.x0));
-            glm::vec3 sum(0.0f);
-            int covered = 0;
-            for (; k < count && pixel_of[k] == p; ++k, ++covered) sum += glm::vec3(r[k], g[k], b[k]);
-            if (covered == 0) {
-                out[x - tile.x0] = background;
-                continue;
-            }
-            const float uncovered = float(samples - covered);
-            const glm::vec3 rgb = (sum + uncovered * glm::vec3(background)) * inv_samples;
-            out[x - tile.x0] = glm::vec4(rgb, (float(covered) + uncovered * background.a) * inv_samples);
+            out[x - tile.x0] = resolve_pixel(pixel_of, r, g, b, count, k, p, samples, background);
         }
     }
 }

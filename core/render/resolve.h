@@ -34,5 +34,9 @@ void resolve_one_sample_scalar(const std::int32_t* owner, const float* r, const 
 /// background's alpha times the rest).
 void resolve_samples(const std::int32_t* pixel_of, const float* r, const float* g, const float* b, std::size_t count,
                      int samples, const TileBounds& tile, const glm::vec4& background, Image& image);
+/// The scalar reference of resolve_samples (at 4 samples a pixel the lanes take whole pixels).
+void resolve_samples_scalar(const std::int32_t* pixel_of, const float* r, const float* g, const float* b,
+                            std::size_t count, int samples, const TileBounds& tile, const glm::vec4& background,
+                            Image& image);
 
 }  // namespace shade

@@ -3,6 +3,7 @@
 // uncovered samples at several.
 #include "core/render/resolve.h"
 
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -56,6 +57,46 @@ TEST(Resolve, OneSamplePerPixelInLanesIsTheScalarResolveOnEveryTarget) {
             resolve_one_sample_scalar(owner.data(), r.data(), g.data(), b.data(), tile, background, scalar);
             for (std::size_t i = 0; i < lanes.pixels.size(); ++i)
                 ASSERT_EQ(lanes.pixels[i], scalar.pixels[i]) << simd_target_name(target) << " pixel " << i;
+        }
+    }
+    use_simd_target(0);
+}
+
+/// The multisample resolve in lanes against the scalar one on every target, at 4 samples a
+/// pixel (whole pixels a vector where each has its 4) and at 2, 9 and 16 (the scalar pixels):
+/// tiles with pixels fully, partly and not covered, full and partial.
+TEST(Resolve, SeveralSamplesInLanesAreTheScalarResolveOnEveryTarget) {
+    std::mt19937 rng(13);
+    const glm::vec4 dark_background(-0.5f, 0.25f, 0.0f, 0.0f);  // a negative channel: 0 · it is −0
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (int samples : {2, 4, 9, 16}) {
+            for (const TileBounds tile : {TileBounds{0, 0, 63, 63}, TileBounds{64, 0, 69, 40}}) {
+                for (const glm::vec4& bg : {background, dark_background}) {
+                    std::vector<std::int32_t> pixel_of;
+                    std::vector<float> r, g, b;
+                    for (int y = 0; y <= tile.y1 - tile.y0; ++y) {
+                        for (int x = 0; x <= tile.x1 - tile.x0; ++x) {
+                            const unsigned kind = rng() % 4;  // all, none, some of its samples
+                            for (int s = 0; s < samples; ++s) {
+                                if (kind == 1 || (kind == 2 && rng() % 2)) continue;
+                                pixel_of.push_back(y * tile_size + x);
+                                r.push_back(float(rng() % 1000) / 7.0f), g.push_back(float(rng() % 1000) / 3.0f);
+                                b.push_back(-float(rng() % 1000) / 11.0f);
+                            }
+                        }
+                    }
+                    Image lanes(70, 70, glm::vec4(-1.0f)), scalar(70, 70, glm::vec4(-1.0f));
+                    resolve_samples(pixel_of.data(), r.data(), g.data(), b.data(), pixel_of.size(), samples, tile, bg,
+                                    lanes);
+                    resolve_samples_scalar(pixel_of.data(), r.data(), g.data(), b.data(), pixel_of.size(), samples,
+                                           tile, bg, scalar);
+                    ASSERT_EQ(
+                        std::memcmp(lanes.pixels.data(), scalar.pixels.data(), lanes.pixels.size() * sizeof(glm::vec4)),
+                        0)
+                        << simd_target_name(target) << " " << samples << " spp";
+                }
+            }
         }
     }
     use_simd_target(0);
