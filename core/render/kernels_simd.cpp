@@ -78,8 +78,8 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 /// The weight planes of the tile's triangles (in `work.seen`'s order, their slots):
 /// screen_weights' edge functions e_i as planes, times 1/w_i (so that q_i / Σ q are the
 /// perspective-correct weights; the area cancels), moved to the tile's corner so float
-/// keeps their precision; read from each record and its vertices as weight_triangle
-/// gives them. In SIMD lanes (core/render/planes_simd.h).
+/// keeps their precision; each corner where weight_position puts it. In SIMD lanes
+/// (core/render/planes_simd.h).
 void add_planes(TileWork& work, const Frame& frame, const TileVisibility& tile, std::vector<float> (&a)[3],
                 std::vector<float> (&b)[3], std::vector<float> (&c)[3]) {
     const std::size_t n = work.seen.size();
@@ -92,8 +92,8 @@ void add_planes(TileWork& work, const Frame& frame, const TileVisibility& tile, 
         const TriangleRecord& t = frame.triangles[std::size_t(work.seen[i])];
         for (int k = 0; k < 3; ++k) {
             const ScreenVertex& v = screen[t.vertices[std::size_t(k)]];
-            work.corner_fx[k][i] = t.snapped_weights ? double(v.x) / double(subpixel_one) : v.fx;
-            work.corner_fy[k][i] = t.snapped_weights ? double(v.y) / double(subpixel_one) : v.fy;
+            const glm::dvec2 at = weight_position(t, v);
+            work.corner_fx[k][i] = at.x, work.corner_fy[k][i] = at.y;
             work.corner_inv_w[k][i] = v.inv_w;
         }
     }
@@ -104,8 +104,9 @@ void add_planes(TileWork& work, const Frame& frame, const TileVisibility& tile, 
                     {b[0].data(), b[1].data(), b[2].data()}, {c[0].data(), c[1].data(), c[2].data()});
 }
 
-/// The same for a triangle lit per vertex: its vertices' lighting (Gouraud) or its
-/// face's (flat, at all three), each the sum of its terms, back or front.
+/// Adds a triangle lit per vertex to the tile's table: its vertices' lighting (Gouraud) or
+/// its face's (flat, at all three), each the sum of its terms, back or front; its weight
+/// planes come after (add_planes).
 std::int32_t add_vertex_lit_triangle(TileWork& work, const Frame& frame, std::int32_t owner) {
     const TriangleRecord& t = frame.triangles[std::size_t(owner)];
     const Draw& d = frame.draws[t.draw];
@@ -207,8 +208,8 @@ std::int32_t surface_draw_slot(TileWork& work, const Frame& frame, std::uint32_t
     return slot;
 }
 
-/// A triangle of the surface path: its weight planes, positions and (unflipped: the
-/// normal map works on the front's frame) normals, and its uv sets and tangents.
+/// A triangle of the surface path: its positions and (unflipped: the normal map works on
+/// the front's frame) normals, and its uv sets and tangents; its weight planes come after.
 std::int32_t add_surface_triangle(TileWork& work, const Frame& frame, std::int32_t owner) {
     const TriangleRecord& t = frame.triangles[std::size_t(owner)];
     const Draw& d = frame.draws[t.draw];
@@ -258,10 +259,9 @@ std::int32_t material_slot(TileWork& work, const Frame& frame, std::uint32_t dra
 /// material (and normal) the maps give.
 enum class TilePath { lit, vertex_lit, flat, surface };
 
-/// The tile's table of triangles, in the slots number_samples gave them (the order the
-/// samples first see them), all of the tile's in one loop.
-/// add_triangle for all of the tile's triangles at once: the rows sized once and written
-/// by index, the material looked up when the draw changes.
+/// The lit path's table: each of the tile's triangles' corners (their world positions and
+/// normals, negated where a two-sided triangle shows its back) and material, the rows sized
+/// once and written by index, the material looked up when the draw changes.
 void add_lit_triangles(TileWork& work, const Frame& frame) {
     SimdTriangles& table = work.triangles;
     const std::size_t n = work.seen.size();
@@ -292,6 +292,8 @@ void add_lit_triangles(TileWork& work, const Frame& frame) {
     }
 }
 
+/// The tile's table of triangles, in the slots number_samples gave them (the order the
+/// samples first see them), all of the tile's in one loop, then their weight planes.
 template <TilePath Path>
 void add_seen_triangles(TileWork& work, const Frame& frame, const TileVisibility& tile) {
     if constexpr (Path == TilePath::lit) {

@@ -1,9 +1,9 @@
 // The weight planes of a tile's triangles in SIMD lanes: for each triangle the planes
 // q_k = a_k·x + b_k·y + c_k (its edge functions times 1/w_k, in the tile's coordinates)
 // scaled so that the largest coefficient is 1, as floats. The same double operations in
-// the same order as the scalar weight_planes and store_planes of
-// core/render/kernels_simd.cpp, compiled without fused multiply-adds, so every plane is
-// bit-identical to theirs on every target (tests/render/planes_simd_test.cpp).
+// the same order as the scalar reference, triangle_planes_scalar (the kernels' code before
+// the lanes took it), compiled without fused multiply-adds, so every plane is bit-identical
+// to its on every target (tests/render/planes_simd_test.cpp).
 #pragma once
 
 #include <cstddef>
@@ -11,7 +11,7 @@
 namespace shade {
 
 /// The corners of `count` triangles, structure of arrays: fx[k][i], fy[k][i] the position
-/// in pixels weights come from (unsnapped, or snapped: weight_triangle) and inv_w[k][i]
+/// in pixels weights come from (weight_position in core/render/raster.h) and inv_w[k][i]
 /// its 1/w, of corner k of triangle i.
 struct PlaneCorners {
     const double* fx[3];

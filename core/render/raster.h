@@ -221,14 +221,20 @@ struct WeightTriangle {
     std::array<double, 3> fx, fy;
     double area2 = 0.0;
 };
+/// Where record r's interpolation weights take its vertex v's position from, in pixels:
+/// unsnapped, or the snapped position where snapping turned the triangle (see ScreenTriangle::fx).
+inline glm::dvec2 weight_position(const TriangleRecord& r, const ScreenVertex& v) {
+    return r.snapped_weights ? glm::dvec2(double(v.x) / double(subpixel_one), double(v.y) / double(subpixel_one))
+                             : glm::dvec2(v.fx, v.fy);
+}
 inline WeightTriangle weight_triangle(const TriangleRecord& r, const ScreenVertex* vertices) {
     WeightTriangle w;
     std::int32_t x[3], y[3];
     for (std::size_t i = 0; i < 3; ++i) {
         const ScreenVertex& v = vertices[r.vertices[i]];
         x[i] = v.x, y[i] = v.y;
-        w.fx[i] = r.snapped_weights ? double(v.x) / double(subpixel_one) : v.fx;
-        w.fy[i] = r.snapped_weights ? double(v.y) / double(subpixel_one) : v.fy;
+        const glm::dvec2 at = weight_position(r, v);
+        w.fx[i] = at.x, w.fy[i] = at.y;
     }
     if (r.snapped_weights) {
         const std::int64_t area2 = (std::int64_t(x[1]) - x[0]) * (std::int64_t(y[2]) - y[0]) -

@@ -255,8 +255,8 @@ private:
 
     void setup_span(SetupSpan& s, std::uint32_t base) const;
 
-    /// Marks the source vertices the triangles read their lighting from (a GL-flat
-    /// triangle's provoking vertex among them) for light_used_vertices.
+    /// Marks the source vertices the triangles read (a GL-flat triangle's provoking vertex
+    /// among them) for attribute_used_vertices.
     void mark_used_vertices(const std::vector<TriangleRecord>& triangles, std::uint32_t base) const;
 
     void setup_triangles(RenderStats& stats);
