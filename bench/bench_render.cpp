@@ -6,9 +6,9 @@
 // --benchmark_repetitions=N); build/bin/shade_bench --first-frames prints only the first
 // frames of a process; build/bin/shade_bench --textured MODEL a textured model's shading
 // against its maps dropped; build/bin/shade_bench --samples the frames at 4 spp against 1;
-// build/bin/shade_bench --frame SEGMENTS LIGHTS N [MODE] renders one of the table's frames N
-// times (MODE phong, gouraud or flat; default phong) and prints its stages (for a
-// profiler: nothing else runs).
+// build/bin/shade_bench --frame SEGMENTS LIGHTS N [MODE [SAMPLES]] renders one of the
+// table's frames N times (MODE phong, gouraud or flat, default phong; SAMPLES a pixel,
+// default 1) and prints its stages (for a profiler: nothing else runs).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -224,11 +224,12 @@ int samples_per_pixel(int frames) {
 }
 
 /// One of the table's frames (bench::sphere_segments, 1 or 4 lights), rendered alone.
-int one_frame(int segments, int light_count, int frames, const char* mode) {
+int one_frame(int segments, int light_count, int frames, const char* mode, int samples) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30);  // as `shade` does (cli/main.cpp)
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     const Scene scene = bench::sphere(segments);
-    const RenderPlan plan = bench::plan_for(scene, light_count == 4 ? bench::four_lights : bench::one_light, 2, mode);
+    RenderPlan plan = bench::plan_for(scene, light_count == 4 ? bench::four_lights : bench::one_light, 2, mode);
+    plan.samples = samples;
     std::vector<RenderStats> stats;
     for (int i = 0; i < frames; ++i) stats.push_back(render(scene, plan).stats);
     std::printf("%s%s", bench::stage_header, bench::stage_row(stats, plan.threads, std::size_t(light_count)).c_str());
@@ -236,9 +237,9 @@ int one_frame(int segments, int light_count, int frames, const char* mode) {
 }
 
 int main(int argc, char** argv) {
-    if ((argc == 5 || argc == 6) && std::string(argv[1]) == "--frame")
+    if (argc >= 5 && argc <= 7 && std::string(argv[1]) == "--frame")
         return one_frame(std::atoi(argv[2]), std::atoi(argv[3]), std::max(1, std::atoi(argv[4])),
-                         argc == 6 ? argv[5] : "phong");
+                         argc >= 6 ? argv[5] : "phong", argc == 7 ? std::max(1, std::atoi(argv[6])) : 1);
     if (argc == 2 && std::string(argv[1]) == "--first-frames") return first_frames();
     if (argc == 3 && std::string(argv[1]) == "--textured") return textured(argv[2], 15);
     if (argc == 2 && std::string(argv[1]) == "--samples") return samples_per_pixel(7);

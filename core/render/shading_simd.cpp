@@ -35,6 +35,7 @@ HWY_INLINE V spot_factor(D d, const SimdLight& light, const Vec3V& l) {
     if (light.spot_shape == SpotShape::gl_exponent) {
         const auto inside = hn::Ge(c, hn::Set(d, light.cos_cutoff));
         if (light.spot_exponent == 0.0f) return hn::IfThenElseZero(inside, hn::Set(d, 1.0f));
+        if (hn::AllFalse(d, inside)) return hn::Zero(d);
         return hn::IfThenElseZero(inside, power(d, hn::Max(c, hn::Zero(d)), hn::Set(d, light.spot_exponent)));
     }
     const float scale = 1.0f / std::max(1e-3f, light.cos_inner - light.cos_outer);
@@ -76,18 +77,22 @@ HWY_INLINE void light_at(D d, const SimdLight& light, const Vec3V& p, const Vec3
     }
 }
 
-void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n,
+HWY_INLINE void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n,
                const Vec3V& v, V exponent, V normalization, Accumulated& acc) {
     const bool directional = light.type == LightType::directional;
     Vec3V l;
     V scale;
     light_at(d, light, p, n, l, scale);
+    // Reaching no lane (outside its cone, past its range), each term it adds is +0.
+    if (!directional && lighting.finite_colours && hn::AllTrue(d, hn::Eq(scale, hn::Zero(d)))) return;
     for (int c = 0; c < 3; ++c) acc.ambient[c] = hn::MulAdd(scale, hn::Set(d, light.ambient[c]), acc.ambient[c]);
     const V n_dot_l = dot(n, l);
     const auto lit = hn::Gt(n_dot_l, hn::Zero(d));  // GL's f_k
     const V diffuse = hn::IfThenElseZero(lit, hn::Mul(scale, n_dot_l));
     for (int c = 0; c < 3; ++c) acc.diffuse[c] = hn::MulAdd(diffuse, hn::Set(d, light.diffuse[c]), acc.diffuse[c]);
     if (lighting.specular == SpecularModel::none) return;
+    // No lane lit: each lane's specular term is +0 (SimdLighting::finite_colours).
+    if (lighting.finite_colours && hn::AllFalse(d, lit)) return;
     V x;
     if (lighting.specular == SpecularModel::phong) {
         const V two_ndl = hn::Add(n_dot_l, n_dot_l);

@@ -129,6 +129,10 @@ struct SimdLighting {
     /// The environment's light: a_global under classic, the split sum under gltf.
     const Environment* environment = nullptr;
     bool orthographic = false;  ///< gltf's view vector: the view direction, not toward the eye
+    /// Every light's colours are finite: then a light's term that is 0 in every lane
+    /// (unlit, outside its cone) is +0 · colour, adds nothing to a sum (the sums start at
+    /// +0, so never hold −0), and is skipped.
+    bool finite_colours = true;
 };
 
 /// The colour at each point (emission + ambient + Σ lights), written to r, g, b

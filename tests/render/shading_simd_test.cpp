@@ -4,6 +4,7 @@
 #include "core/render/shading_simd.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -103,6 +104,41 @@ TEST(ShadeSimd, EveryTargetAgreesWithTheScalarEquationWithinTheTolerance) {
     }
     use_simd_target(0);
     EXPECT_EQ(simd_target(), simd_target_name(targets.front()));
+}
+
+/// A light that reaches none of a vector's lanes (unlit, outside its cone, past its
+/// range) is skipped there (SimdLighting::finite_colours): each point's colour must be
+/// the same bits alone in its vector, where the skips apply to it, as among points the
+/// lights reach, where they do not.
+TEST(ShadeSimd, SkippingALightNoLaneSeesChangesNoBitOnEveryTarget) {
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn, SpecularModel::none}) {
+            for (bool local : {true, false}) {
+                const Inputs in = random_inputs(11, model, local);
+                const std::size_t n = in.points.px.size();
+                std::vector<float> r(n), g(n), b(n);
+                shade_points(in.points, in.materials, in.lighting, r.data(), g.data(), b.data());
+                int alone_unlit = 0;
+                for (std::size_t i = 0; i < in.points.count; ++i) {
+                    SimdPoints alone;
+                    alone.push({in.points.px[i], in.points.py[i], in.points.pz[i]},
+                               {in.points.nx[i], in.points.ny[i], in.points.nz[i]}, in.points.material[i]);
+                    alone.pad();
+                    std::vector<float> ra(alone.px.size()), ga(ra.size()), ba(ra.size());
+                    shade_points(alone, in.materials, in.lighting, ra.data(), ga.data(), ba.data());
+                    const glm::vec3 n_i(in.points.nx[i], in.points.ny[i], in.points.nz[i]);
+                    if (glm::dot(n_i, in.lighting.lights[0].to_light) <= 0.0f) ++alone_unlit;
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(ra[0]), std::bit_cast<std::uint32_t>(r[i]))
+                        << simd_target_name(target) << " point " << i;
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(ga[0]), std::bit_cast<std::uint32_t>(g[i]));
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(ba[0]), std::bit_cast<std::uint32_t>(b[i]));
+                }
+                EXPECT_GT(alone_unlit, 100);  // the skips were taken: the sun misses many points
+            }
+        }
+    }
+    use_simd_target(0);
 }
 
 /// An environment with the structure a real one has: a sky gradient, a bright sun and
