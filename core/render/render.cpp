@@ -76,10 +76,13 @@ RenderResult Renderer::run() {
     blending_ = std::any_of(frame_.draws.begin(), frame_.draws.end(),
                             [](const Draw& d) { return d.material.alpha_mode == AlphaMode::blend; });
     deferred_attributes_ = defers_attributes();
-    if (vertex_lit_ && simd_vertex_lighting_)
+    if (vertex_lit_ && simd_vertex_lighting_) {
+        frame_.lit_colours.reserve(vertex_room_);
         frame_.lit_colours.resize(frame_.varyings.size());  // 24 bytes a vertex, left unwritten here
-    else if (vertex_lit_)
+    } else if (vertex_lit_) {
+        frame_.lights.reserve(vertex_room_);
         frame_.lights.resize(frame_.varyings.size());
+    }
     if (deferred_attributes_) used_vertices_.assign(frame_.varyings.size(), 0);
     for (std::uint32_t di = 0; di < frame_.draws.size(); ++di) {
         const auto n = std::uint32_t(frame_.draws[di].primitive->positions.size());
@@ -113,6 +116,13 @@ RenderResult Renderer::run() {
 }
 
 void Renderer::make_draws() {
+    // The vertex arrays hold every draw's vertices and, past them, room for the ones
+    // clipping adds (set-up appends them): reserved once, so that neither the next draw
+    // nor a clipped frame copies them (capacity is never written, so it costs no pages).
+    std::size_t vertices = 0;
+    scene_.for_each_draw([&](const Instance&, const Primitive& prim) { vertices += prim.positions.size(); });
+    vertex_room_ = vertices + vertices / 8 + 1024;
+    frame_.varyings.reserve(vertex_room_), frame_.screen.reserve(vertex_room_), outcodes_.reserve(vertex_room_);
     scene_.for_each_draw([&](const Instance& inst, const Primitive& prim) {
         Draw d;
         d.primitive = &prim;
@@ -137,7 +147,7 @@ void Renderer::make_draws() {
         vertex_lit_ |= lit_per_vertex(d);
         frame_.draws.push_back(d);
     });
-    if (mapped_) frame_.maps.resize(frame_.varyings.size());
+    if (mapped_) frame_.maps.reserve(vertex_room_), frame_.maps.resize(frame_.varyings.size());
 }
 
 void Renderer::set_maps(Draw& d) {

@@ -297,6 +297,7 @@ private:
         std::uint32_t draw, begin, end;  ///< vertices [begin, end) of a draw
     };
     std::vector<VertexSpan> vertex_spans_;  ///< the vertex stage's work items
+    std::size_t vertex_room_ = 0;           ///< the per-vertex arrays' capacity: the draws' vertices and clipping's
     bool mapped_ = false;                   ///< some draw is mapped: frame_.maps is filled
     bool has_transparency_ = false;
     bool blending_ = false;  ///< some draw is BLEND: set-up keeps sort keys
