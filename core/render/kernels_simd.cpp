@@ -36,7 +36,9 @@ SimdLighting simd_lighting(const RenderPlan& plan) {
     for (const auto* group : {&plan.lights_f.directional, &plan.lights_f.point, &plan.lights_f.spot}) {
         s.lights.insert(s.lights.end(), group->begin(), group->end());
     }
-    const auto finite = [](const glm::vec3& c) { return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z); };
+    const auto finite = [](const glm::vec3& c) {
+        return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z);
+    };
     for (const SimdLight& light : s.lights)
         s.finite_colours = s.finite_colours && finite(light.ambient) && finite(light.diffuse) && finite(light.specular);
     s.global_ambient = plan.params.global_ambient;

@@ -8,9 +8,9 @@
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
+#include "core/render/environment_lanes-inl.h"
 #include "core/render/lanes-inl.h"
 #include "core/render/light_lanes-inl.h"
-#include "core/render/environment_lanes-inl.h"
 
 #include "core/lighting/shading.h"
 #include "core/render/shading_simd.h"
@@ -29,7 +29,7 @@ struct Accumulated {
 };
 
 HWY_INLINE void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n,
-               const Vec3V& v, V exponent, V normalization, Accumulated& acc) {
+                          const Vec3V& v, V exponent, V normalization, Accumulated& acc) {
     const bool directional = light.type == LightType::directional;
     Vec3V l;
     V scale;
