@@ -17,6 +17,7 @@
 
 #include "core/lighting/environment.h"
 #include "core/render/lanes-inl.h"
+#include "core/render/shading_simd.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace shade {
