@@ -104,9 +104,9 @@ struct Corners {
     V tx, ty;
 };
 
-/// The corners in lanes whose levels are w × h texels, starting at texel `offset` of
-/// their array (as filter_level: the two roundings of u·w − ½ kept apart).
-HWY_INLINE Corners corners(D d, const SimdLookup& lookup, VI w, VI h, VI offset, V u, V v) {
+/// The corners in lanes whose levels are w × h texels, rows `stride` apart, starting at
+/// texel `offset` of their array (as filter_level: the two roundings of u·w − ½ kept apart).
+HWY_INLINE Corners corners(D d, const SimdLookup& lookup, VI w, VI h, VI stride, VI offset, V u, V v) {
     const V fx = hn::Sub(hn::Mul(u, hn::ConvertTo(d, w)), hn::Set(d, 0.5f));
     const V fy = hn::Sub(hn::Mul(v, hn::ConvertTo(d, h)), hn::Set(d, 0.5f));
     const V x0 = hn::Floor(fx), y0 = hn::Floor(fy);
@@ -116,7 +116,7 @@ HWY_INLINE Corners corners(D d, const SimdLookup& lookup, VI w, VI h, VI offset,
              xb = wrap_lanes(d, hn::Add(x0, one), w, lookup.wrap_s, pow2);
     const VI ya = wrap_lanes(d, y0, h, lookup.wrap_t, pow2),
              yb = wrap_lanes(d, hn::Add(y0, one), h, lookup.wrap_t, pow2);
-    const VI row_a = hn::Add(offset, hn::Mul(ya, w)), row_b = hn::Add(offset, hn::Mul(yb, w));
+    const VI row_a = hn::Add(offset, hn::Mul(ya, stride)), row_b = hn::Add(offset, hn::Mul(yb, stride));
     return {{hn::Add(row_a, xa), hn::Add(row_a, xb), hn::Add(row_b, xa), hn::Add(row_b, xb)},
             hn::Sub(fx, x0),
             hn::Sub(fy, y0)};
@@ -125,8 +125,8 @@ HWY_INLINE Corners corners(D d, const SimdLookup& lookup, VI w, VI h, VI offset,
 /// Level 0's corners.
 HWY_INLINE Corners level0_corners(D d, const SimdLookup& lookup, V u, V v) {
     const DI di;
-    return corners(d, lookup, hn::Set(di, lookup.level_width[0]), hn::Set(di, lookup.level_height[0]), hn::Zero(di), u,
-                   v);
+    return corners(d, lookup, hn::Set(di, lookup.level_width[0]), hn::Set(di, lookup.level_height[0]),
+                   hn::Set(di, lookup.level_stride[0]), hn::Zero(di), u, v);
 }
 
 /// The corners of each lane at its own mip level (≥ 1), as texel indices into the chain.
@@ -134,6 +134,7 @@ HWY_INLINE Corners chain_corners(D d, const SimdLookup& lookup, VI level, V u, V
     const DI di;
     return corners(d, lookup, hn::GatherIndex(di, lookup.level_width.data(), level),
                    hn::GatherIndex(di, lookup.level_height.data(), level),
+                   hn::GatherIndex(di, lookup.level_stride.data(), level),
                    hn::GatherIndex(di, lookup.level_offset.data(), level), u, v);
 }
 
@@ -578,7 +579,7 @@ SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, un
     l.level0.codes = t.codes->data.data();
     if (t.levels.size() > 1) l.chain.mip = t.mips.data();
     for (const MipLevel& m : t.levels) {
-        l.level_width.push_back(m.width), l.level_height.push_back(m.height);
+        l.level_width.push_back(m.width), l.level_height.push_back(m.height), l.level_stride.push_back(m.stride);
         l.level_offset.push_back(std::int32_t(m.offset));
     }
     const int w = t.levels[0].width, h = t.levels[0].height;

@@ -37,9 +37,9 @@ struct SimdTextureLevel {
 /// channels the slots reading it need (two slots on one texture share its lookup).
 struct SimdLookup {
     SimdTextureLevel level0, chain;  ///< chain: null without mips
-    /// Each level's width, height and (levels 1…) first texel in the chain: each lane
-    /// reads its own level from one base.
-    std::vector<std::int32_t> level_width, level_height, level_offset;
+    /// Each level's width, height, row stride (MipLevel::stride) and (levels 1…) first
+    /// texel in the chain: each lane reads its own level from one base.
+    std::vector<std::int32_t> level_width, level_height, level_stride, level_offset;
     bool power_of_two = false;            ///< level 0's sides are (so every level's are)
     const float* colour_table = nullptr;  ///< level 0's colour codes to linear (sRGB); else code / 255
     bool srgb = false;

@@ -75,11 +75,12 @@ std::uint16_t unorm16(float v) { return std::uint16_t(double(std::clamp(v, 0.0f,
 /// source) and as 16-bit codes to `codes`; `fetch(x, y)` reads a source texel. The sum
 /// runs in a fixed order, so the mips are the same bits however rows are split.
 template <typename Fetch>
-void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, glm::vec4* means, std::uint16_t* codes,
-                     int y_begin, int y_end) {
+void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, int dst_stride, glm::vec4* means,
+                     std::uint16_t* codes, int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
         const int y0 = std::min(2 * y, src_h - 1), y1 = std::min(2 * y + 1, src_h - 1);
         const std::size_t row = std::size_t(y) * std::size_t(dst_w);
+        std::uint16_t* const out = codes + std::size_t(y) * std::size_t(dst_stride) * 4;
         for (int x = 0; x < dst_w; ++x) {
             const int x0 = std::min(2 * x, src_w - 1), x1 = std::min(2 * x + 1, src_w - 1);
             glm::vec4 sum = fetch(x0, y0);
@@ -88,7 +89,7 @@ void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, glm::v
             sum += fetch(x1, y1);
             const glm::vec4 mean = sum / 4.0f;
             means[row + std::size_t(x)] = mean;
-            for (int c = 0; c < 4; ++c) codes[(row + std::size_t(x)) * 4 + std::size_t(c)] = unorm16(mean[c]);
+            for (int c = 0; c < 4; ++c) out[std::size_t(x) * 4 + std::size_t(c)] = unorm16(mean[c]);
         }
     }
 }
@@ -104,7 +105,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
     std::uint16_t* const codes = t.mips.data() + dst.offset * 4;
     if (level > 0) {
         downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
-                        src.height, dst.width, means, codes, y_begin, y_end);
+                        src.height, dst.width, dst.stride, means, codes, y_begin, y_end);
     } else if (t.codes->bits == 16) {
         const std::uint8_t* p = t.codes->data.data();
         const std::vector<float>& colour = *colour16;
@@ -114,7 +115,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
-            src.width, src.height, dst.width, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, means, codes, y_begin, y_end);
     } else {
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
@@ -122,7 +123,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 4;
                 return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
             },
-            src.width, src.height, dst.width, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, means, codes, y_begin, y_end);
     }
 }
 
@@ -175,6 +176,7 @@ Texture Texture::without_mips(std::string name, std::shared_ptr<const TextureCod
     MipLevel base;
     base.width = codes->width;
     base.height = codes->height;
+    base.stride = codes->width;
     t.codes = std::move(codes);
     t.levels.push_back(std::move(base));
     return t;
@@ -213,16 +215,17 @@ void build_mip_batch(const std::vector<Texture*>& textures, int threads, MeanBuf
             MipLevel dst;
             dst.width = std::max(1, src.width / 2);
             dst.height = std::max(1, src.height / 2);
+            dst.stride = mip_stride(dst.width);
             const std::size_t texels = std::size_t(dst.width) * std::size_t(dst.height);
             if (level == 0) {  // the whole chain at once: its levels' sizes follow from level 0's
                 std::size_t total = 0;
                 for (int w = dst.width, h = dst.height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
-                    total += std::size_t(w) * std::size_t(h);
+                    total += std::size_t(mip_stride(w)) * std::size_t(h);
                     if (w == 1 && h == 1) break;
                 }
                 t->mips.resize(total * 4);
             } else {
-                dst.offset = src.offset + std::size_t(src.width) * std::size_t(src.height);
+                dst.offset = src.offset + std::size_t(src.stride) * std::size_t(src.height);
             }
             next[i].resize(texels);
             const int rows = int(std::max<std::size_t>(1, band_texels / std::size_t(dst.width)));
@@ -281,7 +284,7 @@ glm::vec4 Texture::code_texel(std::size_t index) const {
 
 glm::vec4 Texture::texel(int level, int x, int y) const {
     const MipLevel& m = levels[std::size_t(level)];
-    const std::size_t index = std::size_t(y) * std::size_t(m.width) + std::size_t(x);
+    const std::size_t index = std::size_t(y) * std::size_t(m.stride) + std::size_t(x);
     return level == 0 && codes ? code_texel(index) : mip_texel(mip_texels(level) + index * 4);
 }
 
@@ -302,7 +305,8 @@ std::uint64_t Texture::memory_bytes() const {
 
 std::uint64_t texture_bytes(int width, int height, int bits) {
     const std::uint64_t texels = std::uint64_t(width) * std::uint64_t(height);
-    return texels * 4 * std::uint64_t(bits / 8) + texels * 8 / 3;  // the codes, then the mips (at most 16 bits)
+    // The codes, then the mips (at most 16 bits) and their rows' padding (mip_stride).
+    return texels * 4 * std::uint64_t(bits / 8) + texels * 8 / 3 + std::uint64_t(height) * 2 * 64;
 }
 
 namespace {
@@ -314,7 +318,7 @@ template <typename Read>
 glm::vec4 filter_level(const MipLevel& m, const Sampler& sampler, glm::vec2 uv, Filter filter, const Read& read) {
     const float x = reduced_coordinate(uv.x * float(m.width), m.width, sampler.wrap_s);
     const float y = reduced_coordinate(uv.y * float(m.height), m.height, sampler.wrap_t);
-    const auto at = [&](int ix, int iy) { return std::size_t(iy) * std::size_t(m.width) + std::size_t(ix); };
+    const auto at = [&](int ix, int iy) { return std::size_t(iy) * std::size_t(m.stride) + std::size_t(ix); };
     if (filter == Filter::nearest) {
         return read(at(wrap_index(int(std::floor(x)), m.width, sampler.wrap_s),
                        wrap_index(int(std::floor(y)), m.height, sampler.wrap_t)));

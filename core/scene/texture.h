@@ -40,10 +40,20 @@ inline constexpr float mip_tolerance = 0.5f / 65535.0f + 0x1p-24f;
 
 struct MipLevel {
     int width = 0, height = 0;
+    /// Texels from one row's start to the next's: the width at level 0 (the image's
+    /// codes), mip_stride(width) above it.
     /// Where the level's texels start in Texture::mips, in texels (level 0's are the
     /// image's codes, Texture::codes, instead).
     std::size_t offset = 0;
+    int stride = 0;
 };
+
+/// A mip level's row stride: a cache line (8 texels) past its width, from 64 texels up.
+/// Rows of a power-of-two width are a multiple of 4 KiB apart, so a column's texels
+/// all fell in one of the caches' sets, and a footprint that runs down a map (a uv
+/// island turned on the screen) evicted its own lines; a line more a row moves each row
+/// to the next set.
+inline int mip_stride(int width) { return width >= 64 ? width + 8 : width; }
 
 /// An image's decoded codes, shared by the textures that read it (its sRGB and its linear
 /// use, other samplers): RGBA, `bits` 8 or 16 (little-endian), row 0 at the top.

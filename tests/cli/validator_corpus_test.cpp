@@ -67,7 +67,9 @@ TEST_P(ValidatorCorpus, RendersOrIsRefusedInOneLineAsRecorded) {
     // info reads the same file without a camera or a render: the same answer or a kinder one.
     const auto info = run("(" + shade_command("info " + quote(input)) + " 2>&1 > /dev/null)");  // its messages
     EXPECT_TRUE(info.exit_code == 0 || info.exit_code == 2) << info.output;
-    if (info.exit_code == 2) EXPECT_EQ(lines_of(info.output).size(), 1u) << info.output;
+    if (info.exit_code == 2) {
+        EXPECT_EQ(lines_of(info.output).size(), 1u) << info.output;
+    }
 }
 
 std::string test_name(const ::testing::TestParamInfo<Verdict>& info) {

@@ -68,7 +68,8 @@ TEST(SurfaceSimd, LookupsAgreeWithTextureSampleOnEveryTarget) {
     int checked = 0;
     for (std::int64_t target : simd_targets_available()) {
         use_simd_target(target);
-        for (const auto& [w, h] : {std::pair{64, 64}, std::pair{37, 23}, std::pair{1, 5}}) {
+        // 256 × 160: mip levels of 64 texels and more, whose rows are padded (mip_stride).
+        for (const auto& [w, h] : {std::pair{64, 64}, std::pair{37, 23}, std::pair{1, 5}, std::pair{256, 160}}) {
             for (const bool srgb : {true, false}) {
                 for (const Wrap wrap : {Wrap::repeat, Wrap::clamp_to_edge, Wrap::mirrored_repeat}) {
                     for (const bool mipmaps : {true, false}) {

@@ -112,9 +112,10 @@ TEST(Texture, Level0KeepsTheImagesCodesAndReadsTheSameFloatsADecodeToFloatWould)
     }
     std::vector<std::uint8_t> big(256 * 256 * 4, 7);
     const Texture t = Texture::from_pixels("big", 256, 256, big.data(), 4, 8, true, Sampler{});
+    // The codes, then the mips: levels of 64 texels or more have rows a line longer (mip_stride).
     EXPECT_EQ(
         t.memory_bytes(),
-        256u * 256u * 4u + (128u * 128u + 64u * 64u + 32u * 32u + 16u * 16u + 8u * 8u + 4u * 4u + 2u * 2u + 1u) * 8u);
+        256u * 256u * 4u + (136u * 128u + 72u * 64u + 32u * 32u + 16u * 16u + 8u * 8u + 4u * 4u + 2u * 2u + 1u) * 8u);
     EXPECT_GE(texture_bytes(256, 256, 8), t.memory_bytes());
 }
 
