@@ -100,6 +100,11 @@ if(SHADE_SANITIZE OR SHADE_FUZZ)
   set_property(SOURCE render/kernels.cpp APPEND PROPERTY COMPILE_DEFINITIONS SHADE_FEW_KERNEL_VARIANTS)
   set_property(SOURCE render/shading_simd.cpp render/surface_simd.cpp APPEND PROPERTY COMPILE_OPTIONS
                -fno-sanitize=pointer-overflow)
+  # The SIMD files for three of Highway's five x86 targets: AVX-512, AVX2 and the scalar
+  # one (vectors of 16, 8 and 1 lanes: the widest and narrowest tails). The release suite
+  # runs SSE4 and SSSE3 (4 lanes) through every test; compiled here they were a fifth of
+  # this build.
+  target_compile_definitions(shade_core PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4)")
 endif()
 # The sanitized build compiles core as unity files of six, and the release build file by
 # file (the product's objects, and a quick rebuild of one file): most of a core file's
