@@ -102,8 +102,8 @@ if(SHADE_SANITIZE OR SHADE_FUZZ)
                -fno-sanitize=pointer-overflow)
   # The SIMD files for three of Highway's five x86 targets: AVX-512, AVX2 and the scalar
   # one (vectors of 16, 8 and 1 lanes: the widest and narrowest tails). The release suite
-  # runs SSE4 and SSSE3 (4 lanes) through every test; compiled here they were a fifth of
-  # this build.
+  # runs SSE4 and SSSE3 (4 lanes) through every test (docs/development.md: the sanitized
+  # phase 28 s shorter).
   target_compile_definitions(shade_core PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4)")
 endif()
 # The sanitized build compiles core as unity files of six, and the release build file by
