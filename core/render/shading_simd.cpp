@@ -28,6 +28,8 @@ struct Accumulated {
     V ambient[3], diffuse[3], specular[3];
 };
 
+/// One light's terms added to the sums, as add_light of core/lighting/shading.h; the
+/// terms a vector's lanes all hold at +0 are not added (SimdLighting::finite_colours).
 HWY_INLINE void add_light(D d, const SimdLight& light, const SimdLighting& lighting, const Vec3V& p, const Vec3V& n,
                           const Vec3V& v, V exponent, V normalization, Accumulated& acc) {
     const bool directional = light.type == LightType::directional;

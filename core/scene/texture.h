@@ -40,11 +40,11 @@ inline constexpr float mip_tolerance = 0.5f / 65535.0f + 0x1p-24f;
 
 struct MipLevel {
     int width = 0, height = 0;
-    /// Texels from one row's start to the next's: the width at level 0 (the image's
-    /// codes), mip_stride(width) above it.
     /// Where the level's texels start in Texture::mips, in texels (level 0's are the
     /// image's codes, Texture::codes, instead).
     std::size_t offset = 0;
+    /// Texels from one row's start to the next's: the width at level 0 (the image's
+    /// codes), mip_stride(width) above it.
     int stride = 0;
 };
 
@@ -68,8 +68,9 @@ struct Texture {
     std::vector<MipLevel> levels;               ///< level 0 is the full image
     std::shared_ptr<const TextureCodes> codes;  ///< level 0's texels
     /// Levels 1… one after another: linear RGBA as 16-bit codes (value = code / 65535),
-    /// rows from the top (v = 0); written whole when built. One array, so that a lane of
-    /// SIMD code reads its own level from one base.
+    /// rows from the top (v = 0) MipLevel::stride apart; written whole when built but for
+    /// the rows' padding, which nothing reads. One array, so that a lane of SIMD code
+    /// reads its own level from one base.
     UninitializedVector<std::uint16_t> mips;
 
     /// Level `level` ≥ 1's first texel's codes.
