@@ -116,12 +116,15 @@ RenderResult Renderer::run() {
 }
 
 void Renderer::make_draws() {
-    // The vertex arrays hold every draw's vertices and, past them, room for the ones
-    // clipping adds (set-up appends them): reserved once, so that neither the next draw
-    // nor a clipped frame copies them (capacity is never written, so it costs no pages).
+    // The vertex arrays hold every draw's vertices and, past them, room for the ones a
+    // few thousand clipped triangles add (set-up appends them; more and it reallocates):
+    // reserved once, so that neither the next draw nor a frame clipping at the near plane
+    // copies them. Capacity is never written, so it costs no pages; an eighth more room
+    // (for any clipping) moved the next frame's image onto fresh pages in some processes
+    // (its resolve 0.8 -> 41 ms in 3 of 36 runs of shade_bench --frame 708 1).
     std::size_t vertices = 0;
     scene_.for_each_draw([&](const Instance&, const Primitive& prim) { vertices += prim.positions.size(); });
-    vertex_room_ = vertices + vertices / 8 + 1024;
+    vertex_room_ = vertices + 8192;
     frame_.varyings.reserve(vertex_room_), frame_.screen.reserve(vertex_room_), outcodes_.reserve(vertex_room_);
     scene_.for_each_draw([&](const Instance& inst, const Primitive& prim) {
         Draw d;
