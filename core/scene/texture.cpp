@@ -101,7 +101,8 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 const std::array<float, 256>& colour8, const std::vector<float>* colour16) {
     const MipLevel& src = t.levels[std::size_t(level)];
     const MipLevel& dst = t.levels[std::size_t(level) + 1];
-    const std::size_t row = std::size_t(src.width);
+    // The float means are packed rows; level 0's codes are rows `stride` apart.
+    const std::size_t row = std::size_t(src.width), codes_row = std::size_t(src.stride);
     std::uint16_t* const codes = t.mips.data() + dst.offset * 4;
     if (level > 0) {
         downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
@@ -111,7 +112,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
         const std::vector<float>& colour = *colour16;
         downsample_rows(
             [&](int x, int y) {
-                const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 8;
+                const std::uint8_t* c = p + (std::size_t(y) * codes_row + std::size_t(x)) * 8;
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
@@ -120,7 +121,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
             [&](int x, int y) {
-                const std::uint8_t* c = p + (std::size_t(y) * row + std::size_t(x)) * 4;
+                const std::uint8_t* c = p + (std::size_t(y) * codes_row + std::size_t(x)) * 4;
                 return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
             },
             src.width, src.height, dst.width, dst.stride, means, codes, y_begin, y_end);
