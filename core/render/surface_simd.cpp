@@ -224,9 +224,19 @@ HWY_INLINE void prefetch(D d, const Corners& below, const std::uint8_t* const* b
     alignas(64) std::int32_t bottom[simd_max_lanes];
     hn::Store(below.index[2], di, bottom);
     for (std::size_t m = 0; m < count; ++m) {
+        if (!bases[m]) continue;
         for (std::size_t lane = 0; lane < hn::Lanes(d); lane += 2)
             __builtin_prefetch(bases[m] + std::size_t(bottom[lane]) * texel_bytes);
     }
+}
+
+/// The corners' indices in a chain whose texels are `pitch` apart.
+HWY_INLINE Corners scaled(const Corners& at, std::int32_t pitch) {
+    if (pitch == 1) return at;
+    const DI di;
+    Corners out = at;
+    for (VI& index : out.index) index = hn::Mul(index, hn::Set(di, pitch));
+    return out;
 }
 
 /// Texture::sample in lanes for lookups that share a footprint (`members` of `lookups`):
@@ -258,8 +268,15 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
         }
     }
     if (!first.chain.mip) return;
-    for (std::size_t m = 0; m < count; ++m)
-        bases[m] = reinterpret_cast<const std::uint8_t*>(lookups[members[m]].chain.mip);
+    // An interleaved chain's texels are asked for once, at its first and last maps'
+    // (a texel of all of them spans at most those two lines).
+    std::int32_t pitch = 1;
+    for (std::size_t m = 0; m < count; ++m) {
+        const SimdLookup& lookup = lookups[members[m]];
+        const bool ends = lookup.chain_slot == 0 || lookup.chain_slot == lookup.chain_pitch - 1;
+        bases[m] = ends ? reinterpret_cast<const std::uint8_t*>(lookup.chain.mip) : nullptr;
+        pitch = m == 0 ? lookup.chain_pitch : (pitch == lookup.chain_pitch ? pitch : 0);
+    }
     // The lower mip level: lo (weight 1 − t), or level 1 where lo is 0 (weight t); the
     // upper: lo + 1 where lo ≥ 1 and t > 0 (weight t), else the lower again, unweighted.
     const auto at_zero = lo_is(0);
@@ -275,10 +292,18 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
         const VI level = pass == 0 ? lower_level : upper_level;
         Corners at = chain_corners(d, first, level, u, v);
         keep_to_reading_lanes(d, weight, at);
-        prefetch(d, chain_corners(d, first, level, u_below, v_below), bases, count, 8);
-        for (std::size_t m = 0; m < count; ++m) {
+        if (pitch > 0) {  // the footprint's maps in one chain (or none interleaved): scaled once
+            prefetch(d, scaled(chain_corners(d, first, level, u_below, v_below), pitch), bases, count, 8);
+            const Corners in_chain = scaled(at, pitch);
+            for (std::size_t m = 0; m < count; ++m) {
+                const SimdLookup& lookup = lookups[members[m]];
+                add_bilinear(d, lookup, lookup.chain, in_chain, weight, out[members[m]]);
+            }
+            continue;
+        }
+        for (std::size_t m = 0; m < count; ++m) {  // maps of chains of other pitches
             const SimdLookup& lookup = lookups[members[m]];
-            add_bilinear(d, lookup, lookup.chain, at, weight, out[members[m]]);
+            add_bilinear(d, lookup, lookup.chain, scaled(at, lookup.chain_pitch), weight, out[members[m]]);
         }
     }
 }
@@ -577,7 +602,10 @@ bool lanes_sample(const Texture& t) {
 SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, unsigned channels) {
     SimdLookup l;
     l.level0.codes = t.codes->data.data();
-    if (t.levels.size() > 1) l.chain.mip = t.mips.data();
+    if (t.levels.size() > 1) {
+        l.chain.mip = t.mip_store->data() + std::size_t(t.mip_slot) * 4;
+        l.chain_pitch = t.mip_pitch, l.chain_slot = t.mip_slot;
+    }
     for (const MipLevel& m : t.levels) {
         l.level_width.push_back(m.width), l.level_height.push_back(m.height), l.level_stride.push_back(m.stride);
         l.level_offset.push_back(std::int32_t(m.offset));

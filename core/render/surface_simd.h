@@ -36,7 +36,10 @@ struct SimdTextureLevel {
 /// One lookup a draw makes per point: a texture through one uv set and transform, and the
 /// channels the slots reading it need (two slots on one texture share its lookup).
 struct SimdLookup {
-    SimdTextureLevel level0, chain;  ///< chain: null without mips
+    SimdTextureLevel level0, chain;  ///< chain: null without mips; this texture's first codes
+    /// The chain's texels are `chain_pitch` apart, this texture's the `chain_slot`th of
+    /// each (Texture::mip_store, shared by a material's maps).
+    std::int32_t chain_pitch = 1, chain_slot = 0;
     /// Each level's width, height, row stride (MipLevel::stride) and (levels 1…) first
     /// texel in the chain: each lane reads its own level from one base.
     std::vector<std::int32_t> level_width, level_height, level_stride, level_offset;

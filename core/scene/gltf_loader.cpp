@@ -256,6 +256,62 @@ std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary)
     return std::string_view(text + 20, u32(12));
 }
 
+/// The textures of `built` (of scene.textures) that a material reads at the same places,
+/// in groups for build_mip_levels' `interleaved`: its maps the SIMD kernel looks up
+/// together (one uv set and transform, one size, wrap and mip filter: a footprint, as
+/// group_footprints), so that a minified lookup finds the maps' texels in one or two
+/// cache lines instead of one a map. Each texture in one group, its first material's.
+std::vector<std::vector<std::size_t>> interleaved_maps(const std::vector<Texture*>& built, const Scene& scene) {
+    std::map<const Texture*, std::size_t> position;
+    for (std::size_t i = 0; i < built.size(); ++i) position.emplace(built[i], i);
+    std::vector<bool> grouped(built.size(), false);
+    std::vector<std::vector<std::size_t>> groups;
+    for (const Material& m : scene.materials) {
+        if (!m.gltf) continue;
+        struct Footprint {
+            const TextureSlot* slot;
+            std::vector<std::size_t> members;
+        };
+        std::vector<Footprint> footprints;
+        for (const MapSlot s : {MapSlot::base_color, MapSlot::metallic_roughness, MapSlot::normal, MapSlot::occlusion,
+                                MapSlot::emissive}) {
+            const TextureSlot& in = m.gltf->map(s);
+            if (!in.used() || std::size_t(in.texture) >= scene.textures.size()) continue;
+            const auto at = position.find(&scene.textures[std::size_t(in.texture)]);
+            if (at == position.end() || grouped[at->second]) continue;  // built earlier, or grouped
+            const auto listed = [&](const Footprint& f) {               // an ORM map's second slot
+                return std::find(f.members.begin(), f.members.end(), at->second) != f.members.end();
+            };
+            if (std::any_of(footprints.begin(), footprints.end(), listed)) continue;
+            const Texture& t = *built[at->second];
+            const auto same = [&](const Footprint& f) {
+                const Texture& o = *built[f.members[0]];
+                return f.slot->texcoord == in.texcoord && f.slot->transformed == in.transformed &&
+                       (!in.transformed || f.slot->uv_transform == in.uv_transform) &&
+                       o.levels[0].width == t.levels[0].width && o.levels[0].height == t.levels[0].height &&
+                       o.sampler.wrap_s == t.sampler.wrap_s && o.sampler.wrap_t == t.sampler.wrap_t &&
+                       o.sampler.mipmaps == t.sampler.mipmaps;
+            };
+            const auto f = std::find_if(footprints.begin(), footprints.end(), same);
+            if (f == footprints.end())
+                footprints.push_back({&in, {at->second}});
+            else
+                f->members.push_back(at->second);
+        }
+        for (Footprint& f : footprints) {
+            // The lanes index the chain's 32-bit words in int32: about w·h/3 texels a
+            // member, two words each, kept well inside.
+            const Texture& t = *built[f.members[0]];
+            const std::uint64_t words =
+                std::uint64_t(t.levels[0].width) * std::uint64_t(t.levels[0].height) * f.members.size();
+            if (f.members.size() < 2 || words >= (std::uint64_t(1) << 30)) continue;
+            for (std::size_t k : f.members) grouped[k] = true;
+            groups.push_back(std::move(f.members));
+        }
+    }
+    return groups;
+}
+
 }  // namespace
 
 std::uint64_t decoded_texture_bytes(const Scene::PendingTexture& pending) {
@@ -295,7 +351,7 @@ void decode_textures(Scene& scene, const std::vector<bool>& needed, int threads)
     std::vector<Texture*> built;
     for (const auto& [image, textures] : work)
         for (std::size_t i : textures) built.push_back(&scene.textures[std::size_t(scene.pending_textures[i].texture)]);
-    build_mip_levels(built, threads);
+    build_mip_levels(built, threads, interleaved_maps(built, scene));
     scene.images.decoded += int(work.size());
     // The images still pending are the skipped ones; every other has been built from
     // and is not needed again.

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
 
 #include "core/output/colour.h"
 #include "core/util/parallel.h"
@@ -72,15 +73,16 @@ std::uint16_t unorm16(float v) { return std::uint16_t(double(std::clamp(v, 0.0f,
 
 /// Rows [y_begin, y_end) of the level below the source (the next smaller), each texel the
 /// mean of its 2×2 source texels in linear light, in float to `means` (the next level's
-/// source) and as 16-bit codes to `codes`; `fetch(x, y)` reads a source texel. The sum
-/// runs in a fixed order, so the mips are the same bits however rows are split.
+/// source) and as 16-bit codes to `codes`, `pitch` codes from one texel to the next;
+/// `fetch(x, y)` reads a source texel. The sum runs in a fixed order, so the mips are
+/// the same bits however rows are split.
 template <typename Fetch>
-void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, int dst_stride, glm::vec4* means,
-                     std::uint16_t* codes, int y_begin, int y_end) {
+void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, int dst_stride, std::size_t pitch,
+                     glm::vec4* means, std::uint16_t* codes, int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
         const int y0 = std::min(2 * y, src_h - 1), y1 = std::min(2 * y + 1, src_h - 1);
         const std::size_t row = std::size_t(y) * std::size_t(dst_w);
-        std::uint16_t* const out = codes + std::size_t(y) * std::size_t(dst_stride) * 4;
+        std::uint16_t* const out = codes + std::size_t(y) * std::size_t(dst_stride) * pitch;
         for (int x = 0; x < dst_w; ++x) {
             const int x0 = std::min(2 * x, src_w - 1), x1 = std::min(2 * x + 1, src_w - 1);
             glm::vec4 sum = fetch(x0, y0);
@@ -89,7 +91,7 @@ void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, int ds
             sum += fetch(x1, y1);
             const glm::vec4 mean = sum / 4.0f;
             means[row + std::size_t(x)] = mean;
-            for (int c = 0; c < 4; ++c) out[std::size_t(x) * 4 + std::size_t(c)] = unorm16(mean[c]);
+            for (int c = 0; c < 4; ++c) out[std::size_t(x) * pitch + std::size_t(c)] = unorm16(mean[c]);
         }
     }
 }
@@ -103,10 +105,11 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
     const MipLevel& dst = t.levels[std::size_t(level) + 1];
     // The float means are packed rows; level 0's codes are rows `stride` apart.
     const std::size_t row = std::size_t(src.width), codes_row = std::size_t(src.stride);
-    std::uint16_t* const codes = t.mips.data() + dst.offset * 4;
+    const std::size_t pitch = std::size_t(t.mip_pitch) * 4;
+    std::uint16_t* const codes = t.mip_store->data() + dst.offset * pitch + std::size_t(t.mip_slot) * 4;
     if (level > 0) {
         downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
-                        src.height, dst.width, dst.stride, means, codes, y_begin, y_end);
+                        src.height, dst.width, dst.stride, pitch, means, codes, y_begin, y_end);
     } else if (t.codes->bits == 16) {
         const std::uint8_t* p = t.codes->data.data();
         const std::vector<float>& colour = *colour16;
@@ -116,7 +119,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
-            src.width, src.height, dst.width, dst.stride, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, pitch, means, codes, y_begin, y_end);
     } else {
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
@@ -124,7 +127,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 const std::uint8_t* c = p + (std::size_t(y) * codes_row + std::size_t(x)) * 4;
                 return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
             },
-            src.width, src.height, dst.width, dst.stride, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, pitch, means, codes, y_begin, y_end);
     }
 }
 
@@ -218,16 +221,8 @@ void build_mip_batch(const std::vector<Texture*>& textures, int threads, MeanBuf
             dst.height = std::max(1, src.height / 2);
             dst.stride = mip_stride(dst.width);
             const std::size_t texels = std::size_t(dst.width) * std::size_t(dst.height);
-            if (level == 0) {  // the whole chain at once: its levels' sizes follow from level 0's
-                std::size_t total = 0;
-                for (int w = dst.width, h = dst.height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
-                    total += std::size_t(mip_stride(w)) * std::size_t(h);
-                    if (w == 1 && h == 1) break;
-                }
-                t->mips.resize(total * 4);
-            } else {
-                dst.offset = src.offset + std::size_t(src.stride) * std::size_t(src.height);
-            }
+            // Level 1 starts the chain (its array made by build_mip_levels).
+            if (level > 0) dst.offset = src.offset + std::size_t(src.stride) * std::size_t(src.height);
             next[i].resize(texels);
             const int rows = int(std::max<std::size_t>(1, band_texels / std::size_t(dst.width)));
             for (int y = 0; y < dst.height; y += rows) bands.push_back({i, y, std::min(dst.height, y + rows)});
@@ -245,9 +240,40 @@ void build_mip_batch(const std::vector<Texture*>& textures, int threads, MeanBuf
     }
 }
 
+/// The texels of the chain below a w × h level 0, its rows' padding included.
+std::size_t chain_texels(int width, int height) {
+    std::size_t total = 0;
+    if (width == 1 && height == 1) return 0;
+    for (int w = std::max(1, width / 2), h = std::max(1, height / 2);; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+        total += std::size_t(mip_stride(w)) * std::size_t(h);
+        if (w == 1 && h == 1) break;
+    }
+    return total;
+}
+
 }  // namespace
 
-void build_mip_levels(const std::vector<Texture*>& textures, int threads) {
+void build_mip_levels(const std::vector<Texture*>& textures, int threads,
+                      const std::vector<std::vector<std::size_t>>& interleaved) {
+    // Every chain's array at once (written as its levels are built): one per texture,
+    // or one per group of `interleaved`, its members' texels side by side.
+    std::vector<bool> placed(textures.size(), false);
+    const auto store_for = [&](const std::vector<std::size_t>& members) {
+        const MipLevel& base = textures[members[0]]->levels[0];
+        const std::size_t texels = chain_texels(base.width, base.height);
+        if (texels == 0) return;
+        auto store = std::make_shared<UninitializedVector<std::uint16_t>>(texels * 4 * members.size());
+        for (std::size_t k = 0; k < members.size(); ++k) {
+            Texture& t = *textures[members[k]];
+            if (t.levels[0].width != base.width || t.levels[0].height != base.height)
+                throw std::logic_error("build_mip_levels: an interleaved group's textures differ in size");
+            t.mip_store = store, t.mip_pitch = int(members.size()), t.mip_slot = int(k);
+            placed[members[k]] = true;
+        }
+    };
+    for (const std::vector<std::size_t>& group : interleaved) store_for(group);
+    for (std::size_t i = 0; i < textures.size(); ++i)
+        if (!placed[i]) store_for({i});
     // In batches whose float means (a quarter of level 0's texels at 16 bytes, and the
     // level below while it is made) stay under 32 MB: five 2048² maps at once held
     // 100 MB of them at the peak, more than their whole mip chains.
@@ -286,7 +312,7 @@ glm::vec4 Texture::code_texel(std::size_t index) const {
 glm::vec4 Texture::texel(int level, int x, int y) const {
     const MipLevel& m = levels[std::size_t(level)];
     const std::size_t index = std::size_t(y) * std::size_t(m.stride) + std::size_t(x);
-    return level == 0 && codes ? code_texel(index) : mip_texel(mip_texels(level) + index * 4);
+    return level == 0 && codes ? code_texel(index) : mip_texel(mip_texels(level) + index * std::size_t(mip_pitch) * 4);
 }
 
 std::vector<glm::vec4> Texture::level_texels(int level) const {
@@ -300,7 +326,7 @@ std::vector<glm::vec4> Texture::level_texels(int level) const {
 
 std::uint64_t Texture::memory_bytes() const {
     std::uint64_t bytes = codes ? codes->data.size() : 0;
-    bytes += mips.size() * sizeof(std::uint16_t);
+    if (mip_store) bytes += mip_store->size() / std::size_t(mip_pitch) * sizeof(std::uint16_t);  // its share
     return bytes;
 }
 
@@ -342,7 +368,9 @@ glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
     const MipLevel& m = levels[std::size_t(level)];
     if (level > 0 || !codes) {
         const std::uint16_t* texels = mip_texels(level);
-        return filter_level(m, sampler, uv, filter, [texels](std::size_t i) { return mip_texel(texels + i * 4); });
+        const std::size_t pitch = std::size_t(mip_pitch) * 4;
+        return filter_level(m, sampler, uv, filter,
+                            [texels, pitch](std::size_t i) { return mip_texel(texels + i * pitch); });
     }
     // Level 0: the image's codes, as code_texel reads them.
     const std::uint8_t* p = codes->data.data();

@@ -70,11 +70,18 @@ struct Texture {
     /// Levels 1… one after another: linear RGBA as 16-bit codes (value = code / 65535),
     /// rows from the top (v = 0) MipLevel::stride apart; written whole when built but for
     /// the rows' padding, which nothing reads. One array, so that a lane of SIMD code
-    /// reads its own level from one base.
-    UninitializedVector<std::uint16_t> mips;
+    /// reads its own level from one base. The array may hold other textures' chains of
+    /// the same size, texel by texel (a material's maps read at the same places,
+    /// build_mip_levels' `interleaved`): texel i of this chain is the array's texel
+    /// i · mip_pitch + mip_slot, so that one lookup's maps share their cache lines.
+    std::shared_ptr<UninitializedVector<std::uint16_t>> mip_store;
+    int mip_pitch = 1, mip_slot = 0;
 
-    /// Level `level` ≥ 1's first texel's codes.
-    const std::uint16_t* mip_texels(int level) const { return mips.data() + levels[std::size_t(level)].offset * 4; }
+    /// Level `level` ≥ 1's first texel's codes (the next texel is 4 · mip_pitch on).
+    const std::uint16_t* mip_texels(int level) const {
+        return mip_store->data() +
+               (levels[std::size_t(level)].offset * std::size_t(mip_pitch) + std::size_t(mip_slot)) * 4;
+    }
 
     /// Builds a texture from 8-bit sRGB-encoded RGBA (alpha is linear, as glTF says).
     static Texture from_srgb8(std::string name, int width, int height, const std::uint8_t* rgba, Sampler sampler);
@@ -107,15 +114,18 @@ struct Texture {
     const float* code_table8() const;
 
 private:
-    friend void build_mip_levels(const std::vector<Texture*>& textures, int threads);
+    friend void build_mip_levels(const std::vector<Texture*>& textures, int threads,
+                                 const std::vector<std::vector<std::size_t>>& interleaved);
     bool srgb_ = false;
     glm::vec4 code_texel(std::size_t index) const;
 };
 
 /// Mip levels down to 1×1 for textures holding level 0 alone, averaged in linear light
 /// (where averaging is physically right), spread over `threads` threads; the same bits
-/// for any thread count.
-void build_mip_levels(const std::vector<Texture*>& textures, int threads);
+/// for any thread count. Each group of `interleaved` (indices into `textures`, of one
+/// level-0 size) shares one array, texel by texel (Texture::mip_store); the same values.
+void build_mip_levels(const std::vector<Texture*>& textures, int threads,
+                      const std::vector<std::vector<std::size_t>>& interleaved = {});
 
 /// The bytes a texture of width × height of `bits`-bit codes will hold, mips included.
 std::uint64_t texture_bytes(int width, int height, int bits);

@@ -99,6 +99,39 @@ TEST(SurfaceSimd, LookupsAgreeWithTextureSampleOnEveryTarget) {
     EXPECT_GT(checked, 0);
 }
 
+TEST(SurfaceSimd, LookupsOfInterleavedChainsAgreeWithTextureSampleOnEveryTarget) {
+    // Three maps' mips in one array, texel by texel (Texture::mip_store): each map's lanes
+    // read its own slot of every texel, as Texture::sample does.
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> uv(-2.0f, 2.0f), scale(-10.0f, 0.0f);
+    Points p;
+    for (int i = 0; i < 600; ++i) {
+        const float size = std::exp2(scale(rng));
+        p.push(uv(rng), uv(rng), size, -0.5f * size, 0.25f * size, size);
+    }
+    p.pad();
+    std::vector<Texture> maps;
+    for (int k = 0; k < 3; ++k) {
+        const Texture t = noise_texture(256, 160, k == 0, Sampler{}, unsigned(k + 1));
+        maps.push_back(Texture::without_mips("map", t.codes, k == 0, Sampler{}));
+    }
+    build_mip_levels({&maps[0], &maps[1], &maps[2]}, 1, {{0, 1, 2}});
+    for (std::int64_t target : simd_targets_available()) {
+        use_simd_target(target);
+        for (const Texture& t : maps) {
+            ASSERT_EQ(t.mip_pitch, 3);
+            const std::vector<glm::vec4> lanes = sample_all(t, p);
+            for (std::size_t i = 0; i < lanes.size(); ++i) {
+                const glm::vec4 want = t.sample({p.u[i], p.v[i]}, {p.dudx[i], p.dvdx[i]}, {p.dudy[i], p.dvdy[i]});
+                for (int c = 0; c < 4; ++c)
+                    ASSERT_NEAR(lanes[i][c], want[c], 2e-6f + 0x1p-22f * 256.0f * 2.0f)
+                        << simd_target_name(target) << " slot " << t.mip_slot << " point " << i;
+            }
+        }
+    }
+    use_simd_target(0);
+}
+
 TEST(SurfaceSimd, UvsBeyondExactArithmeticReadInsideTheTexture) {
     // NaN and ±∞ read at 0 as the scalar lookup does; uvs past 2^23 texels have no exact
     // wrap in float, and their lanes must still read some texel of the level, never memory

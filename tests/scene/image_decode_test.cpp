@@ -291,6 +291,21 @@ TEST(ImageDecode, DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedBySt
     }
 }
 
+TEST(ImageDecode, AMaterialsMapsReadAtTheSamePlacesShareOneInterleavedChain) {
+    // DamagedHelmet's five maps (one uv set, 2048², one sampler): one mip array, each map
+    // a slot of every texel, so that a lookup of the five reads one or two cache lines.
+    const Scene scene = load_gltf(test::models_dir() / "DamagedHelmet/glTF/DamagedHelmet.gltf");
+    ASSERT_EQ(scene.textures.size(), 5u);
+    std::vector<int> slots;
+    for (const Texture& t : scene.textures) {
+        EXPECT_EQ(t.mip_store, scene.textures[0].mip_store);
+        EXPECT_EQ(t.mip_pitch, 5);
+        slots.push_back(t.mip_slot);
+    }
+    std::sort(slots.begin(), slots.end());
+    EXPECT_EQ(slots, (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
 std::string decode_error(const std::vector<unsigned char>& bytes) {
     try {
         decode_image_codes(bytes, "images[0] ('x')");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -224,6 +225,42 @@ TEST(Texture, SampleLevelReadsEachStorageAsTexelDoes) {
             }
         }
     }
+}
+
+TEST(Texture, InterleavedChainsHoldTheSameTexelsAsChainsOfTheirOwn) {
+    // Three maps of one size (sRGB and data) built into one array, texel by texel (a
+    // material's maps, Texture::mip_store), against each built alone: every level's
+    // texels and every lookup the same bits, and each counts its own share of the bytes.
+    std::mt19937 rng(11);
+    const int w = 130, h = 67;
+    std::vector<Texture> alone, together;
+    for (int k = 0; k < 3; ++k) {
+        std::vector<std::uint8_t> rgba(std::size_t(w) * h * 4);
+        for (auto& c : rgba) c = std::uint8_t(rng());
+        alone.push_back(Texture::from_pixels("t", w, h, rgba.data(), 4, 8, k != 1, Sampler{}));
+        together.push_back(Texture::without_mips("t", alone.back().codes, k != 1, Sampler{}));
+    }
+    std::vector<Texture*> all{&together[0], &together[1], &together[2]};
+    build_mip_levels(all, 2, {{2, 0, 1}});
+    for (int k = 0; k < 3; ++k) {
+        const Texture &a = alone[std::size_t(k)], &t = together[std::size_t(k)];
+        EXPECT_EQ(t.mip_pitch, 3);
+        EXPECT_EQ(t.mip_slot, (k + 1) % 3);  // in the group's order
+        EXPECT_EQ(t.mip_store, together[0].mip_store);
+        EXPECT_EQ(t.memory_bytes(), a.memory_bytes());
+        ASSERT_EQ(t.levels.size(), a.levels.size());
+        for (int level = 1; level < int(t.levels.size()); ++level)
+            ASSERT_EQ(t.level_texels(level), a.level_texels(level)) << k << " level " << level;
+        for (int n = 0; n < 200; ++n) {
+            const glm::vec2 uv(float(rng() % 1000) / 300.0f, float(rng() % 1000) / 700.0f);
+            const glm::vec2 footprint(std::exp2(-float(rng() % 10)));
+            ASSERT_EQ(t.sample(uv, footprint, footprint), a.sample(uv, footprint, footprint)) << k;
+        }
+    }
+    // A group's maps must share level 0's size.
+    std::vector<Texture> mixed{Texture::without_mips("a", alone[0].codes, true, Sampler{}),
+                               Texture::without_mips("b", checker(Sampler{}).codes, true, Sampler{})};
+    EXPECT_THROW(build_mip_levels({&mixed[0], &mixed[1]}, 1, {{0, 1}}), std::logic_error);
 }
 
 }  // namespace
