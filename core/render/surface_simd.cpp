@@ -7,6 +7,7 @@
 #include <hwy/highway.h>
 
 #include "core/render/lanes-inl.h"
+#include "core/render/texture_lanes-inl.h"
 
 #include "core/render/surface_simd.h"
 
@@ -17,296 +18,6 @@
 HWY_BEFORE_NAMESPACE();
 namespace shade {
 namespace HWY_NAMESPACE {
-
-/// A whole number held as a float, held within ±2³⁰ so that its conversion to int is
-/// defined on every target (Highway's emulated one casts); wrapping needs no more.
-HWY_INLINE V in_int_range(D d, V i) {
-    const V big = hn::Set(d, 1073741824.0f);
-    return hn::Min(hn::Max(i, hn::Neg(big)), big);
-}
-
-/// wrap_index of core/scene/texture.cpp in lanes, for whole numbers `i` held as floats,
-/// each lane's level of size n (all powers of two when `power_of_two`). The result is
-/// clamped into [0, n) whatever i is (a uv too large for exact arithmetic reads some
-/// texel, never memory outside the level).
-HWY_INLINE VI wrap_lanes(D d, V i, VI n, Wrap wrap, bool power_of_two) {
-    const DI di;
-    i = in_int_range(d, i);
-    const VI one = hn::Set(di, 1);
-    // A power of two: the low bits of the two's-complement index are i mod n.
-    if (wrap == Wrap::repeat && power_of_two) return hn::And(hn::ConvertTo(di, i), hn::Sub(n, one));
-    VI m;
-    if (wrap == Wrap::clamp_to_edge) {
-        m = hn::ConvertTo(di, i);
-    } else {
-        // i − period·⌊i / period⌋, exact while |i| < 2²³; a quotient rounded across a whole
-        // number leaves k one period out, which the two steps bring back.
-        const VI period = wrap == Wrap::repeat ? n : hn::Add(n, n);
-        const V p = hn::ConvertTo(d, period);
-        VI k = hn::ConvertTo(di, hn::NegMulAdd(hn::Floor(hn::Div(i, p)), p, i));
-        k = hn::IfThenElse(hn::Lt(k, hn::Zero(di)), hn::Add(k, period), k);
-        k = hn::IfThenElse(hn::Gt(k, hn::Sub(period, one)), hn::Sub(k, period), k);
-        m = wrap == Wrap::repeat ? k : hn::IfThenElse(hn::Lt(k, n), k, hn::Sub(hn::Sub(period, one), k));
-    }
-    return hn::Min(hn::Max(m, hn::Zero(di)), hn::Sub(n, one));
-}
-
-/// Channel c of the lanes' texels from their gathered 32-bit words: level 0's RGBA8 word,
-/// or a mip's word c / 2 (two 16-bit channels). Codes are returned as they are (`scaled`
-/// false: the caller divides the filtered sum once) except level 0's sRGB colour, which
-/// is its table's linear value (`scaled` true).
-HWY_INLINE V channel(D d, const SimdLookup& lookup, const SimdTextureLevel& level, const VI (&words)[2], int c,
-                     bool& scaled) {
-    const DI di;
-    scaled = false;
-    if (level.mip)
-        return hn::ConvertTo(d, hn::And(hn::ShiftRightSame(words[c / 2], 16 * (c % 2)), hn::Set(di, 0xffff)));
-    const VI code = hn::And(hn::ShiftRightSame(words[0], 8 * c), hn::Set(di, 0xff));
-    if (c == 3 || !lookup.srgb) return hn::ConvertTo(d, code);
-    scaled = true;
-    return hn::GatherIndex(d, lookup.colour_table, code);
-}
-
-/// The 32-bit words of the lanes' texels at `index` that the lookup's channels need. A
-/// mip texel's two words come in one 64-bit element: half the elements to gather, which
-/// is what a gather costs.
-HWY_INLINE void gather_words(const SimdLookup& lookup, const SimdTextureLevel& level, VI index, VI (&words)[2]) {
-    const DI di;
-    if (!level.mip) {
-        words[0] = hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(level.codes), index);
-        return;
-    }
-    const auto* mip_words = reinterpret_cast<const std::int32_t*>(level.mip);
-#if HWY_TARGET == HWY_SCALAR  // one lane: no halves
-    (void)lookup;
-    words[0] = hn::GatherIndex(di, mip_words, hn::ShiftLeft<1>(index));
-    words[1] = hn::GatherIndex(di, mip_words + 1, hn::ShiftLeft<1>(index));
-#else
-    if ((lookup.channels & 0b1100u) == 0) {  // R and G alone: the first word
-        words[0] = hn::GatherIndex(di, mip_words, hn::ShiftLeft<1>(index));
-        return;
-    }
-    const hn::Repartition<std::int64_t, DI> d64;
-    const hn::Half<DI> half;
-    const auto* texels = reinterpret_cast<const std::int64_t*>(level.mip);
-    const auto lower = hn::GatherIndex(d64, texels, hn::PromoteTo(d64, hn::LowerHalf(half, index)));
-    const auto upper = hn::GatherIndex(d64, texels, hn::PromoteTo(d64, hn::UpperHalf(half, index)));
-    // Little-endian: a texel's first word (R, G) is its element's low half.
-    words[0] = hn::ConcatEven(di, hn::BitCast(di, upper), hn::BitCast(di, lower));
-    words[1] = hn::ConcatOdd(di, hn::BitCast(di, upper), hn::BitCast(di, lower));
-#endif
-}
-
-/// A level's four texels around each lane's (u, v) (wrapped, row-major indices: top
-/// left, top right, bottom left, bottom right) and the bilinear weights between them.
-struct Corners {
-    VI index[4];
-    V tx, ty;
-};
-
-/// The corners in lanes whose levels are w × h texels, rows `stride` apart, starting at
-/// texel `offset` of their array (as filter_level: the two roundings of u·w − ½ kept apart).
-HWY_INLINE Corners corners(D d, const SimdLookup& lookup, VI w, VI h, VI stride, VI offset, V u, V v) {
-    const V fx = hn::Sub(hn::Mul(u, hn::ConvertTo(d, w)), hn::Set(d, 0.5f));
-    const V fy = hn::Sub(hn::Mul(v, hn::ConvertTo(d, h)), hn::Set(d, 0.5f));
-    const V x0 = hn::Floor(fx), y0 = hn::Floor(fy);
-    const V one = hn::Set(d, 1.0f);
-    const bool pow2 = lookup.power_of_two;
-    const VI xa = wrap_lanes(d, x0, w, lookup.wrap_s, pow2),
-             xb = wrap_lanes(d, hn::Add(x0, one), w, lookup.wrap_s, pow2);
-    const VI ya = wrap_lanes(d, y0, h, lookup.wrap_t, pow2),
-             yb = wrap_lanes(d, hn::Add(y0, one), h, lookup.wrap_t, pow2);
-    const VI row_a = hn::Add(offset, hn::Mul(ya, stride)), row_b = hn::Add(offset, hn::Mul(yb, stride));
-    return {{hn::Add(row_a, xa), hn::Add(row_a, xb), hn::Add(row_b, xa), hn::Add(row_b, xb)},
-            hn::Sub(fx, x0),
-            hn::Sub(fy, y0)};
-}
-
-/// Level 0's corners.
-HWY_INLINE Corners level0_corners(D d, const SimdLookup& lookup, V u, V v) {
-    const DI di;
-    return corners(d, lookup, hn::Set(di, lookup.level_width[0]), hn::Set(di, lookup.level_height[0]),
-                   hn::Set(di, lookup.level_stride[0]), hn::Zero(di), u, v);
-}
-
-/// The corners of each lane at its own mip level (≥ 1), as texel indices into the chain.
-HWY_INLINE Corners chain_corners(D d, const SimdLookup& lookup, VI level, V u, V v) {
-    const DI di;
-    return corners(d, lookup, hn::GatherIndex(di, lookup.level_width.data(), level),
-                   hn::GatherIndex(di, lookup.level_height.data(), level),
-                   hn::GatherIndex(di, lookup.level_stride.data(), level),
-                   hn::GatherIndex(di, lookup.level_offset.data(), level), u, v);
-}
-
-/// Adds weight · the bilinear lookup of one level at the corners to out (the channels read).
-HWY_INLINE void add_bilinear(D d, const SimdLookup& lookup, const SimdTextureLevel& level, const Corners& at, V weight,
-                             V (&out)[4]) {
-    const DI di;
-    const V one = hn::Set(d, 1.0f);
-    VI w00[2] = {hn::Zero(di), hn::Zero(di)}, w01[2] = {w00[0], w00[1]}, w10[2] = {w00[0], w00[1]},
-       w11[2] = {w00[0], w00[1]};
-    gather_words(lookup, level, at.index[0], w00), gather_words(lookup, level, at.index[1], w01);
-    gather_words(lookup, level, at.index[2], w10), gather_words(lookup, level, at.index[3], w11);
-    const V tx = at.tx, ty = at.ty;
-    const V sx = hn::Sub(one, tx), sy = hn::Sub(one, ty);
-    const V per_code = hn::Set(d, level.mip ? 1.0f / 65535.0f : 1.0f / 255.0f);
-    for (int c = 0; c < 4; ++c) {
-        if (!(lookup.channels >> c & 1u)) continue;
-        // glm::mix(a, b, t) = a·(1 − t) + b·t, as the scalar filter, on the codes, then
-        // scaled once by the inverse of the largest code (the scalar code divides each
-        // texel: a few ulps apart).
-        bool scaled;
-        const V a = channel(d, lookup, level, w00, c, scaled), b = channel(d, lookup, level, w01, c, scaled);
-        const V e = channel(d, lookup, level, w10, c, scaled), f = channel(d, lookup, level, w11, c, scaled);
-        const V top = hn::MulAdd(b, tx, hn::Mul(a, sx)), bottom = hn::MulAdd(f, tx, hn::Mul(e, sx));
-        V value = hn::MulAdd(bottom, ty, hn::Mul(top, sy));
-        if (!scaled) value = hn::Mul(value, per_code);
-        out[c] = hn::MulAdd(weight, value, out[c]);
-    }
-}
-
-/// The level of detail's two levels at each lane, as Texture::sample picks them: lo, and
-/// lo + 1 with weight t (t = 0: magnified, no mips, or the last level).
-struct Levels {
-    VI lo;
-    V t;
-};
-
-HWY_INLINE Levels levels_of(D d, const SimdLookup& lookup, V dudx, V dvdx, V dudy, V dvdy) {
-    const DI di;
-    Levels out{hn::Zero(di), hn::Zero(d)};
-    const int top = int(lookup.level_width.size()) - 1;
-    if (!lookup.mipmaps || top == 0) return out;
-    const V infinity = hn::Set(d, std::numeric_limits<float>::infinity());
-    const V w0 = hn::Set(d, float(lookup.level_width[0])), h0 = hn::Set(d, float(lookup.level_height[0]));
-    const V ax = hn::Mul(dudx, w0), bx = hn::Mul(dvdx, h0), ay = hn::Mul(dudy, w0), by = hn::Mul(dvdy, h0);
-    const V rho = hn::Max(hn::Sqrt(hn::MulAdd(ax, ax, hn::Mul(bx, bx))), hn::Sqrt(hn::MulAdd(ay, ay, hn::Mul(by, by))));
-    const auto usable = hn::And(hn::Gt(rho, hn::Zero(d)), hn::Lt(rho, infinity));
-    const V lod = hn::IfThenElseZero(usable, hn::Log2(d, hn::IfThenElse(usable, rho, hn::Set(d, 1.0f))));
-    const auto minified = hn::Gt(lod, hn::Zero(d));
-    const V clamped = hn::Min(lod, hn::Set(d, float(top)));
-    const V lo = hn::IfThenElseZero(minified, hn::Floor(clamped));
-    out.t = hn::IfThenElseZero(minified, hn::Sub(clamped, lo));
-    out.lo = hn::ConvertTo(di, lo);
-    return out;
-}
-
-/// A non-finite uv reads at 0, as Texture::sample.
-HWY_INLINE void finite_uv(D d, V& u, V& v) {
-    const V infinity = hn::Set(d, std::numeric_limits<float>::infinity());
-    const auto finite = hn::And(hn::Lt(hn::Abs(u), infinity), hn::Lt(hn::Abs(v), infinity));
-    u = hn::IfThenElseZero(finite, u), v = hn::IfThenElseZero(finite, v);
-}
-
-/// Lanes that do not read a pass (weight 0) take a reading lane's texels: their own
-/// corners there would be lines no lookup needs.
-HWY_INLINE void keep_to_reading_lanes(D d, V weight, Corners& at) {
-    const DI di;
-    const auto reads = hn::RebindMask(di, hn::Gt(weight, hn::Zero(d)));
-    if (hn::AllTrue(di, reads)) return;
-    const intptr_t lane = hn::FindFirstTrue(di, reads);
-    if (lane < 0) return;
-    alignas(64) std::int32_t index[simd_max_lanes];
-    for (VI& corner : at.index) {
-        hn::Store(corner, di, index);
-        corner = hn::IfThenElse(reads, corner, hn::Set(di, index[lane]));
-    }
-}
-
-/// Asks for the lines the samples four rows below will read first (their bottom texel
-/// row, which no sample above them reads), guessed on these samples' planes, for every
-/// texture of a footprint and every other lane (neighbours mostly share a line). A
-/// minified lookup of a large map finds its lines in no cache, and asked for a few rows
-/// early they arrive in time (docs/performance.md).
-HWY_INLINE void prefetch(D d, const Corners& below, const std::uint8_t* const* bases, std::size_t count,
-                         std::size_t texel_bytes) {
-    const DI di;
-    alignas(64) std::int32_t bottom[simd_max_lanes];
-    hn::Store(below.index[2], di, bottom);
-    for (std::size_t m = 0; m < count; ++m) {
-        if (!bases[m]) continue;
-        for (std::size_t lane = 0; lane < hn::Lanes(d); lane += 2)
-            __builtin_prefetch(bases[m] + std::size_t(bottom[lane]) * texel_bytes);
-    }
-}
-
-/// The corners' indices in a chain whose texels are `pitch` apart.
-HWY_INLINE Corners scaled(const Corners& at, std::int32_t pitch) {
-    if (pitch == 1) return at;
-    const DI di;
-    Corners out = at;
-    for (VI& index : out.index) index = hn::Mul(index, hn::Set(di, pitch));
-    return out;
-}
-
-/// Texture::sample in lanes for lookups that share a footprint (`members` of `lookups`):
-/// level 0 where lanes read it, then each lane's lower mip level and its upper one (two
-/// passes however many levels the lanes span), the corners found once a pass for every
-/// texture, each filtered bilinear and weighted.
-HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members, std::size_t count, V u, V v, V dudx,
-                             V dvdx, V dudy, V dvdy, V (*out)[4]) {
-    const DI di;
-    finite_uv(d, u, v);
-    for (std::size_t m = 0; m < count; ++m)
-        for (V& o : out[members[m]]) o = hn::Zero(d);
-    const SimdLookup& first = lookups[members[0]];
-    const Levels levels = levels_of(d, first, dudx, dvdx, dudy, dvdy);
-    const V one = hn::Set(d, 1.0f), rows = hn::Set(d, 4.0f);
-    V u_below = hn::MulAdd(rows, dudy, u), v_below = hn::MulAdd(rows, dvdy, v);
-    finite_uv(d, u_below, v_below);  // a non-finite derivative guesses nothing
-    const std::uint8_t* bases[surface_slot_count];
-    const auto lo_is = [&](int level) { return hn::RebindMask(d, hn::Eq(levels.lo, hn::Set(di, level))); };
-    const V level0 = hn::IfThenElseZero(lo_is(0), hn::Sub(one, levels.t));
-    if (!hn::AllTrue(d, hn::Eq(level0, hn::Zero(d)))) {
-        Corners at = level0_corners(d, first, u, v);
-        keep_to_reading_lanes(d, level0, at);
-        for (std::size_t m = 0; m < count; ++m) bases[m] = lookups[members[m]].level0.codes;
-        prefetch(d, level0_corners(d, first, u_below, v_below), bases, count, 4);
-        for (std::size_t m = 0; m < count; ++m) {
-            const SimdLookup& lookup = lookups[members[m]];
-            add_bilinear(d, lookup, lookup.level0, at, level0, out[members[m]]);
-        }
-    }
-    if (!first.chain.mip) return;
-    // An interleaved chain's texels are asked for once, at its first and last maps'
-    // (a texel of all of them spans at most those two lines).
-    std::int32_t pitch = 1;
-    for (std::size_t m = 0; m < count; ++m) {
-        const SimdLookup& lookup = lookups[members[m]];
-        const bool ends = lookup.chain_slot == 0 || lookup.chain_slot == lookup.chain_pitch - 1;
-        bases[m] = ends ? reinterpret_cast<const std::uint8_t*>(lookup.chain.mip) : nullptr;
-        pitch = m == 0 ? lookup.chain_pitch : (pitch == lookup.chain_pitch ? pitch : 0);
-    }
-    // The lower mip level: lo (weight 1 − t), or level 1 where lo is 0 (weight t); the
-    // upper: lo + 1 where lo ≥ 1 and t > 0 (weight t), else the lower again, unweighted.
-    const auto at_zero = lo_is(0);
-    const VI lower_level = hn::Max(levels.lo, hn::Set(di, 1));
-    const V lower = hn::IfThenElse(at_zero, levels.t, hn::Sub(one, levels.t));
-    const auto has_upper = hn::AndNot(at_zero, hn::Gt(levels.t, hn::Zero(d)));
-    const V upper = hn::IfThenElseZero(has_upper, levels.t);
-    const VI upper_level =
-        hn::IfThenElse(hn::RebindMask(di, has_upper), hn::Add(levels.lo, hn::Set(di, 1)), lower_level);
-    for (int pass = 0; pass < 2; ++pass) {
-        const V weight = pass == 0 ? lower : upper;
-        if (hn::AllTrue(d, hn::Eq(weight, hn::Zero(d)))) continue;
-        const VI level = pass == 0 ? lower_level : upper_level;
-        Corners at = chain_corners(d, first, level, u, v);
-        keep_to_reading_lanes(d, weight, at);
-        if (pitch > 0) {  // the footprint's maps in one chain (or none interleaved): scaled once
-            prefetch(d, scaled(chain_corners(d, first, level, u_below, v_below), pitch), bases, count, 8);
-            const Corners in_chain = scaled(at, pitch);
-            for (std::size_t m = 0; m < count; ++m) {
-                const SimdLookup& lookup = lookups[members[m]];
-                add_bilinear(d, lookup, lookup.chain, in_chain, weight, out[members[m]]);
-            }
-            continue;
-        }
-        for (std::size_t m = 0; m < count; ++m) {  // maps of chains of other pitches
-            const SimdLookup& lookup = lookups[members[m]];
-            add_bilinear(d, lookup, lookup.chain, scaled(at, lookup.chain_pitch), weight, out[members[m]]);
-        }
-    }
-}
 
 void SampleLookup(const SimdLookup& lookup, const float* u, const float* v, const float* dudx, const float* dvdx,
                   const float* dudy, const float* dvdy, std::size_t count, float* const out[4]) {
@@ -603,8 +314,9 @@ SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, un
     SimdLookup l;
     l.level0.codes = t.codes->data.data();
     if (t.levels.size() > 1) {
-        l.chain.mip = t.mip_store->data() + std::size_t(t.mip_slot) * 4;
-        l.chain_pitch = t.mip_pitch, l.chain_slot = t.mip_slot;
+        l.chain.mip = t.mip_store->data();
+        l.chain_pitch = t.mip_pitch;
+        for (int c = 0; c < 4; ++c) l.chain_channel[c] = t.mip_channel[std::size_t(c)];
     }
     for (const MipLevel& m : t.levels) {
         l.level_width.push_back(m.width), l.level_height.push_back(m.height), l.level_stride.push_back(m.stride);
@@ -639,6 +351,14 @@ void group_footprints(SimdSurfaceDraw& draw) {
             }
         }
         if (!placed) draw.footprints.push_back({int(j)});
+    }
+    // A footprint's lookups of one mip array side by side: sample_lanes gathers each
+    // corner's words once for them.
+    for (std::vector<int>& group : draw.footprints) {
+        std::stable_sort(group.begin(), group.end(), [&](int a, int b) {
+            return std::less<const std::uint16_t*>()(draw.lookups[std::size_t(a)].chain.mip,
+                                                     draw.lookups[std::size_t(b)].chain.mip);
+        });
     }
 }
 

@@ -27,7 +27,7 @@ namespace shade {
 inline constexpr double simd_map_tolerance(int widest_texture_side) { return 0x1p-21 * widest_texture_side; }
 
 /// Where one read of a texture finds its texels: the image's 8-bit RGBA codes (level 0),
-/// or the 16-bit linear mip chain (levels 1…, Texture::mips).
+/// or the 16-bit linear mip chain (levels 1…, Texture::mip_store).
 struct SimdTextureLevel {
     const std::uint8_t* codes = nullptr;
     const std::uint16_t* mip = nullptr;
@@ -36,10 +36,11 @@ struct SimdTextureLevel {
 /// One lookup a draw makes per point: a texture through one uv set and transform, and the
 /// channels the slots reading it need (two slots on one texture share its lookup).
 struct SimdLookup {
-    SimdTextureLevel level0, chain;  ///< chain: null without mips; this texture's first codes
-    /// The chain's texels are `chain_pitch` apart, this texture's the `chain_slot`th of
-    /// each (Texture::mip_store, shared by a material's maps).
-    std::int32_t chain_pitch = 1, chain_slot = 0;
+    SimdTextureLevel level0, chain;  ///< chain: the mip array (null without mips)
+    /// The array's texels are `chain_pitch` codes, channel c at code chain_channel[c] (−1:
+    /// not kept) of each (Texture::mip_store: one array may hold a material's maps).
+    std::int32_t chain_pitch = 4;
+    int chain_channel[4] = {0, 1, 2, 3};
     /// Each level's width, height, row stride (MipLevel::stride) and (levels 1…) first
     /// texel in the chain: each lane reads its own level from one base.
     std::vector<std::int32_t> level_width, level_height, level_stride, level_offset;

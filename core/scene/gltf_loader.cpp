@@ -256,16 +256,52 @@ std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary)
     return std::string_view(text + 20, u32(12));
 }
 
+/// The channels a slot's texels enter (bit c: RGBA; materials.h's mapping): the base
+/// colour's alpha only where the material blends or masks with it.
+unsigned channels_read(MapSlot slot, const Material& m) {
+    switch (slot) {
+        case MapSlot::base_color:
+            return m.alpha_mode == AlphaMode::opaque ? 0b0111u : 0b1111u;
+        case MapSlot::metallic_roughness:
+            return 0b0110u;
+        case MapSlot::occlusion:
+            return 0b0001u;
+        case MapSlot::specular:
+            return 0b1000u;
+        case MapSlot::normal:
+        case MapSlot::emissive:
+        case MapSlot::specular_color:
+            return 0b0111u;
+        case MapSlot::specular_glossiness:
+        default:
+            return 0b1111u;
+    }
+}
+
 /// The textures of `built` (of scene.textures) that a material reads at the same places,
-/// in groups for build_mip_levels' `interleaved`: its maps the SIMD kernel looks up
-/// together (one uv set and transform, one size, wrap and mip filter: a footprint, as
-/// group_footprints), so that a minified lookup finds the maps' texels in one or two
-/// cache lines instead of one a map. Each texture in one group, its first material's.
-std::vector<std::vector<std::size_t>> interleaved_maps(const std::vector<Texture*>& built, const Scene& scene) {
+/// in groups for build_mip_levels: its maps the SIMD kernel looks up together (one uv
+/// set and transform, one size, wrap and mip filter: a footprint, as group_footprints),
+/// so that a minified lookup finds the maps' texels in one or two cache lines instead of
+/// one a map, and their mips keep only the channels some material reads. Each texture
+/// in one group, its first material's.
+std::vector<MipGroup> interleaved_maps(const std::vector<Texture*>& built, const Scene& scene) {
     std::map<const Texture*, std::size_t> position;
     for (std::size_t i = 0; i < built.size(); ++i) position.emplace(built[i], i);
+    const auto built_index = [&](const TextureSlot& in) -> std::ptrdiff_t {
+        if (!in.used() || std::size_t(in.texture) >= scene.textures.size()) return -1;
+        const auto at = position.find(&scene.textures[std::size_t(in.texture)]);
+        return at == position.end() ? -1 : std::ptrdiff_t(at->second);
+    };
+    std::vector<unsigned> read(built.size(), 0u);  // by every slot of every material
+    for (const Material& m : scene.materials) {
+        if (!m.gltf) continue;
+        for (int s = 0; s < map_slot_count; ++s) {
+            const std::ptrdiff_t k = built_index(m.gltf->maps[std::size_t(s)]);
+            if (k >= 0) read[std::size_t(k)] |= channels_read(MapSlot(s), m);
+        }
+    }
     std::vector<bool> grouped(built.size(), false);
-    std::vector<std::vector<std::size_t>> groups;
+    std::vector<MipGroup> groups;
     for (const Material& m : scene.materials) {
         if (!m.gltf) continue;
         struct Footprint {
@@ -276,14 +312,14 @@ std::vector<std::vector<std::size_t>> interleaved_maps(const std::vector<Texture
         for (const MapSlot s : {MapSlot::base_color, MapSlot::metallic_roughness, MapSlot::normal, MapSlot::occlusion,
                                 MapSlot::emissive}) {
             const TextureSlot& in = m.gltf->map(s);
-            if (!in.used() || std::size_t(in.texture) >= scene.textures.size()) continue;
-            const auto at = position.find(&scene.textures[std::size_t(in.texture)]);
-            if (at == position.end() || grouped[at->second]) continue;  // built earlier, or grouped
-            const auto listed = [&](const Footprint& f) {               // an ORM map's second slot
-                return std::find(f.members.begin(), f.members.end(), at->second) != f.members.end();
+            const std::ptrdiff_t k = built_index(in);
+            if (k < 0 || grouped[std::size_t(k)]) continue;  // built earlier, or grouped
+            const std::size_t at = std::size_t(k);
+            const auto listed = [&](const Footprint& f) {  // an ORM map's second slot
+                return std::find(f.members.begin(), f.members.end(), at) != f.members.end();
             };
             if (std::any_of(footprints.begin(), footprints.end(), listed)) continue;
-            const Texture& t = *built[at->second];
+            const Texture& t = *built[at];
             const auto same = [&](const Footprint& f) {
                 const Texture& o = *built[f.members[0]];
                 return f.slot->texcoord == in.texcoord && f.slot->transformed == in.transformed &&
@@ -294,19 +330,21 @@ std::vector<std::vector<std::size_t>> interleaved_maps(const std::vector<Texture
             };
             const auto f = std::find_if(footprints.begin(), footprints.end(), same);
             if (f == footprints.end())
-                footprints.push_back({&in, {at->second}});
+                footprints.push_back({&in, {at}});
             else
-                f->members.push_back(at->second);
+                f->members.push_back(at);
         }
         for (Footprint& f : footprints) {
-            // The lanes index the chain's 32-bit words in int32: about w·h/3 texels a
-            // member, two words each, kept well inside.
+            // The lanes index the array's 32-bit words in int32: about w·h/3 texels of
+            // at most 20 codes, kept well inside.
             const Texture& t = *built[f.members[0]];
-            const std::uint64_t words =
-                std::uint64_t(t.levels[0].width) * std::uint64_t(t.levels[0].height) * f.members.size();
-            if (f.members.size() < 2 || words >= (std::uint64_t(1) << 30)) continue;
-            for (std::size_t k : f.members) grouped[k] = true;
-            groups.push_back(std::move(f.members));
+            const std::uint64_t codes =
+                std::uint64_t(t.levels[0].width) * std::uint64_t(t.levels[0].height) * 4 * f.members.size();
+            if (f.members.size() < 2 || codes >= (std::uint64_t(1) << 31)) continue;
+            MipGroup g;
+            for (std::size_t k : f.members) grouped[k] = true, g.channels.push_back(read[k]);
+            g.members = std::move(f.members);
+            groups.push_back(std::move(g));
         }
     }
     return groups;

@@ -73,12 +73,13 @@ std::uint16_t unorm16(float v) { return std::uint16_t(double(std::clamp(v, 0.0f,
 
 /// Rows [y_begin, y_end) of the level below the source (the next smaller), each texel the
 /// mean of its 2×2 source texels in linear light, in float to `means` (the next level's
-/// source) and as 16-bit codes to `codes`, `pitch` codes from one texel to the next;
-/// `fetch(x, y)` reads a source texel. The sum runs in a fixed order, so the mips are
-/// the same bits however rows are split.
+/// source) and as 16-bit codes to `codes`, `pitch` codes from one texel to the next,
+/// channel c at code channel[c] (none where −1); `fetch(x, y)` reads a source texel.
+/// The sum runs in a fixed order, so the mips are the same bits however rows are split.
 template <typename Fetch>
 void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, int dst_stride, std::size_t pitch,
-                     glm::vec4* means, std::uint16_t* codes, int y_begin, int y_end) {
+                     const std::array<std::int8_t, 4>& channel, glm::vec4* means, std::uint16_t* codes, int y_begin,
+                     int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
         const int y0 = std::min(2 * y, src_h - 1), y1 = std::min(2 * y + 1, src_h - 1);
         const std::size_t row = std::size_t(y) * std::size_t(dst_w);
@@ -91,7 +92,9 @@ void downsample_rows(const Fetch& fetch, int src_w, int src_h, int dst_w, int ds
             sum += fetch(x1, y1);
             const glm::vec4 mean = sum / 4.0f;
             means[row + std::size_t(x)] = mean;
-            for (int c = 0; c < 4; ++c) out[std::size_t(x) * pitch + std::size_t(c)] = unorm16(mean[c]);
+            for (int c = 0; c < 4; ++c)
+                if (channel[std::size_t(c)] >= 0)
+                    out[std::size_t(x) * pitch + std::size_t(channel[std::size_t(c)])] = unorm16(mean[c]);
         }
     }
 }
@@ -105,11 +108,11 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
     const MipLevel& dst = t.levels[std::size_t(level) + 1];
     // The float means are packed rows; level 0's codes are rows `stride` apart.
     const std::size_t row = std::size_t(src.width), codes_row = std::size_t(src.stride);
-    const std::size_t pitch = std::size_t(t.mip_pitch) * 4;
-    std::uint16_t* const codes = t.mip_store->data() + dst.offset * pitch + std::size_t(t.mip_slot) * 4;
+    const std::size_t pitch = std::size_t(t.mip_pitch);
+    std::uint16_t* const codes = t.mip_store->data() + dst.offset * pitch;
     if (level > 0) {
         downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
-                        src.height, dst.width, dst.stride, pitch, means, codes, y_begin, y_end);
+                        src.height, dst.width, dst.stride, pitch, t.mip_channel, means, codes, y_begin, y_end);
     } else if (t.codes->bits == 16) {
         const std::uint8_t* p = t.codes->data.data();
         const std::vector<float>& colour = *colour16;
@@ -119,7 +122,7 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
-            src.width, src.height, dst.width, dst.stride, pitch, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, pitch, t.mip_channel, means, codes, y_begin, y_end);
     } else {
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
@@ -127,13 +130,16 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 const std::uint8_t* c = p + (std::size_t(y) * codes_row + std::size_t(x)) * 4;
                 return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
             },
-            src.width, src.height, dst.width, dst.stride, pitch, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, pitch, t.mip_channel, means, codes, y_begin, y_end);
     }
 }
 
-/// A 16-bit mip texel as linear RGBA.
-glm::vec4 mip_texel(const std::uint16_t* c) {
-    return {float(c[0]) / 65535.0f, float(c[1]) / 65535.0f, float(c[2]) / 65535.0f, float(c[3]) / 65535.0f};
+/// A 16-bit mip texel as linear RGBA, channel c at code channel[c] (1 where not kept).
+glm::vec4 mip_texel(const std::uint16_t* codes, const std::array<std::int8_t, 4>& channel) {
+    glm::vec4 texel(1.0f);
+    for (int c = 0; c < 4; ++c)
+        if (channel[std::size_t(c)] >= 0) texel[c] = float(codes[channel[std::size_t(c)]]) / 65535.0f;
+    return texel;
 }
 
 }  // namespace
@@ -253,27 +259,36 @@ std::size_t chain_texels(int width, int height) {
 
 }  // namespace
 
-void build_mip_levels(const std::vector<Texture*>& textures, int threads,
-                      const std::vector<std::vector<std::size_t>>& interleaved) {
-    // Every chain's array at once (written as its levels are built): one per texture,
-    // or one per group of `interleaved`, its members' texels side by side.
+void build_mip_levels(const std::vector<Texture*>& textures, int threads, const std::vector<MipGroup>& groups) {
+    // Every chain's array at once (written as its levels are built): one per group,
+    // its members' kept channels side by side, or RGBA in one of its own.
     std::vector<bool> placed(textures.size(), false);
-    const auto store_for = [&](const std::vector<std::size_t>& members) {
+    const auto store_for = [&](const std::vector<std::size_t>& members, const std::vector<unsigned>& channels) {
         const MipLevel& base = textures[members[0]]->levels[0];
         const std::size_t texels = chain_texels(base.width, base.height);
         if (texels == 0) return;
-        auto store = std::make_shared<UninitializedVector<std::uint16_t>>(texels * 4 * members.size());
+        std::vector<std::array<std::int8_t, 4>> layout(members.size());
+        int codes = 0;
+        for (std::size_t k = 0; k < members.size(); ++k) {
+            const unsigned kept = k < channels.size() ? channels[k] : 0b1111u;
+            for (int c = 0; c < 4; ++c) layout[k][std::size_t(c)] = std::int8_t(kept >> c & 1u ? codes++ : -1);
+        }
+        const int pitch = (codes + 3) / 4 * 4;
+        auto store = std::make_shared<UninitializedVector<std::uint16_t>>(texels * std::size_t(pitch));
         for (std::size_t k = 0; k < members.size(); ++k) {
             Texture& t = *textures[members[k]];
             if (t.levels[0].width != base.width || t.levels[0].height != base.height)
-                throw std::logic_error("build_mip_levels: an interleaved group's textures differ in size");
-            t.mip_store = store, t.mip_pitch = int(members.size()), t.mip_slot = int(k);
+                throw std::logic_error("build_mip_levels: a group's textures differ in size");
+            int own = 0;
+            for (const std::int8_t c : layout[k]) own += c >= 0;
+            t.mip_store = store, t.mip_pitch = pitch, t.mip_channel = layout[k];
+            t.mip_codes = own + (k == 0 ? pitch - codes : 0);  // the first holds the padding
             placed[members[k]] = true;
         }
     };
-    for (const std::vector<std::size_t>& group : interleaved) store_for(group);
+    for (const MipGroup& group : groups) store_for(group.members, group.channels);
     for (std::size_t i = 0; i < textures.size(); ++i)
-        if (!placed[i]) store_for({i});
+        if (!placed[i]) store_for({i}, {});
     // In batches whose float means (a quarter of level 0's texels at 16 bytes, and the
     // level below while it is made) stay under 32 MB: five 2048² maps at once held
     // 100 MB of them at the peak, more than their whole mip chains.
@@ -312,7 +327,8 @@ glm::vec4 Texture::code_texel(std::size_t index) const {
 glm::vec4 Texture::texel(int level, int x, int y) const {
     const MipLevel& m = levels[std::size_t(level)];
     const std::size_t index = std::size_t(y) * std::size_t(m.stride) + std::size_t(x);
-    return level == 0 && codes ? code_texel(index) : mip_texel(mip_texels(level) + index * std::size_t(mip_pitch) * 4);
+    return level == 0 && codes ? code_texel(index)
+                               : mip_texel(mip_texels(level) + index * std::size_t(mip_pitch), mip_channel);
 }
 
 std::vector<glm::vec4> Texture::level_texels(int level) const {
@@ -326,7 +342,8 @@ std::vector<glm::vec4> Texture::level_texels(int level) const {
 
 std::uint64_t Texture::memory_bytes() const {
     std::uint64_t bytes = codes ? codes->data.size() : 0;
-    if (mip_store) bytes += mip_store->size() / std::size_t(mip_pitch) * sizeof(std::uint16_t);  // its share
+    if (mip_store)  // its share of a shared array
+        bytes += mip_store->size() / std::size_t(mip_pitch) * std::size_t(mip_codes) * sizeof(std::uint16_t);
     return bytes;
 }
 
@@ -368,9 +385,10 @@ glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
     const MipLevel& m = levels[std::size_t(level)];
     if (level > 0 || !codes) {
         const std::uint16_t* texels = mip_texels(level);
-        const std::size_t pitch = std::size_t(mip_pitch) * 4;
+        const std::size_t pitch = std::size_t(mip_pitch);
+        const std::array<std::int8_t, 4> channel = mip_channel;
         return filter_level(m, sampler, uv, filter,
-                            [texels, pitch](std::size_t i) { return mip_texel(texels + i * pitch); });
+                            [texels, pitch, channel](std::size_t i) { return mip_texel(texels + i * pitch, channel); });
     }
     // Level 0: the image's codes, as code_texel reads them.
     const std::uint8_t* p = codes->data.data();

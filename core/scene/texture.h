@@ -62,25 +62,29 @@ struct TextureCodes {
     UninitializedVector<std::uint8_t> data;  ///< written whole by the decoder; on huge pages when large
 };
 
+struct MipGroup;
+
 struct Texture {
     std::string name;
     Sampler sampler;
     std::vector<MipLevel> levels;               ///< level 0 is the full image
     std::shared_ptr<const TextureCodes> codes;  ///< level 0's texels
-    /// Levels 1… one after another: linear RGBA as 16-bit codes (value = code / 65535),
-    /// rows from the top (v = 0) MipLevel::stride apart; written whole when built but for
-    /// the rows' padding, which nothing reads. One array, so that a lane of SIMD code
-    /// reads its own level from one base. The array may hold other textures' chains of
-    /// the same size, texel by texel (a material's maps read at the same places,
-    /// build_mip_levels' `interleaved`): texel i of this chain is the array's texel
-    /// i · mip_pitch + mip_slot, so that one lookup's maps share their cache lines.
+    /// Levels 1… one after another: linear 16-bit codes (value = code / 65535), rows from
+    /// the top (v = 0) MipLevel::stride apart; written whole when built but for the rows'
+    /// padding, which nothing reads. One array, so that a lane of SIMD code reads its own
+    /// level from one base. The array may hold other textures' chains of the same size,
+    /// texel by texel (a material's maps read at the same places, MipGroup): each of its
+    /// texels is `mip_pitch` codes, this texture's channel c at code mip_channel[c], so
+    /// that one lookup of the maps shares its cache lines. A channel no reader needs
+    /// (MipGroup::channels) is not kept (mip_channel −1) and reads as 1.
     std::shared_ptr<UninitializedVector<std::uint16_t>> mip_store;
-    int mip_pitch = 1, mip_slot = 0;
+    int mip_pitch = 4;
+    std::array<std::int8_t, 4> mip_channel{0, 1, 2, 3};
+    int mip_codes = 4;  ///< of each texel of the array, the codes counted as this texture's
 
-    /// Level `level` ≥ 1's first texel's codes (the next texel is 4 · mip_pitch on).
+    /// Level `level` ≥ 1's first texel (texel i is i · mip_pitch codes on).
     const std::uint16_t* mip_texels(int level) const {
-        return mip_store->data() +
-               (levels[std::size_t(level)].offset * std::size_t(mip_pitch) + std::size_t(mip_slot)) * 4;
+        return mip_store->data() + levels[std::size_t(level)].offset * std::size_t(mip_pitch);
     }
 
     /// Builds a texture from 8-bit sRGB-encoded RGBA (alpha is linear, as glTF says).
@@ -115,17 +119,23 @@ struct Texture {
 
 private:
     friend void build_mip_levels(const std::vector<Texture*>& textures, int threads,
-                                 const std::vector<std::vector<std::size_t>>& interleaved);
+                                 const std::vector<MipGroup>& groups);
     bool srgb_ = false;
     glm::vec4 code_texel(std::size_t index) const;
 };
 
+/// Textures whose mips share one array, texel by texel (Texture::mip_store).
+struct MipGroup {
+    std::vector<std::size_t> members;  ///< indices into build_mip_levels' textures, of one level-0 size
+    std::vector<unsigned> channels;    ///< each member's channels its readers need (bit c: RGBA)
+};
+
 /// Mip levels down to 1×1 for textures holding level 0 alone, averaged in linear light
 /// (where averaging is physically right), spread over `threads` threads; the same bits
-/// for any thread count. Each group of `interleaved` (indices into `textures`, of one
-/// level-0 size) shares one array, texel by texel (Texture::mip_store); the same values.
-void build_mip_levels(const std::vector<Texture*>& textures, int threads,
-                      const std::vector<std::vector<std::size_t>>& interleaved = {});
+/// for any thread count. Each of `groups` shares one array: its members' channels
+/// side by side in each texel, padded to a multiple of four codes (the lanes read a
+/// texel in 64-bit words); the textures in no group keep RGBA in arrays of their own.
+void build_mip_levels(const std::vector<Texture*>& textures, int threads, const std::vector<MipGroup>& groups = {});
 
 /// The bytes a texture of width × height of `bits`-bit codes will hold, mips included.
 std::uint64_t texture_bytes(int width, int height, int bits);

@@ -99,9 +99,10 @@ TEST(SurfaceSimd, LookupsAgreeWithTextureSampleOnEveryTarget) {
     EXPECT_GT(checked, 0);
 }
 
-TEST(SurfaceSimd, LookupsOfInterleavedChainsAgreeWithTextureSampleOnEveryTarget) {
-    // Three maps' mips in one array, texel by texel (Texture::mip_store): each map's lanes
-    // read its own slot of every texel, as Texture::sample does.
+TEST(SurfaceSimd, LookupsOfAGroupsMipArrayAgreeWithTextureSampleOnEveryTarget) {
+    // Three maps' mips in one array, texel by texel (MipGroup), keeping RGB, G and B, and
+    // R: each map's lanes read its own channels of every texel, and a channel not kept
+    // reads 1, as Texture::sample does.
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> uv(-2.0f, 2.0f), scale(-10.0f, 0.0f);
     Points p;
@@ -115,17 +116,17 @@ TEST(SurfaceSimd, LookupsOfInterleavedChainsAgreeWithTextureSampleOnEveryTarget)
         const Texture t = noise_texture(256, 160, k == 0, Sampler{}, unsigned(k + 1));
         maps.push_back(Texture::without_mips("map", t.codes, k == 0, Sampler{}));
     }
-    build_mip_levels({&maps[0], &maps[1], &maps[2]}, 1, {{0, 1, 2}});
+    build_mip_levels({&maps[0], &maps[1], &maps[2]}, 1, {MipGroup{{0, 1, 2}, {0b0111u, 0b0110u, 0b0001u}}});
     for (std::int64_t target : simd_targets_available()) {
         use_simd_target(target);
         for (const Texture& t : maps) {
-            ASSERT_EQ(t.mip_pitch, 3);
+            ASSERT_EQ(t.mip_pitch, 8);
             const std::vector<glm::vec4> lanes = sample_all(t, p);
             for (std::size_t i = 0; i < lanes.size(); ++i) {
                 const glm::vec4 want = t.sample({p.u[i], p.v[i]}, {p.dudx[i], p.dvdx[i]}, {p.dudy[i], p.dvdy[i]});
                 for (int c = 0; c < 4; ++c)
                     ASSERT_NEAR(lanes[i][c], want[c], 2e-6f + 0x1p-22f * 256.0f * 2.0f)
-                        << simd_target_name(target) << " slot " << t.mip_slot << " point " << i;
+                        << simd_target_name(target) << " channel " << c << " point " << i;
             }
         }
     }

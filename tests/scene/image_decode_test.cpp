@@ -291,19 +291,26 @@ TEST(ImageDecode, DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedBySt
     }
 }
 
-TEST(ImageDecode, AMaterialsMapsReadAtTheSamePlacesShareOneInterleavedChain) {
-    // DamagedHelmet's five maps (one uv set, 2048², one sampler): one mip array, each map
-    // a slot of every texel, so that a lookup of the five reads one or two cache lines.
+TEST(ImageDecode, AMaterialsMapsReadAtTheSamePlacesShareOneMipArray) {
+    // DamagedHelmet's five maps (one uv set, 2048², one sampler; an opaque material): one
+    // mip array of the channels the mapping reads, base RGB, metallic-roughness G and B,
+    // normal RGB, occlusion R, emissive RGB, in three 64-bit words a texel.
     const Scene scene = load_gltf(test::models_dir() / "DamagedHelmet/glTF/DamagedHelmet.gltf");
     ASSERT_EQ(scene.textures.size(), 5u);
-    std::vector<int> slots;
-    for (const Texture& t : scene.textures) {
+    const GltfMaterialInputs& in = *scene.materials.at(0).gltf;
+    const auto kept = [&](MapSlot slot) {
+        const Texture& t = scene.textures[std::size_t(in.map(slot).texture)];
         EXPECT_EQ(t.mip_store, scene.textures[0].mip_store);
-        EXPECT_EQ(t.mip_pitch, 5);
-        slots.push_back(t.mip_slot);
-    }
-    std::sort(slots.begin(), slots.end());
-    EXPECT_EQ(slots, (std::vector<int>{0, 1, 2, 3, 4}));
+        EXPECT_EQ(t.mip_pitch, 12);
+        unsigned channels = 0;
+        for (int c = 0; c < 4; ++c) channels |= unsigned(t.mip_channel[std::size_t(c)] >= 0) << c;
+        return channels;
+    };
+    EXPECT_EQ(kept(MapSlot::base_color), 0b0111u);
+    EXPECT_EQ(kept(MapSlot::metallic_roughness), 0b0110u);
+    EXPECT_EQ(kept(MapSlot::normal), 0b0111u);
+    EXPECT_EQ(kept(MapSlot::occlusion), 0b0001u);
+    EXPECT_EQ(kept(MapSlot::emissive), 0b0111u);
 }
 
 std::string decode_error(const std::vector<unsigned char>& bytes) {

@@ -227,10 +227,11 @@ TEST(Texture, SampleLevelReadsEachStorageAsTexelDoes) {
     }
 }
 
-TEST(Texture, InterleavedChainsHoldTheSameTexelsAsChainsOfTheirOwn) {
+TEST(Texture, AGroupsMipsHoldTheTexelsOfChainsOfTheirOwnInTheChannelsKept) {
     // Three maps of one size (sRGB and data) built into one array, texel by texel (a
-    // material's maps, Texture::mip_store), against each built alone: every level's
-    // texels and every lookup the same bits, and each counts its own share of the bytes.
+    // material's maps, MipGroup), keeping RGBA, G and B, and R: against each built alone,
+    // every level's kept channels and every lookup's are the same bits, the others read
+    // 1, and the three count the array's bytes once between them.
     std::mt19937 rng(11);
     const int w = 130, h = 67;
     std::vector<Texture> alone, together;
@@ -240,27 +241,41 @@ TEST(Texture, InterleavedChainsHoldTheSameTexelsAsChainsOfTheirOwn) {
         alone.push_back(Texture::from_pixels("t", w, h, rgba.data(), 4, 8, k != 1, Sampler{}));
         together.push_back(Texture::without_mips("t", alone.back().codes, k != 1, Sampler{}));
     }
-    std::vector<Texture*> all{&together[0], &together[1], &together[2]};
-    build_mip_levels(all, 2, {{2, 0, 1}});
+    const unsigned kept[3] = {0b0110u, 0b0001u, 0b1111u};
+    build_mip_levels({&together[0], &together[1], &together[2]}, 2, {MipGroup{{2, 0, 1}, {kept[2], kept[0], kept[1]}}});
+    // In the group's order: texture 2's RGBA, texture 0's G and B, texture 1's R, a pad.
+    EXPECT_EQ(together[2].mip_channel, (std::array<std::int8_t, 4>{0, 1, 2, 3}));
+    EXPECT_EQ(together[0].mip_channel, (std::array<std::int8_t, 4>{-1, 4, 5, -1}));
+    EXPECT_EQ(together[1].mip_channel, (std::array<std::int8_t, 4>{6, -1, -1, -1}));
+    std::uint64_t bytes = 0;
     for (int k = 0; k < 3; ++k) {
         const Texture &a = alone[std::size_t(k)], &t = together[std::size_t(k)];
-        EXPECT_EQ(t.mip_pitch, 3);
-        EXPECT_EQ(t.mip_slot, (k + 1) % 3);  // in the group's order
+        EXPECT_EQ(t.mip_pitch, 8);
         EXPECT_EQ(t.mip_store, together[0].mip_store);
-        EXPECT_EQ(t.memory_bytes(), a.memory_bytes());
+        bytes += t.memory_bytes() - t.codes->data.size();
+        const auto masked = [&](glm::vec4 texel) {
+            for (int c = 0; c < 4; ++c)
+                if (!(kept[k] >> c & 1u)) texel[c] = 1.0f;
+            return texel;
+        };
         ASSERT_EQ(t.levels.size(), a.levels.size());
-        for (int level = 1; level < int(t.levels.size()); ++level)
-            ASSERT_EQ(t.level_texels(level), a.level_texels(level)) << k << " level " << level;
+        for (int level = 1; level < int(t.levels.size()); ++level) {
+            const std::vector<glm::vec4> want = a.level_texels(level), got = t.level_texels(level);
+            for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(got[i], masked(want[i])) << k << " " << level;
+        }
         for (int n = 0; n < 200; ++n) {
             const glm::vec2 uv(float(rng() % 1000) / 300.0f, float(rng() % 1000) / 700.0f);
             const glm::vec2 footprint(std::exp2(-float(rng() % 10)));
-            ASSERT_EQ(t.sample(uv, footprint, footprint), a.sample(uv, footprint, footprint)) << k;
+            const glm::vec4 got = t.sample(uv, footprint, footprint), want = a.sample(uv, footprint, footprint);
+            for (int c = 0; c < 4; ++c)
+                if (kept[k] >> c & 1u) ASSERT_EQ(got[c], want[c]) << k << " " << c;
         }
     }
+    EXPECT_EQ(bytes, together[0].mip_store->size() * sizeof(std::uint16_t));
     // A group's maps must share level 0's size.
     std::vector<Texture> mixed{Texture::without_mips("a", alone[0].codes, true, Sampler{}),
                                Texture::without_mips("b", checker(Sampler{}).codes, true, Sampler{})};
-    EXPECT_THROW(build_mip_levels({&mixed[0], &mixed[1]}, 1, {{0, 1}}), std::logic_error);
+    EXPECT_THROW(build_mip_levels({&mixed[0], &mixed[1]}, 1, {MipGroup{{0, 1}, {}}}), std::logic_error);
 }
 
 }  // namespace
