@@ -313,11 +313,9 @@ bool lanes_sample(const Texture& t) {
 SimdLookup lookup_of(const Texture& t, int texcoord, const TextureSlot* slot, unsigned channels) {
     SimdLookup l;
     l.level0.codes = t.codes->data.data();
-    if (t.levels.size() > 1) {
-        l.chain.mip = t.mip_store->data();
-        l.chain_pitch = t.mip_pitch;
-        for (int c = 0; c < 4; ++c) l.chain_channel[c] = t.mip_channel[std::size_t(c)];
-    }
+    if (t.levels.size() > 1) l.chain.mip = t.mip_store->data();
+    l.texel_pitch = t.texel_pitch;
+    for (int c = 0; c < 4; ++c) l.channel_code[c] = t.channel_code[std::size_t(c)];
     for (const MipLevel& m : t.levels) {
         l.level_width.push_back(m.width), l.level_height.push_back(m.height), l.level_stride.push_back(m.stride);
         l.level_offset.push_back(std::int32_t(m.offset));
@@ -352,12 +350,13 @@ void group_footprints(SimdSurfaceDraw& draw) {
         }
         if (!placed) draw.footprints.push_back({int(j)});
     }
-    // A footprint's lookups of one mip array side by side: sample_lanes gathers each
-    // corner's words once for them.
+    // A footprint's lookups of one array (a MipGroup's) side by side: sample_lanes
+    // gathers each corner's words once for them.
     for (std::vector<int>& group : draw.footprints) {
         std::stable_sort(group.begin(), group.end(), [&](int a, int b) {
-            return std::less<const std::uint16_t*>()(draw.lookups[std::size_t(a)].chain.mip,
-                                                     draw.lookups[std::size_t(b)].chain.mip);
+            const SimdLookup &x = draw.lookups[std::size_t(a)], &y = draw.lookups[std::size_t(b)];
+            if (x.chain.mip != y.chain.mip) return std::less<const std::uint16_t*>()(x.chain.mip, y.chain.mip);
+            return std::less<const std::uint8_t*>()(x.level0.codes, y.level0.codes);
         });
     }
 }

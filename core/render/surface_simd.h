@@ -26,7 +26,7 @@ namespace shade {
 /// ulps of a uv up to 1) times the widest texture's side. Both paths read the same texels.
 inline constexpr double simd_map_tolerance(int widest_texture_side) { return 0x1p-21 * widest_texture_side; }
 
-/// Where one read of a texture finds its texels: the image's 8-bit RGBA codes (level 0),
+/// Where one read of a texture finds its texels: 8-bit codes (level 0, Texture::codes),
 /// or the 16-bit linear mip chain (levels 1…, Texture::mip_store).
 struct SimdTextureLevel {
     const std::uint8_t* codes = nullptr;
@@ -36,11 +36,11 @@ struct SimdTextureLevel {
 /// One lookup a draw makes per point: a texture through one uv set and transform, and the
 /// channels the slots reading it need (two slots on one texture share its lookup).
 struct SimdLookup {
-    SimdTextureLevel level0, chain;  ///< chain: the mip array (null without mips)
-    /// The array's texels are `chain_pitch` codes, channel c at code chain_channel[c] (−1:
-    /// not kept) of each (Texture::mip_store: one array may hold a material's maps).
-    std::int32_t chain_pitch = 4;
-    int chain_channel[4] = {0, 1, 2, 3};
+    SimdTextureLevel level0, chain;  ///< level 0's codes; the mip array (null without mips)
+    /// Both arrays' texels are `texel_pitch` codes, channel c at code channel_code[c] (−1:
+    /// not kept) of each (Texture::texel_pitch: a MipGroup's maps share both arrays).
+    std::int32_t texel_pitch = 4;
+    int channel_code[4] = {0, 1, 2, 3};
     /// Each level's width, height, row stride (MipLevel::stride) and (levels 1…) first
     /// texel in the chain: each lane reads its own level from one base.
     std::vector<std::int32_t> level_width, level_height, level_stride, level_offset;

@@ -57,13 +57,38 @@ HWY_INLINE VI wrap_lanes(D d, V i, VI n, Wrap wrap, bool power_of_two) {
     return hn::Min(hn::Max(m, hn::Zero(di)), hn::Sub(n, one));
 }
 
-/// Channel c of the lanes' level-0 texels from their gathered RGBA8 words: the code as it
-/// is (`scaled` false: the caller divides the filtered sum once), or an sRGB colour's
+/// The most 32-bit words a level-0 texel holds (a group's five maps' RGBA8, MipGroup).
+constexpr int max_code_words = 5;
+
+/// The 32-bit words of a level-0 texel (texel_pitch bytes) that a lookup's channels are in.
+inline unsigned code_words(const SimdLookup& lookup) {
+    unsigned words = 0;
+    for (int c = 0; c < 4; ++c) {
+        const int code = lookup.channel_code[c];
+        if (lookup.channels >> c & 1u && code >= 0) words |= 1u << (code / 4);
+    }
+    return words;
+}
+
+/// The 32-bit words `needed` (bit k: word k) of the lanes' level-0 texels at `index`,
+/// `pitch` bytes a texel.
+HWY_INLINE void gather_code_words(const std::uint8_t* codes, std::int32_t pitch, unsigned needed, VI index,
+                                  VI (&words)[max_code_words]) {
+    const DI di;
+    const auto* code_words = reinterpret_cast<const std::int32_t*>(codes);
+    const VI first = pitch == 4 ? index : hn::Mul(index, hn::Set(di, pitch / 4));
+    for (int k = 0; k < max_code_words; ++k)
+        if (needed >> k & 1u) words[k] = hn::GatherIndex(di, code_words + k, first);
+}
+
+/// Channel c (kept) of the lanes' level-0 texels from their gathered words: the code as
+/// it is (`scaled` false: the caller divides the filtered sum once), or an sRGB colour's
 /// linear value from its table (`scaled` true).
-HWY_INLINE V code_channel(D d, const SimdLookup& lookup, VI word, int c, bool& scaled) {
+HWY_INLINE V code_channel(D d, const SimdLookup& lookup, const VI (&words)[max_code_words], int c, bool& scaled) {
     const DI di;
     scaled = false;
-    const VI code = hn::And(hn::ShiftRightSame(word, 8 * c), hn::Set(di, 0xff));
+    const int at = lookup.channel_code[c];
+    const VI code = hn::And(hn::ShiftRightSame(words[at / 4], 8 * (at % 4)), hn::Set(di, 0xff));
     if (c == 3 || !lookup.srgb) return hn::ConvertTo(d, code);
     scaled = true;
     return hn::GatherIndex(d, lookup.colour_table, code);
@@ -76,7 +101,7 @@ constexpr int max_chain_words = 10;
 inline unsigned chain_words(const SimdLookup& lookup) {
     unsigned words = 0;
     for (int c = 0; c < 4; ++c) {
-        const int code = lookup.chain_channel[c];
+        const int code = lookup.channel_code[c];
         if (lookup.channels >> c & 1u && code >= 0) words |= 1u << (code / 2);
     }
     return words;
@@ -163,24 +188,39 @@ HWY_INLINE V bilinear(V a, V b, V e, V f, V tx, V ty, V sx, V sy) {
     return hn::MulAdd(bottom, ty, hn::Mul(top, sy));
 }
 
-/// Adds weight · the bilinear lookup of level 0 at the corners to out (the channels read):
-/// filtered on the codes, then scaled once by the inverse of the largest code (the scalar
-/// code divides each texel: a few ulps apart).
-HWY_INLINE void add_level0_bilinear(D d, const SimdLookup& lookup, const Corners& at, V weight, V (&out)[4]) {
+/// Adds weight · the bilinear lookup of level 0 at the corners to out (the channels read)
+/// for `count` lookups whose codes share one array (group_footprints puts them side by
+/// side): each corner's words gathered once for all of them. Filtered on the codes, then
+/// scaled once by the inverse of the largest code (the scalar code divides each texel: a
+/// few ulps apart); a channel the array does not keep reads 1, as Texture::sample.
+HWY_INLINE void add_level0_bilinear(D d, const SimdLookup* lookups, const int* members, std::size_t count,
+                                    const Corners& at, V weight, V (*out)[4]) {
     const DI di;
-    const auto* codes = reinterpret_cast<const std::int32_t*>(lookup.level0.codes);
-    const VI w00 = hn::GatherIndex(di, codes, at.index[0]), w01 = hn::GatherIndex(di, codes, at.index[1]);
-    const VI w10 = hn::GatherIndex(di, codes, at.index[2]), w11 = hn::GatherIndex(di, codes, at.index[3]);
+    const SimdLookup& lead = lookups[members[0]];
+    unsigned needed = 0;
+    for (std::size_t m = 0; m < count; ++m) needed |= code_words(lookups[members[m]]);
+    VI words[4][max_code_words];
+    for (auto& corner : words)
+        for (VI& w : corner) w = hn::Zero(di);
+    for (int k = 0; k < 4; ++k) gather_code_words(lead.level0.codes, lead.texel_pitch, needed, at.index[k], words[k]);
     const V one = hn::Set(d, 1.0f);
     const V sx = hn::Sub(one, at.tx), sy = hn::Sub(one, at.ty);
-    for (int c = 0; c < 4; ++c) {
-        if (!(lookup.channels >> c & 1u)) continue;
-        bool scaled;
-        const V a = code_channel(d, lookup, w00, c, scaled), b = code_channel(d, lookup, w01, c, scaled);
-        const V e = code_channel(d, lookup, w10, c, scaled), f = code_channel(d, lookup, w11, c, scaled);
-        V value = bilinear(a, b, e, f, at.tx, at.ty, sx, sy);
-        if (!scaled) value = hn::Mul(value, hn::Set(d, 1.0f / 255.0f));
-        out[c] = hn::MulAdd(weight, value, out[c]);
+    for (std::size_t m = 0; m < count; ++m) {
+        const SimdLookup& lookup = lookups[members[m]];
+        for (int c = 0; c < 4; ++c) {
+            if (!(lookup.channels >> c & 1u)) continue;
+            V value = bilinear(one, one, one, one, at.tx, at.ty, sx, sy);
+            if (lookup.channel_code[c] >= 0) {
+                bool scaled;
+                const V a = code_channel(d, lookup, words[0], c, scaled),
+                        b = code_channel(d, lookup, words[1], c, scaled);
+                const V e = code_channel(d, lookup, words[2], c, scaled),
+                        f = code_channel(d, lookup, words[3], c, scaled);
+                value = bilinear(a, b, e, f, at.tx, at.ty, sx, sy);
+                if (!scaled) value = hn::Mul(value, hn::Set(d, 1.0f / 255.0f));
+            }
+            out[members[m]][c] = hn::MulAdd(weight, value, out[members[m]][c]);
+        }
     }
 }
 
@@ -196,14 +236,14 @@ HWY_INLINE void add_chain_bilinear(D d, const SimdLookup* lookups, const int* me
     VI words[4][max_chain_words];
     for (auto& corner : words)
         for (VI& w : corner) w = hn::Zero(di);
-    for (int k = 0; k < 4; ++k) gather_chain_words(lead.chain.mip, lead.chain_pitch, needed, at.index[k], words[k]);
+    for (int k = 0; k < 4; ++k) gather_chain_words(lead.chain.mip, lead.texel_pitch, needed, at.index[k], words[k]);
     const V one = hn::Set(d, 1.0f), per_code = hn::Set(d, 1.0f / 65535.0f);
     const V sx = hn::Sub(one, at.tx), sy = hn::Sub(one, at.ty);
     for (std::size_t m = 0; m < count; ++m) {
         const SimdLookup& lookup = lookups[members[m]];
         for (int c = 0; c < 4; ++c) {
             if (!(lookup.channels >> c & 1u)) continue;
-            const int code = lookup.chain_channel[c];
+            const int code = lookup.channel_code[c];
             V value = bilinear(one, one, one, one, at.tx, at.ty, sx, sy);
             if (code >= 0) {
                 const auto channel = [&](int corner) {
@@ -268,32 +308,29 @@ HWY_INLINE void keep_to_reading_lanes(D d, V weight, Corners& at) {
 
 /// Asks for the lines the samples four rows below will read first (their bottom texel
 /// row, which no sample above them reads), guessed on these samples' planes, for every
-/// texture of a footprint and every other lane (neighbours mostly share a line). A
-/// minified lookup of a large map finds its lines in no cache, and asked for a few rows
-/// early they arrive in time (docs/performance.md).
-HWY_INLINE void prefetch(D d, const Corners& below, const std::uint8_t* const* bases, std::size_t count,
-                         std::size_t texel_bytes) {
+/// other lane (neighbours mostly share a line): a texel's first and last byte, `bytes`
+/// on from `base` (a group's texel spans at most two lines). A minified lookup of a
+/// large map finds its lines in no cache, and asked for a few rows early they arrive in
+/// time (docs/performance.md).
+HWY_INLINE void prefetch_texels(D d, const Corners& below, const void* base, std::size_t bytes) {
     const DI di;
     alignas(64) std::int32_t bottom[simd_max_lanes];
     hn::Store(below.index[2], di, bottom);
-    for (std::size_t m = 0; m < count; ++m) {
-        for (std::size_t lane = 0; lane < hn::Lanes(d); lane += 2)
-            __builtin_prefetch(bases[m] + std::size_t(bottom[lane]) * texel_bytes);
+    for (std::size_t lane = 0; lane < hn::Lanes(d); lane += 2) {
+        const std::uint8_t* texel = static_cast<const std::uint8_t*>(base) + std::size_t(bottom[lane]) * bytes;
+        __builtin_prefetch(texel);
+        if (bytes > 8) __builtin_prefetch(texel + bytes - 1);
     }
 }
 
-/// The same for a mip array of `pitch` codes a texel: its first and last byte (a texel of
-/// five maps spans at most two lines).
-HWY_INLINE void prefetch_chain(D d, const Corners& below, const std::uint16_t* store, std::int32_t pitch) {
-    const DI di;
-    alignas(64) std::int32_t bottom[simd_max_lanes];
-    hn::Store(below.index[2], di, bottom);
-    const std::size_t bytes = std::size_t(pitch) * 2;
-    const auto* base = reinterpret_cast<const std::uint8_t*>(store);
-    for (std::size_t lane = 0; lane < hn::Lanes(d); lane += 2) {
-        const std::uint8_t* texel = base + std::size_t(bottom[lane]) * bytes;
-        __builtin_prefetch(texel);
-        if (bytes > 8) __builtin_prefetch(texel + bytes - 1);
+/// Runs of `members` whose arrays (`array_of` a lookup) are one: f(start, count) for each.
+template <typename ArrayOf, typename F>
+HWY_INLINE void for_each_array(const SimdLookup* lookups, const int* members, std::size_t count,
+                               const ArrayOf& array_of, const F& f) {
+    for (std::size_t start = 0, end; start < count; start = end) {
+        const void* array = array_of(lookups[members[start]]);
+        for (end = start + 1; end < count && array_of(lookups[members[end]]) == array;) ++end;
+        f(start, end - start);
     }
 }
 
@@ -312,16 +349,18 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
     const V one = hn::Set(d, 1.0f), rows = hn::Set(d, 4.0f);
     V u_below = hn::MulAdd(rows, dudy, u), v_below = hn::MulAdd(rows, dvdy, v);
     finite_uv(d, u_below, v_below);  // a non-finite derivative guesses nothing
-    const std::uint8_t* bases[surface_slot_count];
     const auto lo_is = [&](int level) { return hn::RebindMask(d, hn::Eq(levels.lo, hn::Set(di, level))); };
     const V level0 = hn::IfThenElseZero(lo_is(0), hn::Sub(one, levels.t));
     if (!hn::AllTrue(d, hn::Eq(level0, hn::Zero(d)))) {
         Corners at = level0_corners(d, first, u, v);
         keep_to_reading_lanes(d, level0, at);
-        for (std::size_t m = 0; m < count; ++m) bases[m] = lookups[members[m]].level0.codes;
-        prefetch(d, level0_corners(d, first, u_below, v_below), bases, count, 4);
-        for (std::size_t m = 0; m < count; ++m)
-            add_level0_bilinear(d, lookups[members[m]], at, level0, out[members[m]]);
+        const Corners below = level0_corners(d, first, u_below, v_below);
+        const auto codes_of = [](const SimdLookup& l) -> const void* { return l.level0.codes; };
+        for_each_array(lookups, members, count, codes_of, [&](std::size_t start, std::size_t n) {
+            const SimdLookup& lead = lookups[members[start]];
+            prefetch_texels(d, below, lead.level0.codes, std::size_t(lead.texel_pitch));
+            add_level0_bilinear(d, lookups, members + start, n, at, level0, out);
+        });
     }
     if (!first.chain.mip) return;
     // The lower mip level: lo (weight 1 − t), or level 1 where lo is 0 (weight t); the
@@ -340,13 +379,12 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
         Corners at = chain_corners(d, first, level, u, v);
         keep_to_reading_lanes(d, weight, at);
         const Corners below = chain_corners(d, first, level, u_below, v_below);
-        // The members in runs that share one mip array (side by side: group_footprints).
-        for (std::size_t start = 0, end; start < count; start = end) {
+        const auto mips_of = [](const SimdLookup& l) -> const void* { return l.chain.mip; };
+        for_each_array(lookups, members, count, mips_of, [&](std::size_t start, std::size_t n) {
             const SimdLookup& lead = lookups[members[start]];
-            for (end = start + 1; end < count && lookups[members[end]].chain.mip == lead.chain.mip;) ++end;
-            prefetch_chain(d, below, lead.chain.mip, lead.chain_pitch);
-            add_chain_bilinear(d, lookups, members + start, end - start, at, weight, out);
-        }
+            prefetch_texels(d, below, lead.chain.mip, std::size_t(lead.texel_pitch) * 2);
+            add_chain_bilinear(d, lookups, members + start, n, at, weight, out);
+        });
     }
 }
 

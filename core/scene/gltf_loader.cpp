@@ -320,6 +320,7 @@ std::vector<MipGroup> interleaved_maps(const std::vector<Texture*>& built, const
             };
             if (std::any_of(footprints.begin(), footprints.end(), listed)) continue;
             const Texture& t = *built[at];
+            if (!t.codes || t.codes->bits != 8) continue;  // a group's level 0 is 8-bit codes
             const auto same = [&](const Footprint& f) {
                 const Texture& o = *built[f.members[0]];
                 return f.slot->texcoord == in.texcoord && f.slot->transformed == in.transformed &&

@@ -67,6 +67,17 @@ const std::vector<float>& table16(bool srgb) {
     return tables[srgb];
 }
 
+/// An 8-bit texel (level 0) as linear RGBA: channel c at code channel[c] (1 where not
+/// kept), the colour channels through `colour`.
+glm::vec4 code8_texel(const std::uint8_t* codes, const std::array<std::int8_t, 4>& channel, const float* colour) {
+    glm::vec4 texel(1.0f);
+    for (int c = 0; c < 4; ++c) {
+        const int at = channel[std::size_t(c)];
+        if (at >= 0) texel[c] = c < 3 ? colour[codes[at]] : float(codes[at]) / 255.0f;
+    }
+    return texel;
+}
+
 /// A linear value in [0, 1] to its nearest 16-bit code (in double: v · 65535 in float
 /// rounds by up to 1/256 of a step, enough to pick the farther code).
 std::uint16_t unorm16(float v) { return std::uint16_t(double(std::clamp(v, 0.0f, 1.0f)) * 65535.0 + 0.5); }
@@ -108,11 +119,11 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
     const MipLevel& dst = t.levels[std::size_t(level) + 1];
     // The float means are packed rows; level 0's codes are rows `stride` apart.
     const std::size_t row = std::size_t(src.width), codes_row = std::size_t(src.stride);
-    const std::size_t pitch = std::size_t(t.mip_pitch);
+    const std::size_t pitch = std::size_t(t.texel_pitch);
     std::uint16_t* const codes = t.mip_store->data() + dst.offset * pitch;
     if (level > 0) {
         downsample_rows([&](int x, int y) { return source_means[std::size_t(y) * row + std::size_t(x)]; }, src.width,
-                        src.height, dst.width, dst.stride, pitch, t.mip_channel, means, codes, y_begin, y_end);
+                        src.height, dst.width, dst.stride, pitch, t.channel_code, means, codes, y_begin, y_end);
     } else if (t.codes->bits == 16) {
         const std::uint8_t* p = t.codes->data.data();
         const std::vector<float>& colour = *colour16;
@@ -122,15 +133,15 @@ void downsample(Texture& t, int level, const glm::vec4* source_means, glm::vec4*
                 auto code = [&](int k) { return unsigned(c[2 * k]) | unsigned(c[2 * k + 1]) << 8; };
                 return glm::vec4(colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f);
             },
-            src.width, src.height, dst.width, dst.stride, pitch, t.mip_channel, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, pitch, t.channel_code, means, codes, y_begin, y_end);
     } else {
         const std::uint8_t* p = t.codes->data.data();
         downsample_rows(
             [&](int x, int y) {
-                const std::uint8_t* c = p + (std::size_t(y) * codes_row + std::size_t(x)) * 4;
-                return glm::vec4(colour8[c[0]], colour8[c[1]], colour8[c[2]], float(c[3]) / 255.0f);
+                return code8_texel(p + (std::size_t(y) * codes_row + std::size_t(x)) * pitch, t.channel_code,
+                                   colour8.data());
             },
-            src.width, src.height, dst.width, dst.stride, pitch, t.mip_channel, means, codes, y_begin, y_end);
+            src.width, src.height, dst.width, dst.stride, pitch, t.channel_code, means, codes, y_begin, y_end);
     }
 }
 
@@ -259,14 +270,41 @@ std::size_t chain_texels(int width, int height) {
 
 }  // namespace
 
+namespace {
+
+/// A group's members' level-0 codes copied into one array, their kept channels side by
+/// side (`layout`, `pitch` bytes a texel; the padding zero), in row bands on `threads`.
+std::shared_ptr<const TextureCodes> group_codes(const std::vector<const TextureCodes*>& members,
+                                                const std::vector<std::array<std::int8_t, 4>>& layout, int pitch,
+                                                int threads) {
+    auto group = std::make_shared<TextureCodes>();
+    group->width = members[0]->width, group->height = members[0]->height, group->bits = 8;
+    const std::size_t width = std::size_t(group->width), step = std::size_t(pitch);
+    group->data.resize(width * std::size_t(group->height) * step);
+    constexpr int band = 64;
+    parallel_for(std::size_t((group->height + band - 1) / band), threads, [&](std::size_t b) {
+        const std::size_t y0 = b * band, y1 = std::min<std::size_t>(std::size_t(group->height), y0 + band);
+        std::uint8_t* out = group->data.data() + y0 * width * step;
+        std::fill(out, group->data.data() + y1 * width * step, std::uint8_t(0));
+        for (std::size_t k = 0; k < members.size(); ++k) {
+            const std::uint8_t* in = members[k]->data.data() + y0 * width * 4;
+            for (std::size_t i = 0; i < (y1 - y0) * width; ++i)
+                for (std::size_t c = 0; c < 4; ++c)
+                    if (layout[k][c] >= 0) out[i * step + std::size_t(layout[k][c])] = in[i * 4 + c];
+        }
+    });
+    return group;
+}
+
+}  // namespace
+
 void build_mip_levels(const std::vector<Texture*>& textures, int threads, const std::vector<MipGroup>& groups) {
     // Every chain's array at once (written as its levels are built): one per group,
-    // its members' kept channels side by side, or RGBA in one of its own.
+    // its members' kept channels side by side (their level 0 too), or RGBA in one of
+    // its own.
     std::vector<bool> placed(textures.size(), false);
     const auto store_for = [&](const std::vector<std::size_t>& members, const std::vector<unsigned>& channels) {
         const MipLevel& base = textures[members[0]]->levels[0];
-        const std::size_t texels = chain_texels(base.width, base.height);
-        if (texels == 0) return;
         std::vector<std::array<std::int8_t, 4>> layout(members.size());
         int codes = 0;
         for (std::size_t k = 0; k < members.size(); ++k) {
@@ -274,15 +312,28 @@ void build_mip_levels(const std::vector<Texture*>& textures, int threads, const 
             for (int c = 0; c < 4; ++c) layout[k][std::size_t(c)] = std::int8_t(kept >> c & 1u ? codes++ : -1);
         }
         const int pitch = (codes + 3) / 4 * 4;
-        auto store = std::make_shared<UninitializedVector<std::uint16_t>>(texels * std::size_t(pitch));
+        std::shared_ptr<const TextureCodes> level0;
+        if (members.size() > 1) {
+            std::vector<const TextureCodes*> own;
+            for (std::size_t k : members) {
+                const Texture& t = *textures[k];
+                if (t.levels[0].width != base.width || t.levels[0].height != base.height || !t.codes ||
+                    t.codes->bits != 8)
+                    throw std::logic_error("build_mip_levels: a group's textures differ in size or are not 8-bit");
+                own.push_back(t.codes.get());
+            }
+            level0 = group_codes(own, layout, pitch, threads);
+        }
+        const std::size_t texels = chain_texels(base.width, base.height);
+        auto store =
+            texels ? std::make_shared<UninitializedVector<std::uint16_t>>(texels * std::size_t(pitch)) : nullptr;
         for (std::size_t k = 0; k < members.size(); ++k) {
             Texture& t = *textures[members[k]];
-            if (t.levels[0].width != base.width || t.levels[0].height != base.height)
-                throw std::logic_error("build_mip_levels: a group's textures differ in size");
             int own = 0;
             for (const std::int8_t c : layout[k]) own += c >= 0;
-            t.mip_store = store, t.mip_pitch = pitch, t.mip_channel = layout[k];
-            t.mip_codes = own + (k == 0 ? pitch - codes : 0);  // the first holds the padding
+            if (level0) t.codes = level0;
+            t.mip_store = store, t.texel_pitch = pitch, t.channel_code = layout[k];
+            t.codes_owned = own + (k == 0 ? pitch - codes : 0);  // the first holds the padding
             placed[members[k]] = true;
         }
     };
@@ -319,16 +370,14 @@ glm::vec4 Texture::code_texel(std::size_t index) const {
         };
         return {colour[code(0)], colour[code(1)], colour[code(2)], float(code(3)) / 65535.0f};
     }
-    const std::array<float, 256>& colour = table8(srgb_);
-    const std::uint8_t* c = p + index * 4;
-    return {colour[c[0]], colour[c[1]], colour[c[2]], float(c[3]) / 255.0f};
+    return code8_texel(p + index * std::size_t(texel_pitch), channel_code, table8(srgb_).data());
 }
 
 glm::vec4 Texture::texel(int level, int x, int y) const {
     const MipLevel& m = levels[std::size_t(level)];
     const std::size_t index = std::size_t(y) * std::size_t(m.stride) + std::size_t(x);
     return level == 0 && codes ? code_texel(index)
-                               : mip_texel(mip_texels(level) + index * std::size_t(mip_pitch), mip_channel);
+                               : mip_texel(mip_texels(level) + index * std::size_t(texel_pitch), channel_code);
 }
 
 std::vector<glm::vec4> Texture::level_texels(int level) const {
@@ -341,9 +390,10 @@ std::vector<glm::vec4> Texture::level_texels(int level) const {
 }
 
 std::uint64_t Texture::memory_bytes() const {
-    std::uint64_t bytes = codes ? codes->data.size() : 0;
-    if (mip_store)  // its share of a shared array
-        bytes += mip_store->size() / std::size_t(mip_pitch) * std::size_t(mip_codes) * sizeof(std::uint16_t);
+    // Its share of arrays a group shares (codes_owned of each texel's texel_pitch).
+    std::uint64_t bytes = codes ? codes->data.size() / std::size_t(texel_pitch) * std::size_t(codes_owned) : 0;
+    if (mip_store)
+        bytes += mip_store->size() / std::size_t(texel_pitch) * std::size_t(codes_owned) * sizeof(std::uint16_t);
     return bytes;
 }
 
@@ -385,8 +435,8 @@ glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
     const MipLevel& m = levels[std::size_t(level)];
     if (level > 0 || !codes) {
         const std::uint16_t* texels = mip_texels(level);
-        const std::size_t pitch = std::size_t(mip_pitch);
-        const std::array<std::int8_t, 4> channel = mip_channel;
+        const std::size_t pitch = std::size_t(texel_pitch);
+        const std::array<std::int8_t, 4> channel = channel_code;
         return filter_level(m, sampler, uv, filter,
                             [texels, pitch, channel](std::size_t i) { return mip_texel(texels + i * pitch, channel); });
     }
@@ -401,9 +451,10 @@ glm::vec4 Texture::sample_level(glm::vec2 uv, int level, Filter filter) const {
         });
     }
     const float* colour = table8(srgb_).data();
-    return filter_level(m, sampler, uv, filter, [p, colour](std::size_t i) {
-        const std::uint8_t* c = p + i * 4;
-        return glm::vec4(colour[c[0]], colour[c[1]], colour[c[2]], float(c[3]) / 255.0f);
+    const std::size_t pitch = std::size_t(texel_pitch);
+    const std::array<std::int8_t, 4> channel = channel_code;
+    return filter_level(m, sampler, uv, filter, [p, colour, pitch, channel](std::size_t i) {
+        return code8_texel(p + i * pitch, channel, colour);
     });
 }
 

@@ -56,7 +56,8 @@ struct MipLevel {
 inline int mip_stride(int width) { return width >= 64 ? width + 8 : width; }
 
 /// An image's decoded codes, shared by the textures that read it (its sRGB and its linear
-/// use, other samplers): RGBA, `bits` 8 or 16 (little-endian), row 0 at the top.
+/// use, other samplers): RGBA, `bits` 8 or 16 (little-endian), row 0 at the top. Or a
+/// MipGroup's maps' 8-bit codes side by side (Texture::texel_pitch, channel_code).
 struct TextureCodes {
     int width = 0, height = 0, bits = 8;
     UninitializedVector<std::uint8_t> data;  ///< written whole by the decoder; on huge pages when large
@@ -72,19 +73,20 @@ struct Texture {
     /// Levels 1… one after another: linear 16-bit codes (value = code / 65535), rows from
     /// the top (v = 0) MipLevel::stride apart; written whole when built but for the rows'
     /// padding, which nothing reads. One array, so that a lane of SIMD code reads its own
-    /// level from one base. The array may hold other textures' chains of the same size,
-    /// texel by texel (a material's maps read at the same places, MipGroup): each of its
-    /// texels is `mip_pitch` codes, this texture's channel c at code mip_channel[c], so
-    /// that one lookup of the maps shares its cache lines. A channel no reader needs
-    /// (MipGroup::channels) is not kept (mip_channel −1) and reads as 1.
+    /// level from one base.
     std::shared_ptr<UninitializedVector<std::uint16_t>> mip_store;
-    int mip_pitch = 4;
-    std::array<std::int8_t, 4> mip_channel{0, 1, 2, 3};
-    int mip_codes = 4;  ///< of each texel of the array, the codes counted as this texture's
+    /// Every level's texel: `texel_pitch` codes (level 0's of `codes->bits`, the mips' of
+    /// 16), channel c at code channel_code[c]. RGBA alone; or a MipGroup's (a material's
+    /// maps read at the same places) side by side in both arrays, texel by texel, so that
+    /// one lookup of the maps shares its cache lines, keeping only the channels some
+    /// reader needs (MipGroup::channels): one not kept (channel_code −1) reads as 1.
+    int texel_pitch = 4;
+    std::array<std::int8_t, 4> channel_code{0, 1, 2, 3};
+    int codes_owned = 4;  ///< of each texel's codes, those counted as this texture's
 
-    /// Level `level` ≥ 1's first texel (texel i is i · mip_pitch codes on).
+    /// Level `level` ≥ 1's first texel (texel i is i · texel_pitch codes on).
     const std::uint16_t* mip_texels(int level) const {
-        return mip_store->data() + levels[std::size_t(level)].offset * std::size_t(mip_pitch);
+        return mip_store->data() + levels[std::size_t(level)].offset * std::size_t(texel_pitch);
     }
 
     /// Builds a texture from 8-bit sRGB-encoded RGBA (alpha is linear, as glTF says).
@@ -132,9 +134,10 @@ struct MipGroup {
 
 /// Mip levels down to 1×1 for textures holding level 0 alone, averaged in linear light
 /// (where averaging is physically right), spread over `threads` threads; the same bits
-/// for any thread count. Each of `groups` shares one array: its members' channels
-/// side by side in each texel, padded to a multiple of four codes (the lanes read a
-/// texel in 64-bit words); the textures in no group keep RGBA in arrays of their own.
+/// for any thread count. Each of `groups` (8-bit codes) shares one array of level 0's
+/// codes, copied from theirs, and one of mips: its members' kept channels side by side
+/// in each texel, padded to a multiple of four codes (the lanes read a texel in 32- and
+/// 64-bit words); the textures in no group keep RGBA in arrays of their own.
 void build_mip_levels(const std::vector<Texture*>& textures, int threads, const std::vector<MipGroup>& groups = {});
 
 /// The bytes a texture of width × height of `bits`-bit codes will hold, mips included.

@@ -120,7 +120,7 @@ TEST(SurfaceSimd, LookupsOfAGroupsMipArrayAgreeWithTextureSampleOnEveryTarget) {
     for (std::int64_t target : simd_targets_available()) {
         use_simd_target(target);
         for (const Texture& t : maps) {
-            ASSERT_EQ(t.mip_pitch, 8);
+            ASSERT_EQ(t.texel_pitch, 8);
             const std::vector<glm::vec4> lanes = sample_all(t, p);
             for (std::size_t i = 0; i < lanes.size(); ++i) {
                 const glm::vec4 want = t.sample({p.u[i], p.v[i]}, {p.dudx[i], p.dvdx[i]}, {p.dudy[i], p.dvdy[i]});

@@ -301,9 +301,9 @@ TEST(ImageDecode, AMaterialsMapsReadAtTheSamePlacesShareOneMipArray) {
     const auto kept = [&](MapSlot slot) {
         const Texture& t = scene.textures[std::size_t(in.map(slot).texture)];
         EXPECT_EQ(t.mip_store, scene.textures[0].mip_store);
-        EXPECT_EQ(t.mip_pitch, 12);
+        EXPECT_EQ(t.texel_pitch, 12);
         unsigned channels = 0;
-        for (int c = 0; c < 4; ++c) channels |= unsigned(t.mip_channel[std::size_t(c)] >= 0) << c;
+        for (int c = 0; c < 4; ++c) channels |= unsigned(t.channel_code[std::size_t(c)] >= 0) << c;
         return channels;
     };
     EXPECT_EQ(kept(MapSlot::base_color), 0b0111u);

@@ -228,10 +228,11 @@ TEST(Texture, SampleLevelReadsEachStorageAsTexelDoes) {
 }
 
 TEST(Texture, AGroupsMipsHoldTheTexelsOfChainsOfTheirOwnInTheChannelsKept) {
-    // Three maps of one size (sRGB and data) built into one array, texel by texel (a
-    // material's maps, MipGroup), keeping RGBA, G and B, and R: against each built alone,
-    // every level's kept channels and every lookup's are the same bits, the others read
-    // 1, and the three count the array's bytes once between them.
+    // Three maps of one size (sRGB and data) built into one array of level 0's codes and
+    // one of mips, texel by texel (a material's maps, MipGroup), keeping RGBA, G and B,
+    // and R: against each built alone, every level's kept channels and every lookup's
+    // are the same bits, the others read 1, and the three count the arrays' bytes once
+    // between them.
     std::mt19937 rng(11);
     const int w = 130, h = 67;
     std::vector<Texture> alone, together;
@@ -244,22 +245,23 @@ TEST(Texture, AGroupsMipsHoldTheTexelsOfChainsOfTheirOwnInTheChannelsKept) {
     const unsigned kept[3] = {0b0110u, 0b0001u, 0b1111u};
     build_mip_levels({&together[0], &together[1], &together[2]}, 2, {MipGroup{{2, 0, 1}, {kept[2], kept[0], kept[1]}}});
     // In the group's order: texture 2's RGBA, texture 0's G and B, texture 1's R, a pad.
-    EXPECT_EQ(together[2].mip_channel, (std::array<std::int8_t, 4>{0, 1, 2, 3}));
-    EXPECT_EQ(together[0].mip_channel, (std::array<std::int8_t, 4>{-1, 4, 5, -1}));
-    EXPECT_EQ(together[1].mip_channel, (std::array<std::int8_t, 4>{6, -1, -1, -1}));
+    EXPECT_EQ(together[2].channel_code, (std::array<std::int8_t, 4>{0, 1, 2, 3}));
+    EXPECT_EQ(together[0].channel_code, (std::array<std::int8_t, 4>{-1, 4, 5, -1}));
+    EXPECT_EQ(together[1].channel_code, (std::array<std::int8_t, 4>{6, -1, -1, -1}));
     std::uint64_t bytes = 0;
     for (int k = 0; k < 3; ++k) {
         const Texture &a = alone[std::size_t(k)], &t = together[std::size_t(k)];
-        EXPECT_EQ(t.mip_pitch, 8);
+        EXPECT_EQ(t.texel_pitch, 8);
         EXPECT_EQ(t.mip_store, together[0].mip_store);
-        bytes += t.memory_bytes() - t.codes->data.size();
+        EXPECT_EQ(t.codes, together[0].codes);  // level 0 too, at 8 bytes a texel
+        bytes += t.memory_bytes();
         const auto masked = [&](glm::vec4 texel) {
             for (int c = 0; c < 4; ++c)
                 if (!(kept[k] >> c & 1u)) texel[c] = 1.0f;
             return texel;
         };
         ASSERT_EQ(t.levels.size(), a.levels.size());
-        for (int level = 1; level < int(t.levels.size()); ++level) {
+        for (int level = 0; level < int(t.levels.size()); ++level) {
             const std::vector<glm::vec4> want = a.level_texels(level), got = t.level_texels(level);
             for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(got[i], masked(want[i])) << k << " " << level;
         }
@@ -271,7 +273,8 @@ TEST(Texture, AGroupsMipsHoldTheTexelsOfChainsOfTheirOwnInTheChannelsKept) {
                 if (kept[k] >> c & 1u) ASSERT_EQ(got[c], want[c]) << k << " " << c;
         }
     }
-    EXPECT_EQ(bytes, together[0].mip_store->size() * sizeof(std::uint16_t));
+    EXPECT_EQ(bytes, together[0].codes->data.size() + together[0].mip_store->size() * sizeof(std::uint16_t));
+    EXPECT_EQ(together[0].codes->data.size(), std::size_t(w) * h * 8);
     // A group's maps must share level 0's size.
     std::vector<Texture> mixed{Texture::without_mips("a", alone[0].codes, true, Sampler{}),
                                Texture::without_mips("b", checker(Sampler{}).codes, true, Sampler{})};
