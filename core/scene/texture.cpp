@@ -281,16 +281,34 @@ std::shared_ptr<const TextureCodes> group_codes(const std::vector<const TextureC
     group->width = members[0]->width, group->height = members[0]->height, group->bits = 8;
     const std::size_t width = std::size_t(group->width), step = std::size_t(pitch);
     group->data.resize(width * std::size_t(group->height) * step);
-    constexpr int band = 64;
-    parallel_for(std::size_t((group->height + band - 1) / band), threads, [&](std::size_t b) {
+    // Each member's kept channels as (source byte, destination byte) pairs, and the padding.
+    struct Move {
+        std::size_t from, to;
+    };
+    std::vector<std::vector<Move>> moves(members.size());
+    std::vector<std::size_t> padding(step, 1);
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        for (std::size_t c = 0; c < 4; ++c) {
+            if (layout[k][c] < 0) continue;
+            moves[k].push_back({c, std::size_t(layout[k][c])});
+            padding[std::size_t(layout[k][c])] = 0;
+        }
+    }
+    constexpr std::size_t band = 64;
+    parallel_for((std::size_t(group->height) + band - 1) / band, threads, [&](std::size_t b) {
         const std::size_t y0 = b * band, y1 = std::min<std::size_t>(std::size_t(group->height), y0 + band);
-        std::uint8_t* out = group->data.data() + y0 * width * step;
-        std::fill(out, group->data.data() + y1 * width * step, std::uint8_t(0));
+        const std::size_t texels = (y1 - y0) * width;
+        std::uint8_t* const out = group->data.data() + y0 * width * step;
+        for (std::size_t at = 0; at < step; ++at)
+            if (padding[at])
+                for (std::size_t i = 0; i < texels; ++i) out[i * step + at] = 0;
         for (std::size_t k = 0; k < members.size(); ++k) {
-            const std::uint8_t* in = members[k]->data.data() + y0 * width * 4;
-            for (std::size_t i = 0; i < (y1 - y0) * width; ++i)
-                for (std::size_t c = 0; c < 4; ++c)
-                    if (layout[k][c] >= 0) out[i * step + std::size_t(layout[k][c])] = in[i * 4 + c];
+            const std::uint8_t* const in = members[k]->data.data() + y0 * width * 4;
+            for (const Move& m : moves[k]) {  // a channel at a time: a loop of one stride each side
+                const std::uint8_t* from = in + m.from;
+                std::uint8_t* to = out + m.to;
+                for (std::size_t i = 0; i < texels; ++i) to[i * step] = from[i * 4];
+            }
         }
     });
     return group;
@@ -300,8 +318,11 @@ std::shared_ptr<const TextureCodes> group_codes(const std::vector<const TextureC
 
 void build_mip_levels(const std::vector<Texture*>& textures, int threads, const std::vector<MipGroup>& groups) {
     // Every chain's array at once (written as its levels are built): one per group,
-    // its members' kept channels side by side (their level 0 too), or RGBA in one of
-    // its own.
+    // its members' kept channels side by side, or RGBA in one of its own. A group's
+    // level 0 is packed the same way first, and the images' own codes freed once the
+    // mips' array is made. Measured on DamagedHelmet (peak RSS): packed after the mips
+    // (which would then read each image's contiguous codes, 16 ms less), 37 MB more;
+    // the images' codes freed before the mips' array is allocated, 30 MB more.
     std::vector<bool> placed(textures.size(), false);
     const auto store_for = [&](const std::vector<std::size_t>& members, const std::vector<unsigned>& channels) {
         const MipLevel& base = textures[members[0]]->levels[0];
@@ -331,7 +352,7 @@ void build_mip_levels(const std::vector<Texture*>& textures, int threads, const 
             Texture& t = *textures[members[k]];
             int own = 0;
             for (const std::int8_t c : layout[k]) own += c >= 0;
-            if (level0) t.codes = level0;
+            if (level0) t.codes = level0;  // the images' own are freed
             t.mip_store = store, t.texel_pitch = pitch, t.channel_code = layout[k];
             t.codes_owned = own + (k == 0 ? pitch - codes : 0);  // the first holds the padding
             placed[members[k]] = true;
