@@ -57,15 +57,17 @@ HWY_INLINE VI wrap_lanes(D d, V i, VI n, Wrap wrap, bool power_of_two) {
     return hn::Min(hn::Max(m, hn::Zero(di)), hn::Sub(n, one));
 }
 
-/// The most 32-bit words a level-0 texel holds (a group's five maps' RGBA8, MipGroup).
-constexpr int max_code_words = 5;
+/// The most 32-bit words a texel holds (a group's five maps' RGBA, MipGroup): at level 0
+/// (8-bit codes) and in the mips (16-bit).
+constexpr int max_code_words = 5, max_chain_words = 10;
 
-/// The 32-bit words of a level-0 texel (texel_pitch bytes) that a lookup's channels are in.
-inline unsigned code_words(const SimdLookup& lookup) {
+/// The 32-bit words of a texel, `codes_per_word` codes each (4 at level 0, 2 in the mips),
+/// that a lookup's channels are in (bit k: word k).
+inline unsigned texel_words(const SimdLookup& lookup, int codes_per_word) {
     unsigned words = 0;
     for (int c = 0; c < 4; ++c) {
         const int code = lookup.channel_code[c];
-        if (lookup.channels >> c & 1u && code >= 0) words |= 1u << (code / 4);
+        if (lookup.channels >> c & 1u && code >= 0) words |= 1u << (code / codes_per_word);
     }
     return words;
 }
@@ -92,19 +94,6 @@ HWY_INLINE V code_channel(D d, const SimdLookup& lookup, const VI (&words)[max_c
     if (c == 3 || !lookup.srgb) return hn::ConvertTo(d, code);
     scaled = true;
     return hn::GatherIndex(d, lookup.colour_table, code);
-}
-
-/// The most 32-bit words a texel of a mip array holds (five maps' RGBA, MipGroup).
-constexpr int max_chain_words = 10;
-
-/// The 32-bit words of a mip array's texel (pitch codes) that a lookup's channels are in.
-inline unsigned chain_words(const SimdLookup& lookup) {
-    unsigned words = 0;
-    for (int c = 0; c < 4; ++c) {
-        const int code = lookup.channel_code[c];
-        if (lookup.channels >> c & 1u && code >= 0) words |= 1u << (code / 2);
-    }
-    return words;
 }
 
 /// The 32-bit words `needed` (bit k: word k) of the lanes' texels at `index` of a mip
@@ -188,56 +177,31 @@ HWY_INLINE V bilinear(V a, V b, V e, V f, V tx, V ty, V sx, V sy) {
     return hn::MulAdd(bottom, ty, hn::Mul(top, sy));
 }
 
-/// Adds weight · the bilinear lookup of level 0 at the corners to out (the channels read)
-/// for `count` lookups whose codes share one array (group_footprints puts them side by
-/// side): each corner's words gathered once for all of them. Filtered on the codes, then
-/// scaled once by the inverse of the largest code (the scalar code divides each texel: a
-/// few ulps apart); a channel the array does not keep reads 1, as Texture::sample.
-HWY_INLINE void add_level0_bilinear(D d, const SimdLookup* lookups, const int* members, std::size_t count,
-                                    const Corners& at, V weight, V (*out)[4]) {
+/// Adds weight · the bilinear lookup of one level at the corners to out (the channels
+/// read) for `count` lookups whose texels share one array (group_footprints puts them
+/// side by side), each corner's words gathered once for all of them: level 0's 8-bit
+/// codes (`level0`) or a mip array's 16-bit ones. Filtered on the codes, then scaled once
+/// by the inverse of the largest code (the scalar code divides each texel: a few ulps
+/// apart), but for level 0's sRGB colours, read linear from their table; a channel the
+/// array does not keep reads 1, as Texture::sample.
+template <bool level0>
+HWY_INLINE void add_bilinear(D d, const SimdLookup* lookups, const int* members, std::size_t count, const Corners& at,
+                             V weight, V (*out)[4]) {
     const DI di;
     const SimdLookup& lead = lookups[members[0]];
+    constexpr int codes_per_word = level0 ? 4 : 2;
     unsigned needed = 0;
-    for (std::size_t m = 0; m < count; ++m) needed |= code_words(lookups[members[m]]);
-    VI words[4][max_code_words];
+    for (std::size_t m = 0; m < count; ++m) needed |= texel_words(lookups[members[m]], codes_per_word);
+    VI words[4][level0 ? max_code_words : max_chain_words];
     for (auto& corner : words)
         for (VI& w : corner) w = hn::Zero(di);
-    for (int k = 0; k < 4; ++k) gather_code_words(lead.level0.codes, lead.texel_pitch, needed, at.index[k], words[k]);
-    const V one = hn::Set(d, 1.0f);
-    const V sx = hn::Sub(one, at.tx), sy = hn::Sub(one, at.ty);
-    for (std::size_t m = 0; m < count; ++m) {
-        const SimdLookup& lookup = lookups[members[m]];
-        for (int c = 0; c < 4; ++c) {
-            if (!(lookup.channels >> c & 1u)) continue;
-            V value = bilinear(one, one, one, one, at.tx, at.ty, sx, sy);
-            if (lookup.channel_code[c] >= 0) {
-                bool scaled;
-                const V a = code_channel(d, lookup, words[0], c, scaled),
-                        b = code_channel(d, lookup, words[1], c, scaled);
-                const V e = code_channel(d, lookup, words[2], c, scaled),
-                        f = code_channel(d, lookup, words[3], c, scaled);
-                value = bilinear(a, b, e, f, at.tx, at.ty, sx, sy);
-                if (!scaled) value = hn::Mul(value, hn::Set(d, 1.0f / 255.0f));
-            }
-            out[members[m]][c] = hn::MulAdd(weight, value, out[members[m]][c]);
-        }
+    for (int k = 0; k < 4; ++k) {
+        if constexpr (level0)
+            gather_code_words(lead.level0.codes, lead.texel_pitch, needed, at.index[k], words[k]);
+        else
+            gather_chain_words(lead.chain.mip, lead.texel_pitch, needed, at.index[k], words[k]);
     }
-}
-
-/// The same at a mip level for `count` lookups whose chains share one array (group_footprints
-/// puts them side by side): each corner's words gathered once for all of them. A channel
-/// the array does not keep reads 1, as Texture::sample.
-HWY_INLINE void add_chain_bilinear(D d, const SimdLookup* lookups, const int* members, std::size_t count,
-                                   const Corners& at, V weight, V (*out)[4]) {
-    const DI di;
-    const SimdLookup& lead = lookups[members[0]];
-    unsigned needed = 0;
-    for (std::size_t m = 0; m < count; ++m) needed |= chain_words(lookups[members[m]]);
-    VI words[4][max_chain_words];
-    for (auto& corner : words)
-        for (VI& w : corner) w = hn::Zero(di);
-    for (int k = 0; k < 4; ++k) gather_chain_words(lead.chain.mip, lead.texel_pitch, needed, at.index[k], words[k]);
-    const V one = hn::Set(d, 1.0f), per_code = hn::Set(d, 1.0f / 65535.0f);
+    const V one = hn::Set(d, 1.0f), per_code = hn::Set(d, level0 ? 1.0f / 255.0f : 1.0f / 65535.0f);
     const V sx = hn::Sub(one, at.tx), sy = hn::Sub(one, at.ty);
     for (std::size_t m = 0; m < count; ++m) {
         const SimdLookup& lookup = lookups[members[m]];
@@ -246,12 +210,19 @@ HWY_INLINE void add_chain_bilinear(D d, const SimdLookup* lookups, const int* me
             const int code = lookup.channel_code[c];
             V value = bilinear(one, one, one, one, at.tx, at.ty, sx, sy);
             if (code >= 0) {
+                bool scaled = false;
                 const auto channel = [&](int corner) {
-                    const VI word = words[corner][code / 2];
-                    return hn::ConvertTo(d, hn::And(hn::ShiftRightSame(word, 16 * (code % 2)), hn::Set(di, 0xffff)));
+                    if constexpr (level0) {
+                        return code_channel(d, lookup, words[corner], c, scaled);
+                    } else {
+                        const VI word = words[corner][code / 2];
+                        return hn::ConvertTo(d,
+                                             hn::And(hn::ShiftRightSame(word, 16 * (code % 2)), hn::Set(di, 0xffff)));
+                    }
                 };
-                value =
-                    hn::Mul(bilinear(channel(0), channel(1), channel(2), channel(3), at.tx, at.ty, sx, sy), per_code);
+                const V a = channel(0), b = channel(1), e = channel(2), f = channel(3);
+                value = bilinear(a, b, e, f, at.tx, at.ty, sx, sy);
+                if (!scaled) value = hn::Mul(value, per_code);
             }
             out[members[m]][c] = hn::MulAdd(weight, value, out[members[m]][c]);
         }
@@ -359,7 +330,7 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
         for_each_array(lookups, members, count, codes_of, [&](std::size_t start, std::size_t n) {
             const SimdLookup& lead = lookups[members[start]];
             prefetch_texels(d, below, lead.level0.codes, std::size_t(lead.texel_pitch));
-            add_level0_bilinear(d, lookups, members + start, n, at, level0, out);
+            add_bilinear<true>(d, lookups, members + start, n, at, level0, out);
         });
     }
     if (!first.chain.mip) return;
@@ -383,7 +354,7 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
         for_each_array(lookups, members, count, mips_of, [&](std::size_t start, std::size_t n) {
             const SimdLookup& lead = lookups[members[start]];
             prefetch_texels(d, below, lead.chain.mip, std::size_t(lead.texel_pitch) * 2);
-            add_chain_bilinear(d, lookups, members + start, n, at, weight, out);
+            add_bilinear<false>(d, lookups, members + start, n, at, weight, out);
         });
     }
 }
