@@ -33,8 +33,10 @@ cd build-san
 # whether the images agree, which the release suite answers); likewise the image decoders'
 # agreement with stb_image over every bundled PNG and JPEG and the DamagedHelmet render
 # (23 s here): every decode path still runs sanitized, on the generated PNG layouts, the
-# grey and CMYK JPEGs and the files cut short; and the multisample coverage's bit-identity
-# with the scalar loop (its SIMD loop runs sanitized in every 4-sample render).
+# grey and CMYK JPEGs and the files cut short, and DamagedHelmet's maps forming one group
+# (5 s: its five 2048² JPEGs decoded; the groups' building and reading run sanitized in
+# the texture and lanes tests); and the multisample coverage's bit-identity with the
+# scalar loop (its SIMD loop runs sanitized in every 4-sample render).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*:ImageDecode.EveryModelsPngDecodesToStbImagesCodes:ImageDecode.EveryModelsJpegIsWithinTheStatedToleranceOfStbImage:ImageDecode.DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedByStbImage:CoverageSimd.SeveralSamplesAPixelGiveTheScalarLoopsOwnersAndDepthsBitForBit' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*:ImageDecode.EveryModelsPngDecodesToStbImagesCodes:ImageDecode.EveryModelsJpegIsWithinTheStatedToleranceOfStbImage:ImageDecode.DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedByStbImage:ImageDecode.AMaterialsMapsReadAtTheSamePlacesShareOneMipArray:CoverageSimd.SeveralSamplesAPixelGiveTheScalarLoopsOwnersAndDepthsBitForBit' \
   ctest --output-on-failure -j2

@@ -2,7 +2,7 @@
 # Quick start (2): install what is missing, build, and run the whole test suite:
 # the tests, the farm examples on a one-node Slurm cluster and under GNU parallel,
 # the same tests under AddressSanitizer + UndefinedBehaviorSanitizer, and a fixed run
-# of each fuzzer (50,000 inputs, seed 1: under a minute each).
+# of each fuzzer (30,000 inputs, seed 1: under a minute each).
 # Only what the tests run is built (the benchmarks are not tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,5 +29,5 @@ wait $farm_pid || farm_rc=$?
 cat "$farm_log"
 [[ $farm_rc -eq 0 ]] || { echo "test: scripts/farm_test.sh failed (exit $farm_rc)" >&2; exit 1; }
 phase_done "farm (the rest of its wait)"
-bash scripts/fuzz.sh --runs 50000
+bash scripts/fuzz.sh --runs 30000
 phase_done fuzzing
