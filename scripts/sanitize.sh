@@ -29,6 +29,9 @@ cd build-san
 # the environment study's convergence (68 s: it prefilters the studio map nine times and
 # at 256 wide with 1024 samples; the environment tests prefilter under the sanitizers too),
 # the mirrored tangents, the generated tangents and the AOV sums with every map (5-6 s each),
+# glTF's BRDF on three spheres against Appendix B in double and the white furnace (13 s
+# each: per-pixel references and an albedo integral; the BRDF's lanes run sanitized in
+# ShadeSimd's agreement tests, its renders in every glTF test),
 # and the kernel-agreement guard (every bundled model through every kernel: its question is
 # whether the images agree, which the release suite answers); likewise the image decoders'
 # agreement with stb_image over every bundled PNG and JPEG and the DamagedHelmet render
@@ -38,5 +41,5 @@ cd build-san
 # the texture and lanes tests); and the multisample coverage's bit-identity with the
 # scalar loop (its SIMD loop runs sanitized in every 4-sample render).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*:ImageDecode.EveryModelsPngDecodesToStbImagesCodes:ImageDecode.EveryModelsJpegIsWithinTheStatedToleranceOfStbImage:ImageDecode.DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedByStbImage:ImageDecode.AMaterialsMapsReadAtTheSamePlacesShareOneMipArray:CoverageSimd.SeveralSamplesAPixelGiveTheScalarLoopsOwnersAndDepthsBitForBit' \
+  GTEST_FILTER='-Extremes.SixteenThousandSquaredImageRenders:Batch.OutputsAreByteIdenticalAcrossThreadsShardsAndSingleRenders:Render.ImageIsIdenticalForOneTwoAndSevenThreads:Sequence.Orbit36OfTheDuckWrites36FramesInOneProcess:Extremes.RandomScenesStayFiniteAndWithinTheAnalyticBound:GltfSamples.NormalTangentMirrorTestMirroredAndUnmirroredAgree:Tangents.GeneratedAgreeWithTheFilesMikkTSpaceTangents:GltfSamples.AovsSumToTheBeautyWithEveryMap:Trade.TheEnvironmentStudyConvergesWithResolutionAndSamples:KernelAgreement.*:ImageDecode.EveryModelsPngDecodesToStbImagesCodes:ImageDecode.EveryModelsJpegIsWithinTheStatedToleranceOfStbImage:ImageDecode.DamagedHelmetRendersWithinTheToleranceOfItsTexturesDecodedByStbImage:ImageDecode.AMaterialsMapsReadAtTheSamePlacesShareOneMipArray:CoverageSimd.SeveralSamplesAPixelGiveTheScalarLoopsOwnersAndDepthsBitForBit:Brdf/GltfSphere.MatchesAppendixBInFloat64/*:Furnace.AWhiteMirrorMetalInAUniformEnvironmentIsOneEverywhereAndRougherOnesLoseWhatGgxLoses' \
   ctest --output-on-failure -j2

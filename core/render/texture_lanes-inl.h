@@ -161,13 +161,21 @@ HWY_INLINE Corners level0_corners(D d, const SimdLookup& lookup, V u, V v) {
                    hn::Set(di, lookup.level_stride[0]), hn::Zero(di), u, v);
 }
 
-/// The corners of each lane at its own mip level (≥ 1), as texel indices into the chain.
-HWY_INLINE Corners chain_corners(D d, const SimdLookup& lookup, VI level, V u, V v) {
+/// Each lane's mip level (≥ 1): its size, row stride and first texel in the chain.
+struct ChainLevel {
+    VI width, height, stride, offset;
+};
+
+HWY_INLINE ChainLevel chain_level(const SimdLookup& lookup, VI level) {
     const DI di;
-    return corners(d, lookup, hn::GatherIndex(di, lookup.level_width.data(), level),
-                   hn::GatherIndex(di, lookup.level_height.data(), level),
-                   hn::GatherIndex(di, lookup.level_stride.data(), level),
-                   hn::GatherIndex(di, lookup.level_offset.data(), level), u, v);
+    return {
+        hn::GatherIndex(di, lookup.level_width.data(), level), hn::GatherIndex(di, lookup.level_height.data(), level),
+        hn::GatherIndex(di, lookup.level_stride.data(), level), hn::GatherIndex(di, lookup.level_offset.data(), level)};
+}
+
+/// The corners of each lane at its own mip level, as texel indices into the chain.
+HWY_INLINE Corners chain_corners(D d, const SimdLookup& lookup, const ChainLevel& at, V u, V v) {
+    return corners(d, lookup, at.width, at.height, at.stride, at.offset, u, v);
 }
 
 /// The bilinear filter of glm::mix(a, b, t) = a·(1 − t) + b·t, as the scalar filter, on
@@ -347,9 +355,10 @@ HWY_INLINE void sample_lanes(D d, const SimdLookup* lookups, const int* members,
         const V weight = pass == 0 ? lower : upper;
         if (hn::AllTrue(d, hn::Eq(weight, hn::Zero(d)))) continue;
         const VI level = pass == 0 ? lower_level : upper_level;
-        Corners at = chain_corners(d, first, level, u, v);
+        const ChainLevel sizes = chain_level(first, level);  // gathered once for both
+        Corners at = chain_corners(d, first, sizes, u, v);
         keep_to_reading_lanes(d, weight, at);
-        const Corners below = chain_corners(d, first, level, u_below, v_below);
+        const Corners below = chain_corners(d, first, sizes, u_below, v_below);
         const auto mips_of = [](const SimdLookup& l) -> const void* { return l.chain.mip; };
         for_each_array(lookups, members, count, mips_of, [&](std::size_t start, std::size_t n) {
             const SimdLookup& lead = lookups[members[start]];
