@@ -33,6 +33,27 @@ inline constexpr int map_slot_count = 8;
 const char* to_string(MapSlot slot);
 /// Whether a slot's texels are colours (sRGB-decoded) or data (used as stored).
 bool slot_is_srgb(MapSlot slot);
+/// The channels of a slot's texels the mapping below reads (bit c: R, G, B, A): the base
+/// colour's alpha only where the material's alpha is read (it blends or masks).
+constexpr unsigned slot_channels(MapSlot slot, bool alpha_read) {
+    switch (slot) {
+        case MapSlot::base_color:
+            return alpha_read ? 0b1111u : 0b0111u;
+        case MapSlot::metallic_roughness:
+            return 0b0110u;  // G roughness, B metallic
+        case MapSlot::occlusion:
+            return 0b0001u;
+        case MapSlot::specular:
+            return 0b1000u;
+        case MapSlot::normal:
+        case MapSlot::emissive:
+        case MapSlot::specular_color:
+            return 0b0111u;
+        case MapSlot::specular_glossiness:
+        default:
+            return 0b1111u;
+    }
+}
 
 /// One filled texture slot: which texture, which TEXCOORD_n, and its
 /// KHR_texture_transform (uv' = M·(u, v, 1)).

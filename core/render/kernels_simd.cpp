@@ -130,13 +130,13 @@ std::int32_t add_vertex_lit_triangle(TileWork& work, const Frame& frame, std::in
     return work.colour_triangles.push(colour);
 }
 
-/// Which map slots the lanes read, and the channels of each.
+/// Which map slots the lanes read, and the channels of each (the lanes compute no alpha).
 constexpr std::pair<MapSlot, unsigned> surface_slots[surface_slot_count] = {
-    {MapSlot::base_color, 0b0111u},
-    {MapSlot::metallic_roughness, 0b0110u},  // G roughness, B metallic
-    {MapSlot::normal, 0b0111u},
-    {MapSlot::occlusion, 0b0001u},
-    {MapSlot::emissive, 0b0111u}};
+    {MapSlot::base_color, slot_channels(MapSlot::base_color, false)},
+    {MapSlot::metallic_roughness, slot_channels(MapSlot::metallic_roughness, false)},
+    {MapSlot::normal, slot_channels(MapSlot::normal, false)},
+    {MapSlot::occlusion, slot_channels(MapSlot::occlusion, false)},
+    {MapSlot::emissive, slot_channels(MapSlot::emissive, false)}};
 
 /// Whether the surface path shades a draw as the scalar kernels do: per pixel, no vertex
 /// colours, and a lone base texture or metallic-roughness maps (no parameter fixed by the
@@ -165,7 +165,8 @@ SimdSurfaceDraw surface_draw(const Draw& d, Brdf brdf) {
     if (!d.mapped) {
         if (d.texture) {
             s.kind = SurfaceKind::base_texture;
-            s.lookups.push_back(lookup_of(*d.texture, 0, nullptr, 0b0111u));  // Varyings::uv, set 0 here
+            s.lookups.push_back(
+                lookup_of(*d.texture, 0, nullptr, surface_slots[surface_base].second));  // Varyings::uv, set 0 here
             s.lookup_of_slot[surface_base] = 0;
             group_footprints(s);
         }

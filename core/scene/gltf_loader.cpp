@@ -256,28 +256,6 @@ std::string_view json_text(const std::vector<unsigned char>& bytes, bool binary)
     return std::string_view(text + 20, u32(12));
 }
 
-/// The channels a slot's texels enter (bit c: RGBA; materials.h's mapping): the base
-/// colour's alpha only where the material blends or masks with it.
-unsigned channels_read(MapSlot slot, const Material& m) {
-    switch (slot) {
-        case MapSlot::base_color:
-            return m.alpha_mode == AlphaMode::opaque ? 0b0111u : 0b1111u;
-        case MapSlot::metallic_roughness:
-            return 0b0110u;
-        case MapSlot::occlusion:
-            return 0b0001u;
-        case MapSlot::specular:
-            return 0b1000u;
-        case MapSlot::normal:
-        case MapSlot::emissive:
-        case MapSlot::specular_color:
-            return 0b0111u;
-        case MapSlot::specular_glossiness:
-        default:
-            return 0b1111u;
-    }
-}
-
 /// The textures of `built` (of scene.textures) that a material reads at the same places,
 /// in groups for build_mip_levels: its maps the SIMD kernel looks up together (one uv
 /// set and transform, one size, wrap and mip filter: a footprint, as group_footprints),
@@ -297,7 +275,7 @@ std::vector<MipGroup> interleaved_maps(const std::vector<Texture*>& built, const
         if (!m.gltf) continue;
         for (int s = 0; s < map_slot_count; ++s) {
             const std::ptrdiff_t k = built_index(m.gltf->maps[std::size_t(s)]);
-            if (k >= 0) read[std::size_t(k)] |= channels_read(MapSlot(s), m);
+            if (k >= 0) read[std::size_t(k)] |= slot_channels(MapSlot(s), m.alpha_mode != AlphaMode::opaque);
         }
     }
     std::vector<bool> grouped(built.size(), false);

@@ -268,10 +268,6 @@ std::size_t chain_texels(int width, int height) {
     return total;
 }
 
-}  // namespace
-
-namespace {
-
 /// A group's members' level-0 codes copied into one array, their kept channels side by
 /// side (`layout`, `pitch` bytes a texel; the padding zero), in row bands on `threads`.
 std::shared_ptr<const TextureCodes> group_codes(const std::vector<const TextureCodes*>& members,

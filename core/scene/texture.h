@@ -4,7 +4,9 @@
 // data slots as stored): 4 bytes a texel instead of 16, and the same floats a decode to
 // float would give. The mip levels are averaged in linear light, in float, and kept as
 // 16-bit linear codes: 8 bytes a texel instead of 16, each within half a step (2⁻¹⁷) of
-// its float mean (mip_tolerance), so that a minified lookup reads half the memory.
+// its float mean (mip_tolerance), so that a minified lookup reads half the memory. A
+// material's maps read at the same places share both arrays, keeping only the channels
+// read (MipGroup).
 #pragma once
 
 #include <array>

@@ -270,7 +270,9 @@ TEST(Texture, AGroupsMipsHoldTheTexelsOfChainsOfTheirOwnInTheChannelsKept) {
             const glm::vec2 footprint(std::exp2(-float(rng() % 10)));
             const glm::vec4 got = t.sample(uv, footprint, footprint), want = a.sample(uv, footprint, footprint);
             for (int c = 0; c < 4; ++c)
-                if (kept[k] >> c & 1u) ASSERT_EQ(got[c], want[c]) << k << " " << c;
+                if (kept[k] >> c & 1u) {
+                    ASSERT_EQ(got[c], want[c]) << k << " " << c;
+                }
         }
     }
     EXPECT_EQ(bytes, together[0].codes->data.size() + together[0].mip_store->size() * sizeof(std::uint16_t));
